@@ -1,0 +1,14 @@
+//! The analysis plan: which tests run on which columns, executed over
+//! long-format data and producing [`AnalysisRecord`]s.
+//!
+//! `study analyze` builds a plan from its command line; `study run` builds the
+//! same plan from the study file's `[analysis]` table, so simulated and real
+//! data go through one code path.
+
+pub mod events;
+pub mod plan;
+pub mod records;
+
+pub use events::count_events;
+pub use plan::{run_plan, AnalysisOutput, AnalysisPlan};
+pub use records::AnalysisRecord;

@@ -1,0 +1,242 @@
+//! Executing an analysis plan over long-format data.
+
+use serde::{Deserialize, Serialize};
+
+use super::AnalysisRecord;
+use crate::data::{Design, LongData, Table};
+use crate::error::{StudyError, StudyResult};
+use crate::stats::{self, Alternative};
+
+/// What to analyse: the design, the columns and the optional extras.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisPlan {
+    /// Within or between participants.
+    pub design: Design,
+    /// Column naming the participant.
+    pub subject: String,
+    /// Column naming the level of the factor.
+    pub factor: String,
+    /// Levels to analyse, in this order; all levels (in order of first
+    /// appearance) when absent.
+    #[serde(default)]
+    pub levels: Option<Vec<String>>,
+    /// Levels only described (descriptive statistics per metric), not
+    /// tested: e.g. a baseline run outside the comparison.
+    #[serde(default)]
+    pub describe_levels: Vec<String>,
+    /// Metric columns, each analysed on its own.
+    pub metrics: Vec<String>,
+    /// Questionnaire item columns for Cronbach's α (empty: no α).
+    #[serde(default)]
+    pub items: Vec<String>,
+    /// Pairs of columns for Pearson and Spearman correlations.
+    #[serde(default)]
+    pub correlate: Vec<(String, String)>,
+    /// Confidence level of every interval.
+    #[serde(default = "default_conf_level")]
+    pub conf_level: f64,
+    /// Also compute the Pearson correlation matrix of all metrics (within
+    /// design, over participant × level rows).
+    #[serde(default)]
+    pub correlation_matrix: bool,
+    /// Count the observable events per level (interaction patterns); needs
+    /// an episodes table with an `events` column, so only `study run` does it.
+    #[serde(default)]
+    pub event_counts: bool,
+}
+
+fn default_conf_level() -> f64 {
+    0.95
+}
+
+/// Everything a plan produced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnalysisOutput {
+    /// The design analysed.
+    pub design: Design,
+    /// The factor's column name.
+    pub factor: String,
+    /// The factor's levels, in analysis order.
+    pub levels: Vec<String>,
+    /// Participants analysed.
+    pub n_subjects: usize,
+    /// Results, in a fixed order: per metric descriptives, omnibus test,
+    /// comparisons; then reliability and correlations.
+    pub analyses: Vec<AnalysisRecord>,
+    /// Things a reader must know: deleted participants, failed assumptions.
+    pub notes: Vec<String>,
+}
+
+/// Runs `plan` on `table`.
+pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutput> {
+    if plan.metrics.is_empty() {
+        return Err(StudyError::Usage("the analysis names no metric".into()));
+    }
+    if !(plan.conf_level > 0.0 && plan.conf_level < 1.0) {
+        return Err(StudyError::Usage(format!("confidence level must be in (0, 1), got {}", plan.conf_level)));
+    }
+    let mut columns: Vec<String> = plan.metrics.clone();
+    for name in plan.items.iter().chain(plan.correlate.iter().flat_map(|(x, y)| [x, y])) {
+        if !columns.contains(name) {
+            columns.push(name.clone());
+        }
+    }
+    let data = LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &columns, plan.levels.as_deref())?;
+    let mut out = AnalysisOutput {
+        design: plan.design,
+        factor: plan.factor.clone(),
+        levels: data.levels.clone(),
+        n_subjects: data.subjects.len(),
+        analyses: Vec::new(),
+        notes: Vec::new(),
+    };
+    if !data.dropped_subjects.is_empty() {
+        out.notes.push(format!(
+            "{} participant(s) without a row for every level of '{}' were left out (listwise deletion): {}",
+            data.dropped_subjects.len(),
+            plan.factor,
+            data.dropped_subjects.join(", ")
+        ));
+    }
+    for metric in &plan.metrics {
+        describe_levels(&data, metric, plan.conf_level, &mut out)?;
+        match plan.design {
+            Design::Within => within_metric(&data, metric, plan.conf_level, &mut out)?,
+            Design::Between => between_metric(&data, metric, plan.conf_level, &mut out)?,
+        }
+    }
+    for level in &plan.describe_levels {
+        describe_extra_level(table, plan, level, &mut out)?;
+    }
+    if plan.correlation_matrix && plan.design == Design::Within && plan.metrics.len() >= 2 {
+        correlation_matrix(&data, &plan.metrics, &mut out)?;
+    }
+    if !plan.items.is_empty() {
+        reliability(&data, &plan.items, plan.conf_level, &mut out)?;
+    }
+    for (x, y) in &plan.correlate {
+        correlate(&data, x, y, plan.conf_level, &mut out)?;
+    }
+    Ok(out)
+}
+
+fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+    for (level, values) in data.levels.iter().zip(data.groups(metric)) {
+        let result = stats::descriptive::describe(&values, conf)
+            .map_err(|e| StudyError::stats(format!("{metric} at level '{level}'"), e))?;
+        out.analyses.push(AnalysisRecord::Descriptives { metric: metric.to_string(), level: level.clone(), result });
+    }
+    Ok(())
+}
+
+/// Descriptives of every metric at `level`, a level outside the comparison.
+fn describe_extra_level(table: &Table, plan: &AnalysisPlan, level: &str, out: &mut AnalysisOutput) -> StudyResult<()> {
+    let levels = table.text_column(&plan.factor)?;
+    let rows: Vec<usize> = (0..levels.len()).filter(|&i| levels[i] == level).collect();
+    if rows.is_empty() {
+        return Err(StudyError::data(table.source(), format!("column '{}' has no rows at level '{level}'", plan.factor)));
+    }
+    for metric in &plan.metrics {
+        let values = table.numeric_column(metric)?;
+        let values: Vec<f64> = rows.iter().map(|&i| values[i]).collect();
+        let result = stats::descriptive::describe(&values, plan.conf_level)
+            .map_err(|e| StudyError::stats(format!("{metric} at level '{level}'"), e))?;
+        out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: level.to_string(), result });
+    }
+    Ok(())
+}
+
+fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+    let (n, k) = (data.subjects.len(), data.levels.len());
+    let matrix = data.within_matrix(metric);
+    let anova = stats::rm_anova::rm_anova(&matrix, n, k)
+        .map_err(|e| StudyError::stats(format!("repeated-measures ANOVA of {metric}"), e))?;
+    if k > 2 && anova.mauchly_p < 0.05 {
+        out.notes.push(format!(
+            "{metric}: Mauchly's test rejects sphericity (W = {:.3}, {}); read the Greenhouse–Geisser corrected df and p (ε = {:.3})",
+            anova.mauchly_w,
+            stats::apa::apa_p(anova.mauchly_p),
+            anova.eps_gg
+        ));
+    }
+    let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| matrix[s * k + l]).sum::<f64>() / n as f64).collect();
+    let tukey = stats::tukey::tukey_within(&means, n, anova.mse, anova.df2, conf)
+        .map_err(|e| StudyError::stats(format!("within-subject Tukey comparisons of {metric}"), e))?;
+    out.analyses.push(AnalysisRecord::RmAnova { metric: metric.to_string(), result: anova });
+    push_tukey(metric, Design::Within, &data.levels, tukey, out);
+    Ok(())
+}
+
+fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+    let groups = data.groups(metric);
+    let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
+    if slices.len() == 2 {
+        let (a, b) = (data.levels[0].clone(), data.levels[1].clone());
+        let welch = stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)
+            .map_err(|e| StudyError::stats(format!("Welch t-test of {metric}"), e))?;
+        let student = stats::ttest::student_t(slices[0], slices[1], Alternative::TwoSided, conf)
+            .map_err(|e| StudyError::stats(format!("Student t-test of {metric}"), e))?;
+        out.analyses.push(AnalysisRecord::WelchT { metric: metric.to_string(), a: a.clone(), b: b.clone(), result: welch });
+        out.analyses.push(AnalysisRecord::StudentT { metric: metric.to_string(), a, b, result: student });
+        return Ok(());
+    }
+    let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(format!("ANOVA of {metric}"), e))?;
+    let welch = stats::anova::welch_anova(&slices).map_err(|e| StudyError::stats(format!("Welch ANOVA of {metric}"), e))?;
+    let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(format!("Tukey HSD of {metric}"), e))?;
+    out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
+    out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+    push_tukey(metric, Design::Between, &data.levels, tukey, out);
+    Ok(())
+}
+
+fn push_tukey(metric: &str, design: Design, levels: &[String], tukey: stats::tukey::TukeyResult, out: &mut AnalysisOutput) {
+    for pair in tukey.pairs {
+        out.analyses.push(AnalysisRecord::Tukey {
+            metric: metric.to_string(),
+            design,
+            a: levels[pair.a].clone(),
+            b: levels[pair.b].clone(),
+            diff: pair.diff,
+            se: pair.se,
+            df: pair.df,
+            q: pair.q,
+            p_adj: pair.p_adj,
+            ci_low: pair.ci_low,
+            ci_high: pair.ci_high,
+        });
+    }
+}
+
+fn correlation_matrix(data: &LongData, metrics: &[String], out: &mut AnalysisOutput) -> StudyResult<()> {
+    let vars: Vec<&[f64]> = metrics.iter().map(|m| data.column(m).unwrap_or(&[])).collect();
+    let matrix = stats::correlation::correlation_matrix(&vars, stats::correlation::CorrMethod::Pearson)
+        .map_err(|e| StudyError::stats("correlation matrix of the metrics", e))?;
+    out.analyses.push(AnalysisRecord::CorrelationMatrix {
+        variables: metrics.to_vec(),
+        r: matrix.r,
+        p: matrix.p,
+        n: matrix.n,
+    });
+    Ok(())
+}
+
+fn reliability(data: &LongData, items: &[String], conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+    let slices: Vec<&[f64]> = items.iter().map(|c| data.column(c).unwrap_or(&[])).collect();
+    let result = stats::reliability::cronbach_alpha(&slices, conf)
+        .map_err(|e| StudyError::stats(format!("Cronbach's alpha of {}", items.join(", ")), e))?;
+    out.analyses.push(AnalysisRecord::CronbachAlpha { items: items.to_vec(), result });
+    Ok(())
+}
+
+fn correlate(data: &LongData, x: &str, y: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+    let xs = data.column(x).unwrap_or(&[]);
+    let ys = data.column(y).unwrap_or(&[]);
+    let pearson = stats::correlation::pearson(xs, ys, conf)
+        .map_err(|e| StudyError::stats(format!("Pearson correlation of {x} and {y}"), e))?;
+    let spearman = stats::correlation::spearman(xs, ys)
+        .map_err(|e| StudyError::stats(format!("Spearman correlation of {x} and {y}"), e))?;
+    out.analyses.push(AnalysisRecord::Pearson { x: x.to_string(), y: y.to_string(), result: pearson });
+    out.analyses.push(AnalysisRecord::Spearman { x: x.to_string(), y: y.to_string(), result: spearman });
+    Ok(())
+}

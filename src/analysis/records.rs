@@ -1,0 +1,124 @@
+//! One serialisable record per reported result. `results.json` is
+//! `{"analyses": [record, …]}`; each record carries a `"test"` key and the
+//! field names below, which scripts and baselines rely on.
+
+use serde::Serialize;
+
+use crate::stats::correlation::{Pearson, Spearman};
+use crate::stats::descriptive::Descriptives;
+use crate::stats::reliability::CronbachAlpha;
+use crate::stats::ttest::TwoSampleT;
+
+/// A reported result, tagged by its test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "test", rename_all = "snake_case")]
+pub enum AnalysisRecord {
+    /// Descriptive statistics of one metric at one level.
+    Descriptives {
+        metric: String,
+        level: String,
+        #[serde(flatten)]
+        result: Descriptives,
+    },
+    /// One-way repeated-measures ANOVA with sphericity corrections.
+    RmAnova {
+        metric: String,
+        #[serde(flatten)]
+        result: crate::stats::rm_anova::RmAnova,
+    },
+    /// One Tukey-adjusted pairwise comparison (within or between).
+    Tukey {
+        metric: String,
+        design: crate::data::Design,
+        a: String,
+        b: String,
+        diff: f64,
+        se: f64,
+        df: f64,
+        q: f64,
+        p_adj: f64,
+        ci_low: f64,
+        ci_high: f64,
+    },
+    /// Welch's two-sample t-test.
+    WelchT {
+        metric: String,
+        a: String,
+        b: String,
+        #[serde(flatten)]
+        result: TwoSampleT,
+    },
+    /// Student's (pooled-variance) two-sample t-test.
+    StudentT {
+        metric: String,
+        a: String,
+        b: String,
+        #[serde(flatten)]
+        result: TwoSampleT,
+    },
+    /// One-way between-subjects ANOVA.
+    Anova {
+        metric: String,
+        #[serde(flatten)]
+        result: crate::stats::anova::OneWayAnova,
+    },
+    /// Welch's one-way ANOVA for unequal variances.
+    WelchAnova {
+        metric: String,
+        #[serde(flatten)]
+        result: crate::stats::anova::WelchAnova,
+    },
+    /// Cronbach's α over a set of items.
+    CronbachAlpha {
+        items: Vec<String>,
+        #[serde(flatten)]
+        result: CronbachAlpha,
+    },
+    /// Pearson's product-moment correlation.
+    Pearson {
+        x: String,
+        y: String,
+        #[serde(flatten)]
+        result: Pearson,
+    },
+    /// Spearman's rank correlation.
+    Spearman {
+        x: String,
+        y: String,
+        #[serde(flatten)]
+        result: Spearman,
+    },
+    /// How often an observable event (interaction pattern) occurred at a level.
+    InteractionPattern {
+        level: String,
+        pattern: String,
+        count: usize,
+    },
+    /// A matrix of pairwise Pearson correlations with their p-values.
+    CorrelationMatrix {
+        variables: Vec<String>,
+        r: Vec<Vec<f64>>,
+        p: Vec<Vec<f64>>,
+        n: usize,
+    },
+}
+
+impl AnalysisRecord {
+    /// The record's test name as written in the `"test"` key.
+    pub fn test_name(&self) -> &'static str {
+        match self {
+            AnalysisRecord::Descriptives { .. } => "descriptives",
+            AnalysisRecord::RmAnova { .. } => "rm_anova",
+            AnalysisRecord::Tukey { .. } => "tukey",
+            AnalysisRecord::WelchT { .. } => "welch_t",
+            AnalysisRecord::StudentT { .. } => "student_t",
+            AnalysisRecord::Anova { .. } => "anova",
+            AnalysisRecord::WelchAnova { .. } => "welch_anova",
+            AnalysisRecord::CronbachAlpha { .. } => "cronbach_alpha",
+            AnalysisRecord::Pearson { .. } => "pearson",
+            AnalysisRecord::Spearman { .. } => "spearman",
+            AnalysisRecord::CorrelationMatrix { .. } => "correlation_matrix",
+            AnalysisRecord::InteractionPattern { .. } => "interaction_pattern",
+        }
+    }
+}

@@ -1,0 +1,61 @@
+//! `study analyze`: a long-format CSV in, the paper's statistics out.
+
+use std::path::{Path, PathBuf};
+
+use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
+use crate::data::Table;
+use crate::error::StudyResult;
+use crate::report::json::{write_results, RunInfo};
+use crate::report::summary::summary;
+use crate::report::tables::write_tables;
+use crate::report::StagedDir;
+
+/// What `study analyze` is asked to do.
+#[derive(Debug, Clone)]
+pub struct AnalyzeOptions {
+    /// The long-format CSV file.
+    pub data: PathBuf,
+    /// The analyses to run.
+    pub plan: AnalysisPlan,
+    /// The report folder.
+    pub out: PathBuf,
+    /// Replace `out` even if it is not a previous report.
+    pub force: bool,
+}
+
+/// What `study analyze` produced.
+#[derive(Debug, Clone)]
+pub struct AnalyzeReport {
+    /// Where the report was written.
+    pub out: PathBuf,
+    /// The results.
+    pub output: AnalysisOutput,
+    /// The summary to print.
+    pub summary: String,
+}
+
+/// The default report folder for a data file: `reports/<file stem>`.
+pub fn default_out(data: &Path) -> PathBuf {
+    let stem = data.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "analysis".into());
+    PathBuf::from("reports").join(stem)
+}
+
+/// Reads the data, runs the plan and writes the report (atomically).
+pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
+    let staged = StagedDir::new(&options.out, options.force)?;
+    let table = Table::read_csv(&options.data)?;
+    let output = run_plan(&table, &options.plan)?;
+    let info = RunInfo {
+        command: "analyze".into(),
+        input: options.data.display().to_string(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        study_sha256: None,
+        seed: None,
+        n: None,
+    };
+    write_results(staged.path(), &info, &output)?;
+    write_tables(&staged.path().join("tables"), &output)?;
+    let out = staged.commit()?;
+    let summary = summary(&output);
+    Ok(AnalyzeReport { out, output, summary })
+}

@@ -1,0 +1,5 @@
+//! The subcommands, as library functions the binary calls. Each takes plain
+//! options (no clap types) and returns what the binary prints.
+
+pub mod analyze;
+pub mod run;

@@ -1,0 +1,553 @@
+//! The study file (`studies/NAME.toml`): typed, validated, with errors that
+//! name the file, the field and the line.
+//!
+//! The top level is the same for every study:
+//!
+//! - `[study]`: name, model, design, sample size, episodes per run, seed and
+//!   the conditions (`[study.conditions]`: factor, levels, baseline, the rows
+//!   of the counterbalancing Latin square);
+//! - `[questionnaires.NAME]`: every questionnaire (scale, items with reverse
+//!   keying, categories, composite);
+//! - `[analysis]`: the analysis plan (design, factor, levels, metrics,
+//!   correlations, correlation matrix);
+//! - one table named after the model with everything model-specific
+//!   (`[handover]` for [`handover::HandoverModel`], `[transparency]` for
+//!   [`transparency::TransparencyModel`]). A new model adds its own optional
+//!   table here and its name to [`KNOWN_MODELS`].
+//!
+//! Unknown keys anywhere are errors (`deny_unknown_fields`). After parsing,
+//! [`StudyFile::validate`] checks ranges and consistency (ε in [0, 1], decay in
+//! [0, 1), n ≥ 1, the Latin square is a balanced one, the analysis names
+//! existing metrics, …) and names the offending field with its line.
+//!
+//! The raw text is kept ([`StudyFile::source_text`]) so a report can record a
+//! hash of exactly the bytes that produced it.
+
+mod error;
+pub mod handover;
+mod locate;
+pub mod shipped;
+pub mod transparency;
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+pub use error::{ConfigError, Location};
+pub use handover::HandoverModel;
+pub use transparency::TransparencyModel;
+pub use locate::line_column;
+
+/// Models this crate can simulate; `[study] model` must be one of them and
+/// the study file must then contain the table of the same name.
+pub const KNOWN_MODELS: &[&str] = &["handover", "transparency"];
+
+/// A parsed and validated study file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    /// What is studied and how participants are allocated.
+    pub study: StudySection,
+    /// Questionnaires by name (`[questionnaires.NAME]`).
+    #[serde(default)]
+    pub questionnaires: BTreeMap<String, Questionnaire>,
+    /// The analysis plan.
+    pub analysis: AnalysisSection,
+    /// The handover model (study 1), when `study.model = "handover"`.
+    #[serde(default)]
+    pub handover: Option<HandoverModel>,
+    /// The transparency model (study 2), when `study.model = "transparency"`.
+    #[serde(default)]
+    pub transparency: Option<TransparencyModel>,
+    /// Where the file came from and its exact text.
+    #[serde(skip)]
+    source: Source,
+}
+
+/// The file a [`StudyFile`] was read from and its exact text.
+#[derive(Debug, Clone, PartialEq, Default)]
+struct Source {
+    path: PathBuf,
+    text: String,
+}
+
+/// `[study]`: the design common to every model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    /// Short name, used for the report folder.
+    pub name: String,
+    /// Which simulator runs the study (one of [`KNOWN_MODELS`]).
+    pub model: String,
+    /// Human-readable title.
+    #[serde(default)]
+    pub title: Option<String>,
+    /// The publication the study reproduces.
+    #[serde(default)]
+    pub reference: Option<String>,
+    /// Within or between participants.
+    pub design: Design,
+    /// Number of participants.
+    pub n: usize,
+    /// Episodes (trials) per run; each participant does one run per condition.
+    pub episodes: usize,
+    /// Seed of every random stream of the simulation.
+    pub seed: u64,
+    /// The conditions and their order.
+    pub conditions: Conditions,
+}
+
+pub use crate::data::Design;
+
+/// `[study.conditions]`: the factor, its levels and their order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Conditions {
+    /// Name of the factor (the column of the runs table).
+    pub factor: String,
+    /// Levels compared in the analysis.
+    pub levels: Vec<String>,
+    /// A level every participant does first and that is not counterbalanced.
+    #[serde(default)]
+    pub baseline: Option<String>,
+    /// Rows of the Latin square: participant `i` follows row `i mod rows`
+    /// (after the baseline). Required for within designs.
+    #[serde(default)]
+    pub latin_square: Option<Vec<Vec<String>>>,
+}
+
+/// `[questionnaires.NAME]`: a questionnaire answered after each run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Questionnaire {
+    /// Lowest and highest answer of the rating scale, e.g. `[1, 7]`.
+    pub scale: [i64; 2],
+    /// `agreement` (Likert agreement items, subject to acquiescence) or
+    /// `bipolar` (ratings between two named poles).
+    pub kind: ResponseKind,
+    /// Labels of the scale points, lowest first (documentation only).
+    #[serde(default)]
+    pub anchors: Vec<String>,
+    /// The items, in presentation order.
+    pub items: Vec<Item>,
+    /// Name of the composite (mean of all items after reverse scoring).
+    #[serde(default)]
+    pub composite: Option<String>,
+    /// Category (subscale) scores: means of the listed items after reverse scoring.
+    #[serde(default)]
+    pub categories: Vec<Category>,
+}
+
+/// How a questionnaire is answered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ResponseKind {
+    /// Agreement with a statement (acquiescence applies).
+    Agreement,
+    /// A rating between two poles (no acquiescence).
+    Bipolar,
+}
+
+/// One questionnaire item.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Item {
+    /// Identifier used in the items table.
+    pub id: String,
+    /// The statement shown to the participant.
+    pub text: String,
+    /// Reverse-keyed: scored as `min + max − answer`.
+    #[serde(default)]
+    pub reverse: bool,
+}
+
+/// A category (subscale) of a questionnaire.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Category {
+    /// Score name (snake_case).
+    pub name: String,
+    /// Item ids averaged into the score.
+    pub items: Vec<String>,
+}
+
+/// `[analysis]`: what the analysis plan computes over the runs table.
+/// Field names match the analysis module's plan (`design`, `subject`,
+/// `factor`, `levels`, `metrics`, `items`, `correlate`, `conf_level`).
+/// `[analysis]`: the analysis plan, the same type `study analyze` builds from its
+/// command line.
+pub type AnalysisSection = crate::analysis::AnalysisPlan;
+
+/// Reads, parses and validates the study file at `path`.
+///
+/// Errors: [`ConfigError::Io`] when the file cannot be read,
+/// [`ConfigError::Parse`] for TOML syntax, unknown keys, missing keys and
+/// wrong types (with line and column), [`ConfigError::Invalid`] for values
+/// out of range or inconsistent (with the field and its line).
+pub fn load_study(path: &Path) -> Result<StudyFile, ConfigError> {
+    let bytes = std::fs::read(path).map_err(|source| ConfigError::Io { path: path.to_path_buf(), source })?;
+    let text = String::from_utf8(bytes).map_err(|e| ConfigError::Parse {
+        path: path.to_path_buf(),
+        location: None,
+        field: None,
+        message: format!("the file is not valid UTF-8 (byte {})", e.utf8_error().valid_up_to()),
+    })?;
+    parse_study(&text, path)
+}
+
+/// Parses and validates study-file `text`; `path` is only used in messages.
+pub fn parse_study(text: &str, path: &Path) -> Result<StudyFile, ConfigError> {
+    let mut file: StudyFile = toml::from_str(text).map_err(|e| ConfigError::from_toml(path, text, &e))?;
+    file.source = Source { path: path.to_path_buf(), text: text.to_string() };
+    file.validate()?;
+    Ok(file)
+}
+
+impl StudyFile {
+    /// The exact text the file was parsed from (hash these bytes to identify
+    /// the study a report was produced with).
+    pub fn source_text(&self) -> &str {
+        &self.source.text
+    }
+
+    /// The path the file was read from (as given to [`load_study`]).
+    pub fn source_path(&self) -> &Path {
+        &self.source.path
+    }
+
+    /// The levels in the order participant `participant` experiences them:
+    /// the baseline (if any) first, then row `participant mod rows` of the
+    /// Latin square. Between designs have no sequence (empty).
+    pub fn sequence(&self, participant: usize) -> Vec<&str> {
+        let c = &self.study.conditions;
+        let mut out: Vec<&str> = Vec::new();
+        if let Some(b) = &c.baseline {
+            out.push(b);
+        }
+        if let Some(rows) = &c.latin_square {
+            if !rows.is_empty() {
+                out.extend(rows[participant % rows.len()].iter().map(String::as_str));
+            }
+        }
+        out
+    }
+
+    /// Checks every range and cross-reference; called by [`parse_study`].
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let ck = Checker { path: &self.source.path, text: &self.source.text };
+        self.validate_study(&ck)?;
+        for (name, q) in &self.questionnaires {
+            validate_questionnaire(&ck, name, q)?;
+        }
+        match self.study.model.as_str() {
+            "handover" => match &self.handover {
+                Some(model) => model.validate(&ck, self)?,
+                None => return Err(ck.err("handover", "`study.model = \"handover\"` needs a [handover] table")),
+            },
+            "transparency" => match &self.transparency {
+                Some(model) => model.validate(&ck, self)?,
+                None => return Err(ck.err("transparency", "`study.model = \"transparency\"` needs a [transparency] table")),
+            },
+            other => {
+                return Err(ck.err(
+                    "study.model",
+                    format!("unknown model \"{other}\"; known models: {}", KNOWN_MODELS.join(", ")),
+                ))
+            }
+        }
+        if self.study.model != "handover" && self.handover.is_some() {
+            return Err(ck.err("handover", "a [handover] table is only allowed with `study.model = \"handover\"`"));
+        }
+        if self.study.model != "transparency" && self.transparency.is_some() {
+            return Err(ck.err("transparency", "a [transparency] table is only allowed with `study.model = \"transparency\"`"));
+        }
+        self.validate_analysis(&ck)
+    }
+
+    fn validate_study(&self, ck: &Checker<'_>) -> Result<(), ConfigError> {
+        let s = &self.study;
+        if s.name.trim().is_empty() {
+            return Err(ck.err("study.name", "must not be empty"));
+        }
+        if s.n < 1 {
+            return Err(ck.err("study.n", "the number of participants must be at least 1"));
+        }
+        if s.episodes < 1 {
+            return Err(ck.err("study.episodes", "the number of episodes per run must be at least 1"));
+        }
+        let c = &s.conditions;
+        if c.factor.trim().is_empty() {
+            return Err(ck.err("study.conditions.factor", "must not be empty"));
+        }
+        if c.levels.is_empty() {
+            return Err(ck.err("study.conditions.levels", "at least one level is needed"));
+        }
+        let mut seen = BTreeSet::new();
+        for (i, l) in c.levels.iter().enumerate() {
+            if l.trim().is_empty() || !seen.insert(l.as_str()) {
+                return Err(ck.err(format!("study.conditions.levels[{i}]"), format!("level \"{l}\" is empty or repeated")));
+            }
+        }
+        if let Some(b) = &c.baseline {
+            if c.levels.contains(b) {
+                return Err(ck.err(
+                    "study.conditions.baseline",
+                    format!("the baseline \"{b}\" must not also be a counterbalanced level"),
+                ));
+            }
+        }
+        match (s.design, &c.latin_square) {
+            (Design::Within, None) => Err(ck.err(
+                "study.conditions.latin_square",
+                "a within design needs the rows of a balanced Latin square over the levels",
+            )),
+            (Design::Within, Some(rows)) => check_latin_square(ck, &c.levels, rows),
+            (Design::Between, Some(_)) => Err(ck.err(
+                "study.conditions.latin_square",
+                "a between design allocates one level per participant; remove the Latin square",
+            )),
+            (Design::Between, None) => Ok(()),
+        }
+    }
+
+    fn validate_analysis(&self, ck: &Checker<'_>) -> Result<(), ConfigError> {
+        let a = &self.analysis;
+        let c = &self.study.conditions;
+        if a.design != self.study.design {
+            return Err(ck.err("analysis.design", "must equal `study.design`"));
+        }
+        if a.factor != c.factor {
+            return Err(ck.err("analysis.factor", format!("must equal `study.conditions.factor` (\"{}\")", c.factor)));
+        }
+        if a.subject.trim().is_empty() {
+            return Err(ck.err("analysis.subject", "must not be empty"));
+        }
+        let levels = a.levels.as_deref().unwrap_or(&c.levels);
+        if levels.len() < 2 {
+            return Err(ck.err("analysis.levels", "at least two levels are needed for a comparison"));
+        }
+        for (field, list) in [("analysis.levels", levels), ("analysis.describe_levels", a.describe_levels.as_slice())] {
+            for (i, l) in list.iter().enumerate() {
+                if !c.levels.contains(l) && c.baseline.as_ref() != Some(l) {
+                    return Err(ck.err(format!("{field}[{i}]"), format!("\"{l}\" is not a level of the study")));
+                }
+            }
+        }
+        let known = self.metric_columns();
+        if a.metrics.is_empty() {
+            return Err(ck.err("analysis.metrics", "at least one metric is needed"));
+        }
+        for (i, m) in a.metrics.iter().enumerate() {
+            if !known.contains(&m.as_str()) {
+                return Err(ck.err(
+                    format!("analysis.metrics[{i}]"),
+                    format!("unknown metric \"{m}\"; the {} model has: {}", self.study.model, known.join(", ")),
+                ));
+            }
+        }
+        for (i, (x, y)) in a.correlate.iter().enumerate() {
+            for (j, name) in [x, y].into_iter().enumerate() {
+                if !known.contains(&name.as_str()) {
+                    return Err(ck.err(format!("analysis.correlate[{i}][{j}]"), format!("unknown metric \"{name}\"")));
+                }
+            }
+        }
+        if !(a.conf_level > 0.0 && a.conf_level < 1.0) {
+            return Err(ck.err("analysis.conf_level", format!("must be in (0, 1), got {}", a.conf_level)));
+        }
+        Ok(())
+    }
+
+    /// Metric columns of the model's analysed table (the runs table of
+    /// handover, the participants table of transparency): what `[analysis]
+    /// metrics` may name.
+    pub fn metric_columns(&self) -> &'static [&'static str] {
+        match self.study.model.as_str() {
+            "handover" => &handover::RUN_METRICS,
+            "transparency" => &transparency::PARTICIPANT_METRICS,
+            _ => &[],
+        }
+    }
+}
+
+/// Checks that `rows` is a balanced Latin square over `levels`: every row a
+/// permutation of the levels, every level equally often in every column, and
+/// every ordered pair of different levels equally often in adjacent
+/// positions (first-order carry-over balance; Williams, 1949, Aust. J. Sci.
+/// Res. A2, 149–168). For an even number of levels one square of k rows
+/// suffices; for an odd number, 2k rows are needed.
+fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>]) -> Result<(), ConfigError> {
+    let field = "study.conditions.latin_square";
+    let k = levels.len();
+    if rows.is_empty() || !rows.len().is_multiple_of(k) {
+        return Err(ck.err(
+            field,
+            format!("needs a multiple of {k} rows (one per sequence of a balanced square), got {}", rows.len()),
+        ));
+    }
+    let index = |name: &str| levels.iter().position(|l| l == name);
+    let reps = rows.len() / k;
+    let mut column_counts = vec![0usize; k * k];
+    let mut pair_counts = vec![0usize; k * k];
+    for (r, row) in rows.iter().enumerate() {
+        if row.len() != k {
+            return Err(ck.err(format!("{field}[{r}]"), format!("has {} entries, expected one per level ({k})", row.len())));
+        }
+        let mut seen = vec![false; k];
+        let mut prev: Option<usize> = None;
+        for (c, name) in row.iter().enumerate() {
+            let Some(i) = index(name) else {
+                return Err(ck.err(format!("{field}[{r}][{c}]"), format!("\"{name}\" is not one of the levels")));
+            };
+            if seen[i] {
+                return Err(ck.err(format!("{field}[{r}]"), format!("\"{name}\" appears twice in the row")));
+            }
+            seen[i] = true;
+            column_counts[c * k + i] += 1;
+            if let Some(p) = prev {
+                pair_counts[p * k + i] += 1;
+            }
+            prev = Some(i);
+        }
+    }
+    for c in 0..k {
+        for i in 0..k {
+            if column_counts[c * k + i] != reps {
+                return Err(ck.err(
+                    field,
+                    format!("not a Latin square: \"{}\" is {} time(s) in position {} (expected {reps})", levels[i], column_counts[c * k + i], c + 1),
+                ));
+            }
+        }
+    }
+    if k > 1 {
+        for a in 0..k {
+            for b in 0..k {
+                if a != b && pair_counts[a * k + b] != reps {
+                    return Err(ck.err(
+                        field,
+                        format!(
+                            "not balanced: \"{}\" directly precedes \"{}\" {} time(s) (a balanced square has every ordered pair {reps} time(s))",
+                            levels[a], levels[b], pair_counts[a * k + b]
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Result<(), ConfigError> {
+    let base = format!("questionnaires.{name}");
+    if q.scale[0] >= q.scale[1] {
+        return Err(ck.err(format!("{base}.scale"), format!("needs [lowest, highest] with lowest < highest, got {:?}", q.scale)));
+    }
+    if !q.anchors.is_empty() && q.anchors.len() as i64 != q.scale[1] - q.scale[0] + 1 {
+        return Err(ck.err(format!("{base}.anchors"), "needs one label per scale point"));
+    }
+    if q.items.is_empty() {
+        return Err(ck.err(format!("{base}.items"), "at least one item is needed"));
+    }
+    let mut ids = BTreeSet::new();
+    for (i, item) in q.items.iter().enumerate() {
+        if item.id.trim().is_empty() || !ids.insert(item.id.as_str()) {
+            return Err(ck.err(format!("{base}.items[{i}].id"), format!("item id \"{}\" is empty or repeated", item.id)));
+        }
+    }
+    for (c, cat) in q.categories.iter().enumerate() {
+        if cat.name.trim().is_empty() {
+            return Err(ck.err(format!("{base}.categories[{c}].name"), "must not be empty"));
+        }
+        if cat.items.is_empty() {
+            return Err(ck.err(format!("{base}.categories[{c}].items"), "at least one item is needed"));
+        }
+        for (j, id) in cat.items.iter().enumerate() {
+            if !ids.contains(id.as_str()) {
+                return Err(ck.err(format!("{base}.categories[{c}].items[{j}]"), format!("no item with id \"{id}\"")));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Builds located [`ConfigError::Invalid`] errors and checks common ranges.
+pub(crate) struct Checker<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Checker<'_> {
+    /// An error about `field`.
+    pub(crate) fn err(&self, field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+        ConfigError::invalid(self.path, self.text, field, message)
+    }
+
+    /// `value` must be finite and in `[lo, hi]`.
+    pub(crate) fn closed(&self, field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
+        if value.is_finite() && value >= lo && value <= hi {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be in [{lo}, {hi}], got {value}")))
+        }
+    }
+
+    /// `value` must be finite and in `[lo, hi)`.
+    pub(crate) fn half_open(&self, field: &str, value: f64, lo: f64, hi: f64) -> Result<(), ConfigError> {
+        if value.is_finite() && value >= lo && value < hi {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be in [{lo}, {hi}), got {value}")))
+        }
+    }
+
+    /// `value` must be a probability.
+    pub(crate) fn probability(&self, field: &str, value: f64) -> Result<(), ConfigError> {
+        self.closed(field, value, 0.0, 1.0)
+    }
+
+    /// `value` must be finite and > 0.
+    pub(crate) fn positive(&self, field: &str, value: f64) -> Result<(), ConfigError> {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be a finite number > 0, got {value}")))
+        }
+    }
+
+    /// `value` must be finite and ≥ 0.
+    pub(crate) fn non_negative(&self, field: &str, value: f64) -> Result<(), ConfigError> {
+        if value.is_finite() && value >= 0.0 {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be a finite number ≥ 0, got {value}")))
+        }
+    }
+
+    /// `value` must be finite.
+    pub(crate) fn finite(&self, field: &str, value: f64) -> Result<(), ConfigError> {
+        if value.is_finite() {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be a finite number, got {value}")))
+        }
+    }
+
+    /// A vector of preference weights: the given length, every weight finite
+    /// and ≥ 0, at least one > 0.
+    pub(crate) fn weights(&self, field: &str, values: &[f64], len: usize) -> Result<(), ConfigError> {
+        if values.len() != len {
+            return Err(self.err(field, format!("needs {len} weights, got {}", values.len())));
+        }
+        for (i, v) in values.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(self.err(format!("{field}[{i}]"), format!("weights must be finite and ≥ 0, got {v}")));
+            }
+        }
+        if values.iter().sum::<f64>() <= 0.0 {
+            return Err(self.err(field, "at least one weight must be > 0"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,10 @@
+//! Reading tidy tables: a study's long-format CSV in, typed columns out.
+//!
+//! Every cell is read as text first and converted here, so an error can name
+//! the exact row and column of the offending cell.
+
+pub mod table;
+pub mod long;
+
+pub use table::Table;
+pub use long::{Design, LongData};

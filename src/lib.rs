@@ -1,0 +1,23 @@
+//! `study`: simulate cohorts of virtual participants in published
+//! human–robot-interaction studies, and analyse simulated or real study data
+//! with the statistics those papers report.
+//!
+//! The tidy table is the seam: a simulator produces tables, a real study's CSV
+//! is read into the same tables, and the analysis plan only ever sees tables.
+//!
+//! - [`stats`]: numeric kernels (pure functions over slices);
+//! - [`data`]: reading tidy tables and long-format data;
+//! - [`analysis`]: the analysis plan executed over a table;
+//! - [`report`]: results.json, CSV tables, summaries;
+//! - [`commands`]: the subcommands the binary exposes.
+
+pub mod analysis;
+pub mod commands;
+pub mod config;
+pub mod data;
+pub mod error;
+pub mod report;
+pub mod sim;
+pub mod stats;
+
+pub use error::{StudyError, StudyResult};

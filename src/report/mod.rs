@@ -1,0 +1,12 @@
+//! Writing results: `results.json`, CSV tables, and the summary printed to
+//! the terminal. Each writer is its own module.
+
+pub mod frame;
+pub mod json;
+pub mod output_dir;
+pub mod plots;
+pub mod rows;
+pub mod summary;
+pub mod tables;
+
+pub use output_dir::StagedDir;

@@ -1,0 +1,175 @@
+//! The readable summary a command prints: paper-style tables as plain text.
+
+use crate::analysis::{AnalysisOutput, AnalysisRecord};
+use crate::data::Design;
+use crate::report::tables::sig;
+use crate::stats::apa;
+
+/// A plain-text table with left-aligned first column and right-aligned rest.
+struct TextTable {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl TextTable {
+    fn new(header: &[&str]) -> Self {
+        TextTable { header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new() }
+    }
+
+    fn push(&mut self, row: Vec<String>) {
+        self.rows.push(row);
+    }
+
+    fn render(&self) -> String {
+        let widths: Vec<usize> = (0..self.header.len())
+            .map(|c| {
+                std::iter::once(&self.header[c])
+                    .chain(self.rows.iter().map(|r| &r[c]))
+                    .map(|s| s.chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |cells: &[String]| {
+            let mut out = String::new();
+            for (c, cell) in cells.iter().enumerate() {
+                let pad = widths[c] - cell.chars().count();
+                if c == 0 {
+                    out.push_str(cell);
+                    out.push_str(&" ".repeat(pad));
+                } else {
+                    out.push_str("  ");
+                    out.push_str(&" ".repeat(pad));
+                    out.push_str(cell);
+                }
+            }
+            out.trim_end().to_string()
+        };
+        let mut out = line(&self.header);
+        out.push('\n');
+        out.push_str(&"-".repeat(widths.iter().sum::<usize>() + 2 * (widths.len().saturating_sub(1))));
+        out.push('\n');
+        for row in &self.rows {
+            out.push_str(&line(row));
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// p without a leading zero, three decimals, as the papers print it.
+fn p_short(p: f64) -> String {
+    apa::apa_p(p).trim_start_matches("p ").trim_start_matches("= ").to_string()
+}
+
+/// The summary of `output` as text.
+pub fn summary(output: &AnalysisOutput) -> String {
+    let mut text = String::new();
+    let levels = output.levels.join(", ");
+    match output.design {
+        Design::Within => {
+            text.push_str(&format!(
+                "Repeated-measures ANOVA, n = {} participants, levels: {levels}\n\
+                 df (GG): Greenhouse–Geisser corrected degrees of freedom; p is the corrected p\n\n",
+                output.n_subjects
+            ));
+            let mut t = TextTable::new(&["Metric", "df (GG)", "MSE", "F", "p", "Sig."]);
+            for r in &output.analyses {
+                if let AnalysisRecord::RmAnova { metric, result } = r {
+                    t.push(vec![
+                        metric.clone(),
+                        format!("({:.2}, {:.2})", result.df1_gg, result.df2_gg),
+                        apa::fmt_fixed(result.mse, 2),
+                        apa::fmt_fixed(result.f, 2),
+                        p_short(result.p_gg),
+                        sig(result.p_gg).to_string(),
+                    ]);
+                }
+            }
+            text.push_str(&t.render());
+            let significant: Vec<String> = output
+                .analyses
+                .iter()
+                .filter_map(|r| match r {
+                    AnalysisRecord::Tukey { metric, a, b, diff, p_adj, .. } if *p_adj < 0.05 => {
+                        Some(format!(
+                            "  {metric}: {a} − {b} = {}, {}",
+                            apa::fmt_fixed(*diff, 3),
+                            apa::apa_p(*p_adj).replacen('p', "p(Tukey)", 1)
+                        ))
+                    }
+                    _ => None,
+                })
+                .collect();
+            if !significant.is_empty() {
+                text.push_str("\nTukey-adjusted comparisons with p < .05:\n");
+                text.push_str(&significant.join("\n"));
+                text.push('\n');
+            }
+        }
+        Design::Between => {
+            text.push_str(&format!("Between-subjects comparison, n = {} participants, levels: {levels}\n\n", output.n_subjects));
+            let mut t = TextTable::new(&["Metric", "Test", "Result", "Effect"]);
+            for r in &output.analyses {
+                match r {
+                    AnalysisRecord::WelchT { metric, a, b, result } => t.push(vec![
+                        metric.clone(),
+                        format!("Welch t ({a} vs {b})"),
+                        apa::apa_t(result.t, result.df, result.p),
+                        format!("g = {:.2}", result.hedges_g),
+                    ]),
+                    AnalysisRecord::Anova { metric, result } => t.push(vec![
+                        metric.clone(),
+                        "ANOVA".into(),
+                        apa::apa_f(result.f, result.df1, result.df2, result.p),
+                        format!("η² = {:.3}", result.eta_sq),
+                    ]),
+                    AnalysisRecord::WelchAnova { metric, result } => t.push(vec![
+                        metric.clone(),
+                        "Welch ANOVA".into(),
+                        apa::apa_f(result.f, result.df1, result.df2, result.p),
+                        String::new(),
+                    ]),
+                    _ => {}
+                }
+            }
+            text.push_str(&t.render());
+        }
+    }
+    for r in &output.analyses {
+        match r {
+            AnalysisRecord::CronbachAlpha { items, result } => text.push_str(&format!(
+                "\nCronbach's α over {} items (n = {}): α = {:.3} [{:.3}, {:.3}], standardised {:.3}\n",
+                items.len(),
+                result.n,
+                result.alpha,
+                result.ci_low,
+                result.ci_high,
+                result.alpha_std
+            )),
+            AnalysisRecord::Pearson { x, y, result } => {
+                let ci = match (result.ci_low, result.ci_high) {
+                    (Some(lo), Some(hi)) => format!(" [{lo:.3}, {hi:.3}]"),
+                    _ => String::new(),
+                };
+                text.push_str(&format!(
+                    "\n{x} vs {y}: Pearson r = {:.3}{ci}, {}, n = {}\n",
+                    result.r,
+                    apa::apa_p(result.p),
+                    result.n
+                ))
+            }
+            AnalysisRecord::Spearman { x, y, result } => {
+                text.push_str(&format!("{x} vs {y}: Spearman ρ = {:.3}, {}\n", result.rho, apa::apa_p(result.p)))
+            }
+            _ => {}
+        }
+    }
+    if !output.notes.is_empty() {
+        text.push_str("\nNotes:\n");
+        for note in &output.notes {
+            text.push_str(&format!("  - {note}\n"));
+        }
+    }
+    text
+}

@@ -1,0 +1,54 @@
+//! Simulation of study cohorts.
+//!
+//! - [`engine`]: the cohort runner (participants in parallel, results in
+//!   participant order) and the seeding of every random stream;
+//! - [`learner`]: tabular Q-learning with phase-restricted actions, ε
+//!   schedules, ε-greedy choice and end-of-episode experience replay;
+//! - [`policy_metrics`]: entropy, Q-gap, convergence and action consistency of
+//!   Q-table snapshots;
+//! - [`likert`]: questionnaire responders with response styles;
+//! - [`random`]: the few distributions the models draw from;
+//! - [`handover`]: study 1, co-learning with robot personalities;
+//! - [`transparency`]: study 2, a Mastermind-learning robot expressing
+//!   emotions, between conditions C1 and C2.
+//!
+//! Every model produces plain row structs (`serde::Serialize`), in a
+//! deterministic order that does not depend on the number of threads.
+
+pub mod engine;
+pub mod handover;
+pub mod learner;
+pub mod likert;
+pub mod policy_metrics;
+pub mod random;
+pub mod transparency;
+
+/// Errors of a simulation.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The study file does not describe what the simulator needs.
+    #[error("study file: {0}")]
+    Config(#[from] crate::config::ConfigError),
+    /// The study file is for another model.
+    #[error("the study uses model \"{found}\", this simulator runs \"{expected}\"")]
+    WrongModel {
+        /// Model the simulator runs.
+        expected: &'static str,
+        /// Model the study file names.
+        found: String,
+    },
+    /// An argument of the call is out of range (e.g. n = 0, threads = 0).
+    #[error("invalid argument: {0}")]
+    InvalidArgument(String),
+    /// The local thread pool could not be built.
+    #[error("cannot build a thread pool: {0}")]
+    ThreadPool(String),
+    /// A parameter passed validation but a distribution rejected it.
+    #[error("model parameter `{field}`: {message}")]
+    Parameter {
+        /// Dotted path of the parameter in the study file.
+        field: String,
+        /// What the distribution reported.
+        message: String,
+    },
+}

@@ -1,0 +1,24 @@
+//! Statistical kernels: pure functions over slices that return one result
+//! struct per test. No tables, no I/O, no printing: this is the layer other
+//! code (the analysis plan, the power simulations) builds on, and the layer
+//! the reference tests in `tests/` pin against R and SciPy.
+//!
+//! Every function validates its input and returns [`StatsError`] rather than
+//! panicking or producing NaN silently.
+
+mod common;
+pub use common::*;
+
+pub mod distributions;
+pub mod anova;
+pub mod apa;
+pub mod correlation;
+pub mod descriptive;
+pub mod pairwise;
+pub mod ranks;
+pub mod regression;
+pub mod reliability;
+pub mod rm_anova;
+pub mod studentized_range;
+pub mod ttest;
+pub mod tukey;

@@ -1,0 +1,363 @@
+//! t-tests: Welch's and Student's two-sample tests, the paired test and the
+//! one-sample test, with confidence intervals and standardized effect sizes.
+//!
+//! Statistic, df, p-value and interval follow R's `t.test` exactly:
+//! two-sided p = 2 P(T > |t|), `Less` p = P(T ≤ t), `Greater` p = P(T > t);
+//! the two-sided interval is estimate ± t₁₋α/₂ · se, the one-sided intervals
+//! are (−∞, estimate + t_c · se] for `Less` and [estimate − t_c · se, ∞) for
+//! `Greater`, with α = 1 − c and c the confidence level. Infinite limits
+//! serialize to JSON `null`.
+//!
+//! Effect sizes follow pingouin's `compute_effsize`:
+//! * two samples (Welch and Student alike): Cohen's d with the pooled SD,
+//!   d = (x̄_a − x̄_b) / √(((n_a−1)s_a² + (n_b−1)s_b²) / (n_a+n_b−2));
+//! * paired: d_z = mean(a − b) / sd(a − b) (pingouin `eftype="cohen_dz"`);
+//! * one sample: d = (x̄ − μ) / s.
+//!
+//! Hedges' g = d · J with the usual approximation J = 1 − 3 / (4 ν − 1), ν
+//! the t-test's df for Student/paired/one-sample (so J = 1 − 3/(4(n_a+n_b) − 9)
+//! for two samples and 1 − 3/(4n − 5) for n pairs, as pingouin's
+//! `convert_effsize`; for Welch's test ν = n_a + n_b − 2 too, not Welch's df).
+//! J is a large-sample approximation (Hedges 1981): it is 0 for n = 2 pairs.
+
+use super::descriptive::{check_conf_level, mean_unchecked, variance_unchecked};
+use super::distributions::{t_cdf, t_quantile, t_sf};
+use super::{check_finite, check_len, Alternative, StatsError, StatsResult};
+use serde::Serialize;
+
+/// Result of a two-sample t-test ([`welch_t`], [`student_t`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TwoSampleT {
+    /// t = diff / se.
+    pub t: f64,
+    /// Degrees of freedom: Welch–Satterthwaite (fractional) or n_a + n_b − 2.
+    pub df: f64,
+    /// p-value for `alternative`.
+    pub p: f64,
+    /// Lower limit of the CI of mean_a − mean_b (−∞ for `Less`).
+    pub ci_low: f64,
+    /// Upper limit of the CI of mean_a − mean_b (+∞ for `Greater`).
+    pub ci_high: f64,
+    /// Mean of sample a.
+    pub mean_a: f64,
+    /// Mean of sample b.
+    pub mean_b: f64,
+    /// SD of sample a (n − 1).
+    pub sd_a: f64,
+    /// SD of sample b (n − 1).
+    pub sd_b: f64,
+    /// Size of sample a.
+    pub n_a: usize,
+    /// Size of sample b.
+    pub n_b: usize,
+    /// mean_a − mean_b.
+    pub diff: f64,
+    /// Standard error of diff: √(s_a²/n_a + s_b²/n_b) (Welch) or s_p √(1/n_a + 1/n_b) (Student).
+    pub se: f64,
+    /// Cohen's d with the pooled SD (see the module documentation).
+    pub cohen_d: f64,
+    /// Hedges' g = d (1 − 3 / (4 (n_a + n_b) − 9)).
+    pub hedges_g: f64,
+    /// The alternative hypothesis tested.
+    pub alternative: Alternative,
+    /// Confidence level of the interval.
+    pub conf_level: f64,
+}
+
+/// Result of a paired t-test ([`paired_t`]); differences are a − b.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PairedT {
+    /// t = mean_diff / se.
+    pub t: f64,
+    /// n − 1.
+    pub df: f64,
+    /// p-value for `alternative`.
+    pub p: f64,
+    /// Lower limit of the CI of the mean difference (−∞ for `Less`).
+    pub ci_low: f64,
+    /// Upper limit of the CI of the mean difference (+∞ for `Greater`).
+    pub ci_high: f64,
+    /// Mean of the differences a − b.
+    pub mean_diff: f64,
+    /// SD of the differences (n − 1).
+    pub sd: f64,
+    /// sd / √n.
+    pub se: f64,
+    /// Number of pairs.
+    pub n: usize,
+    /// Cohen's d_z = mean_diff / sd.
+    pub cohen_d: f64,
+    /// Hedges' g = d_z (1 − 3 / (4n − 5)).
+    pub hedges_g: f64,
+    /// The alternative hypothesis tested.
+    pub alternative: Alternative,
+    /// Confidence level of the interval.
+    pub conf_level: f64,
+}
+
+/// Result of a one-sample t-test ([`one_sample_t`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OneSampleT {
+    /// t = (mean − mu) / se.
+    pub t: f64,
+    /// n − 1.
+    pub df: f64,
+    /// p-value for `alternative`.
+    pub p: f64,
+    /// Lower limit of the CI of the mean (−∞ for `Less`).
+    pub ci_low: f64,
+    /// Upper limit of the CI of the mean (+∞ for `Greater`).
+    pub ci_high: f64,
+    /// Sample mean.
+    pub mean: f64,
+    /// Mean under the null hypothesis.
+    pub mu: f64,
+    /// Sample SD (n − 1).
+    pub sd: f64,
+    /// sd / √n.
+    pub se: f64,
+    /// Number of observations.
+    pub n: usize,
+    /// Cohen's d = (mean − mu) / sd.
+    pub cohen_d: f64,
+    /// Hedges' g = d (1 − 3 / (4n − 5)).
+    pub hedges_g: f64,
+    /// The alternative hypothesis tested.
+    pub alternative: Alternative,
+    /// Confidence level of the interval.
+    pub conf_level: f64,
+}
+
+/// Welch's two-sample t-test (R: `t.test(a, b, var.equal = FALSE)`):
+/// se = √(s_a²/n_a + s_b²/n_b), df = se⁴ / ((s_a²/n_a)²/(n_a−1) + (s_b²/n_b)²/(n_b−1)).
+///
+/// Errors: fewer than 2 values in either sample, non-finite values, a
+/// conf_level outside (0, 1), or `ZeroVariance` when se is zero or below
+/// 10 ε max(|x̄_a|, |x̄_b|) (R: "data are essentially constant").
+pub fn welch_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64) -> StatsResult<TwoSampleT> {
+    two_sample(a, b, alternative, conf_level, false)
+}
+
+/// Student's two-sample t-test with pooled variance (R: `t.test(a, b, var.equal = TRUE)`):
+/// s_p² = ((n_a−1)s_a² + (n_b−1)s_b²) / (n_a+n_b−2), se = s_p √(1/n_a + 1/n_b),
+/// df = n_a + n_b − 2. Errors as [`welch_t`].
+pub fn student_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64) -> StatsResult<TwoSampleT> {
+    two_sample(a, b, alternative, conf_level, true)
+}
+
+fn two_sample(
+    a: &[f64],
+    b: &[f64],
+    alternative: Alternative,
+    conf_level: f64,
+    pooled: bool,
+) -> StatsResult<TwoSampleT> {
+    let what = if pooled { "Student's t-test" } else { "Welch's t-test" };
+    check_len(a, 2, what)?;
+    check_len(b, 2, what)?;
+    check_finite(a, what)?;
+    check_finite(b, what)?;
+    check_conf_level(conf_level)?;
+    let (n_a, n_b) = (a.len(), b.len());
+    let (na, nb) = (n_a as f64, n_b as f64);
+    let (mean_a, mean_b) = (mean_unchecked(a), mean_unchecked(b));
+    let (var_a, var_b) = (variance_unchecked(a, mean_a), variance_unchecked(b, mean_b));
+    let pooled_var = ((na - 1.0) * var_a + (nb - 1.0) * var_b) / (na + nb - 2.0);
+    let (se, df) = if pooled {
+        ((pooled_var * (1.0 / na + 1.0 / nb)).sqrt(), na + nb - 2.0)
+    } else {
+        let (sa, sb) = (var_a / na, var_b / nb);
+        let se2 = sa + sb;
+        ((se2).sqrt(), se2 * se2 / (sa * sa / (na - 1.0) + sb * sb / (nb - 1.0)))
+    };
+    check_se(se, mean_a.abs().max(mean_b.abs()), what)?;
+    let diff = mean_a - mean_b;
+    let t = diff / se;
+    let (ci_low, ci_high) = interval(diff, se, df, alternative, conf_level)?;
+    let cohen_d = diff / pooled_var.sqrt();
+    Ok(TwoSampleT {
+        t,
+        df,
+        p: p_value(t, df, alternative)?,
+        ci_low,
+        ci_high,
+        mean_a,
+        mean_b,
+        sd_a: var_a.sqrt(),
+        sd_b: var_b.sqrt(),
+        n_a,
+        n_b,
+        diff,
+        se,
+        cohen_d,
+        hedges_g: cohen_d * hedges_j(na + nb - 2.0),
+        alternative,
+        conf_level,
+    })
+}
+
+/// Paired t-test on the differences a − b (R: `t.test(a, b, paired = TRUE)`):
+/// t = d̄ / (s_d / √n), df = n − 1.
+///
+/// Errors: `LengthMismatch` if the samples differ in length, fewer than 2
+/// pairs, non-finite values, a conf_level outside (0, 1), `ZeroVariance`
+/// when all differences are (essentially) equal.
+pub fn paired_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64) -> StatsResult<PairedT> {
+    let what = "paired t-test";
+    if a.len() != b.len() {
+        return Err(StatsError::LengthMismatch { what: what.into(), a: a.len(), b: b.len() });
+    }
+    check_finite(a, what)?;
+    check_finite(b, what)?;
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    check_finite(&d, what)?;
+    let r = one_sample_core(&d, 0.0, alternative, conf_level, what)?;
+    Ok(PairedT {
+        t: r.t,
+        df: r.df,
+        p: r.p,
+        ci_low: r.ci_low,
+        ci_high: r.ci_high,
+        mean_diff: r.mean,
+        sd: r.sd,
+        se: r.se,
+        n: r.n,
+        cohen_d: r.cohen_d,
+        hedges_g: r.hedges_g,
+        alternative,
+        conf_level,
+    })
+}
+
+/// One-sample t-test of H0: E[x] = mu (R: `t.test(x, mu = mu)`):
+/// t = (x̄ − μ) / (s / √n), df = n − 1; the interval is for the mean.
+///
+/// Errors: fewer than 2 values, non-finite values or mu, a conf_level outside
+/// (0, 1), `ZeroVariance` for a constant sample.
+pub fn one_sample_t(x: &[f64], mu: f64, alternative: Alternative, conf_level: f64) -> StatsResult<OneSampleT> {
+    one_sample_core(x, mu, alternative, conf_level, "one-sample t-test")
+}
+
+fn one_sample_core(
+    x: &[f64],
+    mu: f64,
+    alternative: Alternative,
+    conf_level: f64,
+    what: &str,
+) -> StatsResult<OneSampleT> {
+    check_len(x, 2, what)?;
+    check_finite(x, what)?;
+    if !mu.is_finite() {
+        return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {mu}")));
+    }
+    check_conf_level(conf_level)?;
+    let n = x.len();
+    let nf = n as f64;
+    let mean = mean_unchecked(x);
+    let sd = variance_unchecked(x, mean).sqrt();
+    let se = sd / nf.sqrt();
+    check_se(se, mean.abs(), what)?;
+    let df = nf - 1.0;
+    let t = (mean - mu) / se;
+    let (lo, hi) = interval(mean - mu, se, df, alternative, conf_level)?;
+    let cohen_d = (mean - mu) / sd;
+    Ok(OneSampleT {
+        t,
+        df,
+        p: p_value(t, df, alternative)?,
+        ci_low: lo + mu,
+        ci_high: hi + mu,
+        mean,
+        mu,
+        sd,
+        se,
+        n,
+        cohen_d,
+        hedges_g: cohen_d * hedges_j(df),
+        alternative,
+        conf_level,
+    })
+}
+
+/// p-value of a t statistic with `df` degrees of freedom: 2 P(T > |t|) for
+/// `TwoSided` (at most 1), P(T ≤ t) for `Less`, P(T > t) for `Greater`.
+pub fn t_p_value(t: f64, df: f64, alternative: Alternative) -> StatsResult<f64> {
+    p_value(t, df, alternative)
+}
+
+fn p_value(t: f64, df: f64, alternative: Alternative) -> StatsResult<f64> {
+    Ok(match alternative {
+        Alternative::TwoSided => (2.0 * t_sf(t.abs(), df)?).min(1.0),
+        Alternative::Less => t_cdf(t, df)?,
+        Alternative::Greater => t_sf(t, df)?,
+    })
+}
+
+/// Confidence interval of an estimate with standard error `se` (see the
+/// module documentation for the one-sided forms).
+fn interval(estimate: f64, se: f64, df: f64, alternative: Alternative, conf_level: f64) -> StatsResult<(f64, f64)> {
+    let alpha = 1.0 - conf_level;
+    Ok(match alternative {
+        Alternative::TwoSided => {
+            let q = t_quantile(1.0 - alpha / 2.0, df)?;
+            (estimate - q * se, estimate + q * se)
+        }
+        Alternative::Less => (f64::NEG_INFINITY, estimate + t_quantile(conf_level, df)? * se),
+        Alternative::Greater => (estimate - t_quantile(conf_level, df)? * se, f64::INFINITY),
+    })
+}
+
+/// Hedges' small-sample factor J = 1 − 3 / (4 ν − 1).
+fn hedges_j(nu: f64) -> f64 {
+    1.0 - 3.0 / (4.0 * nu - 1.0)
+}
+
+/// R's test for "data are essentially constant": se < 10 ε · scale (or zero).
+fn check_se(se: f64, scale: f64, what: &str) -> StatsResult<()> {
+    if se.is_nan() || se <= 0.0 || se < 10.0 * f64::EPSILON * scale {
+        return Err(StatsError::ZeroVariance { what: what.to_string() });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn textbook_example() {
+        // R: t.test(c(1,2,3,4,5), c(2,4,6,8,10))
+        // t = -1.8973665961, df = 5.8823529412, p = 0.1075311949, CI (-6.8877416437, 0.8877416437)
+        let r = welch_t(&[1.0, 2.0, 3.0, 4.0, 5.0], &[2.0, 4.0, 6.0, 8.0, 10.0], Alternative::TwoSided, 0.95).unwrap();
+        assert!((r.t + 1.8973665961).abs() < 1e-10);
+        assert!((r.df - 5.8823529412).abs() < 1e-10);
+        assert!((r.p - 0.1075311949).abs() < 1e-10);
+        assert!((r.ci_low + 6.8877416437).abs() < 1e-9 && (r.ci_high - 0.8877416437).abs() < 1e-9);
+    }
+
+    #[test]
+    fn errors() {
+        let a = [1.0, 2.0, 3.0];
+        assert!(matches!(welch_t(&a, &[1.0], Alternative::TwoSided, 0.95), Err(StatsError::TooFewObservations { .. })));
+        assert!(matches!(
+            student_t(&[2.0, 2.0], &[2.0, 2.0, 2.0], Alternative::TwoSided, 0.95),
+            Err(StatsError::ZeroVariance { .. })
+        ));
+        assert!(matches!(
+            paired_t(&a, &[1.0, 2.0], Alternative::TwoSided, 0.95),
+            Err(StatsError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            paired_t(&a, &[0.0, 1.0, 2.0], Alternative::TwoSided, 0.95),
+            Err(StatsError::ZeroVariance { .. })
+        ));
+        assert!(matches!(
+            one_sample_t(&[1.0, f64::NAN], 0.0, Alternative::Less, 0.9),
+            Err(StatsError::NonFinite { .. })
+        ));
+        assert!(one_sample_t(&a, f64::INFINITY, Alternative::Less, 0.9).is_err());
+        assert!(one_sample_t(&a, 0.0, Alternative::Less, 1.0).is_err());
+        // One sample of zero variance is fine for Welch's test.
+        assert!(welch_t(&[1.0, 1.0, 1.0], &[1.0, 2.0, 4.0], Alternative::TwoSided, 0.95).is_ok());
+    }
+}

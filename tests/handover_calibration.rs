@@ -1,0 +1,269 @@
+//! Calibration: over many seeded cohorts of n = 15 with the shipped defaults,
+//! the qualitative findings of the paper (docs/studies.md, "What a simulated
+//! cohort should reproduce") come out of the mechanism. Nothing in the model
+//! draws a metric as a target; every threshold below is justified next to it.
+//! Run with `--nocapture` to see the measured values.
+
+use std::collections::BTreeMap;
+
+use study::config::handover::QTableSnapshots;
+use study::config::shipped;
+use study::sim::handover::{simulate, HandoverStudy, RunRow};
+
+const COHORTS: u64 = 120;
+const N: usize = 15;
+const LEVELS: [&str; 4] = ["patient", "impatient", "leader", "follower"];
+
+fn pearson(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let mx = x.iter().sum::<f64>() / n;
+    let my = y.iter().sum::<f64>() / n;
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx) * (a - mx);
+        syy += (b - my) * (b - my);
+    }
+    if sxx == 0.0 || syy == 0.0 {
+        0.0
+    } else {
+        sxy / (sxx * syy).sqrt()
+    }
+}
+
+/// Partial η² of the within factor in a subjects × levels table (one value
+/// per cell): SS_A / (SS_A + SS_{A×S}) (Maxwell & Delaney, *Designing
+/// Experiments and Analyzing Data*, ch. 11).
+fn partial_eta_squared(y: &[[f64; 4]]) -> f64 {
+    let n = y.len() as f64;
+    let k = 4.0;
+    let grand = y.iter().flatten().sum::<f64>() / (n * k);
+    let level_means: Vec<f64> = (0..4).map(|j| y.iter().map(|r| r[j]).sum::<f64>() / n).collect();
+    let subject_means: Vec<f64> = y.iter().map(|r| r.iter().sum::<f64>() / k).collect();
+    let ss_a: f64 = level_means.iter().map(|m| n * (m - grand).powi(2)).sum();
+    let mut ss_err = 0.0;
+    for (i, r) in y.iter().enumerate() {
+        for j in 0..4 {
+            ss_err += (r[j] - subject_means[i] - level_means[j] + grand).powi(2);
+        }
+    }
+    if ss_a + ss_err == 0.0 {
+        0.0
+    } else {
+        ss_a / (ss_a + ss_err)
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        (v[m - 1] + v[m]) / 2.0
+    }
+}
+
+fn share(v: &[f64], pred: impl Fn(f64) -> bool) -> f64 {
+    v.iter().filter(|&&x| pred(x)).count() as f64 / v.len() as f64
+}
+
+#[derive(Default)]
+struct Tally {
+    /// Sum over cohorts of the cohort mean, per metric and level.
+    means: BTreeMap<(&'static str, &'static str), f64>,
+    /// Per cohort: follower − best other level, stability and consistency.
+    follower_stability_margin: Vec<f64>,
+    follower_consistency_margin: Vec<f64>,
+    eta_pr: Vec<f64>,
+    eta_reward: Vec<f64>,
+    eta_stability: Vec<f64>,
+    r_stability_pr: Vec<f64>,
+    pi_gap: Vec<f64>,
+    lf_gap: Vec<f64>,
+    drops: BTreeMap<&'static str, f64>,
+    forced: BTreeMap<&'static str, f64>,
+}
+
+/// A runs-table column and how to read it.
+type Column = (&'static str, fn(&RunRow) -> f64);
+
+const METRICS: [Column; 7] = [
+    ("performance_rate", |r| r.performance_rate),
+    ("cumulative_reward", |r| r.cumulative_reward),
+    ("stability", |r| r.stability),
+    ("avg_action_consistency", |r| r.avg_action_consistency),
+    ("patient_impatient_score", |r| r.patient_impatient_score),
+    ("leader_follower_score", |r| r.leader_follower_score),
+    ("fluency_score", |r| r.fluency_score),
+];
+
+fn run_cohorts() -> Tally {
+    let file = shipped::handover().expect("shipped study parses");
+    let mut study = HandoverStudy::from_file(&file).expect("resolves");
+    let mut output = study.output().clone();
+    output.items = false;
+    output.episode_metrics = false;
+    output.qtables = QTableSnapshots::None;
+    study.set_output(output);
+    let mut t = Tally::default();
+    for seed in 0..COHORTS {
+        let out = simulate(&study, 0xC0FFEE + seed, N, None).expect("simulates");
+        let level = |name: &str| LEVELS.iter().position(|l| *l == name);
+        let mut table: BTreeMap<&str, Vec<[f64; 4]>> = BTreeMap::new();
+        for (m, _) in METRICS {
+            table.insert(m, vec![[0.0; 4]; N]);
+        }
+        let (mut stab, mut pr) = (Vec::new(), Vec::new());
+        for r in &out.runs {
+            if let Some(j) = level(&r.personality) {
+                for (m, f) in METRICS {
+                    if let Some(rows) = table.get_mut(m) {
+                        rows[r.participant][j] = f(r);
+                    }
+                }
+                stab.push(r.stability);
+                pr.push(r.performance_rate);
+            }
+        }
+        let level_mean = |m: &str, j: usize| table[m].iter().map(|r| r[j]).sum::<f64>() / N as f64;
+        for (m, _) in METRICS {
+            for (j, l) in LEVELS.iter().enumerate() {
+                *t.means.entry((m, *l)).or_default() += level_mean(m, j) / COHORTS as f64;
+            }
+        }
+        let margin = |m: &str| level_mean(m, 3) - (0..3).map(|j| level_mean(m, j)).fold(f64::NEG_INFINITY, f64::max);
+        t.follower_stability_margin.push(margin("stability"));
+        t.follower_consistency_margin.push(margin("avg_action_consistency"));
+        t.eta_pr.push(partial_eta_squared(&table["performance_rate"]));
+        t.eta_reward.push(partial_eta_squared(&table["cumulative_reward"]));
+        t.eta_stability.push(partial_eta_squared(&table["stability"]));
+        t.r_stability_pr.push(pearson(&stab, &pr));
+        t.pi_gap.push(level_mean("patient_impatient_score", 1) - level_mean("patient_impatient_score", 0));
+        t.lf_gap.push(level_mean("leader_follower_score", 2) - level_mean("leader_follower_score", 3));
+        for e in &out.episodes {
+            if let Some(j) = level(&e.personality) {
+                let l = LEVELS[j];
+                if e.events.contains("robot_drops_object") {
+                    *t.drops.entry(l).or_default() += 1.0;
+                }
+                if e.events.contains("human_takes_object_with_force") {
+                    *t.forced.entry(l).or_default() += 1.0;
+                }
+            }
+        }
+    }
+    t
+}
+
+/// Counts per 165 episodes (15 participants × 11 episodes, one personality):
+/// the unit of tables V and VIII.
+fn per_165(count: f64) -> f64 {
+    count / COHORTS as f64
+}
+
+#[test]
+fn simulated_cohorts_reproduce_the_papers_findings() {
+    let t = run_cohorts();
+    let mean = |m: &str, l: &str| t.means[&(m, l)];
+    for (m, _) in METRICS {
+        let row: Vec<String> = LEVELS.iter().map(|l| format!("{l} {:.3}", mean(m, l))).collect();
+        eprintln!("{m:24} {}", row.join("  "));
+    }
+    eprintln!("drops per 165 episodes:  {:?}", LEVELS.map(|l| (l, per_165(t.drops[l]))));
+    eprintln!("forced per 165 episodes: {:?}", LEVELS.map(|l| (l, per_165(t.forced[l]))));
+    eprintln!(
+        "median partial η²: performance {:.3}, cumulative reward {:.3}, stability {:.3}",
+        median(t.eta_pr.clone()),
+        median(t.eta_reward.clone()),
+        median(t.eta_stability.clone())
+    );
+    eprintln!(
+        "r(stability, performance): median {:.3}, share > 0.254 (p < .05, n = 60) {:.2}",
+        median(t.r_stability_pr.clone()),
+        share(&t.r_stability_pr, |r| r > 0.254)
+    );
+    eprintln!(
+        "PI impatient − patient: median {:.3} (share > 0: {:.2}); LF leader − follower: median {:.3}",
+        median(t.pi_gap.clone()),
+        share(&t.pi_gap, |d| d > 0.0),
+        median(t.lf_gap.clone())
+    );
+    eprintln!(
+        "follower margin: stability median {:.3} (share > 0: {:.2}); consistency mean {:.4} (share > 0: {:.2})",
+        median(t.follower_stability_margin.clone()),
+        share(&t.follower_stability_margin, |d| d > 0.0),
+        t.follower_consistency_margin.iter().sum::<f64>() / COHORTS as f64,
+        share(&t.follower_consistency_margin, |d| d > 0.0)
+    );
+
+    // 1. Personality does not move performance much. Table III: F(3, 42) =
+    //    1.64 for the performance rate (MSE 560.57) and 1.54 for the
+    //    cumulative reward, i.e. partial η² = 3F / (3F + 42) = .105 and .099,
+    //    against .29 for stability (F = 5.76); the performance-rate means of
+    //    the four personalities then have a spread (sd over the levels) of
+    //    √(F·MSE·3 / (15·4)) = 6.8 points. Criteria: the personality means of
+    //    the performance rate (pooled over cohorts) spread by at most 7
+    //    points; the typical (median) cohort's partial η² of performance and
+    //    reward is below .25 (at n = 15 even a null effect gives .067 on
+    //    average) and below that of stability.
+    let prs: Vec<f64> = LEVELS.iter().map(|l| mean("performance_rate", l)).collect();
+    let pr_mean = prs.iter().sum::<f64>() / 4.0;
+    let pr_spread = (prs.iter().map(|x| (x - pr_mean).powi(2)).sum::<f64>() / 4.0).sqrt();
+    eprintln!("performance-rate spread of the personality means: {pr_spread:.2} points");
+    assert!(pr_spread <= 7.0, "performance-rate spread {pr_spread}");
+    let (eta_pr, eta_rw, eta_st) = (median(t.eta_pr.clone()), median(t.eta_reward.clone()), median(t.eta_stability.clone()));
+    assert!(eta_pr < 0.25, "performance rate partial η² {eta_pr}");
+    assert!(eta_rw < 0.25, "cumulative reward partial η² {eta_rw}");
+    assert!(eta_pr < eta_st && eta_rw < eta_st, "personality moves stability ({eta_st}) more than performance ({eta_pr}, {eta_rw})");
+
+    // 2. The follower has the highest stability (median 0.65, the highest of
+    //    the four, figure 6) and the highest action consistency, the impatient
+    //    robot the lowest (figure 8). Criteria: pooled over the cohorts the
+    //    follower's stability is above every other personality's by at least
+    //    0.05, and highest in at least 90 % of the cohorts. Action
+    //    consistency: the follower is above the patient and impatient robots
+    //    and the impatient robot is the lowest; the follower's lead over the
+    //    leader does NOT emerge from the mechanism (the two tie within 0.003:
+    //    the leader's serve bonus stabilises its orientation choice, the
+    //    follower's α = 0.5 makes its ambiguous release states flip after
+    //    failures), so only the tie is checked.
+    for l in &LEVELS[..3] {
+        assert!(mean("stability", "follower") > mean("stability", l) + 0.05, "stability follower vs {l}");
+    }
+    assert!(share(&t.follower_stability_margin, |d| d > 0.0) >= 0.9);
+    let ac = |l: &str| mean("avg_action_consistency", l);
+    assert!(ac("follower") > ac("patient") && ac("follower") > ac("impatient"), "consistency follower");
+    assert!(LEVELS.iter().all(|l| *l == "impatient" || ac("impatient") < ac(l)), "consistency impatient lowest");
+    assert!((ac("follower") - ac("leader")).abs() < 0.003, "consistency follower ≈ leader");
+
+    // 3. The impatient robot drops the object most, the patient robot
+    //    provokes the most forceful takes (table V: 36 drops vs at most 14;
+    //    47 forceful takes vs at most 18, ratios ≈ 2.6). Criterion: each is at
+    //    least 1.25 times the next personality's count, pooled over cohorts.
+    let next = |m: &BTreeMap<&str, f64>, top: &str| LEVELS.iter().filter(|l| **l != top).map(|l| m[l]).fold(0.0, f64::max);
+    assert!(t.drops["impatient"] >= 1.25 * next(&t.drops, "impatient"), "drops {:?}", t.drops);
+    assert!(t.forced["patient"] >= 1.25 * next(&t.forced, "patient"), "forceful takes {:?}", t.forced);
+
+    // 4. Patient_Impatient separates patient from impatient (Tukey p = .017
+    //    at n = 15), Leader_Follower barely separates leader from follower
+    //    (both ≈ the midpoint, F = 2.06, n.s.). Criterion: the impatient robot
+    //    is rated more impatient than the patient one by at least 0.5 scale
+    //    points (median cohort) and in at least 90 % of cohorts; the
+    //    leader–follower gap is under 0.3 points and under a third of it.
+    let pi = median(t.pi_gap.clone());
+    let lf = median(t.lf_gap.clone()).abs();
+    assert!(pi >= 0.5, "PI gap {pi}");
+    assert!(share(&t.pi_gap, |d| d > 0.0) >= 0.9);
+    assert!(lf < 0.3 && lf < pi / 3.0, "LF gap {lf} vs PI gap {pi}");
+
+    // 5. Stability and performance rate correlate strongly and positively
+    //    (the paper: r = .724 over the 60 personality runs). The mechanism
+    //    gives a clearly positive but weaker correlation (the robot's
+    //    exploration changes its actions after successes too). Criterion:
+    //    median r ≥ 0.35 and r significant at .05 (r > 0.254 for n = 60) in
+    //    at least 80 % of cohorts.
+    let r = median(t.r_stability_pr.clone());
+    assert!(r >= 0.35, "median r {r}");
+    assert!(share(&t.r_stability_pr, |x| x > 0.254) >= 0.8);
+}

@@ -1,0 +1,90 @@
+# Reference values for one-way between-subjects ANOVA (classical and Welch).
+#
+# Generates the datasets (fixed seed) and writes tests/fixtures/anova.json with the
+# data and the expected values from R:
+#   * classical F, df, p: stats::oneway.test(var.equal = TRUE), cross-checked
+#     against summary(stats::aov(y ~ g)) (aov alone for a group of one value);
+#   * SS between / within: hand formulas on group means and var() (centred,
+#     what oneway.test uses internally), cross-checked against aov;
+#   * eta^2 = SS_b / SS_t, omega^2 = (SS_b - df1 * MS_w) / (SS_t + MS_w) by hand;
+#   * Welch: stats::oneway.test(var.equal = FALSE).
+# Afterwards run tests/reference/anova.py, which adds SciPy / pingouin values to the
+# same file.
+#
+# Run from the crate root:  Rscript tests/reference/anova.R
+suppressMessages(library(jsonlite))
+set.seed(20240611)
+
+r4 <- function(x) round(x, 4)
+cases <- list()
+add <- function(name, groups) cases[[length(cases) + 1]] <<- list(name = name, groups = groups)
+
+add("k2_equal_n10", list(r4(rnorm(10, 5, 1)), r4(rnorm(10, 6, 1))))
+add("k3_unequal_n_equal_var", list(r4(rnorm(5, 0, 2)), r4(rnorm(8, 1, 2)), r4(rnorm(12, 1.5, 2))))
+add("k3_unequal_var_unequal_n", list(r4(rnorm(30, 10, 1)), r4(rnorm(10, 11, 3)), r4(rnorm(6, 12, 9))))
+add("k4_likert_ties_n15", lapply(c(3.5, 4, 4.2, 5), function(m) pmin(7, pmax(1, round(rnorm(15, m, 1.5))))))
+add("k5_increasing_var", lapply(1:5, function(i) r4(rnorm(c(3, 6, 10, 15, 20)[i], i / 2, i))))
+add("k6_n60", lapply(1:6, function(i) r4(rnorm(60, 0.1 * i, 1))))
+add("k6_small_n3_to_6", lapply(3:8, function(m) r4(rnorm(m - 2 + 2, m %% 3, 1.2))))
+add("k3_offset_1e6", lapply(c(0, 0.5, 0.2), function(m) 1e6 + round(rnorm(12, m, 0.3), 3)))
+add("k2_n3_vs_n50_var_ratio", list(r4(rnorm(3, 0, 10)), r4(rnorm(50, 2, 0.5))))
+add("k4_group_of_one", list(r4(rnorm(7, 0, 1)), 2.5, r4(rnorm(5, 1, 1)), r4(rnorm(9, 0.5, 1))))
+add("k3_constant_group", list(c(2, 2, 2, 2), r4(rnorm(6, 3, 1)), r4(rnorm(8, 2.5, 1))))
+add("k3_equal_means", list(c(1, 2, 3), c(0, 2, 4), c(2, 2.5, 1.5)))
+add("k4_skewed_exponential", lapply(c(20, 25, 30, 35), function(m) r4(rexp(m, 1 / (m / 10)))))
+add("k3_small_scale_1e-6", lapply(c(1, 1.3, 1.1), function(m) signif(rnorm(10, m, 0.2) * 1e-6, 6)))
+add("k5_n2_each", lapply(1:5, function(i) r4(rnorm(2, i, 1))))
+add("k3_huge_effect", lapply(c(0, 5, 10), function(m) r4(rnorm(30, m, 1))))
+add("k2_negative_values", list(r4(rnorm(8, -20, 4)), r4(rnorm(11, -17, 2))))
+add("k6_unbalanced_heteroscedastic", lapply(1:6, function(i) r4(rnorm(c(4, 12, 7, 25, 3, 15)[i], c(0, 1, 0, 2, 1, 0)[i], c(0.5, 4, 1, 2, 6, 0.8)[i]))))
+add("k2_likert_ties_unequal_n", list(c(1, 2, 2, 3, 3, 3, 4, 4, 5), c(2, 3, 3, 4, 4, 4, 5, 5, 5, 6, 7)))
+add("k4_near_null", lapply(1:4, function(i) r4(rnorm(25, 0, 1))))
+
+expected <- function(groups) {
+  y <- unlist(groups)
+  g <- factor(rep(seq_along(groups), lengths(groups)))
+  k <- length(groups); N <- length(y)
+  n.i <- lengths(groups); m.i <- sapply(groups, mean)
+  v.i <- sapply(groups, function(x) if (length(x) > 1) var(x) else 0)
+  ss_b <- sum(n.i * (m.i - mean(y))^2)
+  ss_w <- sum((n.i - 1) * v.i)
+  ss_t <- ss_b + ss_w
+  df1 <- k - 1; df2 <- N - k
+  ms_b <- ss_b / df1; ms_w <- ss_w / df2
+  tab <- summary(aov(y ~ g))[[1]]
+  # oneway.test refuses groups of one value; aov then gives the classical F and p.
+  ow <- if (all(n.i >= 2)) oneway.test(y ~ g, var.equal = TRUE) else
+    list(statistic = tab[["F value"]][1], p.value = tab[["Pr(>F)"]][1])
+  # Cross-checks: aov (QR) and the hand sums agree.
+  stopifnot(isTRUE(all.equal(unname(tab[["Sum Sq"]]), c(ss_b, ss_w), tolerance = 1e-8)))
+  stopifnot(isTRUE(all.equal(unname(ow$statistic), unname(tab[["F value"]][1]), tolerance = 1e-8)))
+  classical <- list(F = unname(ow$statistic), df1 = df1, df2 = df2, p = ow$p.value,
+                    ss_between = ss_b, ss_within = ss_w, ss_total = ss_t,
+                    ms_between = ms_b, ms_within = ms_w,
+                    eta_sq = ss_b / ss_t, omega_sq = (ss_b - df1 * ms_w) / (ss_t + ms_w),
+                    k = k, n = N, aov_F = tab[["F value"]][1], aov_p = tab[["Pr(>F)"]][1])
+  welch <- NULL; welch_error <- NULL
+  if (any(n.i < 2)) {
+    welch_error <- "TooFewObservations"
+  } else if (any(v.i == 0)) {
+    welch_error <- "ZeroVariance"
+  } else {
+    w <- oneway.test(y ~ g, var.equal = FALSE)
+    welch <- list(F = unname(w$statistic), df1 = unname(w$parameter[1]), df2 = unname(w$parameter[2]), p = w$p.value)
+  }
+  out <- list(r = classical)
+  if (!is.null(welch)) out$r_welch <- welch
+  if (!is.null(welch_error)) out$welch_error <- welch_error
+  out
+}
+
+for (i in seq_along(cases)) cases[[i]] <- c(cases[[i]], expected(cases[[i]]$groups))
+# Each group is written as a JSON array, including groups of one value.
+for (i in seq_along(cases)) cases[[i]]$groups <- lapply(cases[[i]]$groups, I)
+
+out <- list(
+  description = "One-way ANOVA reference values; generated by tests/reference/anova.R (R) and tests/reference/anova.py (SciPy/pingouin)",
+  r_version = R.version.string,
+  cases = cases)
+writeLines(toJSON(out, auto_unbox = TRUE, digits = NA, pretty = TRUE), "tests/fixtures/anova.json")
+cat("wrote", length(cases), "cases to tests/fixtures/anova.json\n")
