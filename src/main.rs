@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use study::analysis::AnalysisPlan;
 use study::commands::analyze::{analyze, default_out, AnalyzeOptions};
-use study::commands::run::{run, RunOptions};
+use study::commands::run::{run_with_progress, RunOptions};
 use study::data::Design;
 use study::StudyError;
 
@@ -47,7 +47,7 @@ struct RunArgs {
     #[arg(long)]
     force: bool,
     /// Print nothing but errors.
-    #[arg(long)]
+    #[arg(long, short)]
     quiet: bool,
 }
 
@@ -86,7 +86,7 @@ struct AnalyzeArgs {
     #[arg(long)]
     force: bool,
     /// Print nothing but errors.
-    #[arg(long)]
+    #[arg(long, short)]
     quiet: bool,
 }
 
@@ -132,12 +132,55 @@ fn run_study(args: RunArgs) -> Result<(), StudyError> {
         threads: args.threads,
         force: args.force,
     };
-    let report = run(&options)?;
+    let progress = Progress::new(!args.quiet);
+    let report = run_with_progress(&options, &|step| progress.step(step));
+    progress.finish();
+    let report = report?;
     if !args.quiet {
         print!("{}", report.summary);
         println!("\nReport written to {}", report.out.display());
     }
     Ok(())
+}
+
+/// A spinner on stderr naming the current step; it appears only on a
+/// terminal and only once the command has run for a second.
+struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Progress {
+    fn new(wanted: bool) -> Progress {
+        use std::io::IsTerminal;
+        if !wanted || !std::io::stderr().is_terminal() {
+            return Progress { bar: None };
+        }
+        let bar = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::hidden());
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {elapsed} {msg}") {
+            bar.set_style(style);
+        }
+        let shown = bar.clone();
+        std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_secs(1));
+            if !shown.is_finished() {
+                shown.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                shown.enable_steady_tick(std::time::Duration::from_millis(120));
+            }
+        });
+        Progress { bar: Some(bar) }
+    }
+
+    fn step(&self, message: &str) {
+        if let Some(bar) = &self.bar {
+            bar.set_message(message.to_string());
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
 }
 
 fn main() -> ExitCode {

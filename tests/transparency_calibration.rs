@@ -89,13 +89,15 @@ fn run_cohorts() -> Tally {
         t.switch_gap.push(mean(&switched[1]) - mean(&switched[0]));
         t.ec_gap.push(mean(&ec[1]) - mean(&ec[0]));
         t.ec_t.push(welch_t(&ec[0], &ec[1]));
-        for k in 0..2 {
-            t.ec_mean[k].push(mean(&ec[k]));
-            t.ec_sd[k].push(sd(&ec[k]));
+        for (k, values) in ec.iter().enumerate() {
+            t.ec_mean[k].push(mean(values));
+            t.ec_sd[k].push(sd(values));
             t.pooled[k].extend(by(k).cloned());
         }
         let items: Vec<Vec<f64>> = (0..7)
-            .map(|i| out.participants.iter().map(|p| [p.ec1, p.ec2, p.ec3, p.ec4, p.ec5, p.ec6, p.ec7][i] as f64).collect())
+            .map(|i| {
+                out.participants.iter().map(|p| [p.ec1, p.ec2, p.ec3, p.ec4, p.ec5, p.ec6, p.ec7][i] as f64).collect()
+            })
             .collect();
         let slices: Vec<&[f64]> = items.iter().map(Vec::as_slice).collect();
         t.alpha.push(cronbach_alpha(&slices, 0.95).expect("α of the EC items").alpha);
@@ -178,7 +180,8 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     //    least 15 points higher in C2, and in at least 85 % of the cohorts
     //    C2 has at least as many switchers as C1 (ties are common at 14 per
     //    group when few switch).
-    let sw = [mean(&pooled(0, |p| f64::from(p.switched_strategy))), mean(&pooled(1, |p| f64::from(p.switched_strategy)))];
+    let sw =
+        [mean(&pooled(0, |p| f64::from(p.switched_strategy))), mean(&pooled(1, |p| f64::from(p.switched_strategy)))];
     assert!(sw[1] - sw[0] >= 0.15, "switch shares {sw:?}");
     assert!(share(&t.switch_gap, |d| d >= 0.0) >= 0.85, "C2 ≥ C1 switchers in too few cohorts");
     //    Switching stays a minority phenomenon in C1 (paper 14 %) and does

@@ -66,7 +66,10 @@ fn shipped_study_carries_the_papers_values() {
     assert_eq!(a.subject, "participant");
     assert_eq!(a.factor, "condition");
     assert_eq!(a.levels.as_deref(), Some(&["C1".to_string(), "C2".to_string()][..]));
-    assert_eq!(a.metrics, ["believed_learned", "understood_next_move", "meets_expectations", "mean_reward", "switched_strategy"]);
+    assert_eq!(
+        a.metrics,
+        ["believed_learned", "understood_next_move", "meets_expectations", "mean_reward", "switched_strategy"]
+    );
     assert_eq!(a.items, EC_ITEMS);
     assert_eq!(a.conf_level, 0.95);
     assert!(a.metrics.iter().all(|m| PARTICIPANT_METRICS.contains(&m.as_str())));
@@ -89,7 +92,12 @@ fn unknown_key_names_the_key_and_its_line() {
 #[test]
 fn out_of_range_values_name_the_field_and_line() {
     for (from, to, field, line_text) in [
-        ("valence_threshold = 0.1", "valence_threshold = -0.1", "transparency.robot.valence_threshold", "valence_threshold = -0.1"),
+        (
+            "valence_threshold = 0.1",
+            "valence_threshold = -0.1",
+            "transparency.robot.valence_threshold",
+            "valence_threshold = -0.1",
+        ),
         (
             "pointing_thresholds = [0.25, 0.5]",
             "pointing_thresholds = [0.5, 0.25]",
@@ -107,8 +115,18 @@ fn out_of_range_values_name_the_field_and_line() {
         ("reward_range = [-3, 3]", "reward_range = [1, 3]", "transparency.robot.reward_range", "reward_range = [1, 3]"),
         ("max_attempts = 20", "max_attempts = 0", "transparency.robot.max_attempts", "max_attempts = 0"),
         ("block_size = 4", "block_size = 3", "transparency.allocation.block_size", "block_size = 3"),
-        ("male_share = 0.679", "male_share = 1.679", "transparency.population.demographics.male_share", "male_share = 1.679"),
-        ("retained_bias = 0.0", "retained_bias = 2.0", "transparency.population.switching.retained_bias", "retained_bias = 2.0"),
+        (
+            "male_share = 0.679",
+            "male_share = 1.679",
+            "transparency.population.demographics.male_share",
+            "male_share = 1.679",
+        ),
+        (
+            "retained_bias = 0.0",
+            "retained_bias = 2.0",
+            "transparency.population.switching.retained_bias",
+            "retained_bias = 2.0",
+        ),
     ] {
         assert!(SHIPPED.contains(from), "fixture text `{from}`");
         let text = SHIPPED.replacen(from, to, 1);
@@ -139,7 +157,11 @@ fn conditions_questionnaires_and_items_are_checked() {
     let err = parse(&text).expect_err("unknown metric");
     assert_eq!(err.field(), Some("analysis.metrics[4]"), "{err}");
 
-    let text = SHIPPED.replacen("scale = [0, 2]", "scale = [1, 5]", 1).replacen("anchors = [\"No\", \"Unsure\", \"Yes\"]\n", "", 1);
+    let text = SHIPPED.replacen("scale = [0, 2]", "scale = [1, 5]", 1).replacen(
+        "anchors = [\"No\", \"Unsure\", \"Yes\"]\n",
+        "",
+        1,
+    );
     let err = parse(&text).expect_err("the learned item needs three options");
     assert_eq!(err.field(), Some("questionnaires.learned.scale"), "{err}");
 
@@ -153,7 +175,9 @@ fn model_tables_must_match_the_model() {
     let err = parse(&text).expect_err("no handover table");
     assert_eq!(err.field(), Some("handover"), "{err}");
     let start = SHIPPED.find("[transparency.allocation]").expect("allocation table");
-    let end = SHIPPED.find("# ---------------------------------------------------------------------------\n# Questionnaires").expect("questionnaires");
+    let end = SHIPPED
+        .find("# ---------------------------------------------------------------------------\n# Questionnaires")
+        .expect("questionnaires");
     let mut text = SHIPPED.to_string();
     text.replace_range(start..end, "");
     let err = parse(&text).expect_err("no transparency table");

@@ -87,7 +87,21 @@ fn participants_table_has_the_contract_columns() {
     ];
     let header = field_order(&out.participants[0]);
     assert_eq!(&header[..leading.len()], &leading[..]);
-    for k in ["believed_learned_answer", "understood_next_move_answer", "ec1", "ec2", "ec3", "ec4", "ec5", "ec6", "ec7", "age", "gender", "robot_experience", "fear_of_machines"] {
+    for k in [
+        "believed_learned_answer",
+        "understood_next_move_answer",
+        "ec1",
+        "ec2",
+        "ec3",
+        "ec4",
+        "ec5",
+        "ec6",
+        "ec7",
+        "age",
+        "gender",
+        "robot_experience",
+        "fear_of_machines",
+    ] {
         assert!(keys.contains(&k), "{k}");
     }
     let attempt = serde_json::to_value(&out.attempts[0]).expect("serialises");
@@ -156,7 +170,11 @@ fn derived_columns_agree_with_their_rows() {
         }
         // Answers and their codes.
         let item = |q: &str, id: &str| {
-            out.items.iter().find(|r| r.participant == i && r.questionnaire == q && r.item == id).map(|r| r.value).expect("item row")
+            out.items
+                .iter()
+                .find(|r| r.participant == i && r.questionnaire == q && r.item == id)
+                .map(|r| r.value)
+                .expect("item row")
         };
         let raw: Vec<i64> = (1..=7).map(|k| item("empathic_concern", &format!("ec{k}"))).collect();
         let scored = [p.ec1, p.ec2, p.ec3, p.ec4, p.ec5, p.ec6, p.ec7];
@@ -196,7 +214,13 @@ fn traits_and_ec_answers_do_not_depend_on_the_condition() {
     let b = simulate(&flipped, 3, 28, Some(1)).expect("simulates");
     for (x, y) in a.participants.iter().zip(&b.participants) {
         assert_ne!(x.condition, y.condition);
-        assert_eq!((x.ec1, x.ec2, x.ec3, x.ec4, x.ec5, x.ec6, x.ec7), (y.ec1, y.ec2, y.ec3, y.ec4, y.ec5, y.ec6, y.ec7));
-        assert_eq!((x.age, x.gender, x.fear_of_machines, &x.secret_code), (y.age, y.gender, y.fear_of_machines, &y.secret_code));
+        assert_eq!(
+            (x.ec1, x.ec2, x.ec3, x.ec4, x.ec5, x.ec6, x.ec7),
+            (y.ec1, y.ec2, y.ec3, y.ec4, y.ec5, y.ec6, y.ec7)
+        );
+        assert_eq!(
+            (x.age, x.gender, x.fear_of_machines, &x.secret_code),
+            (y.age, y.gender, y.fear_of_machines, &y.secret_code)
+        );
     }
 }

@@ -9,8 +9,8 @@ use study::config::transparency::{Empathy, Switching};
 use study::sim::engine::stream_rng;
 use study::sim::learner::QTable;
 use study::sim::transparency::decoder::{
-    correct_balls, coverage, coverage_pairs, guess_state, is_terminal, label, phase_space, state_of, Decoder, DecoderParams,
-    N_STATES, ROOT,
+    correct_balls, coverage, coverage_pairs, guess_state, is_terminal, label, phase_space, state_of, Decoder,
+    DecoderParams, N_STATES, ROOT,
 };
 use study::sim::transparency::emotions::{
     feedback_emotion, pointing_emotion, relative_change, Emotion, Family, Intensity, PairHistory, Thresholds,
@@ -107,17 +107,17 @@ fn undefined_first_changes_are_handled() {
 fn table_2_every_row() {
     // (R′, R, emotion): ΔR = |R′ − R| / |R|.
     for (r, prev, want) in [
-        (2.0, 2.0, Some("joy_low")),       // ΔR = 0
-        (2.2, 2.0, Some("joy_low")),       // 0.1
-        (3.0, 4.0, Some("joy")),           // 0.25
-        (2.0, 3.0, Some("joy")),           // 1/3
-        (3.0, 2.0, Some("joy_high")),      // 0.5
-        (1.0, -1.0, Some("joy_high")),     // 2
-        (-2.0, -2.0, Some("sadness_low")), // 0
-        (-2.0, -3.0, Some("sadness")),     // 1/3
-        (-3.0, -2.0, Some("sadness_high")),// 0.5
-        (-1.0, 2.0, Some("sadness_high")), // 1.5
-        (0.0, 2.0, None),                  // zero feedback: indifference
+        (2.0, 2.0, Some("joy_low")),        // ΔR = 0
+        (2.2, 2.0, Some("joy_low")),        // 0.1
+        (3.0, 4.0, Some("joy")),            // 0.25
+        (2.0, 3.0, Some("joy")),            // 1/3
+        (3.0, 2.0, Some("joy_high")),       // 0.5
+        (1.0, -1.0, Some("joy_high")),      // 2
+        (-2.0, -2.0, Some("sadness_low")),  // 0
+        (-2.0, -3.0, Some("sadness")),      // 1/3
+        (-3.0, -2.0, Some("sadness_high")), // 0.5
+        (-1.0, 2.0, Some("sadness_high")),  // 1.5
+        (0.0, 2.0, None),                   // zero feedback: indifference
         (0.0, 0.0, None),
     ] {
         assert_eq!(feedback_emotion(r, prev, &t()).map(name), want, "R′ = {r}, R = {prev}");
@@ -140,8 +140,18 @@ fn emotion_names_and_families() {
     assert_eq!(
         names,
         [
-            "fear_low", "fear", "fear_high", "hope_low", "hope", "hope_high", "sadness_low", "sadness", "sadness_high", "joy_low",
-            "joy", "joy_high"
+            "fear_low",
+            "fear",
+            "fear_high",
+            "hope_low",
+            "hope",
+            "hope_high",
+            "sadness_low",
+            "sadness",
+            "sadness_high",
+            "joy_low",
+            "joy",
+            "joy_high"
         ]
     );
     assert_eq!(all.filter(Emotion::is_pointing).count(), 6);
@@ -186,7 +196,15 @@ fn eqs_6_and_7_against_hand_computation() {
     // Eq. 7: Q(s₂, a′) = 0 + 0.5 (2 − 0) = 1 for all a′ (TD 2).
     // Eq. 6: ({0}, 1) and ({1}, 0): 0.5 (0.9 · 1 − 0) = 0.45 (TD 0.9);
     //        (∅, 0) and (∅, 1): 0.5 (0.9 · 0.45 − 0) = 0.2025 (TD 0.405).
-    let expect = [(g, 0, 1.0, 2.0), (g, 1, 1.0, 2.0), (g, 2, 1.0, 2.0), (1, 1, 0.45, 0.9), (2, 0, 0.45, 0.9), (0, 0, 0.2025, 0.405), (0, 1, 0.2025, 0.405)];
+    let expect = [
+        (g, 0, 1.0, 2.0),
+        (g, 1, 1.0, 2.0),
+        (g, 2, 1.0, 2.0),
+        (1, 1, 0.45, 0.9),
+        (2, 0, 0.45, 0.9),
+        (0, 0, 0.2025, 0.405),
+        (0, 1, 0.2025, 0.405),
+    ];
     assert_eq!(ups.len(), expect.len());
     for (u, (s, a, after, td)) in ups.iter().zip(expect) {
         assert_eq!((u.state, u.action), (s, a));
@@ -274,7 +292,13 @@ fn display_and_switch_evidence() {
     assert_abs_diff_eq!(display(&shown, &e), 1.8, epsilon = 1e-12);
     assert_eq!(display(&[], &e), 0.0);
 
-    let s = Switching { propensity_median: 0.4, propensity_log_sd: 1.0, repeat_evidence: 0.7, hope_evidence: 1.0, retained_bias: 0.0 };
+    let s = Switching {
+        propensity_median: 0.4,
+        propensity_log_sd: 1.0,
+        repeat_evidence: 0.7,
+        hope_evidence: 1.0,
+        retained_bias: 0.0,
+    };
     // (2 / 3) · (0.7 + 1.0 · 2) = 1.8.
     assert_abs_diff_eq!(switch_evidence(2, 3, true, true, 2, &s), 1.8, epsilon = 1e-12);
     assert_eq!(switch_evidence(0, 3, true, true, 2, &s), 0.0, "no positive feedback, nothing to misread");

@@ -55,8 +55,15 @@ fn default_conf_level() -> f64 {
 pub struct AnalysisOutput {
     /// The design analysed.
     pub design: Design,
+    /// The participant column's name.
+    pub subject: String,
     /// The factor's column name.
     pub factor: String,
+    /// The metrics analysed, in plan order.
+    pub metrics: Vec<String>,
+    /// The analysed table inside the report folder (e.g. `data/runs.csv`),
+    /// set by the command that writes the report.
+    pub table: Option<String>,
     /// The factor's levels, in analysis order.
     pub levels: Vec<String>,
     /// Participants analysed.
@@ -85,7 +92,10 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
     let data = LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &columns, plan.levels.as_deref())?;
     let mut out = AnalysisOutput {
         design: plan.design,
+        subject: plan.subject.clone(),
         factor: plan.factor.clone(),
+        metrics: plan.metrics.clone(),
+        table: None,
         levels: data.levels.clone(),
         n_subjects: data.subjects.len(),
         analyses: Vec::new(),

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
 use crate::data::Table;
-use crate::error::StudyResult;
+use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
@@ -44,11 +44,18 @@ pub fn default_out(data: &Path) -> PathBuf {
 pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     let staged = StagedDir::new(&options.out, options.force)?;
     let table = Table::read_csv(&options.data)?;
-    let output = run_plan(&table, &options.plan)?;
+    let mut output = run_plan(&table, &options.plan)?;
+    // Keep the analysed data beside the results, so the report can be
+    // re-rendered from the folder alone.
+    let data_dir = staged.path().join("data");
+    std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
+    std::fs::copy(&options.data, data_dir.join("input.csv")).map_err(|e| StudyError::io(&options.data, e))?;
+    output.table = Some("data/input.csv".into());
     let info = RunInfo {
         command: "analyze".into(),
         input: options.data.display().to_string(),
         version: env!("CARGO_PKG_VERSION").into(),
+        model: None,
         study_sha256: None,
         seed: None,
         n: None,

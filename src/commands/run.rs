@@ -17,6 +17,7 @@ use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
 use crate::sim::handover::{self, HandoverStudy};
+use crate::sim::transparency::{self, TransparencyStudy};
 
 /// What `study run` is asked to do.
 #[derive(Debug, Clone, Default)]
@@ -87,6 +88,21 @@ pub fn simulate_tables(file: &StudyFile, seed: u64, n: usize, threads: Option<us
             add("qtables", rows_to_frame(&out.qtables)?);
             Ok(SimulatedTables { tables, analysis_table: "runs", events_table: Some("episodes") })
         }
+        "transparency" => {
+            let study = TransparencyStudy::from_file(file)?;
+            let out = transparency::simulate(&study, seed, n, threads)?;
+            let mut tables = Vec::new();
+            for (name, frame) in [
+                ("participants", rows_to_frame(&out.participants)?),
+                ("attempts", rows_to_frame(&out.attempts)?),
+                ("items", rows_to_frame(&out.items)?),
+            ] {
+                if let Some(frame) = frame {
+                    tables.push((name, frame));
+                }
+            }
+            Ok(SimulatedTables { tables, analysis_table: "participants", events_table: None })
+        }
         other => Err(StudyError::Usage(format!("{}: no simulator for model \"{other}\"", file.source_path().display()))),
     }
 }
@@ -103,6 +119,12 @@ pub fn default_out(file: &StudyFile) -> PathBuf {
 
 /// Simulates, analyses and writes the report (atomically).
 pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
+    run_with_progress(options, &|_| {})
+}
+
+/// [`run`], telling `progress` what it is doing at each step (a line such as
+/// "simulating 15 participants"), for a progress display.
+pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> StudyResult<RunReport> {
     let file = load_study(&options.study)?;
     let seed = options.seed.unwrap_or(file.study.seed);
     let n = options.n.unwrap_or(file.study.n);
@@ -112,7 +134,9 @@ pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
     let out_dir = options.out.clone().unwrap_or_else(|| default_out(&file));
     let staged = StagedDir::new(&out_dir, options.force)?;
 
+    progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;
+    progress("writing the data tables");
     let data_dir = staged.path().join("data");
     std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
     for (name, frame) in &simulated.tables {
@@ -123,7 +147,9 @@ pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
     let analysed = simulated.table(simulated.analysis_table).ok_or_else(|| {
         StudyError::Output(format!("the simulation produced no '{}' table", simulated.analysis_table))
     })?;
+    progress("analysing");
     let mut output = run_plan(&analysed, plan)?;
+    output.table = Some(format!("data/{}.csv", simulated.analysis_table));
     if plan.event_counts {
         let episodes = simulated.events_table.and_then(|name| simulated.table(name)).ok_or_else(|| {
             StudyError::Usage("analysis.event_counts needs a table of episodes with their events; enable it in the study's output settings".into())
@@ -137,10 +163,12 @@ pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
         command: "run".into(),
         input: options.study.display().to_string(),
         version: env!("CARGO_PKG_VERSION").into(),
+        model: Some(file.study.model.clone()),
         study_sha256: Some(sha256_hex(file.source_text().as_bytes())),
         seed: Some(seed),
         n: Some(n),
     };
+    progress("writing the report");
     write_results(staged.path(), &info, &output)?;
     write_tables(&staged.path().join("tables"), &output)?;
     let out = staged.commit()?;

@@ -312,7 +312,10 @@ impl TransparencyModel {
     pub(crate) fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
         let s = &file.study;
         if s.design != Design::Between {
-            return Err(ck.err("study.design", "the transparency study is a between-participants design (`design = \"between\"`)"));
+            return Err(ck.err(
+                "study.design",
+                "the transparency study is a between-participants design (`design = \"between\"`)",
+            ));
         }
         if s.episodes != 1 {
             return Err(ck.err(
@@ -338,12 +341,19 @@ impl TransparencyModel {
         }
         for name in self.conditions.keys() {
             if !levels.contains(name) {
-                return Err(ck.err(format!("transparency.conditions.{name}"), format!("\"{name}\" is not a level of the study")));
+                return Err(ck.err(
+                    format!("transparency.conditions.{name}"),
+                    format!("\"{name}\" is not a level of the study"),
+                ));
             }
         }
         self.validate_robot(ck)?;
         self.validate_population(ck)?;
-        for (name, a) in [("learned", &self.answers.learned), ("expectation", &self.answers.expectation), ("meets", &self.answers.meets)] {
+        for (name, a) in [
+            ("learned", &self.answers.learned),
+            ("expectation", &self.answers.expectation),
+            ("meets", &self.answers.meets),
+        ] {
             let b = format!("transparency.answers.{name}");
             for (key, v) in [
                 ("bias", a.bias),
@@ -388,7 +398,9 @@ impl TransparencyModel {
                 ck.non_negative(&format!("{f}[{i}]"), *v)?;
             }
             if t[0] >= t[1] {
-                return Err(ck.err(f, format!("needs [low–middle, middle–high] with the first below the second, got {t:?}")));
+                return Err(
+                    ck.err(f, format!("needs [low–middle, middle–high] with the first below the second, got {t:?}"))
+                );
             }
         }
         Ok(())
@@ -481,11 +493,16 @@ fn validate_questionnaires(ck: &Checker<'_>, file: &StudyFile) -> Result<(), Con
     ] {
         let q = need(name)?;
         if q.items.len() != 1 || q.items[0].id != item {
-            return Err(ck.err(format!("questionnaires.{name}.items"), format!("needs exactly one item, with id \"{item}\"")));
+            return Err(
+                ck.err(format!("questionnaires.{name}.items"), format!("needs exactly one item, with id \"{item}\""))
+            );
         }
         if let Some(k) = points {
             if q.scale[1] - q.scale[0] + 1 != k {
-                return Err(ck.err(format!("questionnaires.{name}.scale"), format!("needs {k} answer options, got {:?}", q.scale)));
+                return Err(ck.err(
+                    format!("questionnaires.{name}.scale"),
+                    format!("needs {k} answer options, got {:?}", q.scale),
+                ));
             }
         }
     }

@@ -16,6 +16,9 @@ pub struct RunInfo {
     pub input: String,
     /// `study`'s version.
     pub version: String,
+    /// The simulation model (`study run`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
     /// SHA-256 of the study file's bytes (`study run`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub study_sha256: Option<String>,

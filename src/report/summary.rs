@@ -109,24 +109,42 @@ pub fn summary(output: &AnalysisOutput) -> String {
         }
         Design::Between => {
             text.push_str(&format!("Between-subjects comparison, n = {} participants, levels: {levels}\n\n", output.n_subjects));
-            let mut t = TextTable::new(&["Metric", "Test", "Result", "Effect"]);
+            let mut t = TextTable::new(&["Metric", "Test", "Means (SD)", "Result", "Effect"]);
+            let mean_sd = |metric: &str| {
+                output
+                    .analyses
+                    .iter()
+                    .filter_map(|r| match r {
+                        AnalysisRecord::Descriptives { metric: m, level, result } if m == metric => Some(format!(
+                            "{level} {} ({})",
+                            apa::fmt_fixed(result.mean, 2),
+                            apa::fmt_fixed(result.sd, 2)
+                        )),
+                        _ => None,
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
             for r in &output.analyses {
                 match r {
                     AnalysisRecord::WelchT { metric, a, b, result } => t.push(vec![
                         metric.clone(),
                         format!("Welch t ({a} vs {b})"),
+                        mean_sd(metric),
                         apa::apa_t(result.t, result.df, result.p),
-                        format!("g = {:.2}", result.hedges_g),
+                        format!("g = {}", apa::fmt_fixed(result.hedges_g, 2)),
                     ]),
                     AnalysisRecord::Anova { metric, result } => t.push(vec![
                         metric.clone(),
                         "ANOVA".into(),
+                        mean_sd(metric),
                         apa::apa_f(result.f, result.df1, result.df2, result.p),
                         format!("η² = {:.3}", result.eta_sq),
                     ]),
                     AnalysisRecord::WelchAnova { metric, result } => t.push(vec![
                         metric.clone(),
                         "Welch ANOVA".into(),
+                        String::new(),
                         apa::apa_f(result.f, result.df1, result.df2, result.p),
                         String::new(),
                     ]),

@@ -27,8 +27,8 @@ pub mod rows;
 pub mod session;
 
 use crate::config::transparency::{
-    ConditionConfig, OutputConfig, TransparencyModel, ATTITUDE_QUESTIONNAIRE, EC_QUESTIONNAIRE, EXPECTATION_QUESTIONNAIRE,
-    LEARNED_QUESTIONNAIRE, MEETS_QUESTIONNAIRE,
+    ConditionConfig, OutputConfig, TransparencyModel, ATTITUDE_QUESTIONNAIRE, EC_QUESTIONNAIRE,
+    EXPECTATION_QUESTIONNAIRE, LEARNED_QUESTIONNAIRE, MEETS_QUESTIONNAIRE,
 };
 use crate::config::StudyFile;
 use crate::sim::engine::{self, permuted_block, stream_rng, CohortModel, TRAITS_STREAM};
@@ -117,7 +117,8 @@ impl TransparencyStudy {
     pub fn condition_of(&self, seed: u64, p: usize) -> usize {
         // The block size was validated as a positive multiple of the number
         // of conditions, so `permuted_block` returns a group.
-        permuted_block(seed, p, self.conditions.len(), self.model.allocation.block_size).unwrap_or(p % self.conditions.len().max(1))
+        permuted_block(seed, p, self.conditions.len(), self.model.allocation.block_size)
+            .unwrap_or(p % self.conditions.len().max(1))
     }
 
     /// The output settings.
@@ -157,7 +158,12 @@ impl CohortModel for TransparencyStudy {
 ///
 /// Errors: [`SimError::InvalidArgument`] for n = 0 or threads = 0,
 /// [`SimError::ThreadPool`] if the pool cannot be built.
-pub fn simulate(study: &TransparencyStudy, seed: u64, n: usize, threads: Option<usize>) -> Result<TransparencyOutput, SimError> {
+pub fn simulate(
+    study: &TransparencyStudy,
+    seed: u64,
+    n: usize,
+    threads: Option<usize>,
+) -> Result<TransparencyOutput, SimError> {
     if n == 0 {
         return Err(SimError::InvalidArgument("n must be at least 1".into()));
     }
@@ -200,20 +206,48 @@ pub fn simulate_participant(study: &TransparencyStudy, seed: u64, p: usize) -> P
     let ecq = &study.empathic_concern;
     let mut ec_raw = Vec::with_capacity(ecq.items.len());
     answer_scale(ecq, traits.empathic_concern, &traits.style, item_noise, &mut trng, &mut ec_raw);
-    let fear = answer_single(&study.attitude, traits.fear_of_machines - study.attitude.scale.midpoint(), 0.0, &traits.style, item_noise, &mut trng);
+    let fear = answer_single(
+        &study.attitude,
+        traits.fear_of_machines - study.attitude.scale.midpoint(),
+        0.0,
+        &traits.style,
+        item_noise,
+        &mut trng,
+    );
 
     // The session and the post-questionnaire.
     let mut rng = stream_rng(seed, pid, 0);
-    let shows = study.shows.get(ci).copied().unwrap_or(ConditionConfig { pointing_emotions: false, feedback_emotions: false });
-    let ctx = SessionContext { robot: &m.robot, thresholds: study.thresholds, decoder: study.decoder, shows, population: pop };
+    let shows =
+        study.shows.get(ci).copied().unwrap_or(ConditionConfig { pointing_emotions: false, feedback_emotions: false });
+    let ctx = SessionContext {
+        robot: &m.robot,
+        thresholds: study.thresholds,
+        decoder: study.decoder,
+        shows,
+        population: pop,
+    };
     let session = run_session(&ctx, &traits, &mut rng);
     let view = SessionView::new(&session);
     let cap = m.robot.max_attempts;
     let a = &m.answers;
-    let learned = answer_single(&study.learned, view.latent(&a.learned, cap), a.learned.noise, &traits.style, item_noise, &mut rng);
-    let expectation =
-        answer_single(&study.expectation, view.latent(&a.expectation, cap), a.expectation.noise, &traits.style, item_noise, &mut rng);
-    let meets = answer_single(&study.meets, view.latent(&a.meets, cap), a.meets.noise, &traits.style, item_noise, &mut rng);
+    let learned = answer_single(
+        &study.learned,
+        view.latent(&a.learned, cap),
+        a.learned.noise,
+        &traits.style,
+        item_noise,
+        &mut rng,
+    );
+    let expectation = answer_single(
+        &study.expectation,
+        view.latent(&a.expectation, cap),
+        a.expectation.noise,
+        &traits.style,
+        item_noise,
+        &mut rng,
+    );
+    let meets =
+        answer_single(&study.meets, view.latent(&a.meets, cap), a.meets.noise, &traits.style, item_noise, &mut rng);
 
     let learned_level = learned - study.learned.scale.min;
     let (believed_learned, believed_learned_answer) = match learned_level {

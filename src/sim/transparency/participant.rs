@@ -17,11 +17,11 @@
 //!   Bernoulli(robot_experience_share); latent fear of machines ~ N(mean, sd²).
 //!
 //! Feedback for a guess with c right balls, before the switch:
-//! r* = grade[c] + b + gain · u · d + ε, ε ~ N(0, noise²), where d is the
+//! r* = grade(c) + b + gain · u · d + ε, ε ~ N(0, noise²), where d is the
 //! emotional display just seen ([`display`]); after the switch
-//! r* = grade[c] + retained_bias · b + ε. r = round(r*) clamped to the
-//! feedback range, and an extreme value is moved one step inwards with
-//! probability v.
+//! r* = grade(c) + retained_bias · b + ε, with grade(c) the entry c of
+//! `rewarding.grade`. r = round(r*) clamped to the feedback range, and an
+//! extreme value is moved one step inwards with probability v.
 
 use rand::{Rng, RngExt};
 use rand_distr::{Beta, Distribution};
@@ -30,7 +30,7 @@ use super::decoder::{state_of, COLOURS, STATES};
 use super::emotions::{Emotion, Family};
 use crate::config::transparency::{Empathy, Population, Switching};
 use crate::sim::likert::{ResponseStyle, Scale};
-use crate::sim::random::{beta_mean_concentration, bernoulli, lognormal_median, normal, uniform};
+use crate::sim::random::{bernoulli, beta_mean_concentration, lognormal_median, normal, uniform};
 use crate::sim::SimError;
 use crate::stats::distributions::normal_cdf;
 
@@ -48,9 +48,14 @@ impl PopulationModel {
     /// Builds the distributions of `config` (validated by the study file).
     pub fn new(config: &Population) -> Result<Self, SimError> {
         let r = &config.rewarding;
-        let avoidance = beta_mean_concentration(r.avoidance_mean, r.avoidance_concentration).ok_or_else(|| SimError::Parameter {
-            field: "transparency.population.rewarding.avoidance_mean".into(),
-            message: format!("no Beta distribution with mean {} and concentration {}", r.avoidance_mean, r.avoidance_concentration),
+        let avoidance = beta_mean_concentration(r.avoidance_mean, r.avoidance_concentration).ok_or_else(|| {
+            SimError::Parameter {
+                field: "transparency.population.rewarding.avoidance_mean".into(),
+                message: format!(
+                    "no Beta distribution with mean {} and concentration {}",
+                    r.avoidance_mean, r.avoidance_concentration
+                ),
+            }
         })?;
         let d = &config.demographics;
         let age = AgeModel::fit(d.age_mean, d.age_sd, d.age_min, d.age_max).ok_or_else(|| SimError::Parameter {
@@ -98,7 +103,8 @@ impl Traits {
         let c = &pop.config;
         let empathic_concern = normal(rng, c.empathic_concern.mean, c.empathic_concern.sd);
         let width = (ec_scale.max - ec_scale.min) as f64;
-        let empathy_share = if width > 0.0 { ((empathic_concern - ec_scale.min as f64) / width).clamp(0.0, 1.0) } else { 0.5 };
+        let empathy_share =
+            if width > 0.0 { ((empathic_concern - ec_scale.min as f64) / width).clamp(0.0, 1.0) } else { 0.5 };
         let rs = &c.response_style;
         let style = ResponseStyle::draw(rng, rs.acquiescence_sd, rs.extremity_mean, rs.extremity_sd);
         let r = &c.rewarding;
@@ -112,7 +118,19 @@ impl Traits {
         let male = bernoulli(rng, d.male_share);
         let robot_experience = bernoulli(rng, d.robot_experience_share);
         let fear_of_machines = normal(rng, d.fear_of_machines.mean, d.fear_of_machines.sd);
-        Traits { empathic_concern, empathy_share, style, positivity, avoidance, propensity, code, age, male, robot_experience, fear_of_machines }
+        Traits {
+            empathic_concern,
+            empathy_share,
+            style,
+            positivity,
+            avoidance,
+            propensity,
+            code,
+            age,
+            male,
+            robot_experience,
+            fear_of_machines,
+        }
     }
 }
 
@@ -170,7 +188,7 @@ impl AgeModel {
         };
         let mu_for = |s: f64| {
             let (mut lo, mut hi) = (m.ln() - 10.0 * (1.0 + s * s), lc + 3.0 * s);
-            if !(moment(hi, s, 1.0) >= m) {
+            if moment(hi, s, 1.0) < m || moment(hi, s, 1.0).is_nan() {
                 return None;
             }
             for _ in 0..200 {
@@ -185,7 +203,8 @@ impl AgeModel {
         };
         let sd_for = |s: f64| mu_for(s).map(|mu| (moment(mu, s, 2.0) - m * m).max(0.0).sqrt());
         let (mut lo, mut hi) = (1e-4, 4.0);
-        if !(sd_for(hi)? >= sd) || sd_for(lo)? > sd {
+        let top = sd_for(hi)?;
+        if top < sd || top.is_nan() || sd_for(lo)? > sd {
             return None;
         }
         for _ in 0..100 {
@@ -249,7 +268,14 @@ pub fn wrong_ball(code: usize, pointed: &[usize], ball: usize) -> bool {
 /// [`Switching`]): 0 unless the previous feedback `prev_reward` was positive
 /// and for a wrong guess; otherwise `(prev_reward / max_reward) · (repeat ·
 /// [repeated] + hope · wrong_hopes)`.
-pub fn switch_evidence(prev_reward: i64, max_reward: i64, prev_wrong: bool, repeated: bool, wrong_hopes: usize, s: &Switching) -> f64 {
+pub fn switch_evidence(
+    prev_reward: i64,
+    max_reward: i64,
+    prev_wrong: bool,
+    repeated: bool,
+    wrong_hopes: usize,
+    s: &Switching,
+) -> f64 {
     if prev_reward <= 0 || !prev_wrong || max_reward <= 0 {
         return 0.0;
     }

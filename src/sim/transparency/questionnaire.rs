@@ -79,14 +79,22 @@ impl SessionView {
         };
         let shown: usize = a.iter().map(|x| x.expressed.len()).sum();
         let expressed_per_attempt = if n == 0 { 0.0 } else { shown as f64 / n as f64 };
-        SessionView { solved: session.solved, attempts: n, contingency, progress, late_confidence, expressed_per_attempt }
+        SessionView {
+            solved: session.solved,
+            attempts: n,
+            contingency,
+            progress,
+            late_confidence,
+            expressed_per_attempt,
+        }
     }
 
     /// The latent answer of [`AnswerModel`] without its noise, in scale
     /// points from the midpoint; the length term is (attempts − 1) /
     /// (max_attempts − 1), 0 when max_attempts = 1.
     pub fn latent(&self, m: &AnswerModel, max_attempts: usize) -> f64 {
-        let length = if max_attempts > 1 { self.attempts.saturating_sub(1) as f64 / (max_attempts - 1) as f64 } else { 0.0 };
+        let length =
+            if max_attempts > 1 { self.attempts.saturating_sub(1) as f64 / (max_attempts - 1) as f64 } else { 0.0 };
         m.bias
             + m.solved * if self.solved { 1.0 } else { 0.0 }
             + m.contingency * (2.0 * self.contingency - 1.0)

@@ -127,8 +127,14 @@ pub fn run_session<R: Rng + ?Sized>(ctx: &SessionContext<'_>, traits: &Traits, r
                 } else {
                     0
                 };
-                let evidence =
-                    switch_evidence(prev.reward, max_reward, prev.correct < 2, prev.guess == guess, wrong_hopes, &ctx.population.switching);
+                let evidence = switch_evidence(
+                    prev.reward,
+                    max_reward,
+                    prev.correct < 2,
+                    prev.guess == guess,
+                    wrong_hopes,
+                    &ctx.population.switching,
+                );
                 if draws_switch(rng, traits.propensity, evidence) {
                     switched_at = Some(t);
                 }
