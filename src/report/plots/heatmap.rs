@@ -27,25 +27,10 @@ pub struct CorrelationHeatmap {
     /// Correlation matrix, `r[row][column]`, square, values in [−1, 1].
     pub r: Vec<Vec<f64>>,
     /// Optional p values of the same shape; when given, stars are appended to
-    /// each off-diagonal coefficient (see [`significance_stars`]).
+    /// each off-diagonal coefficient (see [`crate::stats::apa::stars`]).
     pub p: Option<Vec<Vec<f64>>>,
     /// Label of the colour bar, e.g. `"Pearson r"`.
     pub scale_label: String,
-}
-
-/// Stars for a p value: `***` for p < .001, `**` for p < .01, `*` for
-/// p < .05, nothing otherwise (the convention of R's `printCoefmat` and
-/// GGally's `ggcorr`, without the `.` for p < .1).
-pub fn significance_stars(p: f64) -> &'static str {
-    if p < 0.001 {
-        "***"
-    } else if p < 0.01 {
-        "**"
-    } else if p < 0.05 {
-        "*"
-    } else {
-        ""
-    }
 }
 
 /// ColorBrewer RdBu with 11 classes, from −1 (dark blue) to +1 (dark red).
@@ -139,7 +124,7 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
         for j in 0..n {
             let r = fig.r[i][j];
             let stars = match &fig.p {
-                Some(p) if i != j => significance_stars(p[i][j]),
+                Some(p) if i != j => crate::stats::apa::stars(p[i][j]),
                 _ => "",
             };
             texts[i][j] = (fmt_num(r, 2), stars.to_string());
@@ -227,16 +212,6 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn stars_thresholds() {
-        assert_eq!(significance_stars(0.0009), "***");
-        assert_eq!(significance_stars(0.001), "**");
-        assert_eq!(significance_stars(0.0099), "**");
-        assert_eq!(significance_stars(0.01), "*");
-        assert_eq!(significance_stars(0.049), "*");
-        assert_eq!(significance_stars(0.05), "");
-    }
 
     #[test]
     fn scale_ends_and_centre() {

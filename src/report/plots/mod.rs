@@ -40,7 +40,7 @@ pub use bars::{mean_bars, share_bars, MeanBars, MeanCi, MeanCiSeries, ShareBars}
 pub use box_plot::{box_plot, box_stats, grouped_box_plot, BoxPlot, BoxStats, CategorySeries, GroupedBoxPlot};
 pub use episodes::{episode_plot, EpisodePlot, EpisodePoint, EpisodeSeries};
 pub use error::PlotError;
-pub use heatmap::{correlation_heatmap, significance_stars, CorrelationHeatmap};
+pub use heatmap::{correlation_heatmap, CorrelationHeatmap};
 pub use patterns::{pattern_counts, PatternCounts};
 pub use personality::{personality_plot, PersonalityPlot, PersonalityPoint};
 pub use scatter::{scatter_plot, BandSample, ScatterPlot, ScatterPoint};
