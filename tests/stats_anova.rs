@@ -11,6 +11,7 @@
 //! 1e-8, with an absolute floor of 1e-12 when the reference p < 1e-4. A zero reference
 //! value is compared absolutely (1e-10).
 
+mod common;
 use proptest::prelude::*;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -22,8 +23,7 @@ const P_TOL: f64 = 1e-8;
 const P_FLOOR: f64 = 1e-12;
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/anova.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("read anova.json")).expect("parse anova.json")
+    common::fixture_json("anova.json")
 }
 
 /// Collects every comparison, the worst relative error per (source, field), and failures.

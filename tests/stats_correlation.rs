@@ -3,6 +3,8 @@
 //! tests/reference/correlation.py. Tolerances: relative 1e-10 on r, ρ, t and the CI
 //! limits; relative 1e-8 on p (absolute 1e-12 when p < 1e-4).
 
+mod common;
+use common::{vec_f64, num, rel_err};
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::correlation::{correlation_matrix, pearson, spearman, CorrMethod};
@@ -13,30 +15,7 @@ const P_REL: f64 = 1e-8;
 const P_ABS_FLOOR: f64 = 1e-12;
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/correlation.json");
-    let text = std::fs::read_to_string(path).expect("read correlation.json");
-    serde_json::from_str(&text).expect("parse correlation.json")
-}
-
-fn vec_f64(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("missing number {key}"))
-}
-
-/// Relative error of `actual` against `expected` (absolute when expected is 0).
-fn rel_err(actual: f64, expected: f64) -> f64 {
-    if expected == 0.0 {
-        actual.abs()
-    } else {
-        (actual - expected).abs() / expected.abs()
-    }
+    common::fixture_json("correlation.json")
 }
 
 fn check_stat(name: &str, what: &str, actual: f64, expected: f64, max: &mut f64) {

@@ -6,6 +6,7 @@
 //! 1e-300) and every quantile in the fixtures. The grids and the places where
 //! R itself is approximate are described in the scripts.
 
+mod common;
 use serde_json::Value;
 use study::stats::distributions::*;
 
@@ -14,9 +15,7 @@ const MP_FIXTURE: &str = "distributions_mpmath.json";
 const TOL: f64 = 1e-12;
 
 fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(path).expect("fixture readable");
-    serde_json::from_str(&text).expect("fixture is JSON")
+    common::fixture_json(name)
 }
 
 fn num(row: &Value, key: &str) -> f64 {

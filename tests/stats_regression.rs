@@ -3,6 +3,8 @@
 //! (written by tests/reference/regression.py), and against the NIST StRD certified
 //! values of the Norris dataset (tests/fixtures/nist_strd/Norris.dat, read directly).
 
+mod common;
+use common::{num, rel_err, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::regression::linear_fit;
@@ -12,28 +14,7 @@ const STAT_REL: f64 = 1e-10;
 const NIST_REL: f64 = 1e-12;
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/regression.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("read regression.json")).expect("parse regression.json")
-}
-
-fn vec_f64(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("missing number {key}"))
-}
-
-fn rel_err(actual: f64, expected: f64) -> f64 {
-    if expected == 0.0 {
-        actual.abs()
-    } else {
-        (actual - expected).abs() / expected.abs()
-    }
+    common::fixture_json("regression.json")
 }
 
 const FIELDS: [&str; 9] = [

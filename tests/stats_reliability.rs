@@ -2,6 +2,8 @@
 //! pingouin's Feldt interval, from tests/fixtures/reliability.json (written by
 //! tests/reference/reliability.py). Tolerance: relative 1e-10 on every value.
 
+mod common;
+use common::{vec_f64, num};
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::reliability::{cronbach_alpha, reverse_key};
@@ -10,21 +12,7 @@ use study::stats::StatsError;
 const STAT_REL: f64 = 1e-10;
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/reliability.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("read reliability.json"))
-        .expect("parse reliability.json")
-}
-
-fn vec_f64(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .expect("array")
-        .iter()
-        .map(|x| x.as_f64().expect("number"))
-        .collect()
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key].as_f64().unwrap_or_else(|| panic!("missing number {key}"))
+    common::fixture_json("reliability.json")
 }
 
 fn check(name: &str, what: &str, actual: f64, expected: f64, max: &mut f64) {

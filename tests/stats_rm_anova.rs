@@ -20,6 +20,7 @@
 //!   mauchly_p = NaN, and ε_GG / ε_HF from the formulas (compared with R by hand,
 //!   pingouin and the exact values).
 
+mod common;
 use proptest::prelude::*;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -32,8 +33,7 @@ const P_FLOOR: f64 = 1e-12;
 const P_FIELDS: [&str; 4] = ["p", "p_gg", "p_hf", "mauchly_p"];
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/rm_anova.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("read rm_anova.json")).expect("parse rm_anova.json")
+    common::fixture_json("rm_anova.json")
 }
 
 #[derive(Default)]

@@ -4,15 +4,14 @@
 //! tests/reference/studentized_range.py (scipy.stats.studentized_range, whose
 //! values match exact ones to ~1e-15 at small df and ~2e-13 at df = 1000).
 
+mod common;
 use serde_json::Value;
 use study::stats::distributions::{normal_cdf, t_sf};
 use study::stats::studentized_range::{ptukey, ptukey_sf, qtukey};
 use study::stats::StatsError;
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/studentized_range_grid.json");
-    let text = std::fs::read_to_string(path).expect("fixture present");
-    serde_json::from_str(&text).expect("fixture is JSON")
+    common::fixture_json("studentized_range_grid.json")
 }
 
 fn df_of(v: &Value) -> f64 {

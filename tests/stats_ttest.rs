@@ -7,6 +7,8 @@
 //! effect sizes; relative 1e-8 on p-values, or absolute 1e-12 when the
 //! reference p is below 1e-4.
 
+mod common;
+use common::vec_f64;
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::descriptive::describe;
@@ -19,14 +21,6 @@ const STAT_TOL: f64 = 1e-10;
 const P_TOL: f64 = 1e-8;
 const P_ABS_FLOOR: f64 = 1e-12;
 
-fn load(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(&path).expect("fixture readable")).expect("fixture is JSON")
-}
-
-fn vec_of(v: &Value) -> Vec<f64> {
-    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
-}
 
 fn alt_of(v: &Value) -> Alternative {
     match v.as_str().expect("alternative") {
@@ -63,11 +57,11 @@ fn assert_p(got: f64, want: &Value, ctx: &str) {
 
 #[test]
 fn two_sample_tests_match_r() {
-    let fx = load("ttest.json");
+    let fx = common::fixture_json("ttest.json");
     let cases = fx["two_sample"].as_array().unwrap();
     assert!(cases.len() >= 30);
     for c in cases {
-        let (a, b) = (vec_of(&c["a"]), vec_of(&c["b"]));
+        let (a, b) = (vec_f64(&c["a"]), vec_f64(&c["b"]));
         let alt = alt_of(&c["alternative"]);
         let cl = c["conf_level"].as_f64().unwrap();
         for (key, r) in [("welch", welch_t(&a, &b, alt, cl).unwrap()), ("student", student_t(&a, &b, alt, cl).unwrap())]
@@ -98,11 +92,11 @@ fn two_sample_tests_match_r() {
 
 #[test]
 fn descriptives_match_r() {
-    let fx = load("ttest.json");
+    let fx = common::fixture_json("ttest.json");
     for c in fx["two_sample"].as_array().unwrap() {
         let cl = c["conf_level"].as_f64().unwrap();
         for key in ["a", "b"] {
-            let d = describe(&vec_of(&c[key]), cl).unwrap();
+            let d = describe(&vec_f64(&c[key]), cl).unwrap();
             let want = &c[format!("desc_{key}").as_str()];
             let ctx = format!("case {} desc_{key}", c["id"]);
             assert_eq!(d.n as u64, want["n"].as_u64().unwrap(), "{ctx}");
@@ -126,10 +120,10 @@ fn descriptives_match_r() {
 
 #[test]
 fn paired_and_one_sample_tests_match_r() {
-    let fx = load("ttest.json");
+    let fx = common::fixture_json("ttest.json");
     for c in fx["paired"].as_array().unwrap() {
         let r =
-            paired_t(&vec_of(&c["a"]), &vec_of(&c["b"]), alt_of(&c["alternative"]), c["conf_level"].as_f64().unwrap())
+            paired_t(&vec_f64(&c["a"]), &vec_f64(&c["b"]), alt_of(&c["alternative"]), c["conf_level"].as_f64().unwrap())
                 .unwrap();
         let ctx = format!("paired case {}", c["id"]);
         for (field, got) in [
@@ -147,7 +141,7 @@ fn paired_and_one_sample_tests_match_r() {
     }
     for c in fx["one_sample"].as_array().unwrap() {
         let r = one_sample_t(
-            &vec_of(&c["x"]),
+            &vec_f64(&c["x"]),
             c["mu"].as_f64().unwrap(),
             alt_of(&c["alternative"]),
             c["conf_level"].as_f64().unwrap(),
@@ -171,13 +165,13 @@ fn paired_and_one_sample_tests_match_r() {
 
 #[test]
 fn effect_sizes_match_pingouin() {
-    let fx = load("ttest.json");
-    let es = load("ttest_effsize.json");
+    let fx = common::fixture_json("ttest.json");
+    let es = common::fixture_json("ttest_effsize.json");
     let by_id = |table: &str, id: &Value| -> Value {
         es[table].as_array().unwrap().iter().find(|e| &e["id"] == id).expect("effect size for case").clone()
     };
     for c in fx["two_sample"].as_array().unwrap() {
-        let (a, b) = (vec_of(&c["a"]), vec_of(&c["b"]));
+        let (a, b) = (vec_f64(&c["a"]), vec_f64(&c["b"]));
         let want = by_id("two_sample", &c["id"]);
         for r in [
             welch_t(&a, &b, Alternative::TwoSided, 0.95).unwrap(),
@@ -189,14 +183,14 @@ fn effect_sizes_match_pingouin() {
         }
     }
     for c in fx["paired"].as_array().unwrap() {
-        let r = paired_t(&vec_of(&c["a"]), &vec_of(&c["b"]), Alternative::TwoSided, 0.95).unwrap();
+        let r = paired_t(&vec_f64(&c["a"]), &vec_f64(&c["b"]), Alternative::TwoSided, 0.95).unwrap();
         let want = by_id("paired", &c["id"]);
         let ctx = format!("paired case {}", c["id"]);
         assert_stat(r.cohen_d, &want["cohen_d"], &ctx);
         assert_stat(r.hedges_g, &want["hedges_g"], &ctx);
     }
     for c in fx["one_sample"].as_array().unwrap() {
-        let r = one_sample_t(&vec_of(&c["x"]), c["mu"].as_f64().unwrap(), Alternative::TwoSided, 0.95).unwrap();
+        let r = one_sample_t(&vec_f64(&c["x"]), c["mu"].as_f64().unwrap(), Alternative::TwoSided, 0.95).unwrap();
         let want = by_id("one_sample", &c["id"]);
         let ctx = format!("one-sample case {}", c["id"]);
         assert_stat(r.cohen_d, &want["cohen_d"], &ctx);
@@ -206,9 +200,9 @@ fn effect_sizes_match_pingouin() {
 
 #[test]
 fn pairwise_paired_t_matches_r() {
-    let fx = load("ttest.json");
+    let fx = common::fixture_json("ttest.json");
     for c in fx["pairwise"].as_array().unwrap() {
-        let levels: Vec<Vec<f64>> = c["levels"].as_array().unwrap().iter().map(vec_of).collect();
+        let levels: Vec<Vec<f64>> = c["levels"].as_array().unwrap().iter().map(vec_f64).collect();
         let refs: Vec<&[f64]> = levels.iter().map(|l| l.as_slice()).collect();
         let method = match c["method"].as_str().unwrap() {
             "holm" => PAdjust::Holm,
@@ -234,9 +228,9 @@ fn pairwise_paired_t_matches_r() {
 
 #[test]
 fn p_adjust_matches_r() {
-    let fx = load("ttest.json");
+    let fx = common::fixture_json("ttest.json");
     for c in fx["p_adjust"].as_array().unwrap() {
-        let p = vec_of(&c["p"]);
+        let p = vec_f64(&c["p"]);
         for (key, method) in [("holm", PAdjust::Holm), ("bonferroni", PAdjust::Bonferroni)] {
             let got = p_adjust(&p, method);
             for (g, w) in got.iter().zip(c[key].as_array().unwrap()) {

@@ -18,13 +18,13 @@
 //! * confidence limits: 1e-9 of the half-width against SciPy; 1e-4 of the
 //!   half-width against R, whose `qtukey` stops at a 1e-4 tolerance.
 
+mod common;
 use serde_json::Value;
 use study::stats::tukey::{tukey_hsd, tukey_within, TukeyResult};
 use study::stats::StatsError;
 
 fn fixture() -> Value {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/tukey.json");
-    serde_json::from_str(&std::fs::read_to_string(path).expect("fixture present")).expect("fixture is JSON")
+    common::fixture_json("tukey.json")
 }
 
 fn f(v: &Value) -> f64 {
