@@ -12,10 +12,12 @@
 //! - [`commands`]: the subcommands the binary exposes.
 
 pub mod analysis;
+pub mod check;
 pub mod commands;
 pub mod config;
 pub mod data;
 pub mod error;
+pub mod power;
 pub mod report;
 pub mod sim;
 pub mod stats;

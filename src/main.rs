@@ -19,12 +19,92 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Args)]
+struct ValidateArgs {
+    /// The study file (e.g. studies/handover.toml).
+    study: PathBuf,
+}
+
+fn run_validate(args: ValidateArgs) -> Result<(), StudyError> {
+    let report = study::commands::validate::validate(&args.study)?;
+    println!("{}", report.summary);
+    Ok(())
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Analyse a long-format CSV: RM-ANOVA and Tukey (within), t-tests or ANOVA (between), α, correlations.
     Analyze(AnalyzeArgs),
     /// Simulate a study's cohort from its study file, analyse it and write the report.
     Run(RunArgs),
+    /// Parse and check a study file without running it: prints "ok: NAME (model, design, n = N)" or the error.
+    Validate(ValidateArgs),
+    #[command(about = "Render the figures, report.md and index.html of a report folder again from its files, without simulating again")] Report { /** Report folder written by study run or study analyze. */ dir: PathBuf, /** Print nothing but errors. */ #[arg(long, short)] quiet: bool },
+    /// Compare a study's results with its baseline (exit 1 when a value moved beyond tolerance), or summarise them over seeds.
+    Check(CheckArgs),
+    /// Power of every test of the study's analysis plan at several cohort sizes, by simulation.
+    Power(PowerArgs),
+}
+
+#[derive(Args)]
+struct PowerArgs {
+    /// The study file (e.g. studies/handover.toml); not with --merge.
+    #[arg(required_unless_present = "merge")]
+    study: Option<PathBuf>,
+    /// Cohort sizes, comma-separated.
+    #[arg(long = "n", value_delimiter = ',', default_values_t = study::commands::power::DEFAULT_NS)]
+    n: Vec<usize>,
+    /// Simulated cohorts (replications) per cohort size.
+    #[arg(long, default_value_t = study::commands::power::DEFAULT_REPS)]
+    reps: usize,
+    /// Significance level: a replication counts as significant when p < alpha.
+    #[arg(long, default_value_t = 0.05)]
+    alpha: f64,
+    /// Seed of the sweep (overrides the study file's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Worker threads (default: all cores); the output is the same for any number.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Report folder (default: reports/<study name>-power).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Run only replications r ≡ I (mod N), shards numbered from 0, and write their raw results for --merge.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Add up the partial results of finished shards (their --out folders or .part files) into one report.
+    #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["study", "shard", "seed", "n", "reps", "alpha", "threads"])]
+    merge: Vec<PathBuf>,
+    /// Replace --out even if it is not a previous report of study.
+    #[arg(long)]
+    force: bool,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// The study file (e.g. studies/handover.toml).
+    study: PathBuf,
+    /// The baseline file (default: the study file's `baseline`, else tests/baselines/<study name>.json).
+    #[arg(long)]
+    baseline: Option<PathBuf>,
+    /// Write the results as the new baseline after showing the differences.
+    #[arg(long)]
+    update: bool,
+    /// Check the results.json of this report folder instead of running the study.
+    #[arg(long)]
+    run: Option<PathBuf>,
+    /// Worker threads (default: all cores); the output is the same for any number.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run the study at these seeds (A..B, B excluded, or a comma list) and summarise every result with a p-value.
+    #[arg(long, conflicts_with_all = ["baseline", "update", "run"])]
+    seeds: Option<String>,
+    /// With --seeds: folder to write seeds.csv into.
+    #[arg(long, requires = "seeds")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -85,6 +165,9 @@ struct AnalyzeArgs {
     /// Replace --out even if it is not a previous report of study.
     #[arg(long)]
     force: bool,
+    /// Numbers use a decimal comma (3,5) and fields are separated by ';', as spreadsheets export them in many locales.
+    #[arg(long)]
+    decimal_comma: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
@@ -115,7 +198,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         event_counts: false,
     };
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
-    let report = analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force })?;
+    let report = analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force, decimal_comma: args.decimal_comma })?;
     if !args.quiet {
         print!("{}", report.summary);
         println!("\nReport written to {}", report.out.display());
@@ -141,6 +224,62 @@ fn run_study(args: RunArgs) -> Result<(), StudyError> {
         println!("\nReport written to {}", report.out.display());
     }
     Ok(())
+}
+
+fn run_power(args: PowerArgs) -> Result<(), StudyError> {
+    use study::commands::power::{power_with_progress, PowerOptions, TerminalProgress};
+    let shard = args.shard.as_deref().map(study::power::Shard::parse).transpose()?;
+    let options = PowerOptions {
+        study: args.study,
+        ns: args.n,
+        reps: args.reps,
+        alpha: args.alpha,
+        seed: args.seed,
+        threads: args.threads,
+        out: args.out,
+        shard,
+        merge: args.merge,
+        force: args.force,
+    };
+    let progress = TerminalProgress::new(!args.quiet);
+    let report = power_with_progress(&options, &|event| progress.update(event));
+    progress.finish();
+    let report = report?;
+    if !args.quiet {
+        print!("{}", report.summary);
+    }
+    Ok(())
+}
+
+fn run_check(args: CheckArgs) -> ExitCode {
+    use study::commands::check::{check, check_seeds, CheckOptions, SeedsOptions};
+    let result = match args.seeds {
+        Some(seeds) => study::check::seeds::parse_seeds(&seeds)
+            .map_err(|e| StudyError::Usage(format!("--seeds: {e}")))
+            .and_then(|seeds| check_seeds(&SeedsOptions { study: args.study, seeds, threads: args.threads, out: args.out }))
+            .map(|report| {
+                print!("{}", report.text);
+                0
+            }),
+        None => check(&CheckOptions {
+            study: args.study,
+            baseline: args.baseline,
+            update: args.update,
+            run: args.run,
+            threads: args.threads,
+        })
+        .map(|report| {
+            print!("{}", report.text);
+            report.outcome.exit_code()
+        }),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code as u8),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
 }
 
 /// A spinner on stderr naming the current step; it appears only on a
@@ -188,6 +327,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Analyze(args) => run_analyze(args),
         Command::Run(args) => run_study(args),
+        Command::Report { dir, quiet } => study::commands::report::report(&dir).map(|r| if !quiet { print!("{}", r.summary) }),
+        Command::Check(args) => return run_check(args),
+        Command::Validate(args) => run_validate(args),
+        Command::Power(args) => run_power(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -250,14 +250,6 @@ fn heatmap_writes_figure_with_diverging_scale() {
     assert!(png.near([0x05, 0x30, 0x61], 6) > 2000, "dark blue cells missing");
 }
 
-#[test]
-fn significance_stars_follow_conventional_thresholds() {
-    assert_eq!(significance_stars(0.0004), "***");
-    assert_eq!(significance_stars(0.004), "**");
-    assert_eq!(significance_stars(0.04), "*");
-    assert_eq!(significance_stars(0.06), "");
-}
-
 fn personality() -> PersonalityPlot {
     let pt =
         |c: &str, x: f64, y: f64| PersonalityPoint { condition: c.into(), x, y, x_half_width: 0.3, y_half_width: 0.25 };

@@ -68,7 +68,14 @@ fn shipped_study_carries_the_papers_values() {
     assert_eq!(a.levels.as_deref(), Some(&["C1".to_string(), "C2".to_string()][..]));
     assert_eq!(
         a.metrics,
-        ["believed_learned", "understood_next_move", "meets_expectations", "mean_reward", "switched_strategy"]
+        [
+            "empathic_concern",
+            "believed_learned",
+            "understood_next_move",
+            "meets_expectations",
+            "mean_reward",
+            "switched_strategy"
+        ]
     );
     assert_eq!(a.items, EC_ITEMS);
     assert_eq!(a.conf_level, 0.95);
@@ -155,7 +162,7 @@ fn conditions_questionnaires_and_items_are_checked() {
 
     let text = SHIPPED.replacen("\"switched_strategy\",\n]", "\"switched\",\n]", 1);
     let err = parse(&text).expect_err("unknown metric");
-    assert_eq!(err.field(), Some("analysis.metrics[4]"), "{err}");
+    assert_eq!(err.field(), Some("analysis.metrics[5]"), "{err}");
 
     let text = SHIPPED.replacen("scale = [0, 2]", "scale = [1, 5]", 1).replacen(
         "anchors = [\"No\", \"Unsure\", \"Yes\"]\n",

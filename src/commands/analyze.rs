@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
-use crate::data::Table;
+use crate::data::{CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
 use crate::report::summary::summary;
@@ -21,6 +21,8 @@ pub struct AnalyzeOptions {
     pub out: PathBuf,
     /// Replace `out` even if it is not a previous report.
     pub force: bool,
+    /// The CSV uses decimal commas (`3,5`) and `;` between fields.
+    pub decimal_comma: bool,
 }
 
 /// What `study analyze` produced.
@@ -43,7 +45,7 @@ pub fn default_out(data: &Path) -> PathBuf {
 /// Reads the data, runs the plan and writes the report (atomically).
 pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     let staged = StagedDir::new(&options.out, options.force)?;
-    let table = Table::read_csv(&options.data)?;
+    let table = Table::read_csv_with(&options.data, CsvFormat { decimal_comma: options.decimal_comma })?;
     let mut output = run_plan(&table, &options.plan)?;
     // Keep the analysed data beside the results, so the report can be
     // re-rendered from the folder alone.
@@ -62,6 +64,7 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     };
     write_results(staged.path(), &info, &output)?;
     write_tables(&staged.path().join("tables"), &output)?;
+    crate::report::render::render_into(staged.path())?;
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(AnalyzeReport { out, output, summary })

@@ -171,6 +171,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     progress("writing the report");
     write_results(staged.path(), &info, &output)?;
     write_tables(&staged.path().join("tables"), &output)?;
+    crate::report::render::render_into(staged.path())?;
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(RunReport { out, output, summary })

@@ -112,8 +112,18 @@ impl ConfigError {
         };
         // The toml message is one line; keep only that (its Display adds a
         // source excerpt we replace by line:column).
-        let message = err.message().trim().to_string();
-        let field = field.or_else(|| backticked(&message));
+        let mut message = with_suggestion(err.message().trim().to_string());
+        if message == "duplicate key" {
+            // Name the key: the span covers it.
+            let key = err.span().and_then(|span| text.get(span)).map(str::trim).filter(|k| !k.is_empty() && k.len() < 200);
+            if let Some(key) = key.filter(|k| !k.contains('\n')) {
+                message = format!("duplicate key `{key}`");
+            }
+        }
+        // serde names the field of "unknown field `x`" and "missing field
+        // `x`" messages; other messages quote tokens, not fields.
+        let names_field = message.starts_with("unknown field") || message.starts_with("missing field");
+        let field = field.or_else(|| names_field.then(|| backticked(&message)).flatten());
         ConfigError::Parse { path: path.to_path_buf(), location, field, message }
     }
 
@@ -126,6 +136,26 @@ impl ConfigError {
         });
         ConfigError::Invalid { path: path.to_path_buf(), location, field, message: message.into() }
     }
+}
+
+/// Adds "; did you mean `NAME`?" to serde's "unknown field `X`, expected one
+/// of `a`, `b`, …" and "unknown variant `X`, expected …" messages, choosing
+/// among the expected names the one closest to `X`.
+fn with_suggestion(message: String) -> String {
+    if !(message.starts_with("unknown field") || message.starts_with("unknown variant")) {
+        return message;
+    }
+    let words = all_backticked(&message);
+    let Some((word, expected)) = words.split_first() else { return message };
+    match super::suggest::closest(word, expected.iter().copied()) {
+        Some(close) => format!("{message}; did you mean `{close}`?"),
+        None => message,
+    }
+}
+
+/// Every `` `word` `` of a message, in order.
+fn all_backticked(message: &str) -> Vec<&str> {
+    message.split('`').skip(1).step_by(2).collect()
 }
 
 /// The first `` `word` `` of a message (serde names the offending field that way).

@@ -472,6 +472,12 @@ impl HandoverModel {
             ck.closed(&f("epsilon0"), p.epsilon0, 0.0, 1.0)?;
             ck.half_open(&f("epsilon_decay"), p.epsilon_decay, 0.0, 1.0)?;
             ck.closed(&f("epsilon_floor"), p.epsilon_floor, 0.0, 1.0)?;
+            if p.epsilon_floor > p.epsilon0 {
+                return Err(ck.err(
+                    f("epsilon_floor"),
+                    format!("the lowest ε ({}) is above the first ε (epsilon0 = {})", p.epsilon_floor, p.epsilon0),
+                ));
+            }
             if p.alpha.is_nan() || p.alpha <= 0.0 || p.alpha > 1.0 {
                 return Err(ck.err(f("alpha"), format!("the learning rate must be in (0, 1], got {}", p.alpha)));
             }
@@ -571,6 +577,16 @@ impl HandoverModel {
 
         ck.positive("handover.metrics.softmax_temperature", self.metrics.softmax_temperature)?;
         ck.positive("handover.metrics.performance_scale", self.metrics.performance_scale)?;
+
+        // `[analysis] items` are numeric columns of the runs table.
+        for (i, item) in file.analysis.items.iter().enumerate() {
+            if !RUN_METRICS.contains(&item.as_str()) {
+                return Err(ck.err(
+                    format!("analysis.items[{i}]"),
+                    format!("\"{item}\" is not a numeric column of the runs table ({})", RUN_METRICS.join(", ")),
+                ));
+            }
+        }
 
         // The questionnaires the model answers.
         let Some(fq) = file.questionnaires.get(FLUENCY_QUESTIONNAIRE) else {

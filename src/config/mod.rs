@@ -14,11 +14,14 @@
 //!   (`[handover]` for [`handover::HandoverModel`], `[transparency]` for
 //!   [`transparency::TransparencyModel`]). A new model adds its own optional
 //!   table here and its name to [`KNOWN_MODELS`].
+//! - `[check]` (optional): the tolerance policy of `study check`
+//!   ([`crate::check::Tolerance`]).
 //!
-//! Unknown keys anywhere are errors (`deny_unknown_fields`). After parsing,
-//! [`StudyFile::validate`] checks ranges and consistency (ε in [0, 1], decay in
-//! [0, 1), n ≥ 1, the Latin square is a balanced one, the analysis names
-//! existing metrics, …) and names the offending field with its line.
+//! Unknown keys anywhere are errors (`deny_unknown_fields`), with the closest
+//! known key suggested ([`suggest`]). After parsing, [`StudyFile::validate`]
+//! checks ranges and consistency (ε in [0, 1], decay in [0, 1), 1 ≤ n ≤
+//! [`MAX_PARTICIPANTS`], the Latin square is a balanced one, the analysis
+//! names existing metrics, …) and names the offending field with its line.
 //!
 //! The raw text is kept ([`StudyFile::source_text`]) so a report can record a
 //! hash of exactly the bytes that produced it.
@@ -27,6 +30,7 @@ mod error;
 pub mod handover;
 mod locate;
 pub mod shipped;
+pub mod suggest;
 pub mod transparency;
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -38,6 +42,22 @@ pub use error::{ConfigError, Location};
 pub use handover::HandoverModel;
 pub use transparency::TransparencyModel;
 pub use locate::line_column;
+
+/// The most participants a study file may ask for: a larger cohort is
+/// almost certainly a typo (and would not fit in memory).
+pub const MAX_PARTICIPANTS: usize = 1_000_000;
+
+/// The largest absolute value of either end of a questionnaire's scale.
+pub const MAX_SCALE_END: i64 = 1000;
+
+/// The most episodes per run a study file may ask for.
+pub const MAX_EPISODES: usize = 100_000;
+
+/// `" (did you mean \"NAME\"?)"` for the candidate closest to `word`, or
+/// nothing ([`suggest::closest`]).
+pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    suggest::closest(word, candidates).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default()
+}
 
 /// Models this crate can simulate; `[study] model` must be one of them and
 /// the study file must then contain the table of the same name.
@@ -60,6 +80,9 @@ pub struct StudyFile {
     /// The transparency model (study 2), when `study.model = "transparency"`.
     #[serde(default)]
     pub transparency: Option<TransparencyModel>,
+    /// The tolerance policy of `study check` (`[check]`); the defaults when absent.
+    #[serde(default)]
+    pub check: Option<crate::check::Tolerance>,
     /// Where the file came from and its exact text.
     #[serde(skip)]
     source: Source,
@@ -94,6 +117,11 @@ pub struct StudySection {
     pub episodes: usize,
     /// Seed of every random stream of the simulation.
     pub seed: u64,
+    /// The baseline `study check` compares the results with, relative to the
+    /// study file's folder (default `tests/baselines/NAME.json`, relative to
+    /// the working folder).
+    #[serde(default)]
+    pub baseline: Option<PathBuf>,
     /// The conditions and their order.
     pub conditions: Conditions,
 }
@@ -237,6 +265,9 @@ impl StudyFile {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let ck = Checker { path: &self.source.path, text: &self.source.text };
         self.validate_study(&ck)?;
+        if let Some(check) = &self.check {
+            check.validate().map_err(|(field, message)| ck.err(field, message))?;
+        }
         for (name, q) in &self.questionnaires {
             validate_questionnaire(&ck, name, q)?;
         }
@@ -252,7 +283,11 @@ impl StudyFile {
             other => {
                 return Err(ck.err(
                     "study.model",
-                    format!("unknown model \"{other}\"; known models: {}", KNOWN_MODELS.join(", ")),
+                    format!(
+                        "unknown model \"{other}\"{}; known models: {}",
+                        did_you_mean(other, KNOWN_MODELS.iter().copied()),
+                        KNOWN_MODELS.join(", ")
+                    ),
                 ))
             }
         }
@@ -273,8 +308,17 @@ impl StudyFile {
         if s.n < 1 {
             return Err(ck.err("study.n", "the number of participants must be at least 1"));
         }
+        if s.n > MAX_PARTICIPANTS {
+            return Err(ck.err("study.n", format!("at most {MAX_PARTICIPANTS} participants can be simulated, got {}", s.n)));
+        }
+        if s.baseline.as_ref().is_some_and(|b| b.as_os_str().is_empty()) {
+            return Err(ck.err("study.baseline", "must not be empty"));
+        }
         if s.episodes < 1 {
             return Err(ck.err("study.episodes", "the number of episodes per run must be at least 1"));
+        }
+        if s.episodes > MAX_EPISODES {
+            return Err(ck.err("study.episodes", format!("at most {MAX_EPISODES} episodes per run, got {}", s.episodes)));
         }
         let c = &s.conditions;
         if c.factor.trim().is_empty() {
@@ -327,12 +371,32 @@ impl StudyFile {
         if levels.len() < 2 {
             return Err(ck.err("analysis.levels", "at least two levels are needed for a comparison"));
         }
+        let all_levels = || c.levels.iter().chain(c.baseline.iter()).map(String::as_str);
         for (field, list) in [("analysis.levels", levels), ("analysis.describe_levels", a.describe_levels.as_slice())] {
             for (i, l) in list.iter().enumerate() {
                 if !c.levels.contains(l) && c.baseline.as_ref() != Some(l) {
-                    return Err(ck.err(format!("{field}[{i}]"), format!("\"{l}\" is not a level of the study")));
+                    return Err(ck.err(
+                        format!("{field}[{i}]"),
+                        format!("\"{l}\" is not a level of the study{}", did_you_mean(l, all_levels())),
+                    ));
+                }
+                if list[..i].contains(l) {
+                    return Err(ck.err(format!("{field}[{i}]"), format!("\"{l}\" is listed twice")));
                 }
             }
+        }
+        if let Some((i, l)) = a.describe_levels.iter().enumerate().find(|(_, l)| levels.contains(l)) {
+            return Err(ck.err(
+                format!("analysis.describe_levels[{i}]"),
+                format!("\"{l}\" is already compared (in `analysis.levels`); list it in one of the two"),
+            ));
+        }
+        let subject = self.subject_column();
+        if !subject.is_empty() && a.subject != subject {
+            return Err(ck.err(
+                "analysis.subject",
+                format!("the {} model names participants in column \"{subject}\", got \"{}\"", self.study.model, a.subject),
+            ));
         }
         let known = self.metric_columns();
         if a.metrics.is_empty() {
@@ -342,15 +406,29 @@ impl StudyFile {
             if !known.contains(&m.as_str()) {
                 return Err(ck.err(
                     format!("analysis.metrics[{i}]"),
-                    format!("unknown metric \"{m}\"; the {} model has: {}", self.study.model, known.join(", ")),
+                    format!(
+                        "unknown metric \"{m}\"{}; the {} model has: {}",
+                        did_you_mean(m, known.iter().copied()),
+                        self.study.model,
+                        known.join(", ")
+                    ),
                 ));
+            }
+            if a.metrics[..i].contains(m) {
+                return Err(ck.err(format!("analysis.metrics[{i}]"), format!("\"{m}\" is listed twice")));
             }
         }
         for (i, (x, y)) in a.correlate.iter().enumerate() {
             for (j, name) in [x, y].into_iter().enumerate() {
                 if !known.contains(&name.as_str()) {
-                    return Err(ck.err(format!("analysis.correlate[{i}][{j}]"), format!("unknown metric \"{name}\"")));
+                    return Err(ck.err(
+                        format!("analysis.correlate[{i}][{j}]"),
+                        format!("unknown metric \"{name}\"{}", did_you_mean(name, known.iter().copied())),
+                    ));
                 }
+            }
+            if x == y {
+                return Err(ck.err(format!("analysis.correlate[{i}]"), format!("correlates \"{x}\" with itself")));
             }
         }
         if !(a.conf_level > 0.0 && a.conf_level < 1.0) {
@@ -363,6 +441,19 @@ impl StudyFile {
     /// handover, the participants table of transparency): what `[analysis]
     /// metrics` may name.
     pub fn metric_columns(&self) -> &'static [&'static str] {
+        self.model_metric_columns()
+    }
+
+    /// The column naming the participant in the model's analysed table:
+    /// what `[analysis] subject` must be (empty for an unknown model).
+    pub fn subject_column(&self) -> &'static str {
+        match self.study.model.as_str() {
+            "handover" | "transparency" => "participant",
+            _ => "",
+        }
+    }
+
+    fn model_metric_columns(&self) -> &'static [&'static str] {
         match self.study.model.as_str() {
             "handover" => &handover::RUN_METRICS,
             "transparency" => &transparency::PARTICIPANT_METRICS,
@@ -398,7 +489,10 @@ fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>])
         let mut prev: Option<usize> = None;
         for (c, name) in row.iter().enumerate() {
             let Some(i) = index(name) else {
-                return Err(ck.err(format!("{field}[{r}][{c}]"), format!("\"{name}\" is not one of the levels")));
+                return Err(ck.err(
+                    format!("{field}[{r}][{c}]"),
+                    format!("\"{name}\" is not one of the levels{}", did_you_mean(name, levels.iter().map(String::as_str))),
+                ));
             };
             if seen[i] {
                 return Err(ck.err(format!("{field}[{r}]"), format!("\"{name}\" appears twice in the row")));
@@ -443,6 +537,13 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
     let base = format!("questionnaires.{name}");
     if q.scale[0] >= q.scale[1] {
         return Err(ck.err(format!("{base}.scale"), format!("needs [lowest, highest] with lowest < highest, got {:?}", q.scale)));
+    }
+    // Both ends are bounded, so the number of points cannot overflow below.
+    if q.scale[0] < -MAX_SCALE_END || q.scale[1] > MAX_SCALE_END {
+        return Err(ck.err(
+            format!("{base}.scale"),
+            format!("the ends of a rating scale must be within ±{MAX_SCALE_END}, got {:?}", q.scale),
+        ));
     }
     if !q.anchors.is_empty() && q.anchors.len() as i64 != q.scale[1] - q.scale[0] + 1 {
         return Err(ck.err(format!("{base}.anchors"), "needs one label per scale point"));

@@ -32,6 +32,12 @@ pub const PARTICIPANT_METRICS: [&str; 10] = [
     "fear_of_machines",
 ];
 
+/// The largest permuted block `[transparency.allocation] block_size` may ask for.
+pub const MAX_BLOCK_SIZE: usize = 10_000;
+
+/// The most attempts `[transparency.robot] max_attempts` may allow.
+pub const MAX_ATTEMPTS: usize = 100_000;
+
 /// The IRI Empathic Concern subscale (section 4.2).
 pub const EC_QUESTIONNAIRE: &str = "empathic_concern";
 /// Item ids of [`EC_QUESTIONNAIRE`], in presentation order; they are also the
@@ -325,6 +331,12 @@ impl TransparencyModel {
         }
         let levels = &s.conditions.levels;
         let k = self.allocation.block_size;
+        if k > MAX_BLOCK_SIZE {
+            return Err(ck.err(
+                "transparency.allocation.block_size",
+                format!("at most {MAX_BLOCK_SIZE} (a block is shuffled for every participant), got {k}"),
+            ));
+        }
         if k == 0 || !k.is_multiple_of(levels.len()) {
             return Err(ck.err(
                 "transparency.allocation.block_size",
@@ -383,11 +395,18 @@ impl TransparencyModel {
         if r.max_attempts < 1 {
             return Err(ck.err(format!("{b}.max_attempts"), "at least one attempt is needed"));
         }
+        if r.max_attempts > MAX_ATTEMPTS {
+            return Err(ck.err(format!("{b}.max_attempts"), format!("at most {MAX_ATTEMPTS} attempts, got {}", r.max_attempts)));
+        }
         let [lo, hi] = r.reward_range;
-        if !(lo < 0 && hi > 0) {
+        if !(lo < 0 && hi > 0) || lo < -super::MAX_SCALE_END || hi > super::MAX_SCALE_END {
             return Err(ck.err(
                 format!("{b}.reward_range"),
-                format!("needs [lowest, highest] with lowest < 0 < highest (feedback emotions read its sign), got [{lo}, {hi}]"),
+                format!(
+                    "needs [lowest, highest] with −{} ≤ lowest < 0 < highest ≤ {} (feedback emotions read its sign), got [{lo}, {hi}]",
+                    super::MAX_SCALE_END,
+                    super::MAX_SCALE_END
+                ),
             ));
         }
         ck.non_negative(&format!("{b}.valence_threshold"), r.valence_threshold)?;

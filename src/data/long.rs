@@ -52,62 +52,84 @@ impl LongData {
         only_levels: Option<&[String]>,
     ) -> StudyResult<LongData> {
         let path = table.source();
-        let mut subject_cells = table.text_column(subject)?;
-        let mut level_cells = table.text_column(factor)?;
+        let (subject_names, subject_codes) = table.coded_column(subject)?;
+        let (level_names, level_codes) = table.coded_column(factor)?;
         let mut metric_values = columns
             .iter()
             .map(|m| Ok((m.clone(), table.numeric_column(m)?)))
             .collect::<StudyResult<Vec<_>>>()?;
 
-        let mut file_rows: Vec<usize> = (0..subject_cells.len()).collect();
-        let levels = match only_levels {
+        // Position of every level of the file in the analysis (None: left out).
+        let (levels, level_slot): (Vec<String>, Vec<Option<usize>>) = match only_levels {
             Some(wanted) => {
-                if let Some(absent) = wanted.iter().find(|l| !level_cells.contains(l)) {
-                    return Err(StudyError::data(path, format!("column '{factor}' has no rows at level '{absent}'")));
+                for (i, l) in wanted.iter().enumerate() {
+                    if wanted[..i].contains(l) {
+                        return Err(StudyError::Usage(format!("level '{l}' is listed twice in the levels to analyse")));
+                    }
+                    if !level_names.contains(l) {
+                        return Err(StudyError::data(path, format!("column '{factor}' has no rows at level '{l}'")));
+                    }
                 }
-                let keep: Vec<bool> = level_cells.iter().map(|l| wanted.contains(l)).collect();
-                retain_rows(&mut subject_cells, &keep);
-                retain_rows(&mut level_cells, &keep);
-                retain_rows(&mut file_rows, &keep);
-                for (_, values) in &mut metric_values {
-                    retain_rows(values, &keep);
-                }
-                wanted.to_vec()
+                let slots = level_names.iter().map(|name| wanted.iter().position(|w| w == name)).collect();
+                (wanted.to_vec(), slots)
             }
-            None => first_appearance(&level_cells),
+            None => (level_names.clone(), (0..level_names.len()).map(Some).collect()),
         };
-        let subjects_all = first_appearance(&subject_cells);
         if levels.len() < 2 {
             return Err(StudyError::data(
                 path,
                 format!("column '{factor}' has only one level ({}); a comparison needs at least two", levels.join(", ")),
             ));
         }
-        let subject_index: HashMap<&str, usize> = subjects_all.iter().enumerate().map(|(i, s)| (s.as_str(), i)).collect();
-        let level_index: HashMap<&str, usize> = levels.iter().enumerate().map(|(i, s)| (s.as_str(), i)).collect();
+
+        // Rows at analysed levels, with participants renumbered in order of
+        // first appearance among them.
+        let mut subject_slot: Vec<Option<usize>> = vec![None; subject_names.len()];
+        let mut subjects_all: Vec<usize> = Vec::new();
+        let mut file_rows: Vec<usize> = Vec::new();
+        let mut cells: Vec<(usize, usize)> = Vec::with_capacity(subject_codes.len());
+        for (row, (&s, &l)) in subject_codes.iter().zip(&level_codes).enumerate() {
+            let Some(level) = level_slot[l as usize] else { continue };
+            let slot = &mut subject_slot[s as usize];
+            let subj = *slot.get_or_insert_with(|| {
+                subjects_all.push(s as usize);
+                subjects_all.len() - 1
+            });
+            cells.push((subj, level));
+            file_rows.push(row);
+        }
 
         // One row per participant × level (within) or per participant (between).
-        let mut seen: HashMap<(usize, usize), usize> = HashMap::new();
-        let mut cells = Vec::with_capacity(subject_cells.len());
-        for (row, (s, l)) in subject_cells.iter().zip(&level_cells).enumerate() {
-            let cell = (subject_index[s.as_str()], level_index[l.as_str()]);
+        let width = match design {
+            Design::Within => levels.len(),
+            Design::Between => 1,
+        };
+        let mut seen = SeenCells::new(subjects_all.len(), width, cells.len());
+        for (k, &(s, l)) in cells.iter().enumerate() {
             let key = match design {
-                Design::Within => cell,
-                Design::Between => (cell.0, 0),
+                Design::Within => s * width + l,
+                Design::Between => s,
             };
-            if let Some(first) = seen.insert(key, file_rows[row]) {
-                let row = file_rows[row];
+            if let Some(first) = seen.insert(key, file_rows[k]) {
+                let row = file_rows[k];
+                let name = &subject_names[subjects_all[s]];
                 let what = match design {
-                    Design::Within => format!("participant '{s}' at level '{l}'"),
-                    Design::Between => format!("participant '{s}' (a between design has one row per participant)"),
+                    Design::Within => format!("participant '{name}' at level '{}'", levels[l]),
+                    Design::Between => format!("participant '{name}' (a between design has one row per participant)"),
                 };
                 return Err(StudyError::data(
                     path,
-                    format!("{what} appears twice: rows {} and {} (lines {} and {})", first + 1, row + 1, first + 2, row + 2),
+                    format!(
+                        "{what} appears twice: rows {} and {} (lines {} and {})",
+                        first + 1,
+                        row + 1,
+                        table.line(first),
+                        table.line(row)
+                    ),
                 ));
             }
-            cells.push(cell);
         }
+        drop(seen);
 
         // Listwise deletion of incomplete participants in a within design.
         let mut keep_subject = vec![true; subjects_all.len()];
@@ -123,12 +145,13 @@ impl LongData {
         let mut new_index = vec![usize::MAX; subjects_all.len()];
         let mut subjects = Vec::new();
         let mut dropped_subjects = Vec::new();
-        for (i, name) in subjects_all.iter().enumerate() {
+        for (i, &code) in subjects_all.iter().enumerate() {
+            let name = subject_names[code].clone();
             if keep_subject[i] {
                 new_index[i] = subjects.len();
-                subjects.push(name.clone());
+                subjects.push(name);
             } else {
-                dropped_subjects.push(name.clone());
+                dropped_subjects.push(name);
             }
         }
         if design == Design::Within && subjects.len() < 2 {
@@ -142,11 +165,24 @@ impl LongData {
                 ),
             ));
         }
-        let kept_rows: Vec<usize> = (0..cells.len()).filter(|&r| keep_subject[cells[r].0]).collect();
-        let cells = kept_rows.iter().map(|&r| (new_index[cells[r].0], cells[r].1)).collect();
-        let columns = metric_values
+
+        // The values of the kept rows; a column is moved, not copied, when
+        // every row of the file is kept.
+        let all_rows_kept = dropped_subjects.is_empty() && file_rows.len() == subject_codes.len();
+        let columns = if all_rows_kept {
+            metric_values
+        } else {
+            let kept: Vec<usize> =
+                (0..cells.len()).filter(|&k| keep_subject[cells[k].0]).map(|k| file_rows[k]).collect();
+            for (_, values) in &mut metric_values {
+                *values = kept.iter().map(|&r| values[r]).collect();
+            }
+            metric_values
+        };
+        let cells = cells
             .into_iter()
-            .map(|(name, values)| (name, kept_rows.iter().map(|&r| values[r]).collect()))
+            .filter(|&(s, _)| keep_subject[s])
+            .map(|(s, l)| (new_index[s], l))
             .collect();
         Ok(LongData { design, levels, subjects, dropped_subjects, columns, cells })
     }
@@ -180,14 +216,41 @@ impl LongData {
     }
 }
 
-/// Keeps the elements of `values` whose `keep` flag is set.
-fn retain_rows<T>(values: &mut Vec<T>, keep: &[bool]) {
-    let mut flags = keep.iter();
-    values.retain(|_| *flags.next().unwrap_or(&false));
+/// The file row of every participant × level cell seen so far: a dense table
+/// when the number of cells is small next to the number of rows, a hash map
+/// otherwise (many participants and many levels, each seen rarely).
+enum SeenCells {
+    Dense(Vec<usize>),
+    Sparse(HashMap<usize, usize>),
 }
 
-/// Distinct values in order of first appearance.
-fn first_appearance(cells: &[String]) -> Vec<String> {
-    let mut seen = std::collections::HashSet::new();
-    cells.iter().filter(|c| seen.insert(c.as_str())).cloned().collect()
+impl SeenCells {
+    fn new(subjects: usize, width: usize, rows: usize) -> SeenCells {
+        match subjects.checked_mul(width) {
+            Some(cells) if cells <= rows.saturating_mul(4).max(1 << 16) => SeenCells::Dense(vec![usize::MAX; cells]),
+            _ => SeenCells::Sparse(HashMap::with_capacity(rows)),
+        }
+    }
+
+    /// Records `row` for `key`; returns the row recorded before, if any.
+    fn insert(&mut self, key: usize, row: usize) -> Option<usize> {
+        match self {
+            SeenCells::Dense(rows) => match rows.get_mut(key) {
+                Some(slot) if *slot == usize::MAX => {
+                    *slot = row;
+                    None
+                }
+                Some(slot) => Some(*slot),
+                // Keys are below subjects × width by construction.
+                None => None,
+            },
+            SeenCells::Sparse(map) => match map.entry(key) {
+                std::collections::hash_map::Entry::Occupied(e) => Some(*e.get()),
+                std::collections::hash_map::Entry::Vacant(e) => {
+                    e.insert(row);
+                    None
+                }
+            },
+        }
+    }
 }

@@ -1,10 +1,11 @@
 //! Reading tidy tables: a study's long-format CSV in, typed columns out.
 //!
 //! Every cell is read as text first and converted here, so an error can name
-//! the exact row and column of the offending cell.
+//! the exact row, line and column of the offending cell.
 
 pub mod table;
 pub mod long;
+mod scan;
 
-pub use table::Table;
+pub use table::{CsvFormat, Table};
 pub use long::{Design, LongData};

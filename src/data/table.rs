@@ -1,47 +1,115 @@
 //! A tidy table: a polars frame plus where it came from, with column access
-//! that names the row and the column of any bad cell.
+//! that names the row, the line and the column of any bad cell.
 //!
-//! A CSV file is read with every column as text and converted here, so that a
-//! cell that is not a number is reported exactly; a frame built in memory (a
-//! simulated cohort) is wrapped as it is. Both go through the same analysis.
+//! A CSV file is first checked structurally by a streaming pass
+//! ([`super::scan`]: ragged rows, stray quotes, duplicate header names,
+//! non-UTF-8 bytes, each named by its line), then parsed by polars with every
+//! column as text, and converted here, so that a cell that is not a number is
+//! reported exactly; a frame built in memory (a simulated cohort) is wrapped
+//! as it is. Both go through the same analysis.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use polars::prelude::*;
 
+use super::scan::{self, Layout};
 use crate::error::{StudyError, StudyResult};
 
-/// Cells that stand for a missing value.
-const MISSING_MARKERS: [&str; 4] = ["", "NA", "NaN", "nan"];
+/// Cells that stand for a missing value (after trimming white space): R's
+/// `NA`, pandas' `NaN`/`nan`, spreadsheets' `#N/A`, databases' `NULL`.
+const MISSING_MARKERS: [&str; 8] = ["", "NA", "NaN", "nan", "N/A", "#N/A", "NULL", "null"];
+
+/// How the cells of a CSV file are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CsvFormat {
+    /// Numbers use a decimal comma (`3,5`), as spreadsheets in many locales
+    /// export them; fields are then separated by `;`. Off: a decimal point
+    /// and `,` between fields.
+    pub decimal_comma: bool,
+}
+
+impl CsvFormat {
+    /// The field separator: `;` with decimal commas, `,` otherwise.
+    pub fn separator(&self) -> u8 {
+        if self.decimal_comma {
+            b';'
+        } else {
+            b','
+        }
+    }
+}
 
 /// A table of named columns. Rows are numbered from 1 for the first data row;
-/// in a CSV file data row `r` is on line `r + 1`.
+/// [`Table::line`] gives the line of the file a row is on.
 pub struct Table {
     source: PathBuf,
     frame: DataFrame,
+    format: CsvFormat,
+    /// Where the rows are in the file; `None` for a frame built in memory.
+    layout: Option<Layout>,
 }
 
 impl Table {
-    /// Reads the CSV file at `path` (header row required; UTF-8, comma-separated).
+    /// Reads the CSV file at `path`: header row required, UTF-8 (a BOM is
+    /// dropped), comma-separated, LF or CRLF line ends, fields optionally
+    /// quoted with `"`. Blank lines are skipped. See [`Table::read_csv_with`].
     pub fn read_csv(path: &Path) -> StudyResult<Table> {
+        Table::read_csv_with(path, CsvFormat::default())
+    }
+
+    /// Reads the CSV file at `path` written in `format`.
+    ///
+    /// Errors ([`StudyError::Data`], prefixed "cannot read as CSV" for the
+    /// structure) name the line: a row with more or fewer fields than the
+    /// header, a `"` inside an unquoted field, a quoted field never closed,
+    /// a byte that is not UTF-8, a header naming a column twice, an empty
+    /// file, a header without data rows; with decimal commas, a header
+    /// separated by `,` instead of `;`.
+    pub fn read_csv_with(path: &Path, format: CsvFormat) -> StudyResult<Table> {
+        if path.is_dir() {
+            return Err(StudyError::data(path, "is a folder, not a CSV file"));
+        }
         if !path.is_file() {
             return Err(StudyError::io(path, std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")));
         }
+        let structure = |message: String| StudyError::data(path, format!("cannot read as CSV: {message}"));
+        let layout = scan::scan(path, format.separator())
+            .map_err(|e| StudyError::io(path, e))?
+            .map_err(|fault| structure(fault.message))?;
+        if format.decimal_comma && layout.header.len() == 1 && layout.header[0].contains(',') {
+            return Err(structure(
+                "with --decimal-comma the fields must be separated by ';' (as spreadsheets export them with decimal commas), but the header has ',' and no ';'"
+                    .into(),
+            ));
+        }
+        if layout.rows == 0 {
+            return Err(StudyError::data(path, "the file has a header but no data rows"));
+        }
+        let parse = CsvParseOptions::default().with_separator(format.separator());
         let frame = CsvReadOptions::default()
             .with_has_header(true)
             .with_infer_schema_length(Some(0))
+            .with_parse_options(parse)
             .try_into_reader_with_file_path(Some(path.to_path_buf()))
             .and_then(|reader| reader.finish())
-            .map_err(|e| StudyError::data(path, format!("cannot read as CSV: {e}")))?;
-        if frame.height() == 0 {
-            return Err(StudyError::data(path, "the file has a header but no data rows"));
+            .map_err(|e| structure(e.to_string()))?;
+        let frame = drop_blank_rows(frame, &layout).map_err(structure)?;
+        if frame.width() != layout.header.len() {
+            return Err(structure(format!(
+                "the header has {} columns but {} were read",
+                layout.header.len(),
+                frame.width()
+            )));
         }
-        Ok(Table { source: path.to_path_buf(), frame })
+        let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout) };
+        table.strip_bom_from_names();
+        Ok(table)
     }
 
     /// Wraps a frame built in memory; `source` names it in error messages.
     pub fn from_frame(source: impl Into<PathBuf>, frame: DataFrame) -> Table {
-        Table { source: source.into(), frame }
+        Table { source: source.into(), frame, format: CsvFormat::default(), layout: None }
     }
 
     /// Where the table came from (a file path or the name of a simulated table).
@@ -64,17 +132,25 @@ impl Table {
         self.frame.get_column_names().iter().map(|s| s.to_string()).collect()
     }
 
+    /// The 1-based line of the file on which data row `row` (0-based)
+    /// starts; for a frame built in memory, the line it has when written as
+    /// CSV with a header (`row + 2`).
+    pub fn line(&self, row: usize) -> usize {
+        match &self.layout {
+            Some(layout) => layout.line_of(row),
+            None => row + 2,
+        }
+    }
+
     /// The cells of column `name` as text (numbers are formatted); a missing
     /// cell is an error naming its row.
     pub fn text_column(&self, name: &str) -> StudyResult<Vec<String>> {
-        let column = self.column(name)?;
-        let text = column
-            .cast(&DataType::String)
-            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-        let text = text
+        let text = self.string_cells(name)?;
+        let cells = text
             .str()
             .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-        text.iter()
+        cells
+            .iter()
             .enumerate()
             .map(|(i, cell)| match cell.map(str::trim) {
                 Some(t) if !MISSING_MARKERS.contains(&t) => Ok(t.to_string()),
@@ -85,21 +161,52 @@ impl Table {
 
     /// The cells of column `name` as text, with `None` for empty or missing cells.
     pub fn optional_text_column(&self, name: &str) -> StudyResult<Vec<Option<String>>> {
-        let column = self.column(name)?;
-        let text = column
-            .cast(&DataType::String)
-            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-        let text = text
+        let text = self.string_cells(name)?;
+        let cells = text
             .str()
             .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-        Ok(text
+        Ok(cells
             .iter()
             .map(|cell| cell.map(str::trim).filter(|t| !MISSING_MARKERS.contains(t)).map(str::to_string))
             .collect())
     }
 
-    /// The cells of column `name` as numbers. An empty, `NA` or `NaN` cell and a
-    /// cell that is not a number are errors naming the row and the column.
+    /// The distinct cells of text column `name` in order of first appearance
+    /// and, per row, the index of its cell among them: [`Table::text_column`]
+    /// without a string per row. A missing cell is an error naming its row.
+    pub(crate) fn coded_column(&self, name: &str) -> StudyResult<(Vec<String>, Vec<u32>)> {
+        let text = self.string_cells(name)?;
+        let cells = text
+            .str()
+            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        let mut index: HashMap<&str, u32> = HashMap::new();
+        let mut names: Vec<String> = Vec::new();
+        let mut codes = Vec::with_capacity(cells.len());
+        for (i, cell) in cells.iter().enumerate() {
+            let t = match cell.map(str::trim) {
+                Some(t) if !MISSING_MARKERS.contains(&t) => t,
+                _ => return Err(self.cell_error(i, name, "empty value")),
+            };
+            let code = match index.get(t) {
+                Some(&c) => c,
+                None => {
+                    let c = u32::try_from(names.len()).map_err(|_| {
+                        StudyError::data(&self.source, format!("column '{name}' has more than 2³² distinct values"))
+                    })?;
+                    index.insert(t, c);
+                    names.push(t.to_string());
+                    c
+                }
+            };
+            codes.push(code);
+        }
+        Ok((names, codes))
+    }
+
+    /// The cells of column `name` as numbers. An empty or missing cell (`NA`,
+    /// `NaN`, …) and a cell that is not a finite number are errors naming the
+    /// row, the line and the column; a decimal comma gets a hint (or, with
+    /// [`CsvFormat::decimal_comma`], is read).
     pub fn numeric_column(&self, name: &str) -> StudyResult<Vec<f64>> {
         let column = self.column(name)?;
         if column.dtype().is_primitive_numeric() {
@@ -121,6 +228,7 @@ impl Table {
         let text = column
             .str()
             .map_err(|_| StudyError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype())))?;
+        let decimal_comma = self.format.decimal_comma;
         text.iter()
             .enumerate()
             .map(|(i, cell)| {
@@ -133,23 +241,100 @@ impl Table {
                         &format!("{shown}; missing data are not imputed: fill the cell or remove the row"),
                     ));
                 }
-                parse_number(t).ok_or_else(|| self.cell_error(i, name, &not_a_number_message(t)))
+                parse_cell(t, decimal_comma).map_err(|why| self.cell_error(i, name, &why))
             })
             .collect()
     }
 
+    /// Column `name` cast to text.
+    fn string_cells(&self, name: &str) -> StudyResult<Column> {
+        self.column(name)?
+            .cast(&DataType::String)
+            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))
+    }
+
     fn column(&self, name: &str) -> StudyResult<&Column> {
-        self.frame.column(name).map_err(|_| {
-            StudyError::data(
-                &self.source,
-                format!("no column '{name}'; the columns are: {}", self.column_names().join(", ")),
-            )
-        })
+        self.frame.column(name).map_err(|_| StudyError::data(&self.source, self.no_column_message(name)))
+    }
+
+    /// "no column …; the columns are: …" with a hint at the likely cause.
+    fn no_column_message(&self, name: &str) -> String {
+        let names = self.column_names();
+        let listed: Vec<String> = names.iter().map(|n| n.escape_debug().to_string()).collect();
+        let mut message = format!("no column '{name}'; the columns are: {}", listed.join(", "));
+        if let Some(padded) = names.iter().find(|n| n.trim() == name) {
+            message.push_str(&format!(" ('{}' has spaces around its name)", padded.escape_debug()));
+        } else if let Some(close) = crate::config::suggest::closest(name, names.iter().map(String::as_str)) {
+            message.push_str(&format!("; did you mean '{close}'?"));
+        } else if names.len() == 1 && names[0].contains(';') && !self.format.decimal_comma {
+            message.push_str(
+                " (the header is one column containing ';': for a file with ';' between fields and decimal commas, pass --decimal-comma)",
+            );
+        } else if names.len() == 1 && names[0].contains('\t') {
+            message.push_str(" (the header is one column containing tabs: the file is tab-separated; save it as CSV)");
+        }
+        message
     }
 
     fn cell_error(&self, row: usize, column: &str, what: &str) -> StudyError {
-        StudyError::data(&self.source, format!("row {} (line {}), column '{column}': {what}", row + 1, row + 2))
+        StudyError::data(&self.source, format!("row {} (line {}), column '{column}': {what}", row + 1, self.line(row)))
     }
+
+    /// Drops a byte-order mark polars left at the start of the first name.
+    fn strip_bom_from_names(&mut self) {
+        let first = self.frame.get_column_names().first().map(|s| s.to_string());
+        if let Some(first) = first {
+            if let Some(clean) = first.strip_prefix('\u{feff}') {
+                let clean = PlSmallStr::from(clean);
+                // Renaming to a name already present fails; keep the frame then
+                // (the duplicate check of the scan makes this unreachable).
+                let _ = self.frame.rename(&first, clean);
+            }
+        }
+    }
+}
+
+/// Removes the rows polars made of blank lines, so that the frame holds
+/// exactly the data records of `layout`. Polars keeps blank lines between
+/// data rows as rows of nulls and may keep some trailing ones.
+fn drop_blank_rows(frame: DataFrame, layout: &Layout) -> Result<DataFrame, String> {
+    let height = frame.height();
+    let inner = layout.inner_blanks();
+    if height == layout.rows {
+        return Ok(frame);
+    }
+    let kept_trailing = height.checked_sub(layout.rows + inner).filter(|&t| t <= layout.trailing_blanks);
+    let Some(kept_trailing) = kept_trailing else {
+        return Err(format!("{height} rows were parsed but the file has {} data rows", layout.rows));
+    };
+    let frame = frame.slice(0, height - kept_trailing);
+    if inner == 0 {
+        return Ok(frame);
+    }
+    let mut mask = vec![false; frame.height()];
+    for row in 0..layout.rows {
+        let at = row + layout.blanks_before_row(row);
+        match mask.get_mut(at) {
+            Some(m) => *m = true,
+            None => return Err("blank lines could not be aligned with the parsed rows".into()),
+        }
+    }
+    let mask = BooleanChunked::from_slice(PlSmallStr::from_static("keep"), &mask);
+    frame.filter(&mask).map_err(|e| e.to_string())
+}
+
+/// Parses a trimmed, non-missing cell; the error says why it is not a number.
+fn parse_cell(text: &str, decimal_comma: bool) -> Result<f64, String> {
+    if decimal_comma {
+        if text.contains('.') {
+            return Err(format!(
+                "'{text}' contains '.', which --decimal-comma does not read (a thousands separator? write the number without it)"
+            ));
+        }
+        let point = text.replacen(',', ".", 1);
+        return parse_number(&point).ok_or_else(|| not_a_number_message(text, &point));
+    }
+    parse_number(text).ok_or_else(|| not_a_number_message(text, text))
 }
 
 /// Parses a decimal number; infinities and NaN are not numbers here.
@@ -157,15 +342,22 @@ fn parse_number(text: &str) -> Option<f64> {
     text.parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
-/// The message for a cell that is not a number, with a hint for decimal commas.
-fn not_a_number_message(text: &str) -> String {
+/// The message for a cell that is not a number (`parsed` is the text that
+/// was parsed), with a hint for decimal commas.
+fn not_a_number_message(text: &str, parsed: &str) -> String {
+    if parsed.parse::<f64>().is_ok_and(|x| x.is_infinite()) {
+        return format!("'{text}' is not a finite number");
+    }
     let mut parts = text.splitn(2, ',');
     let decimal_comma = matches!((parts.next(), parts.next()), (Some(a), Some(b))
         if !a.trim_start_matches('-').is_empty()
         && a.trim_start_matches('-').chars().all(|c| c.is_ascii_digit())
         && !b.is_empty() && b.chars().all(|c| c.is_ascii_digit()));
-    if decimal_comma {
-        format!("'{text}' is not a number (decimal commas are not read: write {})", text.replacen(',', ".", 1))
+    if decimal_comma && parsed == text {
+        format!(
+            "'{text}' is not a number (decimal commas are not read: write {}, or pass --decimal-comma for a file with ';' between fields)",
+            text.replacen(',', ".", 1)
+        )
     } else {
         format!("'{text}' is not a number")
     }
@@ -185,7 +377,18 @@ mod tests {
 
     #[test]
     fn decimal_comma_gets_a_hint() {
-        assert!(not_a_number_message("3,5").contains("write 3.5"));
-        assert!(!not_a_number_message("a,b").contains("write"));
+        assert!(not_a_number_message("3,5", "3,5").contains("write 3.5"));
+        assert!(!not_a_number_message("a,b", "a,b").contains("write"));
+        assert!(not_a_number_message("1e999", "1e999").contains("not a finite number"));
+    }
+
+    #[test]
+    fn decimal_comma_cells() {
+        assert_eq!(parse_cell("3,5", true), Ok(3.5));
+        assert_eq!(parse_cell("-0,25", true), Ok(-0.25));
+        assert_eq!(parse_cell("7", true), Ok(7.0));
+        assert!(parse_cell("1.234,5", true).is_err_and(|e| e.contains("thousands")));
+        assert!(parse_cell("1,2,3", true).is_err());
+        assert!(parse_cell("3,5", false).is_err());
     }
 }

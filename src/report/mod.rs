@@ -5,6 +5,7 @@ pub mod frame;
 pub mod json;
 pub mod output_dir;
 pub mod plots;
+pub mod render;
 pub mod rows;
 pub mod summary;
 pub mod tables;

@@ -33,6 +33,7 @@ mod font;
 pub mod heatmap;
 pub mod patterns;
 pub mod personality;
+pub mod power_curve;
 pub mod scatter;
 pub mod style;
 
@@ -43,6 +44,7 @@ pub use error::PlotError;
 pub use heatmap::{correlation_heatmap, CorrelationHeatmap};
 pub use patterns::{pattern_counts, PatternCounts};
 pub use personality::{personality_plot, PersonalityPlot, PersonalityPoint};
+pub use power_curve::{power_curve, PowerCurve, PowerPoint, PowerSeries};
 pub use scatter::{scatter_plot, BandSample, ScatterPlot, ScatterPoint};
 pub use style::{ConditionPalette, FigureStyle};
 

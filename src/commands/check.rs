@@ -1,0 +1,343 @@
+//! `study check`: regression-test a study's statistical results against a
+//! committed baseline, or measure how they vary over seeds.
+//!
+//! [`check`] runs the study (into a temporary folder, through
+//! [`crate::commands::run`]) or reads an existing run, and compares its
+//! `results.json` with the baseline under the study's tolerance policy
+//! ([`crate::check::Tolerance`]). The baseline is `--baseline FILE`, else the
+//! study file's `[study] baseline` (relative to the study file's folder),
+//! else `tests/baselines/NAME.json` with NAME the study's name.
+//!
+//! [`check_seeds`] simulates and analyses the study at many seeds (no report
+//! per seed) and summarises every result with a p-value.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde_json::Value;
+
+use crate::analysis::run_plan;
+use crate::check::render::{differences_table, seeds_table};
+use crate::check::seeds::{seeds_csv, summarise, SeedRow};
+use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
+use crate::commands::run::{run, simulate_tables, RunOptions};
+use crate::config::{load_study, StudyFile};
+use crate::error::{StudyError, StudyResult};
+
+/// What `study check` is asked to do.
+#[derive(Debug, Clone, Default)]
+pub struct CheckOptions {
+    /// The study file.
+    pub study: PathBuf,
+    /// The baseline file (default: see the module documentation).
+    pub baseline: Option<PathBuf>,
+    /// Write the new results as the baseline (after showing the differences).
+    pub update: bool,
+    /// Check this report folder's `results.json` instead of running the study.
+    pub run: Option<PathBuf>,
+    /// Worker threads of the run (default: all cores).
+    pub threads: Option<usize>,
+}
+
+/// How a check ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckOutcome {
+    /// Every value is within tolerance of the baseline.
+    Passed,
+    /// Some value moved beyond tolerance, or results were added or lost.
+    Differences,
+    /// The baseline was written (`--update`).
+    Updated,
+}
+
+impl CheckOutcome {
+    /// The process exit code: 1 for [`CheckOutcome::Differences`], else 0.
+    pub fn exit_code(self) -> i32 {
+        match self {
+            CheckOutcome::Differences => 1,
+            CheckOutcome::Passed | CheckOutcome::Updated => 0,
+        }
+    }
+}
+
+/// What `study check` found.
+#[derive(Debug, Clone)]
+pub struct CheckReport {
+    /// How it ended.
+    pub outcome: CheckOutcome,
+    /// The baseline file compared with (or written).
+    pub baseline: PathBuf,
+    /// The comparison (`None` when `--update` found no readable baseline).
+    pub comparison: Option<Comparison>,
+    /// What to print.
+    pub text: String,
+}
+
+/// The baseline file of `file`: `explicit`, else `[study] baseline`
+/// resolved against the study file's folder, else
+/// `tests/baselines/NAME.json`.
+pub fn baseline_path(file: &StudyFile, explicit: Option<&Path>) -> PathBuf {
+    if let Some(p) = explicit {
+        return p.to_path_buf();
+    }
+    if let Some(p) = &file.study.baseline {
+        if p.is_absolute() {
+            return p.clone();
+        }
+        let dir = file.source_path().parent().unwrap_or_else(|| Path::new(""));
+        return dir.join(p);
+    }
+    Path::new("tests").join("baselines").join(format!("{}.json", file.study.name))
+}
+
+/// A folder under the system's temporary folder, removed when dropped.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new() -> StudyResult<TempDir> {
+        let base = std::env::temp_dir();
+        let stamp =
+            std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_nanos()).unwrap_or(0);
+        let mut last = None;
+        for attempt in 0..100u32 {
+            let path = base.join(format!("study-check-{}-{stamp}-{attempt}", std::process::id()));
+            match std::fs::create_dir(&path) {
+                Ok(()) => return Ok(TempDir(path)),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => last = Some(e),
+                Err(e) => return Err(StudyError::io(&path, e)),
+            }
+        }
+        Err(StudyError::io(&base, last.unwrap_or_else(|| std::io::Error::other("no free temporary folder name"))))
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn read_json(path: &Path, what: &str) -> StudyResult<Value> {
+    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
+    serde_json::from_str::<Value>(&text).map_err(|e| StudyError::data(path, format!("{what} is not valid JSON: {e}")))
+}
+
+/// The `results.json` of the run to check: `options.run`'s, or a fresh run's.
+fn results(options: &CheckOptions) -> StudyResult<Value> {
+    if let Some(dir) = &options.run {
+        let path = dir.join("results.json");
+        if !path.is_file() {
+            return Err(StudyError::Usage(format!(
+                "{} has no results.json; --run takes a report folder written by `study run`",
+                dir.display()
+            )));
+        }
+        return read_json(&path, "results.json");
+    }
+    let tmp = TempDir::new()?;
+    let report = run(&RunOptions {
+        study: options.study.clone(),
+        out: Some(tmp.0.join("report")),
+        seed: None,
+        n: None,
+        threads: options.threads,
+        force: true,
+    })?;
+    read_json(&report.out.join("results.json"), "results.json")
+}
+
+/// Runs (or reads) the study's results and compares them with the baseline;
+/// with `update`, writes them as the new baseline afterwards.
+///
+/// Errors (exit code 2): the study file is invalid, the run fails, the
+/// baseline is missing (without `update`) or is not a baseline.
+pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
+    let file = load_study(&options.study)?;
+    let tolerance = file.check.clone().unwrap_or_default();
+    let baseline_file = baseline_path(&file, options.baseline.as_deref());
+    // The baseline is read first, so a missing one is reported before the run.
+    let mut text = String::new();
+    let previous = if baseline_file.is_file() {
+        match read_json(&baseline_file, "the baseline").and_then(|doc| {
+            validate_baseline(&doc)
+                .map(|()| doc)
+                .map_err(|e| StudyError::data(&baseline_file, format!("not a baseline: {e}")))
+        }) {
+            Ok(doc) => Some(doc),
+            Err(e) if options.update => {
+                text.push_str(&format!("note: the previous baseline could not be read ({e}); replacing it\n"));
+                None
+            }
+            Err(e) => return Err(e),
+        }
+    } else if baseline_file.exists() {
+        return Err(StudyError::data(&baseline_file, "is not a file; --baseline takes a baseline file"));
+    } else if options.update {
+        None
+    } else {
+        let flag = options.baseline.as_ref().map(|b| format!(" --baseline {}", b.display())).unwrap_or_default();
+        return Err(StudyError::data(
+            &baseline_file,
+            format!("no baseline here; write one with `study check {}{flag} --update`", options.study.display()),
+        ));
+    };
+
+    let results = results(options)?;
+    let now = baseline_document(&file.study.name, &results)
+        .map_err(|e| StudyError::data(options.run.clone().unwrap_or_default().join("results.json"), e))?;
+
+    let comparison = match &previous {
+        Some(doc) => Some(compare(doc, &now, &tolerance).map_err(|e| StudyError::data(&baseline_file, e))?),
+        None => None,
+    };
+    let name = &file.study.name;
+    if let Some(c) = &comparison {
+        for note in &c.notes {
+            text.push_str(&format!("note: {note}\n"));
+        }
+        if c.passed() {
+            text.push_str(&format!(
+                "{name}: {} analyses, {} values within tolerance of {}\n",
+                c.analyses,
+                c.values,
+                baseline_file.display()
+            ));
+        } else {
+            let moved: std::collections::BTreeSet<&str> = c.differences.iter().map(|d| d.analysis.as_str()).collect();
+            text.push_str(&format!(
+                "{name}: {} difference(s) in {} analyses from {} ({} analyses, {} values compared):\n\n",
+                c.differences.len(),
+                moved.len(),
+                baseline_file.display(),
+                c.analyses,
+                c.values
+            ));
+            text.push_str(&differences_table(&c.differences));
+        }
+    }
+
+    let outcome = if options.update {
+        write_baseline(&baseline_file, &now)?;
+        let count = now.get("analyses").and_then(Value::as_array).map_or(0, Vec::len);
+        text.push_str(&format!("{name}: baseline written to {} ({count} analyses)\n", baseline_file.display()));
+        CheckOutcome::Updated
+    } else if comparison.as_ref().is_some_and(Comparison::passed) {
+        CheckOutcome::Passed
+    } else {
+        CheckOutcome::Differences
+    };
+    Ok(CheckReport { outcome, baseline: baseline_file, comparison, text })
+}
+
+/// Writes `doc` to `path` through a temporary file in the same folder, so a
+/// failed write never leaves half a baseline.
+fn write_baseline(path: &Path, doc: &Value) -> StudyResult<()> {
+    let text = baseline_text(doc).map_err(StudyError::Output)?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+    }
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "baseline".into());
+    let staging = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    std::fs::write(&staging, text).map_err(|e| StudyError::io(&staging, e))?;
+    std::fs::rename(&staging, path).map_err(|e| {
+        let _ = std::fs::remove_file(&staging);
+        StudyError::io(path, e)
+    })
+}
+
+/// What `study check --seeds` is asked to do.
+#[derive(Debug, Clone, Default)]
+pub struct SeedsOptions {
+    /// The study file.
+    pub study: PathBuf,
+    /// The seeds, in order.
+    pub seeds: Vec<u64>,
+    /// Worker threads (default: all cores). The output does not depend on it.
+    pub threads: Option<usize>,
+    /// Folder for `seeds.csv`.
+    pub out: Option<PathBuf>,
+}
+
+/// What `study check --seeds` found.
+#[derive(Debug, Clone)]
+pub struct SeedsReport {
+    /// One row per result with a p-value.
+    pub rows: Vec<SeedRow>,
+    /// Seeds whose simulation or analysis failed, with the error.
+    pub failures: Vec<(u64, String)>,
+    /// Where `seeds.csv` was written.
+    pub csv: Option<PathBuf>,
+    /// What to print.
+    pub text: String,
+}
+
+/// The analyses of the study at one seed, as `{"analyses": [ … ]}`.
+fn analyse_seed(file: &StudyFile, seed: u64) -> StudyResult<Value> {
+    let simulated = simulate_tables(file, seed, file.study.n, None)?;
+    let table = simulated.table(simulated.analysis_table).ok_or_else(|| {
+        StudyError::Output(format!("the simulation produced no '{}' table", simulated.analysis_table))
+    })?;
+    let output = run_plan(&table, &file.analysis)?;
+    let analyses =
+        serde_json::to_value(&output.analyses).map_err(|e| StudyError::Output(format!("serialising results: {e}")))?;
+    Ok(serde_json::json!({ "analyses": analyses }))
+}
+
+/// Simulates and analyses the study at every seed and summarises each
+/// result with a p-value over the seeds. Seeds run in parallel; the result
+/// does not depend on the number of threads. A seed whose analysis fails
+/// (say a metric without variance) is reported and left out; if every seed
+/// fails the first error is returned.
+pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
+    let file = load_study(&options.study)?;
+    if options.seeds.is_empty() {
+        return Err(StudyError::Usage("--seeds names no seed".into()));
+    }
+    let work = || options.seeds.par_iter().map(|&seed| (seed, analyse_seed(&file, seed))).collect::<Vec<_>>();
+    let outcomes = match options.threads {
+        None => work(),
+        Some(0) => return Err(StudyError::Usage("--threads must be at least 1".into())),
+        Some(k) => rayon::ThreadPoolBuilder::new()
+            .num_threads(k)
+            .build()
+            .map_err(|e| StudyError::Output(format!("cannot start {k} threads: {e}")))?
+            .install(work),
+    };
+    let mut docs = Vec::with_capacity(outcomes.len());
+    let mut failures = Vec::new();
+    let mut first_error = None;
+    for (seed, outcome) in outcomes {
+        match outcome {
+            Ok(doc) => docs.push(doc),
+            Err(e) => {
+                failures.push((seed, e.to_string()));
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    if docs.is_empty() {
+        if let Some(e) = first_error {
+            return Err(e);
+        }
+    }
+    let rows = summarise(&docs);
+    let mut text = format!("{}: n = {} per seed\n", file.study.name, file.study.n);
+    text.push_str(&seeds_table(&rows, docs.len()));
+    if !failures.is_empty() {
+        text.push_str(&format!("\n{} seed(s) failed and are left out:\n", failures.len()));
+        for (seed, e) in &failures {
+            text.push_str(&format!("  seed {seed}: {e}\n"));
+        }
+    }
+    let csv = match &options.out {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+            let path = dir.join("seeds.csv");
+            std::fs::write(&path, seeds_csv(&rows)).map_err(|e| StudyError::io(&path, e))?;
+            text.push_str(&format!("\nWritten to {}\n", path.display()));
+            Some(path)
+        }
+        None => None,
+    };
+    Ok(SeedsReport { rows, failures, csv, text })
+}

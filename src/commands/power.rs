@@ -1,0 +1,392 @@
+//! `study power`: the power of every test of a study's analysis plan at
+//! several cohort sizes, by simulation; with `--shard` one slice of the
+//! replications for a cluster job array, with `--merge` the slices added up.
+//!
+//! A report folder holds `power.csv` (see [`crate::power::summary`]),
+//! `power.json` (the sweep: study file hash, seed, sizes, replications, α,
+//! and every row with its count of failed tests) and `power_curve.png`
+//! (power against n of every omnibus test and correlation, with the 80 %
+//! line). A shard's folder holds its partial file only
+//! ([`crate::power::partial`]).
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::config::load_study;
+use crate::error::{StudyError, StudyResult};
+use crate::power::fast::TestKind;
+use crate::power::partial::{self, SweepMeta};
+use crate::power::summary::{power_csv, summarise, PowerRow};
+use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
+use crate::power::CohortModel;
+use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
+use crate::report::StagedDir;
+
+use super::run::sha256_hex;
+
+/// The cohort sizes swept when none are given.
+pub const DEFAULT_NS: [usize; 6] = [10, 15, 20, 30, 45, 60];
+/// The replications per size when none are given.
+pub const DEFAULT_REPS: usize = 1000;
+/// The power the figure marks.
+pub const TARGET_POWER: f64 = 0.8;
+
+/// What `study power` is asked to do.
+#[derive(Debug, Clone)]
+pub struct PowerOptions {
+    /// The study file (a sweep); `None` with `merge`.
+    pub study: Option<PathBuf>,
+    /// Cohort sizes.
+    pub ns: Vec<usize>,
+    /// Replications per size.
+    pub reps: usize,
+    /// Significance level.
+    pub alpha: f64,
+    /// Overrides the study file's seed.
+    pub seed: Option<u64>,
+    /// Worker threads (default: all cores); the output does not depend on it.
+    pub threads: Option<usize>,
+    /// The report folder (default `reports/<study>-power`, for a shard
+    /// `reports/<study>-power-shard-I-of-N`).
+    pub out: Option<PathBuf>,
+    /// Run only this shard and write its partial results.
+    pub shard: Option<Shard>,
+    /// Merge the partial results in these folders (or files) instead of
+    /// simulating.
+    pub merge: Vec<PathBuf>,
+    /// Replace `out` even if it is not a previous report.
+    pub force: bool,
+}
+
+impl Default for PowerOptions {
+    fn default() -> Self {
+        PowerOptions {
+            study: None,
+            ns: DEFAULT_NS.to_vec(),
+            reps: DEFAULT_REPS,
+            alpha: 0.05,
+            seed: None,
+            threads: None,
+            out: None,
+            shard: None,
+            merge: Vec::new(),
+            force: false,
+        }
+    }
+}
+
+/// What `study power` produced.
+#[derive(Debug, Clone)]
+pub struct PowerReport {
+    /// Where the folder was written.
+    pub out: PathBuf,
+    /// The power rows (empty for a shard, whose counts are partial).
+    pub rows: Vec<PowerRow>,
+    /// The text to print.
+    pub summary: String,
+}
+
+/// Progress of a sweep, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PowerProgress {
+    /// The sweep starts `total` replications (over all sizes).
+    Start {
+        /// Replications to run.
+        total: u64,
+    },
+    /// One replication finished (reported from worker threads).
+    Step,
+}
+
+/// Runs `study power` as `options` say; see the module docs.
+pub fn power(options: &PowerOptions) -> StudyResult<PowerReport> {
+    power_with_progress(options, &|_| {})
+}
+
+/// [`power`], reporting its progress to `progress`.
+pub fn power_with_progress(
+    options: &PowerOptions,
+    progress: &(dyn Fn(PowerProgress) + Sync),
+) -> StudyResult<PowerReport> {
+    if !options.merge.is_empty() {
+        if options.study.is_some() || options.shard.is_some() {
+            return Err(StudyError::Usage(
+                "--merge adds up finished shards: give it no study file and no --shard".into(),
+            ));
+        }
+        return merge(options);
+    }
+    let study = options.study.as_ref().ok_or_else(|| {
+        StudyError::Usage("study power needs a study file (or --merge with the folders of finished shards)".into())
+    })?;
+    let shard = options.shard.unwrap_or(Shard::WHOLE);
+    let file = load_study(study)?;
+    let config = SweepConfig {
+        ns: options.ns.clone(),
+        reps: options.reps,
+        alpha: options.alpha,
+        seed: options.seed.unwrap_or(file.study.seed),
+        shard,
+        threads: options.threads,
+    };
+    config.check()?;
+    let plan = &file.analysis;
+    let levels = plan.levels.clone().unwrap_or_else(|| file.study.conditions.levels.clone());
+    let model = CohortModel::from_file(&file)?;
+    let meta = SweepMeta {
+        study: file.study.name.clone(),
+        model: file.study.model.clone(),
+        study_sha256: sha256_hex(file.source_text().as_bytes()),
+        design: plan.design,
+        levels: levels.clone(),
+        seed: config.seed,
+        ns: config.ns.clone(),
+        reps: config.reps,
+        alpha: config.alpha,
+    };
+    let out_dir = options.out.clone().unwrap_or_else(|| match options.shard {
+        Some(s) => PathBuf::from("reports").join(format!("{}-power-shard-{}-of-{}", meta.study, s.index, s.count)),
+        None => default_out(&meta.study),
+    });
+    let staged = StagedDir::new(&out_dir, options.force)?;
+
+    progress(PowerProgress::Start { total: (shard.len(config.reps) * config.ns.len()) as u64 });
+    let sweep = run_sweep(&model, plan, &levels, &config, &|| progress(PowerProgress::Step))?;
+
+    if let Some(shard) = options.shard {
+        let name = partial::file_name(shard);
+        let path = staged.path().join(&name);
+        let bytes = partial::encode(&meta, shard, &sweep)?;
+        std::fs::write(&path, bytes).map_err(|e| StudyError::io(&path, e))?;
+        let out = staged.commit()?;
+        let summary = format!(
+            "Shard {}/{} of the power sweep of {}: {} of {} replications per n (n = {}).\n\
+             Partial results written to {}; add the shards up with: study power --merge DIR…\n",
+            shard.index,
+            shard.count,
+            meta.study,
+            shard.len(meta.reps),
+            meta.reps,
+            join(&meta.ns),
+            out.join(name).display()
+        );
+        return Ok(PowerReport { out, rows: Vec::new(), summary });
+    }
+    let rows = write_report(staged.path(), &meta, &sweep)?;
+    let out = staged.commit()?;
+    let summary = summary_text(&meta, &rows, &out);
+    Ok(PowerReport { out, rows, summary })
+}
+
+/// The default folder of a study's power report: `reports/<study>-power`.
+pub fn default_out(study: &str) -> PathBuf {
+    Path::new("reports").join(format!("{study}-power"))
+}
+
+fn merge(options: &PowerOptions) -> StudyResult<PowerReport> {
+    let files = partial::find_partials(&options.merge)?;
+    let (meta, sweep) = partial::merge(&files)?;
+    let out_dir = options.out.clone().unwrap_or_else(|| default_out(&meta.study));
+    let staged = StagedDir::new(&out_dir, options.force)?;
+    let rows = write_report(staged.path(), &meta, &sweep)?;
+    let out = staged.commit()?;
+    let summary = summary_text(&meta, &rows, &out);
+    Ok(PowerReport { out, rows, summary })
+}
+
+/// `power.json`.
+#[derive(Serialize)]
+struct PowerJson<'a> {
+    command: &'static str,
+    version: &'static str,
+    sweep: &'a SweepMeta,
+    /// How replication r of size n is seeded.
+    seeding: &'static str,
+    rows: &'a [PowerRow],
+}
+
+/// Writes power.csv, power.json and power_curve.png into `dir`.
+fn write_report(dir: &Path, meta: &SweepMeta, sweep: &Sweep) -> StudyResult<Vec<PowerRow>> {
+    let rows = summarise(sweep)?;
+    let csv = dir.join("power.csv");
+    std::fs::write(&csv, power_csv(&rows)).map_err(|e| StudyError::io(&csv, e))?;
+    let json = PowerJson {
+        command: "power",
+        version: env!("CARGO_PKG_VERSION"),
+        sweep: meta,
+        seeding: "replication r of size n: seed splitmix64(splitmix64(splitmix64(seed) xor n) xor r)",
+        rows: &rows,
+    };
+    let text = serde_json::to_string_pretty(&json).map_err(|e| StudyError::Output(format!("power.json: {e}")))?;
+    let path = dir.join("power.json");
+    std::fs::write(&path, text + "\n").map_err(|e| StudyError::io(&path, e))?;
+    figure(&dir.join("power_curve.png"), meta, &rows)?;
+    Ok(rows)
+}
+
+/// The label of a plotted row (omnibus tests and correlations), else `None`.
+fn curve_label(row: &PowerRow) -> Option<String> {
+    match row.analysis.as_str() {
+        "rm_anova" | "welch_t" | "anova" => Some(row.metric.clone()),
+        "pearson" => Some(format!("{} (Pearson)", row.metric)),
+        "spearman" => Some(format!("{} (Spearman)", row.metric)),
+        _ => None,
+    }
+}
+
+fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<()> {
+    let mut series: Vec<PowerSeries> = Vec::new();
+    for row in rows {
+        let Some(label) = curve_label(row) else { continue };
+        if !row.power.is_finite() {
+            continue;
+        }
+        let point = PowerPoint { n: row.n as f64, power: row.power, ci_low: row.ci_low, ci_high: row.ci_high };
+        match series.iter_mut().find(|s| s.label == label) {
+            Some(s) => s.points.push(point),
+            None => series.push(PowerSeries { label, points: vec![point] }),
+        }
+    }
+    if series.is_empty() {
+        return Ok(());
+    }
+    let labels: Vec<&str> = series.iter().map(|s| s.label.as_str()).collect();
+    let style = FigureStyle::new(&labels)?;
+    let omnibus = match rows.first().map(|r| r.analysis.as_str()) {
+        Some("rm_anova") => "repeated-measures ANOVA (GG-corrected p)",
+        Some("welch_t") => "Welch t-test",
+        Some("anova") => "one-way ANOVA",
+        _ => "omnibus test",
+    };
+    let correlations = if rows.iter().any(|r| r.analysis == "pearson") { " and the correlations" } else { "" };
+    let fig = PowerCurve {
+        labels: Labels::new(
+            format!(
+                "Power by simulation, {}: {omnibus} per metric{correlations} (α = {}, {} cohorts per n)",
+                meta.study, meta.alpha, meta.reps
+            ),
+            "Participants (n)",
+            "Power (share of cohorts with p < α)",
+        ),
+        series,
+        target: Some(TARGET_POWER),
+        target_label: "80 % power".into(),
+    };
+    power_curve(path, &style, &fig)?;
+    Ok(())
+}
+
+fn join(ns: &[usize]) -> String {
+    ns.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")
+}
+
+/// The printed summary: power of every omnibus test and correlation per n;
+/// pairs are counted, not listed; tests that failed on some cohorts noted.
+fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Power by simulation, {} ({} design, levels: {}): {} cohorts per n, α = {}, seed {}",
+        meta.study,
+        match meta.design {
+            crate::data::Design::Within => "within",
+            crate::data::Design::Between => "between",
+        },
+        meta.levels.join(", "),
+        meta.reps,
+        meta.alpha,
+        meta.seed
+    );
+    let shown: Vec<&PowerRow> = rows.iter().filter(|r| curve_label(r).is_some()).collect();
+    let mut labels: Vec<String> = Vec::new();
+    for r in &shown {
+        let label = format!("{} {} ({})", r.analysis, r.metric, r.field);
+        if !labels.contains(&label) {
+            labels.push(label);
+        }
+    }
+    let width = labels.iter().map(|l| l.chars().count()).max().unwrap_or(4).max(4);
+    let _ = write!(s, "\n{:<width$}", "test");
+    for n in &meta.ns {
+        let _ = write!(s, "  {:>6}", format!("n={n}"));
+    }
+    s.push('\n');
+    for label in &labels {
+        let _ = write!(s, "{label:<width$}");
+        for n in &meta.ns {
+            let power = shown
+                .iter()
+                .find(|r| r.n == *n && format!("{} {} ({})", r.analysis, r.metric, r.field) == *label)
+                .map(|r| format!("{:.3}", r.power))
+                .unwrap_or_default();
+            let _ = write!(s, "  {power:>6}");
+        }
+        s.push('\n');
+    }
+    let pairs = rows.iter().filter(|r| r.analysis == TestKind::Tukey.name() && Some(&r.n) == meta.ns.first()).count();
+    if pairs > 0 {
+        let _ = writeln!(s, "\nplus {pairs} Tukey-adjusted pairwise comparisons per n: see power.csv");
+    }
+    let mut failed: Vec<String> = Vec::new();
+    for r in rows.iter().filter(|r| r.failed > 0) {
+        let what = if r.a.is_empty() { r.metric.clone() } else { format!("{} {} − {}", r.metric, r.a, r.b) };
+        failed.push(format!("{} {what} at n = {}: {} of {}", r.analysis, r.n, r.failed, r.reps));
+    }
+    if !failed.is_empty() {
+        let _ = writeln!(
+            s,
+            "\nTests that could not be computed on some cohorts (e.g. a metric without variance), counted as not significant:"
+        );
+        for f in failed.iter().take(12) {
+            let _ = writeln!(s, "  {f}");
+        }
+        if failed.len() > 12 {
+            let _ = writeln!(s, "  … and {} more (power.json lists every row's count)", failed.len() - 12);
+        }
+    }
+    let _ = writeln!(s, "\nReport written to {}", out.display());
+    s
+}
+
+/// A progress bar on stderr for [`power_with_progress`]: replications done
+/// of all, elapsed and remaining time. Draws only when stderr is a terminal
+/// and `wanted`.
+pub struct TerminalProgress {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl TerminalProgress {
+    /// A bar if `wanted` and stderr is a terminal, else a no-op.
+    pub fn new(wanted: bool) -> TerminalProgress {
+        use std::io::IsTerminal;
+        if !wanted || !std::io::stderr().is_terminal() {
+            return TerminalProgress { bar: None };
+        }
+        let bar = indicatif::ProgressBar::with_draw_target(Some(0), indicatif::ProgressDrawTarget::stderr());
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cohorts  {elapsed_precise} (~{eta} left)")
+        {
+            bar.set_style(style);
+        }
+        TerminalProgress { bar: Some(bar) }
+    }
+
+    /// Feeds one progress event to the bar.
+    pub fn update(&self, event: PowerProgress) {
+        if let Some(bar) = &self.bar {
+            match event {
+                PowerProgress::Start { total } => bar.set_length(total),
+                PowerProgress::Step => bar.inc(1),
+            }
+        }
+    }
+
+    /// Removes the bar.
+    pub fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}

@@ -1,0 +1,38 @@
+//! `study validate`: parse and check a study file without running it.
+//!
+//! Every check `study run` makes on the file happens here too (TOML syntax,
+//! unknown keys with a did-you-mean suggestion, types, ranges, the Latin
+//! square, the analysis plan against the model's metrics), so a file that
+//! validates is one `study run` accepts.
+
+use std::path::Path;
+
+use crate::config::{load_study, StudyFile};
+use crate::data::Design;
+use crate::error::StudyResult;
+
+/// What `study validate` found.
+#[derive(Debug, Clone)]
+pub struct ValidateReport {
+    /// The parsed and validated study file.
+    pub file: StudyFile,
+    /// The line to print: `ok: NAME (model, design, n = N)`.
+    pub summary: String,
+}
+
+/// Reads, parses and checks the study file at `path`. The error names the
+/// file, the field and its line ([`crate::config::ConfigError`]).
+pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
+    let file = load_study(path)?;
+    let summary = summary_line(&file);
+    Ok(ValidateReport { file, summary })
+}
+
+/// `ok: NAME (model, design, n = N)`.
+pub fn summary_line(file: &StudyFile) -> String {
+    let design = match file.study.design {
+        Design::Within => "within",
+        Design::Between => "between",
+    };
+    format!("ok: {} ({}, {design}, n = {})", file.study.name, file.study.model, file.study.n)
+}

@@ -1,0 +1,31 @@
+//! Statistical power by simulation: how often would the study's analysis
+//! plan find each effect with n participants?
+//!
+//! For every cohort size n the sweep simulates `reps` independent cohorts
+//! and runs the plan's significance tests on each; the share of cohorts
+//! with p < α estimates the power of each test at that n.
+//!
+//! - [`rows`]: long-format data straight from a simulator's row structs;
+//! - [`cohort`]: one cohort of a study model, with only the analysed table;
+//! - [`fast`]: the plan's tests computed from long-format data with the
+//!   statistics kernels, keeping p, effect size and statistic;
+//! - [`sweep`]: the replications (seeding, threads, shards) and their tallies;
+//! - [`summary`]: power, Wilson interval and medians; `power.csv`;
+//! - [`partial`]: a shard's raw results as a file, and merging shards.
+//!
+//! The fast path does per replication what [`crate::analysis::run_plan`]
+//! does over a polars table, with no frame and no file: the kernels and
+//! their inputs are the same, so are the p-values (`tests/power.rs` checks
+//! this on simulated cohorts of both shipped studies).
+
+pub mod cohort;
+pub mod fast;
+pub mod partial;
+pub mod rows;
+pub mod summary;
+pub mod sweep;
+
+pub use cohort::CohortModel;
+pub use fast::{evaluate, tests, Outcome, PowerTest, TestKind};
+pub use summary::{power_csv, summarise, PowerRow};
+pub use sweep::{replication_seed, run_sweep, Shard, Sweep, SweepConfig, Tally};

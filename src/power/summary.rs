@@ -1,0 +1,220 @@
+//! Power per test and cohort size from a sweep's tallies: the share of
+//! significant replications with its Wilson interval, and the medians of the
+//! effect size and statistic; written as `power.csv`.
+
+use serde::Serialize;
+
+use super::sweep::Sweep;
+use crate::error::{StudyError, StudyResult};
+use crate::stats::distributions::normal_quantile;
+
+/// The header of `power.csv`.
+pub const CSV_HEADER: &str =
+    "n,analysis,metric,a,b,field,reps,significant,power,ci_low,ci_high,median_effect,median_statistic";
+
+/// One line of `power.csv`: one test at one cohort size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PowerRow {
+    /// Cohort size.
+    pub n: usize,
+    /// The test (`rm_anova`, `tukey`, `welch_t`, `anova`, `pearson`, `spearman`).
+    pub analysis: String,
+    /// The metric (`"X vs Y"` for a correlation).
+    pub metric: String,
+    /// First level of a pair (first variable of a correlation), else empty.
+    pub a: String,
+    /// Second level of a pair (second variable), else empty.
+    pub b: String,
+    /// The p-value field tracked (`p_gg`, `p_adj`, `p`).
+    pub field: String,
+    /// Replications.
+    pub reps: usize,
+    /// Replications with p < α.
+    pub significant: u64,
+    /// significant / reps.
+    pub power: f64,
+    /// Lower limit of the Wilson 95 % interval of the power.
+    pub ci_low: f64,
+    /// Upper limit of the Wilson 95 % interval.
+    pub ci_high: f64,
+    /// Median effect size over the replications where the test could be
+    /// computed (`None` if it never could).
+    pub median_effect: Option<f64>,
+    /// Median statistic over the same replications.
+    pub median_statistic: Option<f64>,
+    /// Replications where the test could not be computed (counted as not
+    /// significant; not a column of `power.csv`).
+    pub failed: u64,
+}
+
+/// The Wilson score interval of a binomial proportion with `successes` of
+/// `trials` at confidence `conf` (Wilson 1927, "Probable inference, the law
+/// of succession, and statistical inference", JASA 22, 209–212; R
+/// `prop.test(x, n, correct = FALSE)$conf.int`): with p̂ = x/n and
+/// z = Φ⁻¹((1 + conf)/2),
+///
+/// (p̂ + z²/2n ∓ z √(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n),
+///
+/// clamped to [0, 1]. `trials = 0` gives [0, 1].
+///
+/// Errors: `conf` outside (0, 1), `successes > trials`.
+pub fn wilson_interval(successes: u64, trials: u64, conf: f64) -> StudyResult<(f64, f64)> {
+    if successes > trials {
+        return Err(StudyError::Usage(format!("{successes} successes out of {trials} trials")));
+    }
+    if !(conf > 0.0 && conf < 1.0) {
+        return Err(StudyError::Usage(format!("confidence level must be in (0, 1), got {conf}")));
+    }
+    if trials == 0 {
+        return Ok((0.0, 1.0));
+    }
+    let z = normal_quantile(0.5 + conf / 2.0).map_err(|e| StudyError::stats("Wilson interval", e))?;
+    let m = trials as f64;
+    let p = successes as f64 / m;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / m;
+    let centre = (p + z2 / (2.0 * m)) / denom;
+    let half = z / denom * (p * (1.0 - p) / m + z2 / (4.0 * m * m)).sqrt();
+    let low = if successes == 0 { 0.0 } else { (centre - half).max(0.0) };
+    let high = if successes == trials { 1.0 } else { (centre + half).min(1.0) };
+    Ok((low, high))
+}
+
+/// The median of the finite values (the mean of the two middle ones for an
+/// even count), `None` if there is none.
+pub fn median(values: &[f32]) -> Option<f64> {
+    let mut v: Vec<f32> = values.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_unstable_by(f32::total_cmp);
+    let m = v.len() / 2;
+    Some(if v.len() % 2 == 1 { f64::from(v[m]) } else { (f64::from(v[m - 1]) + f64::from(v[m])) / 2.0 })
+}
+
+/// One row per tally and test, tallies in sweep order, tests in test order.
+pub fn summarise(sweep: &Sweep) -> StudyResult<Vec<PowerRow>> {
+    let mut rows = Vec::with_capacity(sweep.tallies.len() * sweep.tests.len());
+    for tally in &sweep.tallies {
+        let reps = tally.replications;
+        for (t, test) in sweep.tests.iter().enumerate() {
+            let significant = tally.significant[t];
+            let (ci_low, ci_high) = wilson_interval(significant, reps as u64, 0.95)?;
+            rows.push(PowerRow {
+                n: tally.n,
+                analysis: test.analysis.name().to_string(),
+                metric: test.metric.clone(),
+                a: test.a.clone(),
+                b: test.b.clone(),
+                field: test.analysis.p_field().to_string(),
+                reps,
+                significant,
+                power: if reps == 0 { f64::NAN } else { significant as f64 / reps as f64 },
+                ci_low,
+                ci_high,
+                median_effect: median(&tally.effects[t]),
+                median_statistic: median(&tally.statistics[t]),
+                failed: tally.failed[t],
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// `power.csv`: [`CSV_HEADER`] and one line per row. Power and interval
+/// limits are printed with 6 decimals, medians with 6 significant digits,
+/// an absent median as an empty cell.
+pub fn power_csv(rows: &[PowerRow]) -> String {
+    let mut out = String::with_capacity(64 * (rows.len() + 1));
+    out.push_str(CSV_HEADER);
+    out.push('\n');
+    for r in rows {
+        let cells = [
+            r.n.to_string(),
+            csv_cell(&r.analysis),
+            csv_cell(&r.metric),
+            csv_cell(&r.a),
+            csv_cell(&r.b),
+            csv_cell(&r.field),
+            r.reps.to_string(),
+            r.significant.to_string(),
+            format!("{:.6}", r.power),
+            format!("{:.6}", r.ci_low),
+            format!("{:.6}", r.ci_high),
+            r.median_effect.map(significant_digits).unwrap_or_default(),
+            r.median_statistic.map(significant_digits).unwrap_or_default(),
+        ];
+        out.push_str(&cells.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// `x` with 6 significant digits in plain decimal notation (no exponent
+/// for |x| in [1e-6, 1e15)); "0" for zero.
+pub fn significant_digits(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { x.to_string() };
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if !(-6..15).contains(&magnitude) {
+        return format!("{x:.5e}");
+    }
+    let decimals = (5 - magnitude).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// Quotes a CSV cell if it holds a comma, quote or line break (RFC 4180).
+fn csv_cell(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    #[allow(clippy::excessive_precision)] // R's 17-digit output, as printed
+    fn wilson_matches_r_prop_test() {
+        // R: prop.test(x, n, correct = FALSE)$conf.int
+        let reference = [
+            (0, 10, 0.0, 0.27753279986288915),
+            (3, 10, 0.10779126740630104, 0.60322185253885452),
+            (10, 10, 0.72246720013711085, 1.0),
+            (812, 1000, 0.78660681258878218, 0.83500529011623159),
+            (50, 1000, 0.038130262392748818, 0.065313820244250809),
+        ];
+        for (x, n, lo, hi) in reference {
+            let (l, h) = wilson_interval(x, n, 0.95).expect("valid");
+            assert!((l - lo).abs() < 1e-12, "{x}/{n}: {l} vs {lo}");
+            assert!((h - hi).abs() < 1e-12, "{x}/{n}: {h} vs {hi}");
+        }
+        assert!(wilson_interval(3, 2, 0.95).is_err());
+        assert_eq!(wilson_interval(0, 0, 0.95).ok(), Some((0.0, 1.0)));
+    }
+
+    #[test]
+    fn medians() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&[4.0, 1.0, f32::NAN, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&[f32::NAN]), None);
+    }
+
+    #[test]
+    fn number_formats() {
+        assert_eq!(significant_digits(0.123456789), "0.123457");
+        assert_eq!(significant_digits(12.5), "12.5000");
+        assert_eq!(significant_digits(-0.0000001234), "-1.23400e-7");
+        assert_eq!(significant_digits(0.0), "0");
+        assert_eq!(csv_cell("a,b"), "\"a,b\"");
+    }
+}

@@ -1,0 +1,362 @@
+//! The power sweep: for every cohort size n, `reps` independent simulated
+//! cohorts, each analysed with the fast path ([`super::fast`]), kept as a
+//! few numbers per test and replication.
+//!
+//! Seeding: replication r (0-based) of size n is the cohort simulated with
+//! seed [`replication_seed`]`(S, n, r)` = `splitmix64(splitmix64(splitmix64(S)
+//! ⊕ n) ⊕ r)` ([`crate::sim::engine::stream_key`]), S the study seed or
+//! `--seed`. Each replication depends on (S, n, r) only, and results are
+//! stored by r, so the output is the same for any number of threads and any
+//! split into shards.
+//!
+//! Memory: per cohort size and test, 8 bytes per replication (effect size
+//! and statistic in single precision) plus the counts; the outcomes of at
+//! most one block of 1024 replications wait to be tallied; no table of a
+//! cohort outlives its replication.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::cohort::CohortModel;
+use super::fast::{evaluate, tests, Outcome, PowerTest};
+use crate::analysis::AnalysisPlan;
+use crate::error::{StudyError, StudyResult};
+use crate::sim::engine::stream_key;
+
+/// The seed of replication `r` of cohort size `n` in a sweep seeded with
+/// `seed` (see the module docs).
+pub fn replication_seed(seed: u64, n: usize, r: usize) -> u64 {
+    stream_key(seed, n as u64, r as u64)
+}
+
+/// A slice of the replications: replication r belongs to shard `index` of
+/// `count` when r ≡ index (mod count). `Shard { index: 0, count: 1 }` is the
+/// whole sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 0-based shard number, `< count`.
+    pub index: usize,
+    /// Number of shards, ≥ 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// Parses `I/N` (0 ≤ I < N).
+    pub fn parse(text: &str) -> StudyResult<Shard> {
+        let bad = || {
+            StudyError::Usage(format!("--shard takes I/N with 0 ≤ I < N (shard I of N, numbered from 0), got '{text}'"))
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        let shard = Shard { index, count };
+        shard.check().map_err(|_| bad())?;
+        Ok(shard)
+    }
+
+    /// Checks 0 ≤ index < count.
+    pub fn check(&self) -> StudyResult<()> {
+        if self.count == 0 || self.index >= self.count {
+            return Err(StudyError::Usage(format!(
+                "shard {}/{} does not exist: the index must be below the number of shards",
+                self.index, self.count
+            )));
+        }
+        Ok(())
+    }
+
+    /// The replications of this shard among `reps`, ascending.
+    pub fn replications(&self, reps: usize) -> impl Iterator<Item = usize> {
+        (self.index..reps).step_by(self.count.max(1))
+    }
+
+    /// How many replications of `reps` this shard runs.
+    pub fn len(&self, reps: usize) -> usize {
+        if self.index >= reps {
+            0
+        } else {
+            (reps - self.index).div_ceil(self.count.max(1))
+        }
+    }
+
+    /// Whether this shard runs no replication of `reps`.
+    pub fn is_empty(&self, reps: usize) -> bool {
+        self.len(reps) == 0
+    }
+}
+
+/// Replications simulated between two tallying steps.
+const BLOCK: usize = 1024;
+
+/// The largest cohort size a sweep accepts.
+pub const MAX_N: usize = 1_000_000;
+/// The most replications per cohort size a sweep accepts (the tallies keep
+/// 8 bytes per replication and test).
+pub const MAX_REPS: usize = 1_000_000;
+
+/// What a sweep is asked to do.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepConfig {
+    /// Cohort sizes, in output order (distinct, each ≥ 2).
+    pub ns: Vec<usize>,
+    /// Replications per cohort size (≥ 1).
+    pub reps: usize,
+    /// Significance level: a replication is significant when p < alpha.
+    pub alpha: f64,
+    /// The sweep's seed S.
+    pub seed: u64,
+    /// Which replications to run.
+    pub shard: Shard,
+    /// Worker threads (a local pool); `None`: the current pool.
+    pub threads: Option<usize>,
+}
+
+impl SweepConfig {
+    /// Checks every field; errors name the command-line option.
+    pub fn check(&self) -> StudyResult<()> {
+        if self.ns.is_empty() {
+            return Err(StudyError::Usage("--n needs at least one cohort size".into()));
+        }
+        if let Some(&n) = self.ns.iter().find(|&&n| n < 2) {
+            return Err(StudyError::Usage(format!("--n: every cohort size must be at least 2, got {n}")));
+        }
+        for (i, n) in self.ns.iter().enumerate() {
+            if self.ns[..i].contains(n) {
+                return Err(StudyError::Usage(format!("--n lists {n} twice")));
+            }
+        }
+        if let Some(&n) = self.ns.iter().find(|&&n| n > MAX_N) {
+            return Err(StudyError::Usage(format!("--n: a cohort size may be at most {MAX_N}, got {n}")));
+        }
+        if self.reps == 0 {
+            return Err(StudyError::Usage("--reps must be at least 1".into()));
+        }
+        if self.reps > MAX_REPS {
+            return Err(StudyError::Usage(format!(
+                "--reps may be at most {MAX_REPS}; split larger sweeps into several seeds, got {}",
+                self.reps
+            )));
+        }
+        if !(self.alpha > 0.0 && self.alpha < 1.0) {
+            return Err(StudyError::Usage(format!("--alpha must be in (0, 1), got {}", self.alpha)));
+        }
+        if self.threads == Some(0) {
+            return Err(StudyError::Usage("--threads must be at least 1".into()));
+        }
+        self.shard.check()
+    }
+}
+
+/// One test in one replication, compactly: whether p < α (or the test
+/// failed), effect size and statistic in single precision.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Compact {
+    /// 1: p < α; 0: p ≥ α; 2: the test could not be computed.
+    pub outcome: u8,
+    /// The effect size (NaN if failed).
+    pub effect: f32,
+    /// The statistic (NaN if failed).
+    pub statistic: f32,
+}
+
+impl Compact {
+    /// Compacts `o` at level `alpha`.
+    pub fn new(o: &Outcome, alpha: f64) -> Compact {
+        let outcome = if o.p.is_nan() { 2 } else { u8::from(o.p < alpha) };
+        Compact { outcome, effect: o.effect as f32, statistic: o.statistic as f32 }
+    }
+}
+
+/// The raw results of one cohort size over some replications: counts per
+/// test, and the effect sizes and statistics per test in replication order
+/// (what the medians need). Tallies of disjoint shards add up
+/// ([`Tally::absorb`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tally {
+    /// The cohort size.
+    pub n: usize,
+    /// Replications tallied.
+    pub replications: usize,
+    /// Per test: replications with p < α.
+    pub significant: Vec<u64>,
+    /// Per test: replications where the test could not be computed.
+    pub failed: Vec<u64>,
+    /// Per test: the effect size of every replication tallied.
+    pub effects: Vec<Vec<f32>>,
+    /// Per test: the statistic of every replication tallied.
+    pub statistics: Vec<Vec<f32>>,
+}
+
+impl Tally {
+    /// An empty tally of `tests` tests.
+    pub fn new(n: usize, tests: usize) -> Tally {
+        Tally {
+            n,
+            replications: 0,
+            significant: vec![0; tests],
+            failed: vec![0; tests],
+            effects: vec![Vec::new(); tests],
+            statistics: vec![Vec::new(); tests],
+        }
+    }
+
+    /// Adds one replication.
+    pub fn push(&mut self, row: &[Compact]) {
+        self.replications += 1;
+        for (t, c) in row.iter().enumerate() {
+            match c.outcome {
+                1 => self.significant[t] += 1,
+                2 => self.failed[t] += 1,
+                _ => {}
+            }
+            self.effects[t].push(c.effect);
+            self.statistics[t].push(c.statistic);
+        }
+    }
+
+    /// Adds another shard's tally of the same n and tests.
+    pub fn absorb(&mut self, other: Tally) -> StudyResult<()> {
+        if other.n != self.n || other.significant.len() != self.significant.len() {
+            return Err(StudyError::Usage(format!(
+                "cannot merge results of n = {} ({} tests) into n = {} ({} tests)",
+                other.n,
+                other.significant.len(),
+                self.n,
+                self.significant.len()
+            )));
+        }
+        self.replications += other.replications;
+        for t in 0..self.significant.len() {
+            self.significant[t] += other.significant[t];
+            self.failed[t] += other.failed[t];
+        }
+        for (mine, theirs) in self.effects.iter_mut().zip(other.effects) {
+            mine.extend(theirs);
+        }
+        for (mine, theirs) in self.statistics.iter_mut().zip(other.statistics) {
+            mine.extend(theirs);
+        }
+        Ok(())
+    }
+}
+
+/// A sweep's raw results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// The tests tracked, in output order.
+    pub tests: Vec<PowerTest>,
+    /// One tally per cohort size, in the order of [`SweepConfig::ns`].
+    pub tallies: Vec<Tally>,
+}
+
+/// Runs the replications of `config.shard` for every n: simulates each
+/// cohort with `model`, evaluates `plan` on it (levels in `levels` order)
+/// and tallies the outcomes. `progress` is called once per finished
+/// replication, from the worker threads.
+///
+/// Errors: an invalid `config`, a thread pool that cannot be built, a
+/// simulated table that does not fit the plan. A test that fails on a cohort is not an error: it is
+/// counted in [`Tally::failed`] and as not significant.
+pub fn run_sweep(
+    model: &CohortModel,
+    plan: &AnalysisPlan,
+    levels: &[String],
+    config: &SweepConfig,
+    progress: &(dyn Fn() + Sync),
+) -> StudyResult<Sweep> {
+    config.check()?;
+    let tests = tests(plan, levels);
+    let reader = model.reader(plan, levels);
+    let work = || -> StudyResult<Vec<Tally>> {
+        let mut tallies = Vec::with_capacity(config.ns.len());
+        for &n in &config.ns {
+            let reps: Vec<usize> = config.shard.replications(config.reps).collect();
+            let mut tally = Tally::new(n, tests.len());
+            // in blocks, so that only one block's outcomes wait to be tallied
+            for block in reps.chunks(BLOCK) {
+                let rows: Vec<Vec<Compact>> = block
+                    .par_iter()
+                    .map_init(
+                        || (reader.clone(), Vec::with_capacity(tests.len())),
+                        |(reader, outcomes), &r| {
+                            let data = model.long_data(replication_seed(config.seed, n, r), n, reader)?;
+                            evaluate(&data, plan, outcomes);
+                            progress();
+                            Ok(outcomes.iter().map(|o| Compact::new(o, config.alpha)).collect())
+                        },
+                    )
+                    .collect::<StudyResult<_>>()?;
+                for row in &rows {
+                    if row.len() != tests.len() {
+                        return Err(StudyError::Output(format!(
+                            "a replication produced {} outcomes for {} tests",
+                            row.len(),
+                            tests.len()
+                        )));
+                    }
+                    tally.push(row);
+                }
+            }
+            tallies.push(tally);
+        }
+        Ok(tallies)
+    };
+    let tallies = match config.threads {
+        None => work()?,
+        Some(k) => rayon::ThreadPoolBuilder::new()
+            .num_threads(k)
+            .build()
+            .map_err(|e| StudyError::Output(format!("cannot build a thread pool: {e}")))?
+            .install(work)?,
+    };
+    Ok(Sweep { tests, tallies })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_replications() {
+        for count in 1..6 {
+            let mut all: Vec<usize> = Vec::new();
+            for index in 0..count {
+                let s = Shard { index, count };
+                let r: Vec<usize> = s.replications(17).collect();
+                assert_eq!(r.len(), s.len(17));
+                all.extend(r);
+            }
+            all.sort_unstable();
+            assert_eq!(all, (0..17).collect::<Vec<_>>());
+        }
+        assert_eq!(Shard { index: 4, count: 5 }.len(3), 0);
+    }
+
+    #[test]
+    fn shard_parsing() {
+        assert_eq!(Shard::parse("1/4").ok(), Some(Shard { index: 1, count: 4 }));
+        for bad in ["3/2", "2/2", "0/0", "x/2", "1", "-1/2", ""] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn seeds_differ_between_sizes_and_replications() {
+        let a = replication_seed(7, 15, 0);
+        assert_ne!(a, replication_seed(7, 15, 1));
+        assert_ne!(a, replication_seed(7, 16, 0));
+        assert_ne!(a, replication_seed(8, 15, 0));
+        assert_eq!(a, stream_key(7, 15, 0));
+    }
+
+    #[test]
+    fn compact_outcomes() {
+        let c = Compact::new(&Outcome { p: 0.04, effect: 0.5, statistic: 2.0 }, 0.05);
+        assert_eq!(c.outcome, 1);
+        assert_eq!(Compact::new(&Outcome { p: 0.05, effect: 0.5, statistic: 2.0 }, 0.05).outcome, 0);
+        assert_eq!(Compact::new(&Outcome::FAILED, 0.05).outcome, 2);
+    }
+}

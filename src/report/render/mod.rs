@@ -1,0 +1,161 @@
+//! The rendered report of a run: every figure as PNG (`figures/*.png`), and
+//! the report as Markdown (`report.md`) and as one self-contained HTML file
+//! (`index.html`).
+//!
+//! The renderer reads only the report folder's own files: `results.json`
+//! (as [`serde_json::Value`]) and the tidy tables under `data/`. So a folder
+//! written by `study run` or `study analyze` can be rendered again at any
+//! time (`study report DIR`) without simulating or analysing again, and the
+//! same files always give the same bytes.
+//!
+//! - [`results`]: reading and checking `results.json`;
+//! - [`data`]: the CSV tables, read tolerantly;
+//! - [`labels`]: names and units of measures, levels and patterns;
+//! - [`figures`]: which figures a run gets, drawn with [`crate::report::plots`];
+//! - [`sections`]: the report's content as a [`document::Document`];
+//! - [`markdown`], [`html`]: the document written as Markdown and as HTML.
+
+pub mod data;
+pub mod document;
+pub mod figures;
+pub mod html;
+pub mod labels;
+pub mod markdown;
+pub mod results;
+pub mod sections;
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{StudyError, StudyResult};
+pub use figures::{RenderedFigure, FIGURES_DIR};
+
+/// File name of the Markdown report inside a report folder.
+pub const MARKDOWN_FILE: &str = "report.md";
+/// File name of the HTML report inside a report folder.
+pub const HTML_FILE: &str = "index.html";
+
+/// What [`render_report`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderedReport {
+    /// The figures, in report order.
+    pub figures: Vec<RenderedFigure>,
+    /// Figures that could not be drawn, one sentence each saying why.
+    pub skipped: Vec<String>,
+    /// Path of `report.md`.
+    pub markdown: PathBuf,
+    /// Path of `index.html`.
+    pub html: PathBuf,
+}
+
+/// Renders the report of the folder `dir` from its `results.json` and
+/// `data/*.csv`: writes `dir/figures/*.png` (removing figures of an earlier
+/// rendering that are no longer drawn), `dir/report.md` and `dir/index.html`.
+///
+/// Errors: `dir/results.json` missing (usage error: not a report folder),
+/// not JSON or lacking a required field (data error), or a file that cannot
+/// be written. A figure whose data are missing is skipped and listed in the
+/// report instead.
+pub fn render_report(dir: &Path) -> StudyResult<RenderedReport> {
+    let results = results::Results::load(dir)?;
+    let figures = figures::draw_figures(dir, &results)?;
+    remove_stale_figures(dir, &figures.figures)?;
+    let markdown = dir.join(MARKDOWN_FILE);
+    let html = dir.join(HTML_FILE);
+    // the report files are listed too; they exist once this function returns
+    let files = folder_files(dir);
+    let doc = sections::build(&results, &figures, &files);
+    write_replacing(&markdown, &markdown::to_markdown(&doc))?;
+    write_replacing(&html, &html::to_html(&doc))?;
+    Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
+}
+
+/// [`render_report`] for the commands that write a report: called on the
+/// staging folder before it is committed, so figures and reports appear
+/// together with the results or not at all.
+pub fn render_into(dir: &Path) -> StudyResult<()> {
+    render_report(dir).map(|_| ())
+}
+
+/// Writes `text` to `path` through a temporary file in the same folder and
+/// a rename, so a reader never sees a half-written file.
+fn write_replacing(path: &Path, text: &str) -> StudyResult<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "file".into());
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, text).map_err(|e| StudyError::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        StudyError::io(path, e)
+    })
+}
+
+/// Removes PNG files in `dir/figures/` that this rendering did not write.
+fn remove_stale_figures(dir: &Path, figures: &[RenderedFigure]) -> StudyResult<()> {
+    let folder = dir.join(FIGURES_DIR);
+    let entries = match std::fs::read_dir(&folder) {
+        Ok(e) => e,
+        Err(_) => return Ok(()),
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let rel = format!("{FIGURES_DIR}/{name}");
+        if name.ends_with(".png") && !figures.iter().any(|f| f.file == rel) {
+            std::fs::remove_file(entry.path()).map_err(|e| StudyError::io(entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
+/// The folder's result and data files with a description each, in a fixed
+/// order: results.json, the reports, then `data/` and `tables/` sorted by
+/// name.
+fn folder_files(dir: &Path) -> Vec<(String, String)> {
+    let mut files = vec![
+        ("results.json".to_string(), "every result with its statistics, machine-readable".to_string()),
+        (MARKDOWN_FILE.to_string(), "this report as Markdown".to_string()),
+        (HTML_FILE.to_string(), "this report as HTML".to_string()),
+    ];
+    for sub in ["data", "tables"] {
+        let mut names: Vec<String> = std::fs::read_dir(dir.join(sub))
+            .map(|rd| {
+                rd.flatten()
+                    .filter(|e| e.path().is_file())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|n| n.ends_with(".csv") && !n.starts_with('.'))
+                    .collect()
+            })
+            .unwrap_or_default();
+        names.sort();
+        for n in names {
+            let what = describe_file(sub, &n);
+            files.push((format!("{sub}/{n}"), what));
+        }
+    }
+    files
+}
+
+/// What a data or result table holds.
+fn describe_file(sub: &str, name: &str) -> String {
+    let known = match (sub, name) {
+        ("data", "runs.csv") => "one row per participant × run: the metrics of the run",
+        ("data", "episodes.csv") => "one row per episode: strategies, outcome, reward and observed events",
+        ("data", "episode_metrics.csv") => "one row per episode: Q-table metrics after the episode",
+        ("data", "items.csv") => "one row per questionnaire answer",
+        ("data", "scores.csv") => "questionnaire scores per participant and run",
+        ("data", "participants.csv") => "one row per participant",
+        ("data", "qtables.csv") => "Q-table entries",
+        ("data", "attempts.csv") => "one row per attempt of the robot with its feedback",
+        ("data", "input.csv") => "the analysed data as given to study analyze",
+        ("tables", "table3.csv") => "repeated-measures ANOVA in the layout of table III",
+        ("tables", "rm_anova.csv") => "repeated-measures ANOVA with all corrections",
+        ("tables", "tukey.csv") => "Tukey-adjusted pairwise comparisons",
+        ("tables", "ttests.csv") => "t-tests",
+        ("tables", "anova.csv") => "one-way ANOVA and Welch ANOVA",
+        ("tables", "correlations.csv") => "correlations",
+        ("tables", "descriptives.csv") => "descriptive statistics per level",
+        ("tables", "reliability.csv") => "Cronbach's α",
+        ("tables", "interaction_patterns.csv") => "interaction-pattern counts",
+        ("data", _) => "data table",
+        _ => "result table",
+    };
+    known.to_string()
+}

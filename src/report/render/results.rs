@@ -1,0 +1,267 @@
+//! `results.json` as the renderer reads it: the run information, the design
+//! and the analysis records, checked for the fields every report needs.
+//! Records stay [`serde_json::Value`]s, so a record kind this version does
+//! not know is still shown (as a generic table) instead of being lost.
+
+use std::path::{Path, PathBuf};
+
+use serde_json::Value;
+
+use crate::error::{StudyError, StudyResult};
+
+/// What produced the run (`results.json` → `run`). Every field is optional:
+/// `study analyze` writes no model, seed or study checksum.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunView {
+    /// `run` or `analyze`.
+    pub command: Option<String>,
+    /// The study file or the CSV file.
+    pub input: Option<String>,
+    /// The version of `study` that wrote the results.
+    pub version: Option<String>,
+    /// The simulation model (`study run`).
+    pub model: Option<String>,
+    /// SHA-256 of the study file (`study run`).
+    pub study_sha256: Option<String>,
+    /// Seed of the simulation (`study run`).
+    pub seed: Option<u64>,
+    /// Number of simulated participants (`study run`).
+    pub n: Option<u64>,
+}
+
+/// The parsed `results.json` of a report folder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Results {
+    /// Where the file was read from.
+    pub path: PathBuf,
+    /// Run information.
+    pub run: RunView,
+    /// `within` or `between`.
+    pub design: String,
+    /// The participant column.
+    pub subject: String,
+    /// The factor column.
+    pub factor: String,
+    /// The analysed levels, in analysis order.
+    pub levels: Vec<String>,
+    /// The analysed metrics, in plan order.
+    pub metrics: Vec<String>,
+    /// The analysed table inside the folder (e.g. `data/runs.csv`).
+    pub table: Option<String>,
+    /// Participants analysed.
+    pub n_subjects: Option<u64>,
+    /// Every analysis record (each an object with a `"test"` key).
+    pub analyses: Vec<Value>,
+    /// The notes of the run.
+    pub notes: Vec<String>,
+}
+
+impl Results {
+    /// Reads and checks `DIR/results.json`. A missing file is a usage error
+    /// (the folder is not a report); a file that is not JSON or lacks a
+    /// required field is a data error naming the field.
+    pub fn load(dir: &Path) -> StudyResult<Results> {
+        let path = dir.join("results.json");
+        if !path.is_file() {
+            return Err(StudyError::Usage(format!(
+                "{} is not a report folder of study: it has no results.json",
+                dir.display()
+            )));
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| StudyError::io(&path, e))?;
+        let value: Value = serde_json::from_str(&text).map_err(|e| {
+            StudyError::data(&path, format!("not valid JSON (line {}, column {}): {e}", e.line(), e.column()))
+        })?;
+        Self::from_value(&path, &value)
+    }
+
+    /// Checks a parsed `results.json`; `path` names it in error messages.
+    pub fn from_value(path: &Path, value: &Value) -> StudyResult<Results> {
+        let err = |msg: String| StudyError::data(path, msg);
+        let obj = value.as_object().ok_or_else(|| err("the top level is not a JSON object".into()))?;
+        let string = |key: &str| -> StudyResult<String> {
+            obj.get(key)
+                .and_then(Value::as_str)
+                .map(str::to_string)
+                .ok_or_else(|| err(format!("field '{key}' is missing or not a string")))
+        };
+        let strings = |key: &str, required: bool| -> StudyResult<Vec<String>> {
+            match obj.get(key) {
+                None if !required => Ok(Vec::new()),
+                Some(Value::Array(items)) => items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| {
+                        v.as_str().map(str::to_string).ok_or_else(|| err(format!("{key}[{i}] is not a string")))
+                    })
+                    .collect(),
+                _ => Err(err(format!("field '{key}' is missing or not a list"))),
+            }
+        };
+        let design = string("design")?;
+        if design != "within" && design != "between" {
+            return Err(err(format!("field 'design' is \"{design}\"; expected \"within\" or \"between\"")));
+        }
+        let subject = string("subject")?;
+        let factor = string("factor")?;
+        let levels = strings("levels", true)?;
+        if levels.is_empty() {
+            return Err(err("field 'levels' is empty".into()));
+        }
+        for (i, l) in levels.iter().enumerate() {
+            if l.trim().is_empty() || levels[..i].contains(l) {
+                return Err(err(format!("field 'levels' holds an empty or repeated level \"{l}\"")));
+            }
+        }
+        let metrics = strings("metrics", false)?;
+        let notes = strings("notes", false)?;
+        let analyses = match obj.get("analyses") {
+            Some(Value::Array(items)) => items.clone(),
+            _ => return Err(err("field 'analyses' is missing or not a list".into())),
+        };
+        for (i, a) in analyses.iter().enumerate() {
+            if a.get("test").and_then(Value::as_str).is_none() {
+                return Err(err(format!("analyses[{i}] has no \"test\" key")));
+            }
+        }
+        let table = match obj.get("table") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(s)) => Some(s.clone()),
+            Some(_) => return Err(err("field 'table' is not a string".into())),
+        };
+        let run = match obj.get("run") {
+            Some(Value::Object(r)) => {
+                let s = |k: &str| r.get(k).and_then(Value::as_str).map(str::to_string);
+                RunView {
+                    command: s("command"),
+                    input: s("input"),
+                    version: s("version"),
+                    model: s("model"),
+                    study_sha256: s("study_sha256"),
+                    seed: r.get("seed").and_then(Value::as_u64),
+                    n: r.get("n").and_then(Value::as_u64),
+                }
+            }
+            None => RunView::default(),
+            Some(_) => return Err(err("field 'run' is not an object".into())),
+        };
+        Ok(Results {
+            path: path.to_path_buf(),
+            run,
+            design,
+            subject,
+            factor,
+            levels,
+            metrics,
+            table,
+            n_subjects: obj.get("n_subjects").and_then(Value::as_u64),
+            analyses,
+            notes,
+        })
+    }
+
+    /// Whether the factor varies within participants.
+    pub fn is_within(&self) -> bool {
+        self.design == "within"
+    }
+
+    /// The records whose `"test"` is `test`, in file order.
+    pub fn records<'a>(&'a self, test: &'a str) -> impl Iterator<Item = &'a Value> + 'a {
+        self.analyses.iter().filter(move |r| r.get("test").and_then(Value::as_str) == Some(test))
+    }
+
+    /// The first record of `test` whose field `key` is the string `value`.
+    pub fn record_where<'a>(&'a self, test: &'a str, key: &str, value: &str) -> Option<&'a Value> {
+        self.records(test).find(|r| r.get(key).and_then(Value::as_str) == Some(value))
+    }
+
+    /// Every test kind present, in order of first appearance.
+    pub fn tests_present(&self) -> Vec<String> {
+        let mut kinds: Vec<String> = Vec::new();
+        for r in &self.analyses {
+            if let Some(t) = r.get("test").and_then(Value::as_str) {
+                if !kinds.iter().any(|k| k == t) {
+                    kinds.push(t.to_string());
+                }
+            }
+        }
+        kinds
+    }
+
+    /// Levels that appear in records (descriptives, interaction patterns) but
+    /// were not analysed, e.g. a baseline run that is only described; in order
+    /// of first appearance.
+    pub fn extra_levels(&self) -> Vec<String> {
+        let mut extra: Vec<String> = Vec::new();
+        for r in &self.analyses {
+            if let Some(l) = r.get("level").and_then(Value::as_str) {
+                if !l.trim().is_empty() && !self.levels.iter().any(|x| x == l) && !extra.iter().any(|x| x == l) {
+                    extra.push(l.to_string());
+                }
+            }
+        }
+        extra
+    }
+}
+
+/// Field `key` of `record` as a number (NaN when absent or not a number, so
+/// that it prints as "NA").
+pub fn num(record: &Value, key: &str) -> f64 {
+    record.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
+}
+
+/// Field `key` of `record` as text (empty when absent).
+pub fn text<'a>(record: &'a Value, key: &str) -> &'a str {
+    record.get(key).and_then(Value::as_str).unwrap_or("")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn minimal() -> Value {
+        json!({"design": "within", "subject": "p", "factor": "f", "levels": ["a", "b"], "analyses": []})
+    }
+
+    #[test]
+    fn minimal_results_parse() {
+        let r = Results::from_value(Path::new("x"), &minimal()).unwrap();
+        assert!(r.is_within());
+        assert_eq!(r.levels, vec!["a", "b"]);
+        assert!(r.notes.is_empty());
+    }
+
+    #[test]
+    fn missing_or_wrong_fields_are_errors() {
+        for key in ["design", "subject", "factor", "levels", "analyses"] {
+            let mut v = minimal();
+            v.as_object_mut().unwrap().remove(key);
+            let e = Results::from_value(Path::new("x"), &v).unwrap_err().to_string();
+            assert!(e.contains(key), "{e}");
+        }
+        let mut v = minimal();
+        v["design"] = json!("mixed");
+        assert!(Results::from_value(Path::new("x"), &v).is_err());
+        let mut v = minimal();
+        v["levels"] = json!(["a", "a"]);
+        assert!(Results::from_value(Path::new("x"), &v).is_err());
+        let mut v = minimal();
+        v["analyses"] = json!([{"metric": "m"}]);
+        assert!(Results::from_value(Path::new("x"), &v).is_err());
+        assert!(Results::from_value(Path::new("x"), &json!([1, 2])).is_err());
+    }
+
+    #[test]
+    fn extra_levels_and_kinds() {
+        let mut v = minimal();
+        v["analyses"] = json!([
+            {"test": "descriptives", "level": "base"},
+            {"test": "descriptives", "level": "a"},
+            {"test": "tukey"},
+        ]);
+        let r = Results::from_value(Path::new("x"), &v).unwrap();
+        assert_eq!(r.extra_levels(), vec!["base"]);
+        assert_eq!(r.tests_present(), vec!["descriptives", "tukey"]);
+    }
+}

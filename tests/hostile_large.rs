@@ -1,0 +1,109 @@
+//! A large within-design CSV (10⁶ rows by default) through the reader and
+//! the analysis: it is read once, its numeric columns are not copied more
+//! than the analysis needs, and it reports elapsed time and the peak memory
+//! of the process. Ignored by default (it writes a 40 MB file); run with
+//! `cargo test --release --test hostile_large -- --ignored --nocapture`
+//! (`STUDY_LARGE_ROWS` sets the number of rows).
+
+use std::io::Write;
+use std::time::Instant;
+
+use study::analysis::{run_plan, AnalysisPlan};
+use study::data::{Design, LongData, Table};
+
+const LEVELS: [&str; 4] = ["patient", "impatient", "leader", "follower"];
+
+/// Peak resident memory of this process so far, in MiB (Linux `VmHWM`).
+fn peak_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
+}
+
+/// Writes `rows` rows (rows / 4 participants × 4 levels) with three metrics
+/// and an extra text column; the metric at level i has mean i.
+fn write_file(path: &std::path::Path, rows: usize) {
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    writeln!(w, "participant,personality,performance_rate,stability,fluency_score,note").unwrap();
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut noise = || {
+        // SplitMix64, mapped to [-0.5, 0.5).
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for p in 0..rows / 4 {
+        for (i, level) in LEVELS.iter().enumerate() {
+            writeln!(w, "P{p:07},{level},{:.4},{:.5},{:.3},x", i as f64 + noise(), 0.5 + noise(), 4.0 + noise()).unwrap();
+        }
+    }
+}
+
+#[test]
+#[ignore = "writes and analyses a 40 MB file; run with --ignored"]
+fn a_million_rows_stream_through_the_reader_and_the_analysis() {
+    let rows: usize = std::env::var("STUDY_LARGE_ROWS").ok().and_then(|v| v.parse().ok()).unwrap_or(1_000_000);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("large.csv");
+    write_file(&path, rows);
+    let size = std::fs::metadata(&path).unwrap().len() as f64 / (1 << 20) as f64;
+    let before = peak_mib();
+
+    let start = Instant::now();
+    let table = Table::read_csv(&path).expect("the file reads");
+    let read = start.elapsed();
+    assert_eq!(table.height(), rows / 4 * 4);
+    let after_read = peak_mib();
+
+    let metrics: Vec<String> = ["performance_rate", "stability", "fluency_score"].map(String::from).to_vec();
+    let start = Instant::now();
+    let data = LongData::from_table(&table, Design::Within, "participant", "personality", &metrics, None).unwrap();
+    let long = start.elapsed();
+    assert_eq!(data.subjects.len(), rows / 4);
+    assert_eq!(data.column("stability").map(<[f64]>::len), Some(rows / 4 * 4));
+    drop(data);
+    let after_long = peak_mib();
+
+    let plan = AnalysisPlan {
+        design: Design::Within,
+        subject: "participant".into(),
+        factor: "personality".into(),
+        levels: None,
+        describe_levels: Vec::new(),
+        metrics,
+        items: Vec::new(),
+        correlate: vec![("stability".into(), "performance_rate".into())],
+        conf_level: 0.95,
+        correlation_matrix: true,
+        event_counts: false,
+    };
+    let start = Instant::now();
+    let output = run_plan(&table, &plan).expect("the analysis runs");
+    let analysis = start.elapsed();
+    assert_eq!(output.n_subjects, rows / 4);
+    // The metric's level means are 0, 1, 2, 3: the F of performance_rate is huge.
+    let f = output
+        .analyses
+        .iter()
+        .find_map(|r| match serde_json::to_value(r).ok()? {
+            v if v["test"] == "rm_anova" && v["metric"] == "performance_rate" => v["F"].as_f64(),
+            _ => None,
+        })
+        .expect("an RM-ANOVA of performance_rate");
+    assert!(f > 1000.0, "F = {f}");
+
+    let mib = |m: Option<f64>| m.map_or("?".to_string(), |m| format!("{m:.0} MiB"));
+    println!(
+        "{rows} rows, {size:.1} MiB: read {:.2} s, long format {:.2} s, full analysis {:.2} s; peak memory before {}, after read {}, after long format {}, at end {}",
+        read.as_secs_f64(),
+        long.as_secs_f64(),
+        analysis.as_secs_f64(),
+        mib(before),
+        mib(after_read),
+        mib(after_long),
+        mib(peak_mib())
+    );
+}
