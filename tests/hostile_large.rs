@@ -52,6 +52,18 @@ fn a_million_rows_stream_through_the_reader_and_the_analysis() {
     let size = std::fs::metadata(&path).unwrap().len() as f64 / (1 << 20) as f64;
     let before = peak_mib();
 
+    // Polars alone, for comparison: the structural check costs the difference.
+    let start = Instant::now();
+    let frame = polars::prelude::CsvReadOptions::default()
+        .with_has_header(true)
+        .with_infer_schema_length(Some(0))
+        .try_into_reader_with_file_path(Some(path.clone()))
+        .and_then(|r| polars::prelude::SerReader::finish(r))
+        .expect("polars reads the file");
+    let polars_only = start.elapsed();
+    assert_eq!(frame.height(), rows / 4 * 4);
+    drop(frame);
+
     let start = Instant::now();
     let table = Table::read_csv(&path).expect("the file reads");
     let read = start.elapsed();
@@ -97,7 +109,8 @@ fn a_million_rows_stream_through_the_reader_and_the_analysis() {
 
     let mib = |m: Option<f64>| m.map_or("?".to_string(), |m| format!("{m:.0} MiB"));
     println!(
-        "{rows} rows, {size:.1} MiB: read {:.2} s, long format {:.2} s, full analysis {:.2} s; peak memory before {}, after read {}, after long format {}, at end {}",
+        "{rows} rows, {size:.1} MiB: polars alone {:.2} s, read with the structural check {:.2} s, long format {:.2} s, full analysis {:.2} s; peak memory before {}, after read {}, after long format {}, at end {}",
+        polars_only.as_secs_f64(),
         read.as_secs_f64(),
         long.as_secs_f64(),
         analysis.as_secs_f64(),

@@ -131,6 +131,9 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     if n == 0 {
         return Err(StudyError::Usage("--n must be at least 1".into()));
     }
+    if n > crate::config::MAX_PARTICIPANTS {
+        return Err(StudyError::Usage(format!("--n must be at most {}", crate::config::MAX_PARTICIPANTS)));
+    }
     let out_dir = options.out.clone().unwrap_or_else(|| default_out(&file));
     let staged = StagedDir::new(&out_dir, options.force)?;
 

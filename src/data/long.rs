@@ -83,7 +83,9 @@ impl LongData {
         }
 
         // Rows at analysed levels, with participants renumbered in order of
-        // first appearance among them.
+        // first appearance among them. Every index below is a code of
+        // `coded_column` (below the number of names it returned) or a
+        // position built from them, so indexing cannot go out of range.
         let mut subject_slot: Vec<Option<usize>> = vec![None; subject_names.len()];
         let mut subjects_all: Vec<usize> = Vec::new();
         let mut file_rows: Vec<usize> = Vec::new();
