@@ -9,6 +9,7 @@
 //! otherwise). A correlation matrix contributes one row per pair of
 //! variables. Quantiles are of type 7 (R's default).
 
+use crate::report::frame::csv_cell;
 use std::collections::BTreeMap;
 
 use serde_json::{Map, Value};
@@ -258,14 +259,6 @@ pub fn seeds_csv(rows: &[SeedRow]) -> String {
     out
 }
 
-/// A CSV cell, quoted when it holds a comma, quote or line break.
-fn csv_cell(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
 
 #[cfg(test)]
 mod tests {

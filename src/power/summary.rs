@@ -2,6 +2,7 @@
 //! significant replications with its Wilson interval, and the medians of the
 //! effect size and statistic; written as `power.csv`.
 
+use crate::report::frame::csv_cell;
 use serde::Serialize;
 
 use super::sweep::Sweep;
@@ -169,14 +170,6 @@ pub fn significant_digits(x: f64) -> String {
     }
 }
 
-/// Quotes a CSV cell if it holds a comma, quote or line break (RFC 4180).
-fn csv_cell(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
 
 #[cfg(test)]
 mod tests {
