@@ -1,13 +1,10 @@
 //! `study run` driven as a user runs it: determinism across thread counts,
 //! seed and n overrides, and clear errors for bad study files.
 
-use std::collections::BTreeMap;
+mod common;
+use common::{files, study};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn study(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_study")).args(args).output().expect("the binary runs")
-}
+use std::process::Output;
 
 fn shipped(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies").join(name)
@@ -17,23 +14,6 @@ fn run_ok(args: &[&str]) -> Output {
     let o = study(args);
     assert!(o.status.success(), "study {}: {}", args.join(" "), String::from_utf8_lossy(&o.stderr));
     o
-}
-
-/// Every file under `dir` (relative path → bytes).
-fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                out.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    out
 }
 
 fn results(dir: &Path) -> serde_json::Value {

@@ -4,18 +4,15 @@
 //! run cleans up what the killed one left; a folder or file that is not a
 //! report of `study` is never replaced without `--force`.
 
-use std::collections::BTreeMap;
+mod common;
+use common::{files, study};
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use study::report::output_dir::MARKER;
 use study::report::StagedDir;
-
-fn study(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_study")).args(args).output().expect("the binary runs")
-}
 
 fn shipped() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/handover.toml")
@@ -24,23 +21,6 @@ fn shipped() -> PathBuf {
 fn run_ok(args: &[&str]) {
     let o = study(args);
     assert!(o.status.success(), "study {}: {}", args.join(" "), String::from_utf8_lossy(&o.stderr));
-}
-
-/// Every file under `dir` (relative path → bytes).
-fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else {
-                out.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
-            }
-        }
-    }
-    out
 }
 
 /// Names in `dir`, sorted.

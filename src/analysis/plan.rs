@@ -116,8 +116,8 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
             Design::Between => between_metric(&data, metric, plan.conf_level, &mut out)?,
         }
     }
-    for level in &plan.describe_levels {
-        describe_extra_level(table, plan, level, &mut out)?;
+    if !plan.describe_levels.is_empty() {
+        describe_extra_levels(table, plan, &mut out)?;
     }
     if plan.correlation_matrix && plan.design == Design::Within && plan.metrics.len() >= 2 {
         correlation_matrix(&data, &plan.metrics, &mut out)?;
@@ -140,19 +140,22 @@ fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisO
     Ok(())
 }
 
-/// Descriptives of every metric at `level`, a level outside the comparison.
-fn describe_extra_level(table: &Table, plan: &AnalysisPlan, level: &str, out: &mut AnalysisOutput) -> StudyResult<()> {
-    let levels = table.text_column(&plan.factor)?;
-    let rows: Vec<usize> = (0..levels.len()).filter(|&i| levels[i] == level).collect();
-    if rows.is_empty() {
-        return Err(StudyError::data(table.source(), format!("column '{}' has no rows at level '{level}'", plan.factor)));
-    }
-    for metric in &plan.metrics {
-        let values = table.numeric_column(metric)?;
-        let values: Vec<f64> = rows.iter().map(|&i| values[i]).collect();
-        let result = stats::descriptive::describe(&values, plan.conf_level)
-            .map_err(|e| StudyError::stats(format!("{metric} at level '{level}'"), e))?;
-        out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: level.to_string(), result });
+/// Descriptives of every metric at each of `plan.describe_levels`, levels
+/// outside the comparison (each column is read once).
+fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisOutput) -> StudyResult<()> {
+    let factor = table.text_column(&plan.factor)?;
+    let metrics = plan.metrics.iter().map(|m| table.numeric_column(m)).collect::<StudyResult<Vec<_>>>()?;
+    for level in &plan.describe_levels {
+        let rows: Vec<usize> = (0..factor.len()).filter(|&i| factor[i] == *level).collect();
+        if rows.is_empty() {
+            return Err(StudyError::data(table.source(), format!("column '{}' has no rows at level '{level}'", plan.factor)));
+        }
+        for (metric, column) in plan.metrics.iter().zip(&metrics) {
+            let values: Vec<f64> = rows.iter().map(|&i| column[i]).collect();
+            let result = stats::descriptive::describe(&values, plan.conf_level)
+                .map_err(|e| StudyError::stats(format!("{metric} at level '{level}'"), e))?;
+            out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: level.clone(), result });
+        }
     }
     Ok(())
 }

@@ -1,6 +1,11 @@
-//! Helpers shared by the reference tests: reading the JSON fixtures that the
-//! scripts in `tests/reference/` write, and comparing numbers.
+//! Helpers shared by the tests: reading the JSON fixtures that the scripts in
+//! `tests/reference/` write, comparing numbers, running the binary and
+//! reading a report folder.
 #![allow(dead_code)]
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 use serde_json::Value;
 
@@ -28,4 +33,26 @@ pub fn rel_err(actual: f64, expected: f64) -> f64 {
     } else {
         (actual - expected).abs() / expected.abs()
     }
+}
+
+/// Runs the `study` binary with `args`.
+pub fn study(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_study")).args(args).output().expect("the binary runs")
+}
+
+/// Every file under `dir` (relative path → bytes).
+pub fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                out.insert(path.strip_prefix(dir).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    out
 }
