@@ -212,10 +212,14 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     let pr_spread = (prs.iter().map(|x| (x - pr_mean).powi(2)).sum::<f64>() / 4.0).sqrt();
     eprintln!("performance-rate spread of the personality means: {pr_spread:.2} points");
     assert!(pr_spread <= 7.0, "performance-rate spread {pr_spread}");
-    let (eta_pr, eta_rw, eta_st) = (median(t.eta_pr.clone()), median(t.eta_reward.clone()), median(t.eta_stability.clone()));
+    let (eta_pr, eta_rw, eta_st) =
+        (median(t.eta_pr.clone()), median(t.eta_reward.clone()), median(t.eta_stability.clone()));
     assert!(eta_pr < 0.25, "performance rate partial η² {eta_pr}");
     assert!(eta_rw < 0.25, "cumulative reward partial η² {eta_rw}");
-    assert!(eta_pr < eta_st && eta_rw < eta_st, "personality moves stability ({eta_st}) more than performance ({eta_pr}, {eta_rw})");
+    assert!(
+        eta_pr < eta_st && eta_rw < eta_st,
+        "personality moves stability ({eta_st}) more than performance ({eta_pr}, {eta_rw})"
+    );
 
     // 2. The follower has the highest stability (median 0.65, the highest of
     //    the four, figure 6) and the highest action consistency, the impatient
@@ -223,11 +227,12 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     //    follower's stability is above every other personality's by at least
     //    0.05, and highest in at least 90 % of the cohorts. Action
     //    consistency: the follower is above the patient and impatient robots
-    //    and the impatient robot is the lowest; the follower's lead over the
-    //    leader does NOT emerge from the mechanism (the two tie within 0.003:
-    //    the leader's serve bonus stabilises its orientation choice, the
-    //    follower's α = 0.5 makes its ambiguous release states flip after
-    //    failures), so only the tie is checked.
+    //    and the impatient robot is the lowest (section IV-C4's formula:
+    //    argmax over all 8 actions of all 17 states, over the 10 pairs of
+    //    consecutive snapshots). The follower's lead over the leader does NOT
+    //    emerge from the mechanism: the two tie within 0.003 (the leader's
+    //    serve bonus settles its orientation choice as fast as the follower's
+    //    low ε settles all of its choices), so only the tie is checked.
     for l in &LEVELS[..3] {
         assert!(mean("stability", "follower") > mean("stability", l) + 0.05, "stability follower vs {l}");
     }
@@ -241,7 +246,8 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     //    provokes the most forceful takes (table V: 36 drops vs at most 14;
     //    47 forceful takes vs at most 18, ratios ≈ 2.6). Criterion: each is at
     //    least 1.25 times the next personality's count, pooled over cohorts.
-    let next = |m: &BTreeMap<&str, f64>, top: &str| LEVELS.iter().filter(|l| **l != top).map(|l| m[l]).fold(0.0, f64::max);
+    let next =
+        |m: &BTreeMap<&str, f64>, top: &str| LEVELS.iter().filter(|l| **l != top).map(|l| m[l]).fold(0.0, f64::max);
     assert!(t.drops["impatient"] >= 1.25 * next(&t.drops, "impatient"), "drops {:?}", t.drops);
     assert!(t.forced["patient"] >= 1.25 * next(&t.forced, "patient"), "forceful takes {:?}", t.forced);
 
@@ -259,11 +265,14 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
 
     // 5. Stability and performance rate correlate strongly and positively
     //    (the paper: r = .724 over the 60 personality runs). The mechanism
-    //    gives a clearly positive but weaker correlation (the robot's
-    //    exploration changes its actions after successes too). Criterion:
-    //    median r ≥ 0.35 and r significant at .05 (r > 0.254 for n = 60) in
-    //    at least 80 % of cohorts.
+    //    gives a clearly positive but weaker correlation: failures make the
+    //    participant shift and push the robot's values below its invalid
+    //    zeros (so it acts at random), but the robot's ε-exploration also
+    //    changes its actions after about half of the successes. Criterion:
+    //    median r ≥ 0.45 (a correlation that explains a fifth of the variance
+    //    or more) and r significant at .05 (r > 0.254 for n = 60) in at least
+    //    90 % of cohorts.
     let r = median(t.r_stability_pr.clone());
-    assert!(r >= 0.35, "median r {r}");
-    assert!(share(&t.r_stability_pr, |x| x > 0.254) >= 0.8);
+    assert!(r >= 0.45, "median r {r}");
+    assert!(share(&t.r_stability_pr, |x| x > 0.254) >= 0.9);
 }

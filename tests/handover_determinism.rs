@@ -124,13 +124,22 @@ fn derived_columns_agree_with_their_rows() {
             assert!(row.duration > 0.0 && row.duration <= 40.0 + 1e-9);
         }
         let m = &out.episode_metrics[k * episodes..(k + 1) * episodes];
-        let mean = |f: fn(&study::sim::handover::EpisodeMetricRow) -> f64| m.iter().map(f).sum::<f64>() / episodes as f64;
+        let mean =
+            |f: fn(&study::sim::handover::EpisodeMetricRow) -> f64| m.iter().map(f).sum::<f64>() / episodes as f64;
         assert!((run.avg_entropy - mean(|r| r.entropy)).abs() < 1e-12);
         assert!((run.avg_qgap - mean(|r| r.qgap)).abs() < 1e-12);
-        assert!((run.avg_convergence - mean(|r| r.convergence)).abs() < 1e-12);
-        assert!((run.avg_action_consistency - mean(|r| r.action_consistency)).abs() < 1e-12);
+        // Convergence and consistency compare consecutive snapshots: none for
+        // the first episode, the run value is the mean over the other ten.
+        assert!(m[0].convergence.is_none() && m[0].action_consistency.is_none());
+        assert!(m[1..].iter().all(|r| r.convergence.is_some() && r.action_consistency.is_some()));
+        let paired_mean = |f: fn(&study::sim::handover::EpisodeMetricRow) -> Option<f64>| {
+            m.iter().filter_map(f).sum::<f64>() / (episodes - 1) as f64
+        };
+        assert!((run.avg_convergence - paired_mean(|r| r.convergence)).abs() < 1e-12);
+        assert!((run.avg_action_consistency - paired_mean(|r| r.action_consistency)).abs() < 1e-12);
         assert!((0.0..=1.0).contains(&run.avg_action_consistency));
-        assert!(run.avg_entropy >= 0.0 && run.avg_entropy <= 3f64.ln());
+        // Softmax over the 8 actions of every state: 0 ≤ H ≤ ln 8.
+        assert!(run.avg_entropy >= 0.0 && run.avg_entropy <= 8f64.ln());
 
         // Questionnaires: raw answers on 1–7; the fluency score is the mean
         // after reversing items 9 and 13.
@@ -138,7 +147,8 @@ fn derived_columns_agree_with_their_rows() {
         assert!(items.iter().all(|i| (1..=7).contains(&i.value) && i.personality == run.personality));
         let fluency: Vec<_> = items.iter().filter(|i| i.questionnaire == "fluency").collect();
         assert_eq!(fluency.len(), 15);
-        let scored: i64 = fluency.iter().map(|i| if i.item == "q9" || i.item == "q13" { 8 - i.value } else { i.value }).sum();
+        let scored: i64 =
+            fluency.iter().map(|i| if i.item == "q9" || i.item == "q13" { 8 - i.value } else { i.value }).sum();
         assert!((run.fluency_score - scored as f64 / 15.0).abs() < 1e-12);
         let pi = items.iter().find(|i| i.item == "patient_impatient").expect("PI item");
         let lf = items.iter().find(|i| i.item == "leader_follower").expect("LF item");

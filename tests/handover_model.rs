@@ -12,7 +12,9 @@ use study::sim::handover::robot::{
     INITIATE, MOVE_HOME, N_ACTIONS, N_STATES, OPEN, OPEN_PARTIAL, PHASE_OF_STATE, WAIT,
 };
 use study::sim::learner::{epsilon_greedy, replay_final_reward, ActionFilter, Experience, PhaseSpace, QTable};
-use study::sim::policy_metrics::{action_consistency, l1_distance, mean_entropy, mean_gap, state_entropy, state_gap};
+use study::sim::policy_metrics::{
+    action_consistency, l1_distance, mean_entropy, mean_gap, state_entropy, state_gap, MetricScope,
+};
 
 const TOL: f64 = 1e-12;
 
@@ -148,11 +150,37 @@ fn bootstrap_max_depends_on_the_action_filter() {
 fn epsilon_sequences_of_the_personalities() {
     // ε_{e+1} = max(floor, ε_e·(1 − decay)), hand-computed.
     // 0.9 · 0.95^e (never reaching the floor 0.1 within 11 episodes).
-    const BASE: [f64; 11] =
-        [0.9, 0.855, 0.81225, 0.7716375, 0.733055625, 0.69640284375, 0.6615827015625, 0.628503566484375, 0.597078388160156, 0.567224468752148, 0.538863245314541];
+    const BASE: [f64; 11] = [
+        0.9,
+        0.855,
+        0.81225,
+        0.7716375,
+        0.733055625,
+        0.69640284375,
+        0.6615827015625,
+        0.628503566484375,
+        0.597078388160156,
+        0.567224468752148,
+        0.538863245314541,
+    ];
     let cases: [(&str, [f64; 11]); 5] = [
         ("baseline", BASE),
-        ("leader", [0.8, 0.72, 0.648, 0.5832, 0.52488, 0.472392, 0.4251528, 0.38263752, 0.344373768, 0.3099363912, 0.27894275208]),
+        (
+            "leader",
+            [
+                0.8,
+                0.72,
+                0.648,
+                0.5832,
+                0.52488,
+                0.472392,
+                0.4251528,
+                0.38263752,
+                0.344373768,
+                0.3099363912,
+                0.27894275208,
+            ],
+        ),
         ("follower", [0.6, 0.48, 0.384, 0.3072, 0.24576, 0.196608, 0.1572864, 0.12582912, 0.100663296, 0.1, 0.1]),
         ("impatient", BASE),
         ("patient", BASE),
@@ -287,30 +315,69 @@ fn epsilon_greedy_choice_probabilities() {
 
 #[test]
 fn snapshot_metrics_match_hand_computation() {
+    let cs = MetricScope::ChoiceStates;
     let mut q = QTable::zeros(&phase_space());
     // Two actions with Q = 0 and ln 3: p = (1/4, 3/4), H = −(¼ ln ¼ + ¾ ln ¾).
     q.set(1, WAIT, 3f64.ln());
     let h = -(0.25 * 0.25f64.ln() + 0.75 * 0.75f64.ln());
-    close(state_entropy(&q, 1, 1.0), h, "entropy of state 1");
-    close(state_entropy(&q, 2, 1.0), 2f64.ln(), "entropy of a two-way tie");
-    close(state_entropy(&q, 11, 1.0), 3f64.ln(), "entropy of a three-way tie");
-    close(state_entropy(&q, 0, 1.0), 0.0, "single-action state");
+    close(state_entropy(&q, 1, 1.0, cs), h, "entropy of state 1");
+    close(state_entropy(&q, 2, 1.0, cs), 2f64.ln(), "entropy of a two-way tie");
+    close(state_entropy(&q, 11, 1.0, cs), 3f64.ln(), "entropy of a three-way tie");
+    close(state_entropy(&q, 0, 1.0, cs), 0.0, "single-action state");
     // Mean over the 16 choice states: 10 two-action states with ln 2 (one of
     // them replaced by h) and 6 three-action states with ln 3.
     let expected = (h + 9.0 * 2f64.ln() + 6.0 * 3f64.ln()) / 16.0;
-    close(mean_entropy(&q, 1.0), expected, "mean entropy");
+    close(mean_entropy(&q, 1.0, cs), expected, "mean entropy");
     q.set(12, OPEN, 3.0);
     q.set(12, OPEN_PARTIAL, 1.0);
     q.set(12, CLOSE, 2.0);
-    close(state_gap(&q, 12), 1.0, "gap 3 − 2");
-    close(mean_gap(&q), (3f64.ln() + 1.0) / 16.0, "mean gap");
+    close(state_gap(&q, 12, cs), 1.0, "gap 3 − 2");
+    close(mean_gap(&q, cs), (3f64.ln() + 1.0) / 16.0, "mean gap");
     let mut r = q.clone();
     r.set(12, OPEN, 1.5);
     r.set(3, INITIATE, -0.5);
     close(l1_distance(&q, &r), 1.5 + 0.5, "L1 distance");
     // Greedy changes in state 12 (open → close); state 3's greedy (lowest
     // index on the tie 0/0 = initiate) becomes wait under ValidOnly.
-    close(action_consistency(&q, &r), 14.0 / 16.0, "action consistency");
+    close(action_consistency(&q, &r, cs), 14.0 / 16.0, "action consistency");
+}
+
+/// Section IV-C4 as written: every state, every one of the 8 actions, the
+/// invalid entries with their 0.
+#[test]
+fn snapshot_metrics_over_all_actions_match_hand_computation() {
+    let all = MetricScope::AllActions;
+    let mut q = QTable::zeros(&phase_space());
+    // All 8 entries 0: uniform softmax, H = ln 8, no gap.
+    close(state_entropy(&q, 5, 1.0, all), 8f64.ln(), "all-zero row");
+    close(mean_entropy(&q, 1.0, all), 8f64.ln(), "mean over 17 zero rows");
+    close(mean_gap(&q, all), 0.0, "no gap on ties");
+    // One entry ln 7 among seven zeros: p = (7/14, 1/14 × 7), gap ln 7.
+    q.set(1, WAIT, 7f64.ln());
+    let h = -(0.5 * 0.5f64.ln() + 7.0 * (1.0 / 14.0) * (1.0 / 14.0f64).ln());
+    close(state_entropy(&q, 1, 1.0, all), h, "one raised entry");
+    close(state_gap(&q, 1, all), 7f64.ln(), "gap to the invalid zeros");
+    // Valid values all negative: the best is an invalid 0, the gap is 0 and
+    // the softmax puts less mass on the valid entries.
+    q.set(12, OPEN, -1.0);
+    q.set(12, OPEN_PARTIAL, -2.0);
+    q.set(12, CLOSE, -3.0);
+    close(state_gap(&q, 12, all), 0.0, "five invalid zeros tie for the best");
+    let z = 5.0 + (-1f64).exp() + (-2f64).exp() + (-3f64).exp();
+    let h12 = -(5.0 * (1.0 / z) * (1.0 / z).ln()
+        + [-1.0f64, -2.0, -3.0].iter().map(|&x| x.exp() / z * (x - z.ln())).sum::<f64>());
+    close(state_entropy(&q, 12, 1.0, all), h12, "negative valid values");
+    let expected = (15.0 * 8f64.ln() + h + h12) / 17.0;
+    close(mean_entropy(&q, 1.0, all), expected, "mean entropy over 17 states");
+    close(mean_gap(&q, all), 7f64.ln() / 17.0, "mean gap over 17 states");
+    // argmax over all actions, the lowest index among ties: state 12's best
+    // moves from the invalid action 0 to OPEN when OPEN turns positive; state
+    // 1's stays WAIT.
+    let mut r = q.clone();
+    r.set(12, OPEN, 0.5);
+    r.set(1, WAIT, 1.0);
+    close(action_consistency(&q, &r, all), 16.0 / 17.0, "one of 17 best actions changed");
+    close(l1_distance(&q, &r), 1.5 + (7f64.ln() - 1.0), "L1 distance");
 }
 
 #[test]

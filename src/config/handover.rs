@@ -11,6 +11,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::sim::policy_metrics::MetricScope;
+
 use super::{Checker, ConfigError, ResponseKind, StudyFile};
 
 /// Metric columns of the handover runs table, in the paper's order
@@ -374,6 +376,10 @@ pub struct MetricsConfig {
     pub softmax_temperature: f64,
     /// Performance rate = successes / episodes × `performance_scale` (100: percent).
     pub performance_scale: f64,
+    /// States and actions the Q-table metrics range over (default: every
+    /// state and action, as section IV-C4 writes them).
+    #[serde(default)]
+    pub scope: MetricScope,
 }
 
 /// Which Q-table snapshots the qtables output holds.
@@ -590,7 +596,9 @@ impl HandoverModel {
 
         // The questionnaires the model answers.
         let Some(fq) = file.questionnaires.get(FLUENCY_QUESTIONNAIRE) else {
-            return Err(ck.err("questionnaires", format!("the handover model needs [questionnaires.{FLUENCY_QUESTIONNAIRE}]")));
+            return Err(
+                ck.err("questionnaires", format!("the handover model needs [questionnaires.{FLUENCY_QUESTIONNAIRE}]"))
+            );
         };
         if !fq.categories.iter().any(|c| c.name == fl.improvement_category) {
             return Err(ck.err(
@@ -599,10 +607,16 @@ impl HandoverModel {
             ));
         }
         let Some(pq) = file.questionnaires.get(PERCEPTION_QUESTIONNAIRE) else {
-            return Err(ck.err("questionnaires", format!("the handover model needs [questionnaires.{PERCEPTION_QUESTIONNAIRE}]")));
+            return Err(ck.err(
+                "questionnaires",
+                format!("the handover model needs [questionnaires.{PERCEPTION_QUESTIONNAIRE}]"),
+            ));
         };
         if pq.kind != ResponseKind::Bipolar {
-            return Err(ck.err(format!("questionnaires.{PERCEPTION_QUESTIONNAIRE}.kind"), "perceived-personality ratings are `bipolar`"));
+            return Err(ck.err(
+                format!("questionnaires.{PERCEPTION_QUESTIONNAIRE}.kind"),
+                "perceived-personality ratings are `bipolar`",
+            ));
         }
         for id in [PATIENT_IMPATIENT_ITEM, LEADER_FOLLOWER_ITEM] {
             if !pq.items.iter().any(|it| it.id == id) {

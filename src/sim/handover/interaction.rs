@@ -204,7 +204,12 @@ const MAX_HAND_STEPS: usize = 10_000;
 
 /// Simulates one episode; the robot learns from it (immediate updates and the
 /// final replay, then ε decays).
-pub fn run_episode<R: Rng + ?Sized>(robot: &mut Robot, plan: &EpisodePlan, ctx: EpisodeContext<'_>, rng: &mut R) -> EpisodeOutcome {
+pub fn run_episode<R: Rng + ?Sized>(
+    robot: &mut Robot,
+    plan: &EpisodePlan,
+    ctx: EpisodeContext<'_>,
+    rng: &mut R,
+) -> EpisodeOutcome {
     let task = ctx.task;
     let ix = ctx.interaction;
     let limit = task.time_limit;
@@ -354,7 +359,8 @@ pub fn run_episode<R: Rng + ?Sized>(robot: &mut Robot, plan: &EpisodePlan, ctx: 
                 if !input_at(t) {
                     leads.0 += 1;
                 }
-                let (failure, end) = release(done, ready, at_hand, free, misaligned, input_at(done), ix, task, &mut ev, rng);
+                let (failure, end) =
+                    release(done, ready, at_hand, free, misaligned, input_at(done), ix, task, &mut ev, rng);
                 return finish(robot, end, limit, actions, ev, immediate, leads, (done - ready).max(0.0), failure);
             }
             OPEN_PARTIAL => {
@@ -389,7 +395,17 @@ pub fn run_episode<R: Rng + ?Sized>(robot: &mut Robot, plan: &EpisodePlan, ctx: 
         if t > limit {
             robot.record(s, a, None, r);
             ev.0 |= event::TIME_LIMIT_EXCEEDED;
-            return finish(robot, limit, limit, actions, ev, immediate, leads, (limit - ready).max(0.0), Some(Failure::Timeout));
+            return finish(
+                robot,
+                limit,
+                limit,
+                actions,
+                ev,
+                immediate,
+                leads,
+                (limit - ready).max(0.0),
+                Some(Failure::Timeout),
+            );
         }
         let next = phase3_state(input_at(t), hand);
         robot.record(s, a, Some(next), r);
@@ -447,7 +463,11 @@ fn release<R: Rng + ?Sized>(
                 return (Some(Failure::Misaligned), time);
             }
         }
-        ev.0 |= if pulling { event::HUMAN_HOLDS_ITEM_UNTIL_ROBOT_RELEASES } else { event::HUMAN_WAITS_FOR_ROBOT_TO_OPEN_HAND };
+        ev.0 |= if pulling {
+            event::HUMAN_HOLDS_ITEM_UNTIL_ROBOT_RELEASES
+        } else {
+            event::HUMAN_WAITS_FOR_ROBOT_TO_OPEN_HAND
+        };
         let delay = if misaligned { ix.misalignment_delay } else { 0.0 };
         (None, time + task.hold_time + delay)
     } else if time >= at_hand && time < free && bernoulli(rng, ix.catch_while_busy) {
@@ -475,12 +495,28 @@ fn finish(
     mut failure: Option<Failure>,
 ) -> EpisodeOutcome {
     let mut duration = end;
-    if failure.is_none() && end > limit {
+    if end > limit {
+        // The limit passed before the outcome: a handover completed after it
+        // and an item falling after it are both a timeout at the limit (the
+        // item had not fallen when the episode ended).
+        if failure.is_some_and(|f| f != Failure::Timeout) {
+            ev.0 &= !event::ROBOT_DROPS_OBJECT;
+        }
         failure = Some(Failure::Timeout);
         ev.0 |= event::TIME_LIMIT_EXCEEDED;
         duration = limit;
     }
     let final_reward = robot.rewards().final_reward(failure.is_none(), duration, limit);
     robot.end_episode(final_reward);
-    EpisodeOutcome { failure, duration, final_reward, immediate_reward: immediate, robot_actions: actions, events: ev, forced: ev.has(event::HUMAN_TAKES_OBJECT_WITH_FORCE), leads, waited }
+    EpisodeOutcome {
+        failure,
+        duration,
+        final_reward,
+        immediate_reward: immediate,
+        robot_actions: actions,
+        events: ev,
+        forced: ev.has(event::HUMAN_TAKES_OBJECT_WITH_FORCE),
+        leads,
+        waited,
+    }
 }

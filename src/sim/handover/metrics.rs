@@ -6,9 +6,10 @@
 //!   previous episode's (0 … episodes − 1);
 //! - stability: 1 − changes / (episodes − 1) (1 for a single episode), so it
 //!   correlates with the changes at exactly −1;
-//! - entropy, Q-gap, convergence, action consistency: the mean over the
-//!   run's episodes of the per-snapshot values (see
-//!   [`crate::sim::policy_metrics`]).
+//! - entropy, Q-gap: the mean over the snapshots taken after each of the
+//!   run's episodes; convergence, action consistency: the mean over the
+//!   pairs of consecutive snapshots (episodes − 1 of them; 0 for a single
+//!   episode, as its stability is 1) (see [`crate::sim::policy_metrics`]).
 
 use super::participant::Strategy;
 

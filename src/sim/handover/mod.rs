@@ -96,7 +96,13 @@ impl HandoverStudy {
         }
         let robots = personalities
             .iter()
-            .map(|p| model.personalities.get(p).map(RobotParams::new).ok_or_else(|| missing(&format!("handover.personalities.{p}"))))
+            .map(|p| {
+                model
+                    .personalities
+                    .get(p)
+                    .map(RobotParams::new)
+                    .ok_or_else(|| missing(&format!("handover.personalities.{p}")))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let index = |name: &str| personalities.iter().position(|p| p == name);
         let rows = c.latin_square.clone().unwrap_or_else(|| vec![c.levels.clone()]);
@@ -113,7 +119,8 @@ impl HandoverStudy {
         }
         let reference = index(&model.perception.reference).ok_or_else(|| missing("handover.perception.reference"))?;
         let fq = file.questionnaires.get(FLUENCY_QUESTIONNAIRE).ok_or_else(|| missing("questionnaires.fluency"))?;
-        let pq = file.questionnaires.get(PERCEPTION_QUESTIONNAIRE).ok_or_else(|| missing("questionnaires.perception"))?;
+        let pq =
+            file.questionnaires.get(PERCEPTION_QUESTIONNAIRE).ok_or_else(|| missing("questionnaires.perception"))?;
         let fluency = ResolvedQuestionnaire::new(FLUENCY_QUESTIONNAIRE, fq);
         let perception = ResolvedQuestionnaire::new(PERCEPTION_QUESTIONNAIRE, pq);
         let mut improvement_items = vec![false; fluency.items.len()];
@@ -211,7 +218,12 @@ impl CohortModel for HandoverStudy {
 ///
 /// Errors: [`SimError::InvalidArgument`] for n = 0 or threads = 0,
 /// [`SimError::ThreadPool`] if the pool cannot be built.
-pub fn simulate(study: &HandoverStudy, seed: u64, n: usize, threads: Option<usize>) -> Result<HandoverOutput, SimError> {
+pub fn simulate(
+    study: &HandoverStudy,
+    seed: u64,
+    n: usize,
+    threads: Option<usize>,
+) -> Result<HandoverOutput, SimError> {
     if n == 0 {
         return Err(SimError::InvalidArgument("n must be at least 1".into()));
     }
@@ -237,11 +249,25 @@ pub fn simulate(study: &HandoverStudy, seed: u64, n: usize, threads: Option<usiz
     Ok(out)
 }
 
-fn push_qtable(out: &mut Vec<QTableRow>, p: usize, personality: &str, episode: usize, q: &QTable, entries: QTableEntries) {
+fn push_qtable(
+    out: &mut Vec<QTableRow>,
+    p: usize,
+    personality: &str,
+    episode: usize,
+    q: &QTable,
+    entries: QTableEntries,
+) {
     for s in 0..q.n_states() {
         for a in 0..q.n_actions() {
             if entries == QTableEntries::All || q.is_valid(s, a) {
-                out.push(QTableRow { participant: p, personality: personality.to_string(), episode, state: s, action: a, q: q.get(s, a) });
+                out.push(QTableRow {
+                    participant: p,
+                    personality: personality.to_string(),
+                    episode,
+                    state: s,
+                    action: a,
+                    q: q.get(s, a),
+                });
             }
         }
     }
@@ -285,7 +311,14 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
         let params = &study.robots[pi];
         let mut rng = stream_rng(seed, pid, order as u64);
         person.start_run(order, m.population.adaptation.carry_over, &mut rng);
-        let mut robot = Robot::new(params.clone(), study.rewards.clone(), m.robot.q_init_scale, m.robot.home_orientation, m.robot.action_selection, &mut rng);
+        let mut robot = Robot::new(
+            params.clone(),
+            study.rewards.clone(),
+            m.robot.q_init_scale,
+            m.robot.home_orientation,
+            m.robot.action_selection,
+            &mut rng,
+        );
         let mut prev = robot.q().clone();
         keys.clear();
         ep_metrics.iter_mut().for_each(Vec::clear);
@@ -295,10 +328,17 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
             let plan = person.plan_episode(&study.population, m.interaction.busy_touch, &mut rng);
             let epsilon = robot.epsilon();
             let res = run_episode(&mut robot, &plan, ctx, &mut rng);
-            let sm = snapshot_metrics(&prev, robot.q(), m.metrics.softmax_temperature);
+            let sm = snapshot_metrics(&prev, robot.q(), m.metrics.softmax_temperature, m.metrics.scope);
             prev.clone_from(robot.q());
-            for (v, x) in ep_metrics.iter_mut().zip([sm.entropy, sm.qgap, sm.convergence, sm.action_consistency]) {
-                v.push(x);
+            // Convergence and consistency compare consecutive snapshots taken
+            // after episodes: the first has no predecessor (the initial table
+            // is not a snapshot of the run).
+            let paired = e > 0;
+            ep_metrics[0].push(sm.entropy);
+            ep_metrics[1].push(sm.qgap);
+            if paired {
+                ep_metrics[2].push(sm.convergence);
+                ep_metrics[3].push(sm.action_consistency);
             }
             let key = metrics::joint_key(&plan.strategy, res.robot_actions);
             let changed = keys.last().is_some_and(|&k| k != key);
@@ -349,11 +389,13 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
                     episode: e,
                     entropy: sm.entropy,
                     qgap: sm.qgap,
-                    convergence: sm.convergence,
-                    action_consistency: sm.action_consistency,
+                    convergence: paired.then_some(sm.convergence),
+                    action_consistency: paired.then_some(sm.action_consistency),
                 });
             }
-            if output.qtables == QTableSnapshots::EveryEpisode || (output.qtables == QTableSnapshots::Final && e + 1 == episodes) {
+            if output.qtables == QTableSnapshots::EveryEpisode
+                || (output.qtables == QTableSnapshots::Final && e + 1 == episodes)
+            {
                 push_qtable(&mut out.qtables, p, name, e, robot.q(), output.qtable_entries);
             }
             person.adapt(&res, &study.population, &mut rng);
@@ -394,7 +436,9 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
             &mut rng,
             &mut answers,
         );
-        let score = |i: usize| answers.get(i).map_or(0.0, |&v| study.perception.scale.score(v, study.perception.reverse[i]) as f64);
+        let score = |i: usize| {
+            answers.get(i).map_or(0.0, |&v| study.perception.scale.score(v, study.perception.reverse[i]) as f64)
+        };
         let patient_impatient_score = score(study.patient_impatient_item);
         let leader_follower_score = score(study.leader_follower_item);
         if output.items {

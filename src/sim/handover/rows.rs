@@ -118,17 +118,18 @@ pub struct EpisodeMetricRow {
     pub participant: usize,
     /// Robot personality of the run.
     pub personality: String,
-    /// Episode (0-based); the snapshot is compared with the previous one (for
-    /// episode 0: the initial table).
+    /// Episode (0-based); its snapshot is taken after the episode.
     pub episode: usize,
     /// Mean softmax entropy.
     pub entropy: f64,
     /// Mean Q-gap.
     pub qgap: f64,
-    /// L1 distance to the previous snapshot.
-    pub convergence: f64,
-    /// Share of states whose greedy action is unchanged.
-    pub action_consistency: f64,
+    /// L1 distance to the previous episode's snapshot (none for episode 0:
+    /// the metrics compare consecutive snapshots taken after episodes).
+    pub convergence: Option<f64>,
+    /// Share of states whose best action is unchanged since the previous
+    /// episode's snapshot (none for episode 0).
+    pub action_consistency: Option<f64>,
 }
 
 /// One entry of a Q-table snapshot.
