@@ -391,6 +391,11 @@ fn event_names_are_snake_case_and_cover_the_papers_patterns() {
 }
 
 fn scripted_robot(personality: &str, open_on_arrival: bool) -> Robot {
+    scripted_robot_exploring(personality, open_on_arrival, 0.0)
+}
+
+/// [`scripted_robot`] exploring with a constant ε.
+fn scripted_robot_exploring(personality: &str, open_on_arrival: bool, epsilon: f64) -> Robot {
     let mut q = QTable::zeros(&phase_space()).with_filter(ActionFilter::RejectInvalid);
     q.set(0, MOVE_HOME, 1.0);
     for s in 1..=4 {
@@ -407,8 +412,8 @@ fn scripted_robot(personality: &str, open_on_arrival: bool) -> Robot {
         }
     }
     let mut params = RobotParams::new(&shipped_personality(personality));
-    params.schedule.start = 0.0; // no exploration: the scripted policy is followed
-    params.schedule.floor = 0.0;
+    params.schedule.start = epsilon; // ε = 0: the scripted policy is followed
+    params.schedule.floor = epsilon;
     Robot::with_table(q, params, rewards(), Orientation::Serve)
 }
 
@@ -493,6 +498,34 @@ fn asking_early_and_pulling() {
     // Released at 13, held 1 s: 14; reward 40 + 2·26 = 92.
     close(out.duration, 14.0, "duration");
     close(out.final_reward, 92.0, "final reward");
+}
+
+/// The robot's strategy is what its policy prefers, whatever it explores:
+/// with ε = 1 its actions vary over episodes while `robot_policy` stays the
+/// scripted greedy actions (initiate, serve, open); a state whose valid
+/// values are all below the invalid zeros has no preferred action.
+#[test]
+fn the_robots_strategy_is_its_preferred_action_not_its_exploration() {
+    let file = shipped::handover().expect("shipped study");
+    let h = file.handover.expect("handover table");
+    let ctx = EpisodeContext { task: &h.task, interaction: &h.interaction, arrival_wait_weight: 0.5 };
+    let mut rng = stream_rng(3, 0, 0);
+    let mut explored = false;
+    for _ in 0..40 {
+        let mut robot = scripted_robot_exploring("baseline", true, 1.0);
+        let out = run_episode(&mut robot, &plan(Ask::AfterDraining, Release::Pull, 8.0), ctx, &mut rng);
+        let reached = out.robot_actions.iter().filter(|a| a.is_some()).count();
+        assert_eq!(&out.robot_policy[..reached], &[Some(1), Some(3), Some(5)][..reached]);
+        explored |= out.robot_actions[..reached] != [Some(1), Some(3), Some(5)][..reached];
+    }
+    assert!(explored, "ε = 1 explores");
+    let mut q = QTable::zeros(&phase_space()).with_filter(ActionFilter::RejectInvalid);
+    q.set(5, GO_SERVE, -1.0);
+    q.set(5, GO_DROP, -2.0);
+    let params = RobotParams::new(&shipped_personality("baseline"));
+    let robot = Robot::with_table(q, params, rewards(), Orientation::Serve);
+    assert_eq!(robot.preferred(5), None, "every valid value below 0");
+    assert_eq!(robot.preferred(0), Some(0), "a tie at 0 goes to the lowest index, the valid move home");
 }
 
 #[test]

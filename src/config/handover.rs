@@ -380,6 +380,24 @@ pub struct MetricsConfig {
     /// state and action, as section IV-C4 writes them).
     #[serde(default)]
     pub scope: MetricScope,
+    /// What the robot's part of a joint strategy is (default: the actions
+    /// its policy prefers).
+    #[serde(default)]
+    pub robot_strategy: RobotStrategy,
+}
+
+/// The robot's part of a joint strategy (section IV-C3: "the robot's chosen
+/// strategy, linked to its action space"), per phase.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotStrategy {
+    /// The action the robot's policy prefers at each decision (its greedy
+    /// action, or none when it has no preferred action): exploratory choices
+    /// are deviations from the strategy, not changes of it.
+    #[default]
+    Policy,
+    /// The action the robot took, exploratory or not.
+    Actions,
 }
 
 /// Which Q-table snapshots the qtables output holds.

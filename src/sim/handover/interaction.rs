@@ -164,6 +164,12 @@ pub struct EpisodeOutcome {
     /// and how far the hand opened in phase 3 (5 open, 6 partially, 7 never
     /// opened) (`None` if the phase was not reached).
     pub robot_actions: [Option<u8>; 3],
+    /// The robot's strategy per phase: the action its policy preferred at
+    /// the same three decisions (the first phase-1 decision, the orientation,
+    /// the first phase-3 decision) before it chose, `None` where it had no
+    /// preferred action or the phase was not reached. Differs from
+    /// `robot_actions` where the robot explored.
+    pub robot_policy: [Option<u8>; 3],
     /// Observed events.
     pub events: Events,
     /// Whether the participant took the item with force (successfully or not).
@@ -198,6 +204,17 @@ pub struct EpisodeContext<'a> {
     pub arrival_wait_weight: f64,
 }
 
+/// What an episode has recorded so far: the robot's actions and preferred
+/// actions per phase, the events, the immediate rewards and the leading acts.
+#[derive(Debug, Clone, Copy, Default)]
+struct Trace {
+    actions: [Option<u8>; 3],
+    policy: [Option<u8>; 3],
+    ev: Events,
+    immediate: f64,
+    leads: (u8, u8),
+}
+
 /// Upper bound on phase-3 decisions of one episode (the time limit binds
 /// long before for any validated hand time).
 const MAX_HAND_STEPS: usize = 10_000;
@@ -219,10 +236,7 @@ pub fn run_episode<R: Rng + ?Sized>(
     let strategy = plan.strategy;
     let free = plan.free_at;
 
-    let mut ev = Events::default();
-    let mut actions: [Option<u8>; 3] = [None; 3];
-    let mut immediate = 0.0;
-    let mut leads = (0u8, 0u8);
+    let mut tr = Trace::default();
 
     // Hand-in-workspace time while the robot is still at home.
     let hand_phase1 = match strategy.ask {
@@ -240,12 +254,15 @@ pub fn run_episode<R: Rng + ?Sized>(
 
     // Phase 1.
     let t2 = loop {
+        if first {
+            tr.policy[0] = robot.preferred(s);
+        }
         let a = robot.choose(s, rng);
         if first {
-            actions[0] = Some(a as u8);
-            leads.1 += 1;
+            tr.actions[0] = Some(a as u8);
+            tr.leads.1 += 1;
             if a == INITIATE && t < hand_phase1 {
-                leads.0 += 1;
+                tr.leads.0 += 1;
             }
         }
         if a == INITIATE {
@@ -254,11 +271,11 @@ pub fn run_episode<R: Rng + ?Sized>(
         let next_change = next_state_change(t, free, hand_phase1, plan.patience);
         if next_change.is_nan() || next_change > limit {
             robot.record(s, a, None, 0.0);
-            ev.0 |= event::TIME_LIMIT_EXCEEDED;
+            tr.ev.0 |= event::TIME_LIMIT_EXCEEDED;
             if strategy.ask == Ask::Never && hand_phase1 <= limit {
-                ev.0 |= event::HUMAN_MOVES_TOWARDS_ROBOT;
+                tr.ev.0 |= event::HUMAN_MOVES_TOWARDS_ROBOT;
             }
-            return finish(robot, limit, limit, actions, ev, immediate, leads, 0.0, Some(Failure::Timeout));
+            return finish(robot, limit, limit, &tr, 0.0, Some(Failure::Timeout));
         }
         t = next_change;
         first = false;
@@ -273,17 +290,18 @@ pub fn run_episode<R: Rng + ?Sized>(
     let human_seen = if visible { Some(strategy.orientation) } else { None };
     let s2 = phase2_state(human_seen, robot.home_orientation());
     robot.record(s1, INITIATE, Some(s2), 0.0);
+    tr.policy[1] = robot.preferred(s2);
     let a2 = robot.choose(s2, rng);
-    actions[1] = Some(a2 as u8);
+    tr.actions[1] = Some(a2 as u8);
     // The leader's bonus "when appropriate": serving to a hand whose
     // orientation the robot can see (states 5–8).
     let r2 = if a2 == GO_SERVE && visible { serve_bonus } else { 0.0 };
-    immediate += r2;
+    tr.immediate += r2;
     let robot_orientation = orientation_of(a2);
     if visible {
-        leads.1 += 1;
+        tr.leads.1 += 1;
         if robot_orientation != strategy.orientation {
-            leads.0 += 1;
+            tr.leads.0 += 1;
         }
     }
     let t3 = t2 + move_time;
@@ -297,14 +315,14 @@ pub fn run_episode<R: Rng + ?Sized>(
         }
     };
     if visible {
-        ev.0 |= event::ROBOT_MOVES_TOWARDS_HUMAN;
+        tr.ev.0 |= event::ROBOT_MOVES_TOWARDS_HUMAN;
         if strategy.ask == Ask::Never {
-            ev.0 |= event::HUMAN_MOVES_TOWARDS_ROBOT;
+            tr.ev.0 |= event::HUMAN_MOVES_TOWARDS_ROBOT;
         }
     } else if hand_in < t3 {
-        ev.0 |= event::MEET_IN_THE_MIDDLE;
+        tr.ev.0 |= event::MEET_IN_THE_MIDDLE;
     } else {
-        ev.0 |= event::HUMAN_MOVES_TOWARDS_ROBOT;
+        tr.ev.0 |= event::HUMAN_MOVES_TOWARDS_ROBOT;
     }
     let at_hand = if hand_in < t3 { t3 } else { hand_in + task.reach_time };
     let misaligned = robot_orientation != strategy.orientation && !bernoulli(rng, ix.orientation_follow);
@@ -317,7 +335,7 @@ pub fn run_episode<R: Rng + ?Sized>(
     let pulls = strategy.release == Release::Pull;
     let input_at = |time: f64| (pulls && time >= ready) || (busy_touch && time >= at_hand && time < free);
     if busy_touch {
-        ev.0 |= event::HUMAN_TOUCHES_HAND_UNNECESSARILY;
+        tr.ev.0 |= event::HUMAN_TOUCHES_HAND_UNNECESSARILY;
     }
 
     let mut hand = Hand::Closed;
@@ -325,6 +343,7 @@ pub fn run_episode<R: Rng + ?Sized>(
     let mut t = t3;
     let mut s = phase3_state(input_at(t), hand);
     robot.record(s2, a2, Some(s), r2);
+    tr.policy[2] = robot.preferred(s);
     for _ in 0..MAX_HAND_STEPS {
         let a = robot.choose(s, rng);
         // The phase-3 action of the joint strategy: how far the hand opened.
@@ -333,9 +352,9 @@ pub fn run_episode<R: Rng + ?Sized>(
             (OPEN_PARTIAL, CLOSE) => OPEN_PARTIAL,
             (_, m) => m,
         };
-        actions[2] = Some(release_mode as u8);
+        tr.actions[2] = Some(release_mode as u8);
         let r = robot.rewards().hand_reward(hand, a);
-        immediate += r;
+        tr.immediate += r;
         let done = t + hand_time;
         // A forceful take while the hand stays closed or only partly opens
         // for a participant who does not pull (an opening hand is waited for,
@@ -344,48 +363,48 @@ pub fn run_episode<R: Rng + ?Sized>(
         if holds && force_at < done {
             let tf = force_at.max(t);
             robot.record(s, a, None, r);
-            ev.0 |= event::HUMAN_TAKES_OBJECT_WITH_FORCE;
+            tr.ev.0 |= event::HUMAN_TAKES_OBJECT_WITH_FORCE;
             if misaligned {
-                ev.0 |= event::MISALIGNMENT;
+                tr.ev.0 |= event::MISALIGNMENT;
             }
             let failure = if bernoulli(rng, ix.force_take_drop) { Some(Failure::ForceDrop) } else { None };
             let end = if failure.is_none() { tf + task.hold_time } else { tf };
-            return finish(robot, end, limit, actions, ev, immediate, leads, tf - ready, failure);
+            return finish(robot, end, limit, &tr, tf - ready, failure);
         }
         match a {
             OPEN => {
                 robot.record(s, a, None, r);
-                leads.1 += 1;
+                tr.leads.1 += 1;
                 if !input_at(t) {
-                    leads.0 += 1;
+                    tr.leads.0 += 1;
                 }
                 let (failure, end) =
-                    release(done, ready, at_hand, free, misaligned, input_at(done), ix, task, &mut ev, rng);
-                return finish(robot, end, limit, actions, ev, immediate, leads, (done - ready).max(0.0), failure);
+                    release(done, ready, at_hand, free, misaligned, input_at(done), ix, task, &mut tr.ev, rng);
+                return finish(robot, end, limit, &tr, (done - ready).max(0.0), failure);
             }
             OPEN_PARTIAL => {
                 hand = Hand::Partial;
                 if input_at(done) && done >= ready {
                     // The pulling participant slides the item out.
                     robot.record(s, a, None, r);
-                    leads.1 += 1;
-                    ev.0 |= event::HUMAN_HOLDS_ITEM_UNTIL_ROBOT_RELEASES;
+                    tr.leads.1 += 1;
+                    tr.ev.0 |= event::HUMAN_HOLDS_ITEM_UNTIL_ROBOT_RELEASES;
                     if misaligned {
-                        ev.0 |= event::MISALIGNMENT;
+                        tr.ev.0 |= event::MISALIGNMENT;
                     }
                     let end = done + task.hold_time + if misaligned { ix.misalignment_delay } else { 0.0 };
-                    return finish(robot, end, limit, actions, ev, immediate, leads, done - ready, None);
+                    return finish(robot, end, limit, &tr, done - ready, None);
                 }
                 if bernoulli(rng, ix.partial_slip) {
                     robot.record(s, a, None, r);
-                    let (failure, end) = release(done, ready, at_hand, free, false, false, ix, task, &mut ev, rng);
+                    let (failure, end) = release(done, ready, at_hand, free, false, false, ix, task, &mut tr.ev, rng);
                     let failure = failure.map(|_| Failure::Slipped);
-                    return finish(robot, end, limit, actions, ev, immediate, leads, (done - ready).max(0.0), failure);
+                    return finish(robot, end, limit, &tr, (done - ready).max(0.0), failure);
                 }
             }
             CLOSE => {
                 if pulls && t >= ready {
-                    ev.0 |= event::ROBOT_MOVES_AWAY;
+                    tr.ev.0 |= event::ROBOT_MOVES_AWAY;
                 }
                 hand = Hand::Closed;
             }
@@ -394,25 +413,15 @@ pub fn run_episode<R: Rng + ?Sized>(
         t = done;
         if t > limit {
             robot.record(s, a, None, r);
-            ev.0 |= event::TIME_LIMIT_EXCEEDED;
-            return finish(
-                robot,
-                limit,
-                limit,
-                actions,
-                ev,
-                immediate,
-                leads,
-                (limit - ready).max(0.0),
-                Some(Failure::Timeout),
-            );
+            tr.ev.0 |= event::TIME_LIMIT_EXCEEDED;
+            return finish(robot, limit, limit, &tr, (limit - ready).max(0.0), Some(Failure::Timeout));
         }
         let next = phase3_state(input_at(t), hand);
         robot.record(s, a, Some(next), r);
         s = next;
     }
-    ev.0 |= event::TIME_LIMIT_EXCEEDED;
-    finish(robot, limit, limit, actions, ev, immediate, leads, 0.0, Some(Failure::Timeout))
+    tr.ev.0 |= event::TIME_LIMIT_EXCEEDED;
+    finish(robot, limit, limit, &tr, 0.0, Some(Failure::Timeout))
 }
 
 /// The first observable change after `t` while the robot waits at home:
@@ -482,18 +491,15 @@ fn release<R: Rng + ?Sized>(
 
 /// Closes the episode: applies the time limit, computes the final reward,
 /// replays it and decays ε.
-#[allow(clippy::too_many_arguments)]
 fn finish(
     robot: &mut Robot,
     end: f64,
     limit: f64,
-    actions: [Option<u8>; 3],
-    mut ev: Events,
-    immediate: f64,
-    leads: (u8, u8),
+    tr: &Trace,
     waited: f64,
     mut failure: Option<Failure>,
 ) -> EpisodeOutcome {
+    let mut ev = tr.ev;
     let mut duration = end;
     if end > limit {
         // The limit passed before the outcome: a handover completed after it
@@ -512,11 +518,12 @@ fn finish(
         failure,
         duration,
         final_reward,
-        immediate_reward: immediate,
-        robot_actions: actions,
+        immediate_reward: tr.immediate,
+        robot_actions: tr.actions,
+        robot_policy: tr.policy,
         events: ev,
         forced: ev.has(event::HUMAN_TAKES_OBJECT_WITH_FORCE),
-        leads,
+        leads: tr.leads,
         waited,
     }
 }

@@ -23,7 +23,8 @@ pub mod robot;
 pub mod rows;
 
 use crate::config::handover::{
-    HandoverModel, OutputConfig, QTableEntries, QTableSnapshots, FLUENCY_QUESTIONNAIRE, PERCEPTION_QUESTIONNAIRE,
+    HandoverModel, OutputConfig, QTableEntries, QTableSnapshots, RobotStrategy, FLUENCY_QUESTIONNAIRE,
+    PERCEPTION_QUESTIONNAIRE,
 };
 use crate::config::StudyFile;
 use crate::sim::engine::{self, stream_rng, CohortModel, TRAITS_STREAM};
@@ -340,7 +341,11 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
                 ep_metrics[2].push(sm.convergence);
                 ep_metrics[3].push(sm.action_consistency);
             }
-            let key = metrics::joint_key(&plan.strategy, res.robot_actions);
+            let robot_part = match m.metrics.robot_strategy {
+                RobotStrategy::Policy => res.robot_policy,
+                RobotStrategy::Actions => res.robot_actions,
+            };
+            let key = metrics::joint_key(&plan.strategy, robot_part);
             let changed = keys.last().is_some_and(|&k| k != key);
             keys.push(key);
             cumulative += res.reward();
@@ -372,7 +377,10 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
                     robot_phase1: res.robot_actions[0],
                     robot_phase2: res.robot_actions[1],
                     robot_phase3: res.robot_actions[2],
-                    joint_strategy: metrics::joint_id(&plan.strategy, res.robot_actions),
+                    robot_policy_phase1: res.robot_policy[0],
+                    robot_policy_phase2: res.robot_policy[1],
+                    robot_policy_phase3: res.robot_policy[2],
+                    joint_strategy: metrics::joint_id(&plan.strategy, robot_part),
                     strategy_changed: changed,
                     success,
                     reward: res.reward(),

@@ -30,7 +30,9 @@ use rand_distr::{Beta, Distribution};
 use super::interaction::{EpisodeOutcome, Failure};
 use crate::config::handover::{Orientation, Population};
 use crate::sim::likert::ResponseStyle;
-use crate::sim::random::{bernoulli, beta_mean_concentration, categorical, dirichlet, lognormal_median, normal, normal_at_least};
+use crate::sim::random::{
+    bernoulli, beta_mean_concentration, categorical, dirichlet, lognormal_median, normal, normal_at_least,
+};
 use crate::sim::SimError;
 
 /// Phase 1 of table II: when the human asks for the item.
@@ -125,7 +127,10 @@ impl PopulationModel {
         let beta = |field: &str, mean: f64| {
             beta_mean_concentration(mean, a.adaptability_concentration).ok_or_else(|| SimError::Parameter {
                 field: format!("handover.population.adaptation.{field}"),
-                message: format!("no Beta distribution with mean {mean} and concentration {}", a.adaptability_concentration),
+                message: format!(
+                    "no Beta distribution with mean {mean} and concentration {}",
+                    a.adaptability_concentration
+                ),
             })
         };
         Ok(PopulationModel {

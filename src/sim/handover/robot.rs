@@ -29,7 +29,9 @@
 use rand::Rng;
 
 use crate::config::handover::{ActionSelection, Orientation, PersonalityConfig, ReplayShare, RewardConfig};
-use crate::sim::learner::{epsilon_greedy, replay_final_reward, ActionFilter, EpsilonSchedule, Experience, PhaseSpace, QTable};
+use crate::sim::learner::{
+    epsilon_greedy, replay_final_reward, ActionFilter, EpsilonSchedule, Experience, PhaseSpace, QTable,
+};
 
 /// Number of states (table VII).
 pub const N_STATES: usize = 17;
@@ -62,7 +64,12 @@ pub const HOME: usize = 0;
 pub fn phase_space() -> PhaseSpace {
     PhaseSpace {
         phase_of_state: PHASE_OF_STATE.to_vec(),
-        actions_of_phase: vec![vec![MOVE_HOME], vec![INITIATE, WAIT], vec![GO_SERVE, GO_DROP], vec![OPEN, OPEN_PARTIAL, CLOSE]],
+        actions_of_phase: vec![
+            vec![MOVE_HOME],
+            vec![INITIATE, WAIT],
+            vec![GO_SERVE, GO_DROP],
+            vec![OPEN, OPEN_PARTIAL, CLOSE],
+        ],
         n_actions: N_ACTIONS,
     }
 }
@@ -240,6 +247,15 @@ impl Robot {
     pub fn with_table(q: QTable, params: RobotParams, rewards: Rewards, home: Orientation) -> Self {
         let epsilon = params.schedule.first();
         Robot { q, params, rewards, epsilon, home, trajectory: Vec::with_capacity(32) }
+    }
+
+    /// The action the robot's policy prefers in `s` before it chooses: the
+    /// action its ε-greedy choice exploits ([`QTable::policy_greedy`]), or
+    /// `None` when it has no preferred valid action (under algorithm 2's
+    /// selection: every valid value of `s` is below the invalid entries' 0,
+    /// so every valid action is as likely).
+    pub fn preferred(&self, s: usize) -> Option<u8> {
+        self.q.policy_greedy(s).filter(|&a| self.q.is_valid(s, a)).and_then(|a| u8::try_from(a).ok())
     }
 
     /// The Q-table.

@@ -29,6 +29,14 @@ pub struct EpisodeRow {
     pub robot_phase2: Option<u8>,
     /// How far the robot's hand opened in phase 3 (5 open, 6 partially, 7 never).
     pub robot_phase3: Option<u8>,
+    /// The phase-1 action the robot's policy preferred at its first decision
+    /// (empty: no preferred action).
+    pub robot_policy_phase1: Option<u8>,
+    /// The orientation the robot's policy preferred.
+    pub robot_policy_phase2: Option<u8>,
+    /// The action the robot's policy preferred at its first phase-3 decision
+    /// (5 open, 6 open partially, 7 close).
+    pub robot_policy_phase3: Option<u8>,
     /// Joint strategy id, e.g. `H2-H4-H7/2-3-5`.
     pub joint_strategy: String,
     /// Whether the joint strategy differs from the previous episode's.
