@@ -8,6 +8,8 @@
 use std::io::Write;
 use std::time::Instant;
 
+mod common;
+
 use study::analysis::{run_plan, AnalysisPlan};
 use study::data::{Design, LongData, Table};
 
@@ -26,18 +28,13 @@ fn peak_mib() -> Option<f64> {
 fn write_file(path: &std::path::Path, rows: usize) {
     let mut w = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
     writeln!(w, "participant,personality,performance_rate,stability,fluency_score,note").unwrap();
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut noise = || {
-        // SplitMix64, mapped to [-0.5, 0.5).
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut state = common::SplitMix64(0x9E37_79B9_7F4A_7C15);
+    // mapped to [-0.5, 0.5)
+    let mut noise = || state.unit() - 0.5;
     for p in 0..rows / 4 {
         for (i, level) in LEVELS.iter().enumerate() {
-            writeln!(w, "P{p:07},{level},{:.4},{:.5},{:.3},x", i as f64 + noise(), 0.5 + noise(), 4.0 + noise()).unwrap();
+            writeln!(w, "P{p:07},{level},{:.4},{:.5},{:.3},x", i as f64 + noise(), 0.5 + noise(), 4.0 + noise())
+                .unwrap();
         }
     }
 }

@@ -137,6 +137,17 @@ fn sigkill_during_the_simulation_keeps_the_previous_report() {
     interrupted_run_keeps_the_previous_report("KILL", 9, early);
 }
 
+/// `study ARGS` under a file-size limit of 16 blocks, which makes writes of
+/// larger files fail (EFBIG) as a full disk does (ENOSPC); the signal the
+/// limit raises is ignored so the write returns the error to study.
+fn study_with_small_files(args: &[&str]) -> std::process::Output {
+    Command::new("sh")
+        .args(["-c", "trap '' XFSZ; ulimit -f 16; exec \"$@\"", "sh", env!("CARGO_BIN_EXE_study")])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn a_failing_write_keeps_the_previous_report_and_leaves_nothing() {
     // A file-size limit makes writes fail (EFBIG) as a full disk does
@@ -148,17 +159,39 @@ fn a_failing_write_keeps_the_previous_report_and_leaves_nothing() {
     let out = report.to_str().unwrap();
     run_ok(&["run", shipped().to_str().unwrap(), "--quiet", "--out", out]);
     let before = files(&report);
-    let o = Command::new("sh")
-        .args(["-c", "trap '' XFSZ; ulimit -f 16; exec \"$@\"", "sh", env!("CARGO_BIN_EXE_study")])
-        .args(["run", shipped().to_str().unwrap(), "--seed", "9", "--quiet", "--out", out])
-        .output()
-        .unwrap();
+    let o = study_with_small_files(&["run", shipped().to_str().unwrap(), "--seed", "9", "--quiet", "--out", out]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "a write error is a clean error: {stderr}");
     assert!(stderr.contains("error:") && !stderr.contains("panicked"), "{stderr}");
     assert!(stderr.to_lowercase().contains("too large") || stderr.contains("File"), "the cause is named: {stderr}");
     assert_eq!(files(&report), before, "the previous report is intact");
     assert_eq!(entries(dir), ["report"], "the staging folder is removed");
+}
+
+#[test]
+fn a_failing_write_names_the_folder_asked_for_not_the_staging_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let report = dir.join("report");
+    let out = report.to_str().unwrap();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/handover_runs.csv");
+    let mut analyze = common::analyze_within(data.to_str().unwrap(), "performance_rate,stability", out);
+    analyze.extend(["--levels", "patient,impatient,leader,follower"]);
+    let named = |o: &std::process::Output, what: &str| {
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{what}: {stderr}");
+        assert!(stderr.starts_with(&format!("error: {out}/")), "{what}: the error names {out}: {stderr}");
+        assert!(!stderr.contains(".partial-"), "{what}: the staging folder is not named: {stderr}");
+    };
+    // the copy of the data is larger than the limit: study analyze fails writing it
+    named(&study_with_small_files(&analyze), "study analyze");
+    assert_eq!(entries(dir), Vec::<String>::new(), "nothing is left");
+    // and so does study report, copying a report written without the limit
+    run_ok(&analyze);
+    let before = files(&report);
+    named(&study_with_small_files(&["report", out, "--quiet"]), "study report");
+    assert_eq!(files(&report), before, "the report is intact");
+    assert_eq!(entries(dir), ["report"]);
 }
 
 #[test]

@@ -7,6 +7,9 @@ use std::path::{Path, PathBuf};
 use study::report::plots::box_plot::CategorySeries;
 use study::report::plots::*;
 
+mod common;
+use common::{decode, Png};
+
 const CONDITIONS: [&str; 4] = ["patient", "impatient", "leader", "follower"];
 /// Okabe–Ito colours of the four conditions above, in order.
 const BLUE: [u8; 3] = [0x00, 0x72, 0xB2];
@@ -22,47 +25,6 @@ fn out_dir(test: &str) -> PathBuf {
 
 fn style() -> FigureStyle {
     FigureStyle::new(&CONDITIONS).expect("valid conditions")
-}
-
-/// Decoded figure.
-struct Png {
-    width: u32,
-    height: u32,
-    pixels: Vec<[u8; 3]>,
-}
-
-fn decode(path: &Path) -> Png {
-    let bytes = std::fs::read(path).expect("figure written");
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
-    let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png).expect("decodes as PNG").to_rgb8();
-    Png { width: img.width(), height: img.height(), pixels: img.pixels().map(|p| p.0).collect() }
-}
-
-impl Png {
-    fn distinct_colours(&self) -> usize {
-        let mut v: Vec<u32> =
-            self.pixels.iter().map(|p| (p[0] as u32) << 16 | (p[1] as u32) << 8 | p[2] as u32).collect();
-        v.sort_unstable();
-        v.dedup();
-        v.len()
-    }
-
-    /// Share of pixels that are not the white background.
-    fn ink_share(&self) -> f64 {
-        let ink = self.pixels.iter().filter(|p| **p != [255, 255, 255]).count();
-        ink as f64 / self.pixels.len() as f64
-    }
-
-    /// Pixels within `tol` (max channel difference) of `c`.
-    fn near(&self, c: [u8; 3], tol: u8) -> usize {
-        self.pixels.iter().filter(|p| (0..3).all(|k| p[k].abs_diff(c[k]) <= tol)).count()
-    }
-
-    /// Dark (text-like) pixels in the rows `[y0, y1)`.
-    fn dark_in_rows(&self, y0: u32, y1: u32) -> usize {
-        let w = self.width as usize;
-        self.pixels[(y0 as usize * w)..(y1 as usize * w)].iter().filter(|p| p.iter().all(|&v| v < 80)).count()
-    }
 }
 
 /// The checks every figure must pass: stated size, many colours, a sane

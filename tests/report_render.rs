@@ -16,6 +16,9 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+mod common;
+use common::{decode, files as snapshot};
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -63,62 +66,12 @@ fn results(dir: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap()
 }
 
-/// Every file under `dir` with its bytes.
-fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    fn walk(base: &Path, dir: &Path, out: &mut BTreeMap<PathBuf, Vec<u8>>) {
-        for e in std::fs::read_dir(dir).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                walk(base, &p, out);
-            } else {
-                out.insert(p.strip_prefix(base).unwrap().to_path_buf(), std::fs::read(&p).unwrap());
-            }
-        }
-    }
-    let mut out = BTreeMap::new();
-    walk(dir, dir, &mut out);
-    out
-}
-
 /// The rendered outputs only: figures and the two reports.
 fn rendered(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     snapshot(dir)
         .into_iter()
         .filter(|(p, _)| p.starts_with("figures") || p == Path::new("report.md") || p == Path::new("index.html"))
         .collect()
-}
-
-struct Png {
-    width: u32,
-    height: u32,
-    pixels: Vec<[u8; 3]>,
-}
-
-fn decode(path: &Path) -> Png {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}: PNG signature", path.display());
-    let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
-        .unwrap_or_else(|e| panic!("{}: does not decode: {e}", path.display()))
-        .to_rgb8();
-    Png { width: img.width(), height: img.height(), pixels: img.pixels().map(|p| p.0).collect() }
-}
-
-impl Png {
-    fn distinct_colours(&self) -> usize {
-        let mut v: Vec<u32> =
-            self.pixels.iter().map(|p| (p[0] as u32) << 16 | (p[1] as u32) << 8 | p[2] as u32).collect();
-        v.sort_unstable();
-        v.dedup();
-        v.len()
-    }
-
-    fn ink_share(&self) -> f64 {
-        self.pixels.iter().filter(|p| **p != [255, 255, 255]).count() as f64 / self.pixels.len() as f64
-    }
-
-    fn near(&self, c: [u8; 3], tol: u8) -> usize {
-        self.pixels.iter().filter(|p| (0..3).all(|k| p[k].abs_diff(c[k]) <= tol)).count()
-    }
 }
 
 /// Okabe–Ito colours of the first and second condition of a run.
@@ -271,6 +224,7 @@ fn handover_run_renders_every_figure_and_both_reports() {
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("| Metric | df (GG) | MSE | F | p | Sig. |"), "table III layout");
     assert!(!md.contains("Figures not drawn"), "every handover figure is drawn");
+    assert!(!md.contains(" points per "), "with 15 participants every point is drawn");
     // the paper-style strings come from results.json
     let pearson = res["analyses"].as_array().unwrap().iter().find(|r| r["test"] == "pearson").unwrap();
     let r = format!("{:.3}", pearson["r"].as_f64().unwrap());
@@ -459,4 +413,54 @@ fn decimal_comma_data_give_the_same_figures() {
         snapshot(d).into_iter().filter(|(p, _)| p.starts_with("figures")).collect()
     };
     assert!(figs(&point) == figs(&comma), "the figures differ between the two formats");
+    // drawn from the table in memory, drawn again from the ';'-separated copy
+    let before = rendered(&comma);
+    ok(&study(&["report", comma.to_str().unwrap(), "--quiet"]));
+    assert!(before == rendered(&comma), "re-rendering decimal-comma data is byte-identical");
+}
+
+/// Writes a within-design CSV of `subjects` participants × 4 levels with
+/// two metrics whose values repeat (so the scatter plot spreads them).
+fn write_large(path: &Path, subjects: usize) {
+    use std::io::Write;
+    let mut w = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    writeln!(w, "participant,personality,performance_rate,stability").unwrap();
+    let mut noise = common::SplitMix64(7);
+    for p in 0..subjects {
+        for (i, level) in ["patient", "impatient", "leader", "follower"].iter().enumerate() {
+            let stability = (0.4 + 0.05 * i as f64 + 0.3 * noise.unit()).min(1.0);
+            writeln!(w, "P{p:06},{level},{:.1},{stability:.3}", 50.0 + 30.0 * stability + 20.0 * noise.unit()).unwrap();
+        }
+    }
+}
+
+#[test]
+fn a_large_input_draws_a_subsample_of_its_points_and_says_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("large.csv");
+    write_large(&data, 12_500);
+    let out = tmp.path().join("large");
+    let mut args = common::analyze_within(data.to_str().unwrap(), "performance_rate,stability", out.to_str().unwrap());
+    args.extend(["--correlate", "stability,performance_rate"]);
+    ok(&study(&args));
+    check_figures(&out);
+    check_reports(&out);
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    // 12 500 values per level; at most 5000 points per box and per condition are drawn
+    let captions: Vec<&str> = md.lines().filter(|l| l.starts_with("*Figure ")).collect();
+    for (figure, note) in [
+        ("figures/box_performance_rate.png", "Only 5000 of 12500 points per box shown"),
+        ("figures/box_stability.png", "Only 5000 of 12500 points per box shown"),
+        ("figures/scatter_stability_performance_rate.png", "Only 5000 of 12500 points per condition shown"),
+    ] {
+        assert!(out.join(figure).is_file(), "{figure} drawn");
+        assert!(captions.iter().filter(|c| c.contains(note)).count() >= 1, "{note} missing: {captions:#?}");
+        assert!(html.contains(note), "{note} missing from index.html");
+    }
+    assert_eq!(captions.iter().filter(|c| c.contains(" Only 5000 of ")).count(), 3, "no other figure subsamples");
+    // the report re-rendered from the folder's files is the same bytes
+    let before = rendered(&out);
+    ok(&study(&["report", out.to_str().unwrap(), "--quiet"]));
+    assert!(before == rendered(&out), "re-rendering a large input is byte-identical");
 }

@@ -6,9 +6,13 @@ use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
 use crate::data::{CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
+use crate::report::render::{render_into, InMemory};
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
+
+/// Where the report folder keeps the analysed data.
+const INPUT_COPY: &str = "data/input.csv";
 
 /// What `study analyze` is asked to do.
 #[derive(Debug, Clone)]
@@ -47,12 +51,7 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     let staged = StagedDir::new(&options.out, options.force)?;
     let table = Table::read_csv_with(&options.data, CsvFormat { decimal_comma: options.decimal_comma })?;
     let mut output = run_plan(&table, &options.plan)?;
-    // Keep the analysed data beside the results, so the report can be
-    // re-rendered from the folder alone.
-    let data_dir = staged.path().join("data");
-    std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
-    std::fs::copy(&options.data, data_dir.join("input.csv")).map_err(|e| StudyError::io(&options.data, e))?;
-    output.table = Some("data/input.csv".into());
+    output.table = Some(INPUT_COPY.into());
     let info = RunInfo {
         command: "analyze".into(),
         input: options.data.display().to_string(),
@@ -62,9 +61,20 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
         seed: None,
         n: None,
     };
-    write_results(staged.path(), &info, &output)?;
-    write_tables(&staged.path().join("tables"), &output)?;
-    crate::report::render::render_into(staged.path())?;
+    staged.fill(|dir| {
+        // Keep the analysed data beside the results, so the report can be
+        // re-rendered from the folder alone.
+        let copy = dir.join(INPUT_COPY);
+        let data_dir = dir.join("data");
+        std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
+        std::fs::copy(&options.data, &copy).map_err(|e| StudyError::io(&copy, e))?;
+        write_results(dir, &info, &output)?;
+        write_tables(&dir.join("tables"), &output)?;
+        // the figures are drawn from the table read above, not from the copy
+        let mut memory = InMemory::new();
+        memory.add(dir, INPUT_COPY, table.frame(), options.decimal_comma);
+        render_into(dir, &memory)
+    })?;
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(AnalyzeReport { out, output, summary })

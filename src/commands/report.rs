@@ -51,8 +51,10 @@ pub fn report(dir: &Path) -> StudyResult<ReportOutcome> {
     Results::load(dir)?;
     let destination = folder_path(dir)?;
     let staged = StagedDir::new(&destination, false)?;
-    copy_inputs(&destination, staged.path())?;
-    let rendered = render::render_report(staged.path())?;
+    let rendered = staged.fill(|dir| {
+        copy_inputs(&destination, dir)?;
+        render::render_report(dir)
+    })?;
     let out = staged.commit()?;
     let rendered = RenderedReport { markdown: out.join(MARKDOWN_FILE), html: out.join(HTML_FILE), ..rendered };
     let mut summary = format!(

@@ -174,7 +174,11 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     progress("writing the report");
     write_results(staged.path(), &info, &output)?;
     write_tables(&staged.path().join("tables"), &output)?;
-    crate::report::render::render_into(staged.path())?;
+    let mut memory = crate::report::render::InMemory::new();
+    for (name, frame) in &simulated.tables {
+        memory.add(staged.path(), &format!("data/{name}.csv"), frame, false);
+    }
+    crate::report::render::render_into(staged.path(), &memory).map_err(|e| staged.in_destination(e))?;
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(RunReport { out, output, summary })

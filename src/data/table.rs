@@ -161,31 +161,39 @@ impl Table {
 
     /// The cells of column `name` as text, with `None` for empty or missing cells.
     pub fn optional_text_column(&self, name: &str) -> StudyResult<Vec<Option<String>>> {
-        let text = self.string_cells(name)?;
-        let cells = text
-            .str()
-            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-        Ok(cells
-            .iter()
-            .map(|cell| cell.map(str::trim).filter(|t| !MISSING_MARKERS.contains(t)).map(str::to_string))
-            .collect())
+        let mut out = Vec::with_capacity(self.height());
+        self.visit_text(name, |cell| out.push(cell.map(str::to_string)))?;
+        Ok(out)
     }
 
-    /// The distinct cells of text column `name` in order of first appearance
-    /// and, per row, the index of its cell among them: [`Table::text_column`]
-    /// without a string per row. A missing cell is an error naming its row.
-    pub(crate) fn coded_column(&self, name: &str) -> StudyResult<(Vec<String>, Vec<u32>)> {
+    /// Calls `visit` with every cell of column `name` in row order, as
+    /// trimmed text, `None` for an empty or missing cell (`NA`, `NaN`, …).
+    /// Numbers of a frame built in memory are formatted as the CSV writer
+    /// writes them (polars formats both with the shortest text that reads
+    /// back as the same number), so a table and its CSV file give the same
+    /// cells.
+    pub fn visit_text(&self, name: &str, mut visit: impl FnMut(Option<&str>)) -> StudyResult<()> {
         let text = self.string_cells(name)?;
-        let cells = text
-            .str()
-            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        let cells = text.str().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        for cell in cells.iter() {
+            visit(cell.map(str::trim).filter(|t| !MISSING_MARKERS.contains(t)));
+        }
+        Ok(())
+    }
+
+    /// The distinct cells of column `name` in order of first appearance and,
+    /// per row, the index of its cell among them, `None` for an empty or
+    /// missing cell: [`Table::optional_text_column`] without a string per row.
+    pub fn optional_coded_column(&self, name: &str) -> StudyResult<(Vec<String>, Vec<Option<u32>>)> {
+        let text = self.string_cells(name)?;
+        let cells = text.str().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
         let mut index: HashMap<&str, u32> = HashMap::new();
         let mut names: Vec<String> = Vec::new();
         let mut codes = Vec::with_capacity(cells.len());
-        for (i, cell) in cells.iter().enumerate() {
-            let t = match cell.map(str::trim) {
-                Some(t) if !MISSING_MARKERS.contains(&t) => t,
-                _ => return Err(self.cell_error(i, name, "empty value")),
+        for cell in cells.iter() {
+            let Some(t) = cell.map(str::trim).filter(|t| !MISSING_MARKERS.contains(t)) else {
+                codes.push(None);
+                continue;
             };
             let code = match index.get(t) {
                 Some(&c) => c,
@@ -198,8 +206,21 @@ impl Table {
                     c
                 }
             };
-            codes.push(code);
+            codes.push(Some(code));
         }
+        Ok((names, codes))
+    }
+
+    /// The distinct cells of text column `name` in order of first appearance
+    /// and, per row, the index of its cell among them: [`Table::text_column`]
+    /// without a string per row. A missing cell is an error naming its row.
+    pub(crate) fn coded_column(&self, name: &str) -> StudyResult<(Vec<String>, Vec<u32>)> {
+        let (names, codes) = self.optional_coded_column(name)?;
+        let codes = codes
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| c.ok_or_else(|| self.cell_error(i, name, "empty value")))
+            .collect::<StudyResult<Vec<u32>>>()?;
         Ok((names, codes))
     }
 

@@ -4,16 +4,24 @@
 //! `.NAME.partial-PID`, and renames it into place at the end, so a failed or
 //! interrupted run (an error, a full disk, Ctrl-C, a kill) never leaves a
 //! half-written report at the destination and never destroys the previous
-//! one. Replacing a previous report takes two renames: the old report moves
-//! aside to `.NAME.previous-PID`, the new one moves in, the old one is
-//! deleted.
+//! one. On Linux the new report replaces the previous one in one atomic
+//! step, `renameat2(RENAME_EXCHANGE)`, which swaps the two folders (the
+//! previous report then sits at the staging path and is deleted). Where
+//! that call is not available (another system, an old kernel, a file system
+//! without it), replacing takes two renames: the old report moves aside to
+//! `.NAME.previous-PID`, the new one moves in, the old one is deleted.
 //!
-//! A process killed before it could tidy up leaves its staging folder (and,
-//! if killed between the two renames, the previous report aside). The next
-//! run for the same destination cleans up after runs whose process is gone:
-//! it deletes their staging folders and, when the destination is missing,
-//! puts the previous report back first. Folders of runs still alive are left
-//! alone.
+//! A process killed before it could tidy up leaves its staging folder (the
+//! previous report, after an exchange; with two renames, if killed between
+//! them, the previous report aside). The next run for the same destination
+//! cleans up after runs whose process is gone: it deletes their staging
+//! folders and, when the destination is missing, puts the previous report
+//! back first. Folders of runs still alive are left alone.
+//!
+//! Errors while writing into the staging folder name the path the user
+//! asked for ([`StagedDir::fill`], [`StagedDir::in_destination`]): a failed
+//! write of `.out.partial-PID/results.json` is reported as one of
+//! `out/results.json`.
 //!
 //! A folder that exists and was not written by `study` (it lacks the marker
 //! file) is not replaced unless the user forces it.
@@ -64,10 +72,40 @@ impl StagedDir {
         if staging.symlink_metadata().is_ok() {
             remove_any(&staging).map_err(|e| StudyError::io(&staging, e))?;
         }
-        fs::create_dir(&staging).map_err(|e| StudyError::io(&staging, e))?;
+        fs::create_dir(&staging).map_err(|e| StudyError::io(destination, e))?;
         let staged = StagedDir { staging, destination: destination.to_path_buf(), committed: false };
-        fs::write(staged.staging.join(MARKER), "written by study\n").map_err(|e| StudyError::io(&staged.staging, e))?;
+        staged.fill(|dir| {
+            let marker = dir.join(MARKER);
+            fs::write(&marker, "written by study\n").map_err(|e| StudyError::io(&marker, e))
+        })?;
         Ok(staged)
+    }
+
+    /// Runs `write` on the staging folder; its errors name the destination
+    /// instead of the staging folder ([`StagedDir::in_destination`]).
+    pub fn fill<T>(&self, write: impl FnOnce(&Path) -> StudyResult<T>) -> StudyResult<T> {
+        write(&self.staging).map_err(|e| self.in_destination(e))
+    }
+
+    /// `error` with the staging folder replaced by the destination wherever
+    /// it names it (the path of an I/O or data error, the text of a
+    /// message): what is written there is written to the destination, as far
+    /// as the user is concerned.
+    pub fn in_destination(&self, error: StudyError) -> StudyError {
+        let moved = |path: PathBuf| match path.strip_prefix(&self.staging) {
+            Ok(rest) if rest.as_os_str().is_empty() => self.destination.clone(),
+            Ok(rest) => self.destination.join(rest),
+            Err(_) => path,
+        };
+        let (from, to) = (self.staging.display().to_string(), self.destination.display().to_string());
+        let text = |message: String| message.replace(&from, &to);
+        match error {
+            StudyError::Io { path, source } => StudyError::Io { path: moved(path), source },
+            StudyError::Data { path, message } => StudyError::Data { path: moved(path), message: text(message) },
+            StudyError::Output(message) => StudyError::Output(text(message)),
+            StudyError::Usage(message) => StudyError::Usage(text(message)),
+            other => other,
+        }
     }
 
     /// Where to write the report's files now.
@@ -80,9 +118,24 @@ impl StagedDir {
         &self.destination
     }
 
-    /// Moves the finished report into place, replacing the previous one.
-    /// On failure the previous report is put back.
+    /// Moves the finished report into place, replacing the previous one:
+    /// atomically where the system can exchange two folders, else by two
+    /// renames. On failure the previous report is kept or put back.
     pub fn commit(mut self) -> StudyResult<PathBuf> {
+        if self.destination.symlink_metadata().is_ok() {
+            match exchange(&self.staging, &self.destination) {
+                Ok(()) => {
+                    // The new report is in place and the previous one at the
+                    // staging path; one that cannot be deleted now is deleted
+                    // by the next run for this destination.
+                    self.committed = true;
+                    let _ = remove_any(&self.staging);
+                    return Ok(self.destination.clone());
+                }
+                Err(e) if !exchange_unsupported(&e) => return Err(StudyError::io(&self.destination, e)),
+                Err(_) => {}
+            }
+        }
         let name = self.destination.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let previous = parent_of(&self.destination).join(format!(".{name}{PREVIOUS}{}", std::process::id()));
         if previous.symlink_metadata().is_ok() {
@@ -115,6 +168,42 @@ impl Drop for StagedDir {
             let _ = fs::remove_dir_all(&self.staging);
         }
     }
+}
+
+/// Swaps the entries at `a` and `b` (both exist) in one atomic step:
+/// Linux's `renameat2(a, b, RENAME_EXCHANGE)` (since Linux 3.15; ext4,
+/// xfs, btrfs, tmpfs and most local file systems support it).
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let a = CString::new(a.as_os_str().as_bytes())?;
+    let b = CString::new(b.as_os_str().as_bytes())?;
+    // SAFETY: both arguments are NUL-terminated strings that live until the
+    // call returns; renameat2 only reads them.
+    let rc = unsafe { libc::renameat2(libc::AT_FDCWD, a.as_ptr(), libc::AT_FDCWD, b.as_ptr(), libc::RENAME_EXCHANGE) };
+    if rc == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
+/// No atomic exchange on this system: [`StagedDir::commit`] renames twice.
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::ErrorKind::Unsupported.into())
+}
+
+/// Whether [`exchange`] failed because the system or the file system cannot
+/// exchange (no such call: `ENOSYS`; a file system without it: `EINVAL`,
+/// `EOPNOTSUPP`), not because of the folders.
+fn exchange_unsupported(e: &std::io::Error) -> bool {
+    #[cfg(target_os = "linux")]
+    if matches!(e.raw_os_error(), Some(libc::ENOSYS | libc::EINVAL | libc::EOPNOTSUPP)) {
+        return true;
+    }
+    e.kind() == std::io::ErrorKind::Unsupported
 }
 
 /// The folder `destination` is in (`.` for a bare name).
@@ -189,8 +278,8 @@ fn recover(parent: &Path, name: &str, destination: &Path) -> StudyResult<()> {
         let pid = match kind {
             Leftover::Partial(p) | Leftover::Previous(p) => p,
         };
-        let ours = path.is_dir()
-            && (is_report(&path) || fs::read_dir(&path).map(|mut d| d.next().is_none()).unwrap_or(false));
+        let ours =
+            path.is_dir() && (is_report(&path) || fs::read_dir(&path).map(|mut d| d.next().is_none()).unwrap_or(false));
         if ours && !maybe_running(pid) {
             found.push((path, kind));
         }
@@ -210,6 +299,46 @@ fn recover(parent: &Path, name: &str, destination: &Path) -> StudyResult<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn errors_in_the_staging_folder_name_the_destination() {
+        let tmp = tempfile::tempdir().unwrap();
+        let destination = tmp.path().join("out");
+        let staged = StagedDir::new(&destination, false).unwrap();
+        let inside = staged.path().join("data/runs.csv");
+        let missing = std::io::Error::from(std::io::ErrorKind::NotFound);
+        let e = staged.fill(|_| -> StudyResult<()> { Err(StudyError::io(&inside, missing)) }).unwrap_err();
+        assert!(matches!(&e, StudyError::Io { path, .. } if path == &destination.join("data/runs.csv")), "{e}");
+        let message = format!("{}: File too large", staged.path().join("figures/a.png").display());
+        let e = staged.in_destination(StudyError::Output(message));
+        assert_eq!(e.to_string(), format!("{}: File too large", destination.join("figures/a.png").display()));
+        let e = staged.in_destination(StudyError::data(staged.path(), "x"));
+        assert!(matches!(&e, StudyError::Data { path, .. } if path == &destination), "{e}");
+        // other paths stay as they are
+        let elsewhere = tmp.path().join("input.csv");
+        let e = staged.in_destination(StudyError::data(&elsewhere, "bad"));
+        assert!(matches!(&e, StudyError::Data { path, .. } if path == &elsewhere), "{e}");
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn exchange_swaps_two_folders_or_says_it_cannot() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+        fs::create_dir(&a).unwrap();
+        fs::create_dir(&b).unwrap();
+        fs::write(a.join("new.txt"), "new").unwrap();
+        fs::write(b.join("old.txt"), "old").unwrap();
+        match exchange(&a, &b) {
+            Ok(()) => {
+                assert!(b.join("new.txt").is_file() && !b.join("old.txt").exists());
+                assert!(a.join("old.txt").is_file() && !a.join("new.txt").exists());
+            }
+            Err(e) => assert!(exchange_unsupported(&e), "{e}"),
+        }
+        let e = exchange(&tmp.path().join("missing"), &b).unwrap_err();
+        assert!(!exchange_unsupported(&e), "a missing folder is an error, not a reason to fall back: {e}");
+    }
 
     #[test]
     fn leftover_names() {

@@ -56,3 +56,72 @@ pub fn files(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     }
     out
 }
+
+/// A decoded PNG figure as RGB pixels, row by row.
+pub struct Png {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<[u8; 3]>,
+}
+
+/// Reads and decodes the PNG at `path` (its signature checked first).
+pub fn decode(path: &Path) -> Png {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{}: PNG signature", path.display());
+    let img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Png)
+        .unwrap_or_else(|e| panic!("{}: does not decode: {e}", path.display()))
+        .to_rgb8();
+    Png { width: img.width(), height: img.height(), pixels: img.pixels().map(|p| p.0).collect() }
+}
+
+impl Png {
+    /// Number of distinct colours.
+    pub fn distinct_colours(&self) -> usize {
+        let mut v: Vec<u32> =
+            self.pixels.iter().map(|p| (p[0] as u32) << 16 | (p[1] as u32) << 8 | p[2] as u32).collect();
+        v.sort_unstable();
+        v.dedup();
+        v.len()
+    }
+
+    /// Share of pixels that are not the white background.
+    pub fn ink_share(&self) -> f64 {
+        self.pixels.iter().filter(|p| **p != [255, 255, 255]).count() as f64 / self.pixels.len() as f64
+    }
+
+    /// Pixels within `tol` (max channel difference) of `c`.
+    pub fn near(&self, c: [u8; 3], tol: u8) -> usize {
+        self.pixels.iter().filter(|p| (0..3).all(|k| p[k].abs_diff(c[k]) <= tol)).count()
+    }
+
+    /// Dark (text-like) pixels in the rows `[y0, y1)`.
+    pub fn dark_in_rows(&self, y0: u32, y1: u32) -> usize {
+        let w = self.width as usize;
+        self.pixels[(y0 as usize * w)..(y1 as usize * w)].iter().filter(|p| p.iter().all(|&v| v < 80)).count()
+    }
+}
+
+/// The arguments of `study analyze DATA` for a within design over
+/// `participant` × `personality` with `metrics`, writing to `out` quietly;
+/// more options can be appended.
+pub fn analyze_within<'a>(data: &'a str, metrics: &'a str, out: &'a str) -> Vec<&'a str> {
+    let design = ["--design", "within", "--subject", "participant", "--factor", "personality"];
+    let mut args = vec!["analyze", data];
+    args.extend(design);
+    args.extend(["--metrics", metrics, "--out", out, "--quiet"]);
+    args
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): deterministic noise for test data.
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next number, uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}

@@ -9,9 +9,11 @@
 //! Box: first quartile, median, third quartile (R's `quantile(type = 7)`, the
 //! default of R, NumPy and seaborn). Whiskers: Tukey's rule, reaching the most
 //! extreme observation within 1.5 × IQR of the box (Tukey 1977, *Exploratory
-//! Data Analysis*). All observations are drawn as points, shifted sideways by
+//! Data Analysis*). The observations are drawn as points, shifted sideways by
 //! a deterministic jitter (a hash of the point's index), so the same data
-//! always gives the same picture.
+//! always gives the same picture; a box of more than [`sample::MAX_POINTS`]
+//! observations draws a fixed random subsample of them (see [`sample`]) and
+//! the x-axis title says so, while its box and whiskers use every value.
 
 use std::path::Path;
 
@@ -20,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use super::canvas::{jitter, palette_order, AxisKind, Canvas, Frame, FrameSpec, LegendEntry, Linear, Mark, Rect, AXIS};
 use super::error::{check_finite, check_len, check_non_empty, PlotError};
+use super::sample;
 use super::style::FigureStyle;
 use super::{Labels, Series};
 
@@ -98,7 +101,9 @@ pub fn box_stats(values: &[f64]) -> Result<BoxStats, PlotError> {
     check_non_empty(values.len(), || "values".into())?;
     check_finite(values, || "values".into())?;
     let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
+    // values equal in the total order have the same bits: an unstable sort
+    // gives the same sequence as a stable one
+    v.sort_unstable_by(f64::total_cmp);
     let q1 = quantile7(&v, 0.25);
     let median = quantile7(&v, 0.5);
     let q3 = quantile7(&v, 0.75);
@@ -111,8 +116,8 @@ pub fn box_stats(values: &[f64]) -> Result<BoxStats, PlotError> {
 }
 
 /// Writes a box plot with one box per condition, conditions along the x axis
-/// in the style's order, each observation drawn as a jittered point. The x
-/// tick labels give each condition's n.
+/// in the style's order, each observation drawn as a jittered point (at most
+/// [`sample::MAX_POINTS`] per box). The x tick labels give each condition's n.
 ///
 /// Stands for handover figs. 6, 8, 12–17. From a run: per condition, the
 /// per-participant values of one metric of the participant table.
@@ -210,12 +215,18 @@ fn draw(
         hi = hi.max(st.max);
         stats.push(st);
     }
+    let sizes: Vec<usize> = groups.iter().map(|g| g.values.len()).collect();
+    let x_title = match sample::note(&sizes, "box") {
+        Some(note) if labels.x.is_empty() => note,
+        Some(note) => format!("{} ({note})", labels.x),
+        None => labels.x.clone(),
+    };
     let c = Canvas::new(path, style)?;
     let frame = Frame::layout(
         &c,
         FrameSpec {
             title: &labels.title,
-            x_title: &labels.x,
+            x_title: &x_title,
             y_title: &labels.y,
             x: AxisKind::Categories(categories),
             y: AxisKind::Linear(Linear::from_data(lo, hi, 0.06, false)),
@@ -237,6 +248,26 @@ fn draw(
         let half = box_w / 2.0;
         let lw = (s.line * 0.75).max(2.0);
         let dark = darken(g.colour);
+        // observations: on top of the box when there are few; a subsample
+        // of many is a cloud of small translucent dots under it, so that
+        // the box, whiskers and median stay visible
+        let many = sample::is_subsampled(g.values.len());
+        let points = |c: &Canvas| -> Result<(), PlotError> {
+            let (radius, fill, outline) = if many {
+                ((0.14 * s.tick).max(2.0), g.colour.mix(0.3), None)
+            } else {
+                ((0.28 * s.tick).max(4.0), g.colour.mix(0.9), Some((dark.to_rgba(), 1.5 * style.scale())))
+            };
+            let spread = (half * 0.75).max(radius);
+            for i in sample::drawn(g.values.len()) {
+                let x = centre + jitter(g.seed, i) * spread;
+                c.dot(x, frame.py(g.values[i]), radius, fill, outline)?;
+            }
+            Ok(())
+        };
+        if many {
+            points(&c)?;
+        }
         // whiskers with caps
         let (ylo, yhi) = (frame.py(st.whisker_low), frame.py(st.whisker_high));
         let (yq1, yq3) = (frame.py(st.q1), frame.py(st.q3));
@@ -252,12 +283,8 @@ fn draw(
         // median
         let ym = frame.py(st.median);
         c.line(&[(centre - half, ym), (centre + half, ym)], AXIS.to_rgba(), lw * 1.6)?;
-        // observations
-        let radius = (0.28 * s.tick).max(4.0);
-        let spread = (half * 0.75).max(radius);
-        for (i, &v) in g.values.iter().enumerate() {
-            let x = centre + jitter(g.seed, i) * spread;
-            c.dot(x, frame.py(v), radius, g.colour.mix(0.9), Some((dark.to_rgba(), 1.5 * style.scale())))?;
+        if !many {
+            points(&c)?;
         }
     }
     frame.draw_axes(&c)?;

@@ -20,6 +20,11 @@
 //! bytes (see [`style::ensure_fonts`]), so figures render identically on a
 //! machine without any system fonts.
 //!
+//! A box or a condition of a scatter plot with more than
+//! [`sample::MAX_POINTS`] observations draws a fixed random subsample of its
+//! points and says so in the figure ([`sample`]); everything computed from
+//! the observations uses all of them.
+//!
 //! Inputs are validated before anything is drawn: empty inputs, non-finite
 //! values, mismatched lengths and conditions missing from the style's
 //! condition list are reported as [`PlotError`], never as a panic.
@@ -34,6 +39,7 @@ pub mod heatmap;
 pub mod patterns;
 pub mod personality;
 pub mod power_curve;
+pub mod sample;
 pub mod scatter;
 pub mod style;
 

@@ -1,6 +1,9 @@
 //! Scatter plot coloured by condition, with the least-squares line and the
 //! 95 % confidence band of the mean response, and a text annotation (e.g.
-//! the correlation coefficients) placed in the emptiest corner.
+//! the correlation coefficients) placed in the emptiest corner. A condition
+//! with more than [`sample::MAX_POINTS`] points draws a fixed random
+//! subsample of them (see [`sample`]) and the annotation says so; the axes
+//! cover every point.
 //!
 //! Stands for handover fig. 7 (mean performance rate vs stability), fig. 19
 //! (stability vs strategy changes) and fig. 20 (entropy vs Q-gap). The caller
@@ -18,6 +21,7 @@ use super::canvas::{
     TEXT,
 };
 use super::error::{check_finite, check_non_empty, PlotError};
+use super::sample;
 use super::style::FigureStyle;
 use super::Labels;
 
@@ -64,8 +68,8 @@ pub struct ScatterPlot {
 
 /// Writes the scatter plot: band (grey, translucent), dashed fit line, points
 /// coloured by condition (legend at the right, conditions in the style's
-/// order), and the annotation in whichever plot corner covers the fewest
-/// points and band samples.
+/// order; at most [`sample::MAX_POINTS`] per condition), and the annotation
+/// in whichever plot corner covers the fewest points and band samples.
 ///
 /// Stands for handover figs. 7, 19, 20. From a run: one point per participant
 /// from the participant table; the band from the regression of y on x.
@@ -131,20 +135,37 @@ pub fn scatter_plot(path: &Path, style: &FigureStyle, fig: &ScatterPlot) -> Resu
     )?;
     frame.draw_grid(&c)?;
     let s = c.sizes;
-    if band.len() >= 2 {
-        let mut poly: Vec<(f64, f64)> = band.iter().map(|b| (frame.px(b.x), frame.py(b.upper))).collect();
-        poly.extend(band.iter().rev().map(|b| (frame.px(b.x), frame.py(b.lower))));
-        c.polygon(&poly, FIT.mix(0.18))?;
-        let line: Vec<(f64, f64)> = band.iter().map(|b| (frame.px(b.x), frame.py(b.fit))).collect();
-        c.dashed(&line, FIT.to_rgba(), s.line * 0.9, 6.0 * s.line, 3.5 * s.line)?;
+    let (shown, note) = drawn_points(&fig.points, &conditions);
+    // few points are drawn over the band; a subsample of many is a cloud of
+    // small translucent dots under it, so that the fit stays visible
+    let many = note.is_some();
+    let fit = |c: &Canvas| -> Result<(), PlotError> {
+        if band.len() >= 2 {
+            let mut poly: Vec<(f64, f64)> = band.iter().map(|b| (frame.px(b.x), frame.py(b.upper))).collect();
+            poly.extend(band.iter().rev().map(|b| (frame.px(b.x), frame.py(b.lower))));
+            c.polygon(&poly, FIT.mix(0.18))?;
+            let line: Vec<(f64, f64)> = band.iter().map(|b| (frame.px(b.x), frame.py(b.fit))).collect();
+            c.dashed(&line, FIT.to_rgba(), s.line * 0.9, 6.0 * s.line, 3.5 * s.line)?;
+        }
+        Ok(())
+    };
+    if !many {
+        fit(&c)?;
     }
-    let radius = (0.3 * s.tick).max(4.0);
-    let mut marks: Vec<(f64, f64)> = Vec::with_capacity(fig.points.len());
-    for p in &fig.points {
+    let radius = if many { (0.15 * s.tick).max(2.0) } else { (0.3 * s.tick).max(4.0) };
+    let mut marks: Vec<(f64, f64)> = Vec::with_capacity(shown.len());
+    for p in shown.iter().map(|&i| &fig.points[i]) {
         let colour = style.colour(&p.condition)?;
         let (x, y) = (frame.px(p.x), frame.py(p.y));
-        c.dot(x, y, radius, colour.mix(0.85), Some((darken(colour).to_rgba(), 1.5 * style.scale())))?;
+        if many {
+            c.dot(x, y, radius, colour.mix(0.35), None)?;
+        } else {
+            c.dot(x, y, radius, colour.mix(0.85), Some((darken(colour).to_rgba(), 1.5 * style.scale())))?;
+        }
         marks.push((x, y));
+    }
+    if many {
+        fit(&c)?;
     }
     // the band, resampled densely so that sparse samples still mark its area
     let mut band_px: Vec<(f64, f64, f64)> = Vec::new();
@@ -162,8 +183,13 @@ pub fn scatter_plot(path: &Path, style: &FigureStyle, fig: &ScatterPlot) -> Resu
     if let Some(b) = band.last() {
         band_px.push((frame.px(b.x), frame.py(b.upper), frame.py(b.lower)));
     }
-    if !fig.annotation.trim().is_empty() {
-        let lines: Vec<String> = fig.annotation.split('\n').map(str::to_string).collect();
+    let annotation = match note {
+        Some(note) if fig.annotation.trim().is_empty() => note,
+        Some(note) => format!("{}\n{note}", fig.annotation),
+        None => fig.annotation.clone(),
+    };
+    if !annotation.trim().is_empty() {
+        let lines: Vec<String> = annotation.split('\n').map(str::to_string).collect();
         let size = s.note;
         let inner = 0.4 * size;
         let w = c.lines_width(&lines, size, false)? + 2.0 * inner;
@@ -175,6 +201,24 @@ pub fn scatter_plot(path: &Path, style: &FigureStyle, fig: &ScatterPlot) -> Resu
     }
     frame.draw_axes(&c)?;
     c.finish()
+}
+
+/// The indices of the points drawn, in input order (per condition the
+/// positions [`sample::drawn`] picks among that condition's points), and the
+/// note saying how many are drawn when not all are.
+fn drawn_points(points: &[ScatterPoint], conditions: &[&str]) -> (Vec<usize>, Option<String>) {
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); conditions.len()];
+    for (i, p) in points.iter().enumerate() {
+        if let Some(k) = conditions.iter().position(|c| *c == p.condition) {
+            members[k].push(i);
+        }
+    }
+    let sizes: Vec<usize> = members.iter().map(Vec::len).collect();
+    let Some(note) = sample::note(&sizes, "condition") else { return ((0..points.len()).collect(), None) };
+    let mut shown: Vec<usize> =
+        members.iter().flat_map(|m| sample::drawn(m.len()).into_iter().map(|p| m[p]).collect::<Vec<_>>()).collect();
+    shown.sort_unstable();
+    (shown, Some(note))
 }
 
 /// Colour of the fit line and band.

@@ -1,5 +1,9 @@
 //! The figures of a report, drawn from the folder's own files: the records
-//! of `results.json` and the tidy tables under `data/`.
+//! of `results.json` and the tidy tables under `data/` (or the same tables
+//! as the command writing the folder holds them in memory, [`InMemory`]).
+//! Box and scatter plots of many observations draw a fixed subsample of the
+//! points ([`sample`]); their captions say so, and everything they compute
+//! uses all the data.
 //!
 //! Generic figures follow the design: for a within design one box plot per
 //! metric with the participants' values at each level, the scatter of the
@@ -25,11 +29,12 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-use super::data::DataTable;
+use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel};
 use super::results::{num, text, Results};
 use crate::error::{StudyError, StudyResult};
 use crate::report::plots::box_plot::CategorySeries;
+use crate::report::plots::sample;
 use crate::report::plots::{
     box_plot, correlation_heatmap, episode_plot, grouped_box_plot, mean_bars, pattern_counts, personality_plot,
     scatter_plot, share_bars, BandSample, BoxPlot, CorrelationHeatmap, EpisodePlot, EpisodePoint, EpisodeSeries,
@@ -66,12 +71,13 @@ pub struct FigureSet {
 /// Name of the figures folder inside a report.
 pub const FIGURES_DIR: &str = "figures";
 
-/// Draws every figure of the report in `dir` into `dir/figures/` (created).
+/// Draws every figure of the report in `dir` into `dir/figures/` (created),
+/// taking the tables held in `memory` from there and reading the others.
 ///
 /// A figure whose data are missing or unfit (no rows, a missing column,
 /// non-finite values) is skipped with a note in [`FigureSet::skipped`]; a
 /// failure to write a file is an error.
-pub fn draw_figures(dir: &Path, results: &Results) -> StudyResult<FigureSet> {
+pub fn draw_figures(dir: &Path, results: &Results, memory: &InMemory) -> StudyResult<FigureSet> {
     let out = dir.join(FIGURES_DIR);
     std::fs::create_dir_all(&out).map_err(|e| StudyError::io(&out, e))?;
     let mut conditions = results.levels.clone();
@@ -86,7 +92,7 @@ pub fn draw_figures(dir: &Path, results: &Results) -> StudyResult<FigureSet> {
         factor: labels::prettify(&results.factor),
         used: BTreeSet::new(),
     };
-    let tables = Tables::load(dir, results, &mut ctx);
+    let tables = Tables::load(dir, memory, results, &mut ctx);
     let analysed = tables.analysed.as_ref().and_then(|t| match Rows::new(t, results) {
         Ok(rows) => Some(rows),
         Err(why) => {
@@ -250,13 +256,16 @@ struct Tables {
 }
 
 impl Tables {
-    fn load(dir: &Path, results: &Results, ctx: &mut Ctx) -> Tables {
-        let read = |rel: &str, ctx: &mut Ctx| match DataTable::load(dir, rel) {
-            Ok(t) => t,
-            Err(e) => {
-                ctx.skip(&format!("Figures from {rel}"), format!("the file cannot be read ({e})"));
-                None
-            }
+    fn load(dir: &Path, memory: &InMemory, results: &Results, ctx: &mut Ctx) -> Tables {
+        let read = |rel: &str, ctx: &mut Ctx| match memory.get(rel) {
+            Some(t) => Some(t.clone()),
+            None => match DataTable::load(dir, rel) {
+                Ok(t) => t,
+                Err(e) => {
+                    ctx.skip(&format!("Figures from {rel}"), format!("the file cannot be read ({e})"));
+                    None
+                }
+            },
         };
         let analysed = match &results.table {
             Some(rel) if is_inside(rel) => {
@@ -299,49 +308,48 @@ fn is_inside(rel: &str) -> bool {
 struct Rows<'t> {
     table: &'t DataTable,
     levels: &'t [String],
-    level: Vec<Option<String>>,
-    subject: Vec<Option<String>>,
-    keep: Vec<bool>,
+    /// Per row, the index of its analysed level; `None` for a row left out.
+    level: Vec<Option<u32>>,
+    subject: Coded,
 }
 
 impl<'t> Rows<'t> {
     fn new(table: &'t DataTable, results: &'t Results) -> Result<Rows<'t>, String> {
         let col = |name: &str| {
-            table.text(name).map(<[Option<String>]>::to_vec).ok_or_else(|| {
+            table.coded(name).ok_or_else(|| {
                 format!("{} has no column '{name}' (its columns: {})", table.file, table.columns().join(", "))
             })
         };
-        let level = col(&results.factor)?;
+        let cells = col(&results.factor)?;
         let subject = col(&results.subject)?;
         let levels = &results.levels;
-        let mut keep: Vec<bool> = level
-            .iter()
-            .zip(&subject)
-            .map(|(l, s)| s.is_some() && l.as_ref().is_some_and(|l| levels.contains(l)))
-            .collect();
+        // the analysed level of each distinct cell of the factor column
+        let analysed: Vec<Option<u32>> =
+            cells.values.iter().map(|v| levels.iter().position(|l| l == v).map(|k| k as u32)).collect();
+        let mut level: Vec<Option<u32>> =
+            cells.codes.iter().zip(&subject.codes).map(|(l, s)| s.and(l.and_then(|l| analysed[l as usize]))).collect();
         if results.is_within() {
-            let mut seen: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
-            for i in 0..level.len() {
-                if let (true, Some(s), Some(l)) = (keep[i], &subject[i], &level[i]) {
-                    seen.entry(s.as_str()).or_default().insert(l.as_str());
-                }
+            // (participant, level) pairs present, then levels per participant
+            let mut seen: Vec<(u32, u32)> =
+                level.iter().zip(&subject.codes).filter_map(|(l, s)| Some(((*s)?, (*l)?))).collect();
+            seen.sort_unstable();
+            seen.dedup();
+            let mut count = vec![0usize; subject.values.len()];
+            for (s, _) in seen {
+                count[s as usize] += 1;
             }
-            for i in 0..level.len() {
-                if let Some(s) = &subject[i] {
-                    keep[i] &= seen.get(s.as_str()).is_some_and(|ls| ls.len() == levels.len());
+            for (l, s) in level.iter_mut().zip(&subject.codes) {
+                if s.is_some_and(|s| count[s as usize] != levels.len()) {
+                    *l = None;
                 }
             }
         }
-        Ok(Rows { table, levels, level, subject, keep })
+        Ok(Rows { table, levels, level, subject })
     }
 
     /// Index of the analysed level of row `i`, if the row is kept.
     fn level_index(&self, i: usize) -> Option<usize> {
-        if !self.keep[i] {
-            return None;
-        }
-        let l = self.level[i].as_ref()?;
-        self.levels.iter().position(|x| x == l)
+        self.level[i].map(|k| k as usize)
     }
 
     /// Values of `column` per analysed level (levels without values left out).
@@ -356,25 +364,25 @@ impl<'t> Rows<'t> {
         Some(self.levels.iter().cloned().zip(groups).filter(|(_, v)| !v.is_empty()).collect())
     }
 
-    /// `(level, x, y)` of every kept row with both values.
-    fn pairs(&self, x: &str, y: &str) -> Option<Vec<(String, f64, f64)>> {
+    /// `(level index, x, y)` of every kept row with both values.
+    fn pairs(&self, x: &str, y: &str) -> Option<Vec<(usize, f64, f64)>> {
         let (xs, ys) = (self.table.numbers(x)?, self.table.numbers(y)?);
         let mut out = Vec::new();
         for i in 0..xs.len() {
             if let (Some(k), Some(a), Some(b)) = (self.level_index(i), xs[i], ys[i]) {
-                out.push((self.levels[k].clone(), a, b));
+                out.push((k, a, b));
             }
         }
         Some(out)
     }
 
     /// Per kept (level, participant): the values of `column` in row order.
-    fn per_run(&self, column: &str) -> Option<BTreeMap<(usize, String), Vec<f64>>> {
+    fn per_run(&self, column: &str) -> Option<BTreeMap<(usize, &str), Vec<f64>>> {
         let values = self.table.numbers(column)?;
-        let mut runs: BTreeMap<(usize, String), Vec<f64>> = BTreeMap::new();
+        let mut runs: BTreeMap<(usize, &str), Vec<f64>> = BTreeMap::new();
         for (i, v) in values.iter().enumerate() {
-            if let (Some(k), Some(s), Some(v)) = (self.level_index(i), &self.subject[i], v) {
-                runs.entry((k, s.clone())).or_default().push(*v);
+            if let (Some(k), Some(s), Some(v)) = (self.level_index(i), self.subject.get(i), v) {
+                runs.entry((k, s)).or_default().push(*v);
             }
         }
         Some(runs)
@@ -382,9 +390,13 @@ impl<'t> Rows<'t> {
 
     /// Number of participants kept.
     fn subjects(&self) -> usize {
-        let set: BTreeSet<&str> =
-            (0..self.keep.len()).filter(|&i| self.keep[i]).filter_map(|i| self.subject[i].as_deref()).collect();
-        set.len()
+        let mut kept = vec![false; self.subject.values.len()];
+        for (l, s) in self.level.iter().zip(&self.subject.codes) {
+            if let (Some(_), Some(s)) = (l, s) {
+                kept[*s as usize] = true;
+            }
+        }
+        kept.iter().filter(|k| **k).count()
     }
 }
 
@@ -494,10 +506,11 @@ fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
     }
     annotation.push_str(&format!("\nn = {}", pairs.len()));
     let (band, fit_note) = band_for(&pairs);
-    let (points, jitter_note) = spread_coincident(&pairs);
+    let (points, jitter_note) = spread_coincident(&pairs, rows.levels);
+    let shown = scatter_subsample_caption(&pairs, rows.levels.len());
     let unit = if results.is_within() { "participant × level" } else { "participant" };
     let caption = format!(
-        "{} against {}, one point per {unit} (n = {}), coloured by {}.{jitter_note} Dashed line: least-squares fit; shaded: its 95 % confidence band. {}.{}{}",
+        "{} against {}, one point per {unit} (n = {}), coloured by {}.{shown}{jitter_note} Dashed line: least-squares fit; shaded: its 95 % confidence band. {}.{}{}",
         labels::measure(&y).short,
         decap(&labels::measure(&x).short),
         pairs.len(),
@@ -538,15 +551,46 @@ fn unit_noise(i: u64, stream: u64) -> f64 {
     (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
 }
 
-/// The scatter points; when two or more observations coincide, every point
-/// is shifted by at most 1.5 % of each axis range (deterministically), so
-/// that coincident values stay visible. Returns the points and a sentence
-/// for the caption ("" when nothing was shifted).
-fn spread_coincident(pairs: &[(String, f64, f64)]) -> (Vec<ScatterPoint>, String) {
+/// An observation of a scatter plot: the index of its level, x and y.
+type Pair = (usize, f64, f64);
+
+/// The sentence of a caption saying that a figure draws a subsample of its
+/// points (groups of the sizes given, see [`sample`]), "" when it draws
+/// them all. `uses` names what is computed from every value.
+fn subsample_caption(sizes: &[usize], per: &str, uses: &str) -> String {
+    match sample::note(sizes, per) {
+        Some(note) => format!(" Only {note}, a fixed random subsample; {uses} use every value."),
+        None => String::new(),
+    }
+}
+
+/// [`subsample_caption`] of a box plot whose boxes hold `sizes` values.
+fn box_subsample_caption(sizes: impl IntoIterator<Item = usize>) -> String {
+    let sizes: Vec<usize> = sizes.into_iter().collect();
+    subsample_caption(&sizes, "box", "boxes, whiskers and axes")
+}
+
+/// [`subsample_caption`] of a scatter plot of `pairs` at `levels` levels:
+/// the scatter plot subsamples each condition that has points.
+fn scatter_subsample_caption(pairs: &[Pair], levels: usize) -> String {
+    let mut sizes = vec![0usize; levels];
+    for p in pairs {
+        sizes[p.0] += 1;
+    }
+    sizes.retain(|&n| n > 0);
+    subsample_caption(&sizes, "condition", "axes, fit, band and coefficients")
+}
+
+/// The scatter points (level `k` of a pair named `levels[k]`); when two or
+/// more observations coincide, every point is shifted by at most 1.5 % of
+/// each axis range (deterministically), so that coincident values stay
+/// visible. Returns the points and a sentence for the caption ("" when
+/// nothing was shifted).
+fn spread_coincident(pairs: &[Pair], levels: &[String]) -> (Vec<ScatterPoint>, String) {
     let mut keys: Vec<(u64, u64)> = pairs.iter().map(|p| (p.1.to_bits(), p.2.to_bits())).collect();
     keys.sort_unstable();
     let coincident = keys.windows(2).any(|w| w[0] == w[1]);
-    let range = |f: fn(&(String, f64, f64)) -> f64| {
+    let range = |f: fn(&Pair) -> f64| {
         let (lo, hi) = pairs.iter().map(f).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
         if hi > lo {
             hi - lo
@@ -558,13 +602,13 @@ fn spread_coincident(pairs: &[(String, f64, f64)]) -> (Vec<ScatterPoint>, String
     let points = pairs
         .iter()
         .enumerate()
-        .map(|(i, (c, x, y))| {
+        .map(|(i, &(k, x, y))| {
             let (dx, dy) = if coincident {
                 (0.015 * rx * unit_noise(i as u64, 1), 0.015 * ry * unit_noise(i as u64, 2))
             } else {
                 (0.0, 0.0)
             };
-            ScatterPoint { condition: c.clone(), x: x + dx, y: y + dy }
+            ScatterPoint { condition: levels[k].clone(), x: x + dx, y: y + dy }
         })
         .collect();
     let note = if coincident {
@@ -577,7 +621,7 @@ fn spread_coincident(pairs: &[(String, f64, f64)]) -> (Vec<ScatterPoint>, String
 
 /// The fitted line and 95 % band over the observed x range, or none (with
 /// the reason for the caption) when the fit is undefined.
-fn band_for(pairs: &[(String, f64, f64)]) -> (Vec<BandSample>, String) {
+fn band_for(pairs: &[Pair]) -> (Vec<BandSample>, String) {
     let xs: Vec<f64> = pairs.iter().map(|p| p.1).collect();
     let ys: Vec<f64> = pairs.iter().map(|p| p.2).collect();
     let fit = match regression::linear_fit(&xs, &ys) {
@@ -660,8 +704,9 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
             "one per participant".to_string()
         };
         let test = omnibus(results, metric).map(|t| format!(" Test: {t}.")).unwrap_or_default();
+        let shown = box_subsample_caption(groups.iter().map(|g| g.1.len()));
         let caption = format!(
-            "{} per {} ({}). Box: first quartile, median, third quartile; whiskers: the most extreme values within 1.5 × IQR of the box; points: {per}, spread sideways so they do not overlap.{test}{}{}",
+            "{} per {} ({}). Box: first quartile, median, third quartile; whiskers: the most extreme values within 1.5 × IQR of the box; points: {per}, spread sideways so they do not overlap.{shown}{test}{}{}",
             with_unit(&label),
             ctx.factor.to_lowercase(),
             ctx.level_list(),
@@ -861,12 +906,12 @@ fn answer_shares(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
 
 fn answer_figure(ctx: &mut Ctx, rows: &Rows, col: &str) -> StudyResult<()> {
     let label = labels::answer(col);
-    let Some(cells) = rows.table.text(col) else { return Ok(()) };
+    let Some(cells) = rows.table.coded(col) else { return Ok(()) };
     // answers in the label's order, then unknown answers by first appearance
     let mut answers: Vec<(String, String)> = Vec::new();
     let mut counts: Vec<Vec<usize>> = vec![Vec::new(); rows.levels.len()];
     let present: Vec<(usize, &str)> =
-        (0..cells.len()).filter_map(|i| Some((rows.level_index(i)?, cells[i].as_deref()?))).collect();
+        (0..cells.codes.len()).filter_map(|i| Some((rows.level_index(i)?, cells.get(i)?))).collect();
     for (code, wording) in &label.answers {
         if present.iter().any(|p| p.1 == code) {
             answers.push((code.clone(), wording.clone()));
@@ -990,8 +1035,9 @@ fn reward_split(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
         series[*k].values[1].push(rewards.iter().filter(|&&r| r < 0.0).sum());
     }
     series.retain(|s| s.values.iter().any(|v| !v.is_empty()));
+    let shown = box_subsample_caption(series.iter().flat_map(|s| s.values.iter().map(Vec::len).filter(|&n| n > 0)));
     let caption = format!(
-        "Per run (participant × {}), the sum of the positive episode rewards and the sum of the negative ones; their total is the run's cumulative reward. Boxes as in the box plots above, points one per run (n = {} participants).{}",
+        "Per run (participant × {}), the sum of the positive episode rewards and the sum of the negative ones; their total is the run's cumulative reward. Boxes as in the box plots above, points one per run (n = {} participants).{shown}{}",
         ctx.factor.to_lowercase(),
         rows.subjects(),
         ctx.paper("reward_split")
@@ -1183,7 +1229,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
     for (key, e) in &ent {
         if let Some(g) = gap.get(key) {
             if !e.is_empty() && !g.is_empty() {
-                pairs.push((rows.levels[key.0].clone(), mean(g), mean(e)));
+                pairs.push((key.0, mean(g), mean(e)));
             }
         }
     }
@@ -1204,8 +1250,9 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
     }
     annotation.push_str(&format!("\nn = {}", pairs.len()));
     let (band, fit_note) = band_for(&pairs);
+    let shown = scatter_subsample_caption(&pairs, rows.levels.len());
     let caption = format!(
-        "Mean policy entropy against mean Q-gap, one point per run (participant × {}, means over the run's episodes from data/episode_metrics.csv), coloured by {}. Dashed line: least-squares fit; shaded: its 95 % confidence band. {}.{fit_note}{}",
+        "Mean policy entropy against mean Q-gap, one point per run (participant × {}, means over the run's episodes from data/episode_metrics.csv), coloured by {}.{shown} Dashed line: least-squares fit; shaded: its 95 % confidence band. {}.{fit_note}{}",
         ctx.factor.to_lowercase(),
         ctx.factor.to_lowercase(),
         annotation.replace('\n', "; "),
@@ -1213,7 +1260,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
     );
     let fig = ScatterPlot {
         labels: Labels::new(title, labels::measure("avg_qgap").axis(), labels::measure("avg_entropy").axis()),
-        points: pairs.iter().map(|(c, x, y)| ScatterPoint { condition: c.clone(), x: *x, y: *y }).collect(),
+        points: pairs.iter().map(|&(k, x, y)| ScatterPoint { condition: rows.levels[k].clone(), x, y }).collect(),
         band,
         annotation,
         fit_label: "Least-squares fit, 95 % CI".into(),
@@ -1333,8 +1380,9 @@ fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
         };
         ctx.emit("feedback_per_condition", &title, caption, |p, s| share_bars(p, s, &fig))
     } else {
+        let shown = box_subsample_caption(groups.iter().map(|g| g.1.len()));
         let caption = format!(
-            "Feedback per attempt and {}; boxes as in the box plots above, points one per attempt. {caption_tail}",
+            "Feedback per attempt and {}; boxes as in the box plots above, points one per attempt.{shown} {caption_tail}",
             ctx.factor.to_lowercase()
         );
         let fig = BoxPlot {
@@ -1385,14 +1433,15 @@ mod tests {
 
     #[test]
     fn coincident_points_are_spread_within_bounds() {
-        let pairs: Vec<(String, f64, f64)> = (0..20).map(|i| ("a".to_string(), (i % 3) as f64, 1.0)).collect();
-        let (points, note) = spread_coincident(&pairs);
+        let levels = ["a".to_string()];
+        let pairs: Vec<Pair> = (0..20).map(|i| (0, (i % 3) as f64, 1.0)).collect();
+        let (points, note) = spread_coincident(&pairs, &levels);
         assert!(!note.is_empty());
         for (p, q) in points.iter().zip(&pairs) {
             assert!((p.x - q.1).abs() <= 0.015 * 2.0 + 1e-12 && (p.y - q.2).abs() <= 0.015 + 1e-12);
         }
-        let distinct: Vec<(String, f64, f64)> = (0..5).map(|i| ("a".to_string(), i as f64, i as f64)).collect();
-        let (points, note) = spread_coincident(&distinct);
+        let distinct: Vec<Pair> = (0..5).map(|i| (0, i as f64, i as f64)).collect();
+        let (points, note) = spread_coincident(&distinct, &levels);
         assert!(note.is_empty());
         assert!(points.iter().zip(&distinct).all(|(p, q)| p.x == q.1 && p.y == q.2));
     }

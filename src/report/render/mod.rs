@@ -6,7 +6,9 @@
 //! (as [`serde_json::Value`]) and the tidy tables under `data/`. So a folder
 //! written by `study run` or `study analyze` can be rendered again at any
 //! time (`study report DIR`) without simulating or analysing again, and the
-//! same files always give the same bytes.
+//! same files always give the same bytes. The commands that write a folder
+//! hand the renderer the tables they hold in memory ([`InMemory`]) instead
+//! of letting it read their files back, which gives the same bytes too.
 //!
 //! - [`results`]: reading and checking `results.json`;
 //! - [`data`]: the CSV tables, read tolerantly;
@@ -27,6 +29,7 @@ pub mod sections;
 use std::path::{Path, PathBuf};
 
 use crate::error::{StudyError, StudyResult};
+pub use data::InMemory;
 pub use figures::{RenderedFigure, FIGURES_DIR};
 
 /// File name of the Markdown report inside a report folder.
@@ -56,8 +59,14 @@ pub struct RenderedReport {
 /// be written. A figure whose data are missing is skipped and listed in the
 /// report instead.
 pub fn render_report(dir: &Path) -> StudyResult<RenderedReport> {
+    render_with(dir, &InMemory::new())
+}
+
+/// [`render_report`], taking the tables held in `memory` from there instead
+/// of reading their files.
+fn render_with(dir: &Path, memory: &InMemory) -> StudyResult<RenderedReport> {
     let results = results::Results::load(dir)?;
-    let figures = figures::draw_figures(dir, &results)?;
+    let figures = figures::draw_figures(dir, &results, memory)?;
     remove_stale_figures(dir, &figures.figures)?;
     let markdown = dir.join(MARKDOWN_FILE);
     let html = dir.join(HTML_FILE);
@@ -71,9 +80,10 @@ pub fn render_report(dir: &Path) -> StudyResult<RenderedReport> {
 
 /// [`render_report`] for the commands that write a report: called on the
 /// staging folder before it is committed, so figures and reports appear
-/// together with the results or not at all.
-pub fn render_into(dir: &Path) -> StudyResult<()> {
-    render_report(dir).map(|_| ())
+/// together with the results or not at all. `memory` holds the tables the
+/// command has in memory (the same bytes result as from the files).
+pub fn render_into(dir: &Path, memory: &InMemory) -> StudyResult<()> {
+    render_with(dir, memory).map(|_| ())
 }
 
 /// Writes `text` to `path` through a temporary file in the same folder and
