@@ -192,6 +192,11 @@ fn a_failing_write_names_the_folder_asked_for_not_the_staging_folder() {
     named(&study_with_small_files(&["report", out, "--quiet"]), "study report");
     assert_eq!(files(&report), before, "the report is intact");
     assert_eq!(entries(dir), ["report"]);
+    // study run fails writing its data tables, and names the folder asked for
+    let s = shipped();
+    named(&study_with_small_files(&["run", s.to_str().unwrap(), "--quiet", "--out", out]), "study run");
+    assert_eq!(files(&report), before, "the report is intact after the failed run");
+    assert_eq!(entries(dir), ["report"]);
 }
 
 #[test]

@@ -140,11 +140,14 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;
     progress("writing the data tables");
-    let data_dir = staged.path().join("data");
-    std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
-    for (name, frame) in &simulated.tables {
-        write_csv(&mut frame.clone(), &data_dir.join(format!("{name}.csv")))?;
-    }
+    staged.fill(|dir| {
+        let data_dir = dir.join("data");
+        std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
+        for (name, frame) in &simulated.tables {
+            write_csv(&mut frame.clone(), &data_dir.join(format!("{name}.csv")))?;
+        }
+        Ok(())
+    })?;
 
     let plan = &file.analysis;
     let analysed = simulated.table(simulated.analysis_table).ok_or_else(|| {
@@ -172,13 +175,15 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
         n: Some(n),
     };
     progress("writing the report");
-    write_results(staged.path(), &info, &output)?;
-    write_tables(&staged.path().join("tables"), &output)?;
-    let mut memory = crate::report::render::InMemory::new();
-    for (name, frame) in &simulated.tables {
-        memory.add(staged.path(), &format!("data/{name}.csv"), frame, false);
-    }
-    crate::report::render::render_into(staged.path(), &memory).map_err(|e| staged.in_destination(e))?;
+    staged.fill(|dir| {
+        write_results(dir, &info, &output)?;
+        write_tables(&dir.join("tables"), &output)?;
+        let mut memory = crate::report::render::InMemory::new();
+        for (name, frame) in &simulated.tables {
+            memory.add(dir, &format!("data/{name}.csv"), frame, false);
+        }
+        crate::report::render::render_into(dir, &memory)
+    })?;
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(RunReport { out, output, summary })
