@@ -2,7 +2,8 @@
 //! (`benches/data/rm_n15_k4.csv`: 15 participants × 4 levels, within):
 //! the repeated-measures ANOVA with Mauchly's test and the Greenhouse–Geisser
 //! and Huynh–Feldt corrections, and the within-subject Tukey comparisons of
-//! the 4 level means (6 pairs).
+//! the 4 level means (6 pairs), with their p-values and reduced to their
+//! decisions at α = .05 (as a power sweep computes them).
 //!
 //! Run with `cargo bench --bench stats`; `benches/peers/peers.sh` reads the
 //! estimates criterion writes and compares them with pingouin and R.
@@ -11,7 +12,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use study::stats::rm_anova::rm_anova;
-use study::stats::tukey::tukey_within;
+use study::stats::tukey::{tukey_within, tukey_within_decisions};
 
 /// The participant × level matrix (row-major) of the shared dataset, with
 /// participants and levels in order of first appearance.
@@ -51,6 +52,14 @@ fn kernels(c: &mut Criterion) {
     // remembered per thread after the first call of a design
     c.bench_function("tukey_within_k4", |b| {
         b.iter(|| tukey_within(black_box(&means), n, anova.mse, anova.df2, 0.95).expect("valid"))
+    });
+    let mut decisions = Vec::new();
+    c.bench_function("tukey_within_decisions_k4", |b| {
+        b.iter(|| {
+            tukey_within_decisions(black_box(&means), n, anova.mse, anova.df2, 0.95, 0.05, &mut decisions)
+                .expect("valid");
+            decisions.len()
+        })
     });
     // every call with a new confidence level, so every call solves for the
     // critical value (more levels than the per-thread memory holds)

@@ -1,7 +1,9 @@
 //! The simulation and analysis of the handover study (n = 15): one cohort
 //! with every table (as `study run` simulates it) and with the analysed
-//! table only (as `study power` simulates it), the analysis plan over the
-//! runs table, one power replication (cohort and fast-path tests), and
+//! table only (as `study power` simulates it), the per-episode Q-table
+//! metrics of one run, the analysis plan over the runs table, one power
+//! replication (cohort and fast-path tests, with the Tukey pairs reduced to
+//! their decision as the sweep computes them, and with every p-value), and
 //! `study run` without figures in-process (simulate, write the data tables,
 //! analyse, write results.json and the tables).
 //!
@@ -13,14 +15,19 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use rand::RngExt;
 use study::analysis::{count_events, run_plan};
 use study::commands::run::simulate_tables;
 use study::config::load_study;
-use study::power::{evaluate, CohortModel};
+use study::power::{evaluate, evaluate_decisions, CohortModel};
 use study::report::frame::write_csv;
 use study::report::json::{write_results, RunInfo};
 use study::report::tables::write_tables;
+use study::sim::engine::stream_rng;
+use study::sim::handover::robot::phase_space;
 use study::sim::handover::{simulate_participant, HandoverStudy};
+use study::sim::learner::{ActionFilter, QTable};
+use study::sim::policy_metrics::snapshot_metrics;
 
 const N: usize = 15;
 
@@ -46,8 +53,28 @@ fn handover(c: &mut Criterion) {
     c.bench_function("power_replication_handover_n15", |b| {
         b.iter(|| {
             let data = model.long_data(black_box(seed), N, &mut reader).expect("simulates");
+            evaluate_decisions(&data, plan, 0.05, &mut outcomes);
+            outcomes.len()
+        })
+    });
+    c.bench_function("power_replication_handover_n15_exact_p", |b| {
+        b.iter(|| {
+            let data = model.long_data(black_box(seed), N, &mut reader).expect("simulates");
             evaluate(&data, plan, &mut outcomes);
             outcomes.len()
+        })
+    });
+
+    // 11 episodes of a learner as a run updates it: the metrics of each
+    // snapshot after the previous one
+    let snapshots = learner_snapshots(seed, 11);
+    c.bench_function("snapshot_metrics_11_episodes", |b| {
+        b.iter(|| {
+            let mut sum = 0.0;
+            for pair in snapshots.windows(2) {
+                sum += snapshot_metrics(black_box(&pair[0]), &pair[1], 1.0).entropy;
+            }
+            sum
         })
     });
 
@@ -83,6 +110,25 @@ fn handover(c: &mut Criterion) {
         })
     });
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `episodes + 1` snapshots of a handover Q-table: random initial values,
+/// then per episode TD updates of a few visited states.
+fn learner_snapshots(seed: u64, episodes: usize) -> Vec<QTable> {
+    let mut rng = stream_rng(seed, 0, 0);
+    let mut q = QTable::zeros(&phase_space()).with_filter(ActionFilter::RejectInvalid);
+    q.init_uniform(0.01, &mut rng);
+    let mut out = vec![q.clone()];
+    for _ in 0..episodes {
+        for _ in 0..5 {
+            let s = rng.random_range(1..q.n_states());
+            let acts = q.valid_actions(s).to_vec();
+            let a = acts[rng.random_range(0..acts.len())];
+            q.td_update(s, a, rng.random::<f64>() - 0.3, Some(0), 0.3, 0.9);
+        }
+        out.push(q.clone());
+    }
+    out
 }
 
 // No plots: criterion's plotting needs system fonts, which a bare machine lacks.

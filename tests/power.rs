@@ -8,7 +8,10 @@ use std::process::{Command, Output};
 use study::analysis::{run_plan, AnalysisRecord};
 use study::commands::run::simulate_tables;
 use study::config::load_study;
-use study::power::{evaluate, tests, CohortModel, TestKind};
+use study::power::sweep::Compact;
+use study::power::{
+    evaluate, evaluate_decisions, replication_seed, run_sweep, tests, CohortModel, Shard, SweepConfig, Tally, TestKind,
+};
 
 fn study(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_study")).args(args).output().expect("the binary runs")
@@ -306,8 +309,47 @@ fn the_fast_path_gives_exactly_the_p_values_of_run_plan() {
                 assert_eq!(o.statistic.to_bits(), statistic.to_bits(), "{name} seed {seed} {test:?}: statistic");
                 compared += 1;
             }
+            // the sweep's path: the same outcomes, Tukey pairs reduced to their decision
+            for alpha in [0.05, 0.01, 0.2] {
+                let mut decided = Vec::new();
+                evaluate_decisions(&data, plan, alpha, &mut decided);
+                assert_eq!(decided.len(), outcomes.len());
+                for ((test, o), d) in tracked.iter().zip(&outcomes).zip(&decided) {
+                    let what = format!("{name} seed {seed} {test:?} at {alpha}");
+                    assert_eq!(Compact::new(d, alpha), Compact::new(o, alpha), "{what}");
+                    assert_eq!(d.effect.to_bits(), o.effect.to_bits(), "{what}");
+                    assert_eq!(d.statistic.to_bits(), o.statistic.to_bits(), "{what}");
+                    if test.analysis != TestKind::Tukey {
+                        assert_eq!(d.p.to_bits(), o.p.to_bits(), "{what}");
+                    }
+                }
+            }
         }
         assert!(compared >= 2 * tracked.len(), "{name}: only {compared} comparisons ran");
+    }
+}
+
+#[test]
+fn the_sweep_tallies_what_the_exact_p_values_decide() {
+    // many small cohorts, so that some Tukey pairs are near the critical value
+    let file = load_study(&shipped("handover.toml")).expect("shipped study loads");
+    let plan = &file.analysis;
+    let model = CohortModel::from_file(&file).expect("model resolves");
+    let levels = plan.levels.clone().expect("the shipped plan lists its levels");
+    let config = SweepConfig { ns: vec![6, 9], reps: 60, alpha: 0.05, seed: 17, shard: Shard::WHOLE, threads: Some(2) };
+    let sweep = run_sweep(&model, plan, &levels, &config, &|| {}).expect("sweep runs");
+    let mut reader = model.reader(plan, &levels);
+    let mut outcomes = Vec::new();
+    for (tally, &n) in sweep.tallies.iter().zip(&config.ns) {
+        let mut exact = Tally::new(n, sweep.tests.len());
+        for r in 0..config.reps {
+            let data = model.long_data(replication_seed(config.seed, n, r), n, &mut reader).expect("simulates");
+            evaluate(&data, plan, &mut outcomes);
+            let row: Vec<Compact> = outcomes.iter().map(|o| Compact::new(o, config.alpha)).collect();
+            exact.push(&row);
+        }
+        assert_eq!(*tally, exact, "n = {n}");
+        assert!(exact.significant.iter().sum::<u64>() > 100, "n = {n}: some tests are significant");
     }
 }
 

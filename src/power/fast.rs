@@ -108,7 +108,9 @@ pub struct PowerTest {
 /// replication counts as not significant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
-    /// The p-value tracked ([`TestKind::p_field`]).
+    /// The p-value tracked ([`TestKind::p_field`]). From
+    /// [`evaluate_decisions`] a Tukey pair has only its decision: p = 0 when
+    /// p_adj < α, p = 1 otherwise.
     pub p: f64,
     /// The effect size ([`TestKind::effect_field`]).
     pub effect: f64,
@@ -179,13 +181,38 @@ pub fn columns(plan: &AnalysisPlan) -> Vec<String> {
 /// whose kernel returns an error gets [`Outcome::FAILED`] (for a failed
 /// RM-ANOVA its Tukey pairs too, which need its error term).
 pub fn evaluate(data: &LongData, plan: &AnalysisPlan, out: &mut Vec<Outcome>) {
+    evaluate_with(data, plan, TukeyP::Exact, out);
+}
+
+/// [`evaluate`] for a sweep at level `alpha`, which keeps of every p-value
+/// only whether it is below `alpha`: the Tukey pairs come from
+/// [`stats::tukey::tukey_within_decisions`] / [`stats::tukey::tukey_hsd_decisions`]
+/// (the same diff and q, the same decision, the p-value computed only for q
+/// near the critical value) with p = 0 or 1 standing for the decision; every
+/// other outcome is [`evaluate`]'s. Hence `Compact::new(o, alpha)` of each
+/// outcome is that of [`evaluate`]'s, at a fraction of the cost (the Tukey
+/// tails are most of an evaluation).
+pub fn evaluate_decisions(data: &LongData, plan: &AnalysisPlan, alpha: f64, out: &mut Vec<Outcome>) {
+    evaluate_with(data, plan, TukeyP::DecisionAt(alpha), out);
+}
+
+/// How the Tukey pairs' p-values are computed.
+#[derive(Debug, Clone, Copy)]
+enum TukeyP {
+    /// `p_adj` itself.
+    Exact,
+    /// Only whether `p_adj` < α (p = 0 if so, else 1).
+    DecisionAt(f64),
+}
+
+fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut Vec<Outcome>) {
     out.clear();
     let k = data.levels.len();
     let pairs = k * k.saturating_sub(1) / 2;
     for metric in &plan.metrics {
         match plan.design {
-            Design::Within => within(data, metric, plan.conf_level, pairs, out),
-            Design::Between => between(data, metric, plan.conf_level, pairs, out),
+            Design::Within => within(data, metric, plan.conf_level, tukey, pairs, out),
+            Design::Between => between(data, metric, plan.conf_level, tukey, pairs, out),
         }
     }
     for (x, y) in &plan.correlate {
@@ -202,7 +229,7 @@ pub fn evaluate(data: &LongData, plan: &AnalysisPlan, out: &mut Vec<Outcome>) {
     }
 }
 
-fn within(data: &LongData, metric: &str, conf: f64, pairs: usize, out: &mut Vec<Outcome>) {
+fn within(data: &LongData, metric: &str, conf: f64, tukey: TukeyP, pairs: usize, out: &mut Vec<Outcome>) {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let matrix = data.within_matrix(metric);
     let Ok(anova) = stats::rm_anova::rm_anova(&matrix, n, k) else {
@@ -212,13 +239,17 @@ fn within(data: &LongData, metric: &str, conf: f64, pairs: usize, out: &mut Vec<
     out.push(Outcome { p: anova.p_gg, effect: anova.partial_eta_sq, statistic: anova.f });
     // the level means exactly as `run_plan` forms them
     let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| matrix[s * k + l]).sum::<f64>() / n as f64).collect();
-    match stats::tukey::tukey_within(&means, n, anova.mse, anova.df2, conf) {
-        Ok(t) => push_pairs(&t, out),
-        Err(_) => out.extend(std::iter::repeat_n(Outcome::FAILED, pairs)),
-    }
+    let (mse, df) = (anova.mse, anova.df2);
+    push_tukey(
+        tukey,
+        pairs,
+        out,
+        || stats::tukey::tukey_within(&means, n, mse, df, conf),
+        |alpha, decisions| stats::tukey::tukey_within_decisions(&means, n, mse, df, conf, alpha, decisions),
+    );
 }
 
-fn between(data: &LongData, metric: &str, conf: f64, pairs: usize, out: &mut Vec<Outcome>) {
+fn between(data: &LongData, metric: &str, conf: f64, tukey: TukeyP, pairs: usize, out: &mut Vec<Outcome>) {
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
     if slices.len() == 2 {
@@ -232,14 +263,40 @@ fn between(data: &LongData, metric: &str, conf: f64, pairs: usize, out: &mut Vec
         Ok(a) => Outcome { p: a.p, effect: a.eta_sq, statistic: a.f },
         Err(_) => Outcome::FAILED,
     });
-    match stats::tukey::tukey_hsd(&slices, conf) {
-        Ok(t) => push_pairs(&t, out),
-        Err(_) => out.extend(std::iter::repeat_n(Outcome::FAILED, pairs)),
-    }
+    push_tukey(
+        tukey,
+        pairs,
+        out,
+        || stats::tukey::tukey_hsd(&slices, conf),
+        |alpha, decisions| stats::tukey::tukey_hsd_decisions(&slices, conf, alpha, decisions),
+    );
 }
 
-fn push_pairs(t: &stats::tukey::TukeyResult, out: &mut Vec<Outcome>) {
-    out.extend(t.pairs.iter().map(|p| Outcome { p: p.p_adj, effect: p.diff, statistic: p.q }));
+/// Appends the outcomes of a metric's `pairs` Tukey pairs: from `exact`
+/// (every p-value) or from `decide` (the decisions at α, see [`TukeyP`]);
+/// all [`Outcome::FAILED`] when the kernel fails.
+fn push_tukey(
+    tukey: TukeyP,
+    pairs: usize,
+    out: &mut Vec<Outcome>,
+    exact: impl FnOnce() -> stats::StatsResult<stats::tukey::TukeyResult>,
+    decide: impl FnOnce(f64, &mut Vec<stats::tukey::PairDecision>) -> stats::StatsResult<()>,
+) {
+    let done = match tukey {
+        TukeyP::Exact => exact().map(|t| {
+            out.extend(t.pairs.iter().map(|p| Outcome { p: p.p_adj, effect: p.diff, statistic: p.q }));
+        }),
+        TukeyP::DecisionAt(alpha) => {
+            let mut decisions = Vec::with_capacity(pairs);
+            decide(alpha, &mut decisions).map(|()| {
+                let p = |significant: bool| if significant { 0.0 } else { 1.0 };
+                out.extend(decisions.iter().map(|d| Outcome { p: p(d.significant), effect: d.diff, statistic: d.q }));
+            })
+        }
+    };
+    if done.is_err() {
+        out.extend(std::iter::repeat_n(Outcome::FAILED, pairs));
+    }
 }
 
 #[cfg(test)]

@@ -16,7 +16,10 @@
 //! The fast path does per replication what [`crate::analysis::run_plan`]
 //! does over a polars table, with no frame and no file: the kernels and
 //! their inputs are the same, so are the p-values (`tests/power.rs` checks
-//! this on simulated cohorts of both shipped studies).
+//! this on simulated cohorts of both shipped studies). A sweep keeps of each
+//! p-value only whether it is below α, and a Tukey pair whose q is clearly
+//! away from the critical value gets its decision without the p-value
+//! ([`fast::evaluate_decisions`]; the same tallies, also checked there).
 
 pub mod cohort;
 pub mod fast;
@@ -26,6 +29,6 @@ pub mod summary;
 pub mod sweep;
 
 pub use cohort::CohortModel;
-pub use fast::{evaluate, tests, Outcome, PowerTest, TestKind};
+pub use fast::{evaluate, evaluate_decisions, tests, Outcome, PowerTest, TestKind};
 pub use summary::{power_csv, summarise, PowerRow};
 pub use sweep::{replication_seed, run_sweep, Shard, Sweep, SweepConfig, Tally};

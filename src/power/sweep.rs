@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::cohort::CohortModel;
-use super::fast::{evaluate, tests, Outcome, PowerTest};
+use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
 use crate::analysis::AnalysisPlan;
 use crate::error::{StudyError, StudyResult};
 use crate::sim::engine::stream_key;
@@ -253,8 +253,10 @@ pub struct Sweep {
 }
 
 /// Runs the replications of `config.shard` for every n: simulates each
-/// cohort with `model`, evaluates `plan` on it (levels in `levels` order)
-/// and tallies the outcomes. `progress` is called once per finished
+/// cohort with `model`, evaluates `plan` on it (levels in `levels` order;
+/// [`evaluate_decisions`] at `config.alpha`, which gives the compacted
+/// outcomes of [`super::fast::evaluate`] without the Tukey p-values that q
+/// alone decides) and tallies the outcomes. `progress` is called once per finished
 /// replication, from the worker threads.
 ///
 /// Errors: an invalid `config`, a thread pool that cannot be built, a
@@ -283,7 +285,7 @@ pub fn run_sweep(
                         || (reader.clone(), Vec::with_capacity(tests.len())),
                         |(reader, outcomes), &r| {
                             let data = model.long_data(replication_seed(config.seed, n, r), n, reader)?;
-                            evaluate(&data, plan, outcomes);
+                            evaluate_decisions(&data, plan, config.alpha, outcomes);
                             progress();
                             Ok(outcomes.iter().map(|o| Compact::new(o, config.alpha)).collect())
                         },

@@ -6,6 +6,9 @@
 //! entry is 0 and never updated. The number of learnable values is
 //! `Σ_p |A_p|·|S_p|` (section III-C2).
 
+use std::cell::RefCell;
+use std::sync::Arc;
+
 use rand::{Rng, RngExt};
 
 /// How the learner treats the actions that are invalid in a state.
@@ -24,15 +27,69 @@ pub enum ActionFilter {
 
 /// A Q-table over `n_states × n_actions` with the valid pairs of a phase
 /// decomposition. Values are stored row-major (`q[s · n_actions + a]`).
-#[derive(Debug, Clone, PartialEq)]
+///
+/// The layout (which pairs are valid) never changes after [`QTable::zeros`]
+/// and is shared by the table's clones, so a clone copies the values only and
+/// [`Clone::clone_from`] reuses the target's buffer (a learner's snapshot per
+/// episode costs one copy of the values and no allocation).
+#[derive(Debug, PartialEq)]
 pub struct QTable {
+    layout: Arc<Layout>,
+    q: Vec<f64>,
+    filter: ActionFilter,
+}
+
+/// The fixed structure of a [`QTable`]: its shape and valid pairs.
+#[derive(Debug, PartialEq, Eq)]
+struct Layout {
     n_states: usize,
     n_actions: usize,
-    q: Vec<f64>,
+    /// `valid[s · n_actions + a]`: whether `a` is valid in `s`.
     valid: Vec<bool>,
     /// Valid actions of each state, ascending.
     actions: Vec<Vec<usize>>,
-    filter: ActionFilter,
+    /// The states with at least two valid actions, ascending.
+    choice_states: Vec<usize>,
+}
+
+impl Layout {
+    /// The layout of `space` (actions out of range are ignored).
+    fn new(space: &PhaseSpace) -> Layout {
+        let n_states = space.phase_of_state.len();
+        let n_actions = space.n_actions;
+        let mut valid = vec![false; n_states * n_actions];
+        let mut actions = Vec::with_capacity(n_states);
+        for (s, &p) in space.phase_of_state.iter().enumerate() {
+            let mut acts: Vec<usize> = space
+                .actions_of_phase
+                .get(p)
+                .map(|a| a.iter().copied().filter(|&x| x < n_actions).collect())
+                .unwrap_or_default();
+            acts.sort_unstable();
+            acts.dedup();
+            for &a in &acts {
+                valid[s * n_actions + a] = true;
+            }
+            actions.push(acts);
+        }
+        let choice_states = (0..n_states).filter(|&s| actions[s].len() >= 2).collect();
+        Layout { n_states, n_actions, valid, actions, choice_states }
+    }
+}
+
+impl Clone for QTable {
+    fn clone(&self) -> Self {
+        QTable { layout: Arc::clone(&self.layout), q: self.q.clone(), filter: self.filter }
+    }
+
+    /// Copies `source` into `self`, reusing `self`'s value buffer.
+    fn clone_from(&mut self, source: &Self) {
+        if !Arc::ptr_eq(&self.layout, &source.layout) {
+            self.layout = Arc::clone(&source.layout);
+        }
+        self.q.clone_from(&source.q);
+        self.filter = source.filter;
+    }
 }
 
 /// A phase decomposition: the phase of every state and the valid actions of
@@ -59,22 +116,33 @@ impl PhaseSpace {
 
 impl QTable {
     /// A table of zeros over `space`. Actions out of range are ignored.
+    ///
+    /// A learner builds a fresh table for every run, almost always over the
+    /// same phase space: the layout of the last space seen is kept per thread
+    /// and shared instead of being rebuilt.
     pub fn zeros(space: &PhaseSpace) -> Self {
-        let n_states = space.phase_of_state.len();
-        let n_actions = space.n_actions;
-        let mut valid = vec![false; n_states * n_actions];
-        let mut actions = Vec::with_capacity(n_states);
-        for (s, &p) in space.phase_of_state.iter().enumerate() {
-            let mut acts: Vec<usize> =
-                space.actions_of_phase.get(p).map(|a| a.iter().copied().filter(|&x| x < n_actions).collect()).unwrap_or_default();
-            acts.sort_unstable();
-            acts.dedup();
-            for &a in &acts {
-                valid[s * n_actions + a] = true;
-            }
-            actions.push(acts);
+        thread_local! {
+            static LAST: RefCell<Option<(PhaseSpace, Arc<Layout>)>> = const { RefCell::new(None) };
         }
-        QTable { n_states, n_actions, q: vec![0.0; n_states * n_actions], valid, actions, filter: ActionFilter::ValidOnly }
+        let cached = LAST.with(|last| {
+            last.try_borrow().ok().and_then(|l| l.as_ref().filter(|(s, _)| s == space).map(|(_, l)| Arc::clone(l)))
+        });
+        let layout = cached.unwrap_or_else(|| {
+            let layout = Arc::new(Layout::new(space));
+            LAST.with(|last| {
+                if let Ok(mut last) = last.try_borrow_mut() {
+                    *last = Some((space.clone(), Arc::clone(&layout)));
+                }
+            });
+            layout
+        });
+        let q = vec![0.0; layout.n_states * layout.n_actions];
+        QTable { layout, q, filter: ActionFilter::ValidOnly }
+    }
+
+    /// Whether `other` has the same states, actions and valid pairs.
+    pub fn same_layout(&self, other: &QTable) -> bool {
+        Arc::ptr_eq(&self.layout, &other.layout) || self.layout == other.layout
     }
 
     /// The same table with `filter`.
@@ -92,19 +160,19 @@ impl QTable {
     /// ascending; algorithm 2: `Q(s, a) ~ 0.01 · Uniform(0, 1)`) and every
     /// invalid entry to 0.
     pub fn init_uniform<R: Rng + ?Sized>(&mut self, scale: f64, rng: &mut R) {
-        for (v, &ok) in self.q.iter_mut().zip(&self.valid) {
+        for (v, &ok) in self.q.iter_mut().zip(&self.layout.valid) {
             *v = if ok { scale * rng.random::<f64>() } else { 0.0 };
         }
     }
 
     /// Number of states.
     pub fn n_states(&self) -> usize {
-        self.n_states
+        self.layout.n_states
     }
 
     /// Number of actions.
     pub fn n_actions(&self) -> usize {
-        self.n_actions
+        self.layout.n_actions
     }
 
     /// All values, row-major.
@@ -112,10 +180,27 @@ impl QTable {
         &self.q
     }
 
+    /// The values of state `s`, `Q(s, 0) … Q(s, n_actions − 1)` (empty for an
+    /// unknown state).
+    pub fn row(&self, s: usize) -> &[f64] {
+        let n = self.layout.n_actions;
+        if s < self.layout.n_states {
+            &self.q[s * n..(s + 1) * n]
+        } else {
+            &[]
+        }
+    }
+
+    /// The states with at least two valid actions (the states with a choice),
+    /// ascending.
+    pub fn choice_states(&self) -> &[usize] {
+        &self.layout.choice_states
+    }
+
     /// Q(s, a) (0 for invalid or out-of-range pairs).
     pub fn get(&self, s: usize, a: usize) -> f64 {
-        if s < self.n_states && a < self.n_actions {
-            self.q[s * self.n_actions + a]
+        if s < self.layout.n_states && a < self.layout.n_actions {
+            self.q[s * self.layout.n_actions + a]
         } else {
             0.0
         }
@@ -124,7 +209,7 @@ impl QTable {
     /// Sets Q(s, a) if the pair is valid; returns whether it was.
     pub fn set(&mut self, s: usize, a: usize, value: f64) -> bool {
         if self.is_valid(s, a) {
-            self.q[s * self.n_actions + a] = value;
+            self.q[s * self.layout.n_actions + a] = value;
             true
         } else {
             false
@@ -133,42 +218,46 @@ impl QTable {
 
     /// Whether `a` is valid in `s`.
     pub fn is_valid(&self, s: usize, a: usize) -> bool {
-        s < self.n_states && a < self.n_actions && self.valid[s * self.n_actions + a]
+        let l = &*self.layout;
+        s < l.n_states && a < l.n_actions && l.valid[s * l.n_actions + a]
     }
 
     /// Valid actions of `s`, ascending (empty for an unknown state).
     pub fn valid_actions(&self, s: usize) -> &[usize] {
-        self.actions.get(s).map_or(&[], Vec::as_slice)
+        self.layout.actions.get(s).map_or(&[], Vec::as_slice)
     }
 
     /// Number of learnable (valid) entries.
     pub fn learnable_count(&self) -> usize {
-        self.valid.iter().filter(|&&v| v).count()
+        self.layout.valid.iter().filter(|&&v| v).count()
     }
 
     /// `max_{a ∈ A_{Φ(s)}} Q(s, a)`, or 0 when `s` has no valid action.
     pub fn max_valid(&self, s: usize) -> f64 {
-        self.valid_actions(s).iter().map(|&a| self.get(s, a)).fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v)))).unwrap_or(0.0)
+        let row = self.row(s);
+        let mut values = self.valid_actions(s).iter().map(|&a| entry(row, a));
+        match values.next() {
+            Some(first) => values.fold(first, f64::max),
+            None => 0.0,
+        }
     }
 
     /// `max_a Q(s, a)` over all actions (invalid entries count as their 0).
     pub fn max_all(&self, s: usize) -> f64 {
-        if s >= self.n_states {
+        if s >= self.n_states() {
             return 0.0;
         }
-        self.q[s * self.n_actions..(s + 1) * self.n_actions].iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        self.row(s).iter().copied().fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// `argmax_a Q(s, a)` over all actions, the lowest index among ties.
     pub fn argmax_all(&self, s: usize) -> Option<usize> {
-        if s >= self.n_states || self.n_actions == 0 {
-            return None;
-        }
-        let row = &self.q[s * self.n_actions..(s + 1) * self.n_actions];
-        let mut best = 0;
-        for (a, &v) in row.iter().enumerate() {
-            if v > row[best] {
+        let row = self.row(s);
+        let (mut best, mut best_value) = (0, *row.first()?);
+        for (a, &v) in row.iter().enumerate().skip(1) {
+            if v > best_value {
                 best = a;
+                best_value = v;
             }
         }
         Some(best)
@@ -197,14 +286,17 @@ impl QTable {
     /// The greedy valid action of `s` (the lowest index among ties), or
     /// `None` when `s` has no valid action.
     pub fn greedy(&self, s: usize) -> Option<usize> {
-        let mut best: Option<(usize, f64)> = None;
-        for &a in self.valid_actions(s) {
-            let v = self.get(s, a);
-            if best.is_none_or(|(_, b)| v > b) {
-                best = Some((a, v));
+        let row = self.row(s);
+        let (&first, rest) = self.valid_actions(s).split_first()?;
+        let (mut best, mut best_value) = (first, entry(row, first));
+        for &a in rest {
+            let v = entry(row, a);
+            if v > best_value {
+                best = a;
+                best_value = v;
             }
         }
-        best.map(|(a, _)| a)
+        Some(best)
     }
 
     /// The temporal-difference update of section III-C3:
@@ -217,11 +309,18 @@ impl QTable {
             return 0.0;
         }
         let bootstrap = next.map_or(0.0, |n| self.bootstrap(n));
-        let i = s * self.n_actions + a;
+        let i = s * self.n_actions() + a;
         let delta = r + gamma * bootstrap - self.q[i];
         self.q[i] += alpha * delta;
         delta
     }
+}
+
+/// `row[a]`, or 0 past the row's end (as [`QTable::get`]; valid actions are
+/// always inside the row).
+#[inline]
+fn entry(row: &[f64], a: usize) -> f64 {
+    row.get(a).copied().unwrap_or(0.0)
 }
 
 /// ε-greedy choice of a valid action of `s` (Sutton & Barto, *Reinforcement

@@ -9,6 +9,26 @@
 //! - action consistency: the share of the states whose greedy action
 //!   ([`QTable::policy_greedy`], the action the robot's ε-greedy policy
 //!   exploits) is the same in two consecutive snapshots.
+//!
+//! **Cost.** A learner calls [`snapshot_metrics`] once per episode, and an
+//! episode updates only the few states it visits. [`snapshot_metrics`]
+//! therefore skips what an unchanged row cannot change, with the same
+//! floating-point operations in the same order as the one-metric functions
+//! (so the same bits; the tests compare both paths):
+//!
+//! - a finite row whose values are bit for bit those of the previous snapshot
+//!   adds nothing to the L1 distance (each of its terms is +0, and adding +0
+//!   to the non-negative running sum leaves it as it is) and keeps its greedy
+//!   action;
+//! - the entropy, Q-gap and greedy action of every state are remembered per
+//!   thread with the row they were computed from (they depend on the row's
+//!   values, the layout, the action filter and T only), and reused while the
+//!   row stays the same: when the remembered row is bit for bit `prev`'s and
+//!   `prev`'s is `cur`'s. For a learner `prev` is the snapshot of the
+//!   previous call, so only the rows the episode changed are recomputed (about
+//!   5 of the handover table's 16 choice states per episode).
+
+use std::cell::RefCell;
 
 use super::learner::QTable;
 
@@ -25,25 +45,26 @@ pub struct SnapshotMetrics {
     pub action_consistency: f64,
 }
 
-/// States with at least two valid actions.
-fn choice_states(q: &QTable) -> impl Iterator<Item = usize> + '_ {
-    (0..q.n_states()).filter(move |&s| q.valid_actions(s).len() >= 2)
-}
-
 /// Softmax entropy (nats) of the valid actions of state `s` at temperature
 /// `t` (> 0), computed with the max subtracted for stability.
 pub fn state_entropy(q: &QTable, s: usize, t: f64) -> f64 {
-    let acts = q.valid_actions(s);
+    row_entropy(q.row(s), q.valid_actions(s), t)
+}
+
+/// [`state_entropy`] of the entries `acts` of `row`:
+/// `x_a = row[a] / t`, `m = max_a x_a`, `ln z = ln Σ_a exp(x_a − m)`, and
+/// `H = −Σ_a p_a ln p_a` with `ln p_a = x_a − m − ln z`.
+fn row_entropy(row: &[f64], acts: &[usize], t: f64) -> f64 {
     if acts.len() < 2 {
         return 0.0;
     }
-    let m = acts.iter().map(|&a| q.get(s, a) / t).fold(f64::NEG_INFINITY, f64::max);
-    let z: f64 = acts.iter().map(|&a| (q.get(s, a) / t - m).exp()).sum();
+    let x = |a: usize| row.get(a).copied().unwrap_or(0.0) / t;
+    let m = acts.iter().map(|&a| x(a)).fold(f64::NEG_INFINITY, f64::max);
+    let z: f64 = acts.iter().map(|&a| (x(a) - m).exp()).sum();
     let log_z = z.ln();
-    // H = −Σ p ln p with ln p = x − m − ln z.
     acts.iter()
         .map(|&a| {
-            let lp = q.get(s, a) / t - m - log_z;
+            let lp = x(a) - m - log_z;
             -lp.exp() * lp
         })
         .sum()
@@ -51,10 +72,15 @@ pub fn state_entropy(q: &QTable, s: usize, t: f64) -> f64 {
 
 /// Best minus second-best valid value of state `s` (0 with fewer than two).
 pub fn state_gap(q: &QTable, s: usize) -> f64 {
+    row_gap(q.row(s), q.valid_actions(s))
+}
+
+/// [`state_gap`] of the entries `acts` of `row`.
+fn row_gap(row: &[f64], acts: &[usize]) -> f64 {
     let mut best = f64::NEG_INFINITY;
     let mut second = f64::NEG_INFINITY;
-    for &a in q.valid_actions(s) {
-        let v = q.get(s, a);
+    for &a in acts {
+        let v = row.get(a).copied().unwrap_or(0.0);
         if v > best {
             second = best;
             best = v;
@@ -71,12 +97,12 @@ pub fn state_gap(q: &QTable, s: usize) -> f64 {
 
 /// Mean softmax entropy over the choice states.
 pub fn mean_entropy(q: &QTable, temperature: f64) -> f64 {
-    mean(choice_states(q).map(|s| state_entropy(q, s, temperature)))
+    mean(q.choice_states().iter().map(|&s| state_entropy(q, s, temperature)))
 }
 
 /// Mean Q-gap over the choice states.
 pub fn mean_gap(q: &QTable) -> f64 {
-    mean(choice_states(q).map(|s| state_gap(q, s)))
+    mean(q.choice_states().iter().map(|&s| state_gap(q, s)))
 }
 
 /// L1 distance between two tables of the same shape (∞ if shapes differ).
@@ -89,11 +115,25 @@ pub fn l1_distance(a: &QTable, b: &QTable) -> f64 {
 
 /// Share of choice states whose greedy action is the same in `prev` and `cur`.
 pub fn action_consistency(prev: &QTable, cur: &QTable) -> f64 {
-    mean(choice_states(cur).map(|s| if prev.policy_greedy(s) == cur.policy_greedy(s) { 1.0 } else { 0.0 }))
+    mean(cur.choice_states().iter().map(|&s| if prev.policy_greedy(s) == cur.policy_greedy(s) { 1.0 } else { 0.0 }))
 }
 
-/// All four metrics of snapshot `cur` after snapshot `prev`.
+/// All four metrics of snapshot `cur` after snapshot `prev`: the values of
+/// [`mean_entropy`], [`mean_gap`], [`l1_distance`] and
+/// [`action_consistency`], bit for bit, computed as the module docs describe.
 pub fn snapshot_metrics(prev: &QTable, cur: &QTable, temperature: f64) -> SnapshotMetrics {
+    // The shortcuts need both tables on one layout and one action filter; an
+    // empty table would make the L1 sum's starting value visible.
+    if !prev.same_layout(cur) || prev.filter() != cur.filter() || cur.values().is_empty() {
+        return snapshot_metrics_direct(prev, cur, temperature);
+    }
+    RECENT
+        .with(|memo| memo.try_borrow_mut().map(|mut memo| incremental(&mut memo, prev, cur, temperature)).ok())
+        .unwrap_or_else(|| snapshot_metrics_direct(prev, cur, temperature))
+}
+
+/// [`snapshot_metrics`] as the composition of the one-metric functions.
+fn snapshot_metrics_direct(prev: &QTable, cur: &QTable, temperature: f64) -> SnapshotMetrics {
     SnapshotMetrics {
         entropy: mean_entropy(cur, temperature),
         qgap: mean_gap(cur),
@@ -102,11 +142,272 @@ pub fn snapshot_metrics(prev: &QTable, cur: &QTable, temperature: f64) -> Snapsh
     }
 }
 
+/// What is remembered per thread of the last table seen (see the module
+/// docs): its rows and, per state, the metrics computed from them.
+#[derive(Default)]
+struct StateMemo {
+    /// A table of the layout and action filter the entries belong to (its
+    /// values are not used; holding it keeps the layout alive, so that a later
+    /// layout cannot be mistaken for it).
+    shape: Option<QTable>,
+    /// `T` as bits.
+    temperature: u64,
+    /// The remembered rows, row-major as [`QTable::values`].
+    rows: Vec<f64>,
+    /// Per state.
+    states: Vec<StateEntry>,
+}
+
+/// The remembered metrics of one state, and the comparisons of its rows made
+/// by the current call.
+#[derive(Debug, Clone, Copy, Default)]
+struct StateEntry {
+    /// Whether `entropy`, `gap` and `greedy` are those of the remembered row.
+    known: bool,
+    /// [`state_entropy`] of the remembered row.
+    entropy: f64,
+    /// [`state_gap`] of the remembered row.
+    gap: f64,
+    /// [`QTable::policy_greedy`] of the remembered row.
+    greedy: Option<usize>,
+    /// This call: `prev`'s row is `cur`'s, bit for bit.
+    unchanged: bool,
+    /// This call: the remembered row was `prev`'s.
+    remembered_prev: bool,
+}
+
+impl StateMemo {
+    /// Forgets everything unless it belongs to `cur`'s layout and filter and
+    /// to temperature `t`.
+    fn adopt(&mut self, cur: &QTable, t: f64) {
+        let same = self.shape.as_ref().is_some_and(|m| m.same_layout(cur) && m.filter() == cur.filter());
+        if same && self.temperature == t.to_bits() {
+            return;
+        }
+        self.shape = Some(cur.clone());
+        self.temperature = t.to_bits();
+        self.rows.clear();
+        self.rows.extend_from_slice(cur.values());
+        self.states.clear();
+        self.states.resize(cur.n_states(), StateEntry::default());
+    }
+}
+
+thread_local! {
+    static RECENT: RefCell<StateMemo> = RefCell::new(StateMemo::default());
+}
+
+/// [`snapshot_metrics`] for two tables of one layout and filter, reusing
+/// `memo` for unchanged rows (see the module docs).
+fn incremental(memo: &mut StateMemo, prev: &QTable, cur: &QTable, temperature: f64) -> SnapshotMetrics {
+    memo.adopt(cur, temperature);
+    let convergence = match cur.n_actions() {
+        // the handover table's width
+        8 => scan_rows::<8>(prev.values(), cur.values(), &mut memo.rows, &mut memo.states),
+        n => scan_rows_any(prev.values(), cur.values(), &mut memo.rows, &mut memo.states, n),
+    };
+    let Some(convergence) = convergence else {
+        return snapshot_metrics_direct(prev, cur, temperature);
+    };
+
+    let (mut entropy, mut gap, mut consistent) = (0.0, 0.0, 0.0);
+    let choice = cur.choice_states();
+    for &s in choice {
+        let Some(e) = memo.states.get_mut(s) else {
+            return snapshot_metrics_direct(prev, cur, temperature);
+        };
+        // prev's greedy action, if the remembered row was prev's
+        let prev_greedy = if e.unchanged || !(e.known && e.remembered_prev) { None } else { Some(e.greedy) };
+        // the remembered row is cur's if it is prev's and prev's is cur's (a
+        // row remembered from another table than prev counts as unknown)
+        if !(e.known && e.remembered_prev && e.unchanged) {
+            let (row, acts) = (cur.row(s), cur.valid_actions(s));
+            *e = StateEntry {
+                known: true,
+                entropy: row_entropy(row, acts, temperature),
+                gap: row_gap(row, acts),
+                greedy: cur.policy_greedy(s),
+                ..*e
+            };
+        }
+        entropy += e.entropy;
+        gap += e.gap;
+        let same_greedy = e.unchanged || prev_greedy.unwrap_or_else(|| prev.policy_greedy(s)) == e.greedy;
+        consistent += if same_greedy { 1.0 } else { 0.0 };
+    }
+    let share = |sum: f64| if choice.is_empty() { 0.0 } else { sum / choice.len() as f64 };
+    SnapshotMetrics { entropy: share(entropy), qgap: share(gap), convergence, action_consistency: share(consistent) }
+}
+
+/// One row of the scan: compares `p` (prev) with `c` (cur) and `m` (the
+/// remembered row) with `p`, bit for bit, into `e`; adds the row's L1 terms
+/// `|p − c|` to `l1` unless the row is unchanged and finite; remembers `c`
+/// in `m`.
+#[inline(always)]
+fn scan_row(p: &[f64], c: &[f64], m: &mut [f64], e: &mut StateEntry, l1: &mut f64) {
+    // one pass, no early exit
+    let (mut since_prev, mut prev_memo, mut finite) = (0u64, 0u64, true);
+    for ((x, y), z) in p.iter().zip(c).zip(m.iter()) {
+        since_prev |= x.to_bits() ^ y.to_bits();
+        prev_memo |= z.to_bits() ^ x.to_bits();
+        finite &= y.is_finite();
+    }
+    (e.unchanged, e.remembered_prev) = (since_prev == 0, prev_memo == 0);
+    if !(e.unchanged && finite) {
+        for (x, y) in p.iter().zip(c) {
+            *l1 += (x - y).abs();
+        }
+    }
+    if !(e.unchanged && e.remembered_prev) {
+        m.copy_from_slice(c);
+    }
+}
+
+/// The scan of every row ([`scan_row`]), returning the L1 distance
+/// `Σ |prev − cur|` in row-major order (skipped rows add +0, which leaves the
+/// non-negative sum as it is); `None` if the shapes differ. Rows of `W`
+/// actions, a width known at compile time, for which the row loops unroll.
+fn scan_rows<const W: usize>(prev: &[f64], cur: &[f64], memo: &mut [f64], states: &mut [StateEntry]) -> Option<f64> {
+    let ((p, []), (c, []), (m, [])) = (prev.as_chunks::<W>(), cur.as_chunks::<W>(), memo.as_chunks_mut::<W>()) else {
+        return None;
+    };
+    if p.len() != c.len() || m.len() != c.len() || states.len() != c.len() {
+        return None;
+    }
+    let mut l1 = 0.0;
+    for (((p, c), m), e) in p.iter().zip(c).zip(m).zip(states) {
+        scan_row(p, c, m, e, &mut l1);
+    }
+    Some(l1)
+}
+
+/// [`scan_rows`] for rows of any width `n` ≥ 1.
+fn scan_rows_any(prev: &[f64], cur: &[f64], memo: &mut [f64], states: &mut [StateEntry], n: usize) -> Option<f64> {
+    if n == 0 || prev.len() != cur.len() || memo.len() != cur.len() || states.len() * n != cur.len() {
+        return None;
+    }
+    let mut l1 = 0.0;
+    let rows = prev.chunks_exact(n).zip(cur.chunks_exact(n)).zip(memo.chunks_exact_mut(n));
+    for (((p, c), m), e) in rows.zip(states) {
+        scan_row(p, c, m, e, &mut l1);
+    }
+    Some(l1)
+}
+
 fn mean(values: impl Iterator<Item = f64>) -> f64 {
     let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     if n == 0 {
         0.0
     } else {
         sum / n as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::RngExt;
+
+    use super::*;
+    use crate::sim::engine::stream_rng;
+    use crate::sim::learner::{ActionFilter, PhaseSpace};
+
+    /// 17 states × 8 actions with phases of 1, 2, 2 and 3 actions (the
+    /// handover layout).
+    fn wide() -> PhaseSpace {
+        let mut phase_of_state = vec![0, 1, 1, 1, 1];
+        phase_of_state.extend([2; 6]);
+        phase_of_state.extend([3; 6]);
+        PhaseSpace {
+            phase_of_state,
+            actions_of_phase: vec![vec![0], vec![1, 2], vec![3, 4], vec![5, 6, 7]],
+            n_actions: 8,
+        }
+    }
+
+    /// 4 states × 3 actions, one state without a choice.
+    fn narrow() -> PhaseSpace {
+        PhaseSpace { phase_of_state: vec![0, 1, 1, 0], actions_of_phase: vec![vec![2], vec![0, 1, 2]], n_actions: 3 }
+    }
+
+    fn bits(m: SnapshotMetrics) -> [u64; 4] {
+        [m.entropy, m.qgap, m.convergence, m.action_consistency].map(f64::to_bits)
+    }
+
+    /// A value for a Q-table entry: mostly ordinary, sometimes a tie, a signed
+    /// zero or a non-finite value.
+    fn value(rng: &mut impl RngExt) -> f64 {
+        match rng.random_range(0..40) {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => -0.0,
+            4..=7 => 0.5,
+            _ => rng.random::<f64>() * 4.0 - 2.0,
+        }
+    }
+
+    /// A learner's sequence of snapshots: a few entries change per episode.
+    struct Learner {
+        prev: QTable,
+        cur: QTable,
+    }
+
+    impl Learner {
+        fn new(space: &PhaseSpace, filter: ActionFilter, rng: &mut impl RngExt) -> Learner {
+            let mut q = QTable::zeros(space).with_filter(filter);
+            q.init_uniform(0.01, rng);
+            Learner { prev: q.clone(), cur: q }
+        }
+
+        fn episode(&mut self, rng: &mut impl RngExt, special: bool) {
+            self.prev.clone_from(&self.cur);
+            for _ in 0..rng.random_range(0..5) {
+                let s = rng.random_range(0..self.cur.n_states());
+                let a = rng.random_range(0..self.cur.n_actions());
+                let v = if special { value(rng) } else { rng.random::<f64>() };
+                self.cur.set(s, a, v);
+            }
+        }
+    }
+
+    #[test]
+    fn snapshot_metrics_are_the_one_metric_functions_bit_for_bit() {
+        let mut rng = stream_rng(42, 0, 0);
+        let spaces = [wide(), narrow()];
+        let filters = [ActionFilter::RejectInvalid, ActionFilter::ValidOnly];
+        let mut learners: Vec<Learner> =
+            (0..6).map(|i| Learner::new(&spaces[i % 2], filters[(i / 2) % 2], &mut rng)).collect();
+        let mut checked = 0;
+        for step in 0..4000 {
+            // mostly one learner for a while (the memo's case), sometimes another
+            let i = if rng.random_range(0..10) == 0 { rng.random_range(0..learners.len()) } else { (step / 200) % 6 };
+            let t = if step % 700 < 650 { 1.0 } else { 0.3 };
+            let l = &mut learners[i];
+            l.episode(&mut rng, step % 3 == 0);
+            let got = snapshot_metrics(&l.prev, &l.cur, t);
+            let want = snapshot_metrics_direct(&l.prev, &l.cur, t);
+            assert_eq!(bits(got), bits(want), "step {step}, learner {i}: {got:?} vs {want:?}");
+            checked += 1;
+        }
+        // unrelated tables of one layout, and of two layouts
+        for _ in 0..200 {
+            let a = &learners[rng.random_range(0..learners.len())].cur;
+            let b = &learners[rng.random_range(0..learners.len())].cur;
+            assert_eq!(bits(snapshot_metrics(a, b, 1.0)), bits(snapshot_metrics_direct(a, b, 1.0)));
+            checked += 1;
+        }
+        assert_eq!(checked, 4200);
+    }
+
+    #[test]
+    fn an_unchanged_table_has_no_distance_and_keeps_its_actions() {
+        let mut rng = stream_rng(7, 0, 0);
+        let l = Learner::new(&wide(), ActionFilter::RejectInvalid, &mut rng);
+        let m = snapshot_metrics(&l.cur, &l.cur, 1.0);
+        assert_eq!(m.convergence.to_bits(), 0f64.to_bits());
+        assert_eq!(m.action_consistency, 1.0);
+        // near-uniform values: the entropy is close to ln 2 / ln 3 per state
+        let h = (10.0 * 2f64.ln() + 6.0 * 3f64.ln()) / 16.0;
+        assert!((m.entropy - h).abs() < 1e-3, "{}", m.entropy);
     }
 }

@@ -69,6 +69,8 @@
 //! `P(Q ≤ q) = 1 − 2 P(T_ν > q/√2)`, and against high-precision tail values
 //! (`tests/stats_studentized_range.rs`).
 
+use std::cell::RefCell;
+
 use super::distributions::t_quantile;
 use super::{StatsError, StatsResult};
 use statrs::function::gamma::ln_gamma;
@@ -154,24 +156,94 @@ pub fn qtukey(p: f64, k: usize, df: f64) -> StatsResult<f64> {
     }
     // Repeated designs (simulations, one critical value per analysis) ask for the
     // same quantile again and again: remember the last few per thread.
-    /// (p, k, df) as bit patterns, and the quantile
-    type Memo = Vec<((u64, usize, u64), f64)>;
     thread_local! {
-        static RECENT: std::cell::RefCell<Memo> = const { std::cell::RefCell::new(Vec::new()) };
+        static RECENT: RefCell<Recent<f64>> = const { RefCell::new(Recent::new()) };
     }
     let key = (p.to_bits(), k, df.to_bits());
-    if let Some(q) = RECENT.with(|r| r.borrow().iter().find(|(kk, _)| *kk == key).map(|(_, q)| *q)) {
+    if let Some(q) = RECENT.with(|r| r.borrow().get(key)) {
         return Ok(q);
     }
     let q = qtukey_solve(p, k, df)?;
-    RECENT.with(|r| {
-        let mut r = r.borrow_mut();
-        if r.len() >= 16 {
-            r.remove(0);
-        }
-        r.push((key, q));
-    });
+    RECENT.with(|r| r.borrow_mut().insert(key, q));
     Ok(q)
+}
+
+/// Whether `ptukey_sf(q, k, df) < alpha`: the decision of a test at level
+/// `alpha`, for uses that keep only the decision (power by simulation).
+///
+/// Away from the critical value the decision needs no integral. With
+/// `q_α = qtukey(1 − α, k, df)`, every `q ≥ q_α (1 + δ)` is significant and
+/// every `q ≤ q_α (1 − δ)` is not, δ = 10⁻³: over that margin P(Q > q) moves
+/// by about `δ q_α |d ln P(Q > q) / dq|`, some 0.5 % of α (2·10⁻⁴ at α = .05,
+/// k = 4, ν = 42), many orders of magnitude beyond the error of
+/// [`ptukey_sf`] (~1e-14), so the decision is the one `ptukey_sf` gives. The
+/// bracket is computed once per (α, k, df) and thread and checked against
+/// `ptukey_sf` at both ends; when the check or the quantile fails (e.g. α
+/// outside (0, 1)), every q is decided by `ptukey_sf`. Only q inside the
+/// margin (a few pairs in 10⁴) cost a p-value.
+///
+/// Errors as for [`ptukey_sf`].
+pub fn ptukey_sf_below(q: f64, k: usize, df: f64, alpha: f64) -> StatsResult<bool> {
+    check_args(k, df)?;
+    if q.is_nan() {
+        return Err(StatsError::NonFinite { what: "ptukey_sf: q".to_string(), index: 0 });
+    }
+    thread_local! {
+        static BRACKETS: RefCell<Recent<Option<(f64, f64)>>> = const { RefCell::new(Recent::new()) };
+    }
+    let key = (alpha.to_bits(), k, df.to_bits());
+    let bracket = match BRACKETS.with(|b| b.borrow().get(key)) {
+        Some(bracket) => bracket,
+        None => {
+            let bracket = decision_bracket(k, df, alpha);
+            BRACKETS.with(|b| b.borrow_mut().insert(key, bracket));
+            bracket
+        }
+    };
+    match bracket {
+        Some((_, hi)) if q >= hi => Ok(true),
+        Some((lo, _)) if q <= lo => Ok(false),
+        _ => Ok(ptukey_sf(q, k, df)? < alpha),
+    }
+}
+
+/// Relative half-width δ of the band around the critical value where
+/// [`ptukey_sf_below`] computes the p-value.
+const DECISION_MARGIN: f64 = 1e-3;
+
+/// `(q_α (1 − δ), q_α (1 + δ))` for [`ptukey_sf_below`], or `None` when the
+/// quantile cannot be computed or `ptukey_sf` does not confirm both ends.
+fn decision_bracket(k: usize, df: f64, alpha: f64) -> Option<(f64, f64)> {
+    let q_alpha = qtukey(1.0 - alpha, k, df).ok()?;
+    let (lo, hi) = (q_alpha * (1.0 - DECISION_MARGIN), q_alpha * (1.0 + DECISION_MARGIN));
+    let confirmed = ptukey_sf(hi, k, df).ok()? < alpha && ptukey_sf(lo, k, df).ok()? >= alpha;
+    confirmed.then_some((lo, hi))
+}
+
+/// The last few results of a function of `(x, k, df)` (`x` and `df` as bits),
+/// for one thread: simulations ask for the same values again and again.
+struct Recent<V> {
+    entries: Vec<((u64, usize, u64), V)>,
+}
+
+impl<V: Copy> Recent<V> {
+    /// Entries kept; the oldest goes first.
+    const CAPACITY: usize = 16;
+
+    const fn new() -> Self {
+        Recent { entries: Vec::new() }
+    }
+
+    fn get(&self, key: (u64, usize, u64)) -> Option<V> {
+        self.entries.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
+    }
+
+    fn insert(&mut self, key: (u64, usize, u64), value: V) {
+        if self.entries.len() >= Self::CAPACITY {
+            self.entries.remove(0);
+        }
+        self.entries.push((key, value));
+    }
 }
 
 fn qtukey_solve(p: f64, k: usize, df: f64) -> StatsResult<f64> {
@@ -1136,7 +1208,7 @@ fn series_mul(a: &[f64; NT], b: &[f64; NT]) -> [f64; NT] {
 /// exactly by 12-point Gauss–Hermite quadrature after z = x/√k.
 fn g_taylor(k: usize) -> [f64; NAVOT_TERMS] {
     thread_local! {
-        static CACHE: std::cell::RefCell<Vec<(usize, [f64; NAVOT_TERMS])>> = const { std::cell::RefCell::new(Vec::new()) };
+        static CACHE: RefCell<Vec<(usize, [f64; NAVOT_TERMS])>> = const { RefCell::new(Vec::new()) };
     }
     if let Some(g) = CACHE.with(|c| c.borrow().iter().find(|(kk, _)| *kk == k).map(|(_, g)| *g)) {
         return g;
@@ -1285,6 +1357,31 @@ fn navot_f(nu: f64, chi: &ChiDensity, h: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decisions_are_those_of_the_p_value() {
+        let mut near = 0;
+        for &(k, df) in &[(2usize, 5.0), (3, 14.0), (4, 42.0), (4, 3.5), (6, 100.0), (10, f64::INFINITY)] {
+            for &alpha in &[0.05, 0.01, 0.2, 1e-6] {
+                let q_alpha = qtukey(1.0 - alpha, k, df).unwrap();
+                // a grid over (0, 3 q_α] that is dense around q_α, and the edges
+                let wide = (1..=300).map(|i| q_alpha * i as f64 / 100.0);
+                let close = (-60..=60).map(|i| q_alpha * (1.0 + i as f64 * 2e-5));
+                for q in wide.chain(close).chain([0.0, -1.0, 1e-300, 1e6, f64::INFINITY]) {
+                    let exact = ptukey_sf(q, k, df).unwrap() < alpha;
+                    assert_eq!(ptukey_sf_below(q, k, df, alpha).unwrap(), exact, "k={k} df={df} alpha={alpha} q={q}");
+                    near += usize::from((q / q_alpha - 1.0).abs() < DECISION_MARGIN);
+                }
+            }
+        }
+        assert!(near > 1000, "the band around q_α was exercised {near} times");
+        // no bracket: α outside (0, 1) is decided by the p-value itself
+        assert!(ptukey_sf_below(50.0, 3, 10.0, 1.5).unwrap());
+        assert!(!ptukey_sf_below(0.5, 3, 10.0, 0.0).unwrap());
+        assert!(ptukey_sf_below(f64::NAN, 3, 10.0, 0.05).is_err());
+        assert!(ptukey_sf_below(3.0, 1, 10.0, 0.05).is_err());
+        assert!(ptukey_sf_below(3.0, 3, 0.0, 0.05).is_err());
+    }
 
     #[test]
     #[allow(clippy::excessive_precision)] // reference digits as printed by mpmath

@@ -21,7 +21,7 @@
 //! `emmeans(afex::aov_ez(...), ~ level, model = "univariate")` followed by
 //! `pairs(adjust = "tukey")`.
 
-use super::studentized_range::{ptukey_sf, qtukey};
+use super::studentized_range::{ptukey_sf, ptukey_sf_below, qtukey};
 use super::{check_finite, check_len, StatsError, StatsResult};
 use serde::Serialize;
 
@@ -64,6 +64,23 @@ pub struct TukeyResult {
     pub conf_level: f64,
 }
 
+/// One pairwise comparison reduced to its test decision at a level α, for
+/// uses that keep only the decision (power by simulation): see
+/// [`tukey_within_decisions`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairDecision {
+    /// Index of the first group / level.
+    pub a: usize,
+    /// Index of the second group / level (a < b).
+    pub b: usize,
+    /// mean[a] − mean[b], as in [`TukeyPair::diff`].
+    pub diff: f64,
+    /// The studentized range statistic, as in [`TukeyPair::q`].
+    pub q: f64,
+    /// Whether [`TukeyPair::p_adj`] < α.
+    pub significant: bool,
+}
+
 /// Tukey's HSD for independent groups, in the Tukey–Kramer form for unequal
 /// sizes: MSE is the pooled within-group variance
 /// `Σ_g Σ_i (y_gi − ȳ_g)² / (N − k)` on df = N − k, and
@@ -74,6 +91,43 @@ pub struct TukeyResult {
 /// values (`TooFewObservations`), a non-finite value (`NonFinite`), all
 /// groups constant (`ZeroVariance`), `conf_level` outside (0, 1).
 pub fn tukey_hsd(groups: &[&[f64]], conf_level: f64) -> StatsResult<TukeyResult> {
+    let pooled = pooled_groups(groups, conf_level)?;
+    let se = |a: usize, b: usize| pooled.se(a, b);
+    compare_all(&pooled.means, se, pooled.df, pooled.mse, conf_level)
+}
+
+/// [`tukey_hsd`] reduced to the decisions at level `alpha`, written to `out`
+/// (cleared first) in the same pair order, with the same errors; see
+/// [`tukey_within_decisions`].
+pub fn tukey_hsd_decisions(
+    groups: &[&[f64]],
+    conf_level: f64,
+    alpha: f64,
+    out: &mut Vec<PairDecision>,
+) -> StatsResult<()> {
+    out.clear();
+    let pooled = pooled_groups(groups, conf_level)?;
+    let se = |a: usize, b: usize| pooled.se(a, b);
+    decide_all(&pooled.means, se, pooled.df, conf_level, alpha, out)
+}
+
+/// Means, sizes and pooled error of independent groups (Tukey–Kramer).
+struct Pooled {
+    means: Vec<f64>,
+    sizes: Vec<f64>,
+    df: f64,
+    mse: f64,
+}
+
+impl Pooled {
+    /// `sqrt(MSE (1/n_a + 1/n_b))`.
+    fn se(&self, a: usize, b: usize) -> f64 {
+        (self.mse * (1.0 / self.sizes[a] + 1.0 / self.sizes[b])).sqrt()
+    }
+}
+
+/// The checks and pooled quantities of [`tukey_hsd`].
+fn pooled_groups(groups: &[&[f64]], conf_level: f64) -> StatsResult<Pooled> {
     let k = groups.len();
     if k < 2 {
         return Err(StatsError::TooFewGroups { what: "tukey_hsd".to_string(), needed: 2, got: k });
@@ -103,8 +157,8 @@ pub fn tukey_hsd(groups: &[&[f64]], conf_level: f64) -> StatsResult<TukeyResult>
     if mse.is_nan() || mse <= 0.0 {
         return Err(StatsError::ZeroVariance { what: "tukey_hsd: pooled within-group variance".to_string() });
     }
-    let sizes: Vec<f64> = groups.iter().map(|g| g.len() as f64).collect();
-    compare_all(&means, |a, b| (mse * (1.0 / sizes[a] + 1.0 / sizes[b])).sqrt(), df, mse, conf_level)
+    let sizes = groups.iter().map(|g| g.len() as f64).collect();
+    Ok(Pooled { means, sizes, df, mse })
 }
 
 /// Tukey comparisons of the k level means of a one-way within-subjects
@@ -119,6 +173,32 @@ pub fn tukey_hsd(groups: &[&[f64]], conf_level: f64) -> StatsResult<TukeyResult>
 /// a non-finite mean or mse, NaN or non-positive df, mse ≤ 0 (`ZeroVariance`),
 /// `conf_level` outside (0, 1).
 pub fn tukey_within(means: &[f64], n: usize, mse: f64, df: f64, conf_level: f64) -> StatsResult<TukeyResult> {
+    let se = within_se(means, n, mse, df, conf_level)?;
+    compare_all(means, |_, _| se, df, mse, conf_level)
+}
+
+/// [`tukey_within`] reduced to what a power simulation keeps: per pair, in the
+/// same order, `diff` and `q` (the same values) and whether `p_adj < alpha`,
+/// decided by [`ptukey_sf_below`] (which needs the p-value only for q near
+/// the critical value), written to `out` (cleared first). The same errors as
+/// [`tukey_within`], the failure of the confidence intervals' critical value
+/// included, so that a cohort fails here exactly when it fails there.
+pub fn tukey_within_decisions(
+    means: &[f64],
+    n: usize,
+    mse: f64,
+    df: f64,
+    conf_level: f64,
+    alpha: f64,
+    out: &mut Vec<PairDecision>,
+) -> StatsResult<()> {
+    out.clear();
+    let se = within_se(means, n, mse, df, conf_level)?;
+    decide_all(means, |_, _| se, df, conf_level, alpha, out)
+}
+
+/// The checks of [`tukey_within`] and its common `se = sqrt(2 MSE / n)`.
+fn within_se(means: &[f64], n: usize, mse: f64, df: f64, conf_level: f64) -> StatsResult<f64> {
     let k = means.len();
     if k < 2 {
         return Err(StatsError::TooFewGroups { what: "tukey_within".to_string(), needed: 2, got: k });
@@ -135,8 +215,7 @@ pub fn tukey_within(means: &[f64], n: usize, mse: f64, df: f64, conf_level: f64)
         return Err(StatsError::ZeroVariance { what: "tukey_within: error mean square".to_string() });
     }
     check_conf(conf_level)?;
-    let se = (2.0 * mse / n as f64).sqrt();
-    compare_all(means, |_, _| se, df, mse, conf_level)
+    Ok((2.0 * mse / n as f64).sqrt())
 }
 
 fn check_conf(conf_level: f64) -> StatsResult<()> {
@@ -144,6 +223,19 @@ fn check_conf(conf_level: f64) -> StatsResult<()> {
         return Err(StatsError::InvalidArgument(format!("tukey: conf_level must be in (0, 1), got {conf_level}")));
     }
     Ok(())
+}
+
+/// Pair (a, b) with standard error `se_ab`: `(diff, half, q)` with
+/// `half = se_ab / √2` and `q = |diff| / half`.
+fn pair_stat(means: &[f64], a: usize, b: usize, se_ab: f64) -> (f64, f64, f64) {
+    let diff = means[a] - means[b];
+    let half = se_ab / std::f64::consts::SQRT_2;
+    (diff, half, diff.abs() / half)
+}
+
+/// The pairs a < b in output order.
+fn pairs_of(k: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..k).flat_map(move |a| (a + 1..k).map(move |b| (a, b)))
 }
 
 /// All pairs a < b with the standard error `se(a, b)` of mean[a] − mean[b].
@@ -157,25 +249,110 @@ fn compare_all(
     let k = means.len();
     let q_crit = qtukey(conf_level, k, df)?;
     let mut pairs = Vec::with_capacity(k * (k - 1) / 2);
-    for a in 0..k {
-        for b in a + 1..k {
-            let diff = means[a] - means[b];
-            let se_ab = se(a, b);
-            let half = se_ab / std::f64::consts::SQRT_2;
-            let q = diff.abs() / half;
-            let p_adj = ptukey_sf(q, k, df)?;
-            pairs.push(TukeyPair {
-                a,
-                b,
-                diff,
-                se: se_ab,
-                df,
-                q,
-                p_adj,
-                ci_low: diff - q_crit * half,
-                ci_high: diff + q_crit * half,
-            });
-        }
+    for (a, b) in pairs_of(k) {
+        let se_ab = se(a, b);
+        let (diff, half, q) = pair_stat(means, a, b, se_ab);
+        let p_adj = ptukey_sf(q, k, df)?;
+        pairs.push(TukeyPair {
+            a,
+            b,
+            diff,
+            se: se_ab,
+            df,
+            q,
+            p_adj,
+            ci_low: diff - q_crit * half,
+            ci_high: diff + q_crit * half,
+        });
     }
     Ok(TukeyResult { pairs, k, df, mse, conf_level })
+}
+
+/// [`compare_all`]'s pairs reduced to decisions at level `alpha`, appended to
+/// `out`; fails where `compare_all` fails (`qtukey` at `conf_level`, a NaN q).
+fn decide_all(
+    means: &[f64],
+    se: impl Fn(usize, usize) -> f64,
+    df: f64,
+    conf_level: f64,
+    alpha: f64,
+    out: &mut Vec<PairDecision>,
+) -> StatsResult<()> {
+    let k = means.len();
+    qtukey(conf_level, k, df)?;
+    for (a, b) in pairs_of(k) {
+        let (diff, _, q) = pair_stat(means, a, b, se(a, b));
+        let significant = ptukey_sf_below(q, k, df, alpha)?;
+        out.push(PairDecision { a, b, diff, q, significant });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic, uneven data: group g, observation i.
+    fn value(g: usize, i: usize) -> f64 {
+        ((g * 37 + i * 11) % 17) as f64 * 0.25 + g as f64 * 0.4 + (i % 3) as f64 * 0.1
+    }
+
+    fn same(pairs: &[TukeyPair], decisions: &[PairDecision], alpha: f64) {
+        assert_eq!(pairs.len(), decisions.len());
+        for (p, d) in pairs.iter().zip(decisions) {
+            assert_eq!((p.a, p.b), (d.a, d.b));
+            assert_eq!(p.diff.to_bits(), d.diff.to_bits());
+            assert_eq!(p.q.to_bits(), d.q.to_bits());
+            assert_eq!(p.p_adj < alpha, d.significant, "{p:?} at {alpha}");
+        }
+    }
+
+    #[test]
+    fn decisions_match_the_full_comparisons() {
+        let mut out = Vec::new();
+        let mut significant = [0usize; 2];
+        for k in 2..7 {
+            for scale in [0.05, 0.3, 1.0, 4.0] {
+                let means: Vec<f64> = (0..k).map(|g| value(g, 0) * scale).collect();
+                for alpha in [0.05, 0.01] {
+                    let full = tukey_within(&means, 12, 0.4, (11 * (k - 1)) as f64, 0.95).unwrap();
+                    tukey_within_decisions(&means, 12, 0.4, (11 * (k - 1)) as f64, 0.95, alpha, &mut out).unwrap();
+                    same(&full.pairs, &out, alpha);
+                    let groups: Vec<Vec<f64>> =
+                        (0..k).map(|g| (0..6 + g).map(|i| value(g, i) * scale + g as f64 * scale).collect()).collect();
+                    let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
+                    let full = tukey_hsd(&slices, 0.95).unwrap();
+                    tukey_hsd_decisions(&slices, 0.95, alpha, &mut out).unwrap();
+                    same(&full.pairs, &out, alpha);
+                    for d in &out {
+                        significant[usize::from(d.significant)] += 1;
+                    }
+                }
+            }
+        }
+        assert!(significant[0] > 20 && significant[1] > 20, "both decisions occur: {significant:?}");
+    }
+
+    #[test]
+    fn decisions_fail_where_the_comparisons_fail() {
+        let mut out = vec![PairDecision { a: 0, b: 1, diff: 0.0, q: 0.0, significant: false }];
+        let means = [1.0, 2.0, 3.0];
+        let bad: [(&[f64], usize, f64, f64, f64); 6] = [
+            (&means[..1], 10, 1.0, 18.0, 0.95),
+            (&means, 1, 1.0, 18.0, 0.95),
+            (&means, 10, 0.0, 18.0, 0.95),
+            (&means, 10, 1.0, 0.0, 0.95),
+            (&means, 10, f64::NAN, 18.0, 0.95),
+            (&means, 10, 1.0, 18.0, 1.0),
+        ];
+        for (m, n, mse, df, conf) in bad {
+            assert!(tukey_within(m, n, mse, df, conf).is_err());
+            assert!(tukey_within_decisions(m, n, mse, df, conf, 0.05, &mut out).is_err());
+            assert!(out.is_empty());
+        }
+        let constant = [2.0, 2.0, 2.0];
+        assert!(tukey_hsd(&[&constant, &constant], 0.95).is_err());
+        assert!(tukey_hsd_decisions(&[&constant, &constant], 0.95, 0.05, &mut out).is_err());
+        assert!(tukey_hsd_decisions(&[&means], 0.95, 0.05, &mut out).is_err());
+    }
 }
