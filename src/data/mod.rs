@@ -1,10 +1,12 @@
 //! Reading tidy tables: a study's long-format CSV in, typed columns out.
 //!
 //! Every cell is read as text first and converted here, so an error can name
-//! the exact row, line and column of the offending cell.
+//! the exact row, line and column of the offending cell. Simulators' row
+//! structs are read field by field through [`flat_rows`].
 
 pub mod table;
 pub mod long;
+pub(crate) mod flat_rows;
 mod scan;
 
 pub use table::{CsvFormat, Table};

@@ -12,8 +12,9 @@
 
 use std::collections::HashMap;
 
-use serde::ser::{self, Impossible, Serialize};
+use serde::Serialize;
 
+use crate::data::flat_rows::{scalar, visit_fields, FieldVisitor, RowError, Scalar};
 use crate::data::{Design, LongData};
 use crate::error::{StudyError, StudyResult};
 
@@ -39,17 +40,6 @@ enum Slot {
     Subject,
     Factor,
     Column(usize),
-}
-
-/// One value read from a field; text goes to the serialiser's buffer.
-enum Value {
-    Int(i64),
-    Number(f64),
-    /// A string, char or enum variant, written to the buffer.
-    Text,
-    /// A bool, a unit or `None`, written to the buffer: usable as text, not
-    /// as a metric.
-    Other,
 }
 
 /// Reads [`RowSpec`] fields from rows of one struct type. The field layout
@@ -199,7 +189,7 @@ impl RowReader {
         }
         out.clear();
         let mut collector = Collector { slots: &self.slots, index: 0, out };
-        row.serialize(&mut collector).map_err(|e| self.error(e.0))?;
+        visit_fields(row, &mut collector).map_err(|e| self.error(e.0))?;
         if collector.index != self.slots.len() {
             return Err(self.error("rows have different fields".into()));
         }
@@ -210,7 +200,7 @@ impl RowReader {
     /// error naming the fields there are.
     fn learn<T: Serialize>(&mut self, row: &T) -> StudyResult<()> {
         let mut names = NameCollector::default();
-        row.serialize(&mut names).map_err(|e| self.error(e.0))?;
+        visit_fields(row, &mut names).map_err(|e| self.error(e.0))?;
         let spec = &self.spec;
         self.found = vec![false; spec.columns.len() + 2];
         let mut slots = Vec::with_capacity(names.names.len());
@@ -260,166 +250,15 @@ impl RowValues {
     }
 }
 
-#[derive(Debug)]
-struct FieldError(String);
-
-impl std::fmt::Display for FieldError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for FieldError {}
-
-impl ser::Error for FieldError {
-    fn custom<T: std::fmt::Display>(msg: T) -> Self {
-        FieldError(msg.to_string())
-    }
-}
-
-fn not_flat<T>(what: &str) -> Result<T, FieldError> {
-    Err(FieldError(format!("a row must be a flat struct; found {what}")))
-}
-
-/// Implements every `ser::Serializer` method but `serialize_struct` as "not
-/// a flat struct", for the two row-level serialisers below.
-macro_rules! struct_only {
-    () => {
-        fn serialize_bool(self, _: bool) -> Result<(), FieldError> {
-            not_flat("a bool")
-        }
-        fn serialize_i8(self, _: i8) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_i16(self, _: i16) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_i32(self, _: i32) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_i64(self, _: i64) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_u8(self, _: u8) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_u16(self, _: u16) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_u32(self, _: u32) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_u64(self, _: u64) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_f32(self, _: f32) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_f64(self, _: f64) -> Result<(), FieldError> {
-            not_flat("a number")
-        }
-        fn serialize_char(self, _: char) -> Result<(), FieldError> {
-            not_flat("a char")
-        }
-        fn serialize_str(self, _: &str) -> Result<(), FieldError> {
-            not_flat("a string")
-        }
-        fn serialize_bytes(self, _: &[u8]) -> Result<(), FieldError> {
-            not_flat("bytes")
-        }
-        fn serialize_none(self) -> Result<(), FieldError> {
-            not_flat("an option")
-        }
-        fn serialize_some<V: ?Sized + Serialize>(self, _: &V) -> Result<(), FieldError> {
-            not_flat("an option")
-        }
-        fn serialize_unit(self) -> Result<(), FieldError> {
-            not_flat("a unit")
-        }
-        fn serialize_unit_struct(self, _: &'static str) -> Result<(), FieldError> {
-            not_flat("a unit struct")
-        }
-        fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<(), FieldError> {
-            not_flat("an enum")
-        }
-        fn serialize_newtype_struct<V: ?Sized + Serialize>(self, _: &'static str, _: &V) -> Result<(), FieldError> {
-            not_flat("a newtype")
-        }
-        fn serialize_newtype_variant<V: ?Sized + Serialize>(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: &V,
-        ) -> Result<(), FieldError> {
-            not_flat("an enum")
-        }
-        fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, FieldError> {
-            not_flat("a sequence")
-        }
-        fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, FieldError> {
-            not_flat("a tuple")
-        }
-        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, FieldError> {
-            not_flat("a tuple struct")
-        }
-        fn serialize_tuple_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeTupleVariant, FieldError> {
-            not_flat("an enum")
-        }
-        fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, FieldError> {
-            not_flat("a map")
-        }
-        fn serialize_struct_variant(
-            self,
-            _: &'static str,
-            _: u32,
-            _: &'static str,
-            _: usize,
-        ) -> Result<Self::SerializeStructVariant, FieldError> {
-            not_flat("an enum")
-        }
-    };
-}
-
 /// Collects the field names of a row.
 #[derive(Default)]
 struct NameCollector {
     names: Vec<&'static str>,
 }
 
-impl ser::Serializer for &mut NameCollector {
-    type Ok = ();
-    type Error = FieldError;
-    type SerializeSeq = Impossible<(), FieldError>;
-    type SerializeTuple = Impossible<(), FieldError>;
-    type SerializeTupleStruct = Impossible<(), FieldError>;
-    type SerializeTupleVariant = Impossible<(), FieldError>;
-    type SerializeMap = Impossible<(), FieldError>;
-    type SerializeStruct = Self;
-    type SerializeStructVariant = Impossible<(), FieldError>;
-
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, FieldError> {
-        Ok(self)
-    }
-    struct_only!();
-}
-
-impl ser::SerializeStruct for &mut NameCollector {
-    type Ok = ();
-    type Error = FieldError;
-
-    fn serialize_field<V: ?Sized + Serialize>(&mut self, key: &'static str, _: &V) -> Result<(), FieldError> {
-        self.names.push(key);
-        Ok(())
-    }
-
-    fn end(self) -> Result<(), FieldError> {
+impl FieldVisitor for NameCollector {
+    fn field<V: ?Sized + Serialize>(&mut self, name: &'static str, _: &V) -> Result<(), RowError> {
+        self.names.push(name);
         Ok(())
     }
 }
@@ -431,199 +270,53 @@ struct Collector<'s, 'o> {
     out: &'o mut RowValues,
 }
 
-impl<'s, 'o, 'a> ser::Serializer for &'a mut Collector<'s, 'o> {
-    type Ok = ();
-    type Error = FieldError;
-    type SerializeSeq = Impossible<(), FieldError>;
-    type SerializeTuple = Impossible<(), FieldError>;
-    type SerializeTupleStruct = Impossible<(), FieldError>;
-    type SerializeTupleVariant = Impossible<(), FieldError>;
-    type SerializeMap = Impossible<(), FieldError>;
-    type SerializeStruct = Self;
-    type SerializeStructVariant = Impossible<(), FieldError>;
-
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, FieldError> {
-        Ok(self)
-    }
-    struct_only!();
-}
-
-impl<'s, 'o, 'a> ser::SerializeStruct for &'a mut Collector<'s, 'o> {
-    type Ok = ();
-    type Error = FieldError;
-
-    fn serialize_field<V: ?Sized + Serialize>(&mut self, key: &'static str, value: &V) -> Result<(), FieldError> {
-        let slot =
-            self.slots.get(self.index).copied().ok_or_else(|| FieldError("rows have different fields".into()))?;
+impl FieldVisitor for Collector<'_, '_> {
+    fn field<V: ?Sized + Serialize>(&mut self, key: &'static str, value: &V) -> Result<(), RowError> {
+        let slot = self.slots.get(self.index).copied().ok_or_else(|| RowError("rows have different fields".into()))?;
         self.index += 1;
-        // subject and level are read as text into reused buffers: no allocation per row
-        let as_text = |v: Value, buffer: &mut String| {
-            use std::fmt::Write;
-            match v {
-                Value::Int(x) => {
-                    let _ = write!(buffer, "{x}");
-                }
-                Value::Number(x) => {
-                    let _ = write!(buffer, "{x}");
-                }
-                Value::Text | Value::Other => {}
-            }
-        };
         match slot {
             Slot::Skip => {}
-            Slot::Subject => {
-                let v = value.serialize(ValueSerializer { text: &mut self.out.subject })?;
-                as_text(v, &mut self.out.subject);
-            }
-            Slot::Factor => {
-                let v = value.serialize(ValueSerializer { text: &mut self.out.factor })?;
-                as_text(v, &mut self.out.factor);
-            }
-            Slot::Column(c) => match value.serialize(ValueSerializer { text: &mut self.out.scratch })? {
-                Value::Int(x) => self.out.columns[c] = Some(x as f64),
-                Value::Number(x) if x.is_finite() => self.out.columns[c] = Some(x),
-                Value::Number(_) => return Err(FieldError(format!("column '{key}': missing or non-finite value"))),
-                Value::Text | Value::Other => {
-                    return Err(FieldError(format!("column '{key}' holds text or flags, not numbers")))
+            Slot::Subject => read_text(value, &mut self.out.subject)?,
+            Slot::Factor => read_text(value, &mut self.out.factor)?,
+            Slot::Column(c) => match scalar(value, &mut self.out.scratch)? {
+                Scalar::Int(x) => self.out.columns[c] = Some(x as f64),
+                Scalar::Float(x) if x.is_finite() => self.out.columns[c] = Some(x),
+                Scalar::Float(_) => return Err(RowError(format!("column '{key}': missing or non-finite value"))),
+                Scalar::Bool(_) | Scalar::Text | Scalar::Null => {
+                    return Err(RowError(format!("column '{key}' holds text or flags, not numbers")))
                 }
             },
         }
         Ok(())
     }
-
-    fn end(self) -> Result<(), FieldError> {
-        Ok(())
-    }
 }
 
-/// Serialises one field value into a [`Value`], text into `text` (which
-/// the caller clears); integers stay integers, so an id prints as its
-/// decimal digits.
-struct ValueSerializer<'b> {
-    text: &'b mut String,
-}
-
-fn int(v: i64) -> Result<Value, FieldError> {
-    Ok(Value::Int(v))
-}
-
-impl<'b> ser::Serializer for ValueSerializer<'b> {
-    type Ok = Value;
-    type Error = FieldError;
-    type SerializeSeq = Impossible<Value, FieldError>;
-    type SerializeTuple = Impossible<Value, FieldError>;
-    type SerializeTupleStruct = Impossible<Value, FieldError>;
-    type SerializeTupleVariant = Impossible<Value, FieldError>;
-    type SerializeMap = Impossible<Value, FieldError>;
-    type SerializeStruct = Impossible<Value, FieldError>;
-    type SerializeStructVariant = Impossible<Value, FieldError>;
-
-    fn serialize_bool(self, v: bool) -> Result<Value, FieldError> {
-        self.text.push_str(if v { "true" } else { "false" });
-        Ok(Value::Other)
+/// Appends a subject or factor field to `buffer` as text, the way the CSV
+/// path reads the cell: numbers in their shortest decimal form (an id
+/// prints as its digits), bools as `true`/`false`, strings trimmed, `None`
+/// as empty text. The buffers are reused across rows: no allocation per row.
+fn read_text<V: ?Sized + Serialize>(value: &V, buffer: &mut String) -> Result<(), RowError> {
+    use std::fmt::Write;
+    let from = buffer.len();
+    match scalar(value, buffer)? {
+        Scalar::Int(x) => {
+            let _ = write!(buffer, "{x}");
+        }
+        Scalar::Float(x) => {
+            let _ = write!(buffer, "{x}");
+        }
+        Scalar::Bool(x) => buffer.push_str(if x { "true" } else { "false" }),
+        Scalar::Text => {
+            let end = from + buffer[from..].trim_end().len();
+            buffer.truncate(end);
+            let lead = buffer[from..].len() - buffer[from..].trim_start().len();
+            if lead > 0 {
+                buffer.drain(from..from + lead);
+            }
+        }
+        Scalar::Null => {}
     }
-    fn serialize_i8(self, v: i8) -> Result<Value, FieldError> {
-        int(v.into())
-    }
-    fn serialize_i16(self, v: i16) -> Result<Value, FieldError> {
-        int(v.into())
-    }
-    fn serialize_i32(self, v: i32) -> Result<Value, FieldError> {
-        int(v.into())
-    }
-    fn serialize_i64(self, v: i64) -> Result<Value, FieldError> {
-        int(v)
-    }
-    fn serialize_u8(self, v: u8) -> Result<Value, FieldError> {
-        int(v.into())
-    }
-    fn serialize_u16(self, v: u16) -> Result<Value, FieldError> {
-        int(v.into())
-    }
-    fn serialize_u32(self, v: u32) -> Result<Value, FieldError> {
-        int(v.into())
-    }
-    fn serialize_u64(self, v: u64) -> Result<Value, FieldError> {
-        i64::try_from(v).map_err(|_| FieldError(format!("{v} does not fit a 64-bit signed column"))).and_then(int)
-    }
-    fn serialize_f32(self, v: f32) -> Result<Value, FieldError> {
-        Ok(Value::Number(v.into()))
-    }
-    fn serialize_f64(self, v: f64) -> Result<Value, FieldError> {
-        Ok(Value::Number(v))
-    }
-    fn serialize_char(self, v: char) -> Result<Value, FieldError> {
-        self.text.push(v);
-        Ok(Value::Text)
-    }
-    fn serialize_str(self, v: &str) -> Result<Value, FieldError> {
-        self.text.push_str(v.trim());
-        Ok(Value::Text)
-    }
-    fn serialize_bytes(self, _: &[u8]) -> Result<Value, FieldError> {
-        Err(FieldError("a field holds bytes".into()))
-    }
-    fn serialize_none(self) -> Result<Value, FieldError> {
-        Ok(Value::Other)
-    }
-    fn serialize_some<V: ?Sized + Serialize>(self, v: &V) -> Result<Value, FieldError> {
-        v.serialize(self)
-    }
-    fn serialize_unit(self) -> Result<Value, FieldError> {
-        Ok(Value::Other)
-    }
-    fn serialize_unit_struct(self, _: &'static str) -> Result<Value, FieldError> {
-        Ok(Value::Other)
-    }
-    fn serialize_unit_variant(self, _: &'static str, _: u32, variant: &'static str) -> Result<Value, FieldError> {
-        self.text.push_str(variant);
-        Ok(Value::Text)
-    }
-    fn serialize_newtype_struct<V: ?Sized + Serialize>(self, _: &'static str, v: &V) -> Result<Value, FieldError> {
-        v.serialize(self)
-    }
-    fn serialize_newtype_variant<V: ?Sized + Serialize>(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: &V,
-    ) -> Result<Value, FieldError> {
-        Err(FieldError("a field holds an enum with data".into()))
-    }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Self::SerializeSeq, FieldError> {
-        Err(FieldError("a field holds a sequence".into()))
-    }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, FieldError> {
-        Err(FieldError("a field holds a tuple".into()))
-    }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, FieldError> {
-        Err(FieldError("a field holds a tuple struct".into()))
-    }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, FieldError> {
-        Err(FieldError("a field holds an enum".into()))
-    }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, FieldError> {
-        Err(FieldError("a field holds a map".into()))
-    }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeStruct, FieldError> {
-        Err(FieldError("a field holds a nested struct".into()))
-    }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeStructVariant, FieldError> {
-        Err(FieldError("a field holds an enum".into()))
-    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -675,6 +368,25 @@ mod tests {
         assert_eq!(data.dropped_subjects, ["2"]);
         assert_eq!(data.within_matrix("x"), [1.0, 2.0, 3.0, 4.0, 7.0, 6.0]);
         assert_eq!(data.column("count"), Some(&[2.0, 2.0, 0.0, 0.0, 6.0, 6.0][..]));
+    }
+
+    #[test]
+    fn subject_and_factor_fields_are_read_as_trimmed_text() {
+        #[derive(serde::Serialize)]
+        struct Named {
+            participant: &'static str,
+            level: bool,
+            x: i32,
+        }
+        let rows = [
+            Named { participant: " p1 ", level: true, x: 1 },
+            Named { participant: "p1", level: false, x: 2 },
+            Named { participant: "\tp2", level: false, x: 3 },
+            Named { participant: "p2 ", level: true, x: 4 },
+        ];
+        let data = reader(&["x"], &["false", "true"], Design::Within).long_data(&rows).expect("valid rows");
+        assert_eq!(data.subjects, ["p1", "p2"]);
+        assert_eq!(data.within_matrix("x"), [2.0, 1.0, 3.0, 4.0]);
     }
 
     #[test]
