@@ -39,7 +39,16 @@ enum Command {
     Run(RunArgs),
     /// Parse and check a study file without running it: prints "ok: NAME (model, design, n = N)" or the error.
     Validate(ValidateArgs),
-    #[command(about = "Render the figures, report.md and index.html of a report folder again from its files, without simulating again")] Report { /** Report folder written by study run or study analyze. */ dir: PathBuf, /** Print nothing but errors. */ #[arg(long, short)] quiet: bool },
+    #[command(
+        about = "Render the figures, report.md and index.html of a report folder again from its files, without simulating again"
+    )]
+    Report {
+        /** Report folder written by study run or study analyze. */
+        dir: PathBuf,
+        /** Print nothing but errors. */
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Compare a study's results with its baseline (exit 1 when a value moved beyond tolerance), or summarise them over seeds.
     Check(CheckArgs),
     /// Power of every test of the study's analysis plan at several cohort sizes, by simulation.
@@ -175,10 +184,7 @@ struct AnalyzeArgs {
 
 fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
     if !args.correlate.is_empty() && args.correlate.len() != 2 {
-        return Err(StudyError::Usage(format!(
-            "--correlate takes two columns, X,Y; got {}",
-            args.correlate.join(",")
-        )));
+        return Err(StudyError::Usage(format!("--correlate takes two columns, X,Y; got {}", args.correlate.join(","))));
     }
     let correlate = match args.correlate.as_slice() {
         [x, y] => vec![(x.clone(), y.clone())],
@@ -198,7 +204,8 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         event_counts: false,
     };
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
-    let report = analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force, decimal_comma: args.decimal_comma })?;
+    let report =
+        analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force, decimal_comma: args.decimal_comma })?;
     if !args.quiet {
         print!("{}", report.summary);
         println!("\nReport written to {}", report.out.display());
@@ -256,7 +263,9 @@ fn run_check(args: CheckArgs) -> ExitCode {
     let result = match args.seeds {
         Some(seeds) => study::check::seeds::parse_seeds(&seeds)
             .map_err(|e| StudyError::Usage(format!("--seeds: {e}")))
-            .and_then(|seeds| check_seeds(&SeedsOptions { study: args.study, seeds, threads: args.threads, out: args.out }))
+            .and_then(|seeds| {
+                check_seeds(&SeedsOptions { study: args.study, seeds, threads: args.threads, out: args.out })
+            })
             .map(|report| {
                 print!("{}", report.text);
                 0
@@ -327,7 +336,11 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Analyze(args) => run_analyze(args),
         Command::Run(args) => run_study(args),
-        Command::Report { dir, quiet } => study::commands::report::report(&dir).map(|r| if !quiet { print!("{}", r.summary) }),
+        Command::Report { dir, quiet } => study::commands::report::report(&dir).map(|r| {
+            if !quiet {
+                print!("{}", r.summary)
+            }
+        }),
         Command::Check(args) => return run_check(args),
         Command::Validate(args) => run_validate(args),
         Command::Power(args) => run_power(args),

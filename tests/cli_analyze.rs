@@ -43,7 +43,18 @@ fn close(got: &Value, want: &Value, rel: f64, what: &str) {
 }
 
 fn within_args<'a>(out: &'a str) -> Vec<&'a str> {
-    vec!["--design", "within", "--subject", "participant", "--factor", "personality", "--metrics", "score,second", "--out", out]
+    vec![
+        "--design",
+        "within",
+        "--subject",
+        "participant",
+        "--factor",
+        "personality",
+        "--metrics",
+        "score,second",
+        "--out",
+        out,
+    ]
 }
 
 #[test]
@@ -58,7 +69,10 @@ fn within_design_matches_afex_and_emmeans() {
     assert!(o.status.success(), "{}", stderr(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("df (GG)") && stdout.contains("score") && stdout.contains("second"), "{stdout}");
-    assert!(stdout.contains("listwise deletion") && stdout.contains("P07"), "the deleted participant is reported: {stdout}");
+    assert!(
+        stdout.contains("listwise deletion") && stdout.contains("P07"),
+        "the deleted participant is reported: {stdout}"
+    );
 
     let res = results(&out);
     assert_eq!(res["n_subjects"], 12);
@@ -95,8 +109,20 @@ fn two_groups_give_welch_and_student_t_and_alpha() {
     let out = dir.path().join("r");
     let data = fixture("between2.csv");
     let o = study(&[
-        "analyze", data.to_str().unwrap(), "--design", "between", "--subject", "participant", "--factor", "condition",
-        "--metrics", "meets", "--items", "ec1,ec2,ec3,ec4,ec5", "--out", out.to_str().unwrap(),
+        "analyze",
+        data.to_str().unwrap(),
+        "--design",
+        "between",
+        "--subject",
+        "participant",
+        "--factor",
+        "condition",
+        "--metrics",
+        "meets",
+        "--items",
+        "ec1,ec2,ec3,ec4,ec5",
+        "--out",
+        out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let res = results(&out);
@@ -122,8 +148,18 @@ fn three_groups_give_anova_welch_anova_and_tukey_hsd() {
     let out = dir.path().join("r");
     let data = fixture("between3.csv");
     let o = study(&[
-        "analyze", data.to_str().unwrap(), "--design", "between", "--subject", "id", "--factor", "group", "--metrics", "y",
-        "--out", out.to_str().unwrap(),
+        "analyze",
+        data.to_str().unwrap(),
+        "--design",
+        "between",
+        "--subject",
+        "id",
+        "--factor",
+        "group",
+        "--metrics",
+        "y",
+        "--out",
+        out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let res = results(&out);
@@ -151,8 +187,18 @@ fn analyze_text(dir: &Path, text: &str, metrics: &str) -> Output {
     std::fs::write(&data, text).unwrap();
     let out = dir.join("out");
     study(&[
-        "analyze", data.to_str().unwrap(), "--design", "within", "--subject", "s", "--factor", "f", "--metrics", metrics,
-        "--out", out.to_str().unwrap(),
+        "analyze",
+        data.to_str().unwrap(),
+        "--design",
+        "within",
+        "--subject",
+        "s",
+        "--factor",
+        "f",
+        "--metrics",
+        metrics,
+        "--out",
+        out.to_str().unwrap(),
     ])
 }
 
@@ -172,19 +218,39 @@ fn bad_inputs_get_clear_messages_and_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     assert_fails_with(&analyze_text(d, GOOD, "z"), &["no column 'z'", "s, f, y"]);
-    assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,x2\n2,a,2\n2,b,3\n", "y"), &["row 2 (line 3)", "column 'y'", "'x2' is not a number"]);
-    assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,\n2,a,2\n2,b,3\n", "y"), &["row 2", "column 'y'", "empty value"]);
+    assert_fails_with(
+        &analyze_text(d, "s,f,y\n1,a,1\n1,b,x2\n2,a,2\n2,b,3\n", "y"),
+        &["row 2 (line 3)", "column 'y'", "'x2' is not a number"],
+    );
+    assert_fails_with(
+        &analyze_text(d, "s,f,y\n1,a,1\n1,b,\n2,a,2\n2,b,3\n", "y"),
+        &["row 2", "column 'y'", "empty value"],
+    );
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,NA\n2,a,2\n2,b,3\n", "y"), &["row 2", "'NA'"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,3,5\n", "y"), &["cannot read as CSV"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n2,a,2\n", "y"), &["only one level"]);
-    assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,a,2\n1,b,2\n", "y"), &["participant '1' at level 'a' appears twice", "rows 1 and 2"]);
+    assert_fails_with(
+        &analyze_text(d, "s,f,y\n1,a,1\n1,a,2\n1,b,2\n", "y"),
+        &["participant '1' at level 'a' appears twice", "rows 1 and 2"],
+    );
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,2\n2,a,1\n", "y"), &["only 1 of 2 participants"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,2\n2,a,3\n2,b,4\n3,a,5\n3,b,6\n", "y"), &["zero variance"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,2,5\n", "y"), &["cannot read as CSV"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n", "y"), &["no data rows"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,\"3,5\"\n1,b,2\n", "y"), &["decimal commas", "3.5"]);
     let missing = d.join("nope.csv");
-    let o = study(&["analyze", missing.to_str().unwrap(), "--design", "within", "--subject", "s", "--factor", "f", "--metrics", "y"]);
+    let o = study(&[
+        "analyze",
+        missing.to_str().unwrap(),
+        "--design",
+        "within",
+        "--subject",
+        "s",
+        "--factor",
+        "f",
+        "--metrics",
+        "y",
+    ]);
     assert_fails_with(&o, &["nope.csv", "no such file"]);
     let o = study(&["analyze", "x.csv", "--design", "sideways", "--subject", "s", "--factor", "f", "--metrics", "y"]);
     assert_eq!(o.status.code(), Some(2), "usage errors exit 2");

@@ -55,7 +55,9 @@ fn seed_and_n_override_the_study_file() {
     assert_eq!(r2["n_subjects"], 20);
     assert_eq!(r2["run"]["seed"], 7);
     assert_eq!(r2["run"]["n"], 20);
-    let f = |r: &serde_json::Value| r["analyses"].as_array().unwrap().iter().find(|a| a["test"] == "rm_anova").unwrap()["F"].clone();
+    let f = |r: &serde_json::Value| {
+        r["analyses"].as_array().unwrap().iter().find(|a| a["test"] == "rm_anova").unwrap()["F"].clone()
+    };
     assert_ne!(f(&r1), f(&r2), "another seed gives another cohort");
     let runs = std::fs::read_to_string(other.join("data/runs.csv")).unwrap();
     assert_eq!(runs.lines().count(), 1 + 20 * 5, "20 participants × (baseline + 4 personalities)");
@@ -86,10 +88,17 @@ fn the_handover_run_writes_the_paper_tables() {
     );
     let r = results(&out);
     let kinds: Vec<&str> = r["analyses"].as_array().unwrap().iter().map(|a| a["test"].as_str().unwrap()).collect();
-    for kind in ["rm_anova", "tukey", "pearson", "spearman", "correlation_matrix", "interaction_pattern", "descriptives"] {
+    for kind in
+        ["rm_anova", "tukey", "pearson", "spearman", "correlation_matrix", "interaction_pattern", "descriptives"]
+    {
         assert!(kinds.contains(&kind), "results.json has {kind}");
     }
-    let baseline = r["analyses"].as_array().unwrap().iter().filter(|a| a["test"] == "descriptives" && a["level"] == "baseline").count();
+    let baseline = r["analyses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|a| a["test"] == "descriptives" && a["level"] == "baseline")
+        .count();
     assert_eq!(baseline, 11, "the baseline run is reported descriptively for every metric");
     assert_eq!(r["run"]["study_sha256"].as_str().unwrap().len(), 64);
 }

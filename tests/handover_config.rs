@@ -132,12 +132,20 @@ fn latin_square_must_be_balanced() {
     assert!(err.to_string().contains("not balanced"), "{err}");
 
     // A repeated level in a row.
-    let text = SHIPPED.replacen("[\"patient\",   \"impatient\", \"follower\",  \"leader\"]", "[\"patient\", \"patient\", \"follower\", \"leader\"]", 1);
+    let text = SHIPPED.replacen(
+        "[\"patient\",   \"impatient\", \"follower\",  \"leader\"]",
+        "[\"patient\", \"patient\", \"follower\", \"leader\"]",
+        1,
+    );
     let err = parse(&text).expect_err("repeated level");
     assert_eq!(err.field(), Some("study.conditions.latin_square[0]"), "{err}");
 
     // An unknown level.
-    let text = SHIPPED.replacen("[\"patient\",   \"impatient\", \"follower\",  \"leader\"]", "[\"patient\", \"grumpy\", \"follower\", \"leader\"]", 1);
+    let text = SHIPPED.replacen(
+        "[\"patient\",   \"impatient\", \"follower\",  \"leader\"]",
+        "[\"patient\", \"grumpy\", \"follower\", \"leader\"]",
+        1,
+    );
     let err = parse(&text).expect_err("unknown level");
     assert_eq!(err.field(), Some("study.conditions.latin_square[0][1]"), "{err}");
 }
@@ -148,7 +156,11 @@ fn analysis_metrics_must_exist() {
     let err = parse(&text).expect_err("unknown metric");
     assert_eq!(err.field(), Some("analysis.metrics[8]"), "{err}");
     assert_eq!(err.line(), Some(line_of(&text, "\"avg_qgapp\"")), "{err}");
-    let text = SHIPPED.replacen("correlate = [[\"stability\", \"performance_rate\"]]", "correlate = [[\"stability\", \"speed\"]]", 1);
+    let text = SHIPPED.replacen(
+        "correlate = [[\"stability\", \"performance_rate\"]]",
+        "correlate = [[\"stability\", \"speed\"]]",
+        1,
+    );
     let err = parse(&text).expect_err("unknown correlate metric");
     assert_eq!(err.field(), Some("analysis.correlate[0][1]"), "{err}");
 }

@@ -28,8 +28,20 @@ fn analyze(dir: &Path, bytes: &[u8], extra: &[&str]) -> (Output, PathBuf) {
     std::fs::write(&data, bytes).unwrap();
     let out = dir.join("out");
     let mut args = vec![
-        "analyze", data.to_str().unwrap(), "--design", "within", "--subject", "s", "--factor", "f", "--metrics", "y",
-        "--out", out.to_str().unwrap(), "--force", "--quiet",
+        "analyze",
+        data.to_str().unwrap(),
+        "--design",
+        "within",
+        "--subject",
+        "s",
+        "--factor",
+        "f",
+        "--metrics",
+        "y",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+        "--quiet",
     ];
     args.extend_from_slice(extra);
     (study(&args), out)
@@ -133,7 +145,10 @@ fn structural_faults_name_the_line() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
     for (bytes, needles) in [
-        (&b"s,f,y\n1,a,1\n1,b,2.5,7\n2,a,2\n"[..], &["cannot read as CSV", "line 3 has 4 field(s), the header has 3"][..]),
+        (
+            &b"s,f,y\n1,a,1\n1,b,2.5,7\n2,a,2\n"[..],
+            &["cannot read as CSV", "line 3 has 4 field(s), the header has 3"][..],
+        ),
         (b"s,f,y\n1,a,1\n1,b\n2,a,2\n", &["cannot read as CSV", "line 3 has 2 field(s), the header has 3"]),
         (b"s,f,y\n1,a,1\n\n1,b,2.5\n2,a\n", &["line 5 has 2 field(s)"]),
         (b"s,f,y\n1,a,\"1\n1,b,2\n", &["line 2: a quoted field opened here is never closed"]),
@@ -205,10 +220,36 @@ fn a_missing_column_gets_a_hint() {
 fn files_that_are_not_files() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let o = study(&["analyze", d.to_str().unwrap(), "--design", "within", "--subject", "s", "--factor", "f", "--metrics", "y", "--out", d.join("o").to_str().unwrap()]);
+    let o = study(&[
+        "analyze",
+        d.to_str().unwrap(),
+        "--design",
+        "within",
+        "--subject",
+        "s",
+        "--factor",
+        "f",
+        "--metrics",
+        "y",
+        "--out",
+        d.join("o").to_str().unwrap(),
+    ]);
     assert_fails_with(&o, &["is a folder, not a CSV file"]);
     let missing = d.join("nope.csv");
-    let o = study(&["analyze", missing.to_str().unwrap(), "--design", "within", "--subject", "s", "--factor", "f", "--metrics", "y", "--out", d.join("o").to_str().unwrap()]);
+    let o = study(&[
+        "analyze",
+        missing.to_str().unwrap(),
+        "--design",
+        "within",
+        "--subject",
+        "s",
+        "--factor",
+        "f",
+        "--metrics",
+        "y",
+        "--out",
+        d.join("o").to_str().unwrap(),
+    ]);
     assert_fails_with(&o, &["nope.csv", "no such file"]);
 }
 

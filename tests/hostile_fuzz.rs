@@ -38,11 +38,7 @@ fn env_number(name: &str, default: u64) -> u64 {
 }
 
 fn config() -> Config {
-    Config {
-        cases: env_number("STUDY_FUZZ_CASES", 4000) as u32,
-        max_shrink_iters: 2000,
-        ..Config::default()
-    }
+    Config { cases: env_number("STUDY_FUZZ_CASES", 4000) as u32, max_shrink_iters: 2000, ..Config::default() }
 }
 
 /// The time budget of one property.
@@ -155,11 +151,46 @@ fn nasty_bytes() -> impl Strategy<Value = Vec<u8>> {
 fn toml_values() -> impl Strategy<Value = String> {
     prop_oneof![
         prop::sample::select(vec![
-            "-1", "0", "1", "2", "1.5", "-0.0", "0.999999", "1.0000001", "1e308", "-1e308", "1e-320", "nan", "inf",
-            "-inf", "9223372036854775807", "-9223372036854775808", "18446744073709551615", "100000000", "\"\"",
-            "\"x\"", "\"patient\"", "\"baseline\"", "\"within\"", "\"between\"", "[]", "[1, 2]", "[2, 1]", "[1, 1]",
-            "[\"a\"]", "[[]]", "[[\"patient\"]]", "[\"patient\", \"patient\"]", "{}", "{ a = 1 }", "true", "false",
-            "1979-05-27", "[0.5, 0.25]", "[-9223372036854775808, 9223372036854775807]", "[0, 0, 0]",
+            "-1",
+            "0",
+            "1",
+            "2",
+            "1.5",
+            "-0.0",
+            "0.999999",
+            "1.0000001",
+            "1e308",
+            "-1e308",
+            "1e-320",
+            "nan",
+            "inf",
+            "-inf",
+            "9223372036854775807",
+            "-9223372036854775808",
+            "18446744073709551615",
+            "100000000",
+            "\"\"",
+            "\"x\"",
+            "\"patient\"",
+            "\"baseline\"",
+            "\"within\"",
+            "\"between\"",
+            "[]",
+            "[1, 2]",
+            "[2, 1]",
+            "[1, 1]",
+            "[\"a\"]",
+            "[[]]",
+            "[[\"patient\"]]",
+            "[\"patient\", \"patient\"]",
+            "{}",
+            "{ a = 1 }",
+            "true",
+            "false",
+            "1979-05-27",
+            "[0.5, 0.25]",
+            "[-9223372036854775808, 9223372036854775807]",
+            "[0, 0, 0]",
         ])
         .prop_map(String::from),
         any::<i64>().prop_map(|v| v.to_string()),
@@ -172,9 +203,40 @@ fn toml_values() -> impl Strategy<Value = String> {
 fn csv_values() -> impl Strategy<Value = String> {
     prop_oneof![
         prop::sample::select(vec![
-            "", "NA", "NaN", "nan", "N/A", "#N/A", "NULL", "inf", "-inf", "1e400", "-1e400", "1e-400", "3,5", "\"3,5\"",
-            "\"\"", "\"a\"\"b\"", "-", ".", "１", " 7 ", "0x10", "1_000", "1.234,5", "P01", "patient", "low", "C1",
-            "0", "-0", "1e308", "\"x\ny\"", "\u{feff}", "\u{a0}5", "9007199254740993",
+            "",
+            "NA",
+            "NaN",
+            "nan",
+            "N/A",
+            "#N/A",
+            "NULL",
+            "inf",
+            "-inf",
+            "1e400",
+            "-1e400",
+            "1e-400",
+            "3,5",
+            "\"3,5\"",
+            "\"\"",
+            "\"a\"\"b\"",
+            "-",
+            ".",
+            "１",
+            " 7 ",
+            "0x10",
+            "1_000",
+            "1.234,5",
+            "P01",
+            "patient",
+            "low",
+            "C1",
+            "0",
+            "-0",
+            "1e308",
+            "\"x\ny\"",
+            "\u{feff}",
+            "\u{a0}5",
+            "9007199254740993",
         ])
         .prop_map(String::from),
         any::<f64>().prop_map(|v| v.to_string()),
@@ -243,7 +305,13 @@ fn apply(text: &mut Vec<u8>, m: &Mutation, toml: bool) {
             if first != second {
                 let mut out = Vec::with_capacity(text.len());
                 for (k, &(s, e)) in lines.iter().enumerate() {
-                    let (s, e) = if k == first { lines[second] } else if k == second { lines[first] } else { (s, e) };
+                    let (s, e) = if k == first {
+                        lines[second]
+                    } else if k == second {
+                        lines[first]
+                    } else {
+                        (s, e)
+                    };
                     out.extend_from_slice(&text[s..e]);
                     if out.last() != Some(&b'\n') {
                         out.push(b'\n');
@@ -404,7 +472,10 @@ fn check_line_map(path: &Path, table: &Table) -> Result<(), String> {
         let raw = lines[line - 1].trim_start();
         if let Some(cell) = cell {
             if !raw.starts_with(cell.as_str()) && !raw.starts_with('"') {
-                return Err(format!("row {} is mapped to line {line}, which is {raw:?}, not a row starting {cell:?}", row + 1));
+                return Err(format!(
+                    "row {} is mapped to line {line}, which is {raw:?}, not a row starting {cell:?}",
+                    row + 1
+                ));
             }
         }
     }
@@ -500,7 +571,9 @@ fn csv_property(seed_text: &'static str, file_name: &'static str) {
 /// that most mutated files still validate.
 fn check_simulation(path: &Path) -> Result<bool, String> {
     let Ok(Ok(file)) = no_panic("load_study", || load_study(path)) else { return Ok(false) };
-    let long = file.study.episodes > 30 || file.study.n > 30 || file.transparency.as_ref().is_some_and(|t| t.robot.max_attempts > 300);
+    let long = file.study.episodes > 30
+        || file.study.n > 30
+        || file.transparency.as_ref().is_some_and(|t| t.robot.max_attempts > 300);
     if long {
         return Ok(false);
     }
@@ -508,7 +581,8 @@ fn check_simulation(path: &Path) -> Result<bool, String> {
     std::thread::spawn(move || {
         let result = no_panic("simulate_tables and run_plan", || {
             let tables = study::commands::run::simulate_tables(&file, 7, file.study.n, Some(1))?;
-            let analysed = tables.table(tables.analysis_table).ok_or_else(|| study::StudyError::Output("no table".into()))?;
+            let analysed =
+                tables.table(tables.analysis_table).ok_or_else(|| study::StudyError::Output("no table".into()))?;
             run_plan(&analysed, &file.analysis)
         });
         let _ = send.send(result.map(|r| r.is_ok()));

@@ -36,9 +36,11 @@ fn entries(dir: &Path) -> Vec<String> {
 /// they are being written.
 fn heavy_study(dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(shipped()).unwrap();
-    let text = text
-        .replacen("qtables = \"final\"", "qtables = \"every_episode\"", 1)
-        .replacen("qtable_entries = \"valid\"", "qtable_entries = \"all\"", 1);
+    let text = text.replacen("qtables = \"final\"", "qtables = \"every_episode\"", 1).replacen(
+        "qtable_entries = \"valid\"",
+        "qtable_entries = \"all\"",
+        1,
+    );
     assert!(text.contains("qtables = \"every_episode\"") && text.contains("qtable_entries = \"all\""));
     let path = dir.join("heavy.toml");
     std::fs::write(&path, text).unwrap();
@@ -293,7 +295,11 @@ fn a_dropped_stage_leaves_nothing_and_a_commit_replaces_the_report() {
     let staged = StagedDir::new(&destination, false).unwrap();
     std::fs::write(staged.path().join("a.txt"), "half").unwrap();
     drop(staged);
-    assert_eq!(std::fs::read_to_string(destination.join("a.txt")).unwrap(), "first", "an abandoned stage changes nothing");
+    assert_eq!(
+        std::fs::read_to_string(destination.join("a.txt")).unwrap(),
+        "first",
+        "an abandoned stage changes nothing"
+    );
     assert_eq!(entries(tmp.path()), ["out"]);
 
     let staged = StagedDir::new(&destination, false).unwrap();

@@ -113,8 +113,20 @@ fn out_of_range_and_inconsistent_values_name_the_field_and_line() {
     for (base, from, to, field, needle) in [
         (HANDOVER, "epsilon0 = 0.8 ", "epsilon0 = -0.1 ", "handover.personalities.leader.epsilon0", "[0, 1]"),
         (TRANSPARENCY, "epsilon = 0.2", "epsilon = 1.5", "transparency.robot.epsilon", "[0, 1]"),
-        (HANDOVER, "epsilon_decay = 0.20", "epsilon_decay = 1.0", "handover.personalities.follower.epsilon_decay", "[0, 1)"),
-        (HANDOVER, "epsilon_floor = 0.2", "epsilon_floor = 0.9", "handover.personalities.leader.epsilon_floor", "above the first ε"),
+        (
+            HANDOVER,
+            "epsilon_decay = 0.20",
+            "epsilon_decay = 1.0",
+            "handover.personalities.follower.epsilon_decay",
+            "[0, 1)",
+        ),
+        (
+            HANDOVER,
+            "epsilon_floor = 0.2",
+            "epsilon_floor = 0.9",
+            "handover.personalities.leader.epsilon_floor",
+            "above the first ε",
+        ),
         (HANDOVER, "\nn = 15\n", "\nn = 0\n", "study.n", "at least 1"),
         (HANDOVER, "\nn = 15\n", "\nn = 5000000\n", "study.n", "at most 1000000"),
         (HANDOVER, "\nepisodes = 11\n", "\nepisodes = 1000000\n", "study.episodes", "at most 100000"),
@@ -125,9 +137,21 @@ fn out_of_range_and_inconsistent_values_name_the_field_and_line() {
             "transparency.robot.pointing_thresholds",
             "first below the second",
         ),
-        (TRANSPARENCY, "reward_range = [-3, 3]", "reward_range = [-3, 3000]", "transparency.robot.reward_range", "≤ 1000"),
+        (
+            TRANSPARENCY,
+            "reward_range = [-3, 3]",
+            "reward_range = [-3, 3000]",
+            "transparency.robot.reward_range",
+            "≤ 1000",
+        ),
         (HANDOVER, "scale = [1, 7]", "scale = [1, 9999999]", "questionnaires.fluency.scale", "within ±1000"),
-        (TRANSPARENCY, "block_size = 4", "block_size = 4577056886283323330", "transparency.allocation.block_size", "at most 10000"),
+        (
+            TRANSPARENCY,
+            "block_size = 4",
+            "block_size = 4577056886283323330",
+            "transparency.allocation.block_size",
+            "at most 10000",
+        ),
         (HANDOVER, "\"avg_qgap\",", "\"avg_qgapp\",", "analysis.metrics[8]", "did you mean \"avg_qgap\"?"),
         (HANDOVER, "\"avg_qgap\",", "\"stability\", # again", "analysis.metrics[8]", "listed twice"),
         (HANDOVER, "subject = \"participant\"", "subject = \"subject\"", "analysis.subject", "\"participant\""),
@@ -153,7 +177,13 @@ fn out_of_range_and_inconsistent_values_name_the_field_and_line() {
             "study.conditions.latin_square[0][3]",
             "did you mean \"leader\"?",
         ),
-        (HANDOVER, square, "latin_square = [[\"patient\", \"impatient\", \"leader\", \"follower\"],\n", "study.conditions.latin_square", "multiple of 4 rows"),
+        (
+            HANDOVER,
+            square,
+            "latin_square = [[\"patient\", \"impatient\", \"leader\", \"follower\"],\n",
+            "study.conditions.latin_square",
+            "multiple of 4 rows",
+        ),
     ] {
         let text = edit(base, from, to);
         let err = error_of(&text);
@@ -229,5 +259,8 @@ fn duplicate_and_missing_keys_and_syntax_errors_are_named() {
     let cut = &HANDOVER[..HANDOVER.find("latin_square = [").unwrap() + 30];
     let err = error_of(cut);
     assert!(matches!(err, ConfigError::Parse { .. }), "{err}");
-    assert!(err.field().is_none_or(|f| f.chars().all(|c| c.is_alphanumeric() || "._[]".contains(c)) && f != "]"), "{err}");
+    assert!(
+        err.field().is_none_or(|f| f.chars().all(|c| c.is_alphanumeric() || "._[]".contains(c)) && f != "]"),
+        "{err}"
+    );
 }

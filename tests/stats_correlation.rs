@@ -4,7 +4,7 @@
 //! limits; relative 1e-8 on p (absolute 1e-12 when p < 1e-4).
 
 mod common;
-use common::{vec_f64, num, rel_err};
+use common::{num, rel_err, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::correlation::{correlation_matrix, pearson, spearman, CorrMethod};
@@ -21,18 +21,11 @@ fn fixture() -> Value {
 fn check_stat(name: &str, what: &str, actual: f64, expected: f64, max: &mut f64) {
     let e = rel_err(actual, expected);
     *max = max.max(e);
-    assert!(
-        e <= STAT_REL,
-        "{name}: {what} = {actual:e}, expected {expected:e} (rel err {e:e})"
-    );
+    assert!(e <= STAT_REL, "{name}: {what} = {actual:e}, expected {expected:e} (rel err {e:e})");
 }
 
 fn check_p(name: &str, actual: f64, expected: f64, max: &mut f64) {
-    let tol = if expected < 1e-4 {
-        (P_REL * expected).max(P_ABS_FLOOR)
-    } else {
-        P_REL * expected
-    };
+    let tol = if expected < 1e-4 { (P_REL * expected).max(P_ABS_FLOOR) } else { P_REL * expected };
     let d = (actual - expected).abs();
     if expected >= 1e-4 {
         *max = max.max(d / expected);
@@ -60,20 +53,11 @@ fn pearson_matches_r_cor_test() {
             assert_eq!((res.ci_low, res.ci_high), (None, None), "{name}: R gives no CI");
         } else {
             check_stat(name, "ci_low", res.ci_low.unwrap(), num(exp, "ci_low"), &mut max_stat);
-            check_stat(
-                name,
-                "ci_high",
-                res.ci_high.unwrap(),
-                num(exp, "ci_high"),
-                &mut max_stat,
-            );
+            check_stat(name, "ci_high", res.ci_high.unwrap(), num(exp, "ci_high"), &mut max_stat);
         }
     }
     assert!(cases.len() >= 15);
-    println!(
-        "pearson: {} cases, max rel err stat {max_stat:e}, p {max_p:e}",
-        cases.len()
-    );
+    println!("pearson: {} cases, max rel err stat {max_stat:e}, p {max_p:e}", cases.len());
 }
 
 #[test]
@@ -92,19 +76,12 @@ fn spearman_matches_r_rho_and_scipy_p() {
         assert_eq!(res.df, num(exp, "df"), "{name}: df");
         assert_eq!(res.n as u64, exp["n"].as_u64().unwrap(), "{name}: n");
         if exp["t"].is_null() {
-            assert!(
-                res.t.is_infinite() && res.t.signum() == res.rho.signum(),
-                "{name}: t = {}",
-                res.t
-            );
+            assert!(res.t.is_infinite() && res.t.signum() == res.rho.signum(), "{name}: t = {}", res.t);
         } else {
             check_stat(name, "t", res.t, num(exp, "t"), &mut max_stat);
         }
     }
-    println!(
-        "spearman: {} cases, max rel err stat {max_stat:e}, p {max_p:e}",
-        cases.len()
-    );
+    println!("spearman: {} cases, max rel err stat {max_stat:e}, p {max_p:e}", cases.len());
 }
 
 #[test]
@@ -146,39 +123,22 @@ fn matrices_match_r_and_scipy() {
 
 #[test]
 fn invalid_inputs_are_errors() {
-    assert!(matches!(
-        pearson(&[1.0, 2.0, 3.0], &[5.0, 5.0, 5.0], 0.95),
-        Err(StatsError::ZeroVariance { .. })
-    ));
-    assert!(matches!(
-        spearman(&[1.0, 2.0, 3.0], &[1.0, 2.0, f64::INFINITY]),
-        Err(StatsError::NonFinite { .. })
-    ));
-    assert!(matches!(
-        spearman(&[1.0, 2.0], &[1.0, 2.0]),
-        Err(StatsError::TooFewObservations { .. })
-    ));
+    assert!(matches!(pearson(&[1.0, 2.0, 3.0], &[5.0, 5.0, 5.0], 0.95), Err(StatsError::ZeroVariance { .. })));
+    assert!(matches!(spearman(&[1.0, 2.0, 3.0], &[1.0, 2.0, f64::INFINITY]), Err(StatsError::NonFinite { .. })));
+    assert!(matches!(spearman(&[1.0, 2.0], &[1.0, 2.0]), Err(StatsError::TooFewObservations { .. })));
     let a = [1.0, 2.0, 3.0, 4.0];
     assert!(matches!(
         correlation_matrix(&[&a, &[1.0, 2.0, 3.0]], CorrMethod::Spearman),
         Err(StatsError::LengthMismatch { .. })
     ));
-    assert!(matches!(
-        correlation_matrix(&[&a, &[0.0; 4]], CorrMethod::Pearson),
-        Err(StatsError::ZeroVariance { .. })
-    ));
+    assert!(matches!(correlation_matrix(&[&a, &[0.0; 4]], CorrMethod::Pearson), Err(StatsError::ZeroVariance { .. })));
 }
 
 /// Pairs with values in [-100, 100] whose x and y both vary appreciably (so that
 /// re-centring after a shift loses no more than a few bits).
 fn pairs() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
     (4usize..40)
-        .prop_flat_map(|n| {
-            (
-                prop::collection::vec(-100.0..100.0f64, n),
-                prop::collection::vec(-100.0..100.0f64, n),
-            )
-        })
+        .prop_flat_map(|n| (prop::collection::vec(-100.0..100.0f64, n), prop::collection::vec(-100.0..100.0f64, n)))
         .prop_filter("both variables vary", |(x, y)| spread(x) > 1.0 && spread(y) > 1.0)
 }
 

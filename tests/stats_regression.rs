@@ -17,17 +17,8 @@ fn fixture() -> Value {
     common::fixture_json("regression.json")
 }
 
-const FIELDS: [&str; 9] = [
-    "intercept",
-    "slope",
-    "intercept_se",
-    "slope_se",
-    "residual_sd",
-    "r_squared",
-    "x_mean",
-    "y_mean",
-    "sxx",
-];
+const FIELDS: [&str; 9] =
+    ["intercept", "slope", "intercept_se", "slope_se", "residual_sd", "r_squared", "x_mean", "y_mean", "sxx"];
 
 fn field(fit: &study::stats::regression::LinearFit, name: &str) -> f64 {
     match name {
@@ -57,12 +48,7 @@ fn check_case(case: &Value, exp_key: &str, band_key: &str, tol: f64) -> f64 {
     for f in FIELDS {
         let e = rel_err(field(&fit, f), num(exp, f));
         max = max.max(e);
-        assert!(
-            e <= tol,
-            "{name} ({exp_key}): {f} = {:e}, expected {:e}, rel err {e:e}",
-            field(&fit, f),
-            num(exp, f)
-        );
+        assert!(e <= tol, "{name} ({exp_key}): {f} = {:e}, expected {:e}, rel err {e:e}", field(&fit, f), num(exp, f));
     }
     assert_eq!(fit.df, num(exp, "df"));
     assert_eq!(fit.n as u64, exp["n"].as_u64().unwrap());
@@ -73,20 +59,14 @@ fn check_case(case: &Value, exp_key: &str, band_key: &str, tol: f64) -> f64 {
     let points = fit.band_over(&grid, conf).unwrap();
     for (i, &x0) in grid.iter().enumerate() {
         let (f, lo, up) = fit.confidence_band(x0, conf).unwrap();
-        assert_eq!(
-            (points[i].x, points[i].fit, points[i].lower, points[i].upper),
-            (x0, f, lo, up)
-        );
+        assert_eq!((points[i].x, points[i].fit, points[i].lower, points[i].upper), (x0, f, lo, up));
         // Limits are compared relative to the larger of |limit| and the half-width, so a
         // limit that happens to lie near zero is not held to an impossible standard.
         let half = (ups[i] - lows[i]) / 2.0;
         for (what, a, e) in [("fit", f, fits[i]), ("lower", lo, lows[i]), ("upper", up, ups[i])] {
             let err = (a - e).abs() / e.abs().max(half.abs()).max(f64::MIN_POSITIVE);
             max = max.max(err);
-            assert!(
-                err <= tol,
-                "{name} ({band_key}) at x0 = {x0}: {what} = {a:e}, expected {e:e}, rel err {err:e}"
-            );
+            assert!(err <= tol, "{name} ({band_key}) at x0 = {x0}: {what} = {a:e}, expected {e:e}, rel err {err:e}");
         }
     }
     max
@@ -96,10 +76,7 @@ fn check_case(case: &Value, exp_key: &str, band_key: &str, tol: f64) -> f64 {
 fn fits_and_bands_match_exact_arithmetic() {
     let fx = fixture();
     let cases = fx["cases"].as_array().unwrap();
-    let max = cases
-        .iter()
-        .map(|c| check_case(c, "expected", "band", STAT_REL))
-        .fold(0.0, f64::max);
+    let max = cases.iter().map(|c| check_case(c, "expected", "band", STAT_REL)).fold(0.0, f64::max);
     assert!(cases.len() >= 10);
     println!("regression vs exact: {} cases, max rel err {max:e}", cases.len());
 }
@@ -135,10 +112,7 @@ fn norris() -> (Vec<f64>, Vec<f64>, Vec<(String, f64)>) {
             cert.push(("r_squared".to_string(), value(t, 1)));
         }
     }
-    let start = lines
-        .iter()
-        .position(|l| l.split_whitespace().collect::<Vec<_>>() == ["Data:", "y", "x"])
-        .unwrap();
+    let start = lines.iter().position(|l| l.split_whitespace().collect::<Vec<_>>() == ["Data:", "y", "x"]).unwrap();
     let (mut x, mut y) = (Vec::new(), Vec::new());
     for line in &lines[start + 1..] {
         let v: Vec<f64> = line.split_whitespace().map(|s| s.parse().unwrap()).collect();
@@ -161,10 +135,7 @@ fn nist_norris_certified_values() {
         let got = field(&fit, name);
         let e = rel_err(got, *want);
         println!("Norris {name}: {got:.15e} certified {want:.15e} rel err {e:.2e}");
-        assert!(
-            e <= NIST_REL,
-            "Norris {name}: {got:e} vs certified {want:e} (rel err {e:e})"
-        );
+        assert!(e <= NIST_REL, "Norris {name}: {got:e} vs certified {want:e} (rel err {e:e})");
     }
 }
 

@@ -3,7 +3,7 @@
 //! tests/reference/reliability.py). Tolerance: relative 1e-10 on every value.
 
 mod common;
-use common::{vec_f64, num};
+use common::{num, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::reliability::{cronbach_alpha, reverse_key};
@@ -16,16 +16,9 @@ fn fixture() -> Value {
 }
 
 fn check(name: &str, what: &str, actual: f64, expected: f64, max: &mut f64) {
-    let e = if expected == 0.0 {
-        actual.abs()
-    } else {
-        (actual - expected).abs() / expected.abs()
-    };
+    let e = if expected == 0.0 { actual.abs() } else { (actual - expected).abs() / expected.abs() };
     *max = max.max(e);
-    assert!(
-        e <= STAT_REL,
-        "{name}: {what} = {actual:e}, expected {expected:e} (rel err {e:e})"
-    );
+    assert!(e <= STAT_REL, "{name}: {what} = {actual:e}, expected {expected:e} (rel err {e:e})");
 }
 
 #[test]
@@ -47,25 +40,13 @@ fn alpha_matches_psych_and_pingouin() {
         assert_eq!(res.k as u64, exp["k"].as_u64().unwrap(), "{name}: k");
         assert_eq!(res.n as u64, exp["n"].as_u64().unwrap(), "{name}: n");
         check(name, "alpha", res.alpha, num(exp, "alpha"), &mut max_alpha);
-        check(
-            name,
-            "alpha (pingouin)",
-            res.alpha,
-            num(exp, "pingouin_alpha"),
-            &mut max_alpha,
-        );
+        check(name, "alpha (pingouin)", res.alpha, num(exp, "pingouin_alpha"), &mut max_alpha);
         check(name, "alpha_std", res.alpha_std, num(exp, "alpha_std"), &mut max_alpha);
         check(name, "ci_low", res.ci_low, num(exp, "ci_low"), &mut max_ci);
         check(name, "ci_high", res.ci_high, num(exp, "ci_high"), &mut max_ci);
         let rounded = vec_f64(&exp["pingouin_ci_rounded"]);
-        assert!(
-            (res.ci_low - rounded[0]).abs() <= 0.0005 + 1e-12,
-            "{name}: pingouin rounded ci_low"
-        );
-        assert!(
-            (res.ci_high - rounded[1]).abs() <= 0.0005 + 1e-12,
-            "{name}: pingouin rounded ci_high"
-        );
+        assert!((res.ci_low - rounded[0]).abs() <= 0.0005 + 1e-12, "{name}: pingouin rounded ci_low");
+        assert!((res.ci_high - rounded[1]).abs() <= 0.0005 + 1e-12, "{name}: pingouin rounded ci_high");
         let aid = vec_f64(&exp["alpha_if_deleted"]);
         assert_eq!(res.alpha_if_deleted.len(), aid.len(), "{name}: alpha_if_deleted length");
         for (i, (&a, &e)) in res.alpha_if_deleted.iter().zip(&aid).enumerate() {
@@ -88,42 +69,21 @@ fn alpha_matches_psych_and_pingouin() {
 fn invalid_inputs_are_errors() {
     let a = [1.0, 2.0, 3.0, 4.0];
     let b = [2.0, 2.0, 4.0, 3.0];
-    assert!(matches!(
-        cronbach_alpha(&[&a], 0.95),
-        Err(StatsError::TooFewGroups { .. })
-    ));
-    assert!(matches!(
-        cronbach_alpha(&[&a, &b[..3]], 0.95),
-        Err(StatsError::LengthMismatch { .. })
-    ));
-    assert!(matches!(
-        cronbach_alpha(&[&a, &[1.0, f64::NAN, 2.0, 3.0]], 0.95),
-        Err(StatsError::NonFinite { .. })
-    ));
-    assert!(matches!(
-        cronbach_alpha(&[&a, &[3.0; 4]], 0.95),
-        Err(StatsError::ZeroVariance { .. })
-    ));
-    assert!(matches!(
-        cronbach_alpha(&[&a, &b], 0.0),
-        Err(StatsError::InvalidArgument(_))
-    ));
+    assert!(matches!(cronbach_alpha(&[&a], 0.95), Err(StatsError::TooFewGroups { .. })));
+    assert!(matches!(cronbach_alpha(&[&a, &b[..3]], 0.95), Err(StatsError::LengthMismatch { .. })));
+    assert!(matches!(cronbach_alpha(&[&a, &[1.0, f64::NAN, 2.0, 3.0]], 0.95), Err(StatsError::NonFinite { .. })));
+    assert!(matches!(cronbach_alpha(&[&a, &[3.0; 4]], 0.95), Err(StatsError::ZeroVariance { .. })));
+    assert!(matches!(cronbach_alpha(&[&a, &b], 0.0), Err(StatsError::InvalidArgument(_))));
     // Totals constant: item 2 is item 1 reverse-keyed.
     let r = reverse_key(&a, 1.0, 4.0);
-    assert!(matches!(
-        cronbach_alpha(&[&a, &r], 0.95),
-        Err(StatsError::ZeroVariance { .. })
-    ));
+    assert!(matches!(cronbach_alpha(&[&a, &r], 0.95), Err(StatsError::ZeroVariance { .. })));
 }
 
 fn likert_items() -> impl Strategy<Value = Vec<Vec<f64>>> {
     (3usize..7, 4usize..30)
         .prop_flat_map(|(k, n)| prop::collection::vec(prop::collection::vec(1u8..=5, n), k))
         .prop_map(|items| {
-            items
-                .into_iter()
-                .map(|v| v.into_iter().map(f64::from).collect::<Vec<f64>>())
-                .collect::<Vec<_>>()
+            items.into_iter().map(|v| v.into_iter().map(f64::from).collect::<Vec<f64>>()).collect::<Vec<_>>()
         })
         .prop_filter("items and every leave-one-out total vary", |items: &Vec<Vec<f64>>| {
             let n = items[0].len();
@@ -131,14 +91,7 @@ fn likert_items() -> impl Strategy<Value = Vec<Vec<f64>>> {
             items.iter().all(|v| varies(v))
                 && (0..items.len()).all(|skip| {
                     let t: Vec<f64> = (0..n)
-                        .map(|i| {
-                            items
-                                .iter()
-                                .enumerate()
-                                .filter(|(j, _)| *j != skip)
-                                .map(|(_, v)| v[i])
-                                .sum()
-                        })
+                        .map(|i| items.iter().enumerate().filter(|(j, _)| *j != skip).map(|(_, v)| v[i]).sum())
                         .collect();
                     varies(&t)
                 })

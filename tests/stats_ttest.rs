@@ -21,7 +21,6 @@ const STAT_TOL: f64 = 1e-10;
 const P_TOL: f64 = 1e-8;
 const P_ABS_FLOOR: f64 = 1e-12;
 
-
 fn alt_of(v: &Value) -> Alternative {
     match v.as_str().expect("alternative") {
         "two_sided" => Alternative::TwoSided,
@@ -122,9 +121,13 @@ fn descriptives_match_r() {
 fn paired_and_one_sample_tests_match_r() {
     let fx = common::fixture_json("ttest.json");
     for c in fx["paired"].as_array().unwrap() {
-        let r =
-            paired_t(&vec_f64(&c["a"]), &vec_f64(&c["b"]), alt_of(&c["alternative"]), c["conf_level"].as_f64().unwrap())
-                .unwrap();
+        let r = paired_t(
+            &vec_f64(&c["a"]),
+            &vec_f64(&c["b"]),
+            alt_of(&c["alternative"]),
+            c["conf_level"].as_f64().unwrap(),
+        )
+        .unwrap();
         let ctx = format!("paired case {}", c["id"]);
         for (field, got) in [
             ("t", r.t),

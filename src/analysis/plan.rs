@@ -148,7 +148,10 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
     for level in &plan.describe_levels {
         let rows: Vec<usize> = (0..factor.len()).filter(|&i| factor[i] == *level).collect();
         if rows.is_empty() {
-            return Err(StudyError::data(table.source(), format!("column '{}' has no rows at level '{level}'", plan.factor)));
+            return Err(StudyError::data(
+                table.source(),
+                format!("column '{}' has no rows at level '{level}'", plan.factor),
+            ));
         }
         for (metric, column) in plan.metrics.iter().zip(&metrics) {
             let values: Vec<f64> = rows.iter().map(|&i| column[i]).collect();
@@ -190,20 +193,33 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOu
             .map_err(|e| StudyError::stats(format!("Welch t-test of {metric}"), e))?;
         let student = stats::ttest::student_t(slices[0], slices[1], Alternative::TwoSided, conf)
             .map_err(|e| StudyError::stats(format!("Student t-test of {metric}"), e))?;
-        out.analyses.push(AnalysisRecord::WelchT { metric: metric.to_string(), a: a.clone(), b: b.clone(), result: welch });
+        out.analyses.push(AnalysisRecord::WelchT {
+            metric: metric.to_string(),
+            a: a.clone(),
+            b: b.clone(),
+            result: welch,
+        });
         out.analyses.push(AnalysisRecord::StudentT { metric: metric.to_string(), a, b, result: student });
         return Ok(());
     }
     let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(format!("ANOVA of {metric}"), e))?;
-    let welch = stats::anova::welch_anova(&slices).map_err(|e| StudyError::stats(format!("Welch ANOVA of {metric}"), e))?;
-    let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(format!("Tukey HSD of {metric}"), e))?;
+    let welch =
+        stats::anova::welch_anova(&slices).map_err(|e| StudyError::stats(format!("Welch ANOVA of {metric}"), e))?;
+    let tukey =
+        stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(format!("Tukey HSD of {metric}"), e))?;
     out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
     out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
     push_tukey(metric, Design::Between, &data.levels, tukey, out);
     Ok(())
 }
 
-fn push_tukey(metric: &str, design: Design, levels: &[String], tukey: stats::tukey::TukeyResult, out: &mut AnalysisOutput) {
+fn push_tukey(
+    metric: &str,
+    design: Design,
+    levels: &[String],
+    tukey: stats::tukey::TukeyResult,
+    out: &mut AnalysisOutput,
+) {
     for pair in tukey.pairs {
         out.analyses.push(AnalysisRecord::Tukey {
             metric: metric.to_string(),

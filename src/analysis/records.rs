@@ -89,18 +89,9 @@ pub enum AnalysisRecord {
         result: Spearman,
     },
     /// How often an observable event (interaction pattern) occurred at a level.
-    InteractionPattern {
-        level: String,
-        pattern: String,
-        count: usize,
-    },
+    InteractionPattern { level: String, pattern: String, count: usize },
     /// A matrix of pairwise Pearson correlations with their p-values.
-    CorrelationMatrix {
-        variables: Vec<String>,
-        r: Vec<Vec<f64>>,
-        p: Vec<Vec<f64>>,
-        n: usize,
-    },
+    CorrelationMatrix { variables: Vec<String>, r: Vec<Vec<f64>>, p: Vec<Vec<f64>>, n: usize },
 }
 
 impl AnalysisRecord {

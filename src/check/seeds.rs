@@ -259,7 +259,6 @@ pub fn seeds_csv(rows: &[SeedRow]) -> String {
     out
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

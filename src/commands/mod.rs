@@ -2,8 +2,8 @@
 //! options (no clap types) and returns what the binary prints.
 
 pub mod analyze;
+pub mod check;
 pub mod power;
 pub mod report;
-pub mod check;
 pub mod run;
 pub mod validate;

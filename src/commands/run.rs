@@ -103,7 +103,9 @@ pub fn simulate_tables(file: &StudyFile, seed: u64, n: usize, threads: Option<us
             }
             Ok(SimulatedTables { tables, analysis_table: "participants", events_table: None })
         }
-        other => Err(StudyError::Usage(format!("{}: no simulator for model \"{other}\"", file.source_path().display()))),
+        other => {
+            Err(StudyError::Usage(format!("{}: no simulator for model \"{other}\"", file.source_path().display())))
+        }
     }
 }
 

@@ -115,7 +115,8 @@ impl ConfigError {
         let mut message = with_suggestion(err.message().trim().to_string());
         if message == "duplicate key" {
             // Name the key: the span covers it.
-            let key = err.span().and_then(|span| text.get(span)).map(str::trim).filter(|k| !k.is_empty() && k.len() < 200);
+            let key =
+                err.span().and_then(|span| text.get(span)).map(str::trim).filter(|k| !k.is_empty() && k.len() < 200);
             if let Some(key) = key.filter(|k| !k.contains('\n')) {
                 message = format!("duplicate key `{key}`");
             }

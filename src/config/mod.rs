@@ -40,8 +40,8 @@ use serde::{Deserialize, Serialize};
 
 pub use error::{ConfigError, Location};
 pub use handover::HandoverModel;
-pub use transparency::TransparencyModel;
 pub use locate::line_column;
+pub use transparency::TransparencyModel;
 
 /// The most participants a study file may ask for: a larger cohort is
 /// almost certainly a typo (and would not fit in memory).
@@ -278,7 +278,9 @@ impl StudyFile {
             },
             "transparency" => match &self.transparency {
                 Some(model) => model.validate(&ck, self)?,
-                None => return Err(ck.err("transparency", "`study.model = \"transparency\"` needs a [transparency] table")),
+                None => {
+                    return Err(ck.err("transparency", "`study.model = \"transparency\"` needs a [transparency] table"))
+                }
             },
             other => {
                 return Err(ck.err(
@@ -295,7 +297,9 @@ impl StudyFile {
             return Err(ck.err("handover", "a [handover] table is only allowed with `study.model = \"handover\"`"));
         }
         if self.study.model != "transparency" && self.transparency.is_some() {
-            return Err(ck.err("transparency", "a [transparency] table is only allowed with `study.model = \"transparency\"`"));
+            return Err(
+                ck.err("transparency", "a [transparency] table is only allowed with `study.model = \"transparency\"`")
+            );
         }
         self.validate_analysis(&ck)
     }
@@ -309,7 +313,9 @@ impl StudyFile {
             return Err(ck.err("study.n", "the number of participants must be at least 1"));
         }
         if s.n > MAX_PARTICIPANTS {
-            return Err(ck.err("study.n", format!("at most {MAX_PARTICIPANTS} participants can be simulated, got {}", s.n)));
+            return Err(
+                ck.err("study.n", format!("at most {MAX_PARTICIPANTS} participants can be simulated, got {}", s.n))
+            );
         }
         if s.baseline.as_ref().is_some_and(|b| b.as_os_str().is_empty()) {
             return Err(ck.err("study.baseline", "must not be empty"));
@@ -318,7 +324,9 @@ impl StudyFile {
             return Err(ck.err("study.episodes", "the number of episodes per run must be at least 1"));
         }
         if s.episodes > MAX_EPISODES {
-            return Err(ck.err("study.episodes", format!("at most {MAX_EPISODES} episodes per run, got {}", s.episodes)));
+            return Err(
+                ck.err("study.episodes", format!("at most {MAX_EPISODES} episodes per run, got {}", s.episodes))
+            );
         }
         let c = &s.conditions;
         if c.factor.trim().is_empty() {
@@ -330,7 +338,9 @@ impl StudyFile {
         let mut seen = BTreeSet::new();
         for (i, l) in c.levels.iter().enumerate() {
             if l.trim().is_empty() || !seen.insert(l.as_str()) {
-                return Err(ck.err(format!("study.conditions.levels[{i}]"), format!("level \"{l}\" is empty or repeated")));
+                return Err(
+                    ck.err(format!("study.conditions.levels[{i}]"), format!("level \"{l}\" is empty or repeated"))
+                );
             }
         }
         if let Some(b) = &c.baseline {
@@ -395,7 +405,10 @@ impl StudyFile {
         if !subject.is_empty() && a.subject != subject {
             return Err(ck.err(
                 "analysis.subject",
-                format!("the {} model names participants in column \"{subject}\", got \"{}\"", self.study.model, a.subject),
+                format!(
+                    "the {} model names participants in column \"{subject}\", got \"{}\"",
+                    self.study.model, a.subject
+                ),
             ));
         }
         let known = self.metric_columns();
@@ -483,7 +496,9 @@ fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>])
     let mut pair_counts = vec![0usize; k * k];
     for (r, row) in rows.iter().enumerate() {
         if row.len() != k {
-            return Err(ck.err(format!("{field}[{r}]"), format!("has {} entries, expected one per level ({k})", row.len())));
+            return Err(
+                ck.err(format!("{field}[{r}]"), format!("has {} entries, expected one per level ({k})", row.len()))
+            );
         }
         let mut seen = vec![false; k];
         let mut prev: Option<usize> = None;
@@ -491,7 +506,10 @@ fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>])
             let Some(i) = index(name) else {
                 return Err(ck.err(
                     format!("{field}[{r}][{c}]"),
-                    format!("\"{name}\" is not one of the levels{}", did_you_mean(name, levels.iter().map(String::as_str))),
+                    format!(
+                        "\"{name}\" is not one of the levels{}",
+                        did_you_mean(name, levels.iter().map(String::as_str))
+                    ),
                 ));
             };
             if seen[i] {
@@ -510,7 +528,12 @@ fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>])
             if column_counts[c * k + i] != reps {
                 return Err(ck.err(
                     field,
-                    format!("not a Latin square: \"{}\" is {} time(s) in position {} (expected {reps})", levels[i], column_counts[c * k + i], c + 1),
+                    format!(
+                        "not a Latin square: \"{}\" is {} time(s) in position {} (expected {reps})",
+                        levels[i],
+                        column_counts[c * k + i],
+                        c + 1
+                    ),
                 ));
             }
         }
@@ -536,7 +559,10 @@ fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>])
 fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Result<(), ConfigError> {
     let base = format!("questionnaires.{name}");
     if q.scale[0] >= q.scale[1] {
-        return Err(ck.err(format!("{base}.scale"), format!("needs [lowest, highest] with lowest < highest, got {:?}", q.scale)));
+        return Err(ck.err(
+            format!("{base}.scale"),
+            format!("needs [lowest, highest] with lowest < highest, got {:?}", q.scale),
+        ));
     }
     // Both ends are bounded, so the number of points cannot overflow below.
     if q.scale[0] < -MAX_SCALE_END || q.scale[1] > MAX_SCALE_END {
@@ -554,7 +580,9 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
     let mut ids = BTreeSet::new();
     for (i, item) in q.items.iter().enumerate() {
         if item.id.trim().is_empty() || !ids.insert(item.id.as_str()) {
-            return Err(ck.err(format!("{base}.items[{i}].id"), format!("item id \"{}\" is empty or repeated", item.id)));
+            return Err(
+                ck.err(format!("{base}.items[{i}].id"), format!("item id \"{}\" is empty or repeated", item.id))
+            );
         }
     }
     for (c, cat) in q.categories.iter().enumerate() {

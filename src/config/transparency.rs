@@ -396,7 +396,9 @@ impl TransparencyModel {
             return Err(ck.err(format!("{b}.max_attempts"), "at least one attempt is needed"));
         }
         if r.max_attempts > MAX_ATTEMPTS {
-            return Err(ck.err(format!("{b}.max_attempts"), format!("at most {MAX_ATTEMPTS} attempts, got {}", r.max_attempts)));
+            return Err(
+                ck.err(format!("{b}.max_attempts"), format!("at most {MAX_ATTEMPTS} attempts, got {}", r.max_attempts))
+            );
         }
         let [lo, hi] = r.reward_range;
         if !(lo < 0 && hi > 0) || lo < -super::MAX_SCALE_END || hi > super::MAX_SCALE_END {

@@ -54,10 +54,8 @@ impl LongData {
         let path = table.source();
         let (subject_names, subject_codes) = table.coded_column(subject)?;
         let (level_names, level_codes) = table.coded_column(factor)?;
-        let mut metric_values = columns
-            .iter()
-            .map(|m| Ok((m.clone(), table.numeric_column(m)?)))
-            .collect::<StudyResult<Vec<_>>>()?;
+        let mut metric_values =
+            columns.iter().map(|m| Ok((m.clone(), table.numeric_column(m)?))).collect::<StudyResult<Vec<_>>>()?;
 
         // Position of every level of the file in the analysis (None: left out).
         let (levels, level_slot): (Vec<String>, Vec<Option<usize>>) = match only_levels {
@@ -78,7 +76,10 @@ impl LongData {
         if levels.len() < 2 {
             return Err(StudyError::data(
                 path,
-                format!("column '{factor}' has only one level ({}); a comparison needs at least two", levels.join(", ")),
+                format!(
+                    "column '{factor}' has only one level ({}); a comparison needs at least two",
+                    levels.join(", ")
+                ),
             ));
         }
 
@@ -181,11 +182,7 @@ impl LongData {
             }
             metric_values
         };
-        let cells = cells
-            .into_iter()
-            .filter(|&(s, _)| keep_subject[s])
-            .map(|(s, l)| (new_index[s], l))
-            .collect();
+        let cells = cells.into_iter().filter(|&(s, _)| keep_subject[s]).map(|(s, l)| (new_index[s], l)).collect();
         Ok(LongData { design, levels, subjects, dropped_subjects, columns, cells })
     }
 

@@ -4,10 +4,10 @@
 //! the exact row, line and column of the offending cell. Simulators' row
 //! structs are read field by field through [`flat_rows`].
 
-pub mod table;
-pub mod long;
 pub(crate) mod flat_rows;
+pub mod long;
 mod scan;
+pub mod table;
 
-pub use table::{CsvFormat, Table};
 pub use long::{Design, LongData};
+pub use table::{CsvFormat, Table};

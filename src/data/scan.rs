@@ -349,7 +349,8 @@ fn duplicate_names(names: &[String], line: usize) -> Option<Fault> {
 fn ragged(line: usize, got: usize, want: usize, separator: u8) -> Fault {
     let sep = separator as char;
     let hint = if got > want && separator == b',' {
-        " (a value containing ',' must be quoted; decimal commas need --decimal-comma and ';' between fields)".to_string()
+        " (a value containing ',' must be quoted; decimal commas need --decimal-comma and ';' between fields)"
+            .to_string()
     } else if got > want {
         format!(" (a value containing '{sep}' must be quoted)")
     } else {

@@ -146,9 +146,7 @@ impl Table {
     /// cell is an error naming its row.
     pub fn text_column(&self, name: &str) -> StudyResult<Vec<String>> {
         let text = self.string_cells(name)?;
-        let cells = text
-            .str()
-            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        let cells = text.str().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
         cells
             .iter()
             .enumerate()
@@ -234,9 +232,7 @@ impl Table {
             let values = column
                 .cast(&DataType::Float64)
                 .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-            let values = values
-                .f64()
-                .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+            let values = values.f64().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
             return values
                 .iter()
                 .enumerate()
@@ -246,9 +242,9 @@ impl Table {
                 })
                 .collect();
         }
-        let text = column
-            .str()
-            .map_err(|_| StudyError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype())))?;
+        let text = column.str().map_err(|_| {
+            StudyError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype()))
+        })?;
         let decimal_comma = self.format.decimal_comma;
         text.iter()
             .enumerate()

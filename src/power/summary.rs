@@ -170,7 +170,6 @@ pub fn significant_digits(x: f64) -> String {
     }
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -91,13 +91,11 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 .analyses
                 .iter()
                 .filter_map(|r| match r {
-                    AnalysisRecord::Tukey { metric, a, b, diff, p_adj, .. } if *p_adj < 0.05 => {
-                        Some(format!(
-                            "  {metric}: {a} − {b} = {}, {}",
-                            apa::fmt_fixed(*diff, 3),
-                            apa::apa_p(*p_adj).replacen('p', "p(Tukey)", 1)
-                        ))
-                    }
+                    AnalysisRecord::Tukey { metric, a, b, diff, p_adj, .. } if *p_adj < 0.05 => Some(format!(
+                        "  {metric}: {a} − {b} = {}, {}",
+                        apa::fmt_fixed(*diff, 3),
+                        apa::apa_p(*p_adj).replacen('p', "p(Tukey)", 1)
+                    )),
                     _ => None,
                 })
                 .collect();
@@ -108,7 +106,10 @@ pub fn summary(output: &AnalysisOutput) -> String {
             }
         }
         Design::Between => {
-            text.push_str(&format!("Between-subjects comparison, n = {} participants, levels: {levels}\n\n", output.n_subjects));
+            text.push_str(&format!(
+                "Between-subjects comparison, n = {} participants, levels: {levels}\n\n",
+                output.n_subjects
+            ));
             let mut t = TextTable::new(&["Metric", "Test", "Means (SD)", "Result", "Effect"]);
             let mean_sd = |metric: &str| {
                 output

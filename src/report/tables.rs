@@ -174,7 +174,9 @@ fn anova(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
-            AnalysisRecord::Anova { metric, result } => Some(("anova", metric, [result.f, result.df1, result.df2, result.p])),
+            AnalysisRecord::Anova { metric, result } => {
+                Some(("anova", metric, [result.f, result.df1, result.df2, result.p]))
+            }
             AnalysisRecord::WelchAnova { metric, result } => {
                 Some(("welch_anova", metric, [result.f, result.df1, result.df2, result.p]))
             }
@@ -198,14 +200,23 @@ fn correlations(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     let mut rows: Vec<(String, String, String, f64, f64, usize)> = Vec::new();
     for r in records {
         match r {
-            AnalysisRecord::Pearson { x, y, result } => rows.push(("pearson".into(), x.clone(), y.clone(), result.r, result.p, result.n)),
+            AnalysisRecord::Pearson { x, y, result } => {
+                rows.push(("pearson".into(), x.clone(), y.clone(), result.r, result.p, result.n))
+            }
             AnalysisRecord::Spearman { x, y, result } => {
                 rows.push(("spearman".into(), x.clone(), y.clone(), result.rho, result.p, result.n))
             }
             AnalysisRecord::CorrelationMatrix { variables, r, p, n } => {
                 for i in 0..variables.len() {
                     for j in i + 1..variables.len() {
-                        rows.push(("pearson_matrix".into(), variables[i].clone(), variables[j].clone(), r[i][j], p[i][j], *n));
+                        rows.push((
+                            "pearson_matrix".into(),
+                            variables[i].clone(),
+                            variables[j].clone(),
+                            r[i][j],
+                            p[i][j],
+                            *n,
+                        ));
                     }
                 }
             }

@@ -101,24 +101,16 @@ fn is_constant(xs: &[f64]) -> bool {
 /// neither variable constant.
 fn check_pair(x: &[f64], y: &[f64], what: &str) -> StatsResult<()> {
     if x.len() != y.len() {
-        return Err(StatsError::LengthMismatch {
-            what: what.to_string(),
-            a: x.len(),
-            b: y.len(),
-        });
+        return Err(StatsError::LengthMismatch { what: what.to_string(), a: x.len(), b: y.len() });
     }
     check_finite(x, &format!("{what}: x"))?;
     check_finite(y, &format!("{what}: y"))?;
     check_len(x, 3, what)?;
     if is_constant(x) {
-        return Err(StatsError::ZeroVariance {
-            what: format!("{what}: x"),
-        });
+        return Err(StatsError::ZeroVariance { what: format!("{what}: x") });
     }
     if is_constant(y) {
-        return Err(StatsError::ZeroVariance {
-            what: format!("{what}: y"),
-        });
+        return Err(StatsError::ZeroVariance { what: format!("{what}: y") });
     }
     Ok(())
 }
@@ -133,11 +125,7 @@ fn r_t_p(x: &[f64], y: &[f64], what: &str) -> StatsResult<(f64, f64, f64)> {
     // √(Sxx·Syy) is exact more often than √Sxx·√Syy (e.g. an exact line gives |r| = 1);
     // the product of roots is the fallback when Sxx·Syy would overflow or underflow.
     let prod = sxx * syy;
-    let denom = if prod.is_finite() && prod > 0.0 {
-        prod.sqrt()
-    } else {
-        sxx.sqrt() * syy.sqrt()
-    };
+    let denom = if prod.is_finite() && prod > 0.0 { prod.sqrt() } else { sxx.sqrt() * syy.sqrt() };
     let r = (sxy / denom).clamp(-1.0, 1.0);
     let df = (x.len() - 2) as f64;
     let one_minus_r2 = (1.0 - r) * (1.0 + r);
@@ -151,9 +139,7 @@ fn r_t_p(x: &[f64], y: &[f64], what: &str) -> StatsResult<(f64, f64, f64)> {
 
 fn check_conf(conf_level: f64) -> StatsResult<()> {
     if !(conf_level > 0.0 && conf_level < 1.0) {
-        return Err(StatsError::InvalidArgument(format!(
-            "confidence level must be in (0, 1), got {conf_level}"
-        )));
+        return Err(StatsError::InvalidArgument(format!("confidence level must be in (0, 1), got {conf_level}")));
     }
     Ok(())
 }
@@ -185,15 +171,7 @@ pub fn pearson(x: &[f64], y: &[f64], conf_level: f64) -> StatsResult<Pearson> {
         let z = r.atanh();
         (Some((z - h).tanh()), Some((z + h).tanh()))
     };
-    Ok(Pearson {
-        r,
-        p,
-        ci_low,
-        ci_high,
-        n,
-        df: (n - 2) as f64,
-        t,
-    })
+    Ok(Pearson { r, p, ci_low, ci_high, n, df: (n - 2) as f64, t })
 }
 
 /// Spearman's ρ between `x` and `y`: Pearson's r of their average ranks (ties share
@@ -212,13 +190,7 @@ pub fn spearman(x: &[f64], y: &[f64]) -> StatsResult<Spearman> {
     let ry = average_ranks(y)?;
     let (rho, t, p) = r_t_p(&rx, &ry, "spearman")?;
     let n = x.len();
-    Ok(Spearman {
-        rho,
-        p,
-        n,
-        t,
-        df: (n - 2) as f64,
-    })
+    Ok(Spearman { rho, p, n, t, df: (n - 2) as f64 })
 }
 
 /// All pairwise correlations of `vars` (each slice one variable, all of the same
@@ -232,27 +204,17 @@ pub fn spearman(x: &[f64], y: &[f64]) -> StatsResult<Spearman> {
 pub fn correlation_matrix(vars: &[&[f64]], method: CorrMethod) -> StatsResult<CorrelationMatrix> {
     let what = "correlation_matrix";
     if vars.len() < 2 {
-        return Err(StatsError::TooFewGroups {
-            what: what.to_string(),
-            needed: 2,
-            got: vars.len(),
-        });
+        return Err(StatsError::TooFewGroups { what: what.to_string(), needed: 2, got: vars.len() });
     }
     let n = vars[0].len();
     for (j, v) in vars.iter().enumerate() {
         if v.len() != n {
-            return Err(StatsError::LengthMismatch {
-                what: format!("{what}: variable {j}"),
-                a: n,
-                b: v.len(),
-            });
+            return Err(StatsError::LengthMismatch { what: format!("{what}: variable {j}"), a: n, b: v.len() });
         }
         check_finite(v, &format!("{what}: variable {j}"))?;
         check_len(v, 3, what)?;
         if is_constant(v) {
-            return Err(StatsError::ZeroVariance {
-                what: format!("{what}: variable {j}"),
-            });
+            return Err(StatsError::ZeroVariance { what: format!("{what}: variable {j}") });
         }
     }
     let data: Vec<Vec<f64>> = match method {
@@ -297,26 +259,11 @@ mod tests {
 
     #[test]
     fn errors() {
-        assert!(matches!(
-            pearson(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0], 0.95),
-            Err(StatsError::ZeroVariance { .. })
-        ));
-        assert!(matches!(
-            pearson(&[1.0, 2.0], &[1.0, 2.0], 0.95),
-            Err(StatsError::TooFewObservations { .. })
-        ));
-        assert!(matches!(
-            pearson(&[1.0, 2.0, 3.0], &[1.0, 2.0], 0.95),
-            Err(StatsError::LengthMismatch { .. })
-        ));
-        assert!(matches!(
-            pearson(&[1.0, 2.0, 3.0], &[1.0, 2.0, 4.0], 1.0),
-            Err(StatsError::InvalidArgument(_))
-        ));
-        assert!(matches!(
-            spearman(&[1.0, f64::NAN, 3.0], &[1.0, 2.0, 3.0]),
-            Err(StatsError::NonFinite { .. })
-        ));
+        assert!(matches!(pearson(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0], 0.95), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(pearson(&[1.0, 2.0], &[1.0, 2.0], 0.95), Err(StatsError::TooFewObservations { .. })));
+        assert!(matches!(pearson(&[1.0, 2.0, 3.0], &[1.0, 2.0], 0.95), Err(StatsError::LengthMismatch { .. })));
+        assert!(matches!(pearson(&[1.0, 2.0, 3.0], &[1.0, 2.0, 4.0], 1.0), Err(StatsError::InvalidArgument(_))));
+        assert!(matches!(spearman(&[1.0, f64::NAN, 3.0], &[1.0, 2.0, 3.0]), Err(StatsError::NonFinite { .. })));
         assert!(matches!(
             correlation_matrix(&[&[1.0, 2.0, 3.0]], CorrMethod::Pearson),
             Err(StatsError::TooFewGroups { .. })

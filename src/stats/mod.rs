@@ -9,11 +9,11 @@
 mod common;
 pub use common::*;
 
-pub mod distributions;
 pub mod anova;
 pub mod apa;
 pub mod correlation;
 pub mod descriptive;
+pub mod distributions;
 pub mod pairwise;
 pub mod ranks;
 pub mod regression;

@@ -72,11 +72,7 @@ fn mean(xs: &[f64]) -> f64 {
 pub fn linear_fit(x: &[f64], y: &[f64]) -> StatsResult<LinearFit> {
     let what = "linear_fit";
     if x.len() != y.len() {
-        return Err(StatsError::LengthMismatch {
-            what: what.to_string(),
-            a: x.len(),
-            b: y.len(),
-        });
+        return Err(StatsError::LengthMismatch { what: what.to_string(), a: x.len(), b: y.len() });
     }
     check_finite(x, "linear_fit: x")?;
     check_finite(y, "linear_fit: y")?;
@@ -91,14 +87,10 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> StatsResult<LinearFit> {
         sxy += dx * dy;
     }
     if x.iter().all(|&v| v == x[0]) || sxx == 0.0 {
-        return Err(StatsError::ZeroVariance {
-            what: "linear_fit: x".to_string(),
-        });
+        return Err(StatsError::ZeroVariance { what: "linear_fit: x".to_string() });
     }
     if y.iter().all(|&v| v == y[0]) || syy == 0.0 {
-        return Err(StatsError::ZeroVariance {
-            what: "linear_fit: y".to_string(),
-        });
+        return Err(StatsError::ZeroVariance { what: "linear_fit: y".to_string() });
     }
     let slope = sxy / sxx;
     let intercept = my - slope * mx;
@@ -146,9 +138,7 @@ impl LinearFit {
 
     fn t_crit(&self, conf_level: f64) -> StatsResult<f64> {
         if !(conf_level > 0.0 && conf_level < 1.0) {
-            return Err(StatsError::InvalidArgument(format!(
-                "confidence level must be in (0, 1), got {conf_level}"
-            )));
+            return Err(StatsError::InvalidArgument(format!("confidence level must be in (0, 1), got {conf_level}")));
         }
         t_quantile((1.0 + conf_level) / 2.0, self.df)
     }
@@ -178,12 +168,7 @@ impl LinearFit {
             .map(|&x| {
                 let fit = self.predict(x);
                 let h = tq * self.se_fit(x);
-                BandPoint {
-                    x,
-                    fit,
-                    lower: fit - h,
-                    upper: fit + h,
-                }
+                BandPoint { x, fit, lower: fit - h, upper: fit + h }
             })
             .collect())
     }
@@ -205,18 +190,9 @@ mod tests {
 
     #[test]
     fn errors() {
-        assert!(matches!(
-            linear_fit(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]),
-            Err(StatsError::ZeroVariance { .. })
-        ));
-        assert!(matches!(
-            linear_fit(&[1.0, 2.0, 3.0], &[2.0, 2.0, 2.0]),
-            Err(StatsError::ZeroVariance { .. })
-        ));
-        assert!(matches!(
-            linear_fit(&[1.0, 2.0], &[1.0, 2.0]),
-            Err(StatsError::TooFewObservations { .. })
-        ));
+        assert!(matches!(linear_fit(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(linear_fit(&[1.0, 2.0, 3.0], &[2.0, 2.0, 2.0]), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(linear_fit(&[1.0, 2.0], &[1.0, 2.0]), Err(StatsError::TooFewObservations { .. })));
         let fit = linear_fit(&[1.0, 2.0, 3.0], &[1.0, 3.0, 2.0]).unwrap();
         assert!(fit.confidence_band(1.0, 0.0).is_err());
         assert!(fit.band_over(&[1.0, f64::INFINITY], 0.9).is_err());

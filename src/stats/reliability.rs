@@ -77,40 +77,24 @@ pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<Cronbach
     let what = "cronbach_alpha";
     let k = items.len();
     if k < 2 {
-        return Err(StatsError::TooFewGroups {
-            what: what.to_string(),
-            needed: 2,
-            got: k,
-        });
+        return Err(StatsError::TooFewGroups { what: what.to_string(), needed: 2, got: k });
     }
     let n = items[0].len();
     for (i, item) in items.iter().enumerate() {
         if item.len() != n {
-            return Err(StatsError::LengthMismatch {
-                what: format!("{what}: item {i}"),
-                a: n,
-                b: item.len(),
-            });
+            return Err(StatsError::LengthMismatch { what: format!("{what}: item {i}"), a: n, b: item.len() });
         }
         check_finite(item, &format!("{what}: item {i}"))?;
     }
     if n < 2 {
-        return Err(StatsError::TooFewObservations {
-            what: what.to_string(),
-            needed: 2,
-            got: n,
-        });
+        return Err(StatsError::TooFewObservations { what: what.to_string(), needed: 2, got: n });
     }
     if !(conf_level > 0.0 && conf_level < 1.0) {
-        return Err(StatsError::InvalidArgument(format!(
-            "confidence level must be in (0, 1), got {conf_level}"
-        )));
+        return Err(StatsError::InvalidArgument(format!("confidence level must be in (0, 1), got {conf_level}")));
     }
     for (i, item) in items.iter().enumerate() {
         if item.iter().all(|&v| v == item[0]) {
-            return Err(StatsError::ZeroVariance {
-                what: format!("{what}: item {i}"),
-            });
+            return Err(StatsError::ZeroVariance { what: format!("{what}: item {i}") });
         }
     }
 
@@ -131,16 +115,12 @@ pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<Cronbach
         }
     }
     if let Some(i) = (0..k).find(|&i| c[i][i] <= 0.0) {
-        return Err(StatsError::ZeroVariance {
-            what: format!("{what}: item {i}"),
-        });
+        return Err(StatsError::ZeroVariance { what: format!("{what}: item {i}") });
     }
     let all: Vec<usize> = (0..k).collect();
     let total_var: f64 = c.iter().flatten().sum();
     if total_var <= 0.0 {
-        return Err(StatsError::ZeroVariance {
-            what: format!("{what}: total score"),
-        });
+        return Err(StatsError::ZeroVariance { what: format!("{what}: total score") });
     }
     let alpha = alpha_of(&c, &all);
 
@@ -162,9 +142,7 @@ pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<Cronbach
         let rest: Vec<usize> = (0..k).filter(|&j| j != i).collect();
         let v_rest: f64 = rest.iter().map(|&a| rest.iter().map(|&b| c[a][b]).sum::<f64>()).sum();
         if v_rest <= 0.0 {
-            return Err(StatsError::ZeroVariance {
-                what: format!("{what}: total score without item {i}"),
-            });
+            return Err(StatsError::ZeroVariance { what: format!("{what}: total score without item {i}") });
         }
         let cov_rest: f64 = rest.iter().map(|&j| c[i][j]).sum();
         item_total_corrected.push(cov_rest / (c[i][i].sqrt() * v_rest.sqrt()));
@@ -178,16 +156,7 @@ pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<Cronbach
     let ci_low = 1.0 - (1.0 - alpha) * f_quantile((1.0 + conf_level) / 2.0, df1, df2)?;
     let ci_high = 1.0 - (1.0 - alpha) * f_quantile((1.0 - conf_level) / 2.0, df1, df2)?;
 
-    Ok(CronbachAlpha {
-        alpha,
-        alpha_std,
-        k,
-        n,
-        ci_low,
-        ci_high,
-        alpha_if_deleted,
-        item_total_corrected,
-    })
+    Ok(CronbachAlpha { alpha, alpha_std, k, n, ci_low, ci_high, alpha_if_deleted, item_total_corrected })
 }
 
 /// Reverse-keys item scores on a `min`–`max` scale: x ↦ min + max − x (so on a 1–5
@@ -222,30 +191,12 @@ mod tests {
     fn errors() {
         let a = [1.0, 2.0, 3.0];
         let z = [2.0, 2.0, 2.0];
-        assert!(matches!(
-            cronbach_alpha(&[&a], 0.95),
-            Err(StatsError::TooFewGroups { .. })
-        ));
-        assert!(matches!(
-            cronbach_alpha(&[&a, &z], 0.95),
-            Err(StatsError::ZeroVariance { .. })
-        ));
-        assert!(matches!(
-            cronbach_alpha(&[&a, &[1.0, 2.0]], 0.95),
-            Err(StatsError::LengthMismatch { .. })
-        ));
-        assert!(matches!(
-            cronbach_alpha(&[&[1.0], &[2.0]], 0.95),
-            Err(StatsError::TooFewObservations { .. })
-        ));
+        assert!(matches!(cronbach_alpha(&[&a], 0.95), Err(StatsError::TooFewGroups { .. })));
+        assert!(matches!(cronbach_alpha(&[&a, &z], 0.95), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(cronbach_alpha(&[&a, &[1.0, 2.0]], 0.95), Err(StatsError::LengthMismatch { .. })));
+        assert!(matches!(cronbach_alpha(&[&[1.0], &[2.0]], 0.95), Err(StatsError::TooFewObservations { .. })));
         let neg = reverse_key(&a, 1.0, 3.0);
-        assert!(matches!(
-            cronbach_alpha(&[&a, &neg], 0.95),
-            Err(StatsError::ZeroVariance { .. })
-        ));
-        assert!(matches!(
-            cronbach_alpha(&[&a, &[1.0, 3.0, 2.0]], 1.5),
-            Err(StatsError::InvalidArgument(_))
-        ));
+        assert!(matches!(cronbach_alpha(&[&a, &neg], 0.95), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(cronbach_alpha(&[&a, &[1.0, 3.0, 2.0]], 1.5), Err(StatsError::InvalidArgument(_))));
     }
 }
