@@ -42,7 +42,7 @@ fn close(got: &Value, want: &Value, rel: f64, what: &str) {
     assert!((g - w).abs() <= rel * w.abs().max(1e-300), "{what}: got {g}, R gives {w}");
 }
 
-fn within_args<'a>(out: &'a str) -> Vec<&'a str> {
+fn within_args(out: &str) -> Vec<&str> {
     vec![
         "--design",
         "within",

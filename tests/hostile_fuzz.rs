@@ -361,9 +361,9 @@ fn apply(text: &mut Vec<u8>, m: &Mutation, toml: bool) {
                 text.splice(s..e, new.into_bytes());
             }
         }
-        Mutation::SetValue(i, j, value) => {
+        Mutation::SetValue(i, j, value)
             // Replace one cell of a CSV data line.
-            if lines.len() > 1 {
+            if lines.len() > 1 => {
                 let (s, e) = lines[1 + i.index(lines.len() - 1)];
                 let line = String::from_utf8_lossy(&text[s..e]).trim_end_matches(['\n', '\r']).to_string();
                 let mut fields: Vec<String> = line.split(',').map(String::from).collect();
@@ -373,7 +373,6 @@ fn apply(text: &mut Vec<u8>, m: &Mutation, toml: bool) {
                 new.push('\n');
                 text.splice(s..e, new.into_bytes());
             }
-        }
         _ => {}
     }
 }
@@ -517,12 +516,9 @@ fn fuzz(
         };
         cases += 1;
         let (mut text, mut result) = run(&tree.current());
-        match result {
-            Ok(ok) => {
-                accepted += usize::from(ok);
-                continue;
-            }
-            Err(_) => {}
+        if let Ok(ok) = result {
+            accepted += usize::from(ok);
+            continue;
         }
         // Shrink: simplify while the case still fails.
         for _ in 0..config.max_shrink_iters {

@@ -55,7 +55,7 @@ fn a_million_rows_stream_through_the_reader_and_the_analysis() {
         .with_has_header(true)
         .with_infer_schema_length(Some(0))
         .try_into_reader_with_file_path(Some(path.clone()))
-        .and_then(|r| polars::prelude::SerReader::finish(r))
+        .and_then(polars::prelude::SerReader::finish)
         .expect("polars reads the file");
     let polars_only = start.elapsed();
     assert_eq!(frame.height(), rows / 4 * 4);

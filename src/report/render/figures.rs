@@ -313,6 +313,9 @@ struct Rows<'t> {
     subject: Coded,
 }
 
+/// The values of one column per analysed level: (level, values), in level order.
+type LevelValues = Vec<(String, Vec<f64>)>;
+
 impl<'t> Rows<'t> {
     fn new(table: &'t DataTable, results: &'t Results) -> Result<Rows<'t>, String> {
         let col = |name: &str| {
@@ -353,7 +356,7 @@ impl<'t> Rows<'t> {
     }
 
     /// Values of `column` per analysed level (levels without values left out).
-    fn by_level(&self, column: &str) -> Option<Vec<(String, Vec<f64>)>> {
+    fn by_level(&self, column: &str) -> Option<LevelValues> {
         let values = self.table.numbers(column)?;
         let mut groups: Vec<Vec<f64>> = vec![Vec::new(); self.levels.len()];
         for (i, v) in values.iter().enumerate() {
@@ -800,7 +803,7 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> St
         let on = first.scale.map(|(lo, hi)| format!(" ({}–{} scale)", fmt_num(lo), fmt_num(hi))).unwrap_or_default();
         (format!("Means per {}{on}", ctx.factor.to_lowercase()), format!("Mean{scale}"))
     };
-    let data: Vec<Option<Vec<(String, Vec<f64>)>>> = metrics.iter().map(|m| rows.and_then(|r| r.by_level(m))).collect();
+    let data: Vec<Option<LevelValues>> = metrics.iter().map(|m| rows.and_then(|r| r.by_level(m))).collect();
     let binary: Vec<bool> = data.iter().map(|d| d.as_ref().is_some_and(|d| !d.is_empty() && is_binary(d))).collect();
     let mut series = Vec::new();
     for level in &results.levels {

@@ -483,7 +483,7 @@ fn results_section(b: &mut Builder, results: &Results) {
                 .collect();
             let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
             let mut align = vec![l];
-            align.extend(std::iter::repeat(r).take(vars.len()));
+            align.extend(std::iter::repeat_n(r, vars.len()));
             let n = num(x, "n");
             b.table(
                 &["correlation_matrix"],
@@ -596,7 +596,7 @@ fn results_section(b: &mut Builder, results: &Results) {
         header.extend(levels.iter().cloned());
         let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
         let mut align = vec![l];
-        align.extend(std::iter::repeat(r).take(levels.len()));
+        align.extend(std::iter::repeat_n(r, levels.len()));
         b.table(
             &["interaction_pattern"],
             &format!("How often each interaction pattern occurred per level of {} (counts over all episodes; layout of tables V and VIII).", results.factor),
