@@ -3,9 +3,12 @@
 //! (tests/reference/cli_examples.R: afex, emmeans, psych, stats).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
+
+mod common;
+use common::{analyze_args, study};
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/cli").join(name)
@@ -13,10 +16,6 @@ fn fixture(name: &str) -> PathBuf {
 
 fn expected(name: &str) -> Value {
     serde_json::from_str(&std::fs::read_to_string(fixture(name)).unwrap()).unwrap()
-}
-
-fn study(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_study")).args(args).output().expect("the binary runs")
 }
 
 fn stderr(o: &Output) -> String {
@@ -108,22 +107,9 @@ fn two_groups_give_welch_and_student_t_and_alpha() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");
     let data = fixture("between2.csv");
-    let o = study(&[
-        "analyze",
-        data.to_str().unwrap(),
-        "--design",
-        "between",
-        "--subject",
-        "participant",
-        "--factor",
-        "condition",
-        "--metrics",
-        "meets",
-        "--items",
-        "ec1,ec2,ec3,ec4,ec5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "participant", "condition", "meets");
+    args.extend(["--items", "ec1,ec2,ec3,ec4,ec5", "--out", out.to_str().unwrap()]);
+    let o = study(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let res = results(&out);
     let want = expected("between2_expected.json");
@@ -147,20 +133,9 @@ fn three_groups_give_anova_welch_anova_and_tukey_hsd() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r");
     let data = fixture("between3.csv");
-    let o = study(&[
-        "analyze",
-        data.to_str().unwrap(),
-        "--design",
-        "between",
-        "--subject",
-        "id",
-        "--factor",
-        "group",
-        "--metrics",
-        "y",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "id", "group", "y");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = study(&args);
     assert!(o.status.success(), "{}", stderr(&o));
     let res = results(&out);
     let want = expected("between3_expected.json");
@@ -186,20 +161,9 @@ fn analyze_text(dir: &Path, text: &str, metrics: &str) -> Output {
     let data = dir.join("data.csv");
     std::fs::write(&data, text).unwrap();
     let out = dir.join("out");
-    study(&[
-        "analyze",
-        data.to_str().unwrap(),
-        "--design",
-        "within",
-        "--subject",
-        "s",
-        "--factor",
-        "f",
-        "--metrics",
-        metrics,
-        "--out",
-        out.to_str().unwrap(),
-    ])
+    let mut args = analyze_args(data.to_str().unwrap(), "within", "s", "f", metrics);
+    args.extend(["--out", out.to_str().unwrap()]);
+    study(&args)
 }
 
 fn assert_fails_with(o: &Output, needles: &[&str]) {
@@ -239,18 +203,7 @@ fn bad_inputs_get_clear_messages_and_exit_2() {
     assert_fails_with(&analyze_text(d, "s,f,y\n", "y"), &["no data rows"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,\"3,5\"\n1,b,2\n", "y"), &["decimal commas", "3.5"]);
     let missing = d.join("nope.csv");
-    let o = study(&[
-        "analyze",
-        missing.to_str().unwrap(),
-        "--design",
-        "within",
-        "--subject",
-        "s",
-        "--factor",
-        "f",
-        "--metrics",
-        "y",
-    ]);
+    let o = study(&analyze_args(missing.to_str().unwrap(), "within", "s", "f", "y"));
     assert_fails_with(&o, &["nope.csv", "no such file"]);
     let o = study(&["analyze", "x.csv", "--design", "sideways", "--subject", "s", "--factor", "f", "--metrics", "y"]);
     assert_eq!(o.status.code(), Some(2), "usage errors exit 2");

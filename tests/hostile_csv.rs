@@ -5,14 +5,13 @@
 //! with `--decimal-comma`) give the same results as the plain file.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 use study::data::{CsvFormat, Design, LongData, Table};
 
-fn study(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_study")).args(args).output().expect("the binary runs")
-}
+mod common;
+use common::{analyze_args, study};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -27,22 +26,8 @@ fn analyze(dir: &Path, bytes: &[u8], extra: &[&str]) -> (Output, PathBuf) {
     let data = dir.join("data.csv");
     std::fs::write(&data, bytes).unwrap();
     let out = dir.join("out");
-    let mut args = vec![
-        "analyze",
-        data.to_str().unwrap(),
-        "--design",
-        "within",
-        "--subject",
-        "s",
-        "--factor",
-        "f",
-        "--metrics",
-        "y",
-        "--out",
-        out.to_str().unwrap(),
-        "--force",
-        "--quiet",
-    ];
+    let mut args = analyze_args(data.to_str().unwrap(), "within", "s", "f", "y");
+    args.extend(["--out", out.to_str().unwrap(), "--force", "--quiet"]);
     args.extend_from_slice(extra);
     (study(&args), out)
 }
@@ -220,36 +205,15 @@ fn a_missing_column_gets_a_hint() {
 fn files_that_are_not_files() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let o = study(&[
-        "analyze",
-        d.to_str().unwrap(),
-        "--design",
-        "within",
-        "--subject",
-        "s",
-        "--factor",
-        "f",
-        "--metrics",
-        "y",
-        "--out",
-        d.join("o").to_str().unwrap(),
-    ]);
+    let out = d.join("o");
+    let mut args = analyze_args(d.to_str().unwrap(), "within", "s", "f", "y");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = study(&args);
     assert_fails_with(&o, &["is a folder, not a CSV file"]);
     let missing = d.join("nope.csv");
-    let o = study(&[
-        "analyze",
-        missing.to_str().unwrap(),
-        "--design",
-        "within",
-        "--subject",
-        "s",
-        "--factor",
-        "f",
-        "--metrics",
-        "y",
-        "--out",
-        d.join("o").to_str().unwrap(),
-    ]);
+    let mut args = analyze_args(missing.to_str().unwrap(), "within", "s", "f", "y");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = study(&args);
     assert_fails_with(&o, &["nope.csv", "no such file"]);
 }
 

@@ -17,7 +17,7 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 mod common;
-use common::{decode, files as snapshot};
+use common::{analyze_args, decode, files as snapshot};
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -43,23 +43,9 @@ fn run_handover(out: &Path) {
 
 fn analyze_between2(out: &Path) {
     let data = root().join("tests/fixtures/cli/between2.csv");
-    ok(&study(&[
-        "analyze",
-        data.to_str().unwrap(),
-        "--design",
-        "between",
-        "--subject",
-        "participant",
-        "--factor",
-        "condition",
-        "--metrics",
-        "meets",
-        "--items",
-        "ec1,ec2,ec3,ec4,ec5",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]));
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "participant", "condition", "meets");
+    args.extend(["--items", "ec1,ec2,ec3,ec4,ec5", "--out", out.to_str().unwrap(), "--quiet"]);
+    ok(&study(&args));
 }
 
 fn results(dir: &Path) -> Value {
@@ -389,24 +375,9 @@ fn decimal_comma_data_give_the_same_figures() {
     let data = tmp.path().join("between2_semicolon.csv");
     std::fs::write(&data, semicolon).unwrap();
     let comma = tmp.path().join("comma");
-    ok(&study(&[
-        "analyze",
-        data.to_str().unwrap(),
-        "--decimal-comma",
-        "--design",
-        "between",
-        "--subject",
-        "participant",
-        "--factor",
-        "condition",
-        "--metrics",
-        "meets",
-        "--items",
-        "ec1,ec2,ec3,ec4,ec5",
-        "--out",
-        comma.to_str().unwrap(),
-        "--quiet",
-    ]));
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "participant", "condition", "meets");
+    args.extend(["--decimal-comma", "--items", "ec1,ec2,ec3,ec4,ec5", "--out", comma.to_str().unwrap(), "--quiet"]);
+    ok(&study(&args));
     let md = std::fs::read_to_string(comma.join("report.md")).unwrap();
     assert!(!md.contains("Figures not drawn"), "{md}");
     let figs = |d: &Path| -> BTreeMap<PathBuf, Vec<u8>> {

@@ -105,11 +105,21 @@ impl Png {
 /// `participant` × `personality` with `metrics`, writing to `out` quietly;
 /// more options can be appended.
 pub fn analyze_within<'a>(data: &'a str, metrics: &'a str, out: &'a str) -> Vec<&'a str> {
-    let design = ["--design", "within", "--subject", "participant", "--factor", "personality"];
-    let mut args = vec!["analyze", data];
-    args.extend(design);
-    args.extend(["--metrics", metrics, "--out", out, "--quiet"]);
+    let mut args = analyze_args(data, "within", "participant", "personality", metrics);
+    args.extend(["--out", out, "--quiet"]);
     args
+}
+
+/// `study analyze DATA --design DESIGN --subject SUBJECT --factor FACTOR
+/// --metrics METRICS`: the arguments every analyze run starts from.
+pub fn analyze_args<'a>(
+    data: &'a str,
+    design: &'a str,
+    subject: &'a str,
+    factor: &'a str,
+    metrics: &'a str,
+) -> Vec<&'a str> {
+    vec!["analyze", data, "--design", design, "--subject", subject, "--factor", factor, "--metrics", metrics]
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014): deterministic noise for test data.
