@@ -6,9 +6,11 @@
 
 use std::collections::BTreeMap;
 
-use study::config::handover::QTableSnapshots;
+use study::config::handover::{QTableEntries, QTableSnapshots};
 use study::config::shipped;
-use study::sim::handover::{simulate, HandoverStudy, RunRow};
+use study::sim::handover::robot::{phase_space, N_STATES};
+use study::sim::handover::{simulate, simulate_participant, HandoverStudy, RunRow};
+use study::sim::learner::QTable;
 
 const COHORTS: u64 = 120;
 const N: usize = 15;
@@ -105,14 +107,22 @@ const METRICS: [Column; 7] = [
     ("fluency_score", |r| r.fluency_score),
 ];
 
-fn run_cohorts() -> Tally {
+/// The shipped study without items and per-episode metrics, with the given
+/// Q-table snapshots.
+fn shipped_study(qtables: QTableSnapshots, qtable_entries: QTableEntries) -> HandoverStudy {
     let file = shipped::handover().expect("shipped study parses");
     let mut study = HandoverStudy::from_file(&file).expect("resolves");
     let mut output = study.output().clone();
     output.items = false;
     output.episode_metrics = false;
-    output.qtables = QTableSnapshots::None;
+    output.qtables = qtables;
+    output.qtable_entries = qtable_entries;
     study.set_output(output);
+    study
+}
+
+fn run_cohorts() -> Tally {
+    let study = shipped_study(QTableSnapshots::None, QTableEntries::Valid);
     let mut t = Tally::default();
     for seed in 0..COHORTS {
         let out = simulate(&study, 0xC0FFEE + seed, N, None).expect("simulates");
@@ -243,9 +253,9 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     //    and the impatient robot is the lowest (section IV-C4's formula:
     //    argmax over all 8 actions of all 17 states, over the 10 pairs of
     //    consecutive snapshots). The follower's lead over the leader does NOT
-    //    emerge from the mechanism: the two tie within 0.003 (the leader's
-    //    serve bonus settles its orientation choice as fast as the follower's
-    //    low ε settles all of its choices), so only the tie is checked.
+    //    emerge from the mechanism: the two tie within 0.003, so only the tie
+    //    is checked; `consistency_tie_decomposes_into_two_opposite_effects`
+    //    below pins why.
     for l in &LEVELS[..3] {
         assert!(mean("stability", "follower") > mean("stability", l) + 0.05, "stability follower vs {l}");
     }
@@ -291,4 +301,104 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     assert!(share(&t.r_stability_pr, |x| x > 0.254) >= 0.95);
     let (lo, hi) = (quantile(t.r_stability_pr.clone(), 0.05), quantile(t.r_stability_pr.clone(), 0.95));
     assert!(lo < 0.724 && 0.724 < hi, "the paper's r = .724 outside the simulated 5–95 % range {lo}–{hi}");
+}
+
+/// Changes of a state's best action (argmax over all 8 actions, invalid
+/// entries 0, lowest index among ties: the action-consistency formula),
+/// summed per personality over runs.
+#[derive(Default)]
+struct BestActionChanges {
+    runs: f64,
+    /// From one valid action to another.
+    between_valid: f64,
+    /// To or from an invalid entry's 0: every valid value of the state
+    /// crossed below, or back above, 0.
+    zero_crossings: f64,
+    /// Zero crossings between the snapshots around a failed episode.
+    crossings_after_failure: f64,
+    failures: f64,
+}
+
+/// Why the follower only ties the leader on action consistency, over 4 000
+/// simulated participants (one simulated at a time; every run's snapshots
+/// after each of its 11 episodes). A change of best action in a state is
+/// either between two valid actions, or a crossing of 0 by the state's
+/// best valid value (then the best action is an invalid entry's fixed 0).
+/// Checked: (1) the two kinds add up to each run's `avg_action_consistency`
+/// (1 − changes / (17 states × 10 snapshot pairs)); (2) the follower, whose
+/// ε is lowest, changes between valid actions least of the four (measured
+/// 2.53 per run against the leader's 2.65 and 3.6–3.9 for the baseline ε
+/// schedule; standard error of a mean ±0.04); (3) its α = 0.5 makes a
+/// failure push a state across 0 more often than the leader's α = 0.15 does
+/// (0.62 against 0.48 crossings per failure), so it has more crossings in all
+/// (2.20 against 1.90 per run) although it fails less, and the two effects
+/// cancel.
+#[test]
+fn consistency_tie_decomposes_into_two_opposite_effects() {
+    const PARTICIPANTS: usize = 4000;
+    let study = shipped_study(QTableSnapshots::EveryEpisode, QTableEntries::All);
+    let layout = QTable::zeros(&phase_space());
+    let mut changes: BTreeMap<String, BestActionChanges> = BTreeMap::new();
+    for p in 0..PARTICIPANTS {
+        let out = simulate_participant(&study, 0xAC0_0000, p);
+        for run in &out.runs {
+            let name = run.personality.as_str();
+            let failed: Vec<bool> = out.episodes.iter().filter(|e| e.personality == name).map(|e| !e.success).collect();
+            let episodes = failed.len();
+            assert!(episodes >= 2, "{name}: {episodes} episodes");
+            // best[e][s]: argmax after episode e; rows come state-major, actions ascending.
+            let mut best = vec![[0usize; N_STATES]; episodes];
+            let mut best_value = vec![[f64::NEG_INFINITY; N_STATES]; episodes];
+            for row in out.qtables.iter().filter(|r| r.personality == name) {
+                if row.q > best_value[row.episode][row.state] {
+                    best_value[row.episode][row.state] = row.q;
+                    best[row.episode][row.state] = row.action;
+                }
+            }
+            let c = changes.entry(name.to_string()).or_default();
+            c.runs += 1.0;
+            let mut run_changes = 0.0;
+            for e in 1..episodes {
+                c.failures += f64::from(u8::from(failed[e]));
+                for (s, (&before, &after)) in best[e - 1].iter().zip(&best[e]).enumerate() {
+                    if before == after {
+                        continue;
+                    }
+                    run_changes += 1.0;
+                    if layout.is_valid(s, before) && layout.is_valid(s, after) {
+                        c.between_valid += 1.0;
+                    } else {
+                        c.zero_crossings += 1.0;
+                        if failed[e] {
+                            c.crossings_after_failure += 1.0;
+                        }
+                    }
+                }
+            }
+            let consistency = 1.0 - run_changes / (N_STATES * (episodes - 1)) as f64;
+            assert!(
+                (consistency - run.avg_action_consistency).abs() < 1e-12,
+                "participant {p} {name}: {consistency} vs {}",
+                run.avg_action_consistency
+            );
+        }
+    }
+    for (name, c) in &changes {
+        eprintln!(
+            "{name:10} per run: between valid actions {:.3}, zero crossings {:.3}; crossings per failure {:.3}",
+            c.between_valid / c.runs,
+            c.zero_crossings / c.runs,
+            c.crossings_after_failure / c.failures
+        );
+    }
+    let per_run = |l: &str, f: fn(&BestActionChanges) -> f64| f(&changes[l]) / changes[l].runs;
+    for l in &LEVELS[..3] {
+        assert!(
+            per_run("follower", |c| c.between_valid) < per_run(l, |c| c.between_valid),
+            "follower changes between valid actions less than {l}"
+        );
+    }
+    let per_failure = |l: &str| changes[l].crossings_after_failure / changes[l].failures;
+    assert!(per_failure("follower") > 1.1 * per_failure("leader"), "crossings per failure");
+    assert!(per_run("follower", |c| c.zero_crossings) > per_run("leader", |c| c.zero_crossings));
 }
