@@ -303,8 +303,9 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     assert!(lo < 0.724 && 0.724 < hi, "the paper's r = .724 outside the simulated 5–95 % range {lo}–{hi}");
 }
 
-/// Changes of a state's best action (argmax over all 8 actions, invalid
-/// entries 0, lowest index among ties: the action-consistency formula),
+/// Changes of a state's best action ([`QTable::argmax_all`]: over all 8
+/// actions, invalid entries 0, lowest index among ties, as the
+/// action-consistency metric),
 /// summed per personality over runs.
 #[derive(Default)]
 struct BestActionChanges {
@@ -336,7 +337,7 @@ struct BestActionChanges {
 #[test]
 fn consistency_tie_decomposes_into_two_opposite_effects() {
     const PARTICIPANTS: usize = 4000;
-    let study = shipped_study(QTableSnapshots::EveryEpisode, QTableEntries::All);
+    let study = shipped_study(QTableSnapshots::EveryEpisode, QTableEntries::Valid);
     let layout = QTable::zeros(&phase_space());
     let mut changes: BTreeMap<String, BestActionChanges> = BTreeMap::new();
     for p in 0..PARTICIPANTS {
@@ -346,21 +347,20 @@ fn consistency_tie_decomposes_into_two_opposite_effects() {
             let failed: Vec<bool> = out.episodes.iter().filter(|e| e.personality == name).map(|e| !e.success).collect();
             let episodes = failed.len();
             assert!(episodes >= 2, "{name}: {episodes} episodes");
-            // best[e][s]: argmax after episode e; rows come state-major, actions ascending.
-            let mut best = vec![[0usize; N_STATES]; episodes];
-            let mut best_value = vec![[f64::NEG_INFINITY; N_STATES]; episodes];
+            // The snapshot after each episode, rebuilt from its valid entries.
+            let mut snapshots = vec![layout.clone(); episodes];
             for row in out.qtables.iter().filter(|r| r.personality == name) {
-                if row.q > best_value[row.episode][row.state] {
-                    best_value[row.episode][row.state] = row.q;
-                    best[row.episode][row.state] = row.action;
-                }
+                snapshots[row.episode].set(row.state, row.action, row.q);
             }
+            let best: Vec<Vec<Option<usize>>> =
+                snapshots.iter().map(|q| (0..N_STATES).map(|s| q.argmax_all(s)).collect()).collect();
             let c = changes.entry(name.to_string()).or_default();
             c.runs += 1.0;
             let mut run_changes = 0.0;
             for e in 1..episodes {
                 c.failures += f64::from(u8::from(failed[e]));
                 for (s, (&before, &after)) in best[e - 1].iter().zip(&best[e]).enumerate() {
+                    let (Some(before), Some(after)) = (before, after) else { continue };
                     if before == after {
                         continue;
                     }

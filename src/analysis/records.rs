@@ -95,6 +95,23 @@ pub enum AnalysisRecord {
 }
 
 impl AnalysisRecord {
+    /// Every test name a record can carry in its `"test"` key, one per
+    /// variant (as [`AnalysisRecord::test_name`] gives them).
+    pub const TEST_NAMES: [&'static str; 12] = [
+        "descriptives",
+        "rm_anova",
+        "tukey",
+        "welch_t",
+        "student_t",
+        "anova",
+        "welch_anova",
+        "cronbach_alpha",
+        "pearson",
+        "spearman",
+        "correlation_matrix",
+        "interaction_pattern",
+    ];
+
     /// The record's test name as written in the `"test"` key.
     pub fn test_name(&self) -> &'static str {
         match self {
@@ -110,6 +127,28 @@ impl AnalysisRecord {
             AnalysisRecord::Spearman { .. } => "spearman",
             AnalysisRecord::CorrelationMatrix { .. } => "correlation_matrix",
             AnalysisRecord::InteractionPattern { .. } => "interaction_pattern",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn test_names_are_distinct_and_match_the_serialised_tag() {
+        let names = AnalysisRecord::TEST_NAMES;
+        for (i, a) in names.iter().enumerate() {
+            assert!(!names[i + 1..].contains(a), "{a} twice");
+        }
+        let records = [
+            AnalysisRecord::InteractionPattern { level: "x".into(), pattern: "p".into(), count: 1 },
+            AnalysisRecord::CorrelationMatrix { variables: vec![], r: vec![], p: vec![], n: 0 },
+        ];
+        for rec in &records {
+            let json = serde_json::to_value(rec).expect("a record serialises");
+            assert_eq!(json["test"], rec.test_name());
+            assert!(names.contains(&rec.test_name()));
         }
     }
 }

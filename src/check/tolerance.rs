@@ -37,6 +37,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::analysis::records::AnalysisRecord;
+
 /// Default relative tolerance of statistics and p-values.
 pub const DEFAULT_REL: f64 = 1e-9;
 /// Default absolute floor of p-values (a p-value below it may move by it).
@@ -44,20 +46,7 @@ pub const DEFAULT_P_ABS: f64 = 1e-12;
 
 /// The tests a result record can carry in its `"test"` key (the names
 /// `[check.tests.TEST]` may use).
-pub const KNOWN_TESTS: &[&str] = &[
-    "descriptives",
-    "rm_anova",
-    "tukey",
-    "welch_t",
-    "student_t",
-    "anova",
-    "welch_anova",
-    "cronbach_alpha",
-    "pearson",
-    "spearman",
-    "correlation_matrix",
-    "interaction_pattern",
-];
+pub const KNOWN_TESTS: &[&str] = &AnalysisRecord::TEST_NAMES;
 
 /// The `[check]` table of a study file: the tolerance policy of `study check`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
