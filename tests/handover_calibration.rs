@@ -6,8 +6,9 @@
 
 use std::collections::BTreeMap;
 
-use study::config::handover::{QTableEntries, QTableSnapshots};
+use study::config::handover::{ActionSelection, QTableEntries, QTableSnapshots};
 use study::config::shipped;
+use study::config::HandoverModel;
 use study::sim::handover::robot::{phase_space, N_STATES};
 use study::sim::handover::{simulate, simulate_participant, HandoverStudy, RunRow};
 use study::sim::learner::QTable;
@@ -94,6 +95,45 @@ struct Tally {
     forced: BTreeMap<&'static str, f64>,
 }
 
+impl Tally {
+    /// Prints the measured values (`--nocapture`).
+    fn print(&self) {
+        for (m, _) in METRICS {
+            let row: Vec<String> = LEVELS.iter().map(|l| format!("{l} {:.3}", self.means[&(m, *l)])).collect();
+            eprintln!("{m:24} {}", row.join("  "));
+        }
+        eprintln!("drops per 165 episodes:  {:?}", LEVELS.map(|l| (l, per_165(self.drops[l]))));
+        eprintln!("forced per 165 episodes: {:?}", LEVELS.map(|l| (l, per_165(self.forced[l]))));
+        eprintln!(
+            "median partial η²: performance {:.3}, cumulative reward {:.3}, stability {:.3}",
+            median(self.eta_pr.clone()),
+            median(self.eta_reward.clone()),
+            median(self.eta_stability.clone())
+        );
+        eprintln!(
+            "r(stability, performance): median {:.3}, 5–95 % {:.3}–{:.3}, share ≥ .724 {:.3}, share > 0.254 (p < .05, n = 60) {:.2}",
+            median(self.r_stability_pr.clone()),
+            quantile(self.r_stability_pr.clone(), 0.05),
+            quantile(self.r_stability_pr.clone(), 0.95),
+            share(&self.r_stability_pr, |r| r >= 0.724),
+            share(&self.r_stability_pr, |r| r > 0.254)
+        );
+        eprintln!(
+            "PI impatient − patient: median {:.3} (share > 0: {:.2}); LF leader − follower: median {:.3}",
+            median(self.pi_gap.clone()),
+            share(&self.pi_gap, |d| d > 0.0),
+            median(self.lf_gap.clone())
+        );
+        eprintln!(
+            "follower margin: stability median {:.3} (share > 0: {:.2}); consistency mean {:.4} (share > 0: {:.2})",
+            median(self.follower_stability_margin.clone()),
+            share(&self.follower_stability_margin, |d| d > 0.0),
+            self.follower_consistency_margin.iter().sum::<f64>() / COHORTS as f64,
+            share(&self.follower_consistency_margin, |d| d > 0.0)
+        );
+    }
+}
+
 /// A runs-table column and how to read it.
 type Column = (&'static str, fn(&RunRow) -> f64);
 
@@ -110,7 +150,17 @@ const METRICS: [Column; 7] = [
 /// The shipped study without items and per-episode metrics, with the given
 /// Q-table snapshots.
 fn shipped_study(qtables: QTableSnapshots, qtable_entries: QTableEntries) -> HandoverStudy {
-    let file = shipped::handover().expect("shipped study parses");
+    edited_study(qtables, qtable_entries, |_| {})
+}
+
+/// [`shipped_study`] with `edit` applied to the study file's model first.
+fn edited_study(
+    qtables: QTableSnapshots,
+    qtable_entries: QTableEntries,
+    edit: impl FnOnce(&mut HandoverModel),
+) -> HandoverStudy {
+    let mut file = shipped::handover().expect("shipped study parses");
+    edit(file.handover.as_mut().expect("handover table"));
     let mut study = HandoverStudy::from_file(&file).expect("resolves");
     let mut output = study.output().clone();
     output.items = false;
@@ -121,11 +171,10 @@ fn shipped_study(qtables: QTableSnapshots, qtable_entries: QTableEntries) -> Han
     study
 }
 
-fn run_cohorts() -> Tally {
-    let study = shipped_study(QTableSnapshots::None, QTableEntries::Valid);
+fn run_cohorts(study: &HandoverStudy) -> Tally {
     let mut t = Tally::default();
     for seed in 0..COHORTS {
-        let out = simulate(&study, 0xC0FFEE + seed, N, None).expect("simulates");
+        let out = simulate(study, 0xC0FFEE + seed, N, None).expect("simulates");
         let level = |name: &str| LEVELS.iter().position(|l| *l == name);
         let mut table: BTreeMap<&str, Vec<[f64; 4]>> = BTreeMap::new();
         for (m, _) in METRICS {
@@ -181,41 +230,9 @@ fn per_165(count: f64) -> f64 {
 
 #[test]
 fn simulated_cohorts_reproduce_the_papers_findings() {
-    let t = run_cohorts();
+    let t = run_cohorts(&shipped_study(QTableSnapshots::None, QTableEntries::Valid));
+    t.print();
     let mean = |m: &str, l: &str| t.means[&(m, l)];
-    for (m, _) in METRICS {
-        let row: Vec<String> = LEVELS.iter().map(|l| format!("{l} {:.3}", mean(m, l))).collect();
-        eprintln!("{m:24} {}", row.join("  "));
-    }
-    eprintln!("drops per 165 episodes:  {:?}", LEVELS.map(|l| (l, per_165(t.drops[l]))));
-    eprintln!("forced per 165 episodes: {:?}", LEVELS.map(|l| (l, per_165(t.forced[l]))));
-    eprintln!(
-        "median partial η²: performance {:.3}, cumulative reward {:.3}, stability {:.3}",
-        median(t.eta_pr.clone()),
-        median(t.eta_reward.clone()),
-        median(t.eta_stability.clone())
-    );
-    eprintln!(
-        "r(stability, performance): median {:.3}, 5–95 % {:.3}–{:.3}, share ≥ .724 {:.3}, share > 0.254 (p < .05, n = 60) {:.2}",
-        median(t.r_stability_pr.clone()),
-        quantile(t.r_stability_pr.clone(), 0.05),
-        quantile(t.r_stability_pr.clone(), 0.95),
-        share(&t.r_stability_pr, |r| r >= 0.724),
-        share(&t.r_stability_pr, |r| r > 0.254)
-    );
-    eprintln!(
-        "PI impatient − patient: median {:.3} (share > 0: {:.2}); LF leader − follower: median {:.3}",
-        median(t.pi_gap.clone()),
-        share(&t.pi_gap, |d| d > 0.0),
-        median(t.lf_gap.clone())
-    );
-    eprintln!(
-        "follower margin: stability median {:.3} (share > 0: {:.2}); consistency mean {:.4} (share > 0: {:.2})",
-        median(t.follower_stability_margin.clone()),
-        share(&t.follower_stability_margin, |d| d > 0.0),
-        t.follower_consistency_margin.iter().sum::<f64>() / COHORTS as f64,
-        share(&t.follower_consistency_margin, |d| d > 0.0)
-    );
 
     // 1. Personality does not move performance much. Table III: F(3, 42) =
     //    1.64 for the performance rate (MSE 560.57) and 1.54 for the
@@ -255,7 +272,9 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
     //    consecutive snapshots). The follower's lead over the leader does NOT
     //    emerge from the mechanism: the two tie within 0.003, so only the tie
     //    is checked; `consistency_tie_decomposes_into_two_opposite_effects`
-    //    below pins why.
+    //    below pins why, and
+    //    `follower_leads_on_consistency_only_when_epsilon_is_its_exploration_rate`
+    //    what a lead would take and cost.
     for l in &LEVELS[..3] {
         assert!(mean("stability", "follower") > mean("stability", l) + 0.05, "stability follower vs {l}");
     }
@@ -401,4 +420,53 @@ fn consistency_tie_decomposes_into_two_opposite_effects() {
     let per_failure = |l: &str| changes[l].crossings_after_failure / changes[l].failures;
     assert!(per_failure("follower") > 1.1 * per_failure("leader"), "crossings per failure");
     assert!(per_run("follower", |c| c.zero_crossings) > per_run("leader", |c| c.zero_crossings));
+}
+
+/// What the follower's lead on action consistency takes in the model, and
+/// what it costs. Algorithm 2 re-draws an invalid ε-greedy choice, so the
+/// chance of the non-greedy action of a two-action state is (ε/8) / (1 − ε +
+/// 2ε/8) (0.05 at ε = 0.3) instead of ε/2 (0.15): the personalities' ε
+/// schedules barely move their choices. With ε-greedy over the valid actions
+/// (`action_selection = "valid_only"`, section III-C2's "the agent only
+/// considers actions appropriate for the specific stage") the leader's high
+/// ε (0.8 decaying to 0.28) makes it try the other action far more often
+/// than the follower, and an alternative that succeeds can overtake the
+/// best action; with a longer time limit (60 s, the draining 12.5 s on
+/// average) runs fail less and a success is worth more, so the follower's
+/// α = 0.5 values cross below the invalid zeros less often. Then the follower
+/// leads (measured +0.003 to +0.005 over the next personality, highest in
+/// 68 % of these 120 cohorts and 74–77 % of 120 on two other seeds, against
+/// 39 % for the shipped study), but the leader's and the impatient robot's
+/// extra exploration fails: personality moves the performance rate
+/// (impatient ≈ 62 %, follower ≈ 80 %; median partial η² ≈ .24–.25 against
+/// the shipped study's .09 and the paper's .105). Checked: the follower's
+/// pooled consistency is above every other personality's and highest in at
+/// least 60 % of the cohorts (a binomial standard error is ±0.045 at 120
+/// cohorts); the impatient robot's performance rate is at least 10 points
+/// below the follower's, and the median partial η² of the performance rate
+/// at least 0.1 above the shipped study's.
+#[test]
+fn follower_leads_on_consistency_only_when_epsilon_is_its_exploration_rate() {
+    let shipped = run_cohorts(&shipped_study(QTableSnapshots::None, QTableEntries::Valid));
+    let t = run_cohorts(&edited_study(QTableSnapshots::None, QTableEntries::Valid, |h| {
+        h.robot.action_selection = ActionSelection::ValidOnly;
+        h.task.time_limit = 60.0;
+        h.population.secondary_task.drain_mean = 12.5;
+    }));
+    t.print();
+    let mean = |m: &str, l: &str| t.means[&(m, l)];
+    let ac = |l: &str| mean("avg_action_consistency", l);
+    for l in &LEVELS[..3] {
+        assert!(ac("follower") > ac(l), "consistency follower {} vs {l} {}", ac("follower"), ac(l));
+    }
+    assert!(share(&t.follower_consistency_margin, |d| d > 0.0) >= 0.6);
+    let pr = |l: &str| mean("performance_rate", l);
+    assert!(
+        pr("impatient") + 10.0 <= pr("follower"),
+        "performance impatient {} follower {}",
+        pr("impatient"),
+        pr("follower")
+    );
+    let (eta, eta_shipped) = (median(t.eta_pr.clone()), median(shipped.eta_pr.clone()));
+    assert!(eta >= eta_shipped + 0.1, "performance partial η² {eta} vs shipped {eta_shipped}");
 }
