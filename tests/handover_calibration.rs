@@ -426,7 +426,7 @@ fn consistency_tie_decomposes_into_two_opposite_effects() {
 /// what it costs. Algorithm 2 re-draws an invalid ε-greedy choice, so the
 /// chance of the non-greedy action of a two-action state is (ε/8) / (1 − ε +
 /// 2ε/8) (0.05 at ε = 0.3) instead of ε/2 (0.15): the personalities' ε
-/// schedules barely move their choices. With ε-greedy over the valid actions
+/// schedules change the robots' choices much less than their values suggest. With ε-greedy over the valid actions
 /// (`action_selection = "valid_only"`, section III-C2's "the agent only
 /// considers actions appropriate for the specific stage") the leader's high
 /// ε (0.8 decaying to 0.28) makes it try the other action far more often
@@ -434,12 +434,12 @@ fn consistency_tie_decomposes_into_two_opposite_effects() {
 /// best action; with a longer time limit (60 s, the draining 12.5 s on
 /// average) runs fail less and a success is worth more, so the follower's
 /// α = 0.5 values cross below the invalid zeros less often. Then the follower
-/// leads (measured +0.003 to +0.005 over the next personality, highest in
-/// 68 % of these 120 cohorts and 74–77 % of 120 on two other seeds, against
-/// 39 % for the shipped study), but the leader's and the impatient robot's
-/// extra exploration fails: personality moves the performance rate
-/// (impatient ≈ 62 %, follower ≈ 80 %; median partial η² ≈ .24–.25 against
-/// the shipped study's .09 and the paper's .105). Checked: the follower's
+/// leads (measured: +0.0034 over the next personality on average, highest
+/// in 68 % of the 120 cohorts against 39 % for the shipped study), but the
+/// extra exploration of the leader and the impatient robot costs handovers
+/// and personality moves the performance rate (impatient 62 %, follower
+/// 79 %; median partial η² .25 against the shipped study's .09 and the
+/// paper's .105). Checked: the follower's
 /// pooled consistency is above every other personality's and highest in at
 /// least 60 % of the cohorts (a binomial standard error is ±0.045 at 120
 /// cohorts); the impatient robot's performance rate is at least 10 points
