@@ -34,10 +34,10 @@ fn pearson(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
-/// Partial η² of the within factor in a subjects × levels table (one value
-/// per cell): SS_A / (SS_A + SS_{A×S}) (Maxwell & Delaney, *Designing
+/// The sums of squares of a one-way RM-ANOVA on a subjects × levels table
+/// (one value per cell): (SS_A, SS_{A×S}) (Maxwell & Delaney, *Designing
 /// Experiments and Analyzing Data*, ch. 11).
-fn partial_eta_squared(y: &[[f64; 4]]) -> f64 {
+fn anova_sums(y: &[[f64; 4]]) -> (f64, f64) {
     let n = y.len() as f64;
     let k = 4.0;
     let grand = y.iter().flatten().sum::<f64>() / (n * k);
@@ -50,11 +50,30 @@ fn partial_eta_squared(y: &[[f64; 4]]) -> f64 {
             ss_err += (r[j] - subject_means[i] - level_means[j] + grand).powi(2);
         }
     }
+    (ss_a, ss_err)
+}
+
+/// Partial η² of the within factor: SS_A / (SS_A + SS_{A×S}).
+fn partial_eta_squared(y: &[[f64; 4]]) -> f64 {
+    let (ss_a, ss_err) = anova_sums(y);
     if ss_a + ss_err == 0.0 {
         0.0
     } else {
         ss_a / (ss_a + ss_err)
     }
+}
+
+/// The residual mean square SS_{A×S} / ((n − 1)(k − 1)), table III's MSE.
+fn residual_mean_square(y: &[[f64; 4]]) -> f64 {
+    anova_sums(y).1 / ((y.len() - 1) * 3) as f64
+}
+
+/// Mean and its standard error sd / √n.
+fn mean_and_standard_error(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -85,6 +104,12 @@ struct Tally {
     /// Per cohort: follower − best other level, stability and consistency.
     follower_stability_margin: Vec<f64>,
     follower_consistency_margin: Vec<f64>,
+    /// Per participant (all cohorts): follower − leader action consistency.
+    follower_minus_leader_consistency: Vec<f64>,
+    /// Per cohort: the residual mean squares of the performance rate's and
+    /// the cumulative reward's RM-ANOVA (table III's MSE).
+    mse_pr: Vec<f64>,
+    mse_reward: Vec<f64>,
     eta_pr: Vec<f64>,
     eta_reward: Vec<f64>,
     eta_stability: Vec<f64>,
@@ -93,6 +118,10 @@ struct Tally {
     lf_gap: Vec<f64>,
     drops: BTreeMap<&'static str, f64>,
     forced: BTreeMap<&'static str, f64>,
+    /// Personality runs without a successful handover, over all cohorts.
+    runs_without_success: f64,
+    /// Per level: cohorts with at least one run of stability 0.
+    cohorts_with_zero_stability: BTreeMap<&'static str, f64>,
 }
 
 impl Tally {
@@ -130,6 +159,18 @@ impl Tally {
             share(&self.follower_stability_margin, |d| d > 0.0),
             self.follower_consistency_margin.iter().sum::<f64>() / COHORTS as f64,
             share(&self.follower_consistency_margin, |d| d > 0.0)
+        );
+        let (d, se) = mean_and_standard_error(&self.follower_minus_leader_consistency);
+        eprintln!("consistency follower − leader per participant: {d:.4} ± {se:.4} (standard error)");
+        eprintln!(
+            "runs without a success: {:.3}; cohorts with a run of stability 0: {:?}",
+            self.runs_without_success / (COHORTS as usize * N * 4) as f64,
+            LEVELS.map(|l| (l, self.cohorts_with_zero_stability.get(l).copied().unwrap_or(0.0) / COHORTS as f64))
+        );
+        eprintln!(
+            "MSE: performance rate median {:.1}, cumulative reward median {:.0}",
+            median(self.mse_pr.clone()),
+            median(self.mse_reward.clone())
         );
     }
 }
@@ -202,9 +243,18 @@ fn run_cohorts(study: &HandoverStudy) -> Tally {
         t.follower_stability_margin.push(margin("stability"));
         t.follower_consistency_margin.push(margin("avg_action_consistency"));
         t.eta_pr.push(partial_eta_squared(&table["performance_rate"]));
+        t.mse_pr.push(residual_mean_square(&table["performance_rate"]));
+        t.mse_reward.push(residual_mean_square(&table["cumulative_reward"]));
+        t.follower_minus_leader_consistency.extend(table["avg_action_consistency"].iter().map(|r| r[3] - r[2]));
         t.eta_reward.push(partial_eta_squared(&table["cumulative_reward"]));
         t.eta_stability.push(partial_eta_squared(&table["stability"]));
         t.r_stability_pr.push(pearson(&stab, &pr));
+        t.runs_without_success += pr.iter().filter(|&&x| x == 0.0).count() as f64;
+        for (j, l) in LEVELS.iter().enumerate() {
+            if table["stability"].iter().any(|r| r[j] == 0.0) {
+                *t.cohorts_with_zero_stability.entry(l).or_default() += 1.0;
+            }
+        }
         t.pi_gap.push(level_mean("patient_impatient_score", 1) - level_mean("patient_impatient_score", 0));
         t.lf_gap.push(level_mean("leader_follower_score", 2) - level_mean("leader_follower_score", 3));
         for e in &out.episodes {
@@ -257,32 +307,47 @@ fn simulated_cohorts_reproduce_the_papers_findings() {
         eta_pr < eta_st && eta_rw < eta_st,
         "personality moves stability ({eta_st}) more than performance ({eta_pr}, {eta_rw})"
     );
+    // The residual mean square of the performance rate is what the
+    // participants' run-to-run pace (`run_pace_log_sd`) was chosen for: the
+    // paper's 560.57 against about 13² = 170 from the binomial noise of 11
+    // episodes. Criterion: the median cohort's MSE lies within a factor of
+    // two of it (at n = 15 a cohort's MSE has 42 degrees of freedom, a
+    // relative sd of about √(2/42) = 22 %).
+    let mse = median(t.mse_pr.clone());
+    assert!((560.57 / 2.0..560.57 * 2.0).contains(&mse), "performance-rate MSE {mse}");
 
     // 2. The follower has the highest stability (median 0.65, the highest of
     //    the four, figure 6) and the highest action consistency, the impatient
-    //    robot the lowest (figure 8). Criteria: pooled over the cohorts the
-    //    follower's stability is above every other personality's by at least
-    //    0.05, and highest in at least 70 % of the cohorts (the leader, whose
-    //    serve bonus settles its orientation preference, comes second and
-    //    overtakes it in about a quarter of the cohorts of 15; the paper's
+    //    robot the lowest (figure 8; Tukey: follower above impatient, p =
+    //    .021, and above leader, p = .038). Criteria: pooled over the cohorts
+    //    the follower's stability is above every other personality's by at
+    //    least 0.05, and highest in at least 70 % of the cohorts (the leader,
+    //    whose serve bonus settles its orientation preference, comes second
+    //    and overtakes it in about a sixth of the cohorts of 15; the paper's
     //    follower–leader difference, Tukey p = .023, is one cohort). Action
-    //    consistency: the follower is above the patient and impatient robots
-    //    and the impatient robot is the lowest (section IV-C4's formula:
-    //    argmax over all 8 actions of all 17 states, over the 10 pairs of
-    //    consecutive snapshots). The follower's lead over the leader does NOT
-    //    emerge from the mechanism: the two tie within 0.003, so only the tie
-    //    is checked; `consistency_tie_decomposes_into_two_opposite_effects`
-    //    below pins why, and
-    //    `follower_leads_on_consistency_only_when_epsilon_is_its_exploration_rate`
-    //    what a lead would take and cost.
+    //    consistency (section IV-C4's formula: argmax over all 8 actions of
+    //    all 17 states, over the 10 pairs of consecutive snapshots): the
+    //    follower is above every other personality pooled over the cohorts,
+    //    its mean lead over the leader (the next) exceeds twice its standard
+    //    error over the 1 800 participants, and it is the highest in more than
+    //    half of the cohorts; the impatient robot is the lowest. The lead is
+    //    small (about 0.003, half a best-action change per run, against the
+    //    paper's 0.02): `consistency_lead_is_less_exploration_net_of_zero_crossings`
+    //    below pins where it comes from, and
+    //    `follower_only_ties_the_leader_when_invalid_choices_are_redrawn` why
+    //    ε-greedy ranges over the valid actions.
     for l in &LEVELS[..3] {
         assert!(mean("stability", "follower") > mean("stability", l) + 0.05, "stability follower vs {l}");
     }
     assert!(share(&t.follower_stability_margin, |d| d > 0.0) >= 0.7);
     let ac = |l: &str| mean("avg_action_consistency", l);
-    assert!(ac("follower") > ac("patient") && ac("follower") > ac("impatient"), "consistency follower");
+    for l in &LEVELS[..3] {
+        assert!(ac("follower") > ac(l), "consistency follower {} vs {l} {}", ac("follower"), ac(l));
+    }
+    let (lead, se) = mean_and_standard_error(&t.follower_minus_leader_consistency);
+    assert!(lead > 2.0 * se, "consistency follower − leader {lead} ± {se}");
+    assert!(share(&t.follower_consistency_margin, |d| d > 0.0) > 0.5);
     assert!(LEVELS.iter().all(|l| *l == "impatient" || ac("impatient") < ac(l)), "consistency impatient lowest");
-    assert!((ac("follower") - ac("leader")).abs() < 0.003, "consistency follower ≈ leader");
 
     // 3. The impatient robot drops the object most, the patient robot
     //    provokes the most forceful takes (table V: 36 drops vs at most 14;
@@ -339,7 +404,7 @@ struct BestActionChanges {
     failures: f64,
 }
 
-/// Why the follower only ties the leader on action consistency, over 4 000
+/// Where the follower's lead on action consistency comes from, over 4 000
 /// simulated participants (one simulated at a time; every run's snapshots
 /// after each of its 11 episodes). A change of best action in a state is
 /// either between two valid actions, or a crossing of 0 by the state's
@@ -347,14 +412,15 @@ struct BestActionChanges {
 /// Checked: (1) the two kinds add up to each run's `avg_action_consistency`
 /// (1 − changes / (17 states × 10 snapshot pairs)); (2) the follower, whose
 /// ε is lowest, changes between valid actions least of the four (measured
-/// 2.53 per run against the leader's 2.65 and 3.6–3.9 for the baseline ε
-/// schedule; standard error of a mean ±0.04); (3) its α = 0.5 makes a
-/// failure push a state across 0 more often than the leader's α = 0.15 does
-/// (0.62 against 0.48 crossings per failure), so it has more crossings in all
-/// (2.20 against 1.90 per run) although it fails less, and the two effects
-/// cancel.
+/// 3.20 per run against the leader's 3.69 and 4.9–5.3 for the baseline ε
+/// schedule); (3) its α = 0.5 makes a failure push a state across 0 more
+/// often than any α = 0.15 robot (0.45 against 0.37–0.40 crossings per
+/// failure), which takes back part of the lead: (4) in all the follower
+/// changes its best action at least 0.2 times per run less than the leader
+/// (measured 4.72 against 5.25; the standard error of a personality's mean
+/// is about ±0.04).
 #[test]
-fn consistency_tie_decomposes_into_two_opposite_effects() {
+fn consistency_lead_is_less_exploration_net_of_zero_crossings() {
     const PARTICIPANTS: usize = 4000;
     let study = shipped_study(QTableSnapshots::EveryEpisode, QTableEntries::Valid);
     let layout = QTable::zeros(&phase_space());
@@ -418,55 +484,36 @@ fn consistency_tie_decomposes_into_two_opposite_effects() {
         );
     }
     let per_failure = |l: &str| changes[l].crossings_after_failure / changes[l].failures;
-    assert!(per_failure("follower") > 1.1 * per_failure("leader"), "crossings per failure");
-    assert!(per_run("follower", |c| c.zero_crossings) > per_run("leader", |c| c.zero_crossings));
+    for l in &LEVELS[..3] {
+        assert!(per_failure("follower") > per_failure(l), "crossings per failure, follower vs {l}");
+    }
+    let total = |c: &BestActionChanges| c.between_valid + c.zero_crossings;
+    assert!(per_run("follower", total) + 0.2 < per_run("leader", total), "best-action changes per run");
 }
 
-/// What the follower's lead on action consistency takes in the model, and
-/// what it costs. Algorithm 2 re-draws an invalid ε-greedy choice, so the
-/// chance of the non-greedy action of a two-action state is (ε/8) / (1 − ε +
-/// 2ε/8) (0.05 at ε = 0.3) instead of ε/2 (0.15): the personalities' ε
-/// schedules change the robots' choices much less than their values suggest. With ε-greedy over the valid actions
-/// (`action_selection = "valid_only"`, section III-C2's "the agent only
-/// considers actions appropriate for the specific stage") the leader's high
-/// ε (0.8 decaying to 0.28) makes it try the other action far more often
-/// than the follower, and an alternative that succeeds can overtake the
-/// best action; with a longer time limit (60 s, the draining 12.5 s on
-/// average) runs fail less and a success is worth more, so the follower's
-/// α = 0.5 values cross below the invalid zeros less often. Then the follower
-/// leads (measured: +0.0034 over the next personality on average, highest
-/// in 68 % of the 120 cohorts against 39 % for the shipped study), but the
-/// extra exploration of the leader and the impatient robot costs handovers
-/// and personality moves the performance rate (impatient 62 %, follower
-/// 79 %; median partial η² .25 against the shipped study's .09 and the
-/// paper's .105). Checked: the follower's
-/// pooled consistency is above every other personality's and highest in at
-/// least 60 % of the cohorts (a binomial standard error is ±0.045 at 120
-/// cohorts); the impatient robot's performance rate is at least 10 points
-/// below the follower's, and the median partial η² of the performance rate
-/// at least 0.1 above the shipped study's.
+/// Why ε-greedy ranges over the valid actions (`action_selection =
+/// "valid_only"`, section III-C2: "the agent only considers actions
+/// appropriate for the specific stage"). Read literally, algorithm 2 draws
+/// the ε-greedy choice over all 8 actions and repeats an invalid one; the
+/// other action of a two-action state is then taken with probability (ε/8)
+/// / (1 − ε + 2ε/8) (0.05 at ε = 0.3) instead of ε/2 (0.15), so the
+/// personalities' ε schedules, the one thing that sets the follower apart
+/// from the leader besides its α, change their choices little, and the
+/// follower's faster learning from failures (its α = 0.5 values cross below
+/// the invalid zeros more often) is no longer outweighed. Checked on the
+/// same 120 cohorts with `action_selection = "reject_invalid"`: both
+/// criteria of the follower's lead in `simulated_cohorts_reproduce_the_papers_findings`
+/// fail, its mean lead over the leader is not above twice its standard error
+/// and it is the highest in at most half of the cohorts (measured: follower −
+/// leader −0.0012 ± 0.0007, highest in 41 % of the cohorts, against +0.0028
+/// ± 0.0007 and 60 % with the shipped reading).
 #[test]
-fn follower_leads_on_consistency_only_when_epsilon_is_its_exploration_rate() {
-    let shipped = run_cohorts(&shipped_study(QTableSnapshots::None, QTableEntries::Valid));
+fn follower_only_ties_the_leader_when_invalid_choices_are_redrawn() {
     let t = run_cohorts(&edited_study(QTableSnapshots::None, QTableEntries::Valid, |h| {
-        h.robot.action_selection = ActionSelection::ValidOnly;
-        h.task.time_limit = 60.0;
-        h.population.secondary_task.drain_mean = 12.5;
+        h.robot.action_selection = ActionSelection::RejectInvalid;
     }));
     t.print();
-    let mean = |m: &str, l: &str| t.means[&(m, l)];
-    let ac = |l: &str| mean("avg_action_consistency", l);
-    for l in &LEVELS[..3] {
-        assert!(ac("follower") > ac(l), "consistency follower {} vs {l} {}", ac("follower"), ac(l));
-    }
-    assert!(share(&t.follower_consistency_margin, |d| d > 0.0) >= 0.6);
-    let pr = |l: &str| mean("performance_rate", l);
-    assert!(
-        pr("impatient") + 10.0 <= pr("follower"),
-        "performance impatient {} follower {}",
-        pr("impatient"),
-        pr("follower")
-    );
-    let (eta, eta_shipped) = (median(t.eta_pr.clone()), median(shipped.eta_pr.clone()));
-    assert!(eta >= eta_shipped + 0.1, "performance partial η² {eta} vs shipped {eta_shipped}");
+    let (lead, se) = mean_and_standard_error(&t.follower_minus_leader_consistency);
+    assert!(lead <= 2.0 * se, "consistency follower − leader {lead} ± {se}");
+    assert!(share(&t.follower_consistency_margin, |d| d > 0.0) <= 0.5);
 }

@@ -107,7 +107,8 @@ fn out_of_range_values_name_the_field_and_line() {
         ("\nn = 15\n", "\nn = 0\n", "study.n"),
         ("\nepisodes = 11\n", "\nepisodes = 0\n", "study.episodes"),
         ("alpha = 0.5 ", "alpha = 0.0 ", "handover.personalities.follower.alpha"),
-        ("time_limit = 40.0", "time_limit = -1.0", "handover.task.time_limit"),
+        ("time_limit = 60.0", "time_limit = -1.0", "handover.task.time_limit"),
+        ("run_pace_log_sd = 0.8", "run_pace_log_sd = -0.1", "handover.population.secondary_task.run_pace_log_sd"),
         ("switcher_share = 0.25", "switcher_share = 1.25", "handover.population.adaptation.switcher_share"),
     ] {
         assert!(SHIPPED.contains(from), "fixture text `{from}`");

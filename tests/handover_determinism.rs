@@ -121,7 +121,7 @@ fn derived_columns_agree_with_their_rows() {
         for (e, row) in eps_rows.iter().enumerate() {
             assert!((row.epsilon - eps[run.personality.as_str()][e]).abs() < 1e-12, "ε of episode {e}");
             assert_eq!(row.success, row.failure.is_empty());
-            assert!(row.duration > 0.0 && row.duration <= 40.0 + 1e-9);
+            assert!(row.duration > 0.0 && row.duration <= s.model.task.time_limit + 1e-9);
         }
         let m = &out.episode_metrics[k * episodes..(k + 1) * episodes];
         let mean =

@@ -450,8 +450,8 @@ fn an_early_release_drops_the_object() {
 /// The patient robot initiates at 7, arrives at 14; the participant is free at
 /// 14 (no wait for the arrival) and at the hand at 15 (reach 1 s), so with
 /// patience 4 s they take the item with force at 19, during the robot's
-/// second closing (17 → 20); they hold it until 20. Reward 40 + 2·(40 − 20)
-/// = 80, two closing penalties.
+/// second closing (17 → 20); they hold it until 20. Reward 40 + 2·(60 − 20)
+/// = 120 (the shipped 60 s limit), two closing penalties.
 #[test]
 fn a_slow_release_provokes_a_forceful_take() {
     let file = shipped::handover().expect("shipped study");
@@ -464,7 +464,7 @@ fn a_slow_release_provokes_a_forceful_take() {
     assert_eq!(out.failure, None);
     assert!(out.forced);
     close(out.duration, 20.0, "duration");
-    close(out.final_reward, 80.0, "final reward");
+    close(out.final_reward, 120.0, "final reward");
     close(out.immediate_reward, -4.0, "two closing penalties");
     assert!(out.events.has(event::HUMAN_TAKES_OBJECT_WITH_FORCE));
     assert!(!out.events.has(event::ROBOT_DROPS_OBJECT));
@@ -495,9 +495,9 @@ fn asking_early_and_pulling() {
     let out = run_episode(&mut robot, &early, ctx, &mut rng);
     assert_eq!(out.failure, None);
     assert!(out.events.has(event::HUMAN_HOLDS_ITEM_UNTIL_ROBOT_RELEASES));
-    // Released at 13, held 1 s: 14; reward 40 + 2·26 = 92.
+    // Released at 13, held 1 s: 14; reward 40 + 2·(60 − 14) = 132.
     close(out.duration, 14.0, "duration");
-    close(out.final_reward, 92.0, "final reward");
+    close(out.final_reward, 132.0, "final reward");
 }
 
 /// The robot's strategy is what its policy prefers, whatever it explores:
@@ -529,7 +529,7 @@ fn the_robots_strategy_is_its_preferred_action_not_its_exploration() {
 }
 
 #[test]
-fn shipped_robots_use_algorithm_2_selection() {
+fn shipped_robots_choose_among_the_valid_actions() {
     let file = shipped::handover().expect("shipped study");
-    assert_eq!(file.handover.expect("handover").robot.action_selection, ActionSelection::RejectInvalid);
+    assert_eq!(file.handover.expect("handover").robot.action_selection, ActionSelection::ValidOnly);
 }

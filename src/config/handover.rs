@@ -190,8 +190,10 @@ pub struct Population {
 }
 
 /// `[handover.population.secondary_task]`: times in seconds. Per participant
-/// a skill z ~ N(0, 1) shifts both means: mean_i = mean + skill_sd · z.
-/// Per episode a time ~ N(mean_i, sd), truncated below at `min_time`.
+/// a skill z ~ N(0, 1) shifts both means: mean_i = mean + skill_sd · z. Per
+/// run a pace factor k ~ LogNormal(0, run_pace_log_sd²) scales both:
+/// mean_ir = k · mean_i. Per episode a time ~ N(mean_ir, sd), truncated below
+/// at `min_time`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SecondaryTask {
@@ -207,6 +209,9 @@ pub struct SecondaryTask {
     pub drain_sd: f64,
     /// Between-participant sd of the mean draining time.
     pub drain_skill_sd: f64,
+    /// Run-to-run sd of the log pace factor that scales both means (0: a
+    /// participant keeps the same pace in every run).
+    pub run_pace_log_sd: f64,
     /// Lower truncation of every time.
     pub min_time: f64,
 }
@@ -521,6 +526,7 @@ impl HandoverModel {
         ck.positive(&format!("{b}.drain_mean"), s.drain_mean)?;
         ck.non_negative(&format!("{b}.drain_sd"), s.drain_sd)?;
         ck.non_negative(&format!("{b}.drain_skill_sd"), s.drain_skill_sd)?;
+        ck.non_negative(&format!("{b}.run_pace_log_sd"), s.run_pace_log_sd)?;
         ck.positive(&format!("{b}.min_time"), s.min_time)?;
 
         let st = &pop.strategies;

@@ -311,7 +311,12 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
         let name = &study.personalities[pi];
         let params = &study.robots[pi];
         let mut rng = stream_rng(seed, pid, order as u64);
-        person.start_run(order, m.population.adaptation.carry_over, &mut rng);
+        person.start_run(
+            order,
+            m.population.adaptation.carry_over,
+            m.population.secondary_task.run_pace_log_sd,
+            &mut rng,
+        );
         let mut robot = Robot::new(
             params.clone(),
             study.rewards.clone(),

@@ -4,7 +4,8 @@
 //!
 //! Traits (drawn once per participant from `[handover.population]`):
 //! - skill z ~ N(0, 1); mean insertion time `insertion_mean +
-//!   insertion_skill_sd · z`, mean draining time `drain_mean + drain_skill_sd · z`;
+//!   insertion_skill_sd · z`, mean draining time `drain_mean + drain_skill_sd · z`
+//!   (both scaled in each run by the run's pace factor, below);
 //! - patience ~ LogNormal(ln median, log_sd²) seconds;
 //! - strategy switcher ~ Bernoulli(switcher_share); adaptability (P(shift |
 //!   failure)) ~ Beta with mean `adaptability_mean` (switchers:
@@ -23,6 +24,12 @@
 //! keeps its last option with probability `carry_over` and is otherwise
 //! redrawn from the weights (strategy knowledge carries over; the robot's
 //! does not).
+//!
+//! Pace: at the start of every run (the baseline run included) a factor k ~
+//! LogNormal(0, `run_pace_log_sd`²) scales both mean secondary-task times for
+//! that run: a participant is quicker in one run and slower in another
+//! (practice, fatigue, attention to the screen), so runs of one participant
+//! differ by more than the episode-to-episode noise.
 
 use rand::{Rng, RngExt};
 use rand_distr::{Beta, Distribution};
@@ -171,6 +178,8 @@ pub struct Participant {
     pub weights: [[f64; 3]; 3],
     /// Strategy of the next episode.
     pub strategy: Strategy,
+    /// Pace factor of the current run (scales both mean secondary-task times).
+    pub pace: f64,
 }
 
 /// The human side of one episode.
@@ -229,13 +238,16 @@ impl Participant {
             traits: Traits { skill, insertion_mean, drain_mean, patience, switcher, adaptability, style, attitude },
             weights,
             strategy: Strategy::from_indices(first),
+            pace: 1.0,
         }
     }
 
-    /// Start of run `order` (0 = the first run): from the second run on, each
-    /// phase keeps its option with probability `carry_over`, else is redrawn
+    /// Start of run `order` (0 = the first run): draws the run's pace factor
+    /// k ~ LogNormal(0, `pace_log_sd`²); from the second run on, each phase
+    /// then keeps its option with probability `carry_over`, else is redrawn
     /// from the weights.
-    pub fn start_run<R: Rng + ?Sized>(&mut self, order: usize, carry_over: f64, rng: &mut R) {
+    pub fn start_run<R: Rng + ?Sized>(&mut self, order: usize, carry_over: f64, pace_log_sd: f64, rng: &mut R) {
+        self.pace = lognormal_median(rng, 1.0, pace_log_sd);
         if order == 0 {
             return;
         }
@@ -248,11 +260,13 @@ impl Participant {
         self.strategy = Strategy::from_indices(idx);
     }
 
-    /// Draws the secondary-task times of one episode.
+    /// Draws the secondary-task times of one episode: insertion ~
+    /// N(k · insertion_mean_i, insertion_sd²), draining ~ N(k · drain_mean_i,
+    /// drain_sd²), both at least `min_time`, with k the run's pace factor.
     pub fn plan_episode<R: Rng + ?Sized>(&self, pop: &PopulationModel, busy_touch: f64, rng: &mut R) -> EpisodePlan {
         let st = &pop.config.secondary_task;
-        let drain_start = normal_at_least(rng, self.traits.insertion_mean, st.insertion_sd, st.min_time);
-        let drain = normal_at_least(rng, self.traits.drain_mean, st.drain_sd, st.min_time);
+        let drain_start = normal_at_least(rng, self.pace * self.traits.insertion_mean, st.insertion_sd, st.min_time);
+        let drain = normal_at_least(rng, self.pace * self.traits.drain_mean, st.drain_sd, st.min_time);
         let busy_touch = bernoulli(rng, busy_touch);
         EpisodePlan {
             strategy: self.strategy,
