@@ -6,7 +6,7 @@ use study::config::handover::{ActionSelection, Orientation, PersonalityConfig};
 use study::config::shipped;
 use study::sim::engine::stream_rng;
 use study::sim::handover::interaction::{event, run_episode, EpisodeContext, Failure, EVENT_NAMES};
-use study::sim::handover::participant::{Ask, EpisodePlan, Release, Strategy};
+use study::sim::handover::participant::{Ask, EpisodePlan, Participant, PopulationModel, Release, Strategy};
 use study::sim::handover::robot::{
     phase1_state, phase2_state, phase3_state, phase_space, Hand, Rewards, Robot, RobotParams, CLOSE, GO_DROP, GO_SERVE,
     INITIATE, MOVE_HOME, N_ACTIONS, N_STATES, OPEN, OPEN_PARTIAL, PHASE_OF_STATE, WAIT,
@@ -532,4 +532,45 @@ fn the_robots_strategy_is_its_preferred_action_not_its_exploration() {
 fn shipped_robots_choose_among_the_valid_actions() {
     let file = shipped::handover().expect("shipped study");
     assert_eq!(file.handover.expect("handover").robot.action_selection, ActionSelection::ValidOnly);
+}
+
+/// The run's pace factor k ~ LogNormal(0, σ²) (`run_pace_log_sd`) scales
+/// both mean secondary-task times of the run: with the episode-to-episode
+/// sds at 0 an episode's insertion takes k · insertion_mean_i and its
+/// draining k · drain_mean_i; σ = 0 keeps k = 1; over 20 000 runs ln k has
+/// mean 0 and sd σ (standard errors σ/√n = 0.006 and about σ/√(2n) = 0.004).
+#[test]
+fn a_runs_pace_scales_both_secondary_task_means() {
+    let file = shipped::handover().expect("shipped study");
+    let mut pop = file.handover.expect("handover table").population;
+    pop.secondary_task.insertion_sd = 0.0;
+    pop.secondary_task.drain_sd = 0.0;
+    pop.secondary_task.min_time = 1e-9;
+    let model = PopulationModel::new(&pop).expect("population");
+    let mut rng = stream_rng(21, 0, 0);
+    let mut person = Participant::draw(&model, 0.0, &mut rng);
+    let (insertion, drain) = (person.traits.insertion_mean, person.traits.drain_mean);
+    person.start_run(0, 1.0, 0.0, &mut rng);
+    assert_eq!(person.pace, 1.0);
+    let plan = person.plan_episode(&model, 0.0, &mut rng);
+    close(plan.drain_start, insertion, "insertion at pace 1");
+    close(plan.free_at - plan.drain_start, drain, "draining at pace 1");
+
+    const RUNS: usize = 20_000;
+    let sigma = 0.8;
+    let mut logs = Vec::with_capacity(RUNS);
+    for order in 0..RUNS {
+        person.start_run(order, 1.0, sigma, &mut rng);
+        let plan = person.plan_episode(&model, 0.0, &mut rng);
+        assert!((plan.drain_start - person.pace * insertion).abs() < 1e-9 * insertion.max(1.0));
+        assert!(
+            (plan.free_at - plan.drain_start - person.pace * drain).abs()
+                < 1e-9 * drain.max(1.0) * person.pace.max(1.0)
+        );
+        logs.push(person.pace.ln());
+    }
+    let mean = logs.iter().sum::<f64>() / RUNS as f64;
+    let sd = (logs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (RUNS - 1) as f64).sqrt();
+    assert!(mean.abs() < 0.025, "mean ln k {mean}");
+    assert!((sd - sigma).abs() < 0.016, "sd ln k {sd}");
 }
