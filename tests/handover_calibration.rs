@@ -503,8 +503,8 @@ fn consistency_lead_is_less_exploration_net_of_zero_crossings() {
 /// the invalid zeros more often) is no longer outweighed. Checked on the
 /// same 120 cohorts with `action_selection = "reject_invalid"`: both
 /// criteria of the follower's lead in `simulated_cohorts_reproduce_the_papers_findings`
-/// fail, its mean lead over the leader is not above twice its standard error
-/// and it is the highest in at most half of the cohorts (measured: follower −
+/// fail (its mean lead over the leader is not above twice its standard error,
+/// and it is the highest in at most half of the cohorts) (measured: follower −
 /// leader −0.0012 ± 0.0007, highest in 41 % of the cohorts, against +0.0028
 /// ± 0.0007 and 60 % with the shipped reading).
 #[test]
