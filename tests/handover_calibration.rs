@@ -12,6 +12,7 @@ use study::config::HandoverModel;
 use study::sim::handover::robot::{phase_space, N_STATES};
 use study::sim::handover::{simulate, simulate_participant, HandoverStudy, RunRow};
 use study::sim::learner::QTable;
+use study::stats::descriptive::describe;
 
 const COHORTS: u64 = 120;
 const N: usize = 15;
@@ -68,12 +69,10 @@ fn residual_mean_square(y: &[[f64; 4]]) -> f64 {
     anova_sums(y).1 / ((y.len() - 1) * 3) as f64
 }
 
-/// Mean and its standard error sd / √n.
+/// Mean and its standard error sd / √n ([`describe`]).
 fn mean_and_standard_error(v: &[f64]) -> (f64, f64) {
-    let n = v.len() as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
-    (m, (var / n).sqrt())
+    let d = describe(v, 0.95).expect("at least two finite values");
+    (d.mean, d.se)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
