@@ -135,3 +135,103 @@ impl SplitMix64 {
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
     }
 }
+
+/// Bounds for [`study_limited`]: a wall-clock limit after which the process
+/// is killed, and an optional address-space limit (`RLIMIT_AS`, bytes) so
+/// that a run that would exhaust memory fails inside the test instead.
+pub struct Limits {
+    pub timeout: std::time::Duration,
+    pub address_space: Option<u64>,
+}
+
+impl Limits {
+    /// `seconds` of wall clock, no memory limit.
+    pub fn seconds(seconds: u64) -> Limits {
+        Limits { timeout: std::time::Duration::from_secs(seconds), address_space: None }
+    }
+
+    /// The same with an address-space limit of `mib` MiB.
+    pub fn memory_mib(self, mib: u64) -> Limits {
+        Limits { address_space: Some(mib << 20), ..self }
+    }
+}
+
+/// What [`study_limited`] saw: the output, or that the process was killed
+/// at the time limit (`timed_out`, with what it had printed until then).
+pub struct LimitedOutput {
+    pub output: Output,
+    pub timed_out: bool,
+    pub elapsed: std::time::Duration,
+}
+
+impl LimitedOutput {
+    pub fn stderr(&self) -> String {
+        String::from_utf8_lossy(&self.output.stderr).into_owned()
+    }
+
+    pub fn stdout(&self) -> String {
+        String::from_utf8_lossy(&self.output.stdout).into_owned()
+    }
+
+    /// The exit code (`None` when killed by a signal).
+    pub fn code(&self) -> Option<i32> {
+        self.output.status.code()
+    }
+}
+
+/// Runs the `study` binary with `args` in `dir` (the working folder; `None`
+/// keeps the test's), with no standard input, killed when `limits.timeout`
+/// passes and, on Linux, limited to `limits.address_space` bytes of address
+/// space. Never hangs the test.
+pub fn study_limited(args: &[&str], dir: Option<&Path>, limits: Limits) -> LimitedOutput {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut command = Command::new(env!("CARGO_BIN_EXE_study"));
+    command.args(args).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
+    if let Some(dir) = dir {
+        command.current_dir(dir);
+    }
+    #[cfg(target_os = "linux")]
+    if let Some(bytes) = limits.address_space {
+        use std::os::unix::process::CommandExt;
+        // SAFETY: setrlimit is async-signal-safe and only affects the child.
+        unsafe {
+            command.pre_exec(move || {
+                let limit = libc::rlimit { rlim_cur: bytes as libc::rlim_t, rlim_max: bytes as libc::rlim_t };
+                if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+    }
+    let start = std::time::Instant::now();
+    let mut child = command.spawn().expect("the binary starts");
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    let mut stderr = child.stderr.take().expect("piped stderr");
+    let out_reader = std::thread::spawn(move || {
+        let mut buf = Vec::new();
+        let _ = stdout.read_to_end(&mut buf);
+        buf
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut buf = Vec::new();
+        let _ = stderr.read_to_end(&mut buf);
+        buf
+    });
+    let mut timed_out = false;
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait for the binary") {
+            break status;
+        }
+        if start.elapsed() >= limits.timeout {
+            timed_out = true;
+            let _ = child.kill();
+            break child.wait().expect("wait for the killed binary");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let elapsed = start.elapsed();
+    let output = Output { status, stdout: out_reader.join().unwrap_or_default(), stderr: err_reader.join().unwrap_or_default() };
+    LimitedOutput { output, timed_out, elapsed }
+}
