@@ -12,6 +12,10 @@ pub enum StudyError {
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io { path: PathBuf, source: std::io::Error },
+    /// An input file cannot be read: missing, not a regular file, too
+    /// large, or not text.
+    #[error(transparent)]
+    Input(#[from] crate::data::input_file::InputError),
     /// A CSV file is malformed or its contents do not fit the analysis.
     #[error("{path}: {message}")]
     Data { path: PathBuf, message: String },

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
-use crate::data::{CsvFormat, Table};
+use crate::data::{input_file, CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
 use crate::report::render::{render_into, InMemory};
@@ -67,7 +67,11 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
         let copy = dir.join(INPUT_COPY);
         let data_dir = dir.join("data");
         std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
-        std::fs::copy(&options.data, &copy).map_err(|e| StudyError::io(&copy, e))?;
+        // Copied through a checked handle: a path swapped for a FIFO since
+        // it was read cannot block the copy.
+        let mut source = input_file::open(&options.data, input_file::CSV_FILE)?.file;
+        let mut target = std::fs::File::create(&copy).map_err(|e| StudyError::io(&copy, e))?;
+        std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(&copy, e))?;
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
         // the figures are drawn from the table read above, not from the copy

@@ -22,6 +22,7 @@ use crate::check::seeds::{seeds_csv, summarise, SeedRow};
 use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
 use crate::commands::run::{run, simulate_tables, RunOptions};
 use crate::config::{load_study, StudyFile};
+use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
 use crate::error::{StudyError, StudyResult};
 
 /// What `study check` is asked to do.
@@ -117,22 +118,25 @@ impl Drop for TempDir {
     }
 }
 
-fn read_json(path: &Path, what: &str) -> StudyResult<Value> {
-    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
-    serde_json::from_str::<Value>(&text).map_err(|e| StudyError::data(path, format!("{what} is not valid JSON: {e}")))
+/// The JSON document at `path`, a `kind` file ([`input_file::read_text`]:
+/// a regular file within the kind's size cap).
+fn read_json(path: &Path, kind: InputKind) -> StudyResult<Value> {
+    let text = input_file::read_text(path, kind)?;
+    serde_json::from_str::<Value>(&text)
+        .map_err(|e| StudyError::data(path, format!("the {} is not valid JSON: {e}", kind.what)))
 }
 
 /// The `results.json` of the run to check: `options.run`'s, or a fresh run's.
 fn results(options: &CheckOptions) -> StudyResult<Value> {
     if let Some(dir) = &options.run {
         let path = dir.join("results.json");
-        if !path.is_file() {
+        if !input_file::exists(&path, RESULTS_JSON)? {
             return Err(StudyError::Usage(format!(
                 "{} has no results.json; --run takes a report folder written by `study run`",
                 dir.display()
             )));
         }
-        return read_json(&path, "results.json");
+        return read_json(&path, RESULTS_JSON);
     }
     let tmp = TempDir::new()?;
     let report = run(&RunOptions {
@@ -143,7 +147,7 @@ fn results(options: &CheckOptions) -> StudyResult<Value> {
         threads: options.threads,
         force: true,
     })?;
-    read_json(&report.out.join("results.json"), "results.json")
+    read_json(&report.out.join("results.json"), RESULTS_JSON)
 }
 
 /// Runs (or reads) the study's results and compares them with the baseline;
@@ -158,7 +162,7 @@ pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
     // The baseline is read first, so a missing one is reported before the run.
     let mut text = String::new();
     let previous = if baseline_file.is_file() {
-        match read_json(&baseline_file, "the baseline").and_then(|doc| {
+        match read_json(&baseline_file, BASELINE).and_then(|doc| {
             validate_baseline(&doc)
                 .map(|()| doc)
                 .map_err(|e| StudyError::data(&baseline_file, format!("not a baseline: {e}")))
@@ -170,7 +174,9 @@ pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
             }
             Err(e) => return Err(e),
         }
-    } else if baseline_file.exists() {
+    } else if input_file::exists(&baseline_file, BASELINE)? {
+        // Not a regular file: a folder, a FIFO, a device, a dangling link.
+        input_file::check(&baseline_file, BASELINE)?;
         return Err(StudyError::data(&baseline_file, "is not a file; --baseline takes a baseline file"));
     } else if options.update {
         None

@@ -41,14 +41,10 @@ fn field_prefix(field: &Option<String>) -> String {
 /// Everything that can be wrong with a study file.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
-    /// The file could not be read.
-    #[error("{}: cannot read the study file: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
+    /// The file could not be read: missing, not a regular file (a folder,
+    /// a FIFO, a device), too large, compressed or not UTF-8 text.
+    #[error(transparent)]
+    Io(crate::data::input_file::InputError),
     /// The text is not valid TOML or does not have the study file's shape
     /// (unknown key, missing key, wrong type).
     #[error("{}: {}{message}", at(path, location), field_prefix(field))]

@@ -38,6 +38,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::data::input_file;
+
 pub use error::{ConfigError, Location};
 pub use handover::HandoverModel;
 pub use locate::line_column;
@@ -209,18 +211,13 @@ pub type AnalysisSection = crate::analysis::AnalysisPlan;
 
 /// Reads, parses and validates the study file at `path`.
 ///
-/// Errors: [`ConfigError::Io`] when the file cannot be read,
+/// Errors: [`ConfigError::Io`] when the file cannot be read (it is not a
+/// regular file, is larger than 4 MiB, compressed, or not UTF-8 text),
 /// [`ConfigError::Parse`] for TOML syntax, unknown keys, missing keys and
 /// wrong types (with line and column), [`ConfigError::Invalid`] for values
 /// out of range or inconsistent (with the field and its line).
 pub fn load_study(path: &Path) -> Result<StudyFile, ConfigError> {
-    let bytes = std::fs::read(path).map_err(|source| ConfigError::Io { path: path.to_path_buf(), source })?;
-    let text = String::from_utf8(bytes).map_err(|e| ConfigError::Parse {
-        path: path.to_path_buf(),
-        location: None,
-        field: None,
-        message: format!("the file is not valid UTF-8 (byte {})", e.utf8_error().valid_up_to()),
-    })?;
+    let text = input_file::read_text(path, input_file::STUDY_FILE).map_err(ConfigError::Io)?;
     parse_study(&text, path)
 }
 

@@ -5,6 +5,7 @@ use std::collections::HashMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::shown::{quoted, shown};
 use super::Table;
 use crate::error::{StudyError, StudyResult};
 
@@ -62,10 +63,16 @@ impl LongData {
             Some(wanted) => {
                 for (i, l) in wanted.iter().enumerate() {
                     if wanted[..i].contains(l) {
-                        return Err(StudyError::Usage(format!("level '{l}' is listed twice in the levels to analyse")));
+                        return Err(StudyError::Usage(format!(
+                            "level {} is listed twice in the levels to analyse",
+                            quoted(l)
+                        )));
                     }
                     if !level_names.contains(l) {
-                        return Err(StudyError::data(path, format!("column '{factor}' has no rows at level '{l}'")));
+                        return Err(StudyError::data(
+                            path,
+                            format!("column '{factor}' has no rows at level {}", quoted(l)),
+                        ));
                     }
                 }
                 let slots = level_names.iter().map(|name| wanted.iter().position(|w| w == name)).collect();
@@ -78,7 +85,7 @@ impl LongData {
                 path,
                 format!(
                     "column '{factor}' has only one level ({}); a comparison needs at least two",
-                    levels.join(", ")
+                    levels.iter().map(|l| shown(l)).collect::<Vec<_>>().join(", ")
                 ),
             ));
         }
@@ -117,8 +124,10 @@ impl LongData {
                 let row = file_rows[k];
                 let name = &subject_names[subjects_all[s]];
                 let what = match design {
-                    Design::Within => format!("participant '{name}' at level '{}'", levels[l]),
-                    Design::Between => format!("participant '{name}' (a between design has one row per participant)"),
+                    Design::Within => format!("participant {} at level {}", quoted(name), quoted(&levels[l])),
+                    Design::Between => {
+                        format!("participant {} (a between design has one row per participant)", quoted(name))
+                    }
                 };
                 return Err(StudyError::data(
                     path,
@@ -164,7 +173,7 @@ impl LongData {
                     "only {} of {} participants have a row for every level of '{factor}' ({}); a within analysis needs at least 2",
                     subjects.len(),
                     subjects_all.len(),
-                    levels.join(", ")
+                    levels.iter().map(|l| shown(l)).collect::<Vec<_>>().join(", ")
                 ),
             ));
         }

@@ -5,8 +5,10 @@
 //! structs are read field by field through [`flat_rows`].
 
 pub(crate) mod flat_rows;
+pub mod input_file;
 pub mod long;
 mod scan;
+pub mod shown;
 pub mod table;
 
 pub use long::{Design, LongData};

@@ -15,10 +15,27 @@
 //! Every error names the physical line. The pass also records where data rows
 //! start (a quoted field may span lines) and which lines are blank, so that a
 //! row of the parsed frame can be mapped back to its line.
+//!
+//! What it holds is bounded: a physical line may have at most [`MAX_LINE`]
+//! bytes, a record (a quoted field may span lines) [`MAX_RECORD`], a cell
+//! [`MAX_CELL`] and a record [`MAX_COLUMNS`] fields, so a file without line
+//! ends or with a huge header is refused after reading a few MiB. A
+//! compressed file, an archive, or UTF-16/UTF-32 text is named by its first
+//! bytes ([`super::input_file::sniff`]).
 
 use std::fs::File;
-use std::io::{BufRead, BufReader};
-use std::path::Path;
+use std::io::{BufRead, BufReader, Read};
+
+use super::input_file::{size_text, sniff, Sniffed};
+
+/// The most bytes a physical line may have (without its line end).
+pub(crate) const MAX_LINE: usize = 8 << 20;
+/// The most bytes a record may have (it may span lines in quoted fields).
+pub(crate) const MAX_RECORD: usize = 8 << 20;
+/// The most bytes a cell may have.
+pub(crate) const MAX_CELL: usize = 1 << 20;
+/// The most fields a record may have.
+pub(crate) const MAX_COLUMNS: usize = 10_000;
 
 /// Where the data rows of a file are: the header and a map from row to line.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -99,6 +116,10 @@ struct Record {
     /// Field texts (only kept for the header).
     texts: Option<Vec<Vec<u8>>>,
     current: Vec<u8>,
+    /// Bytes of the current field so far.
+    cell_len: usize,
+    /// Bytes of the record so far.
+    len: usize,
 }
 
 impl Record {
@@ -110,17 +131,21 @@ impl Record {
             state: State::FieldStart,
             texts: keep_text.then(Vec::new),
             current: Vec::new(),
+            cell_len: 0,
+            len: 0,
         }
     }
 
     fn end_field(&mut self) {
         self.fields += 1;
+        self.cell_len = 0;
         if let Some(texts) = &mut self.texts {
             texts.push(std::mem::take(&mut self.current));
         }
     }
 
     fn push(&mut self, byte: u8) {
+        self.cell_len += 1;
         if self.texts.is_some() {
             self.current.push(byte);
         }
@@ -133,9 +158,35 @@ const BUFFER: usize = 1 << 18;
 /// Checks the structure of the CSV file at `path` with field separator
 /// `separator`. `Ok(Err(fault))` is a malformed file; the outer error an
 /// I/O failure.
-pub(crate) fn scan(path: &Path, separator: u8) -> std::io::Result<Result<Layout, Fault>> {
-    let file = File::open(path)?;
+pub(crate) fn scan(file: &File, separator: u8) -> std::io::Result<Result<Layout, Fault>> {
     scan_reader(BufReader::with_capacity(BUFFER, file), separator)
+}
+
+/// Reads one physical line (through its `\n`) into `buf`, at most
+/// [`MAX_LINE`] + 2 bytes; `Ok(None)` at the end of the input,
+/// `Ok(Some(false))` when the line is longer than [`MAX_LINE`].
+fn read_line<R: BufRead>(reader: &mut R, buf: &mut Vec<u8>) -> std::io::Result<Option<bool>> {
+    buf.clear();
+    // The line, its "\r\n" and one byte more.
+    let limit = MAX_LINE + 3;
+    let n = reader.by_ref().take(limit as u64).read_until(b'\n', buf)?;
+    if n == 0 {
+        return Ok(None);
+    }
+    let content = buf.strip_suffix(b"\n").unwrap_or(buf);
+    let content = content.strip_suffix(b"\r").unwrap_or(content);
+    Ok(Some(content.len() <= MAX_LINE))
+}
+
+/// The fault for a file whose first bytes show it is not UTF-8 text.
+fn sniffed_fault(sniffed: Sniffed) -> Fault {
+    match sniffed {
+        Sniffed::Utf16 => {
+            fault("line 1: the file is UTF-16 (a spreadsheet's \"Unicode text\"); save it as \"CSV UTF-8\"")
+        }
+        Sniffed::Utf32 => fault("line 1: the file is UTF-32; save it as \"CSV UTF-8\""),
+        other => fault(format!("the file is {}", other.describe())),
+    }
 }
 
 /// [`scan`] over any buffered reader.
@@ -150,22 +201,22 @@ pub(crate) fn scan_reader<R: BufRead>(mut reader: R, separator: u8) -> std::io::
     let mut pending_blanks = 0usize;
     let mut blanks_total = 0usize;
     let mut after_header = 0usize;
-    loop {
-        line_buf.clear();
-        let n = reader.read_until(b'\n', &mut line_buf)?;
-        if n == 0 {
-            break;
-        }
+    let head = reader.fill_buf()?;
+    if let Some(sniffed) = sniff(head.strip_prefix(b"\xef\xbb\xbf").unwrap_or(head)) {
+        return Ok(Err(sniffed_fault(sniffed)));
+    }
+    while let Some(within_cap) = read_line(&mut reader, &mut line_buf)? {
         line_no += 1;
+        if !within_cap {
+            return Ok(Err(fault(format!(
+                "line {line_no} is longer than {} (the most one line may hold); is it a CSV file with line ends?",
+                size_text(MAX_LINE as u64)
+            ))));
+        }
         let mut bytes: &[u8] = &line_buf;
         if line_no == 1 {
             if let Some(rest) = bytes.strip_prefix(b"\xef\xbb\xbf") {
                 bytes = rest;
-            }
-            if bytes.starts_with(b"\xff\xfe") || bytes.starts_with(b"\xfe\xff") {
-                return Ok(Err(fault(
-                    "line 1: the file is UTF-16 (a spreadsheet's \"Unicode text\"); save it as \"CSV UTF-8\"",
-                )));
             }
         }
         let had_newline = bytes.last() == Some(&b'\n');
@@ -199,6 +250,14 @@ pub(crate) fn scan_reader<R: BufRead>(mut reader: R, separator: u8) -> std::io::
         }
         if let Err(f) = step(rec, content, separator, line_no) {
             return Ok(Err(f));
+        }
+        rec.len += content.len() + 1;
+        if rec.len > MAX_RECORD {
+            return Ok(Err(fault(format!(
+                "line {}: the record starting here is longer than {} (the most one record may hold); is a quoted field's closing '\"' missing?",
+                rec.line,
+                size_text(MAX_RECORD as u64)
+            ))));
         }
         if rec.state == State::Quoted {
             // The quoted field continues on the next line.
@@ -265,13 +324,27 @@ fn step(rec: &mut Record, content: &[u8], separator: u8, line: usize) -> Result<
     if rec.state == State::FieldStart && rec.fields == 0 && rec.texts.is_none() && !content.contains(&b'"') {
         rec.fields += content.iter().filter(|&&b| b == separator).count();
         rec.state = State::Unquoted;
+        if rec.fields >= MAX_COLUMNS {
+            return Err(too_many_fields(line));
+        }
+        if content.len() > MAX_CELL {
+            if let Some(field) = content.split(|&b| b == separator).position(|cell| cell.len() > MAX_CELL) {
+                return Err(cell_fault(line, field + 1));
+            }
+        }
         return Ok(());
     }
     for (i, &b) in content.iter().enumerate() {
+        if rec.cell_len > MAX_CELL {
+            return Err(cell_too_long(rec, line));
+        }
         match rec.state {
             State::FieldStart | State::Unquoted => {
                 if b == separator {
                     rec.end_field();
+                    if rec.fields >= MAX_COLUMNS {
+                        return Err(too_many_fields(line));
+                    }
                     rec.state = State::FieldStart;
                 } else if b == b'"' {
                     if rec.state == State::FieldStart {
@@ -302,6 +375,9 @@ fn step(rec: &mut Record, content: &[u8], separator: u8, line: usize) -> Result<
                     rec.push(b'"');
                 } else if b == separator {
                     rec.end_field();
+                    if rec.fields >= MAX_COLUMNS {
+                        return Err(too_many_fields(line));
+                    }
                     rec.state = State::FieldStart;
                 } else {
                     return Err(fault(format!(
@@ -314,10 +390,35 @@ fn step(rec: &mut Record, content: &[u8], separator: u8, line: usize) -> Result<
             }
         }
     }
+    if rec.cell_len > MAX_CELL {
+        return Err(cell_too_long(rec, line));
+    }
     if rec.state == State::QuoteInQuoted {
         rec.state = State::Unquoted;
     }
     Ok(())
+}
+
+/// The fault for a record with more than [`MAX_COLUMNS`] fields.
+fn too_many_fields(line: usize) -> Fault {
+    fault(format!(
+        "line {line} has more than {MAX_COLUMNS} fields (the most a record may have); keep only the columns the analysis uses"
+    ))
+}
+
+/// The fault for the current cell of `rec`, on `line`, when it is longer
+/// than [`MAX_CELL`]: a quoted cell is named by the line it starts on.
+fn cell_too_long(rec: &Record, line: usize) -> Fault {
+    let start = if matches!(rec.state, State::Quoted | State::QuoteInQuoted) { rec.quote_line } else { line };
+    cell_fault(start, rec.fields + 1)
+}
+
+/// The fault for field `field` starting on `line`, longer than [`MAX_CELL`].
+fn cell_fault(line: usize, field: usize) -> Fault {
+    fault(format!(
+        "line {line}, field {field}: the cell is longer than {} (the most one cell may hold)",
+        size_text(MAX_CELL as u64)
+    ))
 }
 
 /// Header names from the header's field texts; a text that is not UTF-8
@@ -335,8 +436,8 @@ fn duplicate_names(names: &[String], line: usize) -> Option<Fault> {
         }
         if let Some(first) = seen.insert(name.as_str(), i) {
             return Some(fault(format!(
-                "line {line}: the header names column '{}' twice (columns {} and {}); rename one of them",
-                name.escape_debug(),
+                "line {line}: the header names column {} twice (columns {} and {}); rename one of them",
+                super::shown::quoted(name),
                 first + 1,
                 i + 1
             )));

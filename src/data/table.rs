@@ -9,11 +9,14 @@
 //! as it is. Both go through the same analysis.
 
 use std::collections::HashMap;
+use std::io::{Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
 use polars::prelude::*;
 
+use super::input_file;
 use super::scan::{self, Layout};
+use super::shown::quoted;
 use crate::error::{StudyError, StudyResult};
 
 /// Cells that stand for a missing value (after trimming white space): R's
@@ -66,15 +69,14 @@ impl Table {
     /// a byte that is not UTF-8, a header naming a column twice, an empty
     /// file, a header without data rows; with decimal commas, a header
     /// separated by `,` instead of `;`.
+    ///
+    /// The file is opened through [`input_file::open`] (a regular file of at
+    /// most [`input_file::CSV_FILE`]'s cap) and read by both passes through
+    /// the same handle.
     pub fn read_csv_with(path: &Path, format: CsvFormat) -> StudyResult<Table> {
-        if path.is_dir() {
-            return Err(StudyError::data(path, "is a folder, not a CSV file"));
-        }
-        if !path.is_file() {
-            return Err(StudyError::io(path, std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")));
-        }
+        let mut file = input_file::open(path, input_file::CSV_FILE)?.file;
         let structure = |message: String| StudyError::data(path, format!("cannot read as CSV: {message}"));
-        let layout = scan::scan(path, format.separator())
+        let layout = scan::scan(&file, format.separator())
             .map_err(|e| StudyError::io(path, e))?
             .map_err(|fault| structure(fault.message))?;
         if format.decimal_comma && layout.header.len() == 1 && layout.header[0].contains(',') {
@@ -86,13 +88,14 @@ impl Table {
         if layout.rows == 0 {
             return Err(StudyError::data(path, "the file has a header but no data rows"));
         }
+        file.seek(SeekFrom::Start(0)).map_err(|e| StudyError::io(path, e))?;
         let parse = CsvParseOptions::default().with_separator(format.separator());
         let frame = CsvReadOptions::default()
             .with_has_header(true)
             .with_infer_schema_length(Some(0))
             .with_parse_options(parse)
-            .try_into_reader_with_file_path(Some(path.to_path_buf()))
-            .and_then(|reader| reader.finish())
+            .into_reader_with_file_handle(file)
+            .finish()
             .map_err(|e| structure(e.to_string()))?;
         let frame = drop_blank_rows(frame, &layout).map_err(structure)?;
         if frame.width() != layout.header.len() {
@@ -103,7 +106,7 @@ impl Table {
             )));
         }
         let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout) };
-        table.strip_bom_from_names();
+        table.use_scanned_names();
         Ok(table)
     }
 
@@ -251,7 +254,8 @@ impl Table {
             .map(|(i, cell)| {
                 let t = cell.map(str::trim).unwrap_or("");
                 if MISSING_MARKERS.contains(&t) {
-                    let shown = if t.is_empty() { "empty value".to_string() } else { format!("missing value '{t}'") };
+                    let shown =
+                        if t.is_empty() { "empty value".to_string() } else { format!("missing value {}", quoted(t)) };
                     return Err(self.cell_error(
                         i,
                         name,
@@ -297,17 +301,22 @@ impl Table {
         StudyError::data(&self.source, format!("row {} (line {}), column '{column}': {what}", row + 1, self.line(row)))
     }
 
-    /// Drops a byte-order mark polars left at the start of the first name.
-    fn strip_bom_from_names(&mut self) {
-        let first = self.frame.get_column_names().first().map(|s| s.to_string());
-        if let Some(first) = first {
-            if let Some(clean) = first.strip_prefix('\u{feff}') {
-                let clean = PlSmallStr::from(clean);
-                // Renaming to a name already present fails; keep the frame then
-                // (the duplicate check of the scan makes this unreachable).
-                let _ = self.frame.rename(&first, clean);
-            }
-        }
+    /// Names the columns as the structural check read the header: RFC 4180
+    /// unquoted (`"y ""score"""` is `y "score"`, which polars reads as
+    /// `y ""score""`) and without a byte-order mark. An empty name keeps the
+    /// name polars gave it.
+    fn use_scanned_names(&mut self) {
+        let Some(layout) = &self.layout else { return };
+        let names: Vec<String> = self
+            .frame
+            .get_column_names()
+            .iter()
+            .zip(&layout.header)
+            .map(|(read, scanned)| if scanned.is_empty() { read.to_string() } else { scanned.clone() })
+            .collect();
+        // Fails only for names that are not distinct, which the duplicate
+        // check of the scan rules out; the frame keeps polars' names then.
+        let _ = self.frame.set_column_names(&names);
     }
 }
 
@@ -345,7 +354,8 @@ fn parse_cell(text: &str, decimal_comma: bool) -> Result<f64, String> {
     if decimal_comma {
         if text.contains('.') {
             return Err(format!(
-                "'{text}' contains '.', which --decimal-comma does not read (a thousands separator? write the number without it)"
+                "{} contains '.', which --decimal-comma does not read (a thousands separator? write the number without it)",
+                quoted(text)
             ));
         }
         let point = text.replacen(',', ".", 1);
@@ -360,23 +370,35 @@ fn parse_number(text: &str) -> Option<f64> {
 }
 
 /// The message for a cell that is not a number (`parsed` is the text that
-/// was parsed), with a hint for decimal commas.
+/// was parsed), with a hint for decimal commas and thousands separators.
 fn not_a_number_message(text: &str, parsed: &str) -> String {
+    let shown = quoted(text);
     if parsed.parse::<f64>().is_ok_and(|x| x.is_infinite()) {
-        return format!("'{text}' is not a finite number");
+        return format!("{shown} is not a finite number");
     }
     let mut parts = text.splitn(2, ',');
-    let decimal_comma = matches!((parts.next(), parts.next()), (Some(a), Some(b))
-        if !a.trim_start_matches('-').is_empty()
-        && a.trim_start_matches('-').chars().all(|c| c.is_ascii_digit())
-        && !b.is_empty() && b.chars().all(|c| c.is_ascii_digit()));
-    if decimal_comma && parsed == text {
+    let (Some(whole), Some(fraction)) = (parts.next(), parts.next()) else {
+        return format!("{shown} is not a number");
+    };
+    let digits = whole.strip_prefix('-').unwrap_or(whole);
+    let comma_number = !digits.is_empty()
+        && digits.chars().all(|c| c.is_ascii_digit())
+        && !fraction.is_empty()
+        && fraction.chars().all(|c| c.is_ascii_digit());
+    if !comma_number || parsed != text {
+        return format!("{shown} is not a number");
+    }
+    let point = text.replacen(',', ".", 1);
+    if fraction.len() == 3 && digits.len() <= 3 {
+        // "1,005": a thousands separator as likely as a decimal comma.
         format!(
-            "'{text}' is not a number (decimal commas are not read: write {}, or pass --decimal-comma for a file with ';' between fields)",
-            text.replacen(',', ".", 1)
+            "{shown} is not a number: a thousands separator (write {}) or a decimal comma (write {point}, or pass --decimal-comma for a file with ';' between fields)?",
+            text.replacen(',', "", 1)
         )
     } else {
-        format!("'{text}' is not a number")
+        format!(
+            "{shown} is not a number (decimal commas are not read: write {point}, or pass --decimal-comma for a file with ';' between fields)"
+        )
     }
 }
 
@@ -397,6 +419,12 @@ mod tests {
         assert!(not_a_number_message("3,5", "3,5").contains("write 3.5"));
         assert!(!not_a_number_message("a,b", "a,b").contains("write"));
         assert!(not_a_number_message("1e999", "1e999").contains("not a finite number"));
+        let thousands = not_a_number_message("1,005", "1,005");
+        assert!(
+            thousands.contains("thousands separator (write 1005)") && thousands.contains("write 1.005"),
+            "{thousands}"
+        );
+        assert!(not_a_number_message("1\u{0}2", "1\u{0}2").starts_with("'1\\02'"));
     }
 
     #[test]

@@ -24,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use super::fast::PowerTest;
 use super::sweep::{Shard, Sweep, Tally};
-use crate::data::Design;
+use crate::data::{input_file, Design};
 use crate::error::{StudyError, StudyResult};
 
 /// The first bytes of a partial file.
@@ -185,7 +185,9 @@ pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
             let mut found: Vec<PathBuf> = std::fs::read_dir(input)
                 .map_err(|e| StudyError::io(input, e))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == EXTENSION))
+                // Anything but a folder: a FIFO or a dangling link named
+                // `*.part` is named by the read instead of skipped.
+                .filter(|p| !p.is_dir() && p.extension().is_some_and(|x| x == EXTENSION))
                 .collect();
             if found.is_empty() {
                 return Err(StudyError::Usage(format!(
@@ -195,7 +197,8 @@ pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
             }
             found.sort();
             files.extend(found);
-        } else if input.is_file() {
+        } else if input_file::exists(input, input_file::PARTIAL)? {
+            // A file, or something the read names (a FIFO, a device).
             files.push(input.clone());
         } else {
             return Err(StudyError::io(
@@ -213,7 +216,7 @@ pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
 pub fn merge(files: &[PathBuf]) -> StudyResult<(SweepMeta, Sweep)> {
     let mut parts = Vec::with_capacity(files.len());
     for path in files {
-        let bytes = std::fs::read(path).map_err(|e| StudyError::io(path, e))?;
+        let bytes = input_file::read_bytes(path, input_file::PARTIAL)?;
         let (header, sweep) = decode(&bytes, path)?;
         parts.push((path.clone(), header, sweep));
     }

@@ -101,6 +101,7 @@ impl StagedDir {
         let text = |message: String| message.replace(&from, &to);
         match error {
             StudyError::Io { path, source } => StudyError::Io { path: moved(path), source },
+            StudyError::Input(e) => StudyError::Input(crate::data::input_file::InputError { path: moved(e.path), ..e }),
             StudyError::Data { path, message } => StudyError::Data { path: moved(path), message: text(message) },
             StudyError::Output(message) => StudyError::Output(text(message)),
             StudyError::Usage(message) => StudyError::Usage(text(message)),

@@ -214,7 +214,8 @@ pub fn parse_cell(cell: &str) -> Option<f64> {
 /// commas: its first line separates its fields by `;` (and holds no `,`).
 pub fn decimal_comma_file(path: &Path) -> bool {
     use std::io::{BufRead, Read};
-    let Ok(file) = std::fs::File::open(path) else { return false };
+    let Ok(opened) = crate::data::input_file::open(path, crate::data::input_file::CSV_FILE) else { return false };
+    let file = opened.file;
     let mut line = String::new();
     match std::io::BufReader::new(file.take(64 * 1024)).read_line(&mut line) {
         Ok(_) => line.contains(';') && !line.contains(','),

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use crate::data::input_file::{self, RESULTS_JSON};
 use crate::error::{StudyError, StudyResult};
 
 /// What produced the run (`results.json` → `run`). Every field is optional:
@@ -62,13 +63,13 @@ impl Results {
     /// required field is a data error naming the field.
     pub fn load(dir: &Path) -> StudyResult<Results> {
         let path = dir.join("results.json");
-        if !path.is_file() {
+        if !input_file::exists(&path, RESULTS_JSON)? {
             return Err(StudyError::Usage(format!(
                 "{} is not a report folder of study: it has no results.json",
                 dir.display()
             )));
         }
-        let text = std::fs::read_to_string(&path).map_err(|e| StudyError::io(&path, e))?;
+        let text = input_file::read_text(&path, RESULTS_JSON)?;
         let value: Value = serde_json::from_str(&text).map_err(|e| {
             StudyError::data(&path, format!("not valid JSON (line {}, column {}): {e}", e.line(), e.column()))
         })?;
