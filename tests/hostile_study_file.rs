@@ -69,7 +69,8 @@ fn validate_reports_the_error_with_file_line_and_exit_2() {
     assert!(o.stdout.is_empty(), "nothing on stdout for an invalid file");
 
     for (bytes, needle) in [
-        (b"\xff\xfe[study]".to_vec(), "not valid UTF-8"),
+        (b"\xff\xfe[study]".to_vec(), "it is UTF-16 text"),
+        (b"[study]\xff".to_vec(), "not UTF-8 text (byte 0xFF at offset 7)"),
         (Vec::new(), "missing field `study`"),
         (b"[study\n".to_vec(), "bad.toml:1:"),
     ] {
