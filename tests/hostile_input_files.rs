@@ -219,6 +219,15 @@ fn a_million_unused_columns_are_refused_with_a_clear_message() {
     std::fs::write(&data, header + &body).unwrap();
     let out = tmp.path().join("out");
     fails_with(&analyze(s(&data), s(&out)), &["line 1 has more than 10000 fields"]);
+
+    // Within the cap, a missing column lists the first names only.
+    let names: Vec<String> = (0..5000).map(|i| format!("column_{i}")).collect();
+    std::fs::write(&data, format!("s,f,{}\n1,a{}\n", names.join(","), ",1".repeat(5000))).unwrap();
+    let e = fails_with(
+        &analyze(s(&data), s(&out)),
+        &["no column 'y'; the columns are: s, f, column_0", "… (5002 columns)"],
+    );
+    assert!(e.len() < 1000, "the message is short: {} bytes", e.len());
 }
 
 #[test]

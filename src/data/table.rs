@@ -16,12 +16,15 @@ use polars::prelude::*;
 
 use super::input_file;
 use super::scan::{self, Layout};
-use super::shown::quoted;
+use super::shown::{quoted, shown};
 use crate::error::{StudyError, StudyResult};
 
 /// Cells that stand for a missing value (after trimming white space): R's
 /// `NA`, pandas' `NaN`/`nan`, spreadsheets' `#N/A`, databases' `NULL`.
 const MISSING_MARKERS: [&str; 8] = ["", "NA", "NaN", "nan", "N/A", "#N/A", "NULL", "null"];
+
+/// Column names a "no column" message lists before cutting the list.
+const LISTED_COLUMNS: usize = 40;
 
 /// How the cells of a CSV file are written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -281,12 +284,15 @@ impl Table {
     /// "no column …; the columns are: …" with a hint at the likely cause.
     fn no_column_message(&self, name: &str) -> String {
         let names = self.column_names();
-        let listed: Vec<String> = names.iter().map(|n| n.escape_debug().to_string()).collect();
-        let mut message = format!("no column '{name}'; the columns are: {}", listed.join(", "));
+        let mut listed: Vec<String> = names.iter().take(LISTED_COLUMNS).map(|n| shown(n)).collect();
+        if names.len() > LISTED_COLUMNS {
+            listed.push(format!("… ({} columns)", names.len()));
+        }
+        let mut message = format!("no column {}; the columns are: {}", quoted(name), listed.join(", "));
         if let Some(padded) = names.iter().find(|n| n.trim() == name) {
-            message.push_str(&format!(" ('{}' has spaces around its name)", padded.escape_debug()));
+            message.push_str(&format!(" ({} has spaces around its name)", quoted(padded)));
         } else if let Some(close) = crate::config::suggest::closest(name, names.iter().map(String::as_str)) {
-            message.push_str(&format!("; did you mean '{close}'?"));
+            message.push_str(&format!("; did you mean {}?", quoted(close)));
         } else if names.len() == 1 && names[0].contains(';') && !self.format.decimal_comma {
             message.push_str(
                 " (the header is one column containing ';': for a file with ';' between fields and decimal commas, pass --decimal-comma)",
