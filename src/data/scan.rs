@@ -155,9 +155,9 @@ impl Record {
 /// Size of the read buffer: the pass holds at most this plus one record.
 const BUFFER: usize = 1 << 18;
 
-/// Checks the structure of the CSV file at `path` with field separator
-/// `separator`. `Ok(Err(fault))` is a malformed file; the outer error an
-/// I/O failure.
+/// Checks the structure of the CSV file `file` (read from where it stands)
+/// with field separator `separator`. `Ok(Err(fault))` is a malformed file;
+/// the outer error an I/O failure.
 pub(crate) fn scan(file: &File, separator: u8) -> std::io::Result<Result<Layout, Fault>> {
     scan_reader(BufReader::with_capacity(BUFFER, file), separator)
 }
@@ -208,8 +208,13 @@ pub(crate) fn scan_reader<R: BufRead>(mut reader: R, separator: u8) -> std::io::
     while let Some(within_cap) = read_line(&mut reader, &mut line_buf)? {
         line_no += 1;
         if !within_cap {
+            let mac = if line_buf.contains(&b'\r') {
+                " (it holds carriage returns (\\r) without line feeds: the file uses old Mac line ends; save it with LF or CRLF line ends)"
+            } else {
+                "; is it a CSV file with line ends?"
+            };
             return Ok(Err(fault(format!(
-                "line {line_no} is longer than {} (the most one line may hold); is it a CSV file with line ends?",
+                "line {line_no} is longer than {} (the most one line may hold){mac}",
                 size_text(MAX_LINE as u64)
             ))));
         }
@@ -476,6 +481,31 @@ mod tests {
 
     fn layout(text: &[u8]) -> Result<Layout, Fault> {
         scan_reader(text, b',').expect("reading from memory cannot fail")
+    }
+
+    #[test]
+    fn lines_records_cells_and_fields_are_capped() {
+        let message = |text: &[u8]| layout(text).expect_err("refused").message;
+        let mut long = b"a,b\n1,".to_vec();
+        long.resize(long.len() + MAX_LINE + 1, b'2');
+        assert!(message(&long).starts_with("line 2 is longer than 8 MiB"), "{}", message(&long));
+        let mac = [b"a,b\r1,2\r".repeat(MAX_LINE / 8 + 1), b"\n".to_vec()].concat();
+        assert!(message(&mac).contains("old Mac line ends"), "{}", message(&mac));
+        // Ten quoted cells of 0.9 MiB, each over lines of 1000 bytes: no
+        // line and no cell is too long, the record is.
+        let cell = format!("\"{}\"", [&"x".repeat(999), "\n"].concat().repeat(900));
+        let record = vec![cell; 10].join(",");
+        let text = format!("{}\n{record}\n", (0..10).map(|i| format!("c{i}")).collect::<Vec<_>>().join(","));
+        let m = message(text.as_bytes());
+        assert!(m.starts_with("line 2: the record starting here is longer than 8 MiB"), "{m}");
+        let wide = format!("{}\n", vec!["1"; MAX_COLUMNS + 1].join(","));
+        assert!(message(wide.as_bytes()).starts_with("line 1 has more than 10000 fields"));
+        let fine = format!(
+            "{}\n{}\n",
+            vec!["c"; MAX_COLUMNS].iter().enumerate().map(|(i, c)| format!("{c}{i}")).collect::<Vec<_>>().join(","),
+            vec!["1"; MAX_COLUMNS].join(",")
+        );
+        assert_eq!(layout(fine.as_bytes()).expect("10000 fields are read").header.len(), MAX_COLUMNS);
     }
 
     #[test]
