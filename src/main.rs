@@ -203,6 +203,10 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         correlation_matrix: true,
         event_counts: false,
     };
+    // The study file's checks of `[analysis]`, named by the flag here.
+    if let Some(fault) = plan.fault() {
+        return Err(StudyError::Usage(format!("--{}: {}", fault.list().replace('_', "-"), fault.message())));
+    }
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
     let report =
         analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force, decimal_comma: args.decimal_comma })?;

@@ -5,10 +5,14 @@
 //! same plan from the study file's `[analysis]` table, so simulated and real
 //! data go through one code path.
 
+pub mod checks;
 pub mod events;
+mod pairs;
 pub mod plan;
 pub mod records;
+mod units;
 
+pub use checks::PlanFault;
 pub use events::count_events;
 pub use plan::{run_plan, AnalysisOutput, AnalysisPlan};
 pub use records::AnalysisRecord;

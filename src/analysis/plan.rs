@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::units::representable;
 use super::AnalysisRecord;
 use crate::data::{Design, LongData, Table};
 use crate::error::{StudyError, StudyResult};
@@ -30,8 +31,9 @@ pub struct AnalysisPlan {
     /// Questionnaire item columns for Cronbach's α (empty: no α).
     #[serde(default)]
     pub items: Vec<String>,
-    /// Pairs of columns for Pearson and Spearman correlations.
-    #[serde(default)]
+    /// Pairs of columns for Pearson and Spearman correlations (in a study file
+    /// `[[X, Y], …]`: an entry of another length is an error, see [`super::pairs`]).
+    #[serde(default, deserialize_with = "super::pairs::deserialize")]
     pub correlate: Vec<(String, String)>,
     /// Confidence level of every interval.
     #[serde(default = "default_conf_level")]
@@ -80,8 +82,11 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
     if plan.metrics.is_empty() {
         return Err(StudyError::Usage("the analysis names no metric".into()));
     }
-    if !(plan.conf_level > 0.0 && plan.conf_level < 1.0) {
-        return Err(StudyError::Usage(format!("confidence level must be in (0, 1), got {}", plan.conf_level)));
+    if let Some(fault) = plan.fault() {
+        return Err(StudyError::Usage(format!("the analysis `{}`: {}", fault.field(), fault.message())));
+    }
+    if let Err(message) = super::checks::check_conf_level(plan.conf_level) {
+        return Err(StudyError::Usage(format!("the confidence level {message}")));
     }
     let mut columns: Vec<String> = plan.metrics.clone();
     for name in plan.items.iter().chain(plan.correlate.iter().flat_map(|(x, y)| [x, y])) {
@@ -133,8 +138,10 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
 
 fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
     for (level, values) in data.levels.iter().zip(data.groups(metric)) {
-        let result = stats::descriptive::describe(&values, conf)
-            .map_err(|e| StudyError::stats(format!("{metric} at level '{level}'"), e))?;
+        let context = format!("{metric} at level '{level}'");
+        let result = stats::descriptive::describe(&values, conf).map_err(|e| StudyError::stats(&context, e))?;
+        let r = &result;
+        representable(&context, metric, &[r.mean, r.sd, r.ci_low, r.ci_high])?;
         out.analyses.push(AnalysisRecord::Descriptives { metric: metric.to_string(), level: level.clone(), result });
     }
     Ok(())
@@ -155,8 +162,10 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
         }
         for (metric, column) in plan.metrics.iter().zip(&metrics) {
             let values: Vec<f64> = rows.iter().map(|&i| column[i]).collect();
-            let result = stats::descriptive::describe(&values, plan.conf_level)
-                .map_err(|e| StudyError::stats(format!("{metric} at level '{level}'"), e))?;
+            let context = format!("{metric} at level '{level}'");
+            let result =
+                stats::descriptive::describe(&values, plan.conf_level).map_err(|e| StudyError::stats(&context, e))?;
+            representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
             out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: level.clone(), result });
         }
     }
@@ -166,8 +175,9 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
 fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let matrix = data.within_matrix(metric);
-    let anova = stats::rm_anova::rm_anova(&matrix, n, k)
-        .map_err(|e| StudyError::stats(format!("repeated-measures ANOVA of {metric}"), e))?;
+    let context = format!("repeated-measures ANOVA of {metric}");
+    let anova = stats::rm_anova::rm_anova(&matrix, n, k).map_err(|e| StudyError::stats(&context, e))?;
+    representable(&context, metric, &[anova.ss_effect, anova.ss_subject, anova.ss_error, anova.mse])?;
     if k > 2 && anova.mauchly_p < 0.05 {
         out.notes.push(format!(
             "{metric}: Mauchly's test rejects sphericity (W = {:.3}, {}); read the Greenhouse–Geisser corrected df and p (ε = {:.3})",
@@ -176,9 +186,19 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOut
             anova.eps_gg
         ));
     }
-    let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| matrix[s * k + l]).sum::<f64>() / n as f64).collect();
-    let tukey = stats::tukey::tukey_within(&means, n, anova.mse, anova.df2, conf)
-        .map_err(|e| StudyError::stats(format!("within-subject Tukey comparisons of {metric}"), e))?;
+    // The comparisons take level means and the error mean square, not the data: they
+    // are computed from the data scaled by a power of two (exact) and scaled back, so
+    // that neither underflows for data in tiny units.
+    let sc = stats::unit_scale(&matrix);
+    let scaled: Vec<f64> = matrix.iter().map(|x| x * sc).collect();
+    let mse = stats::rm_anova::rm_anova(&scaled, n, k).map_err(|e| StudyError::stats(&context, e))?.mse;
+    let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| scaled[s * k + l]).sum::<f64>() / n as f64).collect();
+    let context = format!("within-subject Tukey comparisons of {metric}");
+    let tukey = stats::tukey::tukey_within(&means, n, mse, anova.df2, conf)
+        .map_err(|e| StudyError::stats(&context, e))?
+        .rescaled(1.0 / sc);
+    let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();
+    representable(&context, metric, &ends)?;
     out.analyses.push(AnalysisRecord::RmAnova { metric: metric.to_string(), result: anova });
     push_tukey(metric, Design::Within, &data.levels, tukey, out);
     Ok(())
@@ -189,10 +209,14 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOu
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
     if slices.len() == 2 {
         let (a, b) = (data.levels[0].clone(), data.levels[1].clone());
+        let context = format!("Welch t-test of {metric}");
         let welch = stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)
-            .map_err(|e| StudyError::stats(format!("Welch t-test of {metric}"), e))?;
+            .map_err(|e| StudyError::stats(&context, e))?;
+        representable(&context, metric, &[welch.diff, welch.ci_low, welch.ci_high])?;
+        let context = format!("Student t-test of {metric}");
         let student = stats::ttest::student_t(slices[0], slices[1], Alternative::TwoSided, conf)
-            .map_err(|e| StudyError::stats(format!("Student t-test of {metric}"), e))?;
+            .map_err(|e| StudyError::stats(&context, e))?;
+        representable(&context, metric, &[student.diff, student.ci_low, student.ci_high])?;
         out.analyses.push(AnalysisRecord::WelchT {
             metric: metric.to_string(),
             a: a.clone(),
@@ -202,15 +226,56 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOu
         out.analyses.push(AnalysisRecord::StudentT { metric: metric.to_string(), a, b, result: student });
         return Ok(());
     }
-    let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(format!("ANOVA of {metric}"), e))?;
-    let welch =
-        stats::anova::welch_anova(&slices).map_err(|e| StudyError::stats(format!("Welch ANOVA of {metric}"), e))?;
-    let tukey =
-        stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(format!("Tukey HSD of {metric}"), e))?;
+    let context = format!("ANOVA of {metric}");
+    let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(&context, e))?;
+    representable(&context, metric, &[anova.ss_between, anova.ss_within, anova.ss_total])?;
+    let welch = welch_anova(data, metric, &slices, out)?;
+    let context = format!("Tukey HSD of {metric}");
+    let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(&context, e))?;
+    let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();
+    representable(&context, metric, &ends)?;
     out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
-    out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+    if let Some(welch) = welch {
+        out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+    }
     push_tukey(metric, Design::Between, &data.levels, tukey, out);
     Ok(())
+}
+
+/// Welch's ANOVA of the groups of `metric`, or `None` with a note when it is undefined
+/// because a level has zero variance (its weight n/s² is infinite); the classical ANOVA
+/// and Tukey HSD, which pool the variances, are reported all the same. Other faults
+/// name the level too.
+fn welch_anova(
+    data: &LongData,
+    metric: &str,
+    slices: &[&[f64]],
+    out: &mut AnalysisOutput,
+) -> StudyResult<Option<stats::anova::WelchAnova>> {
+    let level = |i: usize| data.levels.get(i).map(String::as_str).unwrap_or("?");
+    match stats::anova::welch_anova(slices) {
+        Ok(welch) => Ok(Some(welch)),
+        Err(stats::StatsError::ZeroVariance { .. }) => {
+            let constant = stats::anova::first_constant_group(slices).map_or("?", level);
+            out.notes.push(format!(
+                "{metric}: Welch's ANOVA is undefined because level '{constant}' has zero variance; \
+                 the classical ANOVA and Tukey HSD (pooled variance) are reported"
+            ));
+            Ok(None)
+        }
+        Err(stats::StatsError::TooFewObservations { needed, .. }) => {
+            let small = slices.iter().position(|g| g.len() < needed).map_or("?", level);
+            Err(StudyError::stats(
+                format!("Welch ANOVA of {metric}"),
+                stats::StatsError::TooFewObservations {
+                    what: format!("level '{small}'"),
+                    needed,
+                    got: slices.iter().map(|g| g.len()).min().unwrap_or(0),
+                },
+            ))
+        }
+        Err(e) => Err(StudyError::stats(format!("Welch ANOVA of {metric}"), e)),
+    }
 }
 
 fn push_tukey(

@@ -2,8 +2,8 @@
 //!
 //! Every check `study run` makes on the file happens here too (TOML syntax,
 //! unknown keys with a did-you-mean suggestion, types, ranges, the Latin
-//! square, the analysis plan against the model's metrics), so a file that
-//! validates is one `study run` accepts.
+//! square, the analysis plan against the model's metrics, and the construction of
+//! the model's distributions), so a file that validates is one `study run` accepts.
 
 use std::path::Path;
 
@@ -24,6 +24,8 @@ pub struct ValidateReport {
 /// file, the field and its line ([`crate::config::ConfigError`]).
 pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
     let file = load_study(path)?;
+    // The model's own construction (its distributions), as `study run` does it.
+    crate::sim::check_study(&file)?;
     let summary = summary_line(&file);
     Ok(ValidateReport { file, summary })
 }

@@ -471,20 +471,24 @@ impl HandoverModel {
     pub(crate) fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
         let r = &self.robot;
         ck.non_negative("handover.robot.q_init_scale", r.q_init_scale)?;
+        ck.magnitude("handover.robot.q_init_scale", r.q_init_scale)?;
 
         let w = &self.reward;
         if w.phases < 1 {
             return Err(ck.err("handover.reward.phases", "must be at least 1"));
         }
-        ck.finite("handover.reward.success_per_phase", w.success_per_phase)?;
-        ck.finite("handover.reward.failure_per_phase", w.failure_per_phase)?;
-        ck.finite("handover.reward.unused_second", w.unused_second)?;
-        ck.finite("handover.reward.closing_penalty", w.closing_penalty)?;
+        ck.magnitude("handover.reward.success_per_phase", w.success_per_phase)?;
+        ck.magnitude("handover.reward.failure_per_phase", w.failure_per_phase)?;
+        ck.magnitude("handover.reward.unused_second", w.unused_second)?;
+        ck.magnitude("handover.reward.closing_penalty", w.closing_penalty)?;
 
         let t = &self.task;
         ck.positive("handover.task.time_limit", t.time_limit)?;
         ck.non_negative("handover.task.hold_time", t.hold_time)?;
         ck.non_negative("handover.task.reach_time", t.reach_time)?;
+        for (key, value) in [("time_limit", t.time_limit), ("hold_time", t.hold_time), ("reach_time", t.reach_time)] {
+            ck.magnitude(&format!("handover.task.{key}"), value)?;
+        }
 
         let c = &file.study.conditions;
         let needed = c.levels.iter().chain(c.baseline.iter());

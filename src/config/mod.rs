@@ -53,6 +53,11 @@ pub const MAX_SCALE_END: i64 = 1000;
 /// The most episodes per run a study file may ask for.
 pub const MAX_EPISODES: usize = 100_000;
 
+/// The largest magnitude of a model's rewards, times and initial Q-values: far beyond
+/// any study's, and small enough that sums over [`MAX_EPISODES`] episodes and the
+/// Q-learning updates stay finite (a time limit of 1e308 s made every reward infinite).
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
 /// `" (did you mean \"NAME\"?)"` for the candidate closest to `word`, or
 /// nothing ([`suggest::closest`]).
 pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
@@ -427,9 +432,6 @@ impl StudyFile {
                     ),
                 ));
             }
-            if a.metrics[..i].contains(m) {
-                return Err(ck.err(format!("analysis.metrics[{i}]"), format!("\"{m}\" is listed twice")));
-            }
         }
         for (i, (x, y)) in a.correlate.iter().enumerate() {
             for (j, name) in [x, y].into_iter().enumerate() {
@@ -440,14 +442,13 @@ impl StudyFile {
                     ));
                 }
             }
-            if x == y {
-                return Err(ck.err(format!("analysis.correlate[{i}]"), format!("correlates \"{x}\" with itself")));
-            }
         }
-        if !(a.conf_level > 0.0 && a.conf_level < 1.0) {
-            return Err(ck.err("analysis.conf_level", format!("must be in (0, 1), got {}", a.conf_level)));
+        // Repeats, a correlation with itself, one item, the confidence level: the
+        // checks `study analyze` makes on its command line too.
+        match a.fault() {
+            Some(fault) => Err(ck.err(format!("analysis.{}", fault.field()), fault.message())),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Metric columns of the model's analysed table (the runs table of
@@ -651,6 +652,19 @@ impl Checker<'_> {
             Ok(())
         } else {
             Err(self.err(field, format!("must be a finite number ≥ 0, got {value}")))
+        }
+    }
+
+    /// `value` must be finite with |value| ≤ [`MAX_MAGNITUDE`].
+    pub(crate) fn magnitude(&self, field: &str, value: f64) -> Result<(), ConfigError> {
+        self.finite(field, value)?;
+        if value.abs() <= MAX_MAGNITUDE {
+            Ok(())
+        } else {
+            Err(self.err(
+                field,
+                format!("must be within ±{MAX_MAGNITUDE:e} (larger values overflow the rewards and Q-values), got {value:e}"),
+            ))
         }
     }
 

@@ -392,6 +392,7 @@ impl TransparencyModel {
         ck.closed(&format!("{b}.gamma"), r.gamma, 0.0, 1.0)?;
         ck.probability(&format!("{b}.epsilon"), r.epsilon)?;
         ck.non_negative(&format!("{b}.q_init_scale"), r.q_init_scale)?;
+        ck.magnitude(&format!("{b}.q_init_scale"), r.q_init_scale)?;
         if r.max_attempts < 1 {
             return Err(ck.err(format!("{b}.max_attempts"), "at least one attempt is needed"));
         }

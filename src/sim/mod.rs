@@ -23,11 +23,37 @@ pub mod policy_metrics;
 pub mod random;
 pub mod transparency;
 
+/// `e` with a [`SimError::Parameter`] turned into the study file's error about that
+/// field, at its line (other errors unchanged).
+pub(crate) fn located(file: &crate::config::StudyFile, e: SimError) -> SimError {
+    match e {
+        SimError::Parameter { field, message } => SimError::Config(crate::config::ConfigError::invalid(
+            file.source_path(),
+            file.source_text(),
+            field,
+            message,
+        )),
+        other => other,
+    }
+}
+
+/// Builds the simulator of the study in `file` (its distributions included) without
+/// running it: `Ok` exactly when `study run` can simulate the file. Errors name the
+/// field and its line.
+pub fn check_study(file: &crate::config::StudyFile) -> Result<(), SimError> {
+    match file.study.model.as_str() {
+        "handover" => handover::HandoverStudy::from_file(file).map(|_| ()),
+        "transparency" => transparency::TransparencyStudy::from_file(file).map(|_| ()),
+        _ => Ok(()),
+    }
+}
+
 /// Errors of a simulation.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
-    /// The study file does not describe what the simulator needs.
-    #[error("study file: {0}")]
+    /// The study file does not describe what the simulator needs (the error names
+    /// the file, the field and its line).
+    #[error(transparent)]
     Config(#[from] crate::config::ConfigError),
     /// The study file is for another model.
     #[error("the study uses model \"{found}\", this simulator runs \"{expected}\"")]

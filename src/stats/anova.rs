@@ -10,7 +10,7 @@
 //! NIST StRD SmLs datasets with values like 1000000000000.4 are the reference test).
 
 use super::distributions::f_sf;
-use super::{check_finite, StatsError, StatsResult};
+use super::{check_finite, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Result of the classical one-way ANOVA ([`one_way_anova`]).
@@ -88,6 +88,27 @@ pub(crate) fn ss_is_negligible(ss: f64, count: usize, scale: f64) -> bool {
     ss <= count as f64 * tol * tol
 }
 
+/// The groups multiplied by the power of two that brings their largest |x| to
+/// [0.5, 1) (exact, see [`unit_scale`]), and that power: sums of squares of the
+/// scaled values neither over- nor underflow, whatever the data's units.
+fn scaled_groups(groups: &[&[f64]]) -> (Vec<Vec<f64>>, f64) {
+    let sc = unit_scale(groups.iter().flat_map(|g| g.iter()));
+    (groups.iter().map(|g| scaled(g, sc)).collect(), sc)
+}
+
+/// Index of the first group whose values are all equal at the resolution of the
+/// data (its sum of squared deviations is negligible, see [`ss_is_negligible`]):
+/// the group that makes Welch's ANOVA undefined. The groups must be non-empty and finite.
+pub fn first_constant_group(groups: &[&[f64]]) -> Option<usize> {
+    let (owned, _) = scaled_groups(groups);
+    let groups: Vec<&[f64]> = owned.iter().map(Vec::as_slice).collect();
+    let scale = max_abs(&groups);
+    let shift = groups.first()?.first().copied()?;
+    groups
+        .iter()
+        .position(|g| !g.is_empty() && ss_is_negligible(shifted_ss(g, shift, shifted_mean(g, shift)), g.len(), scale))
+}
+
 fn check_groups(groups: &[&[f64]], what: &str, min_per_group: usize) -> StatsResult<()> {
     if groups.len() < 2 {
         return Err(StatsError::TooFewGroups { what: what.to_string(), needed: 2, got: groups.len() });
@@ -135,6 +156,9 @@ pub fn one_way_anova(groups: &[&[f64]]) -> StatsResult<OneWayAnova> {
             got: n,
         });
     }
+    let (owned, sc) = scaled_groups(groups);
+    let groups: Vec<&[f64]> = owned.iter().map(Vec::as_slice).collect();
+    let groups = groups.as_slice();
     // All means are of x − shift; check_groups guarantees groups[0] is non-empty.
     let shift = groups[0][0];
     let means: Vec<f64> = groups.iter().map(|g| shifted_mean(g, shift)).collect();
@@ -155,16 +179,19 @@ pub fn one_way_anova(groups: &[&[f64]]) -> StatsResult<OneWayAnova> {
     let ms_within = ss_within / df2;
     let f = ms_between / ms_within;
     let p = f_sf(f, df1, df2)?;
+    // Sums of squares back in the data's units (two steps: 1/sc² may not be a double).
+    let inv = 1.0 / sc;
+    let unscale = |ss: f64| ss * inv * inv;
     Ok(OneWayAnova {
         f,
         df1,
         df2,
         p,
-        ss_between,
-        ss_within,
-        ss_total,
-        ms_between,
-        ms_within,
+        ss_between: unscale(ss_between),
+        ss_within: unscale(ss_within),
+        ss_total: unscale(ss_total),
+        ms_between: unscale(ms_between),
+        ms_within: unscale(ms_within),
         eta_sq: ss_between / ss_total,
         omega_sq: (ss_between - df1 * ms_within) / (ss_total + ms_within),
         k,
@@ -190,7 +217,9 @@ pub fn welch_anova(groups: &[&[f64]]) -> StatsResult<WelchAnova> {
     const WHAT: &str = "welch_anova";
     check_groups(groups, WHAT, 2)?;
     let k = groups.len();
-    let scale = max_abs(groups);
+    let (owned, _) = scaled_groups(groups);
+    let groups: Vec<&[f64]> = owned.iter().map(Vec::as_slice).collect();
+    let scale = max_abs(&groups);
     // Means are of x − shift (see `one_way_anova`).
     let shift = groups[0][0];
     let mut stats = Vec::with_capacity(k); // (n_i, mean_i − shift, w_i)

@@ -23,6 +23,10 @@ pub enum StatsError {
     /// Any other invalid argument (a probability outside (0, 1), df <= 0, ...).
     #[error("{0}")]
     InvalidArgument(String),
+    /// A result in the data's units (a mean, a difference, a sum of squares) is
+    /// beyond the largest double, about 1.8e308: the values are too large to report.
+    #[error("{what}: values too large (a result in the data's units exceeds the largest floating-point number, about 1.8e308); divide the column by a power of ten")]
+    TooLarge { what: String },
 }
 
 /// Result type of every kernel.
@@ -56,4 +60,26 @@ pub fn check_len(xs: &[f64], needed: usize, what: &str) -> StatsResult<()> {
     } else {
         Ok(())
     }
+}
+
+/// The power of two s = 2^−e that brings the largest |x| of `xs` to [0.5, 1)
+/// (1 when every value is 0), for kernels that compute on `x · s` so that no sum of
+/// squares or cross-product over- or underflows: multiplying by a power of two is
+/// exact, so on data whose squares fit in a double the scaled computation gives
+/// bit-identical scale-free results (t, F, p, r, ε, α), and on data × 1e±300 the
+/// same results as on the unscaled data. `e` is clamped to ±1021 so that s and 1/s
+/// are normal numbers (data beyond are scaled as far as a double allows).
+/// The values must be finite.
+pub fn unit_scale<'a>(xs: impl IntoIterator<Item = &'a f64>) -> f64 {
+    let max = xs.into_iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if max == 0.0 || !max.is_finite() {
+        return 1.0;
+    }
+    let e = (max.log2().floor() as i64 + 1).clamp(-1021, 1021);
+    f64::from_bits(((1023 - e) as u64) << 52)
+}
+
+/// `xs` multiplied by `s` (a scale from [`unit_scale`]).
+pub(crate) fn scaled(xs: &[f64], s: f64) -> Vec<f64> {
+    xs.iter().map(|x| x * s).collect()
 }

@@ -11,7 +11,7 @@
 
 use super::distributions::{normal_quantile, t_sf};
 use super::ranks::average_ranks;
-use super::{check_finite, check_len, StatsError, StatsResult};
+use super::{check_finite, check_len, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Pearson's product-moment correlation with its test and confidence interval.
@@ -72,20 +72,23 @@ pub struct CorrelationMatrix {
     pub n: usize,
 }
 
-/// Mean with one refinement step: x̄ + Σ(xᵢ − x̄)/n, which removes most of the
-/// rounding error of the naive sum.
-fn mean(xs: &[f64]) -> f64 {
+/// Mean of `xs · s` with one refinement step: x̄ + Σ(xᵢ − x̄)/n, which removes most
+/// of the rounding error of the naive sum.
+fn scaled_mean(xs: &[f64], s: f64) -> f64 {
     let n = xs.len() as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    m + xs.iter().map(|x| x - m).sum::<f64>() / n
+    let m = xs.iter().map(|x| x * s).sum::<f64>() / n;
+    m + xs.iter().map(|x| x * s - m).sum::<f64>() / n
 }
 
-/// Centred sums (Sxx, Syy, Sxy) in two passes.
+/// Centred sums (Sxx, Syy, Sxy) in two passes, of x and y each multiplied by the
+/// power of two that brings its largest |value| to [0.5, 1) ([`unit_scale`]: exact, and
+/// r does not depend on either variable's units), so that no sum over- or underflows.
 fn centred_sums(x: &[f64], y: &[f64]) -> (f64, f64, f64) {
-    let (mx, my) = (mean(x), mean(y));
+    let (sx, sy) = (unit_scale(x), unit_scale(y));
+    let (mx, my) = (scaled_mean(x, sx), scaled_mean(y, sy));
     let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
     for (a, b) in x.iter().zip(y) {
-        let (dx, dy) = (a - mx, b - my);
+        let (dx, dy) = (a * sx - mx, b * sy - my);
         sxx += dx * dx;
         syy += dy * dy;
         sxy += dx * dy;

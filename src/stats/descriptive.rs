@@ -6,7 +6,7 @@
 //! already have.
 
 use super::distributions::t_quantile;
-use super::{check_finite, check_len, StatsError, StatsResult};
+use super::{check_finite, check_len, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Summary of one sample (R: `mean`, `sd`, `median`, `quantile(type = 7)`,
@@ -50,9 +50,15 @@ pub fn describe(xs: &[f64], conf_level: f64) -> StatsResult<Descriptives> {
     check_finite(xs, "describe")?;
     check_conf_level(conf_level)?;
     let n = xs.len();
-    let mean = mean_unchecked(xs);
-    let sd = variance_unchecked(xs, mean).sqrt();
-    let se = sd / (n as f64).sqrt();
+    // Mean and SD of the data scaled by a power of two (exact, see `unit_scale`), so
+    // that neither the sum nor the sum of squares over- or underflows.
+    let sc = unit_scale(xs);
+    let inv = 1.0 / sc;
+    let xs_scaled = scaled(xs, sc);
+    let mean_s = mean_unchecked(&xs_scaled);
+    let sd_s = variance_unchecked(&xs_scaled, mean_s).sqrt();
+    let se_s = sd_s / (n as f64).sqrt();
+    let (mean, sd, se) = (mean_s * inv, sd_s * inv, se_s * inv);
     let mut sorted = xs.to_vec();
     sorted.sort_by(f64::total_cmp);
     let q = t_quantile(0.5 + 0.5 * conf_level, (n - 1) as f64)?;
@@ -66,8 +72,8 @@ pub fn describe(xs: &[f64], conf_level: f64) -> StatsResult<Descriptives> {
         q3: quantile_type7_unchecked(&sorted, 0.75),
         min: sorted[0],
         max: sorted[n - 1],
-        ci_low: mean - q * se,
-        ci_high: mean + q * se,
+        ci_low: (mean_s - q * se_s) * inv,
+        ci_high: (mean_s + q * se_s) * inv,
         conf_level,
     })
 }

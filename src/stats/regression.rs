@@ -7,7 +7,7 @@
 //! NIST StRD `Norris` data this reproduces the certified values to ≥ 12 digits.
 
 use super::distributions::t_quantile;
-use super::{check_finite, check_len, StatsError, StatsResult};
+use super::{check_finite, check_len, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// An ordinary least-squares line fitted to (x, y) pairs; see [`linear_fit`].
@@ -78,6 +78,11 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> StatsResult<LinearFit> {
     check_finite(y, "linear_fit: y")?;
     check_len(x, 3, what)?;
     let n = x.len();
+    // Fitted to x and y each multiplied by a power of two (exact, see `unit_scale`) so
+    // that no sum over- or underflows; the coefficients are scaled back at the end.
+    let (sx, sy) = (unit_scale(x), unit_scale(y));
+    let (xs, ys) = (scaled(x, sx), scaled(y, sy));
+    let (x, y) = (xs.as_slice(), ys.as_slice());
     let (mx, my) = (mean(x), mean(y));
     let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
     for (a, b) in x.iter().zip(y) {
@@ -106,18 +111,20 @@ pub fn linear_fit(x: &[f64], y: &[f64]) -> StatsResult<LinearFit> {
     let s = (sse / df).sqrt();
     let ssr = slope * slope * sxx;
     let r_squared = ssr / (ssr + sse);
+    // Back to the data's units: y-values divided by sy, x-values by sx, slopes times sx/sy.
+    let (ix, iy) = (1.0 / sx, 1.0 / sy);
     Ok(LinearFit {
-        intercept,
-        slope,
-        intercept_se: s * (1.0 / n as f64 + mx * mx / sxx).sqrt(),
-        slope_se: s / sxx.sqrt(),
-        residual_sd: s,
+        intercept: intercept * iy,
+        slope: slope * sx * iy,
+        intercept_se: s * (1.0 / n as f64 + mx * mx / sxx).sqrt() * iy,
+        slope_se: s / sxx.sqrt() * sx * iy,
+        residual_sd: s * iy,
         r_squared,
         df,
         n,
-        x_mean: mx,
-        y_mean: my,
-        sxx,
+        x_mean: mx * ix,
+        y_mean: my * iy,
+        sxx: sxx * ix * ix,
     })
 }
 

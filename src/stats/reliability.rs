@@ -6,7 +6,7 @@
 //! (complete cases only: drop or impute missing answers beforehand).
 
 use super::distributions::f_quantile;
-use super::{check_finite, StatsError, StatsResult};
+use super::{check_finite, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Cronbach's α of a set of items; see [`cronbach_alpha`].
@@ -98,7 +98,11 @@ pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<Cronbach
         }
     }
 
-    // Covariance matrix from centred scores (two passes).
+    // Covariance matrix from centred scores (two passes), of the items multiplied by
+    // one power of two (exact, see `unit_scale`; α is scale-free) so that no
+    // cross-product over- or underflows.
+    let sc = unit_scale(items.iter().flat_map(|i| i.iter()));
+    let items: Vec<Vec<f64>> = items.iter().map(|i| scaled(i, sc)).collect();
     let centred: Vec<Vec<f64>> = items
         .iter()
         .map(|item| {

@@ -9,7 +9,7 @@
 
 use super::anova::{shifted_mean, ss_is_negligible};
 use super::distributions::{chisq_sf, f_sf};
-use super::{check_finite, StatsError, StatsResult};
+use super::{check_finite, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Result of [`rm_anova`].
@@ -69,12 +69,12 @@ pub struct RmAnova {
 
 /// Levels up to which the workspace lives on the stack.
 const STACK_K: usize = 8;
-/// Workspace length for k levels: column effects (k), one residual row (k),
+/// Workspace length for k levels: column effects (k), one scaled row (k), one residual row (k),
 /// the k × k residual cross-product, the (k−1) × k half-transformed matrix and the
 /// (k−1) × (k−1) contrast covariance.
 const fn workspace_len(k: usize) -> usize {
     let p = k - 1;
-    2 * k + k * k + p * k + p * p
+    3 * k + k * k + p * k + p * p
 }
 const STACK_LEN: usize = workspace_len(STACK_K);
 
@@ -173,6 +173,11 @@ fn mauchly_p(log_w: f64, nu: f64, p: usize, k: usize) -> StatsResult<f64> {
 /// Effect sizes: partial η² = SS_effect/(SS_effect + SS_error); generalized η²
 /// (Olejnik & Algina 2003) = SS_effect/(SS_effect + SS_subject + SS_error).
 ///
+/// Units: everything is computed on the data multiplied by an exact power of two
+/// ([`super::unit_scale`]), so F, p, ε, W and η² do not depend on the units from
+/// 1e-300 to 1e300. The sums of squares and `mse` are reported in the data's units:
+/// for values beyond about 1e±154 they are not representable and come out as +∞ or 0.
+///
 /// # Errors
 /// * [`StatsError::TooFewObservations`] for n < 2 subjects;
 /// * [`StatsError::TooFewGroups`] for k < 2 levels;
@@ -206,6 +211,7 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
         &mut heap[..]
     };
     let (col, rest) = ws.split_at_mut(k);
+    let (xs, rest) = rest.split_at_mut(k);
     let (e, rest) = rest.split_at_mut(k);
     let (v, rest) = rest.split_at_mut(k * k);
     let (ut, s) = rest.split_at_mut(p * k);
@@ -216,11 +222,19 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
     // Pass 1: x_ij − x̄_i· summed over subjects gives the column effects
     // d_j = x̄_·j − x̄ = mean_i (x_ij − x̄_i·); the row means relative to
     // c = x_00 give the grand mean.
+    // Every value is multiplied by the power of two `sc` that brings the largest |x|
+    // to [0.5, 1) (exact, see `unit_scale`): the sums of squares and the cross-products
+    // below are of order 1 whatever the units, so nothing over- or underflows (data ×
+    // 1e±300 give the same F, p, ε and W); the sums of squares are scaled back at the end.
+    let sc = unit_scale(values);
+    let scaled = |row: &[f64], xs: &mut [f64]| xs.iter_mut().zip(row).for_each(|(y, x)| *y = x * sc);
     let nf = n as f64;
     let kf = k as f64;
-    let c0 = values[0];
+    let c0 = values[0] * sc;
     let mut row_sum = 0.0;
-    for row in values.chunks_exact(k) {
+    for raw in values.chunks_exact(k) {
+        scaled(raw, xs);
+        let row = &*xs;
         let r = shifted_mean(row, row[0]);
         row_sum += (row[0] - c0) + r;
         for (d, x) in col.iter_mut().zip(row) {
@@ -236,7 +250,9 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
     let mut ss_subject = 0.0;
     let mut ss_error = 0.0;
     let mut scale = 0.0_f64;
-    for row in values.chunks_exact(k) {
+    for raw in values.chunks_exact(k) {
+        scaled(raw, xs);
+        let row = &*xs;
         let r = shifted_mean(row, row[0]);
         let dev = (row[0] - c0) + r - grand;
         ss_subject += dev * dev;
@@ -319,16 +335,19 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
     let (df1_hf, df2_hf) = (eps_hf_used * df1, eps_hf_used * df2);
     let p_gg = f_sf(f, df1_gg, df2_gg)?;
     let p_hf = f_sf(f, df1_hf, df2_hf)?;
+    // Back to the data's units (two multiplications: 1/sc² may not be a double).
+    let inv = 1.0 / sc;
+    let unscale = |ss: f64| ss * inv * inv;
 
     Ok(RmAnova {
         f,
         df1,
         df2,
         p: p_unc,
-        mse,
-        ss_effect,
-        ss_subject,
-        ss_error,
+        mse: unscale(mse),
+        ss_effect: unscale(ss_effect),
+        ss_subject: unscale(ss_subject),
+        ss_error: unscale(ss_error),
         mauchly_w,
         mauchly_p: mauchly_p_value,
         eps_gg,

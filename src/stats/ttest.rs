@@ -22,7 +22,7 @@
 
 use super::descriptive::{check_conf_level, mean_unchecked, variance_unchecked};
 use super::distributions::{t_cdf, t_quantile, t_sf};
-use super::{check_finite, check_len, Alternative, StatsError, StatsResult};
+use super::{check_finite, check_len, scaled, unit_scale, Alternative, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Result of a two-sample t-test ([`welch_t`], [`student_t`]).
@@ -158,6 +158,12 @@ fn two_sample(
     check_finite(a, what)?;
     check_finite(b, what)?;
     check_conf_level(conf_level)?;
+    // Computed on data scaled by a power of two (exact, see `unit_scale`) so that no
+    // variance over- or underflows; the values in the data's units are scaled back.
+    let sc = unit_scale(a.iter().chain(b));
+    let inv = 1.0 / sc;
+    let (a, b) = (scaled(a, sc), scaled(b, sc));
+    let (a, b) = (a.as_slice(), b.as_slice());
     let (n_a, n_b) = (a.len(), b.len());
     let (na, nb) = (n_a as f64, n_b as f64);
     let (mean_a, mean_b) = (mean_unchecked(a), mean_unchecked(b));
@@ -179,16 +185,16 @@ fn two_sample(
         t,
         df,
         p: p_value(t, df, alternative)?,
-        ci_low,
-        ci_high,
-        mean_a,
-        mean_b,
-        sd_a: var_a.sqrt(),
-        sd_b: var_b.sqrt(),
+        ci_low: ci_low * inv,
+        ci_high: ci_high * inv,
+        mean_a: mean_a * inv,
+        mean_b: mean_b * inv,
+        sd_a: var_a.sqrt() * inv,
+        sd_b: var_b.sqrt() * inv,
         n_a,
         n_b,
-        diff,
-        se,
+        diff: diff * inv,
+        se: se * inv,
         cohen_d,
         hedges_g: cohen_d * hedges_j(na + nb - 2.0),
         alternative,
@@ -209,18 +215,20 @@ pub fn paired_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64)
     }
     check_finite(a, what)?;
     check_finite(b, what)?;
-    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
-    check_finite(&d, what)?;
+    // Differences of the scaled values (see `two_sample`), so that a − b cannot overflow.
+    let sc = unit_scale(a.iter().chain(b));
+    let inv = 1.0 / sc;
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x * sc - y * sc).collect();
     let r = one_sample_core(&d, 0.0, alternative, conf_level, what)?;
     Ok(PairedT {
         t: r.t,
         df: r.df,
         p: r.p,
-        ci_low: r.ci_low,
-        ci_high: r.ci_high,
-        mean_diff: r.mean,
-        sd: r.sd,
-        se: r.se,
+        ci_low: r.ci_low * inv,
+        ci_high: r.ci_high * inv,
+        mean_diff: r.mean * inv,
+        sd: r.sd * inv,
+        se: r.se * inv,
         n: r.n,
         cohen_d: r.cohen_d,
         hedges_g: r.hedges_g,
@@ -251,6 +259,11 @@ fn one_sample_core(
         return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {mu}")));
     }
     check_conf_level(conf_level)?;
+    // Scaled by a power of two with mu (see `two_sample`).
+    let sc = unit_scale(x.iter().chain([mu].iter()));
+    let inv = 1.0 / sc;
+    let x = scaled(x, sc);
+    let (x, mu_s) = (x.as_slice(), mu * sc);
     let n = x.len();
     let nf = n as f64;
     let mean = mean_unchecked(x);
@@ -258,19 +271,19 @@ fn one_sample_core(
     let se = sd / nf.sqrt();
     check_se(se, mean.abs(), what)?;
     let df = nf - 1.0;
-    let t = (mean - mu) / se;
-    let (lo, hi) = interval(mean - mu, se, df, alternative, conf_level)?;
-    let cohen_d = (mean - mu) / sd;
+    let t = (mean - mu_s) / se;
+    let (lo, hi) = interval(mean - mu_s, se, df, alternative, conf_level)?;
+    let cohen_d = (mean - mu_s) / sd;
     Ok(OneSampleT {
         t,
         df,
         p: p_value(t, df, alternative)?,
-        ci_low: lo + mu,
-        ci_high: hi + mu,
-        mean,
+        ci_low: (lo + mu_s) * inv,
+        ci_high: (hi + mu_s) * inv,
+        mean: mean * inv,
         mu,
-        sd,
-        se,
+        sd: sd * inv,
+        se: se * inv,
         n,
         cohen_d,
         hedges_g: cohen_d * hedges_j(df),

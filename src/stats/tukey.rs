@@ -22,7 +22,7 @@
 //! `pairs(adjust = "tukey")`.
 
 use super::studentized_range::{ptukey_sf, ptukey_sf_below, qtukey};
-use super::{check_finite, check_len, StatsError, StatsResult};
+use super::{check_finite, check_len, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// One pairwise comparison, oriented as `mean[a] − mean[b]` (the emmeans
@@ -93,7 +93,24 @@ pub struct PairDecision {
 pub fn tukey_hsd(groups: &[&[f64]], conf_level: f64) -> StatsResult<TukeyResult> {
     let pooled = pooled_groups(groups, conf_level)?;
     let se = |a: usize, b: usize| pooled.se(a, b);
-    compare_all(&pooled.means, se, pooled.df, pooled.mse, conf_level)
+    Ok(compare_all(&pooled.means, se, pooled.df, pooled.mse, conf_level)?.rescaled(1.0 / pooled.scale))
+}
+
+impl TukeyResult {
+    /// The same comparisons in units `factor` times larger: differences, standard
+    /// errors and intervals multiplied by `factor`, the error mean square by `factor²`
+    /// (in two steps, so that it overflows only if the result does). Used to report
+    /// comparisons computed on data scaled by [`unit_scale`] in the data's units.
+    pub fn rescaled(mut self, factor: f64) -> TukeyResult {
+        for p in &mut self.pairs {
+            p.diff *= factor;
+            p.se *= factor;
+            p.ci_low *= factor;
+            p.ci_high *= factor;
+        }
+        self.mse = self.mse * factor * factor;
+        self
+    }
 }
 
 /// [`tukey_hsd`] reduced to the decisions at level `alpha`, written to `out`
@@ -108,15 +125,21 @@ pub fn tukey_hsd_decisions(
     out.clear();
     let pooled = pooled_groups(groups, conf_level)?;
     let se = |a: usize, b: usize| pooled.se(a, b);
-    decide_all(&pooled.means, se, pooled.df, conf_level, alpha, out)
+    decide_all(&pooled.means, se, pooled.df, conf_level, alpha, out)?;
+    let inv = 1.0 / pooled.scale;
+    out.iter_mut().for_each(|d| d.diff *= inv);
+    Ok(())
 }
 
-/// Means, sizes and pooled error of independent groups (Tukey–Kramer).
+/// Means, sizes and pooled error of independent groups (Tukey–Kramer), computed on
+/// the values multiplied by `scale` (a power of two from [`unit_scale`], so that the
+/// pooled sum of squares neither over- nor underflows).
 struct Pooled {
     means: Vec<f64>,
     sizes: Vec<f64>,
     df: f64,
     mse: f64,
+    scale: f64,
 }
 
 impl Pooled {
@@ -133,18 +156,21 @@ fn pooled_groups(groups: &[&[f64]], conf_level: f64) -> StatsResult<Pooled> {
         return Err(StatsError::TooFewGroups { what: "tukey_hsd".to_string(), needed: 2, got: k });
     }
     check_conf(conf_level)?;
-    let mut means = Vec::with_capacity(k);
-    let mut ss = 0.0;
-    let mut total = 0usize;
     for (g, ys) in groups.iter().enumerate() {
         check_len(ys, 2, &format!("tukey_hsd: group {g}"))?;
         check_finite(ys, &format!("tukey_hsd: group {g}"))?;
+    }
+    let scale = unit_scale(groups.iter().flat_map(|g| g.iter()));
+    let mut means = Vec::with_capacity(k);
+    let mut ss = 0.0;
+    let mut total = 0usize;
+    for ys in groups {
         let n = ys.len() as f64;
-        let mean0 = ys.iter().sum::<f64>() / n;
+        let mean0 = ys.iter().map(|y| y * scale).sum::<f64>() / n;
         // corrected two-pass mean and sum of squares (Chan, Golub & LeVeque 1983)
         let (mut s2, mut s1) = (0.0, 0.0);
         for &y in ys.iter() {
-            let d = y - mean0;
+            let d = y * scale - mean0;
             s2 += d * d;
             s1 += d;
         }
@@ -158,7 +184,7 @@ fn pooled_groups(groups: &[&[f64]], conf_level: f64) -> StatsResult<Pooled> {
         return Err(StatsError::ZeroVariance { what: "tukey_hsd: pooled within-group variance".to_string() });
     }
     let sizes = groups.iter().map(|g| g.len() as f64).collect();
-    Ok(Pooled { means, sizes, df, mse })
+    Ok(Pooled { means, sizes, df, mse, scale })
 }
 
 /// Tukey comparisons of the k level means of a one-way within-subjects

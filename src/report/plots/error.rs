@@ -1,6 +1,11 @@
 //! The error type shared by all figure functions.
 
+use plotters::backend::{BitMapBackend, DrawingBackend};
 use plotters::drawing::DrawingAreaErrorKind;
+use plotters_backend::DrawingErrorKind;
+
+/// The PNG backend's error type (not exported by name).
+type BitMapError = <BitMapBackend<'static> as DrawingBackend>::ErrorType;
 
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -38,7 +43,7 @@ pub enum PlotError {
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
     /// Writing the file failed.
-    #[error("I/O error: {0}")]
+    #[error("cannot write the figure: {0}")]
     Io(#[from] std::io::Error),
     /// The embedded font could not be registered.
     #[error("font error: {0}")]
@@ -48,8 +53,24 @@ pub enum PlotError {
     Drawing(String),
 }
 
-impl<E: std::error::Error + Send + Sync> From<DrawingAreaErrorKind<E>> for PlotError {
+impl<E: std::error::Error + Send + Sync + 'static> From<DrawingAreaErrorKind<E>> for PlotError {
+    /// A failure to write the PNG becomes [`PlotError::Io`] with the operating system's
+    /// reason (the backend's own message is a nested debug dump of its error types).
     fn from(e: DrawingAreaErrorKind<E>) -> Self {
+        if let DrawingAreaErrorKind::BackendError(DrawingErrorKind::DrawingError(inner)) = &e {
+            if let Some(bitmap) = (inner as &dyn std::any::Any).downcast_ref::<BitMapError>() {
+                return match bitmap {
+                    BitMapError::IOError(io) => PlotError::Io(std::io::Error::new(io.kind(), io.to_string())),
+                    BitMapError::ImageError(image) => {
+                        match std::error::Error::source(image).and_then(|s| s.downcast_ref::<std::io::Error>()) {
+                            Some(io) => PlotError::Io(std::io::Error::new(io.kind(), io.to_string())),
+                            None => PlotError::Drawing(image.to_string()),
+                        }
+                    }
+                    BitMapError::InvalidBuffer => PlotError::Drawing("invalid pixel buffer".into()),
+                };
+            }
+        }
         PlotError::Drawing(e.to_string())
     }
 }

@@ -228,7 +228,14 @@ fn is_data_error(e: &PlotError) -> bool {
     )
 }
 
-/// A file stem of lowercase ASCII letters, digits and `_`.
+/// The longest figure file stem: file names stay well below the 255 bytes most file
+/// systems allow, whatever the metric's name (a column name can be of any length).
+const MAX_STEM: usize = 64;
+
+/// A file stem of lowercase ASCII letters, digits and `_`, at most [`MAX_STEM`]
+/// characters: a longer one is cut and ends in `_` and 8 hex digits of the SHA-256 of
+/// `name`, so that names sharing a long prefix still get different files (the report
+/// names the metric in full).
 fn file_stem(name: &str) -> String {
     let mut s: String =
         name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
@@ -238,6 +245,9 @@ fn file_stem(name: &str) -> String {
     let s = s.trim_matches('_').to_string();
     if s.is_empty() {
         "figure".into()
+    } else if s.len() > MAX_STEM {
+        let hash = crate::commands::run::sha256_hex(name.as_bytes());
+        format!("{}_{}", s[..MAX_STEM - 9].trim_end_matches('_'), &hash[..8])
     } else {
         s
     }
@@ -1404,6 +1414,10 @@ mod tests {
     fn stems_are_safe() {
         assert_eq!(file_stem("box_Avg Entropy/../x"), "box_avg_entropy_x");
         assert_eq!(file_stem("***"), "figure");
+        let long = format!("box_{}", "y".repeat(300));
+        let stem = file_stem(&long);
+        assert!(stem.len() <= MAX_STEM && stem.starts_with("box_yyy"), "{stem}");
+        assert_ne!(stem, file_stem(&format!("{long}z")));
     }
 
     #[test]

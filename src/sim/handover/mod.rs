@@ -77,7 +77,16 @@ impl HandoverStudy {
     /// Resolves a study file whose model is `handover` (validating it again,
     /// so a file deserialised without [`crate::config::parse_study`] is
     /// checked too).
+    ///
+    /// A parameter that passes the range checks but that no distribution of the model
+    /// accepts (e.g. an age distribution with sd 0) is reported like a study-file error,
+    /// with the field and its line ([`super::located`]); `study validate` builds the
+    /// study the same way, so it accepts exactly the files `study run` accepts.
     pub fn from_file(file: &StudyFile) -> Result<Self, SimError> {
+        Self::resolve(file).map_err(|e| super::located(file, e))
+    }
+
+    fn resolve(file: &StudyFile) -> Result<Self, SimError> {
         if file.study.model != "handover" {
             return Err(SimError::WrongModel { expected: "handover", found: file.study.model.clone() });
         }
