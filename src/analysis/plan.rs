@@ -263,15 +263,11 @@ fn welch_anova(
             ));
             Ok(None)
         }
-        Err(stats::StatsError::TooFewObservations { needed, .. }) => {
+        Err(stats::StatsError::TooFewObservations { needed, got, .. }) => {
             let small = slices.iter().position(|g| g.len() < needed).map_or("?", level);
             Err(StudyError::stats(
                 format!("Welch ANOVA of {metric}"),
-                stats::StatsError::TooFewObservations {
-                    what: format!("level '{small}'"),
-                    needed,
-                    got: slices.iter().map(|g| g.len()).min().unwrap_or(0),
-                },
+                stats::StatsError::TooFewObservations { what: format!("level '{small}'"), needed, got },
             ))
         }
         Err(e) => Err(StudyError::stats(format!("Welch ANOVA of {metric}"), e)),
