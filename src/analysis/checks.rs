@@ -73,11 +73,11 @@ impl PlanFault {
 }
 
 /// `Err(message)` unless 0 < `c` ≤ [`MAX_CONF_LEVEL`].
-pub fn check_conf_level(c: f64) -> Result<(), String> {
+fn check_conf_level(c: f64) -> Result<(), String> {
     if c > 0.0 && c <= MAX_CONF_LEVEL {
         Ok(())
     } else {
-        Err(format!("must be in (0, 1) and at most 1 − 1e-12 (0.999999999999) to be computed with, got {c}"))
+        Err(format!("the confidence level must be in (0, 1) and at most 1 − 1e-12 (0.999999999999) to be computed with, got {c}"))
     }
 }
 

@@ -85,9 +85,6 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
     if let Some(fault) = plan.fault() {
         return Err(StudyError::Usage(format!("the analysis `{}`: {}", fault.field(), fault.message())));
     }
-    if let Err(message) = super::checks::check_conf_level(plan.conf_level) {
-        return Err(StudyError::Usage(format!("the confidence level {message}")));
-    }
     let mut columns: Vec<String> = plan.metrics.clone();
     for name in plan.items.iter().chain(plan.correlate.iter().flat_map(|(x, y)| [x, y])) {
         if !columns.contains(name) {

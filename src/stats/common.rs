@@ -68,7 +68,8 @@ pub fn check_len(xs: &[f64], needed: usize, what: &str) -> StatsResult<()> {
 /// exact, so on data whose squares fit in a double the scaled computation gives
 /// bit-identical scale-free results (t, F, p, r, ε, α), and on data × 1e±300 the
 /// same results as on the unscaled data. `e` is clamped to ±1021 so that s and 1/s
-/// are normal numbers (data beyond are scaled as far as a double allows).
+/// are normal numbers: values beyond 2^1021 ≈ 2.2e307 scale to below 8, subnormal ones
+/// to at least 2^-53.
 /// The values must be finite.
 pub fn unit_scale<'a>(xs: impl IntoIterator<Item = &'a f64>) -> f64 {
     let max = xs.into_iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -82,4 +83,23 @@ pub fn unit_scale<'a>(xs: impl IntoIterator<Item = &'a f64>) -> f64 {
 /// `xs` multiplied by `s` (a scale from [`unit_scale`]).
 pub(crate) fn scaled(xs: &[f64], s: f64) -> Vec<f64> {
     xs.iter().map(|x| x * s).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_scale_is_a_power_of_two_that_brings_the_largest_value_below_one() {
+        for xs in [vec![3.0, -7.5], vec![1e-300, 2e-301], vec![-1.7e308], vec![5e-324], vec![0.5]] {
+            let s = unit_scale(&xs);
+            assert_eq!(s.to_bits() & ((1u64 << 52) - 1), 0, "{s} is not a power of two");
+            let top = xs.iter().fold(0.0_f64, |m, x| m.max((x * s).abs()));
+            assert!(top < 8.0 && top >= 2f64.powi(-53), "{xs:?}: largest scaled value {top}");
+            assert!((1.0 / s).is_normal());
+        }
+        assert_eq!(unit_scale(&[0.0, -0.0]), 1.0);
+        assert_eq!(unit_scale(&[0.5]), 1.0);
+        assert_eq!(unit_scale(&[1.0]), 0.5);
+    }
 }

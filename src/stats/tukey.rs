@@ -194,6 +194,9 @@ fn pooled_groups(groups: &[&[f64]], conf_level: f64) -> StatsResult<Pooled> {
 /// df = (n − 1)(k − 1), the level × subject interaction). This is what
 /// `emmeans(aov_ez(...), ~ level, model = "univariate")` then
 /// `pairs(adjust = "tukey")` reports. `df` may be fractional or infinite.
+/// The means and `mse` come in the data's units; for data whose squares do not fit
+/// in a double, pass those of the data scaled by [`unit_scale`] and report
+/// [`TukeyResult::rescaled`] by its inverse (as the analysis plan does).
 ///
 /// Errors: fewer than 2 means (`TooFewGroups`), n < 2 (`TooFewObservations`),
 /// a non-finite mean or mse, NaN or non-positive df, mse ≤ 0 (`ZeroVariance`),
