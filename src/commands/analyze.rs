@@ -48,7 +48,7 @@ pub fn default_out(data: &Path) -> PathBuf {
 
 /// Reads the data, runs the plan and writes the report (atomically).
 pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
-    let staged = StagedDir::new(&options.out, options.force)?;
+    let staged = StagedDir::with_inputs(&options.out, options.force, std::slice::from_ref(&options.data))?;
     let table = Table::read_csv_with(&options.data, CsvFormat { decimal_comma: options.decimal_comma })?;
     let mut output = run_plan(&table, &options.plan)?;
     output.table = Some(INPUT_COPY.into());

@@ -23,6 +23,7 @@ use crate::check::{baseline_document, baseline_text, compare, validate_baseline,
 use crate::commands::run::{run, simulate_tables, RunOptions};
 use crate::config::{load_study, StudyFile};
 use crate::error::{StudyError, StudyResult};
+use crate::report::ownership::{replace_file, same_file};
 
 /// What `study check` is asked to do.
 #[derive(Debug, Clone, Default)]
@@ -157,6 +158,12 @@ pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
     let baseline_file = baseline_path(&file, options.baseline.as_deref());
     // The baseline is read first, so a missing one is reported before the run.
     let mut text = String::new();
+    if same_file(&baseline_file, &options.study) {
+        return Err(StudyError::Usage(format!(
+            "the baseline {} is the study file itself; give another --baseline (a .json file)",
+            baseline_file.display()
+        )));
+    }
     let previous = if baseline_file.is_file() {
         match read_json(&baseline_file, "the baseline").and_then(|doc| {
             validate_baseline(&doc)
@@ -164,10 +171,8 @@ pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
                 .map_err(|e| StudyError::data(&baseline_file, format!("not a baseline: {e}")))
         }) {
             Ok(doc) => Some(doc),
-            Err(e) if options.update => {
-                text.push_str(&format!("note: the previous baseline could not be read ({e}); replacing it\n"));
-                None
-            }
+            // --update replaces a baseline only: never a file it cannot read
+            Err(e) if options.update => return Err(not_a_baseline(&baseline_file, &e)),
             Err(e) => return Err(e),
         }
     } else if baseline_file.exists() {
@@ -217,7 +222,7 @@ pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
     }
 
     let outcome = if options.update {
-        write_baseline(&baseline_file, &now)?;
+        write_baseline(&baseline_file, &now, &options.study)?;
         let count = now.get("analyses").and_then(Value::as_array).map_or(0, Vec::len);
         text.push_str(&format!("{name}: baseline written to {} ({count} analyses)\n", baseline_file.display()));
         CheckOutcome::Updated
@@ -229,19 +234,25 @@ pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
     Ok(CheckReport { outcome, baseline: baseline_file, comparison, text })
 }
 
-/// Writes `doc` to `path` through a temporary file in the same folder, so a
-/// failed write never leaves half a baseline.
-fn write_baseline(path: &Path, doc: &Value) -> StudyResult<()> {
+/// The error of `--update` for a file at the baseline's path that is not a
+/// baseline (or cannot be read): it is left as it is.
+fn not_a_baseline(path: &Path, e: &StudyError) -> StudyError {
+    let why = e.to_string();
+    let why = why.strip_prefix(&format!("{}: ", path.display())).unwrap_or(&why);
+    StudyError::Usage(format!(
+        "{} exists and is not a baseline written by study ({why}); --update leaves it as it is: \
+         give another --baseline, or move the file away first",
+        path.display()
+    ))
+}
+
+/// Writes `doc` to `path` atomically, replacing only a baseline
+/// ([`replace_file`]): never the study file, nor a file that is not one.
+fn write_baseline(path: &Path, doc: &Value, study: &Path) -> StudyResult<()> {
     let text = baseline_text(doc).map_err(StudyError::Output)?;
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
-    }
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "baseline".into());
-    let staging = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
-    std::fs::write(&staging, text).map_err(|e| StudyError::io(&staging, e))?;
-    std::fs::rename(&staging, path).map_err(|e| {
-        let _ = std::fs::remove_file(&staging);
-        StudyError::io(path, e)
+    replace_file(path, text.as_bytes(), "a baseline", &[study.to_path_buf()], |bytes| {
+        let doc: Value = serde_json::from_slice(bytes).map_err(|e| format!("not valid JSON: {e}"))?;
+        validate_baseline(&doc).map_err(|e| format!("not a baseline: {e}"))
     })
 }
 
@@ -333,7 +344,14 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
             let path = dir.join("seeds.csv");
-            std::fs::write(&path, seeds_csv(&rows)).map_err(|e| StudyError::io(&path, e))?;
+            let csv = seeds_csv(&rows);
+            let header = csv.lines().next().unwrap_or_default().to_string();
+            replace_file(&path, csv.as_bytes(), "a seeds.csv", std::slice::from_ref(&options.study), |bytes| {
+                match bytes.split(|&b| b == b'\n').next() {
+                    Some(first) if first == header.as_bytes() => Ok(()),
+                    _ => Err("its first line is not the header of study check --seeds".into()),
+                }
+            })?;
             text.push_str(&format!("\nWritten to {}\n", path.display()));
             Some(path)
         }

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::config::load_study;
+use crate::config::{is_folder_name, load_study};
 use crate::error::{StudyError, StudyResult};
 use crate::power::fast::TestKind;
 use crate::power::partial::{self, SweepMeta};
@@ -21,6 +21,7 @@ use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
 use crate::power::CohortModel;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
+use crate::report::ownership::add_file;
 use crate::report::StagedDir;
 
 use super::run::sha256_hex;
@@ -149,17 +150,20 @@ pub fn power_with_progress(
         Some(s) => PathBuf::from("reports").join(format!("{}-power-shard-{}-of-{}", meta.study, s.index, s.count)),
         None => default_out(&meta.study),
     });
-    let staged = StagedDir::new(&out_dir, options.force)?;
+    let staged = match options.shard {
+        // a shard adds its own file to a folder the other shards may share
+        Some(_) => None,
+        None => Some(StagedDir::with_inputs(&out_dir, options.force, std::slice::from_ref(study))?),
+    };
 
     progress(PowerProgress::Start { total: (shard.len(config.reps) * config.ns.len()) as u64 });
     let sweep = run_sweep(&model, plan, &levels, &config, &|| progress(PowerProgress::Step))?;
 
     if let Some(shard) = options.shard {
         let name = partial::file_name(shard);
-        let path = staged.path().join(&name);
         let bytes = partial::encode(&meta, shard, &sweep)?;
-        std::fs::write(&path, bytes).map_err(|e| StudyError::io(&path, e))?;
-        let out = staged.commit()?;
+        add_file(&out_dir, &name, &bytes, options.force)?;
+        let out = out_dir;
         let summary = format!(
             "Shard {}/{} of the power sweep of {}: {} of {} replications per n (n = {}).\n\
              Partial results written to {}; add the shards up with: study power --merge DIR…\n",
@@ -173,7 +177,8 @@ pub fn power_with_progress(
         );
         return Ok(PowerReport { out, rows: Vec::new(), summary });
     }
-    let rows = write_report(staged.path(), &meta, &sweep)?;
+    let staged = staged.ok_or_else(|| StudyError::Output("a sweep without a report folder".into()))?;
+    let rows = staged.fill(|dir| write_report(dir, &meta, &sweep))?;
     let out = staged.commit()?;
     let summary = summary_text(&meta, &rows, &out);
     Ok(PowerReport { out, rows, summary })
@@ -187,9 +192,18 @@ pub fn default_out(study: &str) -> PathBuf {
 fn merge(options: &PowerOptions) -> StudyResult<PowerReport> {
     let files = partial::find_partials(&options.merge)?;
     let (meta, sweep) = partial::merge(&files)?;
-    let out_dir = options.out.clone().unwrap_or_else(|| default_out(&meta.study));
-    let staged = StagedDir::new(&out_dir, options.force)?;
-    let rows = write_report(staged.path(), &meta, &sweep)?;
+    let out_dir = match &options.out {
+        Some(out) => out.clone(),
+        None if is_folder_name(&meta.study) => default_out(&meta.study),
+        None => {
+            return Err(StudyError::data(
+                &files[0],
+                format!("names the study \"{}\", which is not a folder name; give --out", meta.study),
+            ))
+        }
+    };
+    let staged = StagedDir::with_inputs(&out_dir, options.force, &files)?;
+    let rows = staged.fill(|dir| write_report(dir, &meta, &sweep))?;
     let out = staged.commit()?;
     let summary = summary_text(&meta, &rows, &out);
     Ok(PowerReport { out, rows, summary })

@@ -2,15 +2,20 @@
 //! an existing report folder again from the folder's own files
 //! (`results.json`, `data/*.csv`), without simulating or analysing again.
 //!
-//! The folder is replaced as a whole: the files are copied into a staging
-//! folder, rendered there and renamed into place, so an error leaves the
-//! folder exactly as it was.
+//! The folder is replaced as a whole: the files `study` wrote there (but
+//! the rendered ones) are copied into a staging folder, rendered there and
+//! swapped into place, so an error leaves the folder exactly as it was.
+//! Everything runs under the folder's lock ([`FolderLock`]), so a run that
+//! finishes meanwhile swaps its report in before or after, never between:
+//! the folder is never an older report nor a mix of two. Entries `study` did
+//! not write are carried over untouched; nothing in the folder is followed
+//! (links) or opened unless it is a regular file `study` wrote.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::error::{StudyError, StudyResult};
-use crate::report::output_dir::MARKER;
+use crate::report::ownership::{copy_own_file, FolderLock, Manifest, MARKER};
 use crate::report::render::{self, results::Results, RenderedReport, FIGURES_DIR, HTML_FILE, MARKDOWN_FILE};
 use crate::report::StagedDir;
 
@@ -41,21 +46,22 @@ pub fn report(dir: &Path) -> StudyResult<ReportOutcome> {
             dir.display()
         )));
     }
-    if !dir.join(MARKER).is_file() {
+    let destination = folder_path(dir)?;
+    let lock = FolderLock::acquire(&destination)?;
+    let Some(manifest) = Manifest::read(&destination)? else {
         return Err(StudyError::Usage(format!(
             "{} is not a report folder written by study (it has no {MARKER} file); give a folder written by study run or study analyze",
             dir.display()
         )));
-    }
-    // check results.json before anything is copied
-    Results::load(dir)?;
-    let destination = folder_path(dir)?;
+    };
     let staged = StagedDir::new(&destination, false)?;
     let rendered = staged.fill(|dir| {
-        copy_inputs(&destination, dir)?;
+        copy_inputs(&destination, dir, &manifest)?;
+        // checked before anything is drawn
+        Results::load(dir)?;
         render::render_report(dir)
     })?;
-    let out = staged.commit()?;
+    let out = staged.commit_locked(lock)?;
     let rendered = RenderedReport { markdown: out.join(MARKDOWN_FILE), html: out.join(HTML_FILE), ..rendered };
     let mut summary = format!(
         "Rendered {} figure(s), {MARKDOWN_FILE} and {HTML_FILE} in {}\n",
@@ -79,30 +85,21 @@ fn folder_path(dir: &Path) -> StudyResult<PathBuf> {
     }
 }
 
-/// Copies the folder's files into `to`, except what rendering replaces
-/// (`figures/`, the two reports) and hidden files (the marker is already
-/// there).
-fn copy_inputs(from: &Path, to: &Path) -> StudyResult<()> {
-    for entry in fs::read_dir(from).map_err(|e| StudyError::io(from, e))? {
-        let entry = entry.map_err(|e| StudyError::io(from, e))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') || name == FIGURES_DIR || name == MARKDOWN_FILE || name == HTML_FILE {
+/// Copies the files `study` wrote in the folder `from` into `to`, except
+/// what rendering replaces (`figures/`, the two reports) and the marker:
+/// regular files only, opened without following links or blocking
+/// ([`copy_own_file`]); any other entry in their place is an error.
+fn copy_inputs(from: &Path, to: &Path, manifest: &Manifest) -> StudyResult<()> {
+    for rel in manifest.own_files(from)? {
+        let derived = rel.starts_with(FIGURES_DIR) || rel == Path::new(MARKDOWN_FILE) || rel == Path::new(HTML_FILE);
+        if derived {
             continue;
         }
-        copy_tree(&entry.path(), &to.join(&name))?;
+        let target = to.join(&rel);
+        if let Some(parent) = target.parent() {
+            fs::create_dir_all(parent).map_err(|e| StudyError::io(parent, e))?;
+        }
+        copy_own_file(&from.join(&rel), &target)?;
     }
     Ok(())
-}
-
-fn copy_tree(from: &Path, to: &Path) -> StudyResult<()> {
-    if from.is_dir() {
-        fs::create_dir_all(to).map_err(|e| StudyError::io(to, e))?;
-        for entry in fs::read_dir(from).map_err(|e| StudyError::io(from, e))? {
-            let entry = entry.map_err(|e| StudyError::io(from, e))?;
-            copy_tree(&entry.path(), &to.join(entry.file_name()))?;
-        }
-        Ok(())
-    } else {
-        fs::copy(from, to).map(|_| ()).map_err(|e| StudyError::io(from, e))
-    }
 }

@@ -137,7 +137,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
         return Err(StudyError::Usage(format!("--n must be at most {}", crate::config::MAX_PARTICIPANTS)));
     }
     let out_dir = options.out.clone().unwrap_or_else(|| default_out(&file));
-    let staged = StagedDir::new(&out_dir, options.force)?;
+    let staged = StagedDir::with_inputs(&out_dir, options.force, std::slice::from_ref(&options.study))?;
 
     progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;

@@ -309,6 +309,15 @@ impl StudyFile {
         if s.name.trim().is_empty() {
             return Err(ck.err("study.name", "must not be empty"));
         }
+        if !is_folder_name(&s.name) {
+            return Err(ck.err(
+                "study.name",
+                format!(
+                    "must be one folder name (the report goes to reports/NAME): no '/', '\\', '..' or absolute path, got \"{}\"",
+                    s.name
+                ),
+            ));
+        }
         if s.n < 1 {
             return Err(ck.err("study.n", "the number of participants must be at least 1"));
         }
@@ -679,4 +688,11 @@ impl Checker<'_> {
         }
         Ok(())
     }
+}
+
+/// Whether `name` is one path component that names a folder inside
+/// another: not empty, not `.` or `..`, without `/`, `\` or a NUL byte.
+/// `[study] name` must be one, as it names the folder `reports/NAME`.
+pub fn is_folder_name(name: &str) -> bool {
+    !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0'])
 }

@@ -4,6 +4,7 @@
 pub mod frame;
 pub mod json;
 pub mod output_dir;
+pub mod ownership;
 pub mod plots;
 pub mod render;
 pub mod rows;

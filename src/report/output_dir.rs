@@ -23,16 +23,22 @@
 //! write of `.out.partial-PID/results.json` is reported as one of
 //! `out/results.json`.
 //!
-//! A folder that exists and was not written by `study` (it lacks the marker
-//! file) is not replaced unless the user forces it.
+//! What may be replaced follows the ownership rule ([`crate::report::ownership`]):
+//! the staging folder's marker lists the files written there; entries of
+//! the previous report that `study` did not write are carried into the new
+//! one before the swap, which happens under the folder's lock; a folder that
+//! exists and was not written by `study` (it lacks the marker file) is not
+//! replaced unless the user forces it, and never when it holds an input.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
+use super::ownership::carry::carry;
+use super::ownership::manifest::FRESH_MARKER;
+use super::ownership::{Claim, FolderLock, Manifest};
 use crate::error::{StudyError, StudyResult};
 
-/// The file that marks a folder as a report written by `study`.
-pub const MARKER: &str = ".study-report";
+pub use super::ownership::MARKER;
 
 /// Name part between `.NAME` and the process id of a staging folder.
 const PARTIAL: &str = ".partial-";
@@ -45,6 +51,8 @@ pub struct StagedDir {
     staging: PathBuf,
     destination: PathBuf,
     committed: bool,
+    force: bool,
+    inputs: Vec<PathBuf>,
 }
 
 impl StagedDir {
@@ -52,6 +60,12 @@ impl StagedDir {
     /// killed runs for the same destination left behind. Fails at once if
     /// `destination` exists, is not a previous report and `force` is off.
     pub fn new(destination: &Path, force: bool) -> StudyResult<StagedDir> {
+        StagedDir::with_inputs(destination, force, &[])
+    }
+
+    /// [`StagedDir::new`] for a command that reads `inputs`: fails at once
+    /// if the ownership rule forbids replacing `destination` ([`Claim::of`]).
+    pub fn with_inputs(destination: &Path, force: bool, inputs: &[PathBuf]) -> StudyResult<StagedDir> {
         let name = destination
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
@@ -60,23 +74,23 @@ impl StagedDir {
         if parent.is_dir() {
             recover(&parent, &name, destination)?;
         }
-        let exists = destination.symlink_metadata().is_ok();
-        if exists && !force && !is_report(destination) {
-            return Err(StudyError::Usage(format!(
-                "{} exists and is not a report written by study; choose another --out or pass --force to replace it",
-                destination.display()
-            )));
-        }
+        Claim::of(destination, force, inputs)?;
         fs::create_dir_all(&parent).map_err(|e| StudyError::io(&parent, e))?;
         let staging = parent.join(format!(".{name}{PARTIAL}{}", std::process::id()));
         if staging.symlink_metadata().is_ok() {
             remove_any(&staging).map_err(|e| StudyError::io(&staging, e))?;
         }
         fs::create_dir(&staging).map_err(|e| StudyError::io(destination, e))?;
-        let staged = StagedDir { staging, destination: destination.to_path_buf(), committed: false };
+        let staged = StagedDir {
+            staging,
+            destination: destination.to_path_buf(),
+            committed: false,
+            force,
+            inputs: inputs.to_vec(),
+        };
         staged.fill(|dir| {
             let marker = dir.join(MARKER);
-            fs::write(&marker, "written by study\n").map_err(|e| StudyError::io(&marker, e))
+            fs::write(&marker, FRESH_MARKER).map_err(|e| StudyError::io(&marker, e))
         })?;
         Ok(staged)
     }
@@ -121,7 +135,43 @@ impl StagedDir {
     /// Moves the finished report into place, replacing the previous one:
     /// atomically where the system can exchange two folders, else by two
     /// renames. On failure the previous report is kept or put back.
-    pub fn commit(mut self) -> StudyResult<PathBuf> {
+    pub fn commit(self) -> StudyResult<PathBuf> {
+        self.commit_locked(None)
+    }
+
+    /// [`StagedDir::commit`] under `lock`, the destination's lock taken
+    /// earlier (by `study report`, before it read the folder); without one
+    /// the lock is taken here. Under the lock, the marker gets the list of
+    /// the files written, the rule is applied again to the destination as
+    /// it is now, and the entries of a previous report that `study` did not
+    /// write are carried into the new one; then the two are swapped.
+    pub fn commit_locked(mut self, lock: Option<FolderLock>) -> StudyResult<PathBuf> {
+        let manifest = self.fill(|dir| {
+            let manifest = Manifest::of_folder(dir)?;
+            let marker = dir.join(MARKER);
+            fs::write(&marker, manifest.text()).map_err(|e| StudyError::io(&marker, e))
+        });
+        manifest?;
+        let lock = match lock {
+            Some(lock) if !lock.holds(&self.destination) => {
+                return Err(StudyError::Output(format!(
+                    "{} was replaced while study worked on it; nothing was changed: run again",
+                    self.destination.display()
+                )))
+            }
+            Some(lock) => Some(lock),
+            None => FolderLock::acquire(&self.destination)?,
+        };
+        let claim = Claim::of(&self.destination, self.force, &self.inputs)?;
+        let previous_manifest = match claim {
+            Claim::Report(m) => {
+                for rel in m.foreign_entries(&self.destination)? {
+                    carry(&self.destination, &self.staging, &rel, &self.destination)?;
+                }
+                Some(m)
+            }
+            Claim::New | Claim::Whole => None,
+        };
         if self.destination.symlink_metadata().is_ok() {
             match exchange(&self.staging, &self.destination) {
                 Ok(()) => {
@@ -129,7 +179,8 @@ impl StagedDir {
                     // staging path; one that cannot be deleted now is deleted
                     // by the next run for this destination.
                     self.committed = true;
-                    let _ = remove_any(&self.staging);
+                    drop(lock);
+                    self.remove_previous(&self.staging, previous_manifest.as_ref());
                     return Ok(self.destination.clone());
                 }
                 Err(e) if !exchange_unsupported(&e) => return Err(StudyError::io(&self.destination, e)),
@@ -153,12 +204,28 @@ impl StagedDir {
             return Err(StudyError::io(&self.destination, e));
         }
         self.committed = true;
+        drop(lock);
         if had_previous {
             // The new report is in place; a previous one that cannot be
             // deleted now is deleted by the next run for this destination.
-            let _ = remove_any(&previous);
+            self.remove_previous(&previous, previous_manifest.as_ref());
         }
         Ok(self.destination.clone())
+    }
+
+    /// Deletes the previous report, now at `old`, after moving into the new
+    /// report any entry of the user's that appeared after the others were
+    /// carried (one written by a program that does not take the lock).
+    fn remove_previous(&self, old: &Path, manifest: Option<&Manifest>) {
+        if let Some(manifest) = manifest {
+            for rel in manifest.foreign_entries(old).unwrap_or_default() {
+                let target = self.destination.join(&rel);
+                if target.symlink_metadata().is_err() {
+                    let _ = fs::rename(old.join(&rel), &target);
+                }
+            }
+        }
+        let _ = remove_any(old);
     }
 }
 
@@ -216,7 +283,7 @@ fn parent_of(destination: &Path) -> PathBuf {
 
 /// Whether `path` is a folder carrying the marker of a report.
 fn is_report(path: &Path) -> bool {
-    path.join(MARKER).is_file()
+    path.join(MARKER).symlink_metadata().is_ok_and(|m| m.is_file())
 }
 
 /// Deletes a file, a symbolic link or a folder with its contents.

@@ -29,6 +29,7 @@ pub mod sections;
 use std::path::{Path, PathBuf};
 
 use crate::error::{StudyError, StudyResult};
+use crate::report::ownership::write_atomic;
 pub use data::InMemory;
 pub use figures::{RenderedFigure, FIGURES_DIR};
 
@@ -73,8 +74,8 @@ fn render_with(dir: &Path, memory: &InMemory) -> StudyResult<RenderedReport> {
     // the report files are listed too; they exist once this function returns
     let files = folder_files(dir);
     let doc = sections::build(&results, &figures, &files);
-    write_replacing(&markdown, &markdown::to_markdown(&doc))?;
-    write_replacing(&html, &html::to_html(&doc))?;
+    write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes())?;
+    write_atomic(&html, html::to_html(&doc).as_bytes())?;
     Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
 }
 
@@ -84,18 +85,6 @@ fn render_with(dir: &Path, memory: &InMemory) -> StudyResult<RenderedReport> {
 /// command has in memory (the same bytes result as from the files).
 pub fn render_into(dir: &Path, memory: &InMemory) -> StudyResult<()> {
     render_with(dir, memory).map(|_| ())
-}
-
-/// Writes `text` to `path` through a temporary file in the same folder and
-/// a rename, so a reader never sees a half-written file.
-fn write_replacing(path: &Path, text: &str) -> StudyResult<()> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "file".into());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| StudyError::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        StudyError::io(path, e)
-    })
 }
 
 /// Removes PNG files in `dir/figures/` that this rendering did not write.
