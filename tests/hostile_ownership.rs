@@ -52,6 +52,14 @@ fn analyze(data: &Path, out: &Path, more: &[&str]) -> Output {
     study(&args)
 }
 
+/// A report of `study analyze` in a new temporary folder: (the folder, the report).
+fn analysed() -> (tempfile::TempDir, PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let rep = tmp.path().join("rep");
+    ok(&analyze(&runs_csv(), &rep, &[]), "the first analysis");
+    (tmp, rep)
+}
+
 /// Every entry under `dir` (relative path → what it is), without following
 /// links or opening anything but regular files: a file's bytes, a link's
 /// target, `fifo` for a FIFO, `dir` for a folder.
@@ -110,9 +118,7 @@ fn add_user_entries(rep: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 
 #[test]
 fn a_rerun_keeps_every_entry_study_did_not_write() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "first analysis");
+    let (tmp, rep) = analysed();
     let user = add_user_entries(&rep);
     let marker = std::fs::read_to_string(rep.join(MARKER)).unwrap();
     assert!(marker.lines().any(|l| l == "results.json") && !marker.contains("notes"), "the marker lists study's files");
@@ -131,9 +137,7 @@ fn a_rerun_keeps_every_entry_study_did_not_write() {
 
 #[test]
 fn a_report_written_before_the_marker_listed_its_files_keeps_the_users_files() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "first analysis");
+    let (_tmp, rep) = analysed();
     std::fs::write(rep.join(MARKER), "written by study\n").unwrap();
     let mut user = add_user_entries(&rep);
     // files under data/, tables/ and figures/ counted as study's then
@@ -145,9 +149,7 @@ fn a_report_written_before_the_marker_listed_its_files_keeps_the_users_files() {
 
 #[test]
 fn study_report_keeps_hidden_entries_and_everything_else_of_the_users() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "analysis");
+    let (_tmp, rep) = analysed();
     let before = tree(&rep);
     let user = add_user_entries(&rep);
     ok(&study(&["report", s(&rep), "--quiet"]), "study report");
@@ -158,9 +160,7 @@ fn study_report_keeps_hidden_entries_and_everything_else_of_the_users() {
 
 #[test]
 fn a_user_file_where_the_new_report_writes_is_left_alone_and_the_run_refused() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "analysis");
+    let (tmp, rep) = analysed();
     // results.json no longer listed: as far as study knows, the user put it there
     let marker = std::fs::read_to_string(rep.join(MARKER)).unwrap();
     let without: String = marker.lines().filter(|l| *l != "results.json").map(|l| format!("{l}\n")).collect();
@@ -174,9 +174,7 @@ fn a_user_file_where_the_new_report_writes_is_left_alone_and_the_run_refused() {
 
 #[test]
 fn inputs_inside_the_report_folder_are_kept() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "analysis");
+    let (_tmp, rep) = analysed();
     let data = rep.join("mydata.csv");
     std::fs::copy(runs_csv(), &data).unwrap();
     let toml = rep.join("my.toml");
@@ -191,9 +189,7 @@ fn inputs_inside_the_report_folder_are_kept() {
 
 #[test]
 fn an_input_that_study_wrote_in_the_folder_it_replaces_is_refused() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "analysis");
+    let (_tmp, rep) = analysed();
     let before = tree(&rep);
     let o = analyze(&rep.join("data/input.csv"), &rep, &[]);
     refused(&o, &["data/input.csv", "is an input of this command", "another --out"]);
@@ -435,9 +431,7 @@ fn the_study_name_is_one_folder_name() {
 
 #[test]
 fn study_report_neither_follows_links_nor_opens_fifos() {
-    let tmp = tempfile::tempdir().unwrap();
-    let rep = tmp.path().join("rep");
-    ok(&analyze(&runs_csv(), &rep, &[]), "analysis");
+    let (tmp, rep) = analysed();
     // the user's link to a large folder and a FIFO: kept as they are, not read
     std::os::unix::fs::symlink("/usr", rep.join("system")).unwrap();
     std::os::unix::fs::symlink("/usr", rep.join("data/usr")).unwrap();
@@ -505,6 +499,10 @@ fn a_report_rendered_while_a_run_finishes_never_swaps_an_old_report_back_nor_mix
         ok(&run, "the run");
         ok(&report, "the report");
         let now = tree(&out);
-        assert!(now == new, "trial {trial}: the folder holds the new report, whole (it is the old one: {})", now == old);
+        assert!(
+            now == new,
+            "trial {trial}: the folder holds the new report, whole (it is the old one: {})",
+            now == old
+        );
     }
 }

@@ -342,20 +342,26 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
     }
     let csv = match &options.out {
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
-            let path = dir.join("seeds.csv");
-            let csv = seeds_csv(&rows);
-            let header = csv.lines().next().unwrap_or_default().to_string();
-            replace_file(&path, csv.as_bytes(), "a seeds.csv", std::slice::from_ref(&options.study), |bytes| {
-                match bytes.split(|&b| b == b'\n').next() {
-                    Some(first) if first == header.as_bytes() => Ok(()),
-                    _ => Err("its first line is not the header of study check --seeds".into()),
-                }
-            })?;
+            let path = write_seeds_csv(dir, &rows, &options.study)?;
             text.push_str(&format!("\nWritten to {}\n", path.display()));
             Some(path)
         }
         None => None,
     };
     Ok(SeedsReport { rows, failures, csv, text })
+}
+
+/// Writes `dir/seeds.csv` atomically, replacing only a `seeds.csv` that
+/// `study` wrote (its header line) and never the study file.
+fn write_seeds_csv(dir: &Path, rows: &[SeedRow], study: &Path) -> StudyResult<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+    let path = dir.join("seeds.csv");
+    let csv = seeds_csv(rows);
+    let header = csv.lines().next().unwrap_or_default().as_bytes();
+    let ours = |bytes: &[u8]| match bytes.split(|&b| b == b'\n').next() {
+        Some(first) if first == header => Ok(()),
+        _ => Err("its first line is not the header of study check --seeds".to_string()),
+    };
+    replace_file(&path, csv.as_bytes(), "a seeds.csv", &[study.to_path_buf()], ours)?;
+    Ok(path)
 }

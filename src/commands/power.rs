@@ -20,8 +20,8 @@ use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
 use crate::power::CohortModel;
-use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::ownership::add_file;
+use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
 
 use super::run::sha256_hex;

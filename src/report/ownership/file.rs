@@ -56,7 +56,9 @@ fn open_no_follow(path: &Path) -> std::io::Result<File> {
         .custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK | libc::O_NOCTTY)
         .open(path)
         .map_err(|e| match e.raw_os_error() {
-            Some(libc::ELOOP) => std::io::Error::other("a symbolic link, not a file study wrote (links are not followed)"),
+            Some(libc::ELOOP) => {
+                std::io::Error::other("a symbolic link, not a file study wrote (links are not followed)")
+            }
             _ => e,
         })
 }

@@ -27,7 +27,8 @@ const FIRST_LINE: &str = "written by study";
 const COMMENT: &str = "# the files below were written by study: a rerun replaces them and keeps everything else here";
 
 /// Top-level files of a report written before the marker listed its files.
-const LEGACY_FILES: [&str; 6] = ["results.json", "report.md", "index.html", "power.csv", "power.json", "power_curve.png"];
+const LEGACY_FILES: [&str; 6] =
+    ["results.json", "report.md", "index.html", "power.csv", "power.json", "power_curve.png"];
 /// Folders whose files a report written before the list counts as its own.
 const LEGACY_FOLDERS: [&str; 3] = ["data", "tables", "figures"];
 
@@ -68,8 +69,7 @@ impl Manifest {
         if lines.next().map(str::trim) != Some(FIRST_LINE) {
             return Manifest { files: None };
         }
-        let files: BTreeSet<String> =
-            lines.filter(|l| !l.is_empty() && !l.starts_with('#')).map(unescape).collect();
+        let files: BTreeSet<String> = lines.filter(|l| !l.is_empty() && !l.starts_with('#')).map(unescape).collect();
         // A marker with no list at all is one written before lists existed.
         Manifest { files: if text.lines().count() <= 1 { None } else { Some(files) } }
     }
