@@ -225,6 +225,10 @@ fn report_command_rerenders_the_same_bytes() {
     let before = snapshot(&out);
     // stale and missing outputs are replaced, inputs are untouched
     std::fs::write(out.join("figures/stale.png"), b"not a figure").unwrap();
+    // a figure an earlier rendering wrote (the marker lists it), no longer drawn
+    let marker = out.join(".study-report");
+    let listed = std::fs::read_to_string(&marker).unwrap() + "figures/stale.png\n";
+    std::fs::write(&marker, listed).unwrap();
     std::fs::remove_file(out.join("report.md")).unwrap();
     let o = study(&["report", out.to_str().unwrap()]);
     ok(&o);
