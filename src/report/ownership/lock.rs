@@ -15,8 +15,8 @@ use crate::error::{StudyError, StudyResult};
 /// A held lock on the folder at a path; released when dropped.
 #[derive(Debug)]
 pub struct FolderLock {
-    #[allow(dead_code)]
-    file: File,
+    /// Holds the lock while open.
+    _file: File,
     id: (u64, u64),
 }
 
@@ -34,7 +34,7 @@ impl FolderLock {
             lock(&file).map_err(|e| StudyError::io(dir, e))?;
             let locked = file_identity(&file).map_err(|e| StudyError::io(dir, e))?;
             if locked == id && identity(dir) == Some(id) {
-                return Ok(Some(FolderLock { file, id }));
+                return Ok(Some(FolderLock { _file: file, id }));
             }
             // replaced while waiting: lock the folder now at the path
         }
@@ -47,16 +47,29 @@ impl FolderLock {
 }
 
 /// Device and inode of the folder at `dir` (not following a link).
+#[cfg(unix)]
 fn identity(dir: &Path) -> Option<(u64, u64)> {
     use std::os::unix::fs::MetadataExt;
     let meta = dir.symlink_metadata().ok().filter(|m| m.is_dir())?;
     Some((meta.dev(), meta.ino()))
 }
 
+#[cfg(unix)]
 fn file_identity(file: &File) -> std::io::Result<(u64, u64)> {
     use std::os::unix::fs::MetadataExt;
     let meta = file.metadata()?;
     Ok((meta.dev(), meta.ino()))
+}
+
+/// Without inodes there is no folder identity: nothing is locked.
+#[cfg(not(unix))]
+fn identity(_: &Path) -> Option<(u64, u64)> {
+    None
+}
+
+#[cfg(not(unix))]
+fn file_identity(_: &File) -> std::io::Result<(u64, u64)> {
+    Err(std::io::ErrorKind::Unsupported.into())
 }
 
 #[cfg(target_os = "linux")]

@@ -119,12 +119,19 @@ fn why_never_replaced(path: &Path, inputs: &[PathBuf]) -> Option<String> {
 }
 
 /// Whether `a` and `b` name the same file (device and inode; links followed).
+#[cfg(unix)]
 pub fn same_file(a: &Path, b: &Path) -> bool {
     use std::os::unix::fs::MetadataExt;
     match (std::fs::metadata(a), std::fs::metadata(b)) {
         (Ok(x), Ok(y)) => x.dev() == y.dev() && x.ino() == y.ino(),
         _ => false,
     }
+}
+
+/// Whether `a` and `b` name the same file (the same canonical path).
+#[cfg(not(unix))]
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
 /// Writes the file `name` with `bytes` into the folder `dir` shared with
