@@ -297,7 +297,7 @@ fn force_never_deletes_an_input_or_a_folder_holding_one() {
     std::fs::write(data_dir.join("neighbour.csv"), "kept\n").unwrap();
     let before = tree(&data_dir);
     let o = analyze(&input, &input, &["--force"]);
-    refused(&o, &["--force would delete", "in.csv", "an input of this command"]);
+    refused(&o, &["--force would delete", "in.csv, which is an input of this command"]);
     let o = analyze(&input, &data_dir, &["--force"]);
     refused(&o, &["--force would delete", "holds", "in.csv"]);
     let toml = data_dir.join("my.toml");

@@ -99,7 +99,7 @@ fn why_never_replaced(path: &Path, inputs: &[PathBuf]) -> Option<String> {
     let target = path.canonicalize().ok()?;
     for input in inputs {
         if same_file(input, path) {
-            return Some(format!("is {}, an input of this command", input.display()));
+            return Some("is an input of this command".into());
         }
         if input.canonicalize().is_ok_and(|p| p.starts_with(&target)) {
             return Some(format!("holds {}, an input of this command", input.display()));
