@@ -506,3 +506,23 @@ fn a_report_rendered_while_a_run_finishes_never_swaps_an_old_report_back_nor_mix
         );
     }
 }
+
+#[test]
+fn a_merge_of_parts_naming_a_study_that_is_not_a_folder_name_needs_an_out() {
+    let tmp = tempfile::tempdir().unwrap();
+    let shards = tmp.path().join("shards");
+    ok(&power(&["--shard", "0/1", "--out", s(&shards)]), "shard");
+    let part = shards.join("power-shard-0-of-1.part");
+    let bytes = std::fs::read(&part).unwrap();
+    let (from, to) = (b"\"study\":\"handover\"", b"\"study\":\"../../ab\"");
+    let at = bytes.windows(from.len()).position(|w| w == from).expect("the header names the study");
+    let mut tampered = bytes.clone();
+    tampered[at..at + from.len()].copy_from_slice(to);
+    std::fs::write(&part, &tampered).unwrap();
+    let work = tmp.path().join("a/b");
+    std::fs::create_dir_all(&work).unwrap();
+    let o = study_limited(&["power", "--merge", s(&shards), "--quiet"], Some(&work), Limits::seconds(20));
+    refused(&o.output, &["power-shard-0-of-1.part", "\"../../ab\"", "not a folder name", "give --out"]);
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 2, "nothing written outside: {:?}", tree(tmp.path()));
+    assert!(work.read_dir().unwrap().next().is_none(), "no reports/ folder made");
+}

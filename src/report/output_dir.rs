@@ -146,12 +146,10 @@ impl StagedDir {
     /// it is now, and the entries of a previous report that `study` did not
     /// write are carried into the new one; then the two are swapped.
     pub fn commit_locked(mut self, lock: Option<FolderLock>) -> StudyResult<PathBuf> {
-        let manifest = self.fill(|dir| {
-            let manifest = Manifest::of_folder(dir)?;
+        self.fill(|dir| {
             let marker = dir.join(MARKER);
-            fs::write(&marker, manifest.text()).map_err(|e| StudyError::io(&marker, e))
-        });
-        manifest?;
+            fs::write(&marker, Manifest::of_folder(dir)?.text()).map_err(|e| StudyError::io(&marker, e))
+        })?;
         let lock = match lock {
             Some(lock) if !lock.holds(&self.destination) => {
                 return Err(StudyError::Output(format!(
