@@ -46,6 +46,46 @@ pub struct AnalysisPlan {
     pub event_counts: bool,
 }
 
+/// The most levels a factor may have. Every test is linear in the levels
+/// except the repeated-measures ANOVA's sphericity statistics, which need
+/// k × k matrices (k³ work for their determinant): at this bound a within
+/// analysis takes about a second and 40 MB per metric.
+pub const MAX_LEVELS: usize = 1000;
+
+/// The most levels whose pairs are compared post hoc (Tukey). The pairs
+/// grow as k², each with its own studentized-range integral, and so do the
+/// tables and reports that list them: 50 levels give 1225 pairs per metric
+/// (a fraction of a second). Above it the omnibus test and the descriptives
+/// still run, and a note says the comparisons were left out.
+pub const MAX_POSTHOC_LEVELS: usize = 50;
+
+/// Checks the number of levels of `factor` against [`MAX_LEVELS`].
+pub fn check_level_count(factor: &str, levels: usize) -> StudyResult<()> {
+    if levels > MAX_LEVELS {
+        return Err(StudyError::Usage(format!(
+            "factor '{factor}' has {levels} levels; at most {MAX_LEVELS} levels of a factor can be analysed \
+             (choose some with --levels, or check that '{factor}' is the factor and not, say, the participant)"
+        )));
+    }
+    Ok(())
+}
+
+/// Whether the pairs of `levels` levels are compared post hoc (at most
+/// [`MAX_POSTHOC_LEVELS`]); `run_plan` and the power sweep decide alike.
+pub fn compares_pairs(levels: usize) -> bool {
+    levels <= MAX_POSTHOC_LEVELS
+}
+
+/// The note of a report whose post-hoc comparisons were left out.
+fn posthoc_note(factor: &str, levels: usize) -> String {
+    format!(
+        "'{factor}' has {levels} levels, so the {} pairwise (Tukey) comparisons were left out: they are computed \
+         for at most {MAX_POSTHOC_LEVELS} levels; the omnibus test and the descriptives use every level (choose \
+         the levels to compare with --levels)",
+        levels * (levels - 1) / 2
+    )
+}
+
 fn default_conf_level() -> f64 {
     0.95
 }
@@ -89,7 +129,11 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
             columns.push(name.clone());
         }
     }
+    if let Some(levels) = &plan.levels {
+        check_level_count(&plan.factor, levels.len())?;
+    }
     let data = LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &columns, plan.levels.as_deref())?;
+    check_level_count(&plan.factor, data.levels.len())?;
     let mut out = AnalysisOutput {
         design: plan.design,
         subject: plan.subject.clone(),
@@ -109,11 +153,16 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
             data.dropped_subjects.join(", ")
         ));
     }
+    let k = data.levels.len();
+    let pairs = compares_pairs(k);
+    if !pairs && (plan.design == Design::Within || k > 2) {
+        out.notes.push(posthoc_note(&plan.factor, k));
+    }
     for metric in &plan.metrics {
         describe_levels(&data, metric, plan.conf_level, &mut out)?;
         match plan.design {
-            Design::Within => within_metric(&data, metric, plan.conf_level, &mut out)?,
-            Design::Between => between_metric(&data, metric, plan.conf_level, &mut out)?,
+            Design::Within => within_metric(&data, metric, plan.conf_level, pairs, &mut out)?,
+            Design::Between => between_metric(&data, metric, plan.conf_level, pairs, &mut out)?,
         }
     }
     if !plan.describe_levels.is_empty() {
@@ -163,7 +212,7 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
     Ok(())
 }
 
-fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn within_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mut AnalysisOutput) -> StudyResult<()> {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let matrix = data.within_matrix(metric);
     let anova = stats::rm_anova::rm_anova(&matrix, n, k)
@@ -176,6 +225,10 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOut
             anova.eps_gg
         ));
     }
+    if !pairs {
+        out.analyses.push(AnalysisRecord::RmAnova { metric: metric.to_string(), result: anova });
+        return Ok(());
+    }
     let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| matrix[s * k + l]).sum::<f64>() / n as f64).collect();
     let tukey = stats::tukey::tukey_within(&means, n, anova.mse, anova.df2, conf)
         .map_err(|e| StudyError::stats(format!("within-subject Tukey comparisons of {metric}"), e))?;
@@ -184,7 +237,7 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOut
     Ok(())
 }
 
-fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn between_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mut AnalysisOutput) -> StudyResult<()> {
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
     if slices.len() == 2 {
@@ -205,6 +258,11 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOu
     let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(format!("ANOVA of {metric}"), e))?;
     let welch =
         stats::anova::welch_anova(&slices).map_err(|e| StudyError::stats(format!("Welch ANOVA of {metric}"), e))?;
+    if !pairs {
+        out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
+        out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+        return Ok(());
+    }
     let tukey =
         stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(format!("Tukey HSD of {metric}"), e))?;
     out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });

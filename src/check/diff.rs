@@ -109,16 +109,16 @@ pub fn compare(baseline: &Value, now: &Value, tolerance: &Tolerance) -> Result<C
         now_records.iter().enumerate().map(|(i, (k, _, _))| (k.as_str(), i)).collect();
     let base_keys: BTreeSet<&str> = base_records.iter().map(|(k, _, _)| k.as_str()).collect();
     let mut cmp = Comparison::default();
-    let mut fields_seen: BTreeSet<(String, String)> = BTreeSet::new();
+    let mut fields_seen: BTreeSet<(&str, &str)> = BTreeSet::new();
     for (key, label, base) in &base_records {
         let test = base.get("test").and_then(Value::as_str).unwrap_or("");
-        fields_seen.extend(base.keys().map(|f| (test.to_string(), f.clone())));
+        fields_seen.extend(base.keys().map(|f| (test, f.as_str())));
         let Some(&i) = now_index.get(key.as_str()) else {
             cmp.differences.push(whole(key, label, DifferenceKind::Missing));
             continue;
         };
         let now = now_records[i].2;
-        fields_seen.extend(now.keys().map(|f| (test.to_string(), f.clone())));
+        fields_seen.extend(now.keys().map(|f| (test, f.as_str())));
         cmp.analyses += 1;
         let mut record = RecordCompare { tolerance, test, key, label, out: &mut cmp };
         record.fields(base, now);
@@ -130,7 +130,7 @@ pub fn compare(baseline: &Value, now: &Value, tolerance: &Tolerance) -> Result<C
     }
     cmp.notes.extend(run_notes(baseline, now));
     for (path, test, field) in tolerance.overrides() {
-        let used = fields_seen.iter().any(|(t, f)| f == field && test.is_none_or(|test| test == t));
+        let used = fields_seen.iter().any(|(t, f)| *f == field && test.is_none_or(|test| test == *t));
         if !used {
             cmp.notes.push(format!("`{path}` matches no field of the results"));
         }

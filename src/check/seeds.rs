@@ -10,7 +10,7 @@
 //! variables. Quantiles are of type 7 (R's default).
 
 use crate::report::frame::csv_cell;
-use std::collections::BTreeMap;
+use std::collections::{HashMap, HashSet};
 
 use serde_json::{Map, Value};
 
@@ -46,9 +46,10 @@ pub fn parse_seeds(text: &str) -> Result<Vec<u64>, String> {
         return Err("no seeds given: write A..B or a comma list".into());
     }
     let mut seeds = Vec::new();
+    let mut seen = HashSet::new();
     for part in text.split(',') {
         let seed = number(part)?;
-        if seeds.contains(&seed) {
+        if !seen.insert(seed) {
             return Err(format!("seed {seed} is listed twice"));
         }
         seeds.push(seed);
@@ -183,21 +184,28 @@ fn matrix_observations(record: &Map<String, Value>) -> Vec<Observation> {
     out
 }
 
-/// Summarises the documents of many seeds (each `{"analyses": [ … ]}`, in
-/// seed order) into one row per result with a p-value, in order of first
-/// appearance.
-pub fn summarise(docs: &[Value]) -> Vec<SeedRow> {
-    struct Acc {
-        row: SeedRow,
-        stats: Vec<f64>,
+/// The summary of many seeds, built one document at a time so that only
+/// the numbers the quantiles need are kept (one statistic per seed and
+/// result), never the documents themselves.
+#[derive(Default)]
+pub struct Summary {
+    rows: Vec<(SeedRow, Vec<f64>)>,
+    index: HashMap<String, usize>,
+}
+
+impl Summary {
+    /// An empty summary.
+    pub fn new() -> Summary {
+        Summary::default()
     }
-    let mut rows: Vec<Acc> = Vec::new();
-    let mut index: BTreeMap<String, usize> = BTreeMap::new();
-    for doc in docs {
+
+    /// Adds the document of the next seed (`{"analyses": [ … ]}`).
+    pub fn add(&mut self, doc: &Value) {
         for obs in observations(doc) {
-            let i = *index.entry(obs.key.clone()).or_insert_with(|| {
-                rows.push(Acc {
-                    row: SeedRow {
+            let i = match self.index.get(&obs.key) {
+                Some(&i) => i,
+                None => {
+                    let row = SeedRow {
                         analysis: obs.key.clone(),
                         label: obs.label.clone(),
                         statistic: obs.statistic.to_string(),
@@ -207,33 +215,50 @@ pub fn summarise(docs: &[Value]) -> Vec<SeedRow> {
                         median: None,
                         q025: None,
                         q975: None,
-                    },
-                    stats: Vec::new(),
-                });
-                rows.len() - 1
-            });
-            let acc = &mut rows[i];
+                    };
+                    self.rows.push((row, Vec::new()));
+                    self.index.insert(obs.key.clone(), self.rows.len() - 1);
+                    self.rows.len() - 1
+                }
+            };
+            let (row, stats) = &mut self.rows[i];
             if let Some(p) = obs.p {
-                acc.row.seeds += 1;
+                row.seeds += 1;
                 if p < ALPHA {
-                    acc.row.significant += 1;
+                    row.significant += 1;
                 }
             }
             if let Some(s) = obs.stat {
-                acc.stats.push(s);
+                stats.push(s);
             }
         }
     }
-    rows.into_iter()
-        .map(|mut acc| {
-            acc.stats.sort_by(f64::total_cmp);
-            let q = |p: f64| quantile_type7(&acc.stats, p).ok();
-            acc.row.median = q(0.5);
-            acc.row.q025 = q(0.025);
-            acc.row.q975 = q(0.975);
-            acc.row
-        })
-        .collect()
+
+    /// One row per result with a p-value, in order of first appearance.
+    pub fn rows(self) -> Vec<SeedRow> {
+        self.rows
+            .into_iter()
+            .map(|(mut row, mut stats)| {
+                stats.sort_by(f64::total_cmp);
+                let q = |p: f64| quantile_type7(&stats, p).ok();
+                row.median = q(0.5);
+                row.q025 = q(0.025);
+                row.q975 = q(0.975);
+                row
+            })
+            .collect()
+    }
+}
+
+/// Summarises the documents of many seeds (each `{"analyses": [ … ]}`, in
+/// seed order) into one row per result with a p-value, in order of first
+/// appearance (see [`Summary`]).
+pub fn summarise(docs: &[Value]) -> Vec<SeedRow> {
+    let mut summary = Summary::new();
+    for doc in docs {
+        summary.add(doc);
+    }
+    summary.rows()
 }
 
 /// The rows as CSV: `analysis,statistic,p_field,seeds,significant,

@@ -18,11 +18,16 @@ use serde_json::Value;
 
 use crate::analysis::run_plan;
 use crate::check::render::{differences_table, seeds_table};
-use crate::check::seeds::{seeds_csv, summarise, SeedRow};
+use crate::check::seeds::{seeds_csv, SeedRow, Summary};
 use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
-use crate::commands::run::{run, simulate_tables, RunOptions};
+use crate::commands::run::{check_memory, run, simulate_tables, RunOptions};
 use crate::config::{load_study, StudyFile};
 use crate::error::{StudyError, StudyResult};
+use crate::sim::engine::{available_cores, check_threads, with_threads};
+
+/// Seeds analysed between two additions to the `--seeds` summary (at
+/// least; one per thread when there are more threads).
+const SEEDS_PER_CHUNK: usize = 64;
 
 /// What `study check` is asked to do.
 #[derive(Debug, Clone, Default)]
@@ -152,6 +157,7 @@ fn results(options: &CheckOptions) -> StudyResult<Value> {
 /// Errors (exit code 2): the study file is invalid, the run fails, the
 /// baseline is missing (without `update`) or is not a baseline.
 pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
+    check_threads(options.threads)?;
     let file = load_study(&options.study)?;
     let tolerance = file.check.clone().unwrap_or_default();
     let baseline_file = baseline_path(&file, options.baseline.as_deref());
@@ -289,40 +295,44 @@ fn analyse_seed(file: &StudyFile, seed: u64) -> StudyResult<Value> {
 /// (say a metric without variance) is reported and left out; if every seed
 /// fails the first error is returned.
 pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
+    check_threads(options.threads)?;
     let file = load_study(&options.study)?;
     if options.seeds.is_empty() {
         return Err(StudyError::Usage("--seeds names no seed".into()));
     }
-    let work = || options.seeds.par_iter().map(|&seed| (seed, analyse_seed(&file, seed))).collect::<Vec<_>>();
-    let outcomes = match options.threads {
-        None => work(),
-        Some(0) => return Err(StudyError::Usage("--threads must be at least 1".into())),
-        Some(k) => rayon::ThreadPoolBuilder::new()
-            .num_threads(k)
-            .build()
-            .map_err(|e| StudyError::Output(format!("cannot start {k} threads: {e}")))?
-            .install(work),
-    };
-    let mut docs = Vec::with_capacity(outcomes.len());
+    // one cohort in memory per thread at a time
+    let concurrent = options.threads.unwrap_or_else(available_cores).min(options.seeds.len());
+    check_memory(&file, file.study.n, concurrent)?;
+    // Seeds run in parallel a chunk at a time and are added to the summary
+    // in seed order, so memory holds one chunk of documents, not all seeds'.
+    let chunk = SEEDS_PER_CHUNK.max(options.threads.unwrap_or_else(available_cores));
+    let mut summary = Summary::new();
+    let mut analysed = 0usize;
     let mut failures = Vec::new();
     let mut first_error = None;
-    for (seed, outcome) in outcomes {
-        match outcome {
-            Ok(doc) => docs.push(doc),
-            Err(e) => {
-                failures.push((seed, e.to_string()));
-                first_error.get_or_insert(e);
+    for seeds in options.seeds.chunks(chunk) {
+        let work = || seeds.par_iter().map(|&seed| (seed, analyse_seed(&file, seed))).collect::<Vec<_>>();
+        for (seed, outcome) in with_threads(options.threads, work)? {
+            match outcome {
+                Ok(doc) => {
+                    summary.add(&doc);
+                    analysed += 1;
+                }
+                Err(e) => {
+                    failures.push((seed, e.to_string()));
+                    first_error.get_or_insert(e);
+                }
             }
         }
     }
-    if docs.is_empty() {
+    if analysed == 0 {
         if let Some(e) = first_error {
             return Err(e);
         }
     }
-    let rows = summarise(&docs);
+    let rows = summary.rows();
     let mut text = format!("{}: n = {} per seed\n", file.study.name, file.study.n);
-    text.push_str(&seeds_table(&rows, docs.len()));
+    text.push_str(&seeds_table(&rows, analysed));
     if !failures.is_empty() {
         text.push_str(&format!("\n{} seed(s) failed and are left out:\n", failures.len()));
         for (seed, e) in &failures {

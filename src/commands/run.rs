@@ -109,6 +109,22 @@ pub fn simulate_tables(file: &StudyFile, seed: u64, n: usize, threads: Option<us
     }
 }
 
+/// Checks, before simulating, that `n` participants of the study in `file`
+/// (`concurrent` cohorts at a time) fit in the memory available
+/// ([`crate::sim::footprint`]); the error says what n, or how many
+/// episodes, would fit. `study run`, `study validate` and `study check`
+/// make this one check.
+pub fn check_memory(file: &StudyFile, n: usize, concurrent: usize) -> StudyResult<()> {
+    let footprint = match file.study.model.as_str() {
+        "handover" => HandoverStudy::from_file(file)?.footprint(),
+        "transparency" => TransparencyStudy::from_file(file)?.footprint(),
+        _ => return Ok(()),
+    };
+    let budget = crate::sim::footprint::memory_budget();
+    crate::sim::footprint::check_memory(&footprint, n, concurrent, budget)
+        .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))
+}
+
 /// SHA-256 of `bytes` as lowercase hex.
 pub fn sha256_hex(bytes: &[u8]) -> String {
     Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
@@ -127,6 +143,7 @@ pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
 /// [`run`], telling `progress` what it is doing at each step (a line such as
 /// "simulating 15 participants"), for a progress display.
 pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> StudyResult<RunReport> {
+    crate::sim::engine::check_threads(options.threads)?;
     let file = load_study(&options.study)?;
     let seed = options.seed.unwrap_or(file.study.seed);
     let n = options.n.unwrap_or(file.study.n);
@@ -136,6 +153,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     if n > crate::config::MAX_PARTICIPANTS {
         return Err(StudyError::Usage(format!("--n must be at most {}", crate::config::MAX_PARTICIPANTS)));
     }
+    check_memory(&file, n, 1)?;
     let out_dir = options.out.clone().unwrap_or_else(|| default_out(&file));
     let staged = StagedDir::new(&out_dir, options.force)?;
 

@@ -24,6 +24,7 @@ pub struct ValidateReport {
 /// file, the field and its line ([`crate::config::ConfigError`]).
 pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
     let file = load_study(path)?;
+    crate::commands::run::check_memory(&file, file.study.n, 1)?;
     let summary = summary_line(&file);
     Ok(ValidateReport { file, summary })
 }

@@ -381,6 +381,16 @@ impl StudyFile {
         if levels.len() < 2 {
             return Err(ck.err("analysis.levels", "at least two levels are needed for a comparison"));
         }
+        if levels.len() > crate::analysis::plan::MAX_LEVELS {
+            return Err(ck.err(
+                "analysis.levels",
+                format!(
+                    "{} levels; at most {} levels of a factor can be analysed",
+                    levels.len(),
+                    crate::analysis::plan::MAX_LEVELS
+                ),
+            ));
+        }
         let all_levels = || c.levels.iter().chain(c.baseline.iter()).map(String::as_str);
         for (field, list) in [("analysis.levels", levels), ("analysis.describe_levels", a.describe_levels.as_slice())] {
             for (i, l) in list.iter().enumerate() {

@@ -21,6 +21,7 @@
 
 use serde::Serialize;
 
+use crate::analysis::plan::compares_pairs;
 use crate::analysis::AnalysisPlan;
 use crate::data::{Design, LongData};
 use crate::stats::{self, Alternative};
@@ -147,6 +148,9 @@ pub fn tests(plan: &AnalysisPlan, levels: &[String]) -> Vec<PowerTest> {
             continue;
         }
         out.push(test(omnibus, metric, "", ""));
+        if !compares_pairs(k) {
+            continue;
+        }
         for a in 0..k {
             for b in a + 1..k {
                 out.push(test(TestKind::Tukey, metric, &levels[a], &levels[b]));
@@ -208,7 +212,8 @@ enum TukeyP {
 fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut Vec<Outcome>) {
     out.clear();
     let k = data.levels.len();
-    let pairs = k * k.saturating_sub(1) / 2;
+    // no pairs above the post-hoc bound, as in `run_plan`
+    let pairs = if compares_pairs(k) { k * k.saturating_sub(1) / 2 } else { 0 };
     for metric in &plan.metrics {
         match plan.design {
             Design::Within => within(data, metric, plan.conf_level, tukey, pairs, out),
@@ -282,6 +287,9 @@ fn push_tukey(
     exact: impl FnOnce() -> stats::StatsResult<stats::tukey::TukeyResult>,
     decide: impl FnOnce(f64, &mut Vec<stats::tukey::PairDecision>) -> stats::StatsResult<()>,
 ) {
+    if pairs == 0 {
+        return;
+    }
     let done = match tukey {
         TukeyP::Exact => exact().map(|t| {
             out.extend(t.pairs.iter().map(|p| Outcome { p: p.p_adj, effect: p.diff, statistic: p.q }));

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::fast::PowerTest;
-use super::sweep::{Shard, Sweep, Tally};
+use super::sweep::{Shard, Sweep, Tally, MAX_N, MAX_REPS};
 use crate::data::Design;
 use crate::error::{StudyError, StudyResult};
 
@@ -142,6 +142,8 @@ pub fn decode(bytes: &[u8], path: &Path) -> StudyResult<(PartialHeader, Sweep)> 
     if header.format != "study-power-partial" || header.version != VERSION {
         return Err(bad(&format!("format '{}' version {}", header.format, header.version)));
     }
+    // the counts are checked before anything is allocated by them
+    check_header(&header, path)?;
     let tests = header.tests.len();
     let mut tallies = Vec::with_capacity(header.tallies.len());
     for counts in &header.tallies {
@@ -205,6 +207,29 @@ pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
         }
     }
     Ok(files)
+}
+
+/// Checks the counts of a header that size what a merge allocates: the
+/// replications (at most [`MAX_REPS`]), the cohort sizes (at most
+/// [`MAX_N`] each), and the shards (at least one, at most one per
+/// replication, the index below the count).
+fn check_header(header: &PartialHeader, path: &Path) -> StudyResult<()> {
+    let bad = |what: String| StudyError::data(path, format!("not a partial power file of this version: {what}"));
+    let sweep = &header.sweep;
+    if sweep.reps == 0 || sweep.reps > MAX_REPS {
+        return Err(bad(format!("{} replications (1 to {MAX_REPS} are possible)", sweep.reps)));
+    }
+    if let Some(n) = sweep.ns.iter().find(|&&n| n > MAX_N) {
+        return Err(bad(format!("cohort size {n} (at most {MAX_N})")));
+    }
+    let shard = header.shard;
+    if shard.count == 0 || shard.index >= shard.count || shard.count > sweep.reps {
+        return Err(bad(format!(
+            "shard {}/{} of {} replications (the index must be below the number of shards, which is at most the replications)",
+            shard.index, shard.count, sweep.reps
+        )));
+    }
+    Ok(())
 }
 
 /// Adds up the partial files `files`: they must come from the same sweep

@@ -21,7 +21,7 @@ use super::cohort::CohortModel;
 use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
 use crate::analysis::AnalysisPlan;
 use crate::error::{StudyError, StudyResult};
-use crate::sim::engine::stream_key;
+use crate::sim::engine::{check_threads, stream_key, with_threads};
 
 /// The seed of replication `r` of cohort size `n` in a sweep seeded with
 /// `seed` (see the module docs).
@@ -63,6 +63,18 @@ impl Shard {
             return Err(StudyError::Usage(format!(
                 "shard {}/{} does not exist: the index must be below the number of shards",
                 self.index, self.count
+            )));
+        }
+        Ok(())
+    }
+
+    /// Checks that every shard of the split has a replication of `reps`
+    /// (count ≤ reps), before anything is allocated per shard.
+    pub fn check_reps(&self, reps: usize) -> StudyResult<()> {
+        if self.count > reps {
+            return Err(StudyError::Usage(format!(
+                "--shard {}/{}: {} shards for {reps} replications; at most one shard per replication (N ≤ --reps)",
+                self.index, self.count, self.count
             )));
         }
         Ok(())
@@ -143,10 +155,9 @@ impl SweepConfig {
         if !(self.alpha > 0.0 && self.alpha < 1.0) {
             return Err(StudyError::Usage(format!("--alpha must be in (0, 1), got {}", self.alpha)));
         }
-        if self.threads == Some(0) {
-            return Err(StudyError::Usage("--threads must be at least 1".into()));
-        }
-        self.shard.check()
+        check_threads(self.threads)?;
+        self.shard.check()?;
+        self.shard.check_reps(self.reps)
     }
 }
 
@@ -306,14 +317,7 @@ pub fn run_sweep(
         }
         Ok(tallies)
     };
-    let tallies = match config.threads {
-        None => work()?,
-        Some(k) => rayon::ThreadPoolBuilder::new()
-            .num_threads(k)
-            .build()
-            .map_err(|e| StudyError::Output(format!("cannot build a thread pool: {e}")))?
-            .install(work)?,
-    };
+    let tallies = with_threads(config.threads, work)??;
     Ok(Sweep { tests, tallies })
 }
 

@@ -2,6 +2,7 @@
 //!
 //! - [`engine`]: the cohort runner (participants in parallel, results in
 //!   participant order) and the seeding of every random stream;
+//! - [`footprint`]: the memory a simulation will hold, checked before it runs;
 //! - [`learner`]: tabular Q-learning with phase-restricted actions, ε
 //!   schedules, ε-greedy choice and end-of-episode experience replay;
 //! - [`policy_metrics`]: entropy, Q-gap, convergence and action consistency of
@@ -16,6 +17,7 @@
 //! deterministic order that does not depend on the number of threads.
 
 pub mod engine;
+pub mod footprint;
 pub mod handover;
 pub mod learner;
 pub mod likert;
@@ -40,6 +42,13 @@ pub enum SimError {
     /// An argument of the call is out of range (e.g. n = 0, threads = 0).
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
+    /// A number of worker threads out of range (0, or more than
+    /// [`engine::max_threads`]).
+    #[error("{0}")]
+    Threads(String),
+    /// The simulation would not fit in memory (the message says what fits).
+    #[error("{0}")]
+    Memory(String),
     /// The local thread pool could not be built.
     #[error("cannot build a thread pool: {0}")]
     ThreadPool(String),

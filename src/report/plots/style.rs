@@ -58,6 +58,8 @@ pub fn ensure_fonts() -> Result<(), PlotError> {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct ConditionPalette {
     conditions: Vec<String>,
+    /// Position of each condition (a map: a run may have many levels).
+    index: std::collections::HashMap<String, usize>,
 }
 
 impl ConditionPalette {
@@ -66,17 +68,18 @@ impl ConditionPalette {
     /// conditions, such as the correlation heat map).
     pub fn new<S: AsRef<str>>(conditions: &[S]) -> Result<Self, PlotError> {
         let mut names: Vec<String> = Vec::with_capacity(conditions.len());
+        let mut index = std::collections::HashMap::with_capacity(conditions.len());
         for c in conditions {
             let c = c.as_ref();
             if c.trim().is_empty() {
                 return Err(PlotError::InvalidArgument("condition names must not be empty".into()));
             }
-            if names.iter().any(|n| n == c) {
+            if index.insert(c.to_string(), names.len()).is_some() {
                 return Err(PlotError::InvalidArgument(format!("condition {c:?} is listed twice")));
             }
             names.push(c.to_string());
         }
-        Ok(Self { conditions: names })
+        Ok(Self { conditions: names, index })
     }
 
     /// The conditions in order.
@@ -86,10 +89,7 @@ impl ConditionPalette {
 
     /// Position of `condition` in the list.
     pub fn index(&self, condition: &str) -> Result<usize, PlotError> {
-        self.conditions
-            .iter()
-            .position(|c| c == condition)
-            .ok_or_else(|| PlotError::UnknownCondition(condition.to_string()))
+        self.index.get(condition).copied().ok_or_else(|| PlotError::UnknownCondition(condition.to_string()))
     }
 
     /// Colour of `condition`.

@@ -327,8 +327,9 @@ impl<'t> Rows<'t> {
         let subject = col(&results.subject)?;
         let levels = &results.levels;
         // the analysed level of each distinct cell of the factor column
-        let analysed: Vec<Option<u32>> =
-            cells.values.iter().map(|v| levels.iter().position(|l| l == v).map(|k| k as u32)).collect();
+        let position: std::collections::HashMap<&str, u32> =
+            levels.iter().enumerate().map(|(k, l)| (l.as_str(), k as u32)).collect();
+        let analysed: Vec<Option<u32>> = cells.values.iter().map(|v| position.get(v.as_str()).copied()).collect();
         let mut level: Vec<Option<u32>> =
             cells.codes.iter().zip(&subject.codes).map(|(l, s)| s.and(l.and_then(|l| analysed[l as usize]))).collect();
         if results.is_within() {
@@ -805,11 +806,14 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> St
     };
     let data: Vec<Option<LevelValues>> = metrics.iter().map(|m| rows.and_then(|r| r.by_level(m))).collect();
     let binary: Vec<bool> = data.iter().map(|d| d.as_ref().is_some_and(|d| !d.is_empty() && is_binary(d))).collect();
+    // per metric, the values of each level by name (a map: there may be many levels)
+    let by_name: Vec<Option<std::collections::HashMap<&str, &[f64]>>> =
+        data.iter().map(|d| d.as_ref().map(|d| d.iter().map(|g| (g.0.as_str(), g.1.as_slice())).collect())).collect();
     let mut series = Vec::new();
     for level in &results.levels {
         let mut values = Vec::new();
-        for ((m, d), &bin) in metrics.iter().zip(&data).zip(&binary) {
-            let vals = d.as_ref().and_then(|d| d.iter().find(|g| &g.0 == level)).map(|g| g.1.as_slice());
+        for ((m, d), &bin) in metrics.iter().zip(&by_name).zip(&binary) {
+            let vals = d.as_ref().and_then(|d| d.get(level.as_str()).copied());
             let estimate = match vals {
                 Some(v) if bin && !v.is_empty() => {
                     let p = v.iter().sum::<f64>() / v.len() as f64;
@@ -1283,26 +1287,25 @@ fn patterns(ctx: &mut Ctx) -> StudyResult<()> {
         }
         return Ok(());
     }
+    // the counts by (level, pattern) in one pass: there may be many of both
     let mut codes: Vec<String> = Vec::new();
+    let mut seen: std::collections::HashSet<&str> = std::collections::HashSet::new();
+    let mut sums: std::collections::HashMap<(&str, &str), f64> = std::collections::HashMap::new();
     for r in &records {
         let c = text(r, "pattern");
-        if !codes.iter().any(|x| x == c) {
+        if seen.insert(c) {
             codes.push(c.to_string());
+        }
+        let sum = sums.entry((text(r, "level"), c)).or_insert(0.0);
+        let n = num(r, "count");
+        if n.is_finite() {
+            *sum += n;
         }
     }
     let mut series = Vec::new();
     for level in &results.levels {
-        let counts: Vec<f64> = codes
-            .iter()
-            .map(|c| {
-                records
-                    .iter()
-                    .filter(|r| text(r, "level") == level && text(r, "pattern") == c)
-                    .map(|r| num(r, "count"))
-                    .filter(|v| v.is_finite())
-                    .sum()
-            })
-            .collect();
+        let counts: Vec<f64> =
+            codes.iter().map(|c| sums.get(&(level.as_str(), c.as_str())).copied().unwrap_or(0.0)).collect();
         series.push(Series::new(level.clone(), counts));
     }
     let extra = results.extra_levels();

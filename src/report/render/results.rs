@@ -108,8 +108,9 @@ impl Results {
         if levels.is_empty() {
             return Err(err("field 'levels' is empty".into()));
         }
-        for (i, l) in levels.iter().enumerate() {
-            if l.trim().is_empty() || levels[..i].contains(l) {
+        let mut seen = std::collections::HashSet::with_capacity(levels.len());
+        for l in &levels {
+            if l.trim().is_empty() || !seen.insert(l.as_str()) {
                 return Err(err(format!("field 'levels' holds an empty or repeated level \"{l}\"")));
             }
         }
@@ -192,10 +193,12 @@ impl Results {
     /// were not analysed, e.g. a baseline run that is only described; in order
     /// of first appearance.
     pub fn extra_levels(&self) -> Vec<String> {
+        // a set, not a search: a report may hold thousands of levels
+        let mut seen: std::collections::HashSet<&str> = self.levels.iter().map(String::as_str).collect();
         let mut extra: Vec<String> = Vec::new();
         for r in &self.analyses {
             if let Some(l) = r.get("level").and_then(Value::as_str) {
-                if !l.trim().is_empty() && !self.levels.iter().any(|x| x == l) && !extra.iter().any(|x| x == l) {
+                if !l.trim().is_empty() && seen.insert(l) {
                     extra.push(l.to_string());
                 }
             }

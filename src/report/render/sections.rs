@@ -3,6 +3,8 @@
 //! captions and the folder's files. Record kinds this version does not know
 //! are shown as generic tables, so every record of `results.json` appears.
 
+use std::collections::{HashMap, HashSet};
+
 use serde_json::Value;
 
 use super::document::{Align, Block, Document, TableBlock};
@@ -564,16 +566,22 @@ fn results_section(b: &mut Builder, results: &Results) {
         b.doc.heading(3, "Interaction patterns");
         let recs: Vec<&Value> = results.records("interaction_pattern").collect();
         let mut levels: Vec<String> = results.levels.clone();
+        let mut known: HashSet<String> = levels.iter().cloned().collect();
+        let mut codes: Vec<&str> = Vec::new();
+        let mut seen_codes: HashSet<&str> = HashSet::new();
+        let mut counts: HashMap<(&str, &str), f64> = HashMap::new();
         for x in &recs {
-            let lv = text(x, "level");
-            if !levels.iter().any(|l| l == lv) {
+            let (lv, code) = (text(x, "level"), text(x, "pattern"));
+            if known.insert(lv.to_string()) {
                 levels.push(lv.to_string());
             }
-        }
-        let mut codes: Vec<&str> = Vec::new();
-        for x in &recs {
-            if !codes.contains(&text(x, "pattern")) {
-                codes.push(text(x, "pattern"));
+            if seen_codes.insert(code) {
+                codes.push(code);
+            }
+            let count = counts.entry((code, lv)).or_insert(0.0);
+            let n = num(x, "count");
+            if n.is_finite() {
+                *count += n;
             }
         }
         let rows = codes
@@ -581,13 +589,7 @@ fn results_section(b: &mut Builder, results: &Results) {
             .map(|c| {
                 let mut row = vec![labels::pattern(c)];
                 for lv in &levels {
-                    let n: f64 = recs
-                        .iter()
-                        .filter(|x| text(x, "pattern") == *c && text(x, "level") == lv)
-                        .map(|x| num(x, "count"))
-                        .filter(|v| v.is_finite())
-                        .sum();
-                    row.push(fmt_fixed(n, 0));
+                    row.push(fmt_fixed(counts.get(&(*c, lv.as_str())).copied().unwrap_or(0.0), 0));
                 }
                 row
             })
@@ -613,16 +615,20 @@ fn results_section(b: &mut Builder, results: &Results) {
         // grouped by metric (in order of first appearance), analysed levels
         // first, then levels that are only described
         let recs: Vec<&Value> = results.records("descriptives").collect();
-        let mut metrics: Vec<&str> = Vec::new();
+        // maps, not searches: a report may hold thousands of levels
+        let position: HashMap<&str, usize> = results.levels.iter().enumerate().map(|(i, l)| (l.as_str(), i)).collect();
+        let mut metric_index: HashMap<&str, usize> = HashMap::new();
+        let mut groups: Vec<Vec<&Value>> = Vec::new();
         for x in &recs {
-            if !metrics.contains(&text(x, "metric")) {
-                metrics.push(text(x, "metric"));
-            }
+            let i = *metric_index.entry(text(x, "metric")).or_insert_with(|| {
+                groups.push(Vec::new());
+                groups.len() - 1
+            });
+            groups[i].push(x);
         }
-        let rank = |x: &Value| results.levels.iter().position(|l| l == text(x, "level")).unwrap_or(usize::MAX);
+        let rank = |x: &Value| position.get(text(x, "level")).copied().unwrap_or(usize::MAX);
         let mut ordered: Vec<&Value> = Vec::with_capacity(recs.len());
-        for m in &metrics {
-            let mut group: Vec<&Value> = recs.iter().copied().filter(|x| text(x, "metric") == *m).collect();
+        for mut group in groups {
             group.sort_by_key(|x| rank(x));
             ordered.extend(group);
         }
@@ -632,11 +638,8 @@ fn results_section(b: &mut Builder, results: &Results) {
                 let sd = num(x, "sd");
                 let r = if sd > 0.0 { sd } else { num(x, "mean") };
                 let level = text(x, "level");
-                let level = if results.levels.iter().any(|l| l == level) {
-                    level.to_string()
-                } else {
-                    format!("{level} (described only)")
-                };
+                let level =
+                    if position.contains_key(level) { level.to_string() } else { format!("{level} (described only)") };
                 vec![
                     metric_name(text(x, "metric")),
                     level,

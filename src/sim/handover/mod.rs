@@ -28,6 +28,7 @@ use crate::config::handover::{
 };
 use crate::config::StudyFile;
 use crate::sim::engine::{self, stream_rng, CohortModel, TRAITS_STREAM};
+use crate::sim::footprint::Footprint;
 use crate::sim::learner::QTable;
 use crate::sim::policy_metrics::snapshot_metrics;
 use crate::sim::SimError;
@@ -166,6 +167,51 @@ impl HandoverStudy {
         }
     }
 
+    /// The cells of output one participant produces (see
+    /// [`crate::sim::footprint`]): per run a runs row, the questionnaires'
+    /// items and about as many scores, a snapshot of the Q-table after the
+    /// run or after every episode, and per episode an episodes and an
+    /// episode-metrics row, each only if the output settings ask for it.
+    pub fn footprint(&self) -> Footprint {
+        let output = &self.model.output;
+        let runs = self.sequences.iter().map(Vec::len).max().unwrap_or(0) as u64;
+        let space = robot::phase_space();
+        let entries = match output.qtable_entries {
+            QTableEntries::All => (robot::N_STATES * robot::N_ACTIONS) as u64,
+            QTableEntries::Valid => {
+                space.phase_of_state.iter().map(|&phase| space.actions_of_phase[phase].len() as u64).sum()
+            }
+        };
+        let snapshot = entries * QTABLE_COLUMNS;
+        let items = (self.fluency.items.len() + self.perception.items.len()) as u64;
+        let mut fixed = PARTICIPANT_COLUMNS + runs * RUN_COLUMNS;
+        if output.items {
+            fixed += runs * items * (ITEM_COLUMNS + SCORE_COLUMNS);
+        }
+        let mut per_episode = 0;
+        if output.episodes {
+            per_episode += EPISODE_COLUMNS;
+        }
+        if output.episode_metrics {
+            per_episode += EPISODE_METRIC_COLUMNS;
+        }
+        let mut note = "";
+        match output.qtables {
+            QTableSnapshots::None => {}
+            QTableSnapshots::Final => fixed += runs * snapshot,
+            QTableSnapshots::EveryEpisode => {
+                per_episode += snapshot;
+                note = "qtables = \"every_episode\" keeps a Q-table snapshot per episode; \"final\" keeps one per run";
+            }
+        }
+        Footprint {
+            fixed_cells: fixed,
+            cells_per_episode: runs * per_episode,
+            episodes: self.episodes as u64,
+            per_episode_note: note,
+        }
+    }
+
     /// The output settings.
     pub fn output(&self) -> &OutputConfig {
         &self.model.output
@@ -184,6 +230,15 @@ impl HandoverStudy {
         }
     }
 }
+
+/// Columns of the output tables (checked against the row structs by a test).
+const PARTICIPANT_COLUMNS: u64 = 12;
+const RUN_COLUMNS: u64 = 14;
+const EPISODE_COLUMNS: u64 = 22;
+const EPISODE_METRIC_COLUMNS: u64 = 7;
+const ITEM_COLUMNS: u64 = 5;
+const SCORE_COLUMNS: u64 = 5;
+const QTABLE_COLUMNS: u64 = 6;
 
 /// One participant's rows.
 #[derive(Debug, Clone, Default)]
@@ -508,6 +563,36 @@ fn push_score(out: &mut ParticipantOutput, p: usize, personality: &str, question
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Cells of `rows`: rows × the fields of a row.
+    fn cells<T: serde::Serialize>(rows: &[T]) -> u64 {
+        let Some(first) = rows.first() else { return 0 };
+        let fields = serde_json::to_value(first).ok().and_then(|v| v.as_object().map(|o| o.len())).unwrap_or(0);
+        rows.len() as u64 * fields as u64
+    }
+
+    #[test]
+    fn the_footprint_counts_the_cells_a_participant_writes() {
+        let file = crate::config::shipped::handover().expect("shipped study parses");
+        let mut s = HandoverStudy::from_file(&file).expect("resolves");
+        for qtables in [QTableSnapshots::Final, QTableSnapshots::EveryEpisode, QTableSnapshots::None] {
+            for entries in [QTableEntries::Valid, QTableEntries::All] {
+                s.set_output(OutputConfig { qtables, qtable_entries: entries, ..OutputConfig::default() });
+                let out = simulate_participant(&s, 1, 0);
+                let exact = cells(std::slice::from_ref(out.participant.as_ref().unwrap()))
+                    + cells(&out.runs)
+                    + cells(&out.episodes)
+                    + cells(&out.episode_metrics)
+                    + cells(&out.qtables);
+                let f = s.footprint();
+                let estimate = f.fixed_cells + f.cells_per_episode * f.episodes;
+                // items and scores are estimated from above (as many scores as items)
+                let answers = cells(&out.items) + cells(&out.scores);
+                assert!(estimate >= exact + answers, "{qtables:?} {entries:?}: {estimate} < {}", exact + answers);
+                assert!(estimate <= exact + 2 * answers, "{qtables:?} {entries:?}: {estimate} too far above");
+            }
+        }
+    }
 
     #[test]
     fn shipped_study_resolves() {

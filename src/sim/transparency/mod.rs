@@ -32,6 +32,7 @@ use crate::config::transparency::{
 };
 use crate::config::StudyFile;
 use crate::sim::engine::{self, permuted_block, stream_rng, CohortModel, TRAITS_STREAM};
+use crate::sim::footprint::Footprint;
 use crate::sim::handover::questionnaire::ResolvedQuestionnaire;
 use crate::sim::SimError;
 
@@ -121,6 +122,22 @@ impl TransparencyStudy {
             .unwrap_or(p % self.conditions.len().max(1))
     }
 
+    /// The cells of output one participant produces (see
+    /// [`crate::sim::footprint`]): the participants row, at most
+    /// `max_attempts` attempts and the answers, as the output settings ask.
+    pub fn footprint(&self) -> Footprint {
+        let output = &self.model.output;
+        let mut fixed = PARTICIPANT_COLUMNS;
+        if output.attempts {
+            fixed += self.model.robot.max_attempts as u64 * ATTEMPT_COLUMNS;
+        }
+        if output.items {
+            // the Empathic Concern items and one answer to each of four single questions
+            fixed += (self.empathic_concern.items.len() as u64 + 4) * ITEM_COLUMNS;
+        }
+        Footprint { fixed_cells: fixed, cells_per_episode: 0, episodes: 1, per_episode_note: "" }
+    }
+
     /// The output settings.
     pub fn output(&self) -> &OutputConfig {
         &self.model.output
@@ -131,6 +148,11 @@ impl TransparencyStudy {
         self.model.output = output;
     }
 }
+
+/// Columns of the output tables (checked against the row structs by a test).
+const PARTICIPANT_COLUMNS: u64 = 24;
+const ATTEMPT_COLUMNS: u64 = 12;
+const ITEM_COLUMNS: u64 = 5;
 
 /// One participant's rows.
 #[derive(Debug, Clone)]
@@ -329,4 +351,33 @@ pub fn simulate_participant(study: &TransparencyStudy, seed: u64, p: usize) -> P
         push(&study.meets, &[meets]);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fields<T: serde::Serialize>(row: &T) -> u64 {
+        serde_json::to_value(row).ok().and_then(|v| v.as_object().map(|o| o.len() as u64)).unwrap_or(0)
+    }
+
+    #[test]
+    fn the_footprint_bounds_the_cells_a_participant_writes() {
+        let text = include_str!("../../../studies/transparency.toml");
+        let file = crate::config::parse_study(text, std::path::Path::new("studies/transparency.toml")).expect("parses");
+        let study = TransparencyStudy::from_file(&file).expect("resolves");
+        let f = study.footprint();
+        for p in 0..20 {
+            let out = simulate_participant(&study, 3, p);
+            assert_eq!(fields(&out.participant), PARTICIPANT_COLUMNS);
+            let attempts = out.attempts.first().map_or(0, fields) * out.attempts.len() as u64;
+            let items = out.items.first().map_or(0, fields) * out.items.len() as u64;
+            if let Some(a) = out.attempts.first() {
+                assert_eq!(fields(a), ATTEMPT_COLUMNS);
+            }
+            assert_eq!(out.items.len() as u64 * ITEM_COLUMNS, items);
+            let exact = PARTICIPANT_COLUMNS + attempts + items;
+            assert!(f.fixed_cells >= exact, "participant {p}: {} < {exact}", f.fixed_cells);
+        }
+    }
 }
