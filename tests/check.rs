@@ -361,6 +361,13 @@ fn hash_containers_in_src_are_only_used_for_lookups() {
         "src/power/rows.rs",
         // Glyph side bearings looked up by character.
         "src/report/plots/font.rs",
+        // Positions of results, levels, patterns and conditions looked up by
+        // name, and seen-sets of names; the output follows Vecs in order.
+        "src/check/seeds.rs",
+        "src/report/render/figures.rs",
+        "src/report/render/results.rs",
+        "src/report/render/sections.rs",
+        "src/report/plots/style.rs",
     ];
     let mut found = Vec::new();
     let mut stack = vec![root().join("src")];

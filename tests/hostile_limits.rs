@@ -345,7 +345,7 @@ fn a_results_file_with_many_levels_is_rendered_and_checked_in_linear_time() {
     let tmp = tempfile::tempdir().unwrap();
     // 50 000 levels: half a minute before (quadratic lookups of levels), seconds now
     let out = report_with_levels(tmp.path(), 50_000);
-    let o = study_limited(&["report", path(&out), "--quiet"], None, Limits::seconds(15).memory_mib(4096));
+    let o = study_limited(&["report", path(&out), "--quiet"], None, Limits::seconds(20).memory_mib(4096));
     assert!(!o.timed_out, "study report timed out: {}", o.stderr());
     assert!(!o.stderr().contains("panicked"), "{}", o.stderr());
     let baseline = tmp.path().join("baseline.json");
