@@ -216,7 +216,8 @@ fn a_tampered_part_header_is_refused_before_the_merge_allocates_by_it() {
     let o = power_shard(&handover, "0/2", &shard);
     succeeded(&o);
     let bytes = std::fs::read(shard.join("power-shard-0-of-2.part")).unwrap();
-    let edits: [(&str, Box<dyn Fn(&mut serde_json::Value)>, &str); 3] = [
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let edits: [(&str, Edit, &str); 3] = [
         ("count", Box::new(|h| h["shard"]["count"] = serde_json::json!(u64::MAX)), "shard 0/18446744073709551615"),
         (
             "count and reps",

@@ -102,7 +102,7 @@ pub fn max_threads() -> usize {
 pub fn check_threads(threads: Option<usize>) -> Result<(), SimError> {
     match threads {
         None => Ok(()),
-        Some(0) => Err(SimError::Threads("--threads must be at least 1".into())),
+        Some(0) => Err(SimError::InvalidArgument("--threads must be at least 1".into())),
         Some(k) if k > max_threads() => Err(SimError::Threads(format!(
             "--threads {k} is more than this machine can use: at most {} ({THREADS_PER_CORE} × its {} cores)",
             max_threads(),

@@ -42,8 +42,7 @@ pub enum SimError {
     /// An argument of the call is out of range (e.g. n = 0, threads = 0).
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
-    /// A number of worker threads out of range (0, or more than
-    /// [`engine::max_threads`]).
+    /// More worker threads than [`engine::max_threads`].
     #[error("{0}")]
     Threads(String),
     /// The simulation would not fit in memory (the message says what fits).
