@@ -48,6 +48,46 @@ pub struct AnalysisPlan {
     pub event_counts: bool,
 }
 
+/// The most levels a factor may have. Every test is linear in the levels
+/// except the repeated-measures ANOVA's sphericity statistics, which need
+/// k × k matrices (k³ work for their determinant): at this bound a within
+/// analysis takes about a second and 40 MB per metric.
+pub const MAX_LEVELS: usize = 1000;
+
+/// The most levels whose pairs are compared post hoc (Tukey). The pairs
+/// grow as k², each with its own studentized-range integral, and so do the
+/// tables and reports that list them: 50 levels give 1225 pairs per metric
+/// (a fraction of a second). Above it the omnibus test and the descriptives
+/// still run, and a note says the comparisons were left out.
+pub const MAX_POSTHOC_LEVELS: usize = 50;
+
+/// Checks the number of levels of `factor` against [`MAX_LEVELS`].
+pub fn check_level_count(factor: &str, levels: usize) -> StudyResult<()> {
+    if levels > MAX_LEVELS {
+        return Err(StudyError::Usage(format!(
+            "factor '{factor}' has {levels} levels; at most {MAX_LEVELS} levels of a factor can be analysed \
+             (choose some with --levels, or check that '{factor}' is the factor and not, say, the participant)"
+        )));
+    }
+    Ok(())
+}
+
+/// Whether the pairs of `levels` levels are compared post hoc (at most
+/// [`MAX_POSTHOC_LEVELS`]); `run_plan` and the power sweep decide alike.
+pub fn compares_pairs(levels: usize) -> bool {
+    levels <= MAX_POSTHOC_LEVELS
+}
+
+/// The note of a report whose post-hoc comparisons were left out.
+fn posthoc_note(factor: &str, levels: usize) -> String {
+    format!(
+        "'{factor}' has {levels} levels, so the {} pairwise (Tukey) comparisons were left out: they are computed \
+         for at most {MAX_POSTHOC_LEVELS} levels; the omnibus test and the descriptives use every level (choose \
+         the levels to compare with --levels)",
+        levels * (levels - 1) / 2
+    )
+}
+
 fn default_conf_level() -> f64 {
     0.95
 }
@@ -91,7 +131,11 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
             columns.push(name.clone());
         }
     }
+    if let Some(levels) = &plan.levels {
+        check_level_count(&plan.factor, levels.len())?;
+    }
     let data = LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &columns, plan.levels.as_deref())?;
+    check_level_count(&plan.factor, data.levels.len())?;
     let mut out = AnalysisOutput {
         design: plan.design,
         subject: plan.subject.clone(),
@@ -111,11 +155,16 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
             data.dropped_subjects.join(", ")
         ));
     }
+    let k = data.levels.len();
+    let pairs = compares_pairs(k);
+    if !pairs && (plan.design == Design::Within || k > 2) {
+        out.notes.push(posthoc_note(&plan.factor, k));
+    }
     for metric in &plan.metrics {
         describe_levels(&data, metric, plan.conf_level, &mut out)?;
         match plan.design {
-            Design::Within => within_metric(&data, metric, plan.conf_level, &mut out)?,
-            Design::Between => between_metric(&data, metric, plan.conf_level, &mut out)?,
+            Design::Within => within_metric(&data, metric, plan.conf_level, pairs, &mut out)?,
+            Design::Between => between_metric(&data, metric, plan.conf_level, pairs, &mut out)?,
         }
     }
     if !plan.describe_levels.is_empty() {
@@ -169,7 +218,7 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
     Ok(())
 }
 
-fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn within_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mut AnalysisOutput) -> StudyResult<()> {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let matrix = data.within_matrix(metric);
     let context = format!("repeated-measures ANOVA of {metric}");
@@ -182,6 +231,10 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOut
             stats::apa::apa_p(anova.mauchly_p),
             anova.eps_gg
         ));
+    }
+    if !pairs {
+        out.analyses.push(AnalysisRecord::RmAnova { metric: metric.to_string(), result: anova });
+        return Ok(());
     }
     // The comparisons take level means and the error mean square, not the data: they
     // are computed from the data scaled by a power of two (exact) and scaled back, so
@@ -201,7 +254,7 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOut
     Ok(())
 }
 
-fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn between_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mut AnalysisOutput) -> StudyResult<()> {
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
     if slices.len() == 2 {
@@ -227,6 +280,13 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOu
     let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(&context, e))?;
     representable(&context, metric, &[anova.ss_between, anova.ss_within, anova.ss_total])?;
     let welch = welch_anova(data, metric, &slices, out)?;
+    if !pairs {
+        out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
+        if let Some(welch) = welch {
+            out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+        }
+        return Ok(());
+    }
     let context = format!("Tukey HSD of {metric}");
     let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(&context, e))?;
     let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();

@@ -26,6 +26,7 @@ pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
     let file = load_study(path)?;
     // The model's own construction (its distributions), as `study run` does it.
     crate::sim::check_study(&file)?;
+    crate::commands::run::check_memory(&file, file.study.n, 1)?;
     let summary = summary_line(&file);
     Ok(ValidateReport { file, summary })
 }
