@@ -206,6 +206,43 @@ fn huge_cells_are_refused_and_long_cells_are_cut_in_messages() {
 }
 
 #[test]
+fn levels_in_messages_and_notes_are_cut_and_escaped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("data.csv");
+    let out = tmp.path().join("out");
+    std::fs::write(&data, "s,f,y\n1,a,1\n1,b,2\n2,a,2\n2,b,4\n").unwrap();
+    // a level asked for with --levels that has no rows
+    let long = "q".repeat(300);
+    let levels = format!("a,b,{long}");
+    let mut args = analyze(s(&data), s(&out));
+    args.extend(["--levels", levels.as_str()]);
+    let e = fails_with(&args, &["has no rows at level 'qqq", "… (300 bytes)'"]);
+    assert!(!e.contains(&long), "the level is cut: {e}");
+    // a level with a control character, named in the note on Welch's ANOVA
+    std::fs::write(&data, "s,g,y\n1,b\u{1}b,1\n2,b\u{1}b,1\n3,b\u{1}b,1\n4,a,2\n5,a,3\n6,a,5\n7,c,1\n8,c,4\n9,c,2\n")
+        .unwrap();
+    let o = common::study(&[
+        "analyze",
+        s(&data),
+        "--design",
+        "between",
+        "--subject",
+        "s",
+        "--factor",
+        "g",
+        "--metrics",
+        "y",
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // (report.md doubles the backslash, as Markdown needs)
+    assert!(report.contains(r"because level 'b\\u{1}b' has zero variance"), "escaped in the note");
+}
+
+#[test]
 fn a_million_unused_columns_are_refused_with_a_clear_message() {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("wide.csv");

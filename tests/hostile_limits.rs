@@ -273,6 +273,35 @@ fn a_cohort_too_large_for_memory_is_refused_with_the_n_that_fits() {
 }
 
 #[test]
+fn a_power_sweep_whose_cohorts_do_not_fit_in_memory_is_refused_before_it_starts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    for name in ["handover.toml", "transparency.toml"] {
+        let file = shipped(name);
+        // two workers, each holding one cohort of 10⁶ participants
+        let o = study_limited(
+            &[
+                "power",
+                path(&file),
+                "--n",
+                "15,1000000",
+                "--reps",
+                "2",
+                "--threads",
+                "2",
+                "--out",
+                path(&out),
+                "--quiet",
+            ],
+            None,
+            Limits::seconds(20).memory_mib(1024),
+        );
+        refused(&o, &[name, "--n 1000000", "in memory", "2 cohorts at a time", "participants fit"]);
+        assert!(!out.exists(), "{name}: nothing written");
+    }
+}
+
+#[test]
 fn every_episode_q_tables_of_many_episodes_are_refused_by_validate_and_run_alike() {
     let tmp = tempfile::tempdir().unwrap();
     let file = handover_with(

@@ -324,6 +324,17 @@ fn force_never_deletes_the_working_folder_an_ancestor_of_it_the_home_folder_or_a
         let o = study_limited(&args, Some(&inner), limits());
         refused(&o.output, &["--force would delete", "the working folder"]);
     }
+    // the working folder and its parent by their short names, with and without --force
+    for out in [".", ".."] {
+        for force in [true, false] {
+            let mut args = vec!["run", s(&toml), "--quiet", "--out", out];
+            if force {
+                args.push("--force");
+            }
+            let o = study_limited(&args, Some(&inner), limits());
+            refused(&o.output, &["names the working folder", "study never replaces"]);
+        }
+    }
     // the home folder
     let home = tmp.path().join("home");
     std::fs::create_dir(&home).unwrap();

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use super::units::representable;
 use super::AnalysisRecord;
+use crate::data::shown::quoted;
 use crate::data::{Design, LongData, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::stats::{self, Alternative};
@@ -184,7 +185,7 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
 
 fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
     for (level, values) in data.levels.iter().zip(data.groups(metric)) {
-        let context = format!("{metric} at level '{level}'");
+        let context = format!("{metric} at level {}", quoted(level));
         let result = stats::descriptive::describe(&values, conf).map_err(|e| StudyError::stats(&context, e))?;
         let r = &result;
         representable(&context, metric, &[r.mean, r.sd, r.ci_low, r.ci_high])?;
@@ -203,12 +204,12 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
         if rows.is_empty() {
             return Err(StudyError::data(
                 table.source(),
-                format!("column '{}' has no rows at level '{level}'", plan.factor),
+                format!("column {} has no rows at level {}", quoted(&plan.factor), quoted(level)),
             ));
         }
         for (metric, column) in plan.metrics.iter().zip(&metrics) {
             let values: Vec<f64> = rows.iter().map(|&i| column[i]).collect();
-            let context = format!("{metric} at level '{level}'");
+            let context = format!("{metric} at level {}", quoted(level));
             let result =
                 stats::descriptive::describe(&values, plan.conf_level).map_err(|e| StudyError::stats(&context, e))?;
             representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
@@ -315,8 +316,9 @@ fn welch_anova(
         Err(stats::StatsError::ZeroVariance { .. }) => {
             let constant = stats::anova::first_constant_group(slices).map_or("?", level);
             out.notes.push(format!(
-                "{metric}: Welch's ANOVA is undefined because level '{constant}' has zero variance; \
-                 the classical ANOVA and Tukey HSD (pooled variance) are reported"
+                "{metric}: Welch's ANOVA is undefined because level {} has zero variance; \
+                 the classical ANOVA and Tukey HSD (pooled variance) are reported",
+                quoted(constant)
             ));
             Ok(None)
         }
@@ -324,7 +326,7 @@ fn welch_anova(
             let small = slices.iter().position(|g| g.len() < needed).map_or("?", level);
             Err(StudyError::stats(
                 format!("Welch ANOVA of {metric}"),
-                stats::StatsError::TooFewObservations { what: format!("level '{small}'"), needed, got },
+                stats::StatsError::TooFewObservations { what: format!("level {}", quoted(small)), needed, got },
             ))
         }
         Err(e) => Err(StudyError::stats(format!("Welch ANOVA of {metric}"), e)),

@@ -61,6 +61,15 @@ impl CohortModel {
         }
     }
 
+    /// What one simulated cohort member holds in memory with the heavy tables
+    /// switched off ([`crate::sim::footprint`]).
+    pub fn footprint(&self) -> crate::sim::footprint::Footprint {
+        match self {
+            CohortModel::Handover(study) => study.footprint(),
+            CohortModel::Transparency(study) => study.footprint(),
+        }
+    }
+
     /// A reader of the analysed rows for `plan`, keeping `levels` in that order.
     pub fn reader(&self, plan: &AnalysisPlan, levels: &[String]) -> RowReader {
         let spec = RowSpec {

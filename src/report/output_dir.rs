@@ -66,10 +66,13 @@ impl StagedDir {
     /// [`StagedDir::new`] for a command that reads `inputs`: fails at once
     /// if the ownership rule forbids replacing `destination` ([`Claim::of`]).
     pub fn with_inputs(destination: &Path, force: bool, inputs: &[PathBuf]) -> StudyResult<StagedDir> {
-        let name = destination
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .ok_or_else(|| StudyError::Usage(format!("{} is not a folder name", destination.display())))?;
+        let name = destination.file_name().map(|n| n.to_string_lossy().into_owned()).ok_or_else(|| {
+            StudyError::Usage(format!(
+                "{} names the working folder, a folder above it or the root, which study never replaces; \
+                     give the report a folder of its own (e.g. reports/NAME)",
+                destination.display()
+            ))
+        })?;
         let parent = parent_of(destination);
         if parent.is_dir() {
             recover(&parent, &name, destination)?;

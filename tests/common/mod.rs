@@ -232,6 +232,7 @@ pub fn study_limited(args: &[&str], dir: Option<&Path>, limits: Limits) -> Limit
         std::thread::sleep(std::time::Duration::from_millis(20));
     };
     let elapsed = start.elapsed();
-    let output = Output { status, stdout: out_reader.join().unwrap_or_default(), stderr: err_reader.join().unwrap_or_default() };
+    let output =
+        Output { status, stdout: out_reader.join().unwrap_or_default(), stderr: err_reader.join().unwrap_or_default() };
     LimitedOutput { output, timed_out, elapsed }
 }
