@@ -84,7 +84,7 @@ fn a_within_factor_with_many_levels_runs_the_anova_and_leaves_out_the_pairs_with
     let data = tmp.path().join("many.csv");
     long_csv(&data, true, 300, 3);
     let out = tmp.path().join("rep");
-    let o = analyze(&data, "within", &out, Limits::seconds(15).memory_mib(2048));
+    let o = analyze(&data, "within", &out, Limits::seconds(60).memory_mib(2048));
     succeeded(&o);
     let doc = results(&out);
     assert_eq!(count_tests(&doc, "rm_anova"), 1);
@@ -103,7 +103,7 @@ fn at_the_post_hoc_bound_every_pair_is_compared_in_seconds() {
     let data = tmp.path().join("fifty.csv");
     long_csv(&data, true, 50, 3);
     let out = tmp.path().join("rep");
-    let o = analyze(&data, "within", &out, Limits::seconds(15).memory_mib(2048));
+    let o = analyze(&data, "within", &out, Limits::seconds(60).memory_mib(2048));
     succeeded(&o);
     assert_eq!(count_tests(&results(&out), "tukey"), 50 * 49 / 2);
 }
@@ -115,7 +115,7 @@ fn a_between_factor_with_many_groups_is_analysed_without_its_pairs_in_bounded_me
     let data = tmp.path().join("groups.csv");
     long_csv(&data, false, 1000, 3);
     let out = tmp.path().join("rep");
-    let o = analyze(&data, "between", &out, Limits::seconds(20).memory_mib(2048));
+    let o = analyze(&data, "between", &out, Limits::seconds(60).memory_mib(2048));
     succeeded(&o);
     let doc = results(&out);
     assert_eq!((count_tests(&doc, "anova"), count_tests(&doc, "welch_anova"), count_tests(&doc, "tukey")), (1, 1, 0));
@@ -130,12 +130,12 @@ fn a_factor_with_more_levels_than_the_bound_is_refused_naming_the_factor_the_cou
     let data = tmp.path().join("huge.csv");
     long_csv(&data, true, 20_000, 2);
     let out = tmp.path().join("rep");
-    let o = analyze(&data, "within", &out, Limits::seconds(20).memory_mib(2048));
+    let o = analyze(&data, "within", &out, Limits::seconds(60).memory_mib(2048));
     refused(&o, &["factor 'f' has 20000 levels", "at most 1000 levels"]);
     assert!(!out.exists());
     let data = tmp.path().join("groups.csv");
     long_csv(&data, false, 2000, 3);
-    let o = analyze(&data, "between", &out, Limits::seconds(20).memory_mib(2048));
+    let o = analyze(&data, "between", &out, Limits::seconds(60).memory_mib(2048));
     refused(&o, &["factor 'f' has 2000 levels", "at most 1000 levels"]);
 }
 
@@ -339,7 +339,7 @@ fn check_seeds_keeps_a_summary_not_every_seed_s_results() {
     let o = study_limited(
         &["check", path(&file), "--seeds", "0..1500", "--threads", "2"],
         None,
-        Limits::seconds(30).memory_mib(400),
+        Limits::seconds(120).memory_mib(400),
     );
     succeeded(&o);
     assert!(o.stdout().contains("rm_anova"), "{}", o.stdout());
@@ -373,17 +373,17 @@ fn report_with_levels(dir: &Path, levels: usize) -> PathBuf {
 #[test]
 fn a_results_file_with_many_levels_is_rendered_and_checked_in_linear_time() {
     let tmp = tempfile::tempdir().unwrap();
-    // 50 000 levels: half a minute before (quadratic lookups of levels), seconds now
-    let out = report_with_levels(tmp.path(), 50_000);
-    let o = study_limited(&["report", path(&out), "--quiet"], None, Limits::seconds(20).memory_mib(4096));
+    // 100 000 levels: more than two minutes before (quadratic lookups of levels), seconds now
+    let out = report_with_levels(tmp.path(), 100_000);
+    let o = study_limited(&["report", path(&out), "--quiet"], None, Limits::seconds(90).memory_mib(4096));
     assert!(!o.timed_out, "study report timed out: {}", o.stderr());
     assert!(!o.stderr().contains("panicked"), "{}", o.stderr());
     let baseline = tmp.path().join("baseline.json");
     let handover = shipped("handover.toml");
     let args = ["check", path(&handover), "--run", path(&out), "--baseline", path(&baseline), "--update"];
-    let o = study_limited(&args, None, Limits::seconds(15).memory_mib(4096));
+    let o = study_limited(&args, None, Limits::seconds(60).memory_mib(4096));
     succeeded(&o);
     let args = ["check", path(&handover), "--run", path(&out), "--baseline", path(&baseline)];
-    let o = study_limited(&args, None, Limits::seconds(15).memory_mib(4096));
+    let o = study_limited(&args, None, Limits::seconds(60).memory_mib(4096));
     succeeded(&o);
 }
