@@ -31,6 +31,9 @@ pub enum StudyError {
     /// The simulation could not run.
     #[error(transparent)]
     Sim(#[from] crate::sim::SimError),
+    /// A thread count that cannot be used, or a pool that could not be built.
+    #[error(transparent)]
+    Pool(#[from] crate::shared::pool::PoolError),
     /// A figure could not be drawn.
     #[error("figure: {0}")]
     Plot(#[from] crate::report::plots::PlotError),

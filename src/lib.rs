@@ -5,6 +5,7 @@
 //! The tidy table is the seam: a simulator produces tables, a real study's CSV
 //! is read into the same tables, and the analysis plan only ever sees tables.
 //!
+//! - [`shared`]: the thread pool and atomic file writes, below every layer;
 //! - [`stats`]: numeric kernels (pure functions over slices);
 //! - [`data`]: reading tidy tables and long-format data;
 //! - [`analysis`]: the analysis plan executed over a table;
@@ -19,6 +20,7 @@ pub mod data;
 pub mod error;
 pub mod power;
 pub mod report;
+pub mod shared;
 pub mod sim;
 pub mod stats;
 

@@ -25,7 +25,7 @@ use crate::config::{load_study, StudyFile};
 use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
 use crate::error::{StudyError, StudyResult};
 use crate::report::ownership::{replace_file, same_file};
-use crate::sim::engine::{available_cores, check_threads, with_threads};
+use crate::shared::pool::{available_cores, check_threads, with_threads};
 
 /// Seeds analysed between two additions to the `--seeds` summary (at
 /// least; one per thread when there are more threads).

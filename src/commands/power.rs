@@ -137,7 +137,7 @@ pub fn power_with_progress(
     let model = CohortModel::from_file(&file)?;
     // Each worker holds one cohort of the largest size at a time.
     let largest = config.ns.iter().copied().max().unwrap_or(0);
-    let workers = options.threads.unwrap_or_else(crate::sim::engine::available_cores);
+    let workers = options.threads.unwrap_or_else(crate::shared::pool::available_cores);
     let budget = crate::sim::footprint::memory_budget();
     crate::sim::footprint::check_memory(&model.footprint(), largest, workers, budget)
         .map_err(|e| StudyError::Usage(format!("{}: --n {largest}: {e}", study.display())))?;

@@ -143,7 +143,7 @@ pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
 /// [`run`], telling `progress` what it is doing at each step (a line such as
 /// "simulating 15 participants"), for a progress display.
 pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> StudyResult<RunReport> {
-    crate::sim::engine::check_threads(options.threads)?;
+    crate::shared::pool::check_threads(options.threads)?;
     let file = load_study(&options.study)?;
     let seed = options.seed.unwrap_or(file.study.seed);
     let n = options.n.unwrap_or(file.study.n);

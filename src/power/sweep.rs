@@ -21,7 +21,8 @@ use super::cohort::CohortModel;
 use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
 use crate::analysis::AnalysisPlan;
 use crate::error::{StudyError, StudyResult};
-use crate::sim::engine::{check_threads, stream_key, with_threads};
+use crate::shared::pool::{check_threads, with_threads};
+use crate::sim::engine::stream_key;
 
 /// The seed of replication `r` of cohort size `n` in a sweep seeded with
 /// `seed` (see the module docs).

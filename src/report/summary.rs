@@ -2,7 +2,6 @@
 
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::data::Design;
-use crate::report::tables::sig;
 use crate::stats::apa;
 
 /// A plain-text table with left-aligned first column and right-aligned rest.
@@ -82,7 +81,7 @@ pub fn summary(output: &AnalysisOutput) -> String {
                         apa::fmt_fixed(result.mse, 2),
                         apa::fmt_fixed(result.f, 2),
                         p_short(result.p_gg),
-                        sig(result.p_gg).to_string(),
+                        apa::sig(result.p_gg).to_string(),
                     ]);
                 }
             }

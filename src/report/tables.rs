@@ -86,16 +86,8 @@ fn table3(records: &[AnalysisRecord]) -> StudyResult<Frame> {
         .float("mse", rows.iter().map(|r| r.1.mse))
         .float("F", rows.iter().map(|r| r.1.f))
         .float("p", rows.iter().map(|r| r.1.p_gg))
-        .text("sig", rows.iter().map(|r| sig(r.1.p_gg)));
+        .text("sig", rows.iter().map(|r| apa::sig(r.1.p_gg)));
     build(b, rows.len())
-}
-
-/// "***", "**", "*" or "ns".
-pub fn sig(p: f64) -> &'static str {
-    match apa::stars(p) {
-        "" => "ns",
-        s => s,
-    }
 }
 
 fn rm_anova(records: &[AnalysisRecord]) -> StudyResult<Frame> {
@@ -138,7 +130,7 @@ fn tukey(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     for (i, name) in ["diff", "se", "df", "q", "p_adj", "ci_low", "ci_high"].iter().enumerate() {
         b = b.float(name, rows.iter().map(|r| r.3[i]));
     }
-    let b = b.text("sig", rows.iter().map(|r| sig(r.3[4])));
+    let b = b.text("sig", rows.iter().map(|r| apa::sig(r.3[4])));
     build(b, rows.len())
 }
 

@@ -12,6 +12,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::SimError;
+use crate::shared::pool::with_threads;
 
 /// The stream id of a participant's traits (drawn once, before any run).
 /// Runs use stream ids `0, 1, 2, …` in the order the participant does them.
@@ -77,60 +78,6 @@ where
 {
     let work = || (0..n).into_par_iter().map(&per_participant).collect::<Result<Vec<T>, SimError>>();
     with_threads(threads, work)?
-}
-
-/// Worker threads per core that `--threads` may ask for: more threads than
-/// cores only add switching (the work is CPU-bound), and thousands of them
-/// overload the machine.
-pub const THREADS_PER_CORE: usize = 4;
-
-/// The cores this process may use (`std::thread::available_parallelism`,
-/// 1 when unknown).
-pub fn available_cores() -> usize {
-    std::thread::available_parallelism().map_or(1, usize::from)
-}
-
-/// The most worker threads a command accepts:
-/// [`THREADS_PER_CORE`] × [`available_cores`].
-pub fn max_threads() -> usize {
-    THREADS_PER_CORE.saturating_mul(available_cores())
-}
-
-/// Checks a requested number of worker threads: `None` (the current pool)
-/// or 1 ..= [`max_threads`]. The one check every command that takes
-/// `--threads` makes.
-pub fn check_threads(threads: Option<usize>) -> Result<(), SimError> {
-    match threads {
-        None => Ok(()),
-        Some(0) => Err(SimError::InvalidArgument("--threads must be at least 1".into())),
-        Some(k) if k > max_threads() => Err(SimError::Threads(format!(
-            "--threads {k} is more than this machine can use: at most {} ({THREADS_PER_CORE} × its {} cores)",
-            max_threads(),
-            available_cores()
-        ))),
-        Some(_) => Ok(()),
-    }
-}
-
-/// Runs `work` on a local rayon pool of `threads` threads (checked by
-/// [`check_threads`]), or on the current pool for `None`. The one place a
-/// pool is built, for the cohort runner, the power sweep and `--seeds`.
-pub fn with_threads<R, W>(threads: Option<usize>, work: W) -> Result<R, SimError>
-where
-    R: Send,
-    W: FnOnce() -> R + Send,
-{
-    check_threads(threads)?;
-    match threads {
-        None => Ok(work()),
-        Some(k) => {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(k)
-                .build()
-                .map_err(|e| SimError::ThreadPool(e.to_string()))?;
-            Ok(pool.install(work))
-        }
-    }
 }
 
 /// The group (0-based, `< groups`) of participant `participant` under

@@ -65,18 +65,15 @@ pub enum SimError {
         /// Model the study file names.
         found: String,
     },
-    /// An argument of the call is out of range (e.g. n = 0, threads = 0).
+    /// An argument of the call is out of range (e.g. n = 0).
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
-    /// More worker threads than [`engine::max_threads`].
-    #[error("{0}")]
-    Threads(String),
+    /// A thread count that cannot be used, or a pool that could not be built.
+    #[error(transparent)]
+    Pool(#[from] crate::shared::pool::PoolError),
     /// The simulation would not fit in memory (the message says what fits).
     #[error("{0}")]
     Memory(String),
-    /// The local thread pool could not be built.
-    #[error("cannot build a thread pool: {0}")]
-    ThreadPool(String),
     /// A parameter passed validation but a distribution rejected it.
     #[error("model parameter `{field}`: {message}")]
     Parameter {

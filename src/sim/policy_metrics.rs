@@ -389,8 +389,12 @@ fn scan_rows_any(prev: &[f64], cur: &[f64], memo: &mut [f64], states: &mut [Stat
     Some(l1)
 }
 
-fn mean(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
+/// The plain mean Σx / n of a run's per-episode metrics, 0 for no value
+/// (a single-episode run has no pair of snapshots). The simulators' one
+/// mean; it sums in one pass, as the committed cohorts were simulated, where
+/// [`crate::stats::descriptive::mean`] refines the sum and rejects no value.
+pub(crate) fn mean(values: impl IntoIterator<Item = f64>) -> f64 {
+    let (sum, n) = values.into_iter().fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     if n == 0 {
         0.0
     } else {

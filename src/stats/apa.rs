@@ -50,6 +50,18 @@ pub fn stars(p: f64) -> &'static str {
     }
 }
 
+/// The significance column of a table: [`stars`] for p < .05, `ns` for a
+/// p ≥ .05, and `NA` for a p that is not a number (a test that could not be
+/// computed is not "not significant"). The CSV tables, the console summary
+/// and the report all print this.
+pub fn sig(p: f64) -> &'static str {
+    match stars(p) {
+        "" if p.is_finite() => "ns",
+        "" => "NA",
+        s => s,
+    }
+}
+
 /// Degrees of freedom: integer when whole (relative tolerance 1e-8), else two decimals.
 fn fmt_df(df: f64) -> String {
     if !df.is_finite() {
@@ -124,6 +136,15 @@ mod tests {
         assert_eq!(stars(0.05), "");
         assert_eq!(stars(0.5), "");
         assert_eq!(stars(f64::NAN), "");
+    }
+
+    #[test]
+    fn sig_column() {
+        assert_eq!(sig(0.2), "ns");
+        assert_eq!(sig(1.0), "ns");
+        assert_eq!(sig(0.004), "**");
+        assert_eq!(sig(f64::NAN), "NA");
+        assert_eq!(sig(f64::INFINITY), "NA");
     }
 
     #[test]

@@ -112,8 +112,9 @@ pub fn quantile_type7(sorted: &[f64], p: f64) -> StatsResult<f64> {
     Ok(quantile_type7_unchecked(sorted, p))
 }
 
-/// [`mean`] without input checks; `xs` must be non-empty.
-pub(super) fn mean_unchecked(xs: &[f64]) -> f64 {
+/// [`mean`] without input checks; `xs` must be non-empty (NaN for none).
+/// The one mean of the crate: every other mean calls [`mean`] or this.
+pub(crate) fn mean_unchecked(xs: &[f64]) -> f64 {
     let n = xs.len() as f64;
     let m = xs.iter().sum::<f64>() / n;
     m + xs.iter().map(|x| x - m).sum::<f64>() / n
@@ -132,7 +133,7 @@ pub(super) fn variance_unchecked(xs: &[f64], m: f64) -> f64 {
 
 /// [`quantile_type7`] without input checks; `sorted` must be sorted and
 /// non-empty, 0 ≤ p ≤ 1.
-pub(super) fn quantile_type7_unchecked(sorted: &[f64], p: f64) -> f64 {
+pub(crate) fn quantile_type7_unchecked(sorted: &[f64], p: f64) -> f64 {
     let n = sorted.len();
     let h = (n - 1) as f64 * p;
     let j = (h.floor() as usize).min(n - 1);

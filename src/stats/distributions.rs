@@ -301,6 +301,101 @@ pub fn normal_cdf(x: f64) -> f64 {
     }
 }
 
+/// erfc(x) by W. J. Cody's rational Chebyshev approximations ("Rational
+/// Chebyshev approximations for the error function", Math. Comp. 23 (1969)
+/// 631–637; coefficients as in his public-domain SPECFUN routine CALERF):
+/// erf(x) = x P(x²)/Q(x²) for |x| ≤ 0.46875, erfc(y) = e^(−y²) P(y)/Q(y) for
+/// y ≤ 4, and erfc(y) = e^(−y²)/y (1/√π − R(1/y²)) beyond. Relative error
+/// ~1e-16 (statrs 0.19's erfc is off by up to ~5e-11, too much here).
+#[allow(clippy::excessive_precision)] // the published coefficients, as published
+pub fn erfc(x: f64) -> f64 {
+    const A: [f64; 5] = [
+        3.161_123_743_870_565_6,
+        113.864_154_151_050_156,
+        377.485_237_685_302_021,
+        3_209.377_589_138_469_47,
+        0.185_777_706_184_603_153,
+    ];
+    const B: [f64; 4] =
+        [23.601_290_952_344_120_9, 244.024_637_934_444_173, 1_282.616_526_077_372_28, 2_844.236_833_439_170_62];
+    const C: [f64; 9] = [
+        0.564_188_496_988_670_089,
+        8.883_149_794_388_375_94,
+        66.119_190_637_141_629_5,
+        298.635_138_197_400_131,
+        881.952_221_241_769_09,
+        1_712.047_612_634_070_58,
+        2_051.078_377_826_071_47,
+        1_230.339_354_797_997_25,
+        2.153_115_354_744_038_46e-8,
+    ];
+    const D: [f64; 8] = [
+        15.744_926_110_709_834_7,
+        117.693_950_891_312_499,
+        537.181_101_862_009_858,
+        1_621.389_574_566_690_19,
+        3_290.799_235_733_459_63,
+        4_362.619_090_143_247_16,
+        3_439.367_674_143_721_64,
+        1_230.339_354_803_749_42,
+    ];
+    const P: [f64; 6] = [
+        0.305_326_634_961_232_344,
+        0.360_344_899_949_804_439,
+        0.125_781_726_111_229_246,
+        0.016_083_785_148_742_276_6,
+        6.587_491_615_298_378_03e-4,
+        0.016_315_387_137_302_097_8,
+    ];
+    const Q: [f64; 5] = [
+        2.568_520_192_289_822_42,
+        1.872_952_849_923_460_47,
+        0.527_905_102_951_428_412,
+        0.060_518_341_312_441_319_1,
+        0.002_335_204_976_268_691_85,
+    ];
+    const FRAC_1_SQRT_PI: f64 = 0.564_189_583_547_756_286_95;
+    let y = x.abs();
+    if y <= 0.468_75 {
+        let ysq = y * y;
+        let mut num = A[4] * ysq;
+        let mut den = ysq;
+        for i in 0..3 {
+            num = (num + A[i]) * ysq;
+            den = (den + B[i]) * ysq;
+        }
+        return 1.0 - x * (num + A[3]) / (den + B[3]);
+    }
+    let r = if y <= 4.0 {
+        let mut num = C[8] * y;
+        let mut den = y;
+        for i in 0..7 {
+            num = (num + C[i]) * y;
+            den = (den + D[i]) * y;
+        }
+        (num + C[7]) / (den + D[7]) * (-y * y).exp()
+    } else if y < 26.6 {
+        let ysq = 1.0 / (y * y);
+        let mut num = P[5] * ysq;
+        let mut den = ysq;
+        for i in 0..4 {
+            num = (num + P[i]) * ysq;
+            den = (den + Q[i]) * ysq;
+        }
+        let r = ysq * (num + P[4]) / (den + Q[4]);
+        // e^(−y²) split as e^(−t²) e^(−(y−t)(y+t)) with t = y rounded to 1/16, for relative accuracy
+        let t = (y * 16.0).trunc() / 16.0;
+        (FRAC_1_SQRT_PI - r) / y * (-t * t).exp() * (-(y - t) * (y + t)).exp()
+    } else {
+        0.0
+    };
+    if x < 0.0 {
+        2.0 - r
+    } else {
+        r
+    }
+}
+
 /// φ(z) for z ≥ 0 with exp(-z²/2) evaluated as exp(-h²/2) exp(-(z-h)(z+h)/2),
 /// where h carries the leading 21 bits of z so that h² is exact.
 fn normal_pdf_abs(z: f64) -> f64 {
@@ -902,6 +997,28 @@ fn gamma_cf(a: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    #[allow(clippy::excessive_precision)] // reference digits as printed by mpmath
+    fn erfc_matches_reference_values() {
+        // mpmath.erfc at 30 digits
+        let cases = [
+            (-2.0, 1.995_322_265_018_952_7),
+            (-0.5, 1.520_499_877_813_046_5),
+            (0.1, 0.887_537_083_981_715_05),
+            (0.3, 0.671_373_240_540_872_55),
+            (0.5, 0.479_500_122_186_953_48),
+            (1.0, 0.157_299_207_050_285_13),
+            (2.0, 0.004_677_734_981_047_266_2),
+            (3.0, 2.209_049_699_858_544_1e-5),
+            (5.0, 1.537_459_794_428_034_8e-12),
+            (10.0, 2.088_487_583_762_544_8e-45),
+        ];
+        for (x, e) in cases {
+            let got = erfc(x);
+            assert!((got - e).abs() <= 4e-16 * e, "erfc({x}) = {got:e}, expected {e:e}");
+        }
+    }
 
     #[test]
     fn ln_gamma_known_values() {

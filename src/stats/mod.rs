@@ -15,6 +15,7 @@ pub mod correlation;
 pub mod descriptive;
 pub mod distributions;
 pub mod pairwise;
+pub mod proportion;
 pub mod ranks;
 pub mod regression;
 pub mod reliability;

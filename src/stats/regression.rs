@@ -6,6 +6,7 @@
 //! Syy − β₁·Sxy, which would cancel catastrophically when R² is close to 1. On the
 //! NIST StRD `Norris` data this reproduces the certified values to ≥ 12 digits.
 
+use super::descriptive::mean_unchecked as mean;
 use super::distributions::t_quantile;
 use super::{check_finite, check_len, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
@@ -48,13 +49,6 @@ pub struct BandPoint {
     pub lower: f64,
     /// Upper confidence limit of the mean response.
     pub upper: f64,
-}
-
-/// Mean with one refinement step: x̄ + Σ(xᵢ − x̄)/n.
-fn mean(xs: &[f64]) -> f64 {
-    let n = xs.len() as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    m + xs.iter().map(|x| x - m).sum::<f64>() / n
 }
 
 /// Fits y = β₀ + β₁·x by least squares, as R's `lm(y ~ x)` with `summary()`:

@@ -5,6 +5,7 @@
 //! Items are passed as one slice per item, each holding one score per participant
 //! (complete cases only: drop or impute missing answers beforehand).
 
+use super::descriptive::mean_unchecked as mean;
 use super::distributions::f_quantile;
 use super::{check_finite, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
@@ -33,13 +34,6 @@ pub struct CronbachAlpha {
     /// Corrected item–total correlation: each item's correlation with the sum of the
     /// other items, in item order (R `psych::alpha` `item.stats$r.drop`).
     pub item_total_corrected: Vec<f64>,
-}
-
-/// Mean with one refinement step: x̄ + Σ(xᵢ − x̄)/n.
-fn mean(xs: &[f64]) -> f64 {
-    let n = xs.len() as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    m + xs.iter().map(|x| x - m).sum::<f64>() / n
 }
 
 /// Raw α of the items whose indices are `keep`, from the covariance matrix `c`.

@@ -1,38 +1,12 @@
-//! Single files: written whole or not at all, and opened inside a report
-//! folder without following links or blocking on FIFOs.
+//! Single files inside a report folder, opened without following links or
+//! blocking on FIFOs (they are written whole or not at all by
+//! [`crate::shared::atomic_file::write_atomic`]).
 
 use std::fs::File;
-use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
+use std::io::Read;
+use std::path::Path;
 
 use crate::error::{StudyError, StudyResult};
-
-/// Writes `bytes` to `path` through a hidden file beside it
-/// (`.NAME.partial-PID`) and a rename, so a reader, a failed write (a full
-/// disk) or a kill never leaves a half-written file: `path` holds the
-/// previous bytes or the new ones.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> StudyResult<()> {
-    let staging = staging_path(path);
-    let written = (|| {
-        let _ = std::fs::remove_file(&staging);
-        let mut file = std::fs::OpenOptions::new().write(true).create_new(true).open(&staging)?;
-        file.write_all(bytes)
-    })();
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&staging);
-        return Err(StudyError::io(path, e));
-    }
-    std::fs::rename(&staging, path).map_err(|e| {
-        let _ = std::fs::remove_file(&staging);
-        StudyError::io(path, e)
-    })
-}
-
-/// The hidden file [`write_atomic`] stages `path` in.
-fn staging_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "file".into());
-    path.with_file_name(format!(".{name}.partial-{}", std::process::id()))
-}
 
 /// Opens the regular file at `path` for reading without following a
 /// symbolic link at its last component and without blocking on a FIFO;

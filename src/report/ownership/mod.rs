@@ -31,7 +31,8 @@ pub mod manifest;
 use std::path::{Path, PathBuf};
 
 use crate::error::{StudyError, StudyResult};
-pub use file::{copy_own_file, open_own_file, read_own_file, write_atomic};
+use crate::shared::atomic_file::write_atomic;
+pub use file::{copy_own_file, open_own_file, read_own_file};
 pub use lock::FolderLock;
 pub use manifest::{Manifest, MARKER};
 
@@ -161,9 +162,10 @@ pub fn add_file(dir: &Path, name: &str, bytes: &[u8], force: bool) -> StudyResul
             path.display()
         )));
     }
-    write_atomic(&path, bytes)?;
+    write_atomic(&path, bytes).map_err(|e| StudyError::io(&path, e))?;
     let manifest = manifest.unwrap_or_else(Manifest::empty);
-    write_atomic(&dir.join(MARKER), manifest.with(name).text().as_bytes())?;
+    let marker = dir.join(MARKER);
+    write_atomic(&marker, manifest.with(name).text().as_bytes()).map_err(|e| StudyError::io(&marker, e))?;
     Ok(path)
 }
 
@@ -185,7 +187,7 @@ pub fn replace_file(
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
     }
-    write_atomic(path, bytes)
+    write_atomic(path, bytes).map_err(|e| StudyError::io(path, e))
 }
 
 /// The error [`replace_file`] gives for the existing file at `path`, if it

@@ -20,6 +20,8 @@ use std::path::Path;
 use plotters::style::{Color, RGBColor};
 use serde::{Deserialize, Serialize};
 
+use crate::stats::descriptive::quantile_type7_unchecked;
+
 use super::canvas::{jitter, palette_order, AxisKind, Canvas, Frame, FrameSpec, LegendEntry, Linear, Mark, Rect, AXIS};
 use super::error::{check_finite, check_len, check_non_empty, PlotError};
 use super::sample;
@@ -81,21 +83,6 @@ pub struct BoxStats {
     pub whisker_high: f64,
 }
 
-/// Quartile by linear interpolation between order statistics, R's
-/// `quantile(x, p, type = 7)`: `h = (n − 1) p`, `x[⌊h⌋] + (h − ⌊h⌋)(x[⌊h⌋+1] − x[⌊h⌋])`.
-fn quantile7(sorted: &[f64], p: f64) -> f64 {
-    let n = sorted.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    let h = (n as f64 - 1.0) * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(n - 1);
-    let a = sorted[lo.min(n - 1)];
-    let b = sorted[hi];
-    a + (h - lo as f64) * (b - a)
-}
-
 /// The box-plot summary of `values` (quartiles of type 7, Tukey whiskers).
 pub fn box_stats(values: &[f64]) -> Result<BoxStats, PlotError> {
     check_non_empty(values.len(), || "values".into())?;
@@ -104,9 +91,9 @@ pub fn box_stats(values: &[f64]) -> Result<BoxStats, PlotError> {
     // values equal in the total order have the same bits: an unstable sort
     // gives the same sequence as a stable one
     v.sort_unstable_by(f64::total_cmp);
-    let q1 = quantile7(&v, 0.25);
-    let median = quantile7(&v, 0.5);
-    let q3 = quantile7(&v, 0.75);
+    let q1 = quantile_type7_unchecked(&v, 0.25);
+    let median = quantile_type7_unchecked(&v, 0.5);
+    let q3 = quantile_type7_unchecked(&v, 0.75);
     let iqr = q3 - q1;
     let lo_fence = q1 - 1.5 * iqr;
     let hi_fence = q3 + 1.5 * iqr;

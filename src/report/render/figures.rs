@@ -42,7 +42,7 @@ use crate::report::plots::{
     PersonalityPoint, PlotError, ScatterPlot, ScatterPoint, Series, ShareBars,
 };
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed};
-use crate::stats::{correlation, descriptive, regression};
+use crate::stats::{correlation, descriptive, proportion, regression};
 
 /// A figure written to `figures/`.
 #[derive(Debug, Clone, PartialEq)]
@@ -826,7 +826,7 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> St
             let vals = d.as_ref().and_then(|d| d.get(level.as_str()).copied());
             let estimate = match vals {
                 Some(v) if bin && !v.is_empty() => {
-                    let p = v.iter().sum::<f64>() / v.len() as f64;
+                    let p = descriptive::mean_unchecked(v);
                     let (lo, hi) = wilson(p, v.len());
                     Some(MeanCi { mean: p, ci_low: lo, ci_high: hi })
                 }
@@ -1067,16 +1067,11 @@ fn reward_split(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
     ctx.emit("cumulative_reward_split", title, caption, |p, s| grouped_box_plot(p, s, &fig))
 }
 
-/// The Wilson score interval of a proportion `p` of `n` observations at
-/// 95 % (Wilson 1927; R's `prop.test(x, n, correct = FALSE)$conf.int`):
-/// `(p + z²/2n ± z √(p(1 − p)/n + z²/4n²)) / (1 + z²/n)`.
-pub(crate) fn wilson(p: f64, n: usize) -> (f64, f64) {
-    let z = crate::stats::distributions::normal_quantile(0.975).unwrap_or(1.959_963_984_540_054);
-    let n = n as f64;
-    let z2 = z * z;
-    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
-    let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
-    ((centre - half).max(0.0), (centre + half).min(1.0))
+/// The Wilson 95 % interval of the share `p` of `n` 0/1 values
+/// ([`proportion::wilson_interval`] of the p·n ones).
+fn wilson(p: f64, n: usize) -> (f64, f64) {
+    let successes = (p * n as f64).round() as u64;
+    proportion::wilson_interval(successes, n as u64, 0.95).unwrap_or((f64::NAN, f64::NAN))
 }
 
 /// How the interval of an episode's values is formed.
@@ -1113,7 +1108,7 @@ fn episode_series(rows: &Rows, column: &str, scale: f64, interval: Interval) -> 
             let vals: Vec<f64> = obs[start..end].iter().map(|o| o.1).collect();
             let point = match interval {
                 Interval::Wilson => {
-                    let p = vals.iter().sum::<f64>() / vals.len() as f64;
+                    let p = descriptive::mean_unchecked(&vals);
                     let (lo, hi) = wilson(p, vals.len());
                     EpisodePoint { episode: e, mean: p * scale, ci_low: lo * scale, ci_high: hi * scale }
                 }
@@ -1241,12 +1236,11 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
         }
         return Ok(());
     };
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let mut pairs = Vec::new();
     for (key, e) in &ent {
         if let Some(g) = gap.get(key) {
             if !e.is_empty() && !g.is_empty() {
-                pairs.push((key.0, mean(g), mean(e)));
+                pairs.push((key.0, descriptive::mean_unchecked(g), descriptive::mean_unchecked(e)));
             }
         }
     }
@@ -1367,9 +1361,7 @@ fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
     values.dedup();
     let means: Vec<String> = groups
         .iter()
-        .map(|(l, v)| {
-            format!("{l}: M = {} over {} attempts", fmt_fixed(v.iter().sum::<f64>() / v.len() as f64, 2), v.len())
-        })
+        .map(|(l, v)| format!("{l}: M = {} over {} attempts", fmt_fixed(descriptive::mean_unchecked(v), 2), v.len()))
         .collect();
     let caption_tail = format!("{}.{}", means.join(", "), ctx.paper("reward"));
     if values.iter().all(|v| v.fract() == 0.0) && values.len() <= 11 {
@@ -1436,19 +1428,6 @@ mod tests {
         assert!(is_inside("data/runs.csv"));
         assert!(!is_inside("../runs.csv"));
         assert!(!is_inside("/etc/passwd"));
-    }
-
-    #[test]
-    fn wilson_matches_statsmodels() {
-        // statsmodels proportion_confint(x, n, method="wilson"), = R prop.test(correct = FALSE)
-        for (x, n, lo, hi) in [
-            (12usize, 15usize, 0.548_145_512_848_306_4, 0.929_524_506_530_184_5),
-            (0, 15, 0.0, 0.203_883_301_035_848_67),
-            (15, 15, 0.796_116_698_964_151_3, 1.0),
-        ] {
-            let (a, b) = wilson(x as f64 / n as f64, n);
-            assert!((a - lo).abs() < 1e-9 && (b - hi).abs() < 1e-9, "{x}/{n}: [{a}, {b}] vs [{lo}, {hi}]");
-        }
     }
 
     #[test]

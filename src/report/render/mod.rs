@@ -29,7 +29,7 @@ pub mod sections;
 use std::path::{Path, PathBuf};
 
 use crate::error::{StudyError, StudyResult};
-use crate::report::ownership::write_atomic;
+use crate::shared::atomic_file::write_atomic;
 pub use data::InMemory;
 pub use figures::{RenderedFigure, FIGURES_DIR};
 
@@ -74,8 +74,8 @@ fn render_with(dir: &Path, memory: &InMemory) -> StudyResult<RenderedReport> {
     // the report files are listed too; they exist once this function returns
     let files = folder_files(dir);
     let doc = sections::build(&results, &figures, &files);
-    write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes())?;
-    write_atomic(&html, html::to_html(&doc).as_bytes())?;
+    write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| StudyError::io(&markdown, e))?;
+    write_atomic(&html, html::to_html(&doc).as_bytes()).map_err(|e| StudyError::io(&html, e))?;
     Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
 }
 

@@ -11,7 +11,7 @@ use super::document::{Align, Block, Document, TableBlock};
 use super::figures::FigureSet;
 use super::labels;
 use super::results::{num, text, Results};
-use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed, stars};
+use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed, sig, stars};
 
 /// Record kinds that have their own table; any other kind is shown in
 /// "Other results".
@@ -203,15 +203,6 @@ pub fn df_cell(df: f64) -> String {
     }
 }
 
-/// "***", "**", "*" or "ns".
-pub fn sig(p: f64) -> String {
-    match stars(p) {
-        "" if p.is_finite() => "ns".into(),
-        "" => "NA".into(),
-        s => s.into(),
-    }
-}
-
 /// A count: a whole number, or "NA".
 fn count(x: f64) -> String {
     if x.is_finite() {
@@ -259,7 +250,7 @@ fn results_section(b: &mut Builder, results: &Results) {
                     stat(num(x, "mse")),
                     fmt_fixed(num(x, "F"), 2),
                     p_cell(num(x, "p_gg")),
-                    sig(num(x, "p_gg")),
+                    sig(num(x, "p_gg")).into(),
                 ]
             })
             .collect();
@@ -392,7 +383,7 @@ fn results_section(b: &mut Builder, results: &Results) {
                     fmt_fixed(num(x, "q"), 2),
                     p_cell(num(x, "p_adj")),
                     format!("[{}, {}]", at(num(x, "ci_low"), se), at(num(x, "ci_high"), se)),
-                    sig(num(x, "p_adj")),
+                    sig(num(x, "p_adj")).into(),
                 ]
             })
             .collect();
@@ -788,8 +779,5 @@ mod tests {
         assert_eq!(p_cell(0.99999), "> .999");
         assert_eq!(df_cell(42.0), "42");
         assert_eq!(df_cell(37.0037), "37.00");
-        assert_eq!(sig(0.2), "ns");
-        assert_eq!(sig(0.004), "**");
-        assert_eq!(sig(f64::NAN), "NA");
     }
 }

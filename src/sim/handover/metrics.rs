@@ -52,12 +52,3 @@ pub fn performance_rate(successes: usize, episodes: usize, scale: f64) -> f64 {
         successes as f64 / episodes as f64 * scale
     }
 }
-
-/// Arithmetic mean (0 for no value).
-pub fn mean(values: &[f64]) -> f64 {
-    if values.is_empty() {
-        0.0
-    } else {
-        values.iter().sum::<f64>() / values.len() as f64
-    }
-}

@@ -30,7 +30,7 @@ use crate::config::StudyFile;
 use crate::sim::engine::{self, stream_rng, CohortModel, TRAITS_STREAM};
 use crate::sim::footprint::Footprint;
 use crate::sim::learner::QTable;
-use crate::sim::policy_metrics::snapshot_metrics;
+use crate::sim::policy_metrics::{self, snapshot_metrics};
 use crate::sim::SimError;
 
 use interaction::{event, run_episode, EpisodeContext};
@@ -281,8 +281,8 @@ impl CohortModel for HandoverStudy {
 /// threads (a local pool) or the current pool (`None`). The output is the
 /// same for any thread count.
 ///
-/// Errors: [`SimError::InvalidArgument`] for n = 0 or threads = 0,
-/// [`SimError::ThreadPool`] if the pool cannot be built.
+/// Errors: [`SimError::InvalidArgument`] for n = 0, [`SimError::Pool`] for
+/// threads = 0 or a pool that cannot be built.
 pub fn simulate(
     study: &HandoverStudy,
     seed: u64,
@@ -538,10 +538,10 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
             fluency_score,
             patient_impatient_score,
             leader_follower_score,
-            avg_entropy: metrics::mean(&ep_metrics[0]),
-            avg_qgap: metrics::mean(&ep_metrics[1]),
-            avg_convergence: metrics::mean(&ep_metrics[2]),
-            avg_action_consistency: metrics::mean(&ep_metrics[3]),
+            avg_entropy: policy_metrics::mean(ep_metrics[0].iter().copied()),
+            avg_qgap: policy_metrics::mean(ep_metrics[1].iter().copied()),
+            avg_convergence: policy_metrics::mean(ep_metrics[2].iter().copied()),
+            avg_action_consistency: policy_metrics::mean(ep_metrics[3].iter().copied()),
         });
     }
     out

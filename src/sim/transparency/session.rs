@@ -82,11 +82,7 @@ pub struct Session {
 impl Session {
     /// Mean feedback over the attempts (0 for none; a session always has one).
     pub fn mean_reward(&self) -> f64 {
-        if self.attempts.is_empty() {
-            0.0
-        } else {
-            self.attempts.iter().map(|a| a.reward as f64).sum::<f64>() / self.attempts.len() as f64
-        }
+        crate::sim::policy_metrics::mean(self.attempts.iter().map(|a| a.reward as f64))
     }
 }
 

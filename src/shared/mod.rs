@@ -1,0 +1,6 @@
+//! Primitives that every layer may use and that belong to none of them: the
+//! pool of worker threads ([`pool`]) and files written whole or not at all
+//! ([`atomic_file`]). The lowest layer: it imports nothing from the crate.
+
+pub mod atomic_file;
+pub mod pool;
