@@ -560,10 +560,20 @@ fn stirling_remainder(x: f64) -> f64 {
     s / x
 }
 
+/// δ(x) = ln Γ(x) − [(x − ½) ln x − x + ln √(2π)] for x > 0: the Stirling
+/// remainder for x ≥ 8, else from [`ln_gamma`].
+pub(crate) fn stirling_delta(x: f64) -> f64 {
+    if x >= 8.0 {
+        stirling_remainder(x)
+    } else {
+        ln_gamma(x) - ((x - 0.5) * x.ln() - x + LN_SQRT_2PI)
+    }
+}
+
 /// ln Γ(x) for x > 0: Stirling's series for x ≥ 8, shifted up by the
 /// recurrence Γ(x) = Γ(x + n) / (x (x+1) … (x+n−1)) below. Absolute error
 /// about 1e-15, which is what the callers (exponents) need.
-fn ln_gamma(x: f64) -> f64 {
+pub(crate) fn ln_gamma(x: f64) -> f64 {
     if x >= 8.0 {
         return (x - 0.5) * x.ln() - x + LN_SQRT_2PI + stirling_remainder(x);
     }

@@ -71,9 +71,8 @@
 
 use std::cell::RefCell;
 
-use super::distributions::{erfc, t_quantile};
+use super::distributions::{erfc, ln_gamma, stirling_delta, t_quantile};
 use super::{StatsError, StatsResult};
-use statrs::function::gamma::ln_gamma;
 
 const LN_2PI: f64 = 1.837_877_066_409_345_5;
 const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_7;
@@ -441,20 +440,6 @@ impl ChiDensity {
     fn mode(&self) -> f64 {
         let nu = 2.0 * self.x;
         ((nu - 1.0).max(0.0) / nu).sqrt()
-    }
-}
-
-/// δ(x) = ln Γ(x) − [(x − ½) ln x − x + ½ ln 2π].
-fn stirling_delta(x: f64) -> f64 {
-    if x >= 10.0 {
-        let r = 1.0 / x;
-        let r2 = r * r;
-        r * (1.0 / 12.0
-            - r2 * (1.0 / 360.0
-                - r2 * (1.0 / 1260.0
-                    - r2 * (1.0 / 1680.0 - r2 * (1.0 / 1188.0 - r2 * (691.0 / 360_360.0 - r2 / 156.0))))))
-    } else {
-        ln_gamma(x) - ((x - 0.5) * x.ln() - x + 0.5 * LN_2PI)
     }
 }
 
