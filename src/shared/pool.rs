@@ -7,12 +7,15 @@
 /// overload the machine.
 pub const THREADS_PER_CORE: usize = 4;
 
+/// What is wrong with zero threads.
+pub const ZERO_THREADS: &str = "--threads must be at least 1";
+
 /// A requested thread count that cannot be used, or a pool that could not
 /// be built.
 #[derive(Debug, thiserror::Error)]
 pub enum PoolError {
     /// Zero threads.
-    #[error("invalid argument: --threads must be at least 1")]
+    #[error("invalid argument: {}", ZERO_THREADS)]
     Zero,
     /// More than [`max_threads`].
     #[error(

@@ -65,12 +65,13 @@ pub enum SimError {
         /// Model the study file names.
         found: String,
     },
-    /// An argument of the call is out of range (e.g. n = 0).
+    /// An argument of the call is out of range (e.g. n = 0, threads = 0).
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
-    /// A thread count that cannot be used, or a pool that could not be built.
+    /// Too many threads, or a pool that could not be built (zero threads
+    /// are an [`SimError::InvalidArgument`]).
     #[error(transparent)]
-    Pool(#[from] crate::shared::pool::PoolError),
+    Pool(crate::shared::pool::PoolError),
     /// The simulation would not fit in memory (the message says what fits).
     #[error("{0}")]
     Memory(String),
@@ -82,4 +83,14 @@ pub enum SimError {
         /// What the distribution reported.
         message: String,
     },
+}
+
+impl From<crate::shared::pool::PoolError> for SimError {
+    /// Zero threads is an invalid argument of the simulators, as n = 0 is.
+    fn from(e: crate::shared::pool::PoolError) -> Self {
+        match e {
+            crate::shared::pool::PoolError::Zero => SimError::InvalidArgument(crate::shared::pool::ZERO_THREADS.into()),
+            e => SimError::Pool(e),
+        }
+    }
 }

@@ -187,8 +187,8 @@ impl CohortModel for TransparencyStudy {
 /// threads (a local pool) or the current pool (`None`). The output is the
 /// same for any thread count.
 ///
-/// Errors: [`SimError::InvalidArgument`] for n = 0, [`SimError::Pool`] for
-/// threads = 0 or a pool that cannot be built.
+/// Errors: [`SimError::InvalidArgument`] for n = 0 or threads = 0,
+/// [`SimError::Pool`] for too many threads or a pool that cannot be built.
 pub fn simulate(
     study: &TransparencyStudy,
     seed: u64,
