@@ -68,15 +68,13 @@ pub enum SimError {
     /// An argument of the call is out of range (e.g. n = 0, threads = 0).
     #[error("invalid argument: {0}")]
     InvalidArgument(String),
-    /// More worker threads than [`engine::max_threads`].
-    #[error("{0}")]
-    Threads(String),
+    /// Too many threads, or a pool that could not be built (zero threads
+    /// are an [`SimError::InvalidArgument`]).
+    #[error(transparent)]
+    Pool(crate::shared::pool::PoolError),
     /// The simulation would not fit in memory (the message says what fits).
     #[error("{0}")]
     Memory(String),
-    /// The local thread pool could not be built.
-    #[error("cannot build a thread pool: {0}")]
-    ThreadPool(String),
     /// A parameter passed validation but a distribution rejected it.
     #[error("model parameter `{field}`: {message}")]
     Parameter {
@@ -85,4 +83,14 @@ pub enum SimError {
         /// What the distribution reported.
         message: String,
     },
+}
+
+impl From<crate::shared::pool::PoolError> for SimError {
+    /// Zero threads is an invalid argument of the simulators, as n = 0 is.
+    fn from(e: crate::shared::pool::PoolError) -> Self {
+        match e {
+            crate::shared::pool::PoolError::Zero => SimError::InvalidArgument(crate::shared::pool::ZERO_THREADS.into()),
+            e => SimError::Pool(e),
+        }
+    }
 }

@@ -188,7 +188,7 @@ impl CohortModel for TransparencyStudy {
 /// same for any thread count.
 ///
 /// Errors: [`SimError::InvalidArgument`] for n = 0 or threads = 0,
-/// [`SimError::ThreadPool`] if the pool cannot be built.
+/// [`SimError::Pool`] for too many threads or a pool that cannot be built.
 pub fn simulate(
     study: &TransparencyStudy,
     seed: u64,
