@@ -17,6 +17,7 @@ pub mod commands;
 pub mod config;
 pub mod data;
 pub mod error;
+mod layering;
 pub mod power;
 pub mod report;
 pub mod sim;

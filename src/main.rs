@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use study::analysis::AnalysisPlan;
 use study::commands::analyze::{analyze, default_out, AnalyzeOptions};
 use study::commands::run::{run_with_progress, RunOptions};
@@ -140,13 +140,31 @@ struct RunArgs {
     quiet: bool,
 }
 
+/// `--design`: the command line's spelling of [`Design`].
+#[derive(Clone, Copy, ValueEnum)]
+enum DesignArg {
+    /// Repeated measures: every participant contributes one row per level.
+    Within,
+    /// Independent groups: every participant contributes one row.
+    Between,
+}
+
+impl From<DesignArg> for Design {
+    fn from(d: DesignArg) -> Self {
+        match d {
+            DesignArg::Within => Design::Within,
+            DesignArg::Between => Design::Between,
+        }
+    }
+}
+
 #[derive(Args)]
 struct AnalyzeArgs {
     /// Long-format CSV: one row per participant × level (within) or per participant (between).
     data: PathBuf,
     /// Whether the factor varies within or between participants.
     #[arg(long, value_enum)]
-    design: Design,
+    design: DesignArg,
     /// Column naming the participant.
     #[arg(long)]
     subject: String,
@@ -191,7 +209,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         _ => Vec::new(),
     };
     let plan = AnalysisPlan {
-        design: args.design,
+        design: args.design.into(),
         subject: args.subject,
         factor: args.factor,
         levels: (!args.levels.is_empty()).then_some(args.levels),

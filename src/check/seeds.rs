@@ -9,7 +9,7 @@
 //! otherwise). A correlation matrix contributes one row per pair of
 //! variables. Quantiles are of type 7 (R's default).
 
-use crate::report::frame::csv_cell;
+use crate::data::csv_text::csv_cell;
 use std::collections::{HashMap, HashSet};
 
 use serde_json::{Map, Value};

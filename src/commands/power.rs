@@ -24,7 +24,7 @@ use crate::report::ownership::add_file;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
 
-use super::run::sha256_hex;
+use crate::data::digest::sha256_hex;
 
 /// The cohort sizes swept when none are given.
 pub const DEFAULT_NS: [usize; 6] = [10, 15, 20, 30, 45, 60];

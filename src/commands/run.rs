@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use polars::prelude::DataFrame;
-use sha2::{Digest, Sha256};
 
 use crate::analysis::{count_events, run_plan, AnalysisOutput};
 use crate::config::{load_study, StudyFile};
+use crate::data::digest::sha256_hex;
 use crate::data::Table;
 use crate::error::{StudyError, StudyResult};
 use crate::report::frame::write_csv;
@@ -123,11 +123,6 @@ pub fn check_memory(file: &StudyFile, n: usize, concurrent: usize) -> StudyResul
     let budget = crate::sim::footprint::memory_budget();
     crate::sim::footprint::check_memory(&footprint, n, concurrent, budget)
         .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))
-}
-
-/// SHA-256 of `bytes` as lowercase hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// The default report folder of a study: `reports/<study name>`.

@@ -144,7 +144,7 @@ fn with_suggestion(message: String) -> String {
     }
     let words = all_backticked(&message);
     let Some((word, expected)) = words.split_first() else { return message };
-    match super::suggest::closest(word, expected.iter().copied()) {
+    match crate::data::suggest::closest(word, expected.iter().copied()) {
         Some(close) => format!("{message}; did you mean `{close}`?"),
         None => message,
     }

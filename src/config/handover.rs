@@ -11,9 +11,21 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::sim::policy_metrics::MetricScope;
-
 use super::{Checker, ConfigError, ResponseKind, StudyFile};
+
+/// The states and actions the snapshot metrics of Q-tables range over
+/// (`[handover.metrics] scope`; the metrics are in `sim::policy_metrics`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MetricScope {
+    /// Section IV-C4 as written: every state, every action (invalid entries
+    /// count with their value 0); the best action is `argmax_a Q(s, a)`
+    /// over all actions, the lowest index among ties.
+    #[default]
+    AllActions,
+    /// The valid actions of the states with at least two valid actions.
+    ChoiceStates,
+}
 
 /// Metric columns of the handover runs table, in the paper's order
 /// (table III): what `[analysis] metrics` may name.

@@ -15,10 +15,10 @@
 //!   [`transparency::TransparencyModel`]). A new model adds its own optional
 //!   table here and its name to [`KNOWN_MODELS`].
 //! - `[check]` (optional): the tolerance policy of `study check`
-//!   ([`crate::check::Tolerance`]).
+//!   ([`tolerance::Tolerance`]).
 //!
 //! Unknown keys anywhere are errors (`deny_unknown_fields`), with the closest
-//! known key suggested ([`suggest`]). After parsing, [`StudyFile::validate`]
+//! known key suggested ([`crate::data::suggest`]). After parsing, [`StudyFile::validate`]
 //! checks ranges and consistency (ε in [0, 1], decay in [0, 1), 1 ≤ n ≤
 //! [`MAX_PARTICIPANTS`], the Latin square is a balanced one, the analysis
 //! names existing metrics, …) and names the offending field with its line.
@@ -30,7 +30,7 @@ mod error;
 pub mod handover;
 mod locate;
 pub mod shipped;
-pub mod suggest;
+pub mod tolerance;
 pub mod transparency;
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -38,7 +38,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::data::input_file;
+use crate::data::{input_file, suggest};
 
 pub use error::{ConfigError, Location};
 pub use handover::HandoverModel;
@@ -89,7 +89,7 @@ pub struct StudyFile {
     pub transparency: Option<TransparencyModel>,
     /// The tolerance policy of `study check` (`[check]`); the defaults when absent.
     #[serde(default)]
-    pub check: Option<crate::check::Tolerance>,
+    pub check: Option<tolerance::Tolerance>,
     /// Where the file came from and its exact text.
     #[serde(skip)]
     source: Source,

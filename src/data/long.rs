@@ -11,7 +11,7 @@ use crate::error::{StudyError, StudyResult};
 
 /// How the factor varies: within participants (each one sees every level) or
 /// between them (each one sees one level).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Design {
     /// Repeated measures: every participant contributes one row per level.

@@ -4,11 +4,14 @@
 //! the exact row, line and column of the offending cell. Simulators' row
 //! structs are read field by field through [`flat_rows`].
 
+pub mod csv_text;
+pub mod digest;
 pub(crate) mod flat_rows;
 pub mod input_file;
 pub mod long;
 mod scan;
 pub mod shown;
+pub mod suggest;
 pub mod table;
 
 pub use long::{Design, LongData};

@@ -291,7 +291,7 @@ impl Table {
         let mut message = format!("no column {}; the columns are: {}", quoted(name), listed.join(", "));
         if let Some(padded) = names.iter().find(|n| n.trim() == name) {
             message.push_str(&format!(" ({} has spaces around its name)", quoted(padded)));
-        } else if let Some(close) = crate::config::suggest::closest(name, names.iter().map(String::as_str)) {
+        } else if let Some(close) = super::suggest::closest(name, names.iter().map(String::as_str)) {
             message.push_str(&format!("; did you mean {}?", quoted(close)));
         } else if names.len() == 1 && names[0].contains(';') && !self.format.decimal_comma {
             message.push_str(

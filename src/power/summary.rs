@@ -2,7 +2,7 @@
 //! significant replications with its Wilson interval, and the medians of the
 //! effect size and statistic; written as `power.csv`.
 
-use crate::report::frame::csv_cell;
+use crate::data::csv_text::csv_cell;
 use serde::Serialize;
 
 use super::sweep::Sweep;

@@ -54,13 +54,3 @@ pub fn write_csv(frame: &mut DataFrame, path: &Path) -> StudyResult<()> {
         .finish(frame)
         .map_err(|e| StudyError::Output(format!("{}: {e}", path.display())))
 }
-
-/// A CSV cell for text written by hand, quoted when it holds a comma, quote
-/// or line break (RFC 4180).
-pub fn csv_cell(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}

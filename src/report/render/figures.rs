@@ -246,7 +246,7 @@ fn file_stem(name: &str) -> String {
     if s.is_empty() {
         "figure".into()
     } else if s.len() > MAX_STEM {
-        let hash = crate::commands::run::sha256_hex(name.as_bytes());
+        let hash = crate::data::digest::sha256_hex(name.as_bytes());
         format!("{}_{}", s[..MAX_STEM - 9].trim_end_matches('_'), &hash[..8])
     } else {
         s
