@@ -1,39 +1,44 @@
-//! The crate's top-level error: everything a command can fail with, each
-//! variant carrying what a user needs to fix the input.
+//! The crate's top-level error: everything a command can fail with. Each
+//! layer below has its own error type ([`DataError`], [`AnalysisError`],
+//! [`crate::config::ConfigError`], [`crate::sim::SimError`], [`ReportError`],
+//! [`PowerError`]); this one wraps them, so a command's error keeps the
+//! message its layer wrote, and the binary maps it to an exit code.
 
 use std::path::PathBuf;
 
+use crate::analysis::error::AnalysisError;
+use crate::data::error::DataError;
+use crate::data::input_file::InputError;
+use crate::power::error::PowerError;
+use crate::report::error::ReportError;
+use crate::report::output_dir::{Relocate, StagedDir};
 use crate::stats::StatsError;
 
 /// An error of a `study` command. The binary prints it and exits with
 /// [`StudyError::exit_code`].
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
-    /// A file could not be read or written.
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
-    /// An input file cannot be read: missing, not a regular file, too
-    /// large, or not text.
+    /// A file could not be read or written, or a table does not fit.
     #[error(transparent)]
-    Input(#[from] crate::data::input_file::InputError),
-    /// A CSV file is malformed or its contents do not fit the analysis.
-    #[error("{path}: {message}")]
-    Data { path: PathBuf, message: String },
+    Data(#[from] DataError),
+    /// The analysis plan could not run on the data.
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
     /// The command line asks for something inconsistent.
     #[error("{0}")]
     Usage(String),
-    /// A statistic could not be computed for the named analysis.
-    #[error("{context}: {source}")]
-    Stats { context: String, source: StatsError },
     /// The study file is invalid.
     #[error(transparent)]
     Config(#[from] crate::config::ConfigError),
     /// The simulation could not run.
     #[error(transparent)]
     Sim(#[from] crate::sim::SimError),
-    /// A figure could not be drawn.
-    #[error("figure: {0}")]
-    Plot(#[from] crate::report::plots::PlotError),
+    /// A report could not be written or re-rendered.
+    #[error(transparent)]
+    Report(#[from] ReportError),
+    /// A power sweep could not run or merge.
+    #[error(transparent)]
+    Power(#[from] PowerError),
     /// Any other failure while producing outputs.
     #[error("{0}")]
     Output(String),
@@ -49,17 +54,47 @@ impl StudyError {
 
     /// Wraps an I/O error with the path it concerns.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        StudyError::Io { path: path.into(), source }
+        StudyError::Data(DataError::io(path, source))
     }
 
     /// A data error about the file at `path`.
     pub fn data(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
-        StudyError::Data { path: path.into(), message: message.into() }
+        StudyError::Data(DataError::data(path, message))
     }
 
     /// Wraps a statistics error with the analysis it happened in.
     pub fn stats(context: impl Into<String>, source: StatsError) -> Self {
-        StudyError::Stats { context: context.into(), source }
+        StudyError::Analysis(AnalysisError::stats(context, source))
+    }
+}
+
+impl From<InputError> for StudyError {
+    fn from(e: InputError) -> Self {
+        StudyError::Data(DataError::Input(e))
+    }
+}
+
+impl From<crate::report::plots::PlotError> for StudyError {
+    fn from(e: crate::report::plots::PlotError) -> Self {
+        StudyError::Report(ReportError::Plot(e))
+    }
+}
+
+impl Relocate for StudyError {
+    fn relocate(self, staged: &StagedDir) -> Self {
+        match self {
+            StudyError::Data(e) => StudyError::Data(e.relocate(staged)),
+            StudyError::Analysis(AnalysisError::Data(e)) => {
+                StudyError::Analysis(AnalysisError::Data(e.relocate(staged)))
+            }
+            StudyError::Report(e) => StudyError::Report(e.relocate(staged)),
+            StudyError::Power(PowerError::Data(e)) => StudyError::Power(PowerError::Data(e.relocate(staged))),
+            StudyError::Power(PowerError::Output(m)) => StudyError::Power(PowerError::Output(staged.moved_text(m))),
+            StudyError::Power(PowerError::Invalid(m)) => StudyError::Power(PowerError::Invalid(staged.moved_text(m))),
+            StudyError::Output(message) => StudyError::Output(staged.moved_text(message)),
+            StudyError::Usage(message) => StudyError::Usage(staged.moved_text(message)),
+            other => other,
+        }
     }
 }
 

@@ -4,14 +4,19 @@
 use std::collections::BTreeSet;
 
 use super::AnalysisRecord;
+use crate::analysis::error::AnalysisResult;
 use crate::data::Table;
-use crate::error::StudyResult;
 
 /// Counts the events of `table`'s `events` column (`;`-separated names per
 /// row; empty for none) per level of `factor`, for `levels` in that order.
 /// Every pattern seen at any level is listed at every level (zero counts
 /// included), patterns in alphabetical order.
-pub fn count_events(table: &Table, factor: &str, events: &str, levels: &[String]) -> StudyResult<Vec<AnalysisRecord>> {
+pub fn count_events(
+    table: &Table,
+    factor: &str,
+    events: &str,
+    levels: &[String],
+) -> AnalysisResult<Vec<AnalysisRecord>> {
     let factor_cells = table.text_column(factor)?;
     let event_cells = table.optional_text_column(events)?;
     let mut counts = vec![std::collections::BTreeMap::<String, usize>::new(); levels.len()];

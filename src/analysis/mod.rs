@@ -6,6 +6,7 @@
 //! data go through one code path.
 
 pub mod checks;
+pub mod error;
 pub mod events;
 mod pairs;
 pub mod plan;

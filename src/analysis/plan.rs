@@ -4,9 +4,9 @@ use serde::{Deserialize, Serialize};
 
 use super::units::representable;
 use super::AnalysisRecord;
+use crate::analysis::error::{AnalysisError, AnalysisResult};
 use crate::data::shown::quoted;
 use crate::data::{Design, LongData, Table};
-use crate::error::{StudyError, StudyResult};
 use crate::stats::{self, Alternative};
 
 /// What to analyse: the design, the columns and the optional extras.
@@ -63,9 +63,9 @@ pub const MAX_LEVELS: usize = 1000;
 pub const MAX_POSTHOC_LEVELS: usize = 50;
 
 /// Checks the number of levels of `factor` against [`MAX_LEVELS`].
-pub fn check_level_count(factor: &str, levels: usize) -> StudyResult<()> {
+pub fn check_level_count(factor: &str, levels: usize) -> AnalysisResult<()> {
     if levels > MAX_LEVELS {
-        return Err(StudyError::Usage(format!(
+        return Err(AnalysisError::Invalid(format!(
             "factor '{factor}' has {levels} levels; at most {MAX_LEVELS} levels of a factor can be analysed \
              (choose some with --levels, or check that '{factor}' is the factor and not, say, the participant)"
         )));
@@ -119,12 +119,12 @@ pub struct AnalysisOutput {
 }
 
 /// Runs `plan` on `table`.
-pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutput> {
+pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOutput> {
     if plan.metrics.is_empty() {
-        return Err(StudyError::Usage("the analysis names no metric".into()));
+        return Err(AnalysisError::Invalid("the analysis names no metric".into()));
     }
     if let Some(fault) = plan.fault() {
-        return Err(StudyError::Usage(format!("the analysis `{}`: {}", fault.field(), fault.message())));
+        return Err(AnalysisError::Invalid(format!("the analysis `{}`: {}", fault.field(), fault.message())));
     }
     let mut columns: Vec<String> = plan.metrics.clone();
     for name in plan.items.iter().chain(plan.correlate.iter().flat_map(|(x, y)| [x, y])) {
@@ -183,10 +183,10 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> StudyResult<AnalysisOutpu
     Ok(out)
 }
 
-fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisOutput) -> AnalysisResult<()> {
     for (level, values) in data.levels.iter().zip(data.groups(metric)) {
         let context = format!("{metric} at level {}", quoted(level));
-        let result = stats::descriptive::describe(&values, conf).map_err(|e| StudyError::stats(&context, e))?;
+        let result = stats::descriptive::describe(&values, conf).map_err(|e| AnalysisError::stats(&context, e))?;
         let r = &result;
         representable(&context, metric, &[r.mean, r.sd, r.ci_low, r.ci_high])?;
         out.analyses.push(AnalysisRecord::Descriptives { metric: metric.to_string(), level: level.clone(), result });
@@ -196,13 +196,14 @@ fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisO
 
 /// Descriptives of every metric at each of `plan.describe_levels`, levels
 /// outside the comparison (each column is read once).
-fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisOutput) -> AnalysisResult<()> {
     let factor = table.text_column(&plan.factor)?;
-    let metrics = plan.metrics.iter().map(|m| table.numeric_column(m)).collect::<StudyResult<Vec<_>>>()?;
+    let metrics =
+        plan.metrics.iter().map(|m| table.numeric_column(m)).collect::<crate::data::error::DataResult<Vec<_>>>()?;
     for level in &plan.describe_levels {
         let rows: Vec<usize> = (0..factor.len()).filter(|&i| factor[i] == *level).collect();
         if rows.is_empty() {
-            return Err(StudyError::data(
+            return Err(AnalysisError::data(
                 table.source(),
                 format!("column {} has no rows at level {}", quoted(&plan.factor), quoted(level)),
             ));
@@ -210,8 +211,8 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
         for (metric, column) in plan.metrics.iter().zip(&metrics) {
             let values: Vec<f64> = rows.iter().map(|&i| column[i]).collect();
             let context = format!("{metric} at level {}", quoted(level));
-            let result =
-                stats::descriptive::describe(&values, plan.conf_level).map_err(|e| StudyError::stats(&context, e))?;
+            let result = stats::descriptive::describe(&values, plan.conf_level)
+                .map_err(|e| AnalysisError::stats(&context, e))?;
             representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
             out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: level.clone(), result });
         }
@@ -219,11 +220,17 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
     Ok(())
 }
 
-fn within_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn within_metric(
+    data: &LongData,
+    metric: &str,
+    conf: f64,
+    pairs: bool,
+    out: &mut AnalysisOutput,
+) -> AnalysisResult<()> {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let matrix = data.within_matrix(metric);
     let context = format!("repeated-measures ANOVA of {metric}");
-    let anova = stats::rm_anova::rm_anova(&matrix, n, k).map_err(|e| StudyError::stats(&context, e))?;
+    let anova = stats::rm_anova::rm_anova(&matrix, n, k).map_err(|e| AnalysisError::stats(&context, e))?;
     representable(&context, metric, &[anova.ss_effect, anova.ss_subject, anova.ss_error, anova.mse])?;
     if k > 2 && anova.mauchly_p < 0.05 {
         out.notes.push(format!(
@@ -242,11 +249,11 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mu
     // that neither underflows for data in tiny units.
     let sc = stats::unit_scale(&matrix);
     let scaled: Vec<f64> = matrix.iter().map(|x| x * sc).collect();
-    let mse = stats::rm_anova::rm_anova(&scaled, n, k).map_err(|e| StudyError::stats(&context, e))?.mse;
+    let mse = stats::rm_anova::rm_anova(&scaled, n, k).map_err(|e| AnalysisError::stats(&context, e))?.mse;
     let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| scaled[s * k + l]).sum::<f64>() / n as f64).collect();
     let context = format!("within-subject Tukey comparisons of {metric}");
     let tukey = stats::tukey::tukey_within(&means, n, mse, anova.df2, conf)
-        .map_err(|e| StudyError::stats(&context, e))?
+        .map_err(|e| AnalysisError::stats(&context, e))?
         .rescaled(1.0 / sc);
     let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();
     representable(&context, metric, &ends)?;
@@ -255,18 +262,24 @@ fn within_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mu
     Ok(())
 }
 
-fn between_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn between_metric(
+    data: &LongData,
+    metric: &str,
+    conf: f64,
+    pairs: bool,
+    out: &mut AnalysisOutput,
+) -> AnalysisResult<()> {
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
     if slices.len() == 2 {
         let (a, b) = (data.levels[0].clone(), data.levels[1].clone());
         let context = format!("Welch t-test of {metric}");
         let welch = stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)
-            .map_err(|e| StudyError::stats(&context, e))?;
+            .map_err(|e| AnalysisError::stats(&context, e))?;
         representable(&context, metric, &[welch.diff, welch.ci_low, welch.ci_high])?;
         let context = format!("Student t-test of {metric}");
         let student = stats::ttest::student_t(slices[0], slices[1], Alternative::TwoSided, conf)
-            .map_err(|e| StudyError::stats(&context, e))?;
+            .map_err(|e| AnalysisError::stats(&context, e))?;
         representable(&context, metric, &[student.diff, student.ci_low, student.ci_high])?;
         out.analyses.push(AnalysisRecord::WelchT {
             metric: metric.to_string(),
@@ -278,7 +291,7 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &m
         return Ok(());
     }
     let context = format!("ANOVA of {metric}");
-    let anova = stats::anova::one_way_anova(&slices).map_err(|e| StudyError::stats(&context, e))?;
+    let anova = stats::anova::one_way_anova(&slices).map_err(|e| AnalysisError::stats(&context, e))?;
     representable(&context, metric, &[anova.ss_between, anova.ss_within, anova.ss_total])?;
     let welch = welch_anova(data, metric, &slices, out)?;
     if !pairs {
@@ -289,7 +302,7 @@ fn between_metric(data: &LongData, metric: &str, conf: f64, pairs: bool, out: &m
         return Ok(());
     }
     let context = format!("Tukey HSD of {metric}");
-    let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| StudyError::stats(&context, e))?;
+    let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| AnalysisError::stats(&context, e))?;
     let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();
     representable(&context, metric, &ends)?;
     out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
@@ -309,7 +322,7 @@ fn welch_anova(
     metric: &str,
     slices: &[&[f64]],
     out: &mut AnalysisOutput,
-) -> StudyResult<Option<stats::anova::WelchAnova>> {
+) -> AnalysisResult<Option<stats::anova::WelchAnova>> {
     let level = |i: usize| data.levels.get(i).map(String::as_str).unwrap_or("?");
     match stats::anova::welch_anova(slices) {
         Ok(welch) => Ok(Some(welch)),
@@ -324,12 +337,12 @@ fn welch_anova(
         }
         Err(stats::StatsError::TooFewObservations { needed, got, .. }) => {
             let small = slices.iter().position(|g| g.len() < needed).map_or("?", level);
-            Err(StudyError::stats(
+            Err(AnalysisError::stats(
                 format!("Welch ANOVA of {metric}"),
                 stats::StatsError::TooFewObservations { what: format!("level {}", quoted(small)), needed, got },
             ))
         }
-        Err(e) => Err(StudyError::stats(format!("Welch ANOVA of {metric}"), e)),
+        Err(e) => Err(AnalysisError::stats(format!("Welch ANOVA of {metric}"), e)),
     }
 }
 
@@ -357,10 +370,10 @@ fn push_tukey(
     }
 }
 
-fn correlation_matrix(data: &LongData, metrics: &[String], out: &mut AnalysisOutput) -> StudyResult<()> {
+fn correlation_matrix(data: &LongData, metrics: &[String], out: &mut AnalysisOutput) -> AnalysisResult<()> {
     let vars: Vec<&[f64]> = metrics.iter().map(|m| data.column(m).unwrap_or(&[])).collect();
     let matrix = stats::correlation::correlation_matrix(&vars, stats::correlation::CorrMethod::Pearson)
-        .map_err(|e| StudyError::stats("correlation matrix of the metrics", e))?;
+        .map_err(|e| AnalysisError::stats("correlation matrix of the metrics", e))?;
     out.analyses.push(AnalysisRecord::CorrelationMatrix {
         variables: metrics.to_vec(),
         r: matrix.r,
@@ -370,21 +383,21 @@ fn correlation_matrix(data: &LongData, metrics: &[String], out: &mut AnalysisOut
     Ok(())
 }
 
-fn reliability(data: &LongData, items: &[String], conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn reliability(data: &LongData, items: &[String], conf: f64, out: &mut AnalysisOutput) -> AnalysisResult<()> {
     let slices: Vec<&[f64]> = items.iter().map(|c| data.column(c).unwrap_or(&[])).collect();
     let result = stats::reliability::cronbach_alpha(&slices, conf)
-        .map_err(|e| StudyError::stats(format!("Cronbach's alpha of {}", items.join(", ")), e))?;
+        .map_err(|e| AnalysisError::stats(format!("Cronbach's alpha of {}", items.join(", ")), e))?;
     out.analyses.push(AnalysisRecord::CronbachAlpha { items: items.to_vec(), result });
     Ok(())
 }
 
-fn correlate(data: &LongData, x: &str, y: &str, conf: f64, out: &mut AnalysisOutput) -> StudyResult<()> {
+fn correlate(data: &LongData, x: &str, y: &str, conf: f64, out: &mut AnalysisOutput) -> AnalysisResult<()> {
     let xs = data.column(x).unwrap_or(&[]);
     let ys = data.column(y).unwrap_or(&[]);
     let pearson = stats::correlation::pearson(xs, ys, conf)
-        .map_err(|e| StudyError::stats(format!("Pearson correlation of {x} and {y}"), e))?;
+        .map_err(|e| AnalysisError::stats(format!("Pearson correlation of {x} and {y}"), e))?;
     let spearman = stats::correlation::spearman(xs, ys)
-        .map_err(|e| StudyError::stats(format!("Spearman correlation of {x} and {y}"), e))?;
+        .map_err(|e| AnalysisError::stats(format!("Spearman correlation of {x} and {y}"), e))?;
     out.analyses.push(AnalysisRecord::Pearson { x: x.to_string(), y: y.to_string(), result: pearson });
     out.analyses.push(AnalysisRecord::Spearman { x: x.to_string(), y: y.to_string(), result: spearman });
     Ok(())

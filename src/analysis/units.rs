@@ -7,15 +7,15 @@
 //! beyond ~1e154, an interval or a difference of values near 1e308. Such a result is
 //! refused with "values too large" rather than reported as ∞ or NaN.
 
-use crate::error::{StudyError, StudyResult};
+use crate::analysis::error::{AnalysisError, AnalysisResult};
 use crate::stats::StatsError;
 
 /// `Ok` when every value of `values` is finite; else the "values too large" error
 /// of `context` (the analysis) about `column`.
-pub(crate) fn representable(context: &str, column: &str, values: &[f64]) -> StudyResult<()> {
+pub(crate) fn representable(context: &str, column: &str, values: &[f64]) -> AnalysisResult<()> {
     if values.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(StudyError::stats(context, StatsError::TooLarge { what: format!("column '{column}'") }))
+        Err(AnalysisError::stats(context, StatsError::TooLarge { what: format!("column '{column}'") }))
     }
 }

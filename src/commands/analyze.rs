@@ -61,7 +61,7 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
         seed: None,
         n: None,
     };
-    staged.fill(|dir| {
+    staged.fill(|dir| -> StudyResult<_> {
         // Keep the analysed data beside the results, so the report can be
         // re-rendered from the folder alone.
         let copy = dir.join(INPUT_COPY);
@@ -77,7 +77,7 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
         // the figures are drawn from the table read above, not from the copy
         let mut memory = InMemory::new();
         memory.add(dir, INPUT_COPY, table.frame(), options.decimal_comma);
-        render_into(dir, &memory)
+        Ok(render_into(dir, &memory)?)
     })?;
     let out = staged.commit()?;
     let summary = summary(&output);

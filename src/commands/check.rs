@@ -265,7 +265,8 @@ fn write_baseline(path: &Path, doc: &Value, study: &Path) -> StudyResult<()> {
     replace_file(path, text.as_bytes(), "a baseline", &[study.to_path_buf()], |bytes| {
         let doc: Value = serde_json::from_slice(bytes).map_err(|e| format!("not valid JSON: {e}"))?;
         validate_baseline(&doc).map_err(|e| format!("not a baseline: {e}"))
-    })
+    })?;
+    Ok(())
 }
 
 /// What `study check --seeds` is asked to do.

@@ -55,11 +55,11 @@ pub fn report(dir: &Path) -> StudyResult<ReportOutcome> {
         )));
     };
     let staged = StagedDir::new(&destination, false)?;
-    let rendered = staged.fill(|dir| {
+    let rendered = staged.fill(|dir| -> StudyResult<_> {
         copy_inputs(&destination, dir, &manifest)?;
         // checked before anything is drawn
         Results::load(dir)?;
-        render::render_report(dir)
+        Ok(render::render_report(dir)?)
     })?;
     let out = staged.commit_locked(lock)?;
     let rendered = RenderedReport { markdown: out.join(MARKDOWN_FILE), html: out.join(HTML_FILE), ..rendered };

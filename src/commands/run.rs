@@ -155,7 +155,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;
     progress("writing the data tables");
-    staged.fill(|dir| {
+    staged.fill(|dir| -> StudyResult<_> {
         let data_dir = dir.join("data");
         std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
         for (name, frame) in &simulated.tables {
@@ -190,14 +190,14 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
         n: Some(n),
     };
     progress("writing the report");
-    staged.fill(|dir| {
+    staged.fill(|dir| -> StudyResult<_> {
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
         let mut memory = crate::report::render::InMemory::new();
         for (name, frame) in &simulated.tables {
             memory.add(dir, &format!("data/{name}.csv"), frame, false);
         }
-        crate::report::render::render_into(dir, &memory)
+        Ok(crate::report::render::render_into(dir, &memory)?)
     })?;
     let out = staged.commit()?;
     let summary = summary(&output);

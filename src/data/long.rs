@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::shown::{quoted, shown};
 use super::Table;
-use crate::error::{StudyError, StudyResult};
+use crate::data::error::{DataError, DataResult};
 
 /// How the factor varies: within participants (each one sees every level) or
 /// between them (each one sees one level).
@@ -51,25 +51,25 @@ impl LongData {
         factor: &str,
         columns: &[String],
         only_levels: Option<&[String]>,
-    ) -> StudyResult<LongData> {
+    ) -> DataResult<LongData> {
         let path = table.source();
         let (subject_names, subject_codes) = table.coded_column(subject)?;
         let (level_names, level_codes) = table.coded_column(factor)?;
         let mut metric_values =
-            columns.iter().map(|m| Ok((m.clone(), table.numeric_column(m)?))).collect::<StudyResult<Vec<_>>>()?;
+            columns.iter().map(|m| Ok((m.clone(), table.numeric_column(m)?))).collect::<DataResult<Vec<_>>>()?;
 
         // Position of every level of the file in the analysis (None: left out).
         let (levels, level_slot): (Vec<String>, Vec<Option<usize>>) = match only_levels {
             Some(wanted) => {
                 for (i, l) in wanted.iter().enumerate() {
                     if wanted[..i].contains(l) {
-                        return Err(StudyError::Usage(format!(
+                        return Err(DataError::Invalid(format!(
                             "level {} is listed twice in the levels to analyse",
                             quoted(l)
                         )));
                     }
                     if !level_names.contains(l) {
-                        return Err(StudyError::data(
+                        return Err(DataError::data(
                             path,
                             format!("column '{factor}' has no rows at level {}", quoted(l)),
                         ));
@@ -81,7 +81,7 @@ impl LongData {
             None => (level_names.clone(), (0..level_names.len()).map(Some).collect()),
         };
         if levels.len() < 2 {
-            return Err(StudyError::data(
+            return Err(DataError::data(
                 path,
                 format!(
                     "column '{factor}' has only one level ({}); a comparison needs at least two",
@@ -129,7 +129,7 @@ impl LongData {
                         format!("participant {} (a between design has one row per participant)", quoted(name))
                     }
                 };
-                return Err(StudyError::data(
+                return Err(DataError::data(
                     path,
                     format!(
                         "{what} appears twice: rows {} and {} (lines {} and {})",
@@ -167,7 +167,7 @@ impl LongData {
             }
         }
         if design == Design::Within && subjects.len() < 2 {
-            return Err(StudyError::data(
+            return Err(DataError::data(
                 path,
                 format!(
                     "only {} of {} participants have a row for every level of '{factor}' ({}); a within analysis needs at least 2",

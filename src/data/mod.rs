@@ -6,6 +6,7 @@
 
 pub mod csv_text;
 pub mod digest;
+pub mod error;
 pub(crate) mod flat_rows;
 pub mod input_file;
 pub mod long;

@@ -17,7 +17,7 @@ use polars::prelude::*;
 use super::input_file;
 use super::scan::{self, Layout};
 use super::shown::{quoted, shown};
-use crate::error::{StudyError, StudyResult};
+use crate::data::error::{DataError, DataResult};
 
 /// Cells that stand for a missing value (after trimming white space): R's
 /// `NA`, pandas' `NaN`/`nan`, spreadsheets' `#N/A`, databases' `NULL`.
@@ -60,13 +60,13 @@ impl Table {
     /// Reads the CSV file at `path`: header row required, UTF-8 (a BOM is
     /// dropped), comma-separated, LF or CRLF line ends, fields optionally
     /// quoted with `"`. Blank lines are skipped. See [`Table::read_csv_with`].
-    pub fn read_csv(path: &Path) -> StudyResult<Table> {
+    pub fn read_csv(path: &Path) -> DataResult<Table> {
         Table::read_csv_with(path, CsvFormat::default())
     }
 
     /// Reads the CSV file at `path` written in `format`.
     ///
-    /// Errors ([`StudyError::Data`], prefixed "cannot read as CSV" for the
+    /// Errors ([`DataError::Data`], prefixed "cannot read as CSV" for the
     /// structure) name the line: a row with more or fewer fields than the
     /// header, a `"` inside an unquoted field, a quoted field never closed,
     /// a byte that is not UTF-8, a header naming a column twice, an empty
@@ -76,11 +76,11 @@ impl Table {
     /// The file is opened through [`input_file::open`] (a regular file of at
     /// most [`input_file::CSV_FILE`]'s cap) and read by both passes through
     /// the same handle.
-    pub fn read_csv_with(path: &Path, format: CsvFormat) -> StudyResult<Table> {
+    pub fn read_csv_with(path: &Path, format: CsvFormat) -> DataResult<Table> {
         let mut file = input_file::open(path, input_file::CSV_FILE)?.file;
-        let structure = |message: String| StudyError::data(path, format!("cannot read as CSV: {message}"));
+        let structure = |message: String| DataError::data(path, format!("cannot read as CSV: {message}"));
         let layout = scan::scan(&file, format.separator())
-            .map_err(|e| StudyError::io(path, e))?
+            .map_err(|e| DataError::io(path, e))?
             .map_err(|fault| structure(fault.message))?;
         if format.decimal_comma && layout.header.len() == 1 && layout.header[0].contains(',') {
             return Err(structure(
@@ -89,9 +89,9 @@ impl Table {
             ));
         }
         if layout.rows == 0 {
-            return Err(StudyError::data(path, "the file has a header but no data rows"));
+            return Err(DataError::data(path, "the file has a header but no data rows"));
         }
-        file.seek(SeekFrom::Start(0)).map_err(|e| StudyError::io(path, e))?;
+        file.seek(SeekFrom::Start(0)).map_err(|e| DataError::io(path, e))?;
         let parse = CsvParseOptions::default().with_separator(format.separator());
         let frame = CsvReadOptions::default()
             .with_has_header(true)
@@ -150,9 +150,9 @@ impl Table {
 
     /// The cells of column `name` as text (numbers are formatted); a missing
     /// cell is an error naming its row.
-    pub fn text_column(&self, name: &str) -> StudyResult<Vec<String>> {
+    pub fn text_column(&self, name: &str) -> DataResult<Vec<String>> {
         let text = self.string_cells(name)?;
-        let cells = text.str().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        let cells = text.str().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
         cells
             .iter()
             .enumerate()
@@ -164,7 +164,7 @@ impl Table {
     }
 
     /// The cells of column `name` as text, with `None` for empty or missing cells.
-    pub fn optional_text_column(&self, name: &str) -> StudyResult<Vec<Option<String>>> {
+    pub fn optional_text_column(&self, name: &str) -> DataResult<Vec<Option<String>>> {
         let mut out = Vec::with_capacity(self.height());
         self.visit_text(name, |cell| out.push(cell.map(str::to_string)))?;
         Ok(out)
@@ -176,9 +176,9 @@ impl Table {
     /// writes them (polars formats both with the shortest text that reads
     /// back as the same number), so a table and its CSV file give the same
     /// cells.
-    pub fn visit_text(&self, name: &str, mut visit: impl FnMut(Option<&str>)) -> StudyResult<()> {
+    pub fn visit_text(&self, name: &str, mut visit: impl FnMut(Option<&str>)) -> DataResult<()> {
         let text = self.string_cells(name)?;
-        let cells = text.str().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        let cells = text.str().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
         for cell in cells.iter() {
             visit(cell.map(str::trim).filter(|t| !MISSING_MARKERS.contains(t)));
         }
@@ -188,9 +188,9 @@ impl Table {
     /// The distinct cells of column `name` in order of first appearance and,
     /// per row, the index of its cell among them, `None` for an empty or
     /// missing cell: [`Table::optional_text_column`] without a string per row.
-    pub fn optional_coded_column(&self, name: &str) -> StudyResult<(Vec<String>, Vec<Option<u32>>)> {
+    pub fn optional_coded_column(&self, name: &str) -> DataResult<(Vec<String>, Vec<Option<u32>>)> {
         let text = self.string_cells(name)?;
-        let cells = text.str().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+        let cells = text.str().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
         let mut index: HashMap<&str, u32> = HashMap::new();
         let mut names: Vec<String> = Vec::new();
         let mut codes = Vec::with_capacity(cells.len());
@@ -203,7 +203,7 @@ impl Table {
                 Some(&c) => c,
                 None => {
                     let c = u32::try_from(names.len()).map_err(|_| {
-                        StudyError::data(&self.source, format!("column '{name}' has more than 2³² distinct values"))
+                        DataError::data(&self.source, format!("column '{name}' has more than 2³² distinct values"))
                     })?;
                     index.insert(t, c);
                     names.push(t.to_string());
@@ -218,13 +218,13 @@ impl Table {
     /// The distinct cells of text column `name` in order of first appearance
     /// and, per row, the index of its cell among them: [`Table::text_column`]
     /// without a string per row. A missing cell is an error naming its row.
-    pub(crate) fn coded_column(&self, name: &str) -> StudyResult<(Vec<String>, Vec<u32>)> {
+    pub(crate) fn coded_column(&self, name: &str) -> DataResult<(Vec<String>, Vec<u32>)> {
         let (names, codes) = self.optional_coded_column(name)?;
         let codes = codes
             .into_iter()
             .enumerate()
             .map(|(i, c)| c.ok_or_else(|| self.cell_error(i, name, "empty value")))
-            .collect::<StudyResult<Vec<u32>>>()?;
+            .collect::<DataResult<Vec<u32>>>()?;
         Ok((names, codes))
     }
 
@@ -232,13 +232,13 @@ impl Table {
     /// `NaN`, …) and a cell that is not a finite number are errors naming the
     /// row, the line and the column; a decimal comma gets a hint (or, with
     /// [`CsvFormat::decimal_comma`], is read).
-    pub fn numeric_column(&self, name: &str) -> StudyResult<Vec<f64>> {
+    pub fn numeric_column(&self, name: &str) -> DataResult<Vec<f64>> {
         let column = self.column(name)?;
         if column.dtype().is_primitive_numeric() {
             let values = column
                 .cast(&DataType::Float64)
-                .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
-            let values = values.f64().map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))?;
+                .map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
+            let values = values.f64().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
             return values
                 .iter()
                 .enumerate()
@@ -249,7 +249,7 @@ impl Table {
                 .collect();
         }
         let text = column.str().map_err(|_| {
-            StudyError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype()))
+            DataError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype()))
         })?;
         let decimal_comma = self.format.decimal_comma;
         text.iter()
@@ -271,14 +271,14 @@ impl Table {
     }
 
     /// Column `name` cast to text.
-    fn string_cells(&self, name: &str) -> StudyResult<Column> {
+    fn string_cells(&self, name: &str) -> DataResult<Column> {
         self.column(name)?
             .cast(&DataType::String)
-            .map_err(|e| StudyError::data(&self.source, format!("column '{name}': {e}")))
+            .map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))
     }
 
-    fn column(&self, name: &str) -> StudyResult<&Column> {
-        self.frame.column(name).map_err(|_| StudyError::data(&self.source, self.no_column_message(name)))
+    fn column(&self, name: &str) -> DataResult<&Column> {
+        self.frame.column(name).map_err(|_| DataError::data(&self.source, self.no_column_message(name)))
     }
 
     /// "no column …; the columns are: …" with a hint at the likely cause.
@@ -303,8 +303,8 @@ impl Table {
         message
     }
 
-    fn cell_error(&self, row: usize, column: &str, what: &str) -> StudyError {
-        StudyError::data(&self.source, format!("row {} (line {}), column '{column}': {what}", row + 1, self.line(row)))
+    fn cell_error(&self, row: usize, column: &str, what: &str) -> DataError {
+        DataError::data(&self.source, format!("row {} (line {}), column '{column}': {what}", row + 1, self.line(row)))
     }
 
     /// Names the columns as the structural check read the header: RFC 4180

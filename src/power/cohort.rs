@@ -11,7 +11,7 @@
 use crate::analysis::AnalysisPlan;
 use crate::config::StudyFile;
 use crate::data::LongData;
-use crate::error::{StudyError, StudyResult};
+use crate::power::error::{PowerError, PowerResult};
 use crate::sim::handover::{self, HandoverStudy};
 use crate::sim::transparency::{self, TransparencyStudy};
 
@@ -29,7 +29,7 @@ pub enum CohortModel {
 impl CohortModel {
     /// Resolves the study file's model and switches off every table but the
     /// analysed one (`set_output`).
-    pub fn from_file(file: &StudyFile) -> StudyResult<CohortModel> {
+    pub fn from_file(file: &StudyFile) -> PowerResult<CohortModel> {
         match file.study.model.as_str() {
             "handover" => {
                 let mut study = HandoverStudy::from_file(file)?;
@@ -47,9 +47,10 @@ impl CohortModel {
                 study.set_output(crate::config::transparency::OutputConfig { attempts: false, items: false });
                 Ok(CohortModel::Transparency(Box::new(study)))
             }
-            other => {
-                Err(StudyError::Usage(format!("{}: no simulator for model \"{other}\"", file.source_path().display())))
-            }
+            other => Err(PowerError::Invalid(format!(
+                "{}: no simulator for model \"{other}\"",
+                file.source_path().display()
+            ))),
         }
     }
 
@@ -84,9 +85,9 @@ impl CohortModel {
 
     /// Simulates `n` participants with `seed` on the calling thread and
     /// returns the analysed rows as long-format data.
-    pub fn long_data(&self, seed: u64, n: usize, reader: &mut RowReader) -> StudyResult<LongData> {
+    pub fn long_data(&self, seed: u64, n: usize, reader: &mut RowReader) -> PowerResult<LongData> {
         if n == 0 {
-            return Err(StudyError::Usage("a cohort needs at least 1 participant".into()));
+            return Err(PowerError::Invalid("a cohort needs at least 1 participant".into()));
         }
         match self {
             CohortModel::Handover(study) => {

@@ -22,6 +22,7 @@
 //! ([`fast::evaluate_decisions`]; the same tallies, also checked there).
 
 pub mod cohort;
+pub mod error;
 pub mod fast;
 pub mod partial;
 pub mod rows;

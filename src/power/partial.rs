@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 use super::fast::PowerTest;
 use super::sweep::{Shard, Sweep, Tally, MAX_N, MAX_REPS};
 use crate::data::{input_file, Design};
-use crate::error::{StudyError, StudyResult};
+use crate::power::error::{PowerError, PowerResult};
 
 /// The first bytes of a partial file.
 pub const MAGIC: &[u8; 20] = b"STUDY-POWER-PARTIAL\n";
@@ -93,7 +93,7 @@ pub fn file_name(shard: Shard) -> String {
 }
 
 /// Encodes a shard's results as a partial file.
-pub fn encode(meta: &SweepMeta, shard: Shard, sweep: &Sweep) -> StudyResult<Vec<u8>> {
+pub fn encode(meta: &SweepMeta, shard: Shard, sweep: &Sweep) -> PowerResult<Vec<u8>> {
     let header = PartialHeader {
         format: "study-power-partial".into(),
         version: VERSION,
@@ -111,7 +111,7 @@ pub fn encode(meta: &SweepMeta, shard: Shard, sweep: &Sweep) -> StudyResult<Vec<
             })
             .collect(),
     };
-    let json = serde_json::to_vec(&header).map_err(|e| StudyError::Output(format!("partial results: {e}")))?;
+    let json = serde_json::to_vec(&header).map_err(|e| PowerError::Output(format!("partial results: {e}")))?;
     let values: usize = sweep.tallies.iter().map(|t| 2 * t.replications * sweep.tests.len()).sum();
     let mut out = Vec::with_capacity(MAGIC.len() + 8 + json.len() + 4 * values);
     out.extend_from_slice(MAGIC);
@@ -128,8 +128,8 @@ pub fn encode(meta: &SweepMeta, shard: Shard, sweep: &Sweep) -> StudyResult<Vec<
 }
 
 /// Decodes a partial file read from `path` (named in errors).
-pub fn decode(bytes: &[u8], path: &Path) -> StudyResult<(PartialHeader, Sweep)> {
-    let bad = |what: &str| StudyError::data(path, format!("not a partial power file of this version: {what}"));
+pub fn decode(bytes: &[u8], path: &Path) -> PowerResult<(PartialHeader, Sweep)> {
+    let bad = |what: &str| PowerError::data(path, format!("not a partial power file of this version: {what}"));
     let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(|| bad("it does not start with the format's magic"))?;
     let (len, rest) = rest.split_first_chunk::<8>().ok_or_else(|| bad("it ends inside the header length"))?;
     let len = usize::try_from(u64::from_le_bytes(*len)).map_err(|_| bad("the header length is too large"))?;
@@ -138,7 +138,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> StudyResult<(PartialHeader, Sweep)> 
     }
     let (json, mut body) = rest.split_at(len);
     let header: PartialHeader =
-        serde_json::from_slice(json).map_err(|e| StudyError::data(path, format!("partial power file header: {e}")))?;
+        serde_json::from_slice(json).map_err(|e| PowerError::data(path, format!("partial power file header: {e}")))?;
     if header.format != "study-power-partial" || header.version != VERSION {
         return Err(bad(&format!("format '{}' version {}", header.format, header.version)));
     }
@@ -155,7 +155,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> StudyResult<(PartialHeader, Sweep)> 
         tally.significant.clone_from(&counts.significant);
         tally.failed.clone_from(&counts.failed);
         let r = counts.replications;
-        let mut take = |out: &mut Vec<f32>| -> StudyResult<()> {
+        let mut take = |out: &mut Vec<f32>| -> PowerResult<()> {
             let bytes_needed = r.checked_mul(4).ok_or_else(|| bad("too many replications"))?;
             if body.len() < bytes_needed {
                 return Err(bad("it ends inside the values"));
@@ -180,19 +180,19 @@ pub fn decode(bytes: &[u8], path: &Path) -> StudyResult<(PartialHeader, Sweep)> 
 
 /// The partial files named by `inputs`: a file is taken as it is, a folder
 /// contributes every `*.part` file in it (sorted by name).
-pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
+pub fn find_partials(inputs: &[PathBuf]) -> PowerResult<Vec<PathBuf>> {
     let mut files = Vec::new();
     for input in inputs {
         if input.is_dir() {
             let mut found: Vec<PathBuf> = std::fs::read_dir(input)
-                .map_err(|e| StudyError::io(input, e))?
+                .map_err(|e| PowerError::io(input, e))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 // Anything but a folder: a FIFO or a dangling link named
                 // `*.part` is named by the read instead of skipped.
                 .filter(|p| !p.is_dir() && p.extension().is_some_and(|x| x == EXTENSION))
                 .collect();
             if found.is_empty() {
-                return Err(StudyError::Usage(format!(
+                return Err(PowerError::Invalid(format!(
                     "{}: no partial results (*.{EXTENSION}) in this folder; pass the --out folders of `study power --shard` runs",
                     input.display()
                 )));
@@ -203,7 +203,7 @@ pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
             // A file, or something the read names (a FIFO, a device).
             files.push(input.clone());
         } else {
-            return Err(StudyError::io(
+            return Err(PowerError::io(
                 input,
                 std::io::Error::new(std::io::ErrorKind::NotFound, "no such file or folder"),
             ));
@@ -216,8 +216,8 @@ pub fn find_partials(inputs: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
 /// replications (at most [`MAX_REPS`]), the cohort sizes (at most
 /// [`MAX_N`] each), and the shards (at least one, at most one per
 /// replication, the index below the count).
-fn check_header(header: &PartialHeader, path: &Path) -> StudyResult<()> {
-    let bad = |what: String| StudyError::data(path, format!("not a partial power file of this version: {what}"));
+fn check_header(header: &PartialHeader, path: &Path) -> PowerResult<()> {
+    let bad = |what: String| PowerError::data(path, format!("not a partial power file of this version: {what}"));
     let sweep = &header.sweep;
     if sweep.reps == 0 || sweep.reps > MAX_REPS {
         return Err(bad(format!("{} replications (1 to {MAX_REPS} are possible)", sweep.reps)));
@@ -238,7 +238,7 @@ fn check_header(header: &PartialHeader, path: &Path) -> StudyResult<()> {
 /// Adds up the partial files `files`: they must come from the same sweep
 /// (same study file, seed, sizes, replications, α and tests) and be exactly
 /// the shards 0 … N−1 of one split, each once.
-pub fn merge(files: &[PathBuf]) -> StudyResult<(SweepMeta, Sweep)> {
+pub fn merge(files: &[PathBuf]) -> PowerResult<(SweepMeta, Sweep)> {
     let mut parts = Vec::with_capacity(files.len());
     for path in files {
         let bytes = input_file::read_bytes(path, input_file::PARTIAL)?;
@@ -246,14 +246,14 @@ pub fn merge(files: &[PathBuf]) -> StudyResult<(SweepMeta, Sweep)> {
         parts.push((path.clone(), header, sweep));
     }
     let Some((first_path, first, _)) = parts.first() else {
-        return Err(StudyError::Usage("--merge needs at least one folder or file of partial results".into()));
+        return Err(PowerError::Invalid("--merge needs at least one folder or file of partial results".into()));
     };
     let (first_path, meta, tests, count) =
         (first_path.clone(), first.sweep.clone(), first.tests.clone(), first.shard.count);
     let mut seen: Vec<Option<PathBuf>> = vec![None; count];
     for (path, header, sweep) in &parts {
         let differs = |what: &str| {
-            StudyError::Usage(format!(
+            PowerError::Invalid(format!(
                 "{} and {} come from different sweeps ({what} differ); merge the shards of one run only",
                 first_path.display(),
                 path.display()
@@ -274,7 +274,7 @@ pub fn merge(files: &[PathBuf]) -> StudyResult<(SweepMeta, Sweep)> {
         header.shard.check()?;
         let slot = &mut seen[header.shard.index];
         if let Some(other) = slot {
-            return Err(StudyError::Usage(format!(
+            return Err(PowerError::Invalid(format!(
                 "shard {}/{count} is given twice: {} and {}",
                 header.shard.index,
                 other.display(),
@@ -286,13 +286,13 @@ pub fn merge(files: &[PathBuf]) -> StudyResult<(SweepMeta, Sweep)> {
         if sweep.tallies.len() != meta.ns.len()
             || sweep.tallies.iter().zip(&meta.ns).any(|(t, &n)| t.n != n || t.replications != expected)
         {
-            return Err(StudyError::data(path, "the partial results do not hold every replication of the shard"));
+            return Err(PowerError::data(path, "the partial results do not hold every replication of the shard"));
         }
     }
     let missing: Vec<String> =
         seen.iter().enumerate().filter(|(_, s)| s.is_none()).map(|(i, _)| format!("{i}/{count}")).collect();
     if !missing.is_empty() {
-        return Err(StudyError::Usage(format!("shards missing from the merge: {}", missing.join(", "))));
+        return Err(PowerError::Invalid(format!("shards missing from the merge: {}", missing.join(", "))));
     }
     parts.sort_by_key(|(_, h, _)| h.shard.index);
     let mut total =

@@ -16,7 +16,7 @@ use serde::Serialize;
 
 use crate::data::flat_rows::{scalar, visit_fields, FieldVisitor, RowError, Scalar};
 use crate::data::{Design, LongData};
-use crate::error::{StudyError, StudyResult};
+use crate::power::error::{PowerError, PowerResult};
 
 /// Which fields of a row struct to read, and where each one goes.
 #[derive(Debug, Clone)]
@@ -73,18 +73,18 @@ impl RowReader {
     /// (between) may occur once; in a within design participants without a
     /// row for every level are dropped listwise. The same rules, errors and
     /// orders as [`LongData::from_table`] with `only_levels`.
-    pub fn long_data<T: Serialize>(&mut self, rows: &[T]) -> StudyResult<LongData> {
+    pub fn long_data<T: Serialize>(&mut self, rows: &[T]) -> PowerResult<LongData> {
         let spec = &self.spec;
         let k = spec.levels.len();
         if k < 2 {
-            return Err(StudyError::Data {
-                path: self.what.clone().into(),
-                message: format!(
+            return Err(PowerError::data(
+                self.what.clone(),
+                format!(
                     "column '{}' has only one level ({}); a comparison needs at least two",
                     spec.factor,
                     spec.levels.join(", ")
                 ),
-            });
+            ));
         }
         let mut subjects_all: Vec<String> = Vec::new();
         let mut subject_index: HashMap<String, usize> = HashMap::new();
@@ -178,12 +178,12 @@ impl RowReader {
         Ok(LongData { design: spec.design, levels: spec.levels.clone(), subjects, dropped_subjects, columns, cells })
     }
 
-    fn error(&self, message: String) -> StudyError {
-        StudyError::Data { path: self.what.clone().into(), message }
+    fn error(&self, message: String) -> PowerError {
+        PowerError::data(self.what.clone(), message)
     }
 
     /// Reads one row into `out`, learning the field layout on the first call.
-    fn read<T: Serialize>(&mut self, row: &T, out: &mut RowValues) -> StudyResult<()> {
+    fn read<T: Serialize>(&mut self, row: &T, out: &mut RowValues) -> PowerResult<()> {
         if self.slots.is_empty() {
             self.learn(row)?;
         }
@@ -198,7 +198,7 @@ impl RowReader {
 
     /// Finds the position of every wanted field; a missing field is an
     /// error naming the fields there are.
-    fn learn<T: Serialize>(&mut self, row: &T) -> StudyResult<()> {
+    fn learn<T: Serialize>(&mut self, row: &T) -> PowerResult<()> {
         let mut names = NameCollector::default();
         visit_fields(row, &mut names).map_err(|e| self.error(e.0))?;
         let spec = &self.spec;

@@ -6,7 +6,7 @@ use crate::data::csv_text::csv_cell;
 use serde::Serialize;
 
 use super::sweep::Sweep;
-use crate::error::{StudyError, StudyResult};
+use crate::power::error::{PowerError, PowerResult};
 use crate::stats::distributions::normal_quantile;
 
 /// The header of `power.csv`.
@@ -59,17 +59,17 @@ pub struct PowerRow {
 /// clamped to [0, 1]. `trials = 0` gives [0, 1].
 ///
 /// Errors: `conf` outside (0, 1), `successes > trials`.
-pub fn wilson_interval(successes: u64, trials: u64, conf: f64) -> StudyResult<(f64, f64)> {
+pub fn wilson_interval(successes: u64, trials: u64, conf: f64) -> PowerResult<(f64, f64)> {
     if successes > trials {
-        return Err(StudyError::Usage(format!("{successes} successes out of {trials} trials")));
+        return Err(PowerError::Invalid(format!("{successes} successes out of {trials} trials")));
     }
     if !(conf > 0.0 && conf < 1.0) {
-        return Err(StudyError::Usage(format!("confidence level must be in (0, 1), got {conf}")));
+        return Err(PowerError::Invalid(format!("confidence level must be in (0, 1), got {conf}")));
     }
     if trials == 0 {
         return Ok((0.0, 1.0));
     }
-    let z = normal_quantile(0.5 + conf / 2.0).map_err(|e| StudyError::stats("Wilson interval", e))?;
+    let z = normal_quantile(0.5 + conf / 2.0).map_err(|e| PowerError::stats("Wilson interval", e))?;
     let m = trials as f64;
     let p = successes as f64 / m;
     let z2 = z * z;
@@ -94,7 +94,7 @@ pub fn median(values: &[f32]) -> Option<f64> {
 }
 
 /// One row per tally and test, tallies in sweep order, tests in test order.
-pub fn summarise(sweep: &Sweep) -> StudyResult<Vec<PowerRow>> {
+pub fn summarise(sweep: &Sweep) -> PowerResult<Vec<PowerRow>> {
     let mut rows = Vec::with_capacity(sweep.tallies.len() * sweep.tests.len());
     for tally in &sweep.tallies {
         let reps = tally.replications;

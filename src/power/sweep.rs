@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::cohort::CohortModel;
 use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
 use crate::analysis::AnalysisPlan;
-use crate::error::{StudyError, StudyResult};
+use crate::power::error::{PowerError, PowerResult};
 use crate::sim::engine::{check_threads, stream_key, with_threads};
 
 /// The seed of replication `r` of cohort size `n` in a sweep seeded with
@@ -45,9 +45,11 @@ impl Shard {
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
     /// Parses `I/N` (0 ≤ I < N).
-    pub fn parse(text: &str) -> StudyResult<Shard> {
+    pub fn parse(text: &str) -> PowerResult<Shard> {
         let bad = || {
-            StudyError::Usage(format!("--shard takes I/N with 0 ≤ I < N (shard I of N, numbered from 0), got '{text}'"))
+            PowerError::Invalid(format!(
+                "--shard takes I/N with 0 ≤ I < N (shard I of N, numbered from 0), got '{text}'"
+            ))
         };
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let index: usize = i.trim().parse().map_err(|_| bad())?;
@@ -58,9 +60,9 @@ impl Shard {
     }
 
     /// Checks 0 ≤ index < count.
-    pub fn check(&self) -> StudyResult<()> {
+    pub fn check(&self) -> PowerResult<()> {
         if self.count == 0 || self.index >= self.count {
-            return Err(StudyError::Usage(format!(
+            return Err(PowerError::Invalid(format!(
                 "shard {}/{} does not exist: the index must be below the number of shards",
                 self.index, self.count
             )));
@@ -70,9 +72,9 @@ impl Shard {
 
     /// Checks that every shard of the split has a replication of `reps`
     /// (count ≤ reps), before anything is allocated per shard.
-    pub fn check_reps(&self, reps: usize) -> StudyResult<()> {
+    pub fn check_reps(&self, reps: usize) -> PowerResult<()> {
         if self.count > reps {
-            return Err(StudyError::Usage(format!(
+            return Err(PowerError::Invalid(format!(
                 "--shard {}/{}: {} shards for {reps} replications; at most one shard per replication (N ≤ --reps)",
                 self.index, self.count, self.count
             )));
@@ -128,32 +130,32 @@ pub struct SweepConfig {
 
 impl SweepConfig {
     /// Checks every field; errors name the command-line option.
-    pub fn check(&self) -> StudyResult<()> {
+    pub fn check(&self) -> PowerResult<()> {
         if self.ns.is_empty() {
-            return Err(StudyError::Usage("--n needs at least one cohort size".into()));
+            return Err(PowerError::Invalid("--n needs at least one cohort size".into()));
         }
         if let Some(&n) = self.ns.iter().find(|&&n| n < 2) {
-            return Err(StudyError::Usage(format!("--n: every cohort size must be at least 2, got {n}")));
+            return Err(PowerError::Invalid(format!("--n: every cohort size must be at least 2, got {n}")));
         }
         for (i, n) in self.ns.iter().enumerate() {
             if self.ns[..i].contains(n) {
-                return Err(StudyError::Usage(format!("--n lists {n} twice")));
+                return Err(PowerError::Invalid(format!("--n lists {n} twice")));
             }
         }
         if let Some(&n) = self.ns.iter().find(|&&n| n > MAX_N) {
-            return Err(StudyError::Usage(format!("--n: a cohort size may be at most {MAX_N}, got {n}")));
+            return Err(PowerError::Invalid(format!("--n: a cohort size may be at most {MAX_N}, got {n}")));
         }
         if self.reps == 0 {
-            return Err(StudyError::Usage("--reps must be at least 1".into()));
+            return Err(PowerError::Invalid("--reps must be at least 1".into()));
         }
         if self.reps > MAX_REPS {
-            return Err(StudyError::Usage(format!(
+            return Err(PowerError::Invalid(format!(
                 "--reps may be at most {MAX_REPS}; split larger sweeps into several seeds, got {}",
                 self.reps
             )));
         }
         if !(self.alpha > 0.0 && self.alpha < 1.0) {
-            return Err(StudyError::Usage(format!("--alpha must be in (0, 1), got {}", self.alpha)));
+            return Err(PowerError::Invalid(format!("--alpha must be in (0, 1), got {}", self.alpha)));
         }
         check_threads(self.threads)?;
         self.shard.check()?;
@@ -229,9 +231,9 @@ impl Tally {
     }
 
     /// Adds another shard's tally of the same n and tests.
-    pub fn absorb(&mut self, other: Tally) -> StudyResult<()> {
+    pub fn absorb(&mut self, other: Tally) -> PowerResult<()> {
         if other.n != self.n || other.significant.len() != self.significant.len() {
-            return Err(StudyError::Usage(format!(
+            return Err(PowerError::Invalid(format!(
                 "cannot merge results of n = {} ({} tests) into n = {} ({} tests)",
                 other.n,
                 other.significant.len(),
@@ -279,11 +281,11 @@ pub fn run_sweep(
     levels: &[String],
     config: &SweepConfig,
     progress: &(dyn Fn() + Sync),
-) -> StudyResult<Sweep> {
+) -> PowerResult<Sweep> {
     config.check()?;
     let tests = tests(plan, levels);
     let reader = model.reader(plan, levels);
-    let work = || -> StudyResult<Vec<Tally>> {
+    let work = || -> PowerResult<Vec<Tally>> {
         let mut tallies = Vec::with_capacity(config.ns.len());
         for &n in &config.ns {
             let reps: Vec<usize> = config.shard.replications(config.reps).collect();
@@ -301,10 +303,10 @@ pub fn run_sweep(
                             Ok(outcomes.iter().map(|o| Compact::new(o, config.alpha)).collect())
                         },
                     )
-                    .collect::<StudyResult<_>>()?;
+                    .collect::<PowerResult<_>>()?;
                 for row in &rows {
                     if row.len() != tests.len() {
-                        return Err(StudyError::Output(format!(
+                        return Err(PowerError::Output(format!(
                             "a replication produced {} outcomes for {} tests",
                             row.len(),
                             tests.len()

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use polars::prelude::*;
 
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// Collects named columns of equal length into a frame.
 #[derive(Default)]
@@ -41,16 +41,16 @@ impl FrameBuilder {
     }
 
     /// The frame; columns of unequal length are an error.
-    pub fn build(self) -> StudyResult<DataFrame> {
-        DataFrame::new_infer_height(self.columns).map_err(|e| StudyError::Output(format!("building a table: {e}")))
+    pub fn build(self) -> ReportResult<DataFrame> {
+        DataFrame::new_infer_height(self.columns).map_err(|e| ReportError::Output(format!("building a table: {e}")))
     }
 }
 
 /// Writes `frame` as CSV (header, comma-separated) to `path`.
-pub fn write_csv(frame: &mut DataFrame, path: &Path) -> StudyResult<()> {
-    let mut file = File::create(path).map_err(|e| StudyError::io(path, e))?;
+pub fn write_csv(frame: &mut DataFrame, path: &Path) -> ReportResult<()> {
+    let mut file = File::create(path).map_err(|e| ReportError::io(path, e))?;
     CsvWriter::new(&mut file)
         .include_header(true)
         .finish(frame)
-        .map_err(|e| StudyError::Output(format!("{}: {e}", path.display())))
+        .map_err(|e| ReportError::Output(format!("{}: {e}", path.display())))
 }

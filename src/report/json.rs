@@ -5,7 +5,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::analysis::AnalysisOutput;
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// What produced a run: the tool's version and, for `study run`, the study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -39,17 +39,17 @@ struct ResultsFile<'a> {
 
 /// The text of `results.json`: `{"run": …, "design": …, "levels": …,
 /// "n_subjects": …, "analyses": [ … ], "notes": [ … ]}`, pretty-printed.
-pub fn results_json(info: &RunInfo, output: &AnalysisOutput) -> StudyResult<String> {
+pub fn results_json(info: &RunInfo, output: &AnalysisOutput) -> ReportResult<String> {
     serde_json::to_string_pretty(&ResultsFile { run: info, output })
         .map(|mut s| {
             s.push('\n');
             s
         })
-        .map_err(|e| StudyError::Output(format!("serialising results: {e}")))
+        .map_err(|e| ReportError::Output(format!("serialising results: {e}")))
 }
 
 /// Writes `results.json` into `dir`.
-pub fn write_results(dir: &Path, info: &RunInfo, output: &AnalysisOutput) -> StudyResult<()> {
+pub fn write_results(dir: &Path, info: &RunInfo, output: &AnalysisOutput) -> ReportResult<()> {
     let path = dir.join("results.json");
-    std::fs::write(&path, results_json(info, output)?).map_err(|e| StudyError::io(&path, e))
+    std::fs::write(&path, results_json(info, output)?).map_err(|e| ReportError::io(&path, e))
 }

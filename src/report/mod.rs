@@ -1,6 +1,7 @@
 //! Writing results: `results.json`, CSV tables, and the summary printed to
 //! the terminal. Each writer is its own module.
 
+pub mod error;
 pub mod frame;
 pub mod json;
 pub mod output_dir;

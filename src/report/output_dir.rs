@@ -36,7 +36,9 @@ use std::path::{Path, PathBuf};
 use super::ownership::carry::carry;
 use super::ownership::manifest::FRESH_MARKER;
 use super::ownership::{Claim, FolderLock, Manifest};
-use crate::error::{StudyError, StudyResult};
+use crate::data::error::DataError;
+use crate::data::input_file::InputError;
+use crate::report::error::{ReportError, ReportResult};
 
 pub use super::ownership::MARKER;
 
@@ -44,6 +46,37 @@ pub use super::ownership::MARKER;
 const PARTIAL: &str = ".partial-";
 /// Name part between `.NAME` and the process id of a previous report moved aside.
 const PREVIOUS: &str = ".previous-";
+
+/// An error whose paths and messages can name a report's destination
+/// instead of its staging folder ([`StagedDir::in_destination`]).
+pub trait Relocate {
+    /// `self` with the staging folder of `staged` replaced by its destination.
+    fn relocate(self, staged: &StagedDir) -> Self;
+}
+
+impl Relocate for DataError {
+    fn relocate(self, staged: &StagedDir) -> Self {
+        match self {
+            DataError::Io { path, source } => DataError::Io { path: staged.moved_path(path), source },
+            DataError::Input(e) => DataError::Input(InputError { path: staged.moved_path(e.path), ..e }),
+            DataError::Data { path, message } => {
+                DataError::Data { path: staged.moved_path(path), message: staged.moved_text(message) }
+            }
+            DataError::Invalid(message) => DataError::Invalid(staged.moved_text(message)),
+        }
+    }
+}
+
+impl Relocate for ReportError {
+    fn relocate(self, staged: &StagedDir) -> Self {
+        match self {
+            ReportError::Data(e) => ReportError::Data(e.relocate(staged)),
+            ReportError::Output(message) => ReportError::Output(staged.moved_text(message)),
+            ReportError::Invalid(message) => ReportError::Invalid(staged.moved_text(message)),
+            other => other,
+        }
+    }
+}
 
 /// A staging folder that becomes `destination` on [`StagedDir::commit`] and is
 /// removed if dropped uncommitted.
@@ -59,15 +92,15 @@ impl StagedDir {
     /// Prepares a staging folder for `destination`, after cleaning up what
     /// killed runs for the same destination left behind. Fails at once if
     /// `destination` exists, is not a previous report and `force` is off.
-    pub fn new(destination: &Path, force: bool) -> StudyResult<StagedDir> {
+    pub fn new(destination: &Path, force: bool) -> ReportResult<StagedDir> {
         StagedDir::with_inputs(destination, force, &[])
     }
 
     /// [`StagedDir::new`] for a command that reads `inputs`: fails at once
     /// if the ownership rule forbids replacing `destination` ([`Claim::of`]).
-    pub fn with_inputs(destination: &Path, force: bool, inputs: &[PathBuf]) -> StudyResult<StagedDir> {
+    pub fn with_inputs(destination: &Path, force: bool, inputs: &[PathBuf]) -> ReportResult<StagedDir> {
         let name = destination.file_name().map(|n| n.to_string_lossy().into_owned()).ok_or_else(|| {
-            StudyError::Usage(format!(
+            ReportError::Invalid(format!(
                 "{} names the working folder, a folder above it or the root, which study never replaces; \
                      give the report a folder of its own (e.g. reports/NAME)",
                 destination.display()
@@ -78,12 +111,12 @@ impl StagedDir {
             recover(&parent, &name, destination)?;
         }
         Claim::of(destination, force, inputs)?;
-        fs::create_dir_all(&parent).map_err(|e| StudyError::io(&parent, e))?;
+        fs::create_dir_all(&parent).map_err(|e| ReportError::io(&parent, e))?;
         let staging = parent.join(format!(".{name}{PARTIAL}{}", std::process::id()));
         if staging.symlink_metadata().is_ok() {
-            remove_any(&staging).map_err(|e| StudyError::io(&staging, e))?;
+            remove_any(&staging).map_err(|e| ReportError::io(&staging, e))?;
         }
-        fs::create_dir(&staging).map_err(|e| StudyError::io(destination, e))?;
+        fs::create_dir(&staging).map_err(|e| ReportError::io(destination, e))?;
         let staged = StagedDir {
             staging,
             destination: destination.to_path_buf(),
@@ -93,14 +126,14 @@ impl StagedDir {
         };
         staged.fill(|dir| {
             let marker = dir.join(MARKER);
-            fs::write(&marker, FRESH_MARKER).map_err(|e| StudyError::io(&marker, e))
+            fs::write(&marker, FRESH_MARKER).map_err(|e| ReportError::io(&marker, e))
         })?;
         Ok(staged)
     }
 
     /// Runs `write` on the staging folder; its errors name the destination
     /// instead of the staging folder ([`StagedDir::in_destination`]).
-    pub fn fill<T>(&self, write: impl FnOnce(&Path) -> StudyResult<T>) -> StudyResult<T> {
+    pub fn fill<T, E: Relocate>(&self, write: impl FnOnce(&Path) -> Result<T, E>) -> Result<T, E> {
         write(&self.staging).map_err(|e| self.in_destination(e))
     }
 
@@ -108,22 +141,22 @@ impl StagedDir {
     /// it names it (the path of an I/O or data error, the text of a
     /// message): what is written there is written to the destination, as far
     /// as the user is concerned.
-    pub fn in_destination(&self, error: StudyError) -> StudyError {
-        let moved = |path: PathBuf| match path.strip_prefix(&self.staging) {
+    pub fn in_destination<E: Relocate>(&self, error: E) -> E {
+        error.relocate(self)
+    }
+
+    /// `path` with the staging folder replaced by the destination.
+    pub fn moved_path(&self, path: PathBuf) -> PathBuf {
+        match path.strip_prefix(&self.staging) {
             Ok(rest) if rest.as_os_str().is_empty() => self.destination.clone(),
             Ok(rest) => self.destination.join(rest),
             Err(_) => path,
-        };
-        let (from, to) = (self.staging.display().to_string(), self.destination.display().to_string());
-        let text = |message: String| message.replace(&from, &to);
-        match error {
-            StudyError::Io { path, source } => StudyError::Io { path: moved(path), source },
-            StudyError::Input(e) => StudyError::Input(crate::data::input_file::InputError { path: moved(e.path), ..e }),
-            StudyError::Data { path, message } => StudyError::Data { path: moved(path), message: text(message) },
-            StudyError::Output(message) => StudyError::Output(text(message)),
-            StudyError::Usage(message) => StudyError::Usage(text(message)),
-            other => other,
         }
+    }
+
+    /// `message` with the staging folder replaced by the destination.
+    pub fn moved_text(&self, message: String) -> String {
+        message.replace(&self.staging.display().to_string(), &self.destination.display().to_string())
     }
 
     /// Where to write the report's files now.
@@ -139,7 +172,7 @@ impl StagedDir {
     /// Moves the finished report into place, replacing the previous one:
     /// atomically where the system can exchange two folders, else by two
     /// renames. On failure the previous report is kept or put back.
-    pub fn commit(self) -> StudyResult<PathBuf> {
+    pub fn commit(self) -> ReportResult<PathBuf> {
         self.commit_locked(None)
     }
 
@@ -149,14 +182,14 @@ impl StagedDir {
     /// the files written, the rule is applied again to the destination as
     /// it is now, and the entries of a previous report that `study` did not
     /// write are carried into the new one; then the two are swapped.
-    pub fn commit_locked(mut self, lock: Option<FolderLock>) -> StudyResult<PathBuf> {
+    pub fn commit_locked(mut self, lock: Option<FolderLock>) -> ReportResult<PathBuf> {
         self.fill(|dir| {
             let marker = dir.join(MARKER);
-            fs::write(&marker, Manifest::of_folder(dir)?.text()).map_err(|e| StudyError::io(&marker, e))
+            fs::write(&marker, Manifest::of_folder(dir)?.text()).map_err(|e| ReportError::io(&marker, e))
         })?;
         let lock = match lock {
             Some(lock) if !lock.holds(&self.destination) => {
-                return Err(StudyError::Output(format!(
+                return Err(ReportError::Output(format!(
                     "{} was replaced while study worked on it; nothing was changed: run again",
                     self.destination.display()
                 )))
@@ -185,25 +218,25 @@ impl StagedDir {
                     self.remove_previous(&self.staging, previous_manifest.as_ref());
                     return Ok(self.destination.clone());
                 }
-                Err(e) if !exchange_unsupported(&e) => return Err(StudyError::io(&self.destination, e)),
+                Err(e) if !exchange_unsupported(&e) => return Err(ReportError::io(&self.destination, e)),
                 Err(_) => {}
             }
         }
         let name = self.destination.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let previous = parent_of(&self.destination).join(format!(".{name}{PREVIOUS}{}", std::process::id()));
         if previous.symlink_metadata().is_ok() {
-            remove_any(&previous).map_err(|e| StudyError::io(&previous, e))?;
+            remove_any(&previous).map_err(|e| ReportError::io(&previous, e))?;
         }
         let had_previous = self.destination.symlink_metadata().is_ok();
         if had_previous {
-            fs::rename(&self.destination, &previous).map_err(|e| StudyError::io(&self.destination, e))?;
+            fs::rename(&self.destination, &previous).map_err(|e| ReportError::io(&self.destination, e))?;
         }
         if let Err(e) = fs::rename(&self.staging, &self.destination) {
             // Put the previous report back so nothing is lost.
             if had_previous {
                 let _ = fs::rename(&previous, &self.destination);
             }
-            return Err(StudyError::io(&self.destination, e));
+            return Err(ReportError::io(&self.destination, e));
         }
         self.committed = true;
         drop(lock);
@@ -337,8 +370,8 @@ fn leftover(file_name: &str, name: &str) -> Option<Leftover> {
 /// missing, deletes the other leftovers. Only folders carrying the report
 /// marker (or empty ones: a staging folder killed before its first write)
 /// are touched.
-fn recover(parent: &Path, name: &str, destination: &Path) -> StudyResult<()> {
-    let entries = fs::read_dir(parent).map_err(|e| StudyError::io(parent, e))?;
+fn recover(parent: &Path, name: &str, destination: &Path) -> ReportResult<()> {
+    let entries = fs::read_dir(parent).map_err(|e| ReportError::io(parent, e))?;
     let mut found: Vec<(PathBuf, Leftover)> = Vec::new();
     for entry in entries.flatten() {
         let file_name = entry.file_name();
@@ -357,10 +390,10 @@ fn recover(parent: &Path, name: &str, destination: &Path) -> StudyResult<()> {
     found.sort_by_key(|(_, kind)| matches!(kind, Leftover::Partial(_)));
     for (path, kind) in found {
         if matches!(kind, Leftover::Previous(_)) && destination.symlink_metadata().is_err() {
-            fs::rename(&path, destination).map_err(|e| StudyError::io(&path, e))?;
+            fs::rename(&path, destination).map_err(|e| ReportError::io(&path, e))?;
             continue;
         }
-        remove_any(&path).map_err(|e| StudyError::io(&path, e))?;
+        remove_any(&path).map_err(|e| ReportError::io(&path, e))?;
     }
     Ok(())
 }
@@ -376,17 +409,20 @@ mod tests {
         let staged = StagedDir::new(&destination, false).unwrap();
         let inside = staged.path().join("data/runs.csv");
         let missing = std::io::Error::from(std::io::ErrorKind::NotFound);
-        let e = staged.fill(|_| -> StudyResult<()> { Err(StudyError::io(&inside, missing)) }).unwrap_err();
-        assert!(matches!(&e, StudyError::Io { path, .. } if path == &destination.join("data/runs.csv")), "{e}");
+        let e = staged.fill(|_| -> ReportResult<()> { Err(ReportError::io(&inside, missing)) }).unwrap_err();
+        assert!(
+            matches!(&e, ReportError::Data(DataError::Io { path, .. }) if path == &destination.join("data/runs.csv")),
+            "{e}"
+        );
         let message = format!("{}: File too large", staged.path().join("figures/a.png").display());
-        let e = staged.in_destination(StudyError::Output(message));
+        let e = staged.in_destination(ReportError::Output(message));
         assert_eq!(e.to_string(), format!("{}: File too large", destination.join("figures/a.png").display()));
-        let e = staged.in_destination(StudyError::data(staged.path(), "x"));
-        assert!(matches!(&e, StudyError::Data { path, .. } if path == &destination), "{e}");
+        let e = staged.in_destination(ReportError::data(staged.path(), "x"));
+        assert!(matches!(&e, ReportError::Data(DataError::Data { path, .. }) if path == &destination), "{e}");
         // other paths stay as they are
         let elsewhere = tmp.path().join("input.csv");
-        let e = staged.in_destination(StudyError::data(&elsewhere, "bad"));
-        assert!(matches!(&e, StudyError::Data { path, .. } if path == &elsewhere), "{e}");
+        let e = staged.in_destination(ReportError::data(&elsewhere, "bad"));
+        assert!(matches!(&e, ReportError::Data(DataError::Data { path, .. }) if path == &elsewhere), "{e}");
     }
 
     #[cfg(target_os = "linux")]

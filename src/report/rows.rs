@@ -9,7 +9,7 @@ use polars::prelude::*;
 use serde::Serialize;
 
 use crate::data::flat_rows::{scalar, visit_fields, FieldVisitor, RowError, Scalar};
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// A column being collected; `Unknown(n)` has seen only `n` nulls so far.
 enum ColumnData {
@@ -65,20 +65,20 @@ impl ColumnData {
 }
 
 /// Builds a frame from `rows`; an empty slice gives `None` (no columns known).
-pub fn rows_to_frame<T: Serialize>(rows: &[T]) -> StudyResult<Option<DataFrame>> {
+pub fn rows_to_frame<T: Serialize>(rows: &[T]) -> ReportResult<Option<DataFrame>> {
     if rows.is_empty() {
         return Ok(None);
     }
     let mut columns: Vec<(String, ColumnData)> = Vec::new();
     for (i, row) in rows.iter().enumerate() {
         let mut collector = RowCollector { columns: &mut columns, index: 0, first: i == 0 };
-        visit_fields(row, &mut collector).map_err(|e| StudyError::Output(format!("building a table: {e}")))?;
+        visit_fields(row, &mut collector).map_err(|e| ReportError::Output(format!("building a table: {e}")))?;
         if collector.index != columns.len() {
-            return Err(StudyError::Output("building a table: rows have different fields".into()));
+            return Err(ReportError::Output("building a table: rows have different fields".into()));
         }
     }
     let columns = columns.into_iter().map(|(name, data)| data.into_column(&name)).collect();
-    DataFrame::new_infer_height(columns).map(Some).map_err(|e| StudyError::Output(format!("building a table: {e}")))
+    DataFrame::new_infer_height(columns).map(Some).map_err(|e| ReportError::Output(format!("building a table: {e}")))
 }
 
 /// Appends the fields of one row to the columns; the first row names them.

@@ -3,13 +3,13 @@
 use std::path::Path;
 
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 use crate::report::frame::{write_csv, FrameBuilder};
 use crate::stats::apa;
 
 /// Writes every table that `output` has rows for into `dir` (created).
-pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> StudyResult<()> {
-    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> ReportResult<()> {
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
     let records = &output.analyses;
     let tables = [
         ("descriptives.csv", descriptives(records)?),
@@ -32,7 +32,7 @@ pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> StudyResult<()> {
 
 type Frame = Option<polars::prelude::DataFrame>;
 
-fn build(b: FrameBuilder, rows: usize) -> StudyResult<Frame> {
+fn build(b: FrameBuilder, rows: usize) -> ReportResult<Frame> {
     if rows == 0 {
         Ok(None)
     } else {
@@ -40,7 +40,7 @@ fn build(b: FrameBuilder, rows: usize) -> StudyResult<Frame> {
     }
 }
 
-fn descriptives(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn descriptives(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
@@ -76,7 +76,7 @@ fn rm_rows(records: &[AnalysisRecord]) -> Vec<(&String, &crate::stats::rm_anova:
 }
 
 /// Table III of the handover paper: metric, df (GG), MSE, F, p (GG), stars.
-fn table3(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn table3(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows = rm_rows(records);
     let b = FrameBuilder::new()
         .text("metric", rows.iter().map(|r| r.0))
@@ -98,7 +98,7 @@ pub fn sig(p: f64) -> &'static str {
     }
 }
 
-fn rm_anova(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn rm_anova(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows = rm_rows(records);
     let col = |f: fn(&crate::stats::rm_anova::RmAnova) -> f64| rows.iter().map(move |r| f(r.1)).collect::<Vec<_>>();
     let b = FrameBuilder::new()
@@ -121,7 +121,7 @@ fn rm_anova(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     build(b, rows.len())
 }
 
-fn tukey(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn tukey(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
@@ -142,7 +142,7 @@ fn tukey(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     build(b, rows.len())
 }
 
-fn ttests(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn ttests(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
@@ -170,7 +170,7 @@ fn ttests(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     build(b, rows.len())
 }
 
-fn anova(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn anova(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
@@ -196,7 +196,7 @@ fn anova(records: &[AnalysisRecord]) -> StudyResult<Frame> {
 
 /// Pairwise correlations: the requested pairs (Pearson and Spearman) and the
 /// upper triangle of the metrics' correlation matrix.
-fn correlations(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let mut rows: Vec<(String, String, String, f64, f64, usize)> = Vec::new();
     for r in records {
         match r {
@@ -234,7 +234,7 @@ fn correlations(records: &[AnalysisRecord]) -> StudyResult<Frame> {
     build(b, rows.len())
 }
 
-fn reliability(records: &[AnalysisRecord]) -> StudyResult<Frame> {
+fn reliability(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
@@ -254,7 +254,7 @@ fn reliability(records: &[AnalysisRecord]) -> StudyResult<Frame> {
 }
 
 /// Interaction-pattern counts: one row per level × pattern.
-fn interaction_patterns(records: &[AnalysisRecord], factor: &str) -> StudyResult<Frame> {
+fn interaction_patterns(records: &[AnalysisRecord], factor: &str) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {

@@ -10,30 +10,30 @@
 use std::path::Path;
 
 use super::file::{copy_own_file, kind_name};
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// Carries the entry `rel` of the folder `from` to the same place in the
 /// folder `to`, which must not have a file there already (its folders are
 /// merged). `shown` is the folder the user knows `from` as, for messages.
-pub fn carry(from: &Path, to: &Path, rel: &Path, shown: &Path) -> StudyResult<()> {
+pub fn carry(from: &Path, to: &Path, rel: &Path, shown: &Path) -> ReportResult<()> {
     let source = from.join(rel);
     let target = to.join(rel);
-    let meta = source.symlink_metadata().map_err(|e| StudyError::io(shown.join(rel), e))?;
+    let meta = source.symlink_metadata().map_err(|e| ReportError::io(shown.join(rel), e))?;
     let existing = target.symlink_metadata().ok();
     if meta.is_dir() {
         match existing {
             Some(m) if m.is_dir() => {}
             Some(_) => return Err(clash(shown, rel)),
             None => {
-                std::fs::create_dir(&target).map_err(|e| StudyError::io(shown.join(rel), e))?;
+                std::fs::create_dir(&target).map_err(|e| ReportError::io(shown.join(rel), e))?;
                 let _ = std::fs::set_permissions(&target, meta.permissions());
             }
         }
         let mut children: Vec<_> = std::fs::read_dir(&source)
-            .map_err(|e| StudyError::io(shown.join(rel), e))?
+            .map_err(|e| ReportError::io(shown.join(rel), e))?
             .map(|e| e.map(|e| e.file_name()))
             .collect::<Result<_, _>>()
-            .map_err(|e| StudyError::io(shown.join(rel), e))?;
+            .map_err(|e| ReportError::io(shown.join(rel), e))?;
         children.sort();
         for child in children {
             carry(from, to, &rel.join(child), shown)?;
@@ -44,18 +44,18 @@ pub fn carry(from: &Path, to: &Path, rel: &Path, shown: &Path) -> StudyResult<()
         return Err(clash(shown, rel));
     }
     if let Some(parent) = target.parent() {
-        std::fs::create_dir_all(parent).map_err(|e| StudyError::io(shown.join(rel), e))?;
+        std::fs::create_dir_all(parent).map_err(|e| ReportError::io(shown.join(rel), e))?;
     }
     match std::fs::hard_link(&source, &target) {
         Ok(()) => Ok(()),
         Err(link_error) => {
             if meta.file_type().is_symlink() {
-                let points_to = std::fs::read_link(&source).map_err(|e| StudyError::io(shown.join(rel), e))?;
-                symlink(&points_to, &target).map_err(|e| StudyError::io(shown.join(rel), e))
+                let points_to = std::fs::read_link(&source).map_err(|e| ReportError::io(shown.join(rel), e))?;
+                symlink(&points_to, &target).map_err(|e| ReportError::io(shown.join(rel), e))
             } else if meta.is_file() {
-                copy_own_file(&source, &target).map_err(|_| StudyError::io(shown.join(rel), link_error))
+                copy_own_file(&source, &target).map_err(|_| ReportError::io(shown.join(rel), link_error))
             } else {
-                Err(StudyError::Output(format!(
+                Err(ReportError::Output(format!(
                     "{}: cannot keep {} in the new report ({link_error}); move it out of the folder and run again",
                     shown.join(rel).display(),
                     kind_name(&meta.file_type())
@@ -66,8 +66,8 @@ pub fn carry(from: &Path, to: &Path, rel: &Path, shown: &Path) -> StudyResult<()
 }
 
 /// The error for an entry of the user's that the new report would replace.
-fn clash(shown: &Path, rel: &Path) -> StudyError {
-    StudyError::Usage(format!(
+fn clash(shown: &Path, rel: &Path) -> ReportError {
+    ReportError::Invalid(format!(
         "{} was not written by study, and the new report writes a file of that name; \
          it is left as it is: move or rename it, then run again",
         shown.join(rel).display()

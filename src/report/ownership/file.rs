@@ -5,13 +5,13 @@ use std::fs::File;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// Writes `bytes` to `path` through a hidden file beside it
 /// (`.NAME.partial-PID`) and a rename, so a reader, a failed write (a full
 /// disk) or a kill never leaves a half-written file: `path` holds the
 /// previous bytes or the new ones.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> StudyResult<()> {
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> ReportResult<()> {
     let staging = staging_path(path);
     let written = (|| {
         let _ = std::fs::remove_file(&staging);
@@ -20,11 +20,11 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> StudyResult<()> {
     })();
     if let Err(e) = written {
         let _ = std::fs::remove_file(&staging);
-        return Err(StudyError::io(path, e));
+        return Err(ReportError::io(path, e));
     }
     std::fs::rename(&staging, path).map_err(|e| {
         let _ = std::fs::remove_file(&staging);
-        StudyError::io(path, e)
+        ReportError::io(path, e)
     })
 }
 
@@ -99,10 +99,10 @@ pub fn kind_name(kind: &std::fs::FileType) -> &'static str {
 
 /// Copies the regular file `from` to the new file `to`, not following a
 /// link at `from` and not blocking on a FIFO ([`open_own_file`]).
-pub fn copy_own_file(from: &Path, to: &Path) -> StudyResult<()> {
-    let mut source = open_own_file(from).map_err(|e| StudyError::io(from, e))?;
-    let mut target = File::create(to).map_err(|e| StudyError::io(to, e))?;
-    std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(to, e))?;
+pub fn copy_own_file(from: &Path, to: &Path) -> ReportResult<()> {
+    let mut source = open_own_file(from).map_err(|e| ReportError::io(from, e))?;
+    let mut target = File::create(to).map_err(|e| ReportError::io(to, e))?;
+    std::io::copy(&mut source, &mut target).map_err(|e| ReportError::io(to, e))?;
     Ok(())
 }
 

@@ -10,7 +10,7 @@
 use std::fs::File;
 use std::path::Path;
 
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// A held lock on the folder at a path; released when dropped.
 #[derive(Debug)]
@@ -23,16 +23,16 @@ pub struct FolderLock {
 impl FolderLock {
     /// Waits for and takes the lock on the folder at `dir`. `None` when
     /// `dir` is not a folder (missing, a file, a link): nothing to lock.
-    pub fn acquire(dir: &Path) -> StudyResult<Option<FolderLock>> {
+    pub fn acquire(dir: &Path) -> ReportResult<Option<FolderLock>> {
         loop {
             let Some(id) = identity(dir) else { return Ok(None) };
             let file = match open_folder(dir) {
                 Ok(f) => f,
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
-                Err(e) => return Err(StudyError::io(dir, e)),
+                Err(e) => return Err(ReportError::io(dir, e)),
             };
-            lock(&file).map_err(|e| StudyError::io(dir, e))?;
-            let locked = file_identity(&file).map_err(|e| StudyError::io(dir, e))?;
+            lock(&file).map_err(|e| ReportError::io(dir, e))?;
+            let locked = file_identity(&file).map_err(|e| ReportError::io(dir, e))?;
             if locked == id && identity(dir) == Some(id) {
                 return Ok(Some(FolderLock { _file: file, id }));
             }

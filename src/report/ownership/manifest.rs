@@ -15,7 +15,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use super::file::open_own_file;
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// The file that marks a folder as a report written by `study`.
 pub const MARKER: &str = ".study-report";
@@ -46,15 +46,15 @@ impl Manifest {
     /// The manifest of the report folder `dir`: `None` when `dir` carries no
     /// marker (a missing one, or one that is not a regular file, which is
     /// never followed or opened if it is a link, a FIFO or a device).
-    pub fn read(dir: &Path) -> StudyResult<Option<Manifest>> {
+    pub fn read(dir: &Path) -> ReportResult<Option<Manifest>> {
         let path = dir.join(MARKER);
         if !path.symlink_metadata().is_ok_and(|m| m.is_file()) {
             return Ok(None);
         }
         let mut text = String::new();
-        let file = open_own_file(&path).map_err(|e| StudyError::io(&path, e))?;
+        let file = open_own_file(&path).map_err(|e| ReportError::io(&path, e))?;
         // a marker lists file names: far below this size
-        file.take(64 << 20).read_to_string(&mut text).map_err(|e| StudyError::io(&path, e))?;
+        file.take(64 << 20).read_to_string(&mut text).map_err(|e| ReportError::io(&path, e))?;
         Ok(Some(Manifest::parse(&text)))
     }
 
@@ -76,18 +76,18 @@ impl Manifest {
 
     /// The manifest of everything in `dir` but the marker (entries found
     /// without following links): what `study` is about to commit.
-    pub fn of_folder(dir: &Path) -> StudyResult<Manifest> {
+    pub fn of_folder(dir: &Path) -> ReportResult<Manifest> {
         let mut files = BTreeSet::new();
         let mut stack = vec![PathBuf::new()];
         while let Some(rel) = stack.pop() {
             let here = dir.join(&rel);
-            for entry in std::fs::read_dir(&here).map_err(|e| StudyError::io(&here, e))? {
-                let entry = entry.map_err(|e| StudyError::io(&here, e))?;
+            for entry in std::fs::read_dir(&here).map_err(|e| ReportError::io(&here, e))? {
+                let entry = entry.map_err(|e| ReportError::io(&here, e))?;
                 let child = rel.join(entry.file_name());
                 if child.as_os_str() == MARKER {
                     continue;
                 }
-                let kind = entry.file_type().map_err(|e| StudyError::io(entry.path(), e))?;
+                let kind = entry.file_type().map_err(|e| ReportError::io(entry.path(), e))?;
                 if kind.is_dir() {
                     stack.push(child);
                 } else {
@@ -139,7 +139,7 @@ impl Manifest {
 
     /// The folder's own files under `dir` (regular files, symbolic links and
     /// other entries alike, none followed), as relative paths.
-    pub fn own_files(&self, dir: &Path) -> StudyResult<Vec<PathBuf>> {
+    pub fn own_files(&self, dir: &Path) -> ReportResult<Vec<PathBuf>> {
         let mut out = Vec::new();
         walk(dir, Path::new(""), self, &mut |rel, ours| {
             if ours {
@@ -151,7 +151,7 @@ impl Manifest {
 
     /// The entries of `dir` that `study` did not write: every entry that is
     /// not one of its files and holds none of them (the marker aside).
-    pub fn foreign_entries(&self, dir: &Path) -> StudyResult<Vec<PathBuf>> {
+    pub fn foreign_entries(&self, dir: &Path) -> ReportResult<Vec<PathBuf>> {
         let mut out = Vec::new();
         walk(dir, Path::new(""), self, &mut |rel, ours| {
             if !ours {
@@ -165,19 +165,19 @@ impl Manifest {
 /// Visits the entries of `dir/rel` without following links: descends into
 /// the folders that hold files of `manifest` and calls `visit` on every
 /// other entry with whether it is one of the manifest's files.
-fn walk(dir: &Path, rel: &Path, manifest: &Manifest, visit: &mut dyn FnMut(&Path, bool)) -> StudyResult<()> {
+fn walk(dir: &Path, rel: &Path, manifest: &Manifest, visit: &mut dyn FnMut(&Path, bool)) -> ReportResult<()> {
     let here = dir.join(rel);
     let mut entries: Vec<_> = std::fs::read_dir(&here)
-        .map_err(|e| StudyError::io(&here, e))?
+        .map_err(|e| ReportError::io(&here, e))?
         .collect::<Result<_, _>>()
-        .map_err(|e| StudyError::io(&here, e))?;
+        .map_err(|e| ReportError::io(&here, e))?;
     entries.sort_by_key(|e| e.file_name());
     for entry in entries {
         let child = rel.join(entry.file_name());
         if child.as_os_str() == MARKER {
             continue;
         }
-        let kind = entry.file_type().map_err(|e| StudyError::io(entry.path(), e))?;
+        let kind = entry.file_type().map_err(|e| ReportError::io(entry.path(), e))?;
         if kind.is_dir() && manifest.holds_below(&child) {
             walk(dir, &child, manifest, visit)?;
         } else {

@@ -30,7 +30,7 @@ pub mod manifest;
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 pub use file::{copy_own_file, open_own_file, read_own_file, write_atomic};
 pub use lock::FolderLock;
 pub use manifest::{Manifest, MARKER};
@@ -50,7 +50,7 @@ impl Claim {
     /// What writing to `destination` may replace, given the command's
     /// `inputs` and whether the user forces it; an error (a usage error with
     /// the reason and what to do) when the rule forbids it.
-    pub fn of(destination: &Path, force: bool, inputs: &[PathBuf]) -> StudyResult<Claim> {
+    pub fn of(destination: &Path, force: bool, inputs: &[PathBuf]) -> ReportResult<Claim> {
         if destination.symlink_metadata().is_err() {
             return Ok(Claim::New);
         }
@@ -59,13 +59,13 @@ impl Claim {
             return Ok(Claim::Report(manifest));
         }
         if !force {
-            return Err(StudyError::Usage(format!(
+            return Err(ReportError::Invalid(format!(
                 "{} exists and is not a report written by study; choose another --out or pass --force to replace it",
                 destination.display()
             )));
         }
         if let Some(why) = why_never_replaced(destination, inputs) {
-            return Err(StudyError::Usage(format!(
+            return Err(ReportError::Invalid(format!(
                 "--force would delete {}, which {why}; study never deletes that: choose another --out",
                 destination.display()
             )));
@@ -76,13 +76,13 @@ impl Claim {
 
 /// Refuses when an input is one of the files `study` wrote in the report
 /// folder `destination`, which the new report would replace.
-fn refuse_own_inputs(destination: &Path, manifest: &Manifest, inputs: &[PathBuf]) -> StudyResult<()> {
+fn refuse_own_inputs(destination: &Path, manifest: &Manifest, inputs: &[PathBuf]) -> ReportResult<()> {
     let Ok(folder) = destination.canonicalize() else { return Ok(()) };
     for input in inputs {
         let Ok(path) = input.canonicalize() else { continue };
         let Ok(rel) = path.strip_prefix(&folder) else { continue };
         if manifest.is_ours(rel) {
-            return Err(StudyError::Usage(format!(
+            return Err(ReportError::Invalid(format!(
                 "{} is an input of this command and one of the files study wrote in {}, which this run would replace; \
                  write to another --out, or move the input out of the folder first",
                 input.display(),
@@ -140,15 +140,15 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 /// and adds it to the manifest. Other files in `dir` are not touched. A
 /// folder `study` did not write takes the file with `force` only; an entry
 /// `name` that `study` did not write is never replaced.
-pub fn add_file(dir: &Path, name: &str, bytes: &[u8], force: bool) -> StudyResult<PathBuf> {
-    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+pub fn add_file(dir: &Path, name: &str, bytes: &[u8], force: bool) -> ReportResult<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
     // Decided under the lock: the other shards add their file and the
     // marker together while they hold it.
     let _lock = FolderLock::acquire(dir)?;
     let manifest = Manifest::read(dir)?;
-    let empty = std::fs::read_dir(dir).map_err(|e| StudyError::io(dir, e))?.next().is_none();
+    let empty = std::fs::read_dir(dir).map_err(|e| ReportError::io(dir, e))?.next().is_none();
     if manifest.is_none() && !empty && !force {
-        return Err(StudyError::Usage(format!(
+        return Err(ReportError::Invalid(format!(
             "{} exists and is not a report written by study; choose another --out or pass --force to write into it",
             dir.display()
         )));
@@ -156,7 +156,7 @@ pub fn add_file(dir: &Path, name: &str, bytes: &[u8], force: bool) -> StudyResul
     let path = dir.join(name);
     let ours = manifest.as_ref().is_some_and(|m| m.is_ours(Path::new(name)));
     if path.symlink_metadata().is_ok() && !ours {
-        return Err(StudyError::Usage(format!(
+        return Err(ReportError::Invalid(format!(
             "{} was not written by study; it is left as it is: move it away or choose another --out",
             path.display()
         )));
@@ -178,12 +178,12 @@ pub fn replace_file(
     what: &str,
     inputs: &[PathBuf],
     is_ours: impl Fn(&[u8]) -> Result<(), String>,
-) -> StudyResult<()> {
+) -> ReportResult<()> {
     if path.symlink_metadata().is_ok() {
         refuse_foreign_file(path, what, inputs, is_ours)?;
     }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+        std::fs::create_dir_all(dir).map_err(|e| ReportError::io(dir, e))?;
     }
     write_atomic(path, bytes)
 }
@@ -195,7 +195,7 @@ pub fn refuse_foreign_file(
     what: &str,
     inputs: &[PathBuf],
     is_ours: impl Fn(&[u8]) -> Result<(), String>,
-) -> StudyResult<()> {
+) -> ReportResult<()> {
     let why = if let Some(input) = inputs.iter().find(|i| same_file(i, path)) {
         Some(format!("it is {}, an input of this command", input.display()))
     } else {
@@ -206,7 +206,7 @@ pub fn refuse_foreign_file(
     };
     match why {
         None => Ok(()),
-        Some(why) => Err(StudyError::Usage(format!(
+        Some(why) => Err(ReportError::Invalid(format!(
             "{} exists and is not {what} written by study ({why}); it is left as it is: \
              choose another path, or move the file away first",
             path.display()

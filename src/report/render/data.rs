@@ -65,7 +65,7 @@ impl DataTable {
         }
         // messages name the file inside the folder, not the folder's location
         let prefix = format!("{}/", dir.display());
-        let message = |e: crate::error::StudyError| e.to_string().replace(&prefix, "");
+        let message = |e: crate::data::error::DataError| e.to_string().replace(&prefix, "");
         let decimal_comma = decimal_comma_file(&path);
         let table = Table::read_csv_with(&path, CsvFormat { decimal_comma }).map_err(message)?;
         Ok(Some(DataTable::wrap(rel, table, decimal_comma)))

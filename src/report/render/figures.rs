@@ -32,7 +32,7 @@ use serde_json::Value;
 use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel};
 use super::results::{num, text, Results};
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::box_plot::CategorySeries;
 use crate::report::plots::sample;
 use crate::report::plots::{
@@ -77,9 +77,9 @@ pub const FIGURES_DIR: &str = "figures";
 /// A figure whose data are missing or unfit (no rows, a missing column,
 /// non-finite values) is skipped with a note in [`FigureSet::skipped`]; a
 /// failure to write a file is an error.
-pub fn draw_figures(dir: &Path, results: &Results, memory: &InMemory) -> StudyResult<FigureSet> {
+pub fn draw_figures(dir: &Path, results: &Results, memory: &InMemory) -> ReportResult<FigureSet> {
     let out = dir.join(FIGURES_DIR);
-    std::fs::create_dir_all(&out).map_err(|e| StudyError::io(&out, e))?;
+    std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
     let mut conditions = results.levels.clone();
     conditions.extend(results.extra_levels());
     let style = FigureStyle::new(&conditions)?;
@@ -148,7 +148,7 @@ impl Ctx<'_> {
         title: &str,
         caption: String,
         draw: impl FnOnce(&Path, &FigureStyle) -> Result<(), PlotError>,
-    ) -> StudyResult<()> {
+    ) -> ReportResult<()> {
         let style = self.style.clone();
         self.emit_with(name, title, caption, &style, draw)
     }
@@ -161,7 +161,7 @@ impl Ctx<'_> {
         caption: String,
         style: &FigureStyle,
         draw: impl FnOnce(&Path, &FigureStyle) -> Result<(), PlotError>,
-    ) -> StudyResult<()> {
+    ) -> ReportResult<()> {
         let mut stem = file_stem(name);
         if self.used.contains(&stem) {
             let mut k = 2;
@@ -188,7 +188,7 @@ impl Ctx<'_> {
                 self.skip(title, format!("the data do not allow it ({e})"));
                 Ok(())
             }
-            Err(e) => Err(StudyError::Output(format!("{}: {e}", path.display()))),
+            Err(e) => Err(ReportError::Output(format!("{}: {e}", path.display()))),
         }
     }
 
@@ -500,7 +500,7 @@ fn pearson_text(r: &Value) -> String {
 
 /// Scatter of the first correlated pair (`pearson` record), coloured by
 /// level, with the least-squares line and its 95 % confidence band.
-fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
+fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
     let Some(pearson) = results.records("pearson").next() else { return Ok(()) };
     let (x, y) = (text(pearson, "x").to_string(), text(pearson, "y").to_string());
@@ -660,7 +660,7 @@ fn band_for(pairs: &[Pair]) -> (Vec<BandSample>, String) {
 }
 
 /// Heat map of the `correlation_matrix` record.
-fn heatmap(ctx: &mut Ctx) -> StudyResult<()> {
+fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
     let Some(rec) = ctx.results.records("correlation_matrix").next() else { return Ok(()) };
     let title = "Correlation matrix of the metrics";
     let vars: Option<Vec<String>> = rec
@@ -697,7 +697,7 @@ fn heatmap(ctx: &mut Ctx) -> StudyResult<()> {
 
 /// One box plot per metric (yes/no metrics are shown as bars of shares
 /// instead, see [`binary_means`] and [`between_means`]).
-fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
+fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
     let Some(rows) = rows else { return Ok(()) };
     for metric in &results.metrics {
@@ -768,7 +768,7 @@ fn baseline(label: &MeasureLabel) -> f64 {
 
 /// Between design: bars of the mean ± 95 % CI per condition, metrics on a
 /// common scale sharing one figure.
-fn between_means(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
+fn between_means(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
     // group the metrics by scale, in plan order
     let mut groups: Vec<(String, Vec<String>)> = Vec::new();
@@ -789,7 +789,7 @@ fn between_means(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
 }
 
 /// Within design: yes/no metrics (no box plot) as bars of the mean share.
-fn binary_means(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
+fn binary_means(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let Some(rows) = rows else { return Ok(()) };
     let results = ctx.results;
     for m in &results.metrics {
@@ -804,7 +804,7 @@ fn binary_means(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
 
 /// One figure of mean ± CI bars: `metrics` along the x axis, one bar per
 /// condition.
-fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> StudyResult<()> {
+fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> ReportResult<()> {
     let results = ctx.results;
     let first = labels::measure(&metrics[0]);
     let (title, y_label) = if metrics.len() == 1 {
@@ -890,7 +890,7 @@ fn fmt_num(x: f64) -> String {
 
 /// Grouped bars of the answer shares of every `*_answer` column (the
 /// analysed table first, then `data/participants.csv`).
-fn answer_shares(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
+fn answer_shares(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let results = ctx.results;
     let mut done: BTreeSet<String> = BTreeSet::new();
     for table in [&tables.analysed, &tables.participants].into_iter().flatten() {
@@ -921,7 +921,7 @@ fn answer_shares(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
     Ok(())
 }
 
-fn answer_figure(ctx: &mut Ctx, rows: &Rows, col: &str) -> StudyResult<()> {
+fn answer_figure(ctx: &mut Ctx, rows: &Rows, col: &str) -> ReportResult<()> {
     let label = labels::answer(col);
     let Some(cells) = rows.table.coded(col) else { return Ok(()) };
     // answers in the label's order, then unknown answers by first appearance
@@ -978,7 +978,7 @@ fn answer_figure(ctx: &mut Ctx, rows: &Rows, col: &str) -> StudyResult<()> {
 
 /// Perceived-personality map: per level the mean ± SE of the two perceived
 /// personality ratings, centred at the scale's neutral point.
-fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
+fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let (xc, yc) = ("patient_impatient_score", "leader_follower_score");
     let title = "Perceived personality";
     let Some(rows) = rows else { return Ok(()) };
@@ -1026,7 +1026,7 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> StudyResult<()> {
 
 /// Cumulative reward per run split into the sum of its positive and of its
 /// negative episode rewards, per level.
-fn reward_split(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
+fn reward_split(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let title = "Cumulative reward: positive and negative rewards";
     let Some(table) = tables.episodes.as_ref() else {
         if ctx.model_is("handover") {
@@ -1146,7 +1146,7 @@ fn episode_series(rows: &Rows, column: &str, scale: f64, interval: Interval) -> 
 /// Metrics over episodes: every numeric column of
 /// `data/episode_metrics.csv`, and success rate and reward from
 /// `data/episodes.csv`.
-fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
+fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let results = ctx.results;
     let handover = ctx.model_is("handover");
     let mut specs: Vec<(&DataTable, String, MeasureLabel, f64)> = Vec::new();
@@ -1225,7 +1225,7 @@ fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
 }
 
 /// Entropy against Q-gap, one point per run (means over its episodes).
-fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
+fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let title = "Policy entropy vs Q-gap";
     let Some(table) = &tables.episode_metrics else { return Ok(()) };
     let rows = match Rows::new(table, ctx.results) {
@@ -1287,7 +1287,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
 
 /// Interaction-pattern counts per analysed level, from the
 /// `interaction_pattern` records.
-fn patterns(ctx: &mut Ctx) -> StudyResult<()> {
+fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
     let results = ctx.results;
     let title = format!("Interaction patterns per {}", ctx.factor.to_lowercase());
     let records: Vec<&Value> = results.records("interaction_pattern").collect();
@@ -1343,7 +1343,7 @@ fn patterns(ctx: &mut Ctx) -> StudyResult<()> {
 
 /// Distribution of the feedback per condition (`data/attempts.csv`,
 /// `reward` per attempt): share of attempts at each feedback value.
-fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> StudyResult<()> {
+fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let title = format!("Feedback per {}", ctx.factor.to_lowercase());
     let Some(table) = &tables.attempts else {
         if ctx.model_is("transparency") {

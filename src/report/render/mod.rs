@@ -28,7 +28,7 @@ pub mod sections;
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 use crate::report::ownership::write_atomic;
 pub use data::InMemory;
 pub use figures::{RenderedFigure, FIGURES_DIR};
@@ -59,13 +59,13 @@ pub struct RenderedReport {
 /// not JSON or lacking a required field (data error), or a file that cannot
 /// be written. A figure whose data are missing is skipped and listed in the
 /// report instead.
-pub fn render_report(dir: &Path) -> StudyResult<RenderedReport> {
+pub fn render_report(dir: &Path) -> ReportResult<RenderedReport> {
     render_with(dir, &InMemory::new())
 }
 
 /// [`render_report`], taking the tables held in `memory` from there instead
 /// of reading their files.
-fn render_with(dir: &Path, memory: &InMemory) -> StudyResult<RenderedReport> {
+fn render_with(dir: &Path, memory: &InMemory) -> ReportResult<RenderedReport> {
     let results = results::Results::load(dir)?;
     let figures = figures::draw_figures(dir, &results, memory)?;
     remove_stale_figures(dir, &figures.figures)?;
@@ -83,12 +83,12 @@ fn render_with(dir: &Path, memory: &InMemory) -> StudyResult<RenderedReport> {
 /// staging folder before it is committed, so figures and reports appear
 /// together with the results or not at all. `memory` holds the tables the
 /// command has in memory (the same bytes result as from the files).
-pub fn render_into(dir: &Path, memory: &InMemory) -> StudyResult<()> {
+pub fn render_into(dir: &Path, memory: &InMemory) -> ReportResult<()> {
     render_with(dir, memory).map(|_| ())
 }
 
 /// Removes PNG files in `dir/figures/` that this rendering did not write.
-fn remove_stale_figures(dir: &Path, figures: &[RenderedFigure]) -> StudyResult<()> {
+fn remove_stale_figures(dir: &Path, figures: &[RenderedFigure]) -> ReportResult<()> {
     let folder = dir.join(FIGURES_DIR);
     let entries = match std::fs::read_dir(&folder) {
         Ok(e) => e,
@@ -98,7 +98,7 @@ fn remove_stale_figures(dir: &Path, figures: &[RenderedFigure]) -> StudyResult<(
         let name = entry.file_name().to_string_lossy().into_owned();
         let rel = format!("{FIGURES_DIR}/{name}");
         if name.ends_with(".png") && !figures.iter().any(|f| f.file == rel) {
-            std::fs::remove_file(entry.path()).map_err(|e| StudyError::io(entry.path(), e))?;
+            std::fs::remove_file(entry.path()).map_err(|e| ReportError::io(entry.path(), e))?;
         }
     }
     Ok(())

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use crate::data::input_file::{self, RESULTS_JSON};
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// What produced the run (`results.json` → `run`). Every field is optional:
 /// `study analyze` writes no model, seed or study checksum.
@@ -61,32 +61,32 @@ impl Results {
     /// Reads and checks `DIR/results.json`. A missing file is a usage error
     /// (the folder is not a report); a file that is not JSON or lacks a
     /// required field is a data error naming the field.
-    pub fn load(dir: &Path) -> StudyResult<Results> {
+    pub fn load(dir: &Path) -> ReportResult<Results> {
         let path = dir.join("results.json");
         if !input_file::exists(&path, RESULTS_JSON)? {
-            return Err(StudyError::Usage(format!(
+            return Err(ReportError::Invalid(format!(
                 "{} is not a report folder of study: it has no results.json",
                 dir.display()
             )));
         }
         let text = input_file::read_text(&path, RESULTS_JSON)?;
         let value: Value = serde_json::from_str(&text).map_err(|e| {
-            StudyError::data(&path, format!("not valid JSON (line {}, column {}): {e}", e.line(), e.column()))
+            ReportError::data(&path, format!("not valid JSON (line {}, column {}): {e}", e.line(), e.column()))
         })?;
         Self::from_value(&path, &value)
     }
 
     /// Checks a parsed `results.json`; `path` names it in error messages.
-    pub fn from_value(path: &Path, value: &Value) -> StudyResult<Results> {
-        let err = |msg: String| StudyError::data(path, msg);
+    pub fn from_value(path: &Path, value: &Value) -> ReportResult<Results> {
+        let err = |msg: String| ReportError::data(path, msg);
         let obj = value.as_object().ok_or_else(|| err("the top level is not a JSON object".into()))?;
-        let string = |key: &str| -> StudyResult<String> {
+        let string = |key: &str| -> ReportResult<String> {
             obj.get(key)
                 .and_then(Value::as_str)
                 .map(str::to_string)
                 .ok_or_else(|| err(format!("field '{key}' is missing or not a string")))
         };
-        let strings = |key: &str, required: bool| -> StudyResult<Vec<String>> {
+        let strings = |key: &str, required: bool| -> ReportResult<Vec<String>> {
             match obj.get(key) {
                 None if !required => Ok(Vec::new()),
                 Some(Value::Array(items)) => items
