@@ -579,7 +579,7 @@ fn check_simulation(path: &Path) -> Result<bool, String> {
             let tables = study::commands::run::simulate_tables(&file, 7, file.study.n, Some(1))?;
             let analysed =
                 tables.table(tables.analysis_table).ok_or_else(|| study::StudyError::Output("no table".into()))?;
-            run_plan(&analysed, &file.analysis)
+            run_plan(&analysed, &file.analysis).map_err(study::StudyError::from)
         });
         let _ = send.send(result.map(|r| r.is_ok()));
     });
