@@ -39,17 +39,35 @@ pub enum StudyError {
     /// A power sweep could not run or merge.
     #[error(transparent)]
     Power(#[from] PowerError),
+    /// An invariant of the program does not hold: a bug, not bad input.
+    #[error("internal error (a bug in study): {0}")]
+    Internal(String),
     /// Any other failure while producing outputs.
     #[error("{0}")]
     Output(String),
 }
 
 impl StudyError {
-    /// The process exit code for this error: 2 for bad input or usage, which is
-    /// every error a user can cause (exit code 1 is reserved for checks that
-    /// found a difference).
+    /// The process exit code for this error: 3 for an internal error (an
+    /// invariant of the program that does not hold, whichever layer found
+    /// it), 2 for bad input or usage, which is every error a user can cause
+    /// (exit code 1 is reserved for checks that found a difference).
     pub fn exit_code(&self) -> i32 {
-        2
+        if self.is_internal() {
+            3
+        } else {
+            2
+        }
+    }
+
+    /// Whether this is an internal error rather than one the input caused.
+    pub fn is_internal(&self) -> bool {
+        matches!(
+            self,
+            StudyError::Internal(_)
+                | StudyError::Report(ReportError::Internal(_))
+                | StudyError::Power(PowerError::Internal(_))
+        )
     }
 
     /// Wraps an I/O error with the path it concerns.
@@ -100,3 +118,30 @@ impl Relocate for StudyError {
 
 /// Result type of the crate's commands.
 pub type StudyResult<T> = Result<T, StudyError>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn internal_errors_are_not_bad_input() {
+        for e in [
+            StudyError::Internal("x".into()),
+            StudyError::Report(ReportError::Internal("building a table: x".into())),
+            StudyError::Power(PowerError::Internal("x".into())),
+        ] {
+            assert_eq!(e.exit_code(), 3, "{e}");
+            assert!(e.to_string().starts_with("internal error (a bug in study): "), "{e}");
+        }
+        for e in [
+            StudyError::Usage("x".into()),
+            StudyError::data("a.csv", "x"),
+            StudyError::Report(ReportError::Invalid("x".into())),
+            StudyError::Power(PowerError::Output("x".into())),
+        ] {
+            assert_eq!(e.exit_code(), 2, "{e}");
+        }
+        // a lower layer's message reaches the user unchanged
+        assert_eq!(StudyError::from(DataError::data("a.csv", "no rows")).to_string(), "a.csv: no rows");
+    }
+}

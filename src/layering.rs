@@ -41,13 +41,15 @@ fn layer(module: &str) -> Option<usize> {
 
 /// Whether `from` may import `to` (two top-level modules).
 fn allowed(from: &str, to: &str) -> bool {
+    // `StudyError` and `StudyResult` are re-exported at the crate root from `error`.
+    let to = if matches!(to, "StudyError" | "StudyResult") { "error" } else { to };
     if from == to {
         return true;
     }
     match (layer(from), layer(to)) {
         (Some(a), Some(b)) => b < a,
-        // Names that are not modules (`crate::StudyError` re-exports at the root, …).
-        _ => !matches!(to, "StudyError" | "StudyResult") || layer(from).is_some_and(|a| a > 6),
+        // Other names at the root that are not modules.
+        _ => true,
     }
 }
 
@@ -302,6 +304,9 @@ fn imports_downwards_and_within_a_module_pass() {
     assert!(violations(Path::new("sim/engine.rs"), text).is_empty());
     // Modules of one layer do not import each other.
     assert_eq!(violations(Path::new("check/seeds.rs"), "use crate::power::fast;\n").len(), 1);
+    // The root's re-export of the top-level error counts as `error`.
+    assert_eq!(violations(Path::new("report/json.rs"), "use crate::StudyError;\n").len(), 1);
+    assert!(violations(Path::new("commands/run.rs"), "use crate::{StudyError, StudyResult};\n").is_empty());
     // Only the binary speaks clap.
     assert_eq!(violations(Path::new("data/long.rs"), "#[derive(clap::ValueEnum)]\n").len(), 1);
 }

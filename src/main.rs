@@ -1,5 +1,6 @@
 //! The `study` command line: parses arguments, calls the library, maps errors
-//! to exit codes (0 success, 1 a check found a difference, 2 bad input or usage).
+//! to exit codes (0 success, 1 a check found a difference, 2 bad input or usage,
+//! 3 an internal error).
 
 use std::path::PathBuf;
 use std::process::ExitCode;

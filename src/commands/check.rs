@@ -299,11 +299,11 @@ pub struct SeedsReport {
 fn analyse_seed(file: &StudyFile, seed: u64) -> StudyResult<Value> {
     let simulated = simulate_tables(file, seed, file.study.n, None)?;
     let table = simulated.table(simulated.analysis_table).ok_or_else(|| {
-        StudyError::Output(format!("the simulation produced no '{}' table", simulated.analysis_table))
+        StudyError::Internal(format!("the simulation produced no '{}' table", simulated.analysis_table))
     })?;
     let output = run_plan(&table, &file.analysis)?;
-    let analyses =
-        serde_json::to_value(&output.analyses).map_err(|e| StudyError::Output(format!("serialising results: {e}")))?;
+    let analyses = serde_json::to_value(&output.analyses)
+        .map_err(|e| StudyError::Internal(format!("serialising results: {e}")))?;
     Ok(serde_json::json!({ "analyses": analyses }))
 }
 

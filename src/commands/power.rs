@@ -183,7 +183,7 @@ pub fn power_with_progress(
         );
         return Ok(PowerReport { out, rows: Vec::new(), summary });
     }
-    let staged = staged.ok_or_else(|| StudyError::Output("a sweep without a report folder".into()))?;
+    let staged = staged.ok_or_else(|| StudyError::Internal("a sweep without a report folder".into()))?;
     let rows = staged.fill(|dir| write_report(dir, &meta, &sweep))?;
     let out = staged.commit()?;
     let summary = summary_text(&meta, &rows, &out);
@@ -238,7 +238,7 @@ fn write_report(dir: &Path, meta: &SweepMeta, sweep: &Sweep) -> StudyResult<Vec<
         seeding: "replication r of size n: seed splitmix64(splitmix64(splitmix64(seed) xor n) xor r)",
         rows: &rows,
     };
-    let text = serde_json::to_string_pretty(&json).map_err(|e| StudyError::Output(format!("power.json: {e}")))?;
+    let text = serde_json::to_string_pretty(&json).map_err(|e| StudyError::Internal(format!("power.json: {e}")))?;
     let path = dir.join("power.json");
     std::fs::write(&path, text + "\n").map_err(|e| StudyError::io(&path, e))?;
     figure(&dir.join("power_curve.png"), meta, &rows)?;

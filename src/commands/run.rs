@@ -166,7 +166,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
 
     let plan = &file.analysis;
     let analysed = simulated.table(simulated.analysis_table).ok_or_else(|| {
-        StudyError::Output(format!("the simulation produced no '{}' table", simulated.analysis_table))
+        StudyError::Internal(format!("the simulation produced no '{}' table", simulated.analysis_table))
     })?;
     progress("analysing");
     let mut output = run_plan(&analysed, plan)?;

@@ -27,6 +27,9 @@ pub enum PowerError {
     /// The sweep asks for something inconsistent.
     #[error("{0}")]
     Invalid(String),
+    /// An invariant of the program does not hold: a bug, not bad input.
+    #[error("internal error (a bug in study): {0}")]
+    Internal(String),
     /// Any other failure while producing outputs.
     #[error("{0}")]
     Output(String),

@@ -111,7 +111,7 @@ pub fn encode(meta: &SweepMeta, shard: Shard, sweep: &Sweep) -> PowerResult<Vec<
             })
             .collect(),
     };
-    let json = serde_json::to_vec(&header).map_err(|e| PowerError::Output(format!("partial results: {e}")))?;
+    let json = serde_json::to_vec(&header).map_err(|e| PowerError::Internal(format!("partial results: {e}")))?;
     let values: usize = sweep.tallies.iter().map(|t| 2 * t.replications * sweep.tests.len()).sum();
     let mut out = Vec::with_capacity(MAGIC.len() + 8 + json.len() + 4 * values);
     out.extend_from_slice(MAGIC);

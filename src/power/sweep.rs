@@ -306,7 +306,7 @@ pub fn run_sweep(
                     .collect::<PowerResult<_>>()?;
                 for row in &rows {
                     if row.len() != tests.len() {
-                        return Err(PowerError::Output(format!(
+                        return Err(PowerError::Internal(format!(
                             "a replication produced {} outcomes for {} tests",
                             row.len(),
                             tests.len()

@@ -23,6 +23,9 @@ pub enum ReportError {
     /// The caller asks for something the report folder does not allow.
     #[error("{0}")]
     Invalid(String),
+    /// An invariant of the program does not hold: a bug, not bad input.
+    #[error("internal error (a bug in study): {0}")]
+    Internal(String),
     /// Any other failure while producing outputs.
     #[error("{0}")]
     Output(String),

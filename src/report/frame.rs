@@ -42,7 +42,7 @@ impl FrameBuilder {
 
     /// The frame; columns of unequal length are an error.
     pub fn build(self) -> ReportResult<DataFrame> {
-        DataFrame::new_infer_height(self.columns).map_err(|e| ReportError::Output(format!("building a table: {e}")))
+        DataFrame::new_infer_height(self.columns).map_err(|e| ReportError::Internal(format!("building a table: {e}")))
     }
 }
 

@@ -45,7 +45,7 @@ pub fn results_json(info: &RunInfo, output: &AnalysisOutput) -> ReportResult<Str
             s.push('\n');
             s
         })
-        .map_err(|e| ReportError::Output(format!("serialising results: {e}")))
+        .map_err(|e| ReportError::Internal(format!("serialising results: {e}")))
 }
 
 /// Writes `results.json` into `dir`.

@@ -72,13 +72,13 @@ pub fn rows_to_frame<T: Serialize>(rows: &[T]) -> ReportResult<Option<DataFrame>
     let mut columns: Vec<(String, ColumnData)> = Vec::new();
     for (i, row) in rows.iter().enumerate() {
         let mut collector = RowCollector { columns: &mut columns, index: 0, first: i == 0 };
-        visit_fields(row, &mut collector).map_err(|e| ReportError::Output(format!("building a table: {e}")))?;
+        visit_fields(row, &mut collector).map_err(|e| ReportError::Internal(format!("building a table: {e}")))?;
         if collector.index != columns.len() {
-            return Err(ReportError::Output("building a table: rows have different fields".into()));
+            return Err(ReportError::Internal("building a table: rows have different fields".into()));
         }
     }
     let columns = columns.into_iter().map(|(name, data)| data.into_column(&name)).collect();
-    DataFrame::new_infer_height(columns).map(Some).map_err(|e| ReportError::Output(format!("building a table: {e}")))
+    DataFrame::new_infer_height(columns).map(Some).map_err(|e| ReportError::Internal(format!("building a table: {e}")))
 }
 
 /// Appends the fields of one row to the columns; the first row names them.
