@@ -1,8 +1,8 @@
 //! The layering rule, kept by a test that reads the sources.
 //!
-//! The top-level modules form layers; a module may import its own layer's
-//! module and every module of a lower layer, never one of a higher layer nor
-//! another module of its own layer:
+//! The top-level modules form layers; a module may import its own files and
+//! every module of a lower layer, never one of a higher layer nor another
+//! module of its own layer:
 //!
 //! | layer | modules | may import |
 //! |---|---|---|
@@ -15,7 +15,11 @@
 //! | 6 | `error` | the above |
 //! | 7 | `commands` | the above |
 //!
-//! `main.rs` (the binary) sits on top and sees the library from outside; it is
+//! `config` sits below `sim`: a simulator is built from the typed, validated
+//! study file, while reading and validating the file needs no simulation (what
+//! both need, such as the scope of the Q-table metrics, is a study-file type).
+//! `error` holds `StudyError`, which wraps every layer's own error for the
+//! commands. `main.rs` (the binary) sits on top and sees the library from outside; it is
 //! the only file that may use `clap`. The test reads every `use crate::…`
 //! item (with its braces) and every `crate::x::` or `super::` path that leaves
 //! a top-level module, outside comments.
