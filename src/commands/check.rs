@@ -265,7 +265,8 @@ fn write_baseline(path: &Path, doc: &Value, study: &Path) -> StudyResult<()> {
     replace_file(path, text.as_bytes(), "a baseline", &[study.to_path_buf()], |bytes| {
         let doc: Value = serde_json::from_slice(bytes).map_err(|e| format!("not valid JSON: {e}"))?;
         validate_baseline(&doc).map_err(|e| format!("not a baseline: {e}"))
-    })
+    })?;
+    Ok(())
 }
 
 /// What `study check --seeds` is asked to do.
@@ -298,11 +299,11 @@ pub struct SeedsReport {
 fn analyse_seed(file: &StudyFile, seed: u64) -> StudyResult<Value> {
     let simulated = simulate_tables(file, seed, file.study.n, None)?;
     let table = simulated.table(simulated.analysis_table).ok_or_else(|| {
-        StudyError::Output(format!("the simulation produced no '{}' table", simulated.analysis_table))
+        StudyError::Internal(format!("the simulation produced no '{}' table", simulated.analysis_table))
     })?;
     let output = run_plan(&table, &file.analysis)?;
-    let analyses =
-        serde_json::to_value(&output.analyses).map_err(|e| StudyError::Output(format!("serialising results: {e}")))?;
+    let analyses = serde_json::to_value(&output.analyses)
+        .map_err(|e| StudyError::Internal(format!("serialising results: {e}")))?;
     Ok(serde_json::json!({ "analyses": analyses }))
 }
 

@@ -24,7 +24,7 @@ use crate::report::ownership::add_file;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
 
-use super::run::sha256_hex;
+use crate::data::digest::sha256_hex;
 
 /// The cohort sizes swept when none are given.
 pub const DEFAULT_NS: [usize; 6] = [10, 15, 20, 30, 45, 60];
@@ -183,7 +183,7 @@ pub fn power_with_progress(
         );
         return Ok(PowerReport { out, rows: Vec::new(), summary });
     }
-    let staged = staged.ok_or_else(|| StudyError::Output("a sweep without a report folder".into()))?;
+    let staged = staged.ok_or_else(|| StudyError::Internal("a sweep without a report folder".into()))?;
     let rows = staged.fill(|dir| write_report(dir, &meta, &sweep))?;
     let out = staged.commit()?;
     let summary = summary_text(&meta, &rows, &out);
@@ -238,7 +238,7 @@ fn write_report(dir: &Path, meta: &SweepMeta, sweep: &Sweep) -> StudyResult<Vec<
         seeding: "replication r of size n: seed splitmix64(splitmix64(splitmix64(seed) xor n) xor r)",
         rows: &rows,
     };
-    let text = serde_json::to_string_pretty(&json).map_err(|e| StudyError::Output(format!("power.json: {e}")))?;
+    let text = serde_json::to_string_pretty(&json).map_err(|e| StudyError::Internal(format!("power.json: {e}")))?;
     let path = dir.join("power.json");
     std::fs::write(&path, text + "\n").map_err(|e| StudyError::io(&path, e))?;
     figure(&dir.join("power_curve.png"), meta, &rows)?;

@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use polars::prelude::DataFrame;
-use sha2::{Digest, Sha256};
 
 use crate::analysis::{count_events, run_plan, AnalysisOutput};
 use crate::config::{load_study, StudyFile};
+use crate::data::digest::sha256_hex;
 use crate::data::Table;
 use crate::error::{StudyError, StudyResult};
 use crate::report::frame::write_csv;
@@ -125,11 +125,6 @@ pub fn check_memory(file: &StudyFile, n: usize, concurrent: usize) -> StudyResul
         .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))
 }
 
-/// SHA-256 of `bytes` as lowercase hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
-}
-
 /// The default report folder of a study: `reports/<study name>`.
 pub fn default_out(file: &StudyFile) -> PathBuf {
     Path::new("reports").join(&file.study.name)
@@ -160,7 +155,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;
     progress("writing the data tables");
-    staged.fill(|dir| {
+    staged.fill(|dir| -> StudyResult<_> {
         let data_dir = dir.join("data");
         std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
         for (name, frame) in &simulated.tables {
@@ -171,7 +166,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
 
     let plan = &file.analysis;
     let analysed = simulated.table(simulated.analysis_table).ok_or_else(|| {
-        StudyError::Output(format!("the simulation produced no '{}' table", simulated.analysis_table))
+        StudyError::Internal(format!("the simulation produced no '{}' table", simulated.analysis_table))
     })?;
     progress("analysing");
     let mut output = run_plan(&analysed, plan)?;
@@ -195,14 +190,14 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
         n: Some(n),
     };
     progress("writing the report");
-    staged.fill(|dir| {
+    staged.fill(|dir| -> StudyResult<_> {
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
         let mut memory = crate::report::render::InMemory::new();
         for (name, frame) in &simulated.tables {
             memory.add(dir, &format!("data/{name}.csv"), frame, false);
         }
-        crate::report::render::render_into(dir, &memory)
+        Ok(crate::report::render::render_into(dir, &memory)?)
     })?;
     let out = staged.commit()?;
     let summary = summary(&output);

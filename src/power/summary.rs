@@ -2,11 +2,11 @@
 //! significant replications with its Wilson interval, and the medians of the
 //! effect size and statistic; written as `power.csv`.
 
-use crate::report::frame::csv_cell;
+use crate::data::csv_text::csv_cell;
 use serde::Serialize;
 
 use super::sweep::Sweep;
-use crate::error::{StudyError, StudyResult};
+use crate::power::error::{PowerError, PowerResult};
 use crate::stats::proportion::wilson_interval;
 
 /// The header of `power.csv`.
@@ -61,14 +61,14 @@ pub fn median(values: &[f32]) -> Option<f64> {
 }
 
 /// One row per tally and test, tallies in sweep order, tests in test order.
-pub fn summarise(sweep: &Sweep) -> StudyResult<Vec<PowerRow>> {
+pub fn summarise(sweep: &Sweep) -> PowerResult<Vec<PowerRow>> {
     let mut rows = Vec::with_capacity(sweep.tallies.len() * sweep.tests.len());
     for tally in &sweep.tallies {
         let reps = tally.replications;
         for (t, test) in sweep.tests.iter().enumerate() {
             let significant = tally.significant[t];
             let (ci_low, ci_high) =
-                wilson_interval(significant, reps as u64, 0.95).map_err(|e| StudyError::stats("Wilson interval", e))?;
+                wilson_interval(significant, reps as u64, 0.95).map_err(|e| PowerError::stats("Wilson interval", e))?;
             rows.push(PowerRow {
                 n: tally.n,
                 analysis: test.analysis.name().to_string(),

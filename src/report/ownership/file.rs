@@ -6,7 +6,7 @@ use std::fs::File;
 use std::io::Read;
 use std::path::Path;
 
-use crate::error::{StudyError, StudyResult};
+use crate::report::error::{ReportError, ReportResult};
 
 /// Opens the regular file at `path` for reading without following a
 /// symbolic link at its last component and without blocking on a FIFO;
@@ -73,10 +73,10 @@ pub fn kind_name(kind: &std::fs::FileType) -> &'static str {
 
 /// Copies the regular file `from` to the new file `to`, not following a
 /// link at `from` and not blocking on a FIFO ([`open_own_file`]).
-pub fn copy_own_file(from: &Path, to: &Path) -> StudyResult<()> {
-    let mut source = open_own_file(from).map_err(|e| StudyError::io(from, e))?;
-    let mut target = File::create(to).map_err(|e| StudyError::io(to, e))?;
-    std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(to, e))?;
+pub fn copy_own_file(from: &Path, to: &Path) -> ReportResult<()> {
+    let mut source = open_own_file(from).map_err(|e| ReportError::io(from, e))?;
+    let mut target = File::create(to).map_err(|e| ReportError::io(to, e))?;
+    std::io::copy(&mut source, &mut target).map_err(|e| ReportError::io(to, e))?;
     Ok(())
 }
 
