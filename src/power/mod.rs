@@ -15,7 +15,7 @@
 //!
 //! The fast path does per replication what [`crate::analysis::run_plan`]
 //! does over a polars table, with no frame and no file: the kernels and
-//! their inputs are the same, so are the p-values (`tests/power.rs` checks
+//! their inputs are the same, so are the p-values (`tests/it/power.rs` checks
 //! this on simulated cohorts of both shipped studies). A sweep keeps of each
 //! p-value only whether it is below α, and a Tukey pair whose q is clearly
 //! away from the critical value gets its decision without the p-value

@@ -4,7 +4,7 @@
 //! Accuracy target: agreement with R (`pt`, `pf`, `pchisq`, `pnorm` with
 //! `lower.tail = FALSE` for upper tails; `qt`, `qf`, `qnorm`) to a relative
 //! error of 1e-12 for tail probabilities down to 1e-300 and for quantiles.
-//! `tests/stats_distributions.rs` checks this against an R fixture and, where
+//! `tests/it/stats_distributions.rs` checks this against an R fixture and, where
 //! R is itself approximate (df > 4e5 in `pt`, `qt` for df < 1, a few TOMS 708
 //! points), against 40-digit mpmath values.
 //!

@@ -67,7 +67,7 @@
 //! ν 2–1000 and ∞, q 0–10 (and k up to 100, fractional ν), against the exact
 //! identity for k = 2,
 //! `P(Q ≤ q) = 1 − 2 P(T_ν > q/√2)`, and against high-precision tail values
-//! (`tests/stats_studentized_range.rs`).
+//! (`tests/it/stats_studentized_range.rs`).
 
 use std::cell::RefCell;
 

@@ -20,7 +20,7 @@
 //!   mauchly_p = NaN, and ε_GG / ε_HF from the formulas (compared with R by hand,
 //!   pingouin and the exact values).
 
-mod common;
+use crate::common;
 use proptest::prelude::*;
 use serde_json::Value;
 use std::collections::BTreeMap;

@@ -3,7 +3,7 @@
 //! (written by tests/reference/regression.py), and against the NIST StRD certified
 //! values of the Norris dataset (tests/fixtures/nist_strd/Norris.dat, read directly).
 
-mod common;
+use crate::common;
 use common::{num, rel_err, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;

@@ -4,7 +4,7 @@
 //! tests/reference/studentized_range.py (scipy.stats.studentized_range, whose
 //! values match exact ones to ~1e-15 at small df and ~2e-13 at df = 1000).
 
-mod common;
+use crate::common;
 use serde_json::Value;
 use study::stats::distributions::{normal_cdf, t_sf};
 use study::stats::studentized_range::{ptukey, ptukey_sf, qtukey};

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use study::report::plots::box_plot::CategorySeries;
 use study::report::plots::*;
 
-mod common;
+use crate::common;
 use common::{decode, Png};
 
 const CONDITIONS: [&str; 4] = ["patient", "impatient", "leader", "follower"];

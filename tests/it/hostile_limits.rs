@@ -4,7 +4,7 @@
 //! memory cases under an address-space limit too, so the old behaviour
 //! (a hang, an abort, a kill) fails the test instead of the machine.
 
-mod common;
+use crate::common;
 use common::{study_limited, LimitedOutput, Limits};
 use std::path::{Path, PathBuf};
 

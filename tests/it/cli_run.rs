@@ -1,7 +1,7 @@
 //! `study run` driven as a user runs it: determinism across thread counts,
 //! seed and n overrides, and clear errors for bad study files.
 
-mod common;
+use crate::common;
 use common::{files, study};
 use std::path::{Path, PathBuf};
 use std::process::Output;

@@ -5,7 +5,7 @@
 //! writes files outside report folders whole, and renders a report again
 //! without following links, opening FIFOs or racing a run for the folder.
 
-mod common;
+use crate::common;
 use common::{analyze_within, study, study_limited, Limits};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

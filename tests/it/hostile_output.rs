@@ -4,7 +4,7 @@
 //! run cleans up what the killed one left; a folder or file that is not a
 //! report of `study` is never replaced without `--force`.
 
-mod common;
+use crate::common;
 use common::{files, study};
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};

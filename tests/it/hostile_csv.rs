@@ -10,7 +10,7 @@ use std::process::Output;
 use serde_json::Value;
 use study::data::{CsvFormat, Design, LongData, Table};
 
-mod common;
+use crate::common;
 use common::{analyze_args, study};
 
 fn stderr(o: &Output) -> String {

@@ -7,7 +7,7 @@ use std::process::Output;
 
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::{analyze_args, study};
 
 fn fixture(name: &str) -> PathBuf {

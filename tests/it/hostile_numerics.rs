@@ -17,7 +17,7 @@ use study::stats::ttest::{one_sample_t, paired_t, student_t, welch_t};
 use study::stats::tukey::tukey_hsd;
 use study::stats::Alternative;
 
-mod common;
+use crate::common;
 use common::{analyze_args, rel_err, study, SplitMix64};
 
 /// The factors the data are multiplied by.

@@ -7,7 +7,7 @@
 //! effect sizes; relative 1e-8 on p-values, or absolute 1e-12 when the
 //! reference p is below 1e-4.
 
-mod common;
+use crate::common;
 use common::vec_f64;
 use proptest::prelude::*;
 use serde_json::Value;

@@ -6,7 +6,7 @@
 //! The committed baselines were written by a release build; the suite
 //! checks them with whichever profile it is built in (`cargo test` or
 //! `cargo test --release`), so a result that depended on the build profile
-//! fails here. Determinism already covered by `tests/cli_run.rs` (1 and 2
+//! fails here. Determinism already covered by `tests/it/cli_run.rs` (1 and 2
 //! threads give the same bytes, a rerun gives the same bytes) is not
 //! repeated.
 

@@ -6,7 +6,7 @@
 //! 1e-300) and every quantile in the fixtures. The grids and the places where
 //! R itself is approximate are described in the scripts.
 
-mod common;
+use crate::common;
 use serde_json::Value;
 use study::stats::distributions::*;
 

@@ -2,13 +2,13 @@
 //! the analysis: it is read once, its numeric columns are not copied more
 //! than the analysis needs, and it reports elapsed time and the peak memory
 //! of the process. Ignored by default (it writes a 40 MB file); run with
-//! `cargo test --release --test hostile_large -- --ignored --nocapture`
+//! `cargo test --release --test it hostile_large:: -- --ignored --nocapture`
 //! (`STUDY_LARGE_ROWS` sets the number of rows).
 
 use std::io::Write;
 use std::time::Instant;
 
-mod common;
+use crate::common;
 
 use study::analysis::{run_plan, AnalysisPlan};
 use study::data::{Design, LongData, Table};

@@ -8,7 +8,7 @@
 //! blocks an open for reading forever) and an address-space limit (a file
 //! without line ends, `/dev/zero`, 10⁶ columns).
 
-mod common;
+use crate::common;
 
 use std::ffi::CString;
 use std::path::{Path, PathBuf};

@@ -3,7 +3,7 @@
 //! tests/reference/correlation.py. Tolerances: relative 1e-10 on r, ρ, t and the CI
 //! limits; relative 1e-8 on p (absolute 1e-12 when p < 1e-4).
 
-mod common;
+use crate::common;
 use common::{num, rel_err, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;

@@ -2,7 +2,7 @@
 //! pingouin's Feldt interval, from tests/fixtures/reliability.json (written by
 //! tests/reference/reliability.py). Tolerance: relative 1e-10 on every value.
 
-mod common;
+use crate::common;
 use common::{num, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;

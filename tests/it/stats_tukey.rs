@@ -18,7 +18,7 @@
 //! * confidence limits: 1e-9 of the half-width against SciPy; 1e-4 of the
 //!   half-width against R, whose `qtukey` stops at a 1e-4 tolerance.
 
-mod common;
+use crate::common;
 use serde_json::Value;
 use study::stats::tukey::{tukey_hsd, tukey_within, TukeyResult};
 use study::stats::StatsError;

@@ -11,7 +11,7 @@
 //! 1e-8, with an absolute floor of 1e-12 when the reference p < 1e-4. A zero reference
 //! value is compared absolutely (1e-10).
 
-mod common;
+use crate::common;
 use proptest::prelude::*;
 use serde_json::Value;
 use std::collections::BTreeMap;

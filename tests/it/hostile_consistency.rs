@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-mod common;
+use crate::common;
 use common::{analyze_args, study};
 
 fn fixture(name: &str) -> String {

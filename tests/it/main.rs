@@ -1,0 +1,90 @@
+//! The integration tests, in one binary: each module is one area (the
+//! former `tests/NAME.rs` is `tests/it/NAME.rs`, its tests are
+//! `NAME::TEST`), so polars and plotters are linked once for the whole
+//! suite instead of once per area. `common` holds the shared helpers.
+//!
+//! Run one area with `cargo test --release --test it NAME::`, one test with
+//! `cargo test --release --test it NAME::TEST`. A new area is a file here
+//! and a `mod` line below; `every_test_file_is_a_module_of_this_binary`
+//! fails on a file that is not declared, which would otherwise never be
+//! compiled, and on a `tests/*.rs` file, which would build a binary of its own.
+
+mod common;
+
+mod check;
+mod cli_analyze;
+mod cli_run;
+mod handover_calibration;
+mod handover_config;
+mod handover_determinism;
+mod handover_model;
+mod hostile_consistency;
+mod hostile_csv;
+mod hostile_fuzz;
+mod hostile_input_files;
+mod hostile_large;
+mod hostile_limits;
+mod hostile_numerics;
+mod hostile_output;
+mod hostile_ownership;
+mod hostile_study_file;
+mod plots;
+mod power;
+mod report_render;
+mod stats_anova;
+mod stats_correlation;
+mod stats_distributions;
+mod stats_nist_anova;
+mod stats_paper_values;
+mod stats_regression;
+mod stats_reliability;
+mod stats_rm_anova;
+mod stats_studentized_range;
+mod stats_ttest;
+mod stats_tukey;
+mod transparency_calibration;
+mod transparency_config;
+mod transparency_determinism;
+mod transparency_model;
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// The names in `dir` of the `.rs` files (without the extension) and of the
+/// folders that hold a file `inner` (`mod.rs` for a module, `main.rs` for
+/// a test binary).
+fn rust_files_in(dir: &Path, inner: &str) -> BTreeSet<String> {
+    let entries = std::fs::read_dir(dir).unwrap_or_else(|e| panic!("read {}: {e}", dir.display()));
+    entries
+        .map(|e| e.expect("a folder entry").path())
+        .filter_map(|p| {
+            let name = p.file_name()?.to_str()?.to_string();
+            if p.is_dir() {
+                p.join(inner).is_file().then_some(name)
+            } else {
+                name.strip_suffix(".rs").map(String::from)
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn every_test_file_is_a_module_of_this_binary() {
+    let tests = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let main = std::fs::read_to_string(tests.join("it/main.rs")).expect("tests/it/main.rs reads");
+    let declared: BTreeSet<String> =
+        main.lines().filter_map(|l| l.strip_prefix("mod ")?.strip_suffix(';').map(String::from)).collect();
+    let mut files = rust_files_in(&tests.join("it"), "mod.rs");
+    files.remove("main");
+    assert_eq!(
+        files, declared,
+        "every file in tests/it/ is declared with `mod NAME;` in tests/it/main.rs and no other"
+    );
+    let mut binaries = rust_files_in(&tests, "main.rs");
+    binaries.remove("it");
+    assert!(
+        binaries.is_empty(),
+        "tests/{:?} would each build a test binary of their own: make them modules in tests/it/",
+        binaries
+    );
+}
