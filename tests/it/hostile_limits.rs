@@ -331,7 +331,8 @@ fn check_seeds_keeps_a_summary_not_every_seed_s_results() {
         tmp.path(),
         "small.toml",
         &[
-            ("n = 15", "n = 4"),
+            // the `[study]` line, not the comment above it that also says n = 15
+            ("\nn = 15\n", "\nn = 4\n"),
             ("qtables = \"final\"", "qtables = \"none\""),
             ("episode_metrics = true", "episode_metrics = false"),
         ],
