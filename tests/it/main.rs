@@ -76,15 +76,15 @@ fn every_test_file_is_a_module_of_this_binary() {
         main.lines().filter_map(|l| l.strip_prefix("mod ")?.strip_suffix(';').map(String::from)).collect();
     let mut files = rust_files_in(&tests.join("it"), "mod.rs");
     files.remove("main");
-    assert_eq!(
-        files, declared,
-        "every file in tests/it/ is declared with `mod NAME;` in tests/it/main.rs and no other"
+    let undeclared: Vec<&String> = files.difference(&declared).collect();
+    assert!(
+        undeclared.is_empty(),
+        "not declared with `mod NAME;` in tests/it/main.rs, so never compiled: {undeclared:?}"
     );
     let mut binaries = rust_files_in(&tests, "main.rs");
     binaries.remove("it");
     assert!(
         binaries.is_empty(),
-        "tests/{:?} would each build a test binary of their own: make them modules in tests/it/",
-        binaries
+        "in tests/, each would build a test binary of its own (make it a module in tests/it/): {binaries:?}"
     );
 }
