@@ -59,15 +59,11 @@ fn writing_data(staging: &Path) -> bool {
         .unwrap_or(false)
 }
 
-/// Sends the signal `signal_number` (`signal` names it) to `child`, which
-/// must still be running. A system call, not a `kill` process: starting one
-/// on a loaded machine can take longer than the rest of the run.
-fn kill(child: &mut Child, signal: &str, signal_number: i32) {
+/// Sends `signal` (a `kill -s` name) to `child`, which must still be running.
+fn kill(child: &mut Child, signal: &str) {
     assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
-    let pid = libc::pid_t::try_from(child.id()).expect("a process id");
-    // SAFETY: kill(2) has no memory effects; the child is not reaped yet, so its id is still its own.
-    let sent = unsafe { libc::kill(pid, signal_number) };
-    assert_eq!(sent, 0, "kill -s {signal}: {}", std::io::Error::last_os_error());
+    let status = Command::new("kill").args(["-s", signal, &child.id().to_string()]).status().unwrap();
+    assert!(status.success(), "kill -s {signal}");
 }
 
 /// Runs the heavy study over a previous report, interrupts it with `signal`
@@ -96,7 +92,7 @@ fn interrupted_run_keeps_the_previous_report(signal: &str, signal_number: i32, r
         assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
         std::thread::sleep(Duration::from_millis(2));
     }
-    kill(&mut child, signal, signal_number);
+    kill(&mut child, signal);
     let finished_at_kill = staging.join("results.json").exists();
     let status = child.wait().unwrap();
     assert_eq!(status.signal(), Some(signal_number), "killed by {signal}: {status:?}");
