@@ -6,7 +6,7 @@
 
 use crate::common;
 use common::{files, study};
-use std::os::unix::process::ExitStatusExt;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -79,12 +79,21 @@ fn interrupted_run_keeps_the_previous_report(signal: &str, signal_number: i32, r
     assert!(before.contains_key(Path::new("results.json")));
 
     let heavy = heavy_study(dir);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_study"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_study"));
+    command
         .args(["run", heavy.to_str().unwrap(), "--n", "200", "--threads", "1", "--quiet", "--out", out])
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+        .stderr(Stdio::null());
+    // A suite started in the background by a shell without job control
+    // inherits SIGINT ignored; the run gets the default action, as at a terminal.
+    // SAFETY: signal(2) is async-signal-safe and only affects the child.
+    unsafe {
+        command.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_DFL);
+            Ok(())
+        });
+    }
+    let mut child = command.spawn().unwrap();
     let staging = staging_of(dir, child.id());
     let start = Instant::now();
     while !ready(&staging, start.elapsed()) {
