@@ -281,6 +281,22 @@ fn every_import_follows_the_layers() {
 }
 
 #[test]
+fn every_top_level_module_has_a_layer() {
+    // A module missing from `layer` would be free to import anything and be
+    // imported by anything: each one declared in lib.rs needs its place.
+    let lib = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/lib.rs")).unwrap();
+    let modules: Vec<&str> = lib
+        .lines()
+        .filter_map(|l| l.trim().trim_start_matches("pub ").strip_prefix("mod "))
+        .filter_map(|rest| rest.strip_suffix(';'))
+        .filter(|m| *m != "layering")
+        .collect();
+    assert!(modules.len() >= 10, "found only {modules:?} in src/lib.rs");
+    let missing: Vec<&&str> = modules.iter().filter(|m| layer(m).is_none()).collect();
+    assert!(missing.is_empty(), "modules of src/lib.rs without a layer in src/layering.rs: {missing:?}");
+}
+
+#[test]
 fn an_import_upwards_is_found_with_its_file_and_line() {
     let text = "//! Docs may name crate::commands freely.\n\
                 use std::fmt;\n\

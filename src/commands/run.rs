@@ -113,13 +113,11 @@ pub fn simulate_tables(file: &StudyFile, seed: u64, n: usize, threads: Option<us
 /// (`concurrent` cohorts at a time) fit in the memory available
 /// ([`crate::sim::footprint`]); the error says what n, or how many
 /// episodes, would fit. `study run`, `study validate` and `study check`
-/// make this one check.
+/// make this one check. It builds the model's simulator to know its
+/// footprint, so a file the model cannot be built from is refused here too
+/// ([`crate::sim::check_study`]).
 pub fn check_memory(file: &StudyFile, n: usize, concurrent: usize) -> StudyResult<()> {
-    let footprint = match file.study.model.as_str() {
-        "handover" => HandoverStudy::from_file(file)?.footprint(),
-        "transparency" => TransparencyStudy::from_file(file)?.footprint(),
-        _ => return Ok(()),
-    };
+    let Some(footprint) = crate::sim::check_study(file)? else { return Ok(()) };
     let budget = crate::sim::footprint::memory_budget();
     crate::sim::footprint::check_memory(&footprint, n, concurrent, budget)
         .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))

@@ -24,8 +24,8 @@ pub struct ValidateReport {
 /// file, the field and its line ([`crate::config::ConfigError`]).
 pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
     let file = load_study(path)?;
-    // The model's own construction (its distributions), as `study run` does it.
-    crate::sim::check_study(&file)?;
+    // The model's own construction (its distributions) and the memory its
+    // cohort needs, as `study run` checks them.
     crate::commands::run::check_memory(&file, file.study.n, 1)?;
     let summary = summary_line(&file);
     Ok(ValidateReport { file, summary })

@@ -40,14 +40,16 @@ pub(crate) fn located(file: &crate::config::StudyFile, e: SimError) -> SimError 
 }
 
 /// Builds the simulator of the study in `file` (its distributions included) without
-/// running it: `Ok` exactly when `study run` can simulate the file. Errors name the
-/// field and its line.
-pub fn check_study(file: &crate::config::StudyFile) -> Result<(), SimError> {
-    match file.study.model.as_str() {
-        "handover" => handover::HandoverStudy::from_file(file).map(|_| ()),
-        "transparency" => transparency::TransparencyStudy::from_file(file).map(|_| ()),
-        _ => Ok(()),
-    }
+/// running it, and returns what one participant of it holds in memory
+/// ([`footprint::Footprint`]; `None` for a model without a simulator): `Ok`
+/// exactly when `study run` can simulate the file. Errors name the field and its
+/// line.
+pub fn check_study(file: &crate::config::StudyFile) -> Result<Option<footprint::Footprint>, SimError> {
+    Ok(match file.study.model.as_str() {
+        "handover" => Some(handover::HandoverStudy::from_file(file)?.footprint()),
+        "transparency" => Some(transparency::TransparencyStudy::from_file(file)?.footprint()),
+        _ => None,
+    })
 }
 
 /// Errors of a simulation.
