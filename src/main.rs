@@ -14,7 +14,7 @@ use study::StudyError;
 
 /// Simulate and analyse human–robot-interaction studies.
 #[derive(Parser)]
-#[command(name = "study", version, about, long_about = None)]
+#[command(name = "study", version = VERSION, about, long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -22,13 +22,13 @@ struct Cli {
 
 #[derive(Args)]
 struct ValidateArgs {
-    /// The study file (e.g. studies/handover.toml).
+    /// The study file (e.g. studies/handover.toml), or a shipped study by name (handover).
     study: PathBuf,
 }
 
 fn run_validate(args: ValidateArgs) -> Result<(), StudyError> {
-    let report = study::commands::validate::validate(&args.study)?;
-    println!("{}", report.summary);
+    let report = study::commands::validate::validate(&locate(&args.study))?;
+    say(&format!("{}\n", report.summary));
     Ok(())
 }
 
@@ -54,7 +54,41 @@ enum Command {
     Check(CheckArgs),
     /// Power of every test of the study's analysis plan at several cohort sizes, by simulation.
     Power(PowerArgs),
+    /// List the shipped studies (run one by name: study run handover).
+    List,
+    /// Write a shipped study file to edit (never replaces a file).
+    Init {
+        /** The shipped study (see study list). */
+        name: String,
+        /** The file to write (default NAME.toml). */
+        file: Option<PathBuf>,
+    },
+    /// Print a shell completion script (e.g. study completions bash > ~/.local/share/bash-completion/completions/study).
+    Completions {
+        /** The shell. */
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the manual page in roff (e.g. study man > study.1; man ./study.1).
+    Man {
+        /** A subcommand whose page to print instead (e.g. run). */
+        subcommand: Option<String>,
+    },
 }
+
+/// The file a study argument names: the path when it exists, else
+/// `studies/NAME.toml` for a bare name, else the argument (read as the
+/// shipped study of that name, or reported as missing).
+fn locate(arg: &std::path::Path) -> PathBuf {
+    study::config::shipped::locate(arg)
+}
+
+/// The version line: the package version and, when built from a git
+/// checkout, the commit.
+const VERSION: &str = match option_env!("STUDY_COMMIT") {
+    Some(_) => concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("STUDY_COMMIT"), ")"),
+    None => env!("CARGO_PKG_VERSION"),
+};
 
 #[derive(Args)]
 struct PowerArgs {
@@ -95,7 +129,7 @@ struct PowerArgs {
 
 #[derive(Args)]
 struct CheckArgs {
-    /// The study file (e.g. studies/handover.toml).
+    /// The study file (e.g. studies/handover.toml), or a shipped study by name (handover).
     study: PathBuf,
     /// The baseline file (default: the study file's `baseline`, else tests/baselines/<study name>.json).
     #[arg(long)]
@@ -119,7 +153,7 @@ struct CheckArgs {
 
 #[derive(Args)]
 struct RunArgs {
-    /// The study file (e.g. studies/handover.toml).
+    /// The study file (e.g. studies/handover.toml), or a shipped study by name (handover).
     study: PathBuf,
     /// Report folder (default: reports/<study name>).
     #[arg(long)]
@@ -230,15 +264,14 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
     let report =
         analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force, decimal_comma: args.decimal_comma })?;
     if !args.quiet {
-        print!("{}", report.summary);
-        println!("\nReport written to {}", report.out.display());
+        say(&format!("{}\nReport written to {}\n", report.summary, report.out.display()));
     }
     Ok(())
 }
 
 fn run_study(args: RunArgs) -> Result<(), StudyError> {
     let options = RunOptions {
-        study: args.study,
+        study: locate(&args.study),
         out: args.out,
         seed: args.seed,
         n: args.n,
@@ -250,8 +283,7 @@ fn run_study(args: RunArgs) -> Result<(), StudyError> {
     progress.finish();
     let report = report?;
     if !args.quiet {
-        print!("{}", report.summary);
-        println!("\nReport written to {}", report.out.display());
+        say(&format!("{}\nReport written to {}\n", report.summary, report.out.display()));
     }
     Ok(())
 }
@@ -260,7 +292,7 @@ fn run_power(args: PowerArgs) -> Result<(), StudyError> {
     use study::commands::power::{power_with_progress, PowerOptions, TerminalProgress};
     let shard = args.shard.as_deref().map(study::power::Shard::parse).transpose()?;
     let options = PowerOptions {
-        study: args.study,
+        study: args.study.as_deref().map(locate),
         ns: args.n,
         reps: args.reps,
         alpha: args.alpha,
@@ -276,7 +308,7 @@ fn run_power(args: PowerArgs) -> Result<(), StudyError> {
     progress.finish();
     let report = report?;
     if !args.quiet {
-        print!("{}", report.summary);
+        say(&report.summary);
     }
     Ok(())
 }
@@ -287,31 +319,54 @@ fn run_check(args: CheckArgs) -> ExitCode {
         Some(seeds) => study::check::seeds::parse_seeds(&seeds)
             .map_err(|e| StudyError::Usage(format!("--seeds: {e}")))
             .and_then(|seeds| {
-                check_seeds(&SeedsOptions { study: args.study, seeds, threads: args.threads, out: args.out })
+                check_seeds(&SeedsOptions { study: locate(&args.study), seeds, threads: args.threads, out: args.out })
             })
             .map(|report| {
-                print!("{}", report.text);
+                say(&report.text);
                 0
             }),
         None => check(&CheckOptions {
-            study: args.study,
+            study: locate(&args.study),
             baseline: args.baseline,
             update: args.update,
             run: args.run,
             threads: args.threads,
         })
         .map(|report| {
-            print!("{}", report.text);
+            say(&report.text);
             report.outcome.exit_code()
         }),
     };
     match result {
         Ok(code) => ExitCode::from(code as u8),
         Err(e) => {
-            eprintln!("error: {e}");
+            complain(&format!("error: {e}"));
             ExitCode::from(e.exit_code() as u8)
         }
     }
+}
+
+/// Writes `text` to standard output. A reader that has gone away (`study …
+/// | head`) ends the program quietly with success, as other command-line
+/// tools do: the work is done by the time anything is printed. Any other
+/// failure to write is an error.
+fn say(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        complain(&format!("error: cannot write to standard output: {e}"));
+        std::process::exit(2);
+    }
+}
+
+/// Writes a message line to standard error; a closed standard error is
+/// ignored (there is nowhere left to say it).
+fn complain(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
 }
 
 /// A spinner on stderr naming the current step; it appears only on a
@@ -354,6 +409,27 @@ impl Progress {
     }
 }
 
+/// The manual page of `study` (or of one subcommand, as `study-NAME`), in
+/// roff, on stdout.
+fn write_man(subcommand: Option<String>) -> Result<(), StudyError> {
+    let command = <Cli as clap::CommandFactory>::command();
+    let page = match subcommand {
+        None => command,
+        Some(name) => {
+            let names: Vec<String> = command.get_subcommands().map(|c| c.get_name().to_string()).collect();
+            let Some(sub) = command.find_subcommand(&name) else {
+                return Err(StudyError::Usage(format!("no subcommand \"{name}\"; subcommands: {}", names.join(", "))));
+            };
+            // The page is made once per process: its name may live as long.
+            sub.clone().name(&*format!("study-{name}").leak())
+        }
+    };
+    let mut out = Vec::new();
+    clap_mangen::Man::new(page).render(&mut out).map_err(|e| StudyError::Output(format!("man page: {e}")))?;
+    say(&String::from_utf8_lossy(&out));
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -361,17 +437,28 @@ fn main() -> ExitCode {
         Command::Run(args) => run_study(args),
         Command::Report { dir, quiet } => study::commands::report::report(&dir).map(|r| {
             if !quiet {
-                print!("{}", r.summary)
+                say(&r.summary)
             }
         }),
         Command::Check(args) => return run_check(args),
         Command::Validate(args) => run_validate(args),
         Command::Power(args) => run_power(args),
+        Command::List => study::commands::list::list().map(|text| say(&text)),
+        Command::Init { name, file } => study::commands::init::init(&name, file.as_deref()).map(|path| {
+            say(&format!("Wrote {}; run it with: study run {}\n", path.display(), path.display()));
+        }),
+        Command::Completions { shell } => {
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut <Cli as clap::CommandFactory>::command(), "study", &mut script);
+            say(&String::from_utf8_lossy(&script));
+            Ok(())
+        }
+        Command::Man { subcommand } => write_man(subcommand),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            complain(&format!("error: {e}"));
             ExitCode::from(e.exit_code() as u8)
         }
     }

@@ -3,6 +3,8 @@
 
 pub mod analyze;
 pub mod check;
+pub mod init;
+pub mod list;
 pub mod power;
 pub mod report;
 pub mod run;

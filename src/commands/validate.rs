@@ -31,11 +31,16 @@ pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
     Ok(ValidateReport { file, summary })
 }
 
-/// `ok: NAME (model, design, n = N)`.
-pub fn summary_line(file: &StudyFile) -> String {
-    let design = match file.study.design {
+/// `within` or `between`, as study files write the design.
+pub fn design_name(design: Design) -> &'static str {
+    match design {
         Design::Within => "within",
         Design::Between => "between",
-    };
+    }
+}
+
+/// `ok: NAME (model, design, n = N)`.
+pub fn summary_line(file: &StudyFile) -> String {
+    let design = design_name(file.study.design);
     format!("ok: {} ({}, {design}, n = {})", file.study.name, file.study.model, file.study.n)
 }

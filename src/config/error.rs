@@ -45,6 +45,14 @@ pub enum ConfigError {
     /// a FIFO, a device), too large, compressed or not UTF-8 text.
     #[error(transparent)]
     Io(crate::data::input_file::InputError),
+    /// Nothing is at the path and it names no shipped study.
+    #[error("{}: {message}", path.display())]
+    NotFound {
+        /// The path as given.
+        path: PathBuf,
+        /// What was looked for and the shipped studies.
+        message: String,
+    },
     /// The text is not valid TOML or does not have the study file's shape
     /// (unknown key, missing key, wrong type).
     #[error("{}: {}{message}", at(path, location), field_prefix(field))]
@@ -77,7 +85,7 @@ impl ConfigError {
     /// The dotted path of the field concerned, when known.
     pub fn field(&self) -> Option<&str> {
         match self {
-            ConfigError::Io { .. } => None,
+            ConfigError::Io { .. } | ConfigError::NotFound { .. } => None,
             ConfigError::Parse { field, .. } => field.as_deref(),
             ConfigError::Invalid { field, .. } => Some(field),
         }
@@ -86,7 +94,7 @@ impl ConfigError {
     /// The line and column concerned, when known.
     pub fn location(&self) -> Option<Location> {
         match self {
-            ConfigError::Io { .. } => None,
+            ConfigError::Io { .. } | ConfigError::NotFound { .. } => None,
             ConfigError::Parse { location, .. } | ConfigError::Invalid { location, .. } => *location,
         }
     }

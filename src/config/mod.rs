@@ -221,8 +221,19 @@ pub type AnalysisSection = crate::analysis::AnalysisPlan;
 /// [`ConfigError::Parse`] for TOML syntax, unknown keys, missing keys and
 /// wrong types (with line and column), [`ConfigError::Invalid`] for values
 /// out of range or inconsistent (with the field and its line).
+///
+/// When nothing is at `path` and it is a bare name (`handover`,
+/// `handover.toml`, `studies/handover.toml`), the embedded copy of the
+/// shipped study of that name is read ([`shipped`]); [`ConfigError::NotFound`]
+/// when there is none, listing the shipped studies.
 pub fn load_study(path: &Path) -> Result<StudyFile, ConfigError> {
-    let text = input_file::read_text(path, input_file::STUDY_FILE).map_err(ConfigError::Io)?;
+    if let Some(study) = shipped::embedded_for(path) {
+        return parse_study(study.text, path);
+    }
+    let text = input_file::read_text(path, input_file::STUDY_FILE).map_err(|e| match e.problem {
+        input_file::Problem::Missing => shipped::not_found(path),
+        _ => ConfigError::Io(e),
+    })?;
     parse_study(&text, path)
 }
 

@@ -178,10 +178,20 @@ fn missing_personality_and_unknown_model_are_errors() {
 }
 
 #[test]
-fn unreadable_file_is_an_io_error() {
+fn absent_file_names_the_path_and_the_shipped_studies() {
     let err = config::load_study(Path::new("/nonexistent/handover.toml")).expect_err("no such file");
+    assert!(matches!(err, ConfigError::NotFound { .. }));
+    let message = err.to_string();
+    assert!(message.contains("/nonexistent/handover.toml") && message.contains("no such file"), "{message}");
+    assert!(message.contains("shipped studies: handover, transparency"), "{message}");
+}
+
+#[test]
+fn unreadable_file_is_an_io_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let err = config::load_study(dir.path()).expect_err("a folder is not a study file");
     assert!(matches!(err, ConfigError::Io { .. }));
-    assert!(err.to_string().contains("/nonexistent/handover.toml"));
+    assert!(err.to_string().contains(&dir.path().display().to_string()));
 }
 
 #[test]

@@ -12,6 +12,8 @@
 //!   of the files `study` wrote in the folder it replaces refuses the run
 //!   ([`Claim::of`]); an input it did not write is carried like any entry of
 //!   the user's.
+//! - **An empty folder takes a report** as if it were an empty report
+//!   folder: nothing of the user's is at stake (but the working folder).
 //! - **`--force` replaces a folder or file that `study` did not write**, but
 //!   never one that is or holds an input, the working folder or an ancestor
 //!   of it, the home folder or an ancestor of it, or a folder with `.git`.
@@ -59,6 +61,12 @@ impl Claim {
             refuse_own_inputs(destination, &manifest, inputs)?;
             return Ok(Claim::Report(manifest));
         }
+        // An empty folder (the usual `mkdir out && study run … --out out`)
+        // holds nothing of the user's: it takes the report like a report
+        // folder with no files, unless it is the working folder.
+        if is_empty_folder(destination) && why_never_replaced(destination, inputs).is_none() {
+            return Ok(Claim::Report(Manifest::empty()));
+        }
         if !force {
             return Err(ReportError::Invalid(format!(
                 "{} exists and is not a report written by study; choose another --out or pass --force to replace it",
@@ -92,6 +100,12 @@ fn refuse_own_inputs(destination: &Path, manifest: &Manifest, inputs: &[PathBuf]
         }
     }
     Ok(())
+}
+
+/// Whether `path` is a folder (not a link to one) with no entries.
+fn is_empty_folder(path: &Path) -> bool {
+    path.symlink_metadata().is_ok_and(|m| m.is_dir())
+        && std::fs::read_dir(path).is_ok_and(|mut entries| entries.next().is_none())
 }
 
 /// Why `--force` may not delete `path`, if it may not: it is or holds an
