@@ -1,0 +1,346 @@
+//! The Mann–Whitney U test (Wilcoxon rank-sum test) of two independent
+//! samples, with the rank-biserial correlation, the common-language effect
+//! size and the Hodges–Lehmann estimate of the location shift with its
+//! confidence interval.
+//!
+//! With midranks rᵢ of the pooled sample (x − μ, y), m = |x|, n = |y|:
+//!
+//! ```text
+//! U = Σ_{i ∈ x} rᵢ − m(m + 1)/2            (R's W, SciPy's statistic for x)
+//! E = mn/2,  Var = mn/12 · [(m + n + 1) − Σ(t³ − t) / ((m + n)(m + n − 1))]
+//! z = (U − E − c) / √Var
+//! ```
+//!
+//! with the continuity correction c = sign(U − E)/2 (two-sided), 1/2
+//! (`Greater`), −1/2 (`Less`) or 0, and p from Φ as in [`super::wilcoxon`]. R
+//! and SciPy both correct by default. Without ties the exact null distribution
+//! ([`super::exact::ExactDist::rank_sum`]) gives p as R's `wilcox.test`:
+//! `Less` P(U ≤ u), `Greater` P(U ≥ u), two-sided min(1, 2 P(U ≤ u)) for u ≤ mn/2 and
+//! min(1, 2 P(U ≥ u)) above (equal to SciPy's 2 P(U ≥ max(U, mn − U))).
+//! [`MethodChoice::Auto`] follows R: exact when m < 50, n < 50 and no ties
+//! (SciPy's `auto` takes the exact distribution only when a sample has at most 8 values).
+//!
+//! Effect sizes, on x and y without μ: the common-language effect size
+//! A = P(X > Y) + ½ P(X = Y) over all mn pairs (Vargha & Delaney 2000; McGraw
+//! & Wong 1992), and the rank-biserial correlation r = 2A − 1 = (U₁ − U₂)/(mn)
+//! (Wendt 1972), as pingouin's `mwu` `CLES` and `RBC` for the two-sided and
+//! `Greater` alternatives (pingouin reports 1 − A for `Less`).
+//!
+//! The Hodges–Lehmann shift is R's `wilcox.test(x, y, conf.int = TRUE)`:
+//! exactly, the median of the mn differences xᵢ − yⱼ and the interval between
+//! the differences of order q and mn + 1 − q, q = `qwilcox`(α/2, m, n) (α one-sided),
+//! the level lowered to 1 − α* when the achieved α* = 2 P(U < q) exceeds 1.5 α;
+//! asymptotically, the roots in d of the z statistic of (x − d, y) at ±z₁₋α/₂
+//! (limits clamped to [min x − max y, max x − min y]) by `uniroot`
+//! ([`super::zeroin`], tolerance 1e-4), the estimate the root of the
+//! uncorrected z.
+//!
+//! References: Mann & Whitney (1947); Wilcoxon (1945); Hodges & Lehmann
+//! (1963); Bauer (1972), JASA 67, 687–690 (the intervals); R `wilcox.test`;
+//! SciPy `scipy.stats.mannwhitneyu`.
+
+use super::exact::{ExactDist, RANKSUM_MAX_MN};
+use super::qnorm::qnorm;
+use super::wilcoxon::{continuity, normal_p};
+use super::zeroin::zeroin;
+use super::{has_ties, median_sorted, tie_term, LocationInterval, MethodChoice, TestMethod};
+use crate::stats::descriptive::check_conf_level;
+use crate::stats::ranks::average_ranks;
+use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
+use serde::{Deserialize, Serialize};
+
+/// Sample sizes below which [`MethodChoice::Auto`] takes the exact distribution (R: both < 50).
+pub const AUTO_EXACT_BELOW: usize = 50;
+
+/// Options of [`mann_whitney`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MannWhitneyOptions {
+    /// Location shift of x against y under H0.
+    pub mu: f64,
+    /// The alternative hypothesis.
+    pub alternative: Alternative,
+    /// Exact or normal-approximation p-value.
+    pub method: MethodChoice,
+    /// Continuity correction of the normal approximation (R and SciPy: yes).
+    pub correct: bool,
+    /// Level of the Hodges–Lehmann interval; `None` skips the estimate.
+    pub conf_level: Option<f64>,
+}
+
+impl Default for MannWhitneyOptions {
+    /// R's defaults: μ = 0, two-sided, exact below 50 per sample without ties,
+    /// continuity correction, a 95% interval.
+    fn default() -> Self {
+        MannWhitneyOptions {
+            mu: 0.0,
+            alternative: Alternative::TwoSided,
+            method: MethodChoice::Auto,
+            correct: true,
+            conf_level: Some(0.95),
+        }
+    }
+}
+
+/// Result of a Mann–Whitney U test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MannWhitney {
+    /// U of the first sample (R's W, SciPy's statistic).
+    pub statistic: f64,
+    /// U of the first sample.
+    pub u1: f64,
+    /// U of the second sample, mn − U₁.
+    pub u2: f64,
+    /// The standardized statistic when the p-value is asymptotic.
+    pub z: Option<f64>,
+    /// p-value for `alternative`.
+    pub p: f64,
+    /// Exact or asymptotic p-value.
+    pub method: TestMethod,
+    /// The alternative hypothesis tested.
+    pub alternative: Alternative,
+    /// Whether the normal approximation was continuity-corrected.
+    pub correct: bool,
+    /// Location shift under H0.
+    pub mu: f64,
+    /// Size of the first sample.
+    pub n_x: usize,
+    /// Size of the second sample.
+    pub n_y: usize,
+    /// Rank-biserial correlation 2A − 1.
+    pub rank_biserial: f64,
+    /// Common-language effect size A = P(X > Y) + ½ P(X = Y).
+    pub cles: f64,
+    /// Hodges–Lehmann shift with its interval, when requested and defined.
+    pub location: Option<LocationInterval>,
+}
+
+/// Mann–Whitney U test of x against y (R: `wilcox.test(x, y, mu = mu)`;
+/// SciPy: `mannwhitneyu(x - mu, y)`).
+///
+/// Errors: an empty sample, non-finite values or μ, a conf_level outside (0, 1),
+/// `ZeroVariance` when all pooled values are equal, `InvalidArgument` for
+/// [`MethodChoice::Exact`] on data with ties or with m·n above [`RANKSUM_MAX_MN`].
+pub fn mann_whitney(x: &[f64], y: &[f64], opts: &MannWhitneyOptions) -> StatsResult<MannWhitney> {
+    let what = "Mann–Whitney U test";
+    for (s, name) in [(x, "x"), (y, "y")] {
+        if s.is_empty() {
+            return Err(StatsError::TooFewObservations { what: format!("{what} ({name})"), needed: 1, got: 0 });
+        }
+        check_finite(s, what)?;
+    }
+    if !opts.mu.is_finite() {
+        return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {}", opts.mu)));
+    }
+    if let Some(cl) = opts.conf_level {
+        check_conf_level(cl)?;
+    }
+    let (m, n) = (x.len(), y.len());
+    let (mf, nf) = (m as f64, n as f64);
+    let pooled: Vec<f64> = x.iter().map(|v| v - opts.mu).chain(y.iter().copied()).collect();
+    if pooled.iter().any(|v| !v.is_finite()) {
+        return Err(StatsError::TooLarge { what: format!("{what}: x − mu") });
+    }
+    let ranks = average_ranks(&pooled)?;
+    let u1 = ranks[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0;
+    let u2 = mf * nf - u1;
+    let ties = has_ties(&ranks);
+    let t = tie_term(&ranks);
+    let var = (mf * nf / 12.0) * ((mf + nf + 1.0) - t / ((mf + nf) * (mf + nf - 1.0)));
+    let method = match opts.method {
+        MethodChoice::Auto if !ties && m < AUTO_EXACT_BELOW && n < AUTO_EXACT_BELOW => TestMethod::Exact,
+        MethodChoice::Auto | MethodChoice::Asymptotic => TestMethod::Asymptotic,
+        MethodChoice::Exact if ties => {
+            return Err(StatsError::InvalidArgument(format!(
+                "{what}: the exact p-value needs data without ties; use the asymptotic method"
+            )))
+        }
+        MethodChoice::Exact if m.saturating_mul(n) > RANKSUM_MAX_MN => {
+            return Err(StatsError::InvalidArgument(format!(
+                "{what}: the exact p-value is computed up to m·n = {RANKSUM_MAX_MN}, got {m}·{n}; use the asymptotic method"
+            )))
+        }
+        MethodChoice::Exact => TestMethod::Exact,
+    };
+    if method == TestMethod::Asymptotic && !(var > 0.0) {
+        return Err(StatsError::ZeroVariance { what: format!("{what}: all values are tied") });
+    }
+    let alternative = opts.alternative;
+    let (p, z, dist) = match method {
+        TestMethod::Exact => {
+            let dist = ExactDist::rank_sum(m, n)?;
+            let u = u1.round() as i64;
+            let p = match alternative {
+                Alternative::Less => dist.cdf(u),
+                Alternative::Greater => dist.sf(u - 1),
+                Alternative::TwoSided => {
+                    let one = if u1 > mf * nf / 2.0 { dist.sf(u - 1) } else { dist.cdf(u) };
+                    (2.0 * one).min(1.0)
+                }
+            };
+            (p, None, Some(dist))
+        }
+        TestMethod::Asymptotic => {
+            let diff = u1 - mf * nf / 2.0;
+            let z = (diff - continuity(diff, alternative, opts.correct)) / var.sqrt();
+            (normal_p(z, alternative), Some(z), None)
+        }
+    };
+
+    // Effect sizes on the unshifted samples.
+    let raw: Vec<f64> = x.iter().chain(y).copied().collect();
+    let raw_ranks = average_ranks(&raw)?;
+    let u_raw = raw_ranks[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0;
+    let cles = u_raw / (mf * nf);
+
+    let location = match opts.conf_level {
+        None => None,
+        Some(cl) => match &dist {
+            Some(dist) => Some(exact_interval(x, y, dist, alternative, cl)),
+            None => asymptotic_interval(x, y, alternative, cl, opts.correct),
+        },
+    };
+    if let Some(l) = &location {
+        if !l.estimate.is_finite() {
+            return Err(StatsError::TooLarge { what: format!("{what}: Hodges–Lehmann shift") });
+        }
+    }
+    Ok(MannWhitney {
+        statistic: u1,
+        u1,
+        u2,
+        z,
+        p,
+        method,
+        alternative,
+        correct: opts.correct,
+        mu: opts.mu,
+        n_x: m,
+        n_y: n,
+        rank_biserial: 2.0 * cles - 1.0,
+        cles,
+        location,
+    })
+}
+
+/// R's exact interval from the sorted pairwise differences xᵢ − yⱼ.
+fn exact_interval(x: &[f64], y: &[f64], dist: &ExactDist, alternative: Alternative, conf_level: f64) -> LocationInterval {
+    let mut diffs: Vec<f64> = x.iter().flat_map(|a| y.iter().map(move |b| a - b)).collect();
+    diffs.sort_by(f64::total_cmp);
+    let mn = diffs.len();
+    let alpha = 1.0 - conf_level;
+    let q_of = |a: f64| dist.quantile(a).max(1);
+    let (ci_low, ci_high, achieved) = match alternative {
+        Alternative::TwoSided => {
+            let qu = q_of(alpha / 2.0);
+            (diffs[qu - 1], diffs[mn - qu], 2.0 * dist.cdf(qu as i64 - 1))
+        }
+        Alternative::Greater => {
+            let qu = q_of(alpha);
+            (diffs[qu - 1], f64::INFINITY, dist.cdf(qu as i64 - 1))
+        }
+        Alternative::Less => {
+            let qu = q_of(alpha);
+            (f64::NEG_INFINITY, diffs[mn - qu], dist.cdf(qu as i64 - 1))
+        }
+    };
+    let conf_level = if achieved - alpha > alpha / 2.0 { 1.0 - achieved } else { conf_level };
+    LocationInterval { estimate: median_sorted(&diffs), ci_low, ci_high, conf_level }
+}
+
+/// The z statistic of the rank-sum test of (x − d, y), as the function `W`
+/// inside R's `wilcox.test`.
+fn z_of_shift(x: &[f64], y: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
+    let (mf, nf) = (x.len() as f64, y.len() as f64);
+    let pooled: Vec<f64> = x.iter().map(|v| v - d).chain(y.iter().copied()).collect();
+    let ranks = match average_ranks(&pooled) {
+        Ok(r) => r,
+        Err(_) => return f64::NAN,
+    };
+    let dz = ranks[..x.len()].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0 - mf * nf / 2.0;
+    let sigma =
+        ((mf * nf / 12.0) * ((mf + nf + 1.0) - tie_term(&ranks) / ((mf + nf) * (mf + nf - 1.0)))).sqrt();
+    (dz - continuity(dz, alternative, correct)) / sigma
+}
+
+/// R's asymptotic interval of the shift; `None` where R has none (all values
+/// equal, no bracket).
+fn asymptotic_interval(
+    x: &[f64],
+    y: &[f64],
+    alternative: Alternative,
+    conf_level: f64,
+    correct: bool,
+) -> Option<LocationInterval> {
+    const TOL: f64 = 1e-4;
+    const MAX_ITER: usize = 1000;
+    let min = |s: &[f64]| s.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = |s: &[f64]| s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mumin = min(x) - max(y);
+    let mumax = max(x) - min(y);
+    if !(mumin < mumax) {
+        return None;
+    }
+    let w = |d: f64| z_of_shift(x, y, d, alternative, correct);
+    let (w_min, w_max) = (w(mumin), w(mumax));
+    if !w_min.is_finite() || !w_max.is_finite() {
+        return None;
+    }
+    let root = |zq: f64| -> f64 {
+        let fl = w_min - zq;
+        if fl <= 0.0 {
+            return mumin;
+        }
+        let fu = w_max - zq;
+        if fu >= 0.0 {
+            return mumax;
+        }
+        zeroin(|d| w(d) - zq, mumin, mumax, fl, fu, TOL, MAX_ITER)
+    };
+    let alpha = 1.0 - conf_level;
+    let (ci_low, ci_high) = match alternative {
+        Alternative::TwoSided => (root(qnorm(alpha / 2.0, false)), root(qnorm(alpha / 2.0, true))),
+        Alternative::Greater => (root(qnorm(alpha, false)), f64::INFINITY),
+        Alternative::Less => (f64::NEG_INFINITY, root(qnorm(alpha, true))),
+    };
+    let w0 = |d: f64| z_of_shift(x, y, d, alternative, false);
+    let (f0l, f0u) = (w0(mumin), w0(mumax));
+    if !(f0l * f0u <= 0.0) {
+        return None;
+    }
+    let estimate = zeroin(w0, mumin, mumax, f0l, f0u, TOL, MAX_ITER);
+    Some(LocationInterval { estimate, ci_low, ci_high, conf_level })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_small_samples() {
+        // R: wilcox.test(c(0.80, 0.83, 1.89, 1.04, 1.45, 1.38, 1.91, 1.64, 0.73, 1.46),
+        //                c(1.15, 0.88, 0.90, 0.74, 1.21), alternative = "greater", conf.int = TRUE)
+        // W = 35, p-value = 0.1272061272061272, shift 0.305, CI from -0.08
+        let x = [0.80, 0.83, 1.89, 1.04, 1.45, 1.38, 1.91, 1.64, 0.73, 1.46];
+        let y = [1.15, 0.88, 0.90, 0.74, 1.21];
+        let opts = MannWhitneyOptions { alternative: Alternative::Greater, ..MannWhitneyOptions::default() };
+        let r = mann_whitney(&x, &y, &opts).unwrap();
+        assert_eq!(r.u1, 35.0);
+        assert_eq!(r.method, TestMethod::Exact);
+        assert!((r.p - 0.1272061272061272).abs() < 1e-15, "{}", r.p);
+        assert!((r.cles - 0.7).abs() < 1e-15);
+        assert!((r.rank_biserial - 0.4).abs() < 1e-15);
+        let l = r.location.unwrap();
+        assert!((l.estimate - 0.305).abs() < 1e-12 && (l.ci_low + 0.08).abs() < 1e-12);
+        assert_eq!(l.ci_high, f64::INFINITY);
+    }
+
+    #[test]
+    fn errors() {
+        let o = MannWhitneyOptions::default();
+        assert!(matches!(mann_whitney(&[], &[1.0], &o), Err(StatsError::TooFewObservations { .. })));
+        assert!(matches!(mann_whitney(&[1.0, 1.0], &[1.0], &o), Err(StatsError::ZeroVariance { .. })));
+        assert!(mann_whitney(&[1.0, f64::INFINITY], &[1.0], &o).is_err());
+        let exact = MannWhitneyOptions { method: MethodChoice::Exact, ..o };
+        assert!(mann_whitney(&[1.0, 2.0], &[2.0, 3.0], &exact).is_err());
+    }
+}

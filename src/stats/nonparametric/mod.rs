@@ -1,0 +1,159 @@
+//! Rank-based (nonparametric) tests: the Wilcoxon signed-rank test and the
+//! Mann–Whitney U test.
+//!
+//! Ranks are midranks ([`super::ranks::average_ranks`]); a run of t tied
+//! values enters the variance of a rank statistic through the tie term
+//! Σ (t³ − t) ([`tie_term`]).
+
+pub mod exact;
+pub mod mann_whitney;
+pub mod qnorm;
+pub mod wilcoxon;
+pub mod zeroin;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// How the p-value of a rank test is to be computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodChoice {
+    /// The exact null distribution when it applies (small samples without
+    /// ties or zeros, R's default rule), the normal approximation otherwise.
+    #[default]
+    Auto,
+    /// The exact null distribution; an error when the data have ties (or zeros).
+    Exact,
+    /// The normal approximation.
+    Asymptotic,
+}
+
+/// How the p-value of a rank test was computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TestMethod {
+    /// From the exact permutation distribution of the statistic.
+    Exact,
+    /// From the normal (or χ², F) approximation.
+    Asymptotic,
+}
+
+/// Σ (t³ − t) over the runs of equal values in `ranks` (midranks, so equal
+/// ranks are exactly the tied values): the tie term of the variance of a rank
+/// statistic. 0 without ties.
+pub fn tie_term(ranks: &[f64]) -> f64 {
+    let mut sorted = ranks.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let mut total = 0.0;
+    let mut start = 0;
+    while start < sorted.len() {
+        let mut end = start + 1;
+        while end < sorted.len() && sorted[end] == sorted[start] {
+            end += 1;
+        }
+        let t = (end - start) as f64;
+        total += t * t * t - t;
+        start = end;
+    }
+    total
+}
+
+/// Whether `ranks` has a tie (a run of equal values).
+pub(crate) fn has_ties(ranks: &[f64]) -> bool {
+    tie_term(ranks) > 0.0
+}
+
+/// The median of the sorted, non-empty slice `sorted` (mean of the two middle
+/// values for an even length, as R's `median`).
+pub(crate) fn median_sorted(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    if n % 2 == 1 {
+        sorted[n / 2]
+    } else {
+        let (a, b) = (sorted[n / 2 - 1], sorted[n / 2]);
+        // Halves first when the sum would overflow.
+        let s = a + b;
+        if s.is_finite() {
+            s / 2.0
+        } else {
+            a / 2.0 + b / 2.0
+        }
+    }
+}
+
+/// `x` rounded to `digits` significant digits, as R's `signif` (round half
+/// to even of x · 10^e, e = digits − 1 − ⌊log₁₀|x|⌋).
+pub(crate) fn signif(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let e10 = digits - 1 - x.abs().log10().floor() as i32;
+    if e10 > 0 {
+        let p = 10f64.powi(e10);
+        (x * p).round_ties_even() / p
+    } else {
+        let p = 10f64.powi(-e10);
+        (x / p).round_ties_even() * p
+    }
+}
+
+/// A confidence interval of a location parameter (a Hodges–Lehmann estimate)
+/// with the level it achieves. One-sided intervals have an infinite limit,
+/// written as JSON `null` and read back as −∞ (low) or +∞ (high).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LocationInterval {
+    /// The point estimate (pseudomedian or location shift).
+    pub estimate: f64,
+    /// Lower limit (−∞ for `Less`).
+    #[serde(serialize_with = "finite_or_null", deserialize_with = "null_as_neg_inf")]
+    pub ci_low: f64,
+    /// Upper limit (+∞ for `Greater`).
+    #[serde(serialize_with = "finite_or_null", deserialize_with = "null_as_pos_inf")]
+    pub ci_high: f64,
+    /// The confidence level the interval achieves: the requested one unless it
+    /// is not attainable with so few observations (R lowers it then).
+    pub conf_level: f64,
+}
+
+pub(crate) fn finite_or_null<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if x.is_finite() {
+        s.serialize_f64(*x)
+    } else {
+        s.serialize_none()
+    }
+}
+
+pub(crate) fn null_as_neg_inf<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NEG_INFINITY))
+}
+
+pub(crate) fn null_as_pos_inf<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tie_term_counts_runs() {
+        assert_eq!(tie_term(&[1.0, 2.0, 3.0]), 0.0);
+        // two runs: a pair (6) and a triple (24)
+        assert_eq!(tie_term(&[1.5, 1.5, 4.0, 4.0, 4.0, 6.0]), 30.0);
+        assert!(!has_ties(&[]));
+    }
+
+    #[test]
+    fn signif_as_r() {
+        // R: signif(0.0390625, 2) = 0.039; signif(0.0625, 2) = 0.062; signif(123456, 2) = 120000
+        assert_eq!(signif(0.0390625, 2), 0.039);
+        assert_eq!(signif(0.0625, 2), 0.062);
+        assert_eq!(signif(123456.0, 2), 120000.0);
+    }
+
+    #[test]
+    fn median_of_sorted() {
+        assert_eq!(median_sorted(&[1.0, 2.0, 10.0]), 2.0);
+        assert_eq!(median_sorted(&[1.0, 2.0, 3.0, 10.0]), 2.5);
+        assert_eq!(median_sorted(&[f64::MAX, f64::MAX]), f64::MAX);
+    }
+}

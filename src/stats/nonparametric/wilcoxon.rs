@@ -1,0 +1,511 @@
+//! The Wilcoxon signed-rank test of one sample (H0: symmetric about μ) or of
+//! paired samples (on the differences a − b), with the matched-pairs
+//! rank-biserial correlation and the Hodges–Lehmann estimate of the
+//! (pseudo)median with its confidence interval.
+//!
+//! For the differences dᵢ = xᵢ − μ, ranked by |dᵢ| with midranks:
+//!
+//! ```text
+//! W+ = Σ_{dᵢ > 0} rᵢ,   W− = Σ_{dᵢ < 0} rᵢ
+//! ```
+//!
+//! Zeros (dᵢ = 0) are handled as SciPy's `zero_method`:
+//! * `Wilcox`: dropped before ranking (R's only behaviour); n′ = number of non-zero dᵢ,
+//!   E = n′(n′+1)/4, Var = [n′(n′+1)(2n′+1) − Σ(t³−t)/2] / 24;
+//! * `Pratt`: ranked with the others, then their ranks dropped (Pratt 1959);
+//!   with n₀ zeros, E = [n(n+1) − n₀(n₀+1)]/4 and
+//!   Var = [n(n+1)(2n+1) − n₀(n₀+1)(2n₀+1) − Σ′(t³−t)/2] / 24, Σ′ without the zeros'
+//!   tie group (Cureton 1967);
+//! * `Zsplit`: ranked with the others, half of each zero's rank added to W+ and
+//!   half to W−; E and Var as for n values with all ties.
+//!
+//! The normal approximation is z = (W+ − E − c) / √Var with the continuity
+//! correction c = sign(W+ − E)/2 (two-sided), 1/2 (`Greater`), −1/2 (`Less`),
+//! or 0 without correction; p = Φ(z) (`Less`), 1 − Φ(z) (`Greater`),
+//! 2 min(Φ(z), 1 − Φ(z)) (two-sided). R's `wilcox.test` corrects by default,
+//! SciPy's `wilcoxon` does not: `correct` selects.
+//!
+//! Without ties and zeros the exact null distribution of W+
+//! ([`super::exact::ExactDist::signed_rank`]) gives p as R does: `Less`
+//! P(V ≤ W+), `Greater` P(V ≥ W+), two-sided min(1, 2 P(V ≤ W+)) when W+ ≤ n(n+1)/4,
+//! min(1, 2 P(V ≥ W+)) above (SciPy's exact p is the same).
+//!
+//! The Hodges–Lehmann estimate and interval follow R's
+//! `wilcox.test(conf.int = TRUE)`, on the values xᵢ with dᵢ ≠ 0 (whatever the
+//! zero method):
+//! * exact form (when the test is exact): the median of the n(n+1)/2 Walsh
+//!   averages (xᵢ + xⱼ)/2, i ≤ j, and the interval between the Walsh averages of
+//!   order q and N + 1 − q, q = `qsignrank`(α/2, n) (α for one-sided intervals);
+//!   the level is lowered to 1 − signif(α*, 2) when the achieved α* = 2 P(V < q)
+//!   exceeds 1.5 α;
+//! * asymptotic form: the roots in d of the (continuity-corrected) z statistic of
+//!   x − d at ±z₁₋α/₂, found by `uniroot` (Brent, tolerance 1e-4, [`super::zeroin`])
+//!   between min x and max x, α doubled until the roots are bracketed; the estimate is
+//!   the root of the uncorrected z.
+//!
+//! Effect size: the matched-pairs rank-biserial correlation of Kerby (2014),
+//! r = (W+ − W−) / (W+ + W−) on the non-zero differences ranked among
+//! themselves (pingouin's `RBC` for the two-sided and `Greater` alternatives;
+//! pingouin flips its sign for `Less`, this keeps the orientation of W+ − W−).
+//!
+//! References: Wilcoxon (1945); Pratt (1959); Hodges & Lehmann (1963); Hollander,
+//! Wolfe & Chicken (2014), *Nonparametric Statistical Methods*, ch. 3; R
+//! `wilcox.test`; SciPy `scipy.stats.wilcoxon`.
+
+use super::exact::{ExactDist, SIGNRANK_MAX_N};
+use super::zeroin::zeroin;
+use super::{has_ties, median_sorted, signif, tie_term, LocationInterval, MethodChoice, TestMethod};
+use crate::stats::descriptive::check_conf_level;
+use super::qnorm::qnorm;
+use crate::stats::distributions::normal_cdf;
+use crate::stats::ranks::average_ranks;
+use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
+use serde::{Deserialize, Serialize};
+
+/// Largest n below which [`MethodChoice::Auto`] takes the exact distribution (R: n < 50).
+pub const AUTO_EXACT_BELOW: usize = 50;
+
+/// Treatment of zero differences (SciPy's `zero_method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ZeroMethod {
+    /// Drop zeros before ranking (Wilcoxon; R's behaviour).
+    #[default]
+    Wilcox,
+    /// Rank zeros with the others, then drop their ranks (Pratt).
+    Pratt,
+    /// Rank zeros with the others and split their ranks between W+ and W−.
+    Zsplit,
+}
+
+/// Options of [`wilcoxon_signed_rank`] and [`wilcoxon_paired`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SignedRankOptions {
+    /// Location under H0 (of x, or of the differences a − b).
+    pub mu: f64,
+    /// The alternative hypothesis.
+    pub alternative: Alternative,
+    /// Treatment of zero differences.
+    pub zero_method: ZeroMethod,
+    /// Exact or normal-approximation p-value.
+    pub method: MethodChoice,
+    /// Continuity correction of the normal approximation (R: yes, SciPy: no by default).
+    pub correct: bool,
+    /// Level of the Hodges–Lehmann interval; `None` skips the estimate.
+    pub conf_level: Option<f64>,
+}
+
+impl Default for SignedRankOptions {
+    /// R's defaults: μ = 0, two-sided, zeros dropped, exact for n < 50 without
+    /// ties or zeros, continuity correction, a 95% interval.
+    fn default() -> Self {
+        SignedRankOptions {
+            mu: 0.0,
+            alternative: Alternative::TwoSided,
+            zero_method: ZeroMethod::Wilcox,
+            method: MethodChoice::Auto,
+            correct: true,
+            conf_level: Some(0.95),
+        }
+    }
+}
+
+/// Result of a Wilcoxon signed-rank test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SignedRank {
+    /// The test statistic W+ (R's V).
+    pub statistic: f64,
+    /// Sum of the ranks of the positive differences (R's V).
+    pub w_plus: f64,
+    /// Sum of the ranks of the negative differences.
+    pub w_minus: f64,
+    /// min(W+, W−), SciPy's two-sided statistic.
+    pub w_min: f64,
+    /// The standardized statistic (W+ − E − c)/√Var when the p-value is asymptotic.
+    pub z: Option<f64>,
+    /// p-value for `alternative`.
+    pub p: f64,
+    /// Exact or asymptotic p-value.
+    pub method: TestMethod,
+    /// The alternative hypothesis tested.
+    pub alternative: Alternative,
+    /// The treatment of zeros.
+    pub zero_method: ZeroMethod,
+    /// Whether the normal approximation was continuity-corrected.
+    pub correct: bool,
+    /// Location under H0.
+    pub mu: f64,
+    /// Number of values (pairs) given.
+    pub n: usize,
+    /// Number of zero differences.
+    pub n_zero: usize,
+    /// Matched-pairs rank-biserial correlation (W+ − W−)/(W+ + W−) on the non-zero differences.
+    pub rank_biserial: f64,
+    /// Hodges–Lehmann (pseudo)median with its interval, when requested and
+    /// defined (at least two distinct non-zero differences for the asymptotic form).
+    pub location: Option<LocationInterval>,
+}
+
+/// Wilcoxon signed-rank test of H0: x is symmetric about `opts.mu`
+/// (R: `wilcox.test(x, mu = mu)`; SciPy: `wilcoxon(x - mu)`).
+///
+/// Errors: an empty sample, non-finite values or μ, a conf_level outside (0, 1),
+/// `ZeroVariance` when every difference is zero (with the `Wilcox` or `Pratt`
+/// method: nothing is left to rank), `InvalidArgument` for
+/// [`MethodChoice::Exact`] on data with ties or zeros or more than
+/// [`SIGNRANK_MAX_N`] values.
+pub fn wilcoxon_signed_rank(x: &[f64], opts: &SignedRankOptions) -> StatsResult<SignedRank> {
+    let what = "Wilcoxon signed-rank test";
+    check_finite(x, what)?;
+    signed_rank_core(x, opts, what)
+}
+
+/// Wilcoxon signed-rank test on the paired differences a − b
+/// (R: `wilcox.test(a, b, paired = TRUE, mu = mu)`; SciPy: `wilcoxon(a, b)`).
+/// Errors as [`wilcoxon_signed_rank`], and `LengthMismatch`.
+pub fn wilcoxon_paired(a: &[f64], b: &[f64], opts: &SignedRankOptions) -> StatsResult<SignedRank> {
+    let what = "paired Wilcoxon signed-rank test";
+    if a.len() != b.len() {
+        return Err(StatsError::LengthMismatch { what: what.into(), a: a.len(), b: b.len() });
+    }
+    check_finite(a, what)?;
+    check_finite(b, what)?;
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    if let Some(index) = d.iter().position(|v| !v.is_finite()) {
+        return Err(StatsError::TooLarge { what: format!("{what}: difference {index}") });
+    }
+    signed_rank_core(&d, opts, what)
+}
+
+fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsResult<SignedRank> {
+    if x.is_empty() {
+        return Err(StatsError::TooFewObservations { what: what.into(), needed: 1, got: 0 });
+    }
+    if !opts.mu.is_finite() {
+        return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {}", opts.mu)));
+    }
+    if let Some(cl) = opts.conf_level {
+        check_conf_level(cl)?;
+    }
+    let d: Vec<f64> = x.iter().map(|v| v - opts.mu).collect();
+    if d.iter().any(|v| !v.is_finite()) {
+        return Err(StatsError::TooLarge { what: format!("{what}: x − mu") });
+    }
+    let n = d.len();
+    let n_zero = d.iter().filter(|&&v| v == 0.0).count();
+    let nonzero: Vec<f64> = d.iter().copied().filter(|&v| v != 0.0).collect();
+    let nz_ranks = average_ranks(&nonzero.iter().map(|v| v.abs()).collect::<Vec<_>>())?;
+    let ties = has_ties(&nz_ranks);
+
+    let (w_plus, w_minus, mean, var) = match opts.zero_method {
+        ZeroMethod::Wilcox => {
+            let (wp, wm) = signed_sums(&nonzero, &nz_ranks);
+            let m = nonzero.len() as f64;
+            (wp, wm, m * (m + 1.0) / 4.0, (m * (m + 1.0) * (2.0 * m + 1.0) - tie_term(&nz_ranks) / 2.0) / 24.0)
+        }
+        ZeroMethod::Pratt | ZeroMethod::Zsplit => {
+            let ranks = average_ranks(&d.iter().map(|v| v.abs()).collect::<Vec<_>>())?;
+            let (mut wp, mut wm) = signed_sums(&d, &ranks);
+            let m = n as f64;
+            let mut mean = m * (m + 1.0) / 4.0;
+            let mut var = m * (m + 1.0) * (2.0 * m + 1.0);
+            if opts.zero_method == ZeroMethod::Pratt {
+                let z = n_zero as f64;
+                mean -= z * (z + 1.0) / 4.0;
+                var -= z * (z + 1.0) * (2.0 * z + 1.0);
+                // The zeros' tie group (the smallest ranks) leaves the tie term.
+                let nonzero_ranks: Vec<f64> = d.iter().zip(&ranks).filter(|(v, _)| **v != 0.0).map(|(_, r)| *r).collect();
+                var -= tie_term(&nonzero_ranks) / 2.0;
+            } else {
+                let zero_half: f64 = d.iter().zip(&ranks).filter(|(v, _)| **v == 0.0).map(|(_, r)| r).sum::<f64>() / 2.0;
+                wp += zero_half;
+                wm += zero_half;
+                var -= tie_term(&ranks) / 2.0;
+            }
+            (wp, wm, mean, var / 24.0)
+        }
+    };
+    if !(var > 0.0) {
+        return Err(StatsError::ZeroVariance { what: format!("{what}: every difference is zero") });
+    }
+
+    let exact_ok = n_zero == 0 && !ties;
+    let method = match opts.method {
+        MethodChoice::Auto if exact_ok && n < AUTO_EXACT_BELOW => TestMethod::Exact,
+        MethodChoice::Auto | MethodChoice::Asymptotic => TestMethod::Asymptotic,
+        MethodChoice::Exact if !exact_ok => {
+            return Err(StatsError::InvalidArgument(format!(
+                "{what}: the exact p-value needs data without ties and zeros ({n_zero} zeros, ties: {ties}); use the asymptotic method"
+            )))
+        }
+        MethodChoice::Exact if n > SIGNRANK_MAX_N => {
+            return Err(StatsError::InvalidArgument(format!(
+                "{what}: the exact p-value is computed up to n = {SIGNRANK_MAX_N}, got {n}; use the asymptotic method"
+            )))
+        }
+        MethodChoice::Exact => TestMethod::Exact,
+    };
+    let alternative = opts.alternative;
+    let (p, z, dist) = match method {
+        TestMethod::Exact => {
+            let dist = ExactDist::signed_rank(n)?;
+            // W+ is an integer here (no ties).
+            let v = w_plus.round() as i64;
+            let p = match alternative {
+                Alternative::Less => dist.cdf(v),
+                Alternative::Greater => dist.sf(v - 1),
+                Alternative::TwoSided => {
+                    let one = if w_plus > n as f64 * (n as f64 + 1.0) / 4.0 { dist.sf(v - 1) } else { dist.cdf(v) };
+                    (2.0 * one).min(1.0)
+                }
+            };
+            (p, None, Some(dist))
+        }
+        TestMethod::Asymptotic => {
+            let diff = w_plus - mean;
+            let z = (diff - continuity(diff, alternative, opts.correct)) / var.sqrt();
+            (normal_p(z, alternative), Some(z), None)
+        }
+    };
+
+    let rank_biserial = if nonzero.is_empty() {
+        0.0
+    } else {
+        let (wp, wm) = signed_sums(&nonzero, &nz_ranks);
+        (wp - wm) / (wp + wm)
+    };
+
+    let location = match opts.conf_level {
+        None => None,
+        Some(cl) => {
+            // R's values: the non-zero differences shifted back by mu.
+            let xs: Vec<f64> = nonzero.iter().map(|v| v + opts.mu).collect();
+            match &dist {
+                Some(dist) => Some(exact_interval(&xs, dist, alternative, cl)),
+                None => asymptotic_interval(&xs, alternative, cl, opts.correct),
+            }
+        }
+    };
+    if let Some(l) = &location {
+        if !l.estimate.is_finite() {
+            return Err(StatsError::TooLarge { what: format!("{what}: Hodges–Lehmann estimate") });
+        }
+    }
+
+    Ok(SignedRank {
+        statistic: w_plus,
+        w_plus,
+        w_minus,
+        w_min: w_plus.min(w_minus),
+        z,
+        p,
+        method,
+        alternative,
+        zero_method: opts.zero_method,
+        correct: opts.correct,
+        mu: opts.mu,
+        n,
+        n_zero,
+        rank_biserial,
+        location,
+    })
+}
+
+/// (Σ ranks of the positive values, Σ ranks of the negative values).
+fn signed_sums(d: &[f64], ranks: &[f64]) -> (f64, f64) {
+    let mut plus = 0.0;
+    let mut minus = 0.0;
+    for (v, r) in d.iter().zip(ranks) {
+        if *v > 0.0 {
+            plus += r;
+        } else if *v < 0.0 {
+            minus += r;
+        }
+    }
+    (plus, minus)
+}
+
+/// The continuity correction of R's `wilcox.test` for a centred statistic `diff`.
+pub(crate) fn continuity(diff: f64, alternative: Alternative, correct: bool) -> f64 {
+    if !correct {
+        return 0.0;
+    }
+    match alternative {
+        Alternative::TwoSided => {
+            if diff > 0.0 {
+                0.5
+            } else if diff < 0.0 {
+                -0.5
+            } else {
+                0.0
+            }
+        }
+        Alternative::Greater => 0.5,
+        Alternative::Less => -0.5,
+    }
+}
+
+/// The normal p-value of z: Φ(z), 1 − Φ(z) = Φ(−z), or 2 min of the two.
+pub(crate) fn normal_p(z: f64, alternative: Alternative) -> f64 {
+    match alternative {
+        Alternative::Less => normal_cdf(z),
+        Alternative::Greater => normal_cdf(-z),
+        Alternative::TwoSided => 2.0 * normal_cdf(z).min(normal_cdf(-z)),
+    }
+}
+
+/// R's exact Hodges–Lehmann interval from the sorted Walsh averages.
+fn exact_interval(xs: &[f64], dist: &ExactDist, alternative: Alternative, conf_level: f64) -> LocationInterval {
+    let n = xs.len();
+    let mut walsh = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        for j in i..n {
+            walsh.push(xs[i] * 0.5 + xs[j] * 0.5);
+        }
+    }
+    walsh.sort_by(f64::total_cmp);
+    let big_n = walsh.len();
+    let alpha = 1.0 - conf_level;
+    let q_of = |a: f64| dist.quantile(a).max(1);
+    let (ci_low, ci_high, achieved) = match alternative {
+        Alternative::TwoSided => {
+            let qu = q_of(alpha / 2.0);
+            (walsh[qu - 1], walsh[big_n - qu], 2.0 * dist.cdf(qu as i64 - 1))
+        }
+        Alternative::Greater => {
+            let qu = q_of(alpha);
+            (walsh[qu - 1], f64::INFINITY, dist.cdf(qu as i64 - 1))
+        }
+        Alternative::Less => {
+            let qu = q_of(alpha);
+            (f64::NEG_INFINITY, walsh[big_n - qu], dist.cdf(qu as i64 - 1))
+        }
+    };
+    let conf_level = if achieved - alpha > alpha / 2.0 { 1.0 - signif(achieved, 2) } else { conf_level };
+    LocationInterval { estimate: median_sorted(&walsh), ci_low, ci_high, conf_level }
+}
+
+/// The z statistic of the signed-rank test of xs − d (zeros dropped), as the
+/// function `W` inside R's `wilcox.test`; NaN when nothing is left to rank.
+fn z_of_shift(xs: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
+    let xd: Vec<f64> = xs.iter().map(|x| x - d).filter(|v| *v != 0.0).collect();
+    let nx = xd.len() as f64;
+    let ranks = match average_ranks(&xd.iter().map(|v| v.abs()).collect::<Vec<_>>()) {
+        Ok(r) => r,
+        Err(_) => return f64::NAN,
+    };
+    let (plus, _) = signed_sums(&xd, &ranks);
+    let zd = plus - nx * (nx + 1.0) / 4.0;
+    let sigma = (nx * (nx + 1.0) * (2.0 * nx + 1.0) / 24.0 - tie_term(&ranks) / 48.0).sqrt();
+    (zd - continuity(zd, alternative, correct)) / sigma
+}
+
+/// R's asymptotic Hodges–Lehmann interval (see the module documentation);
+/// `None` where R has none (fewer than two distinct values, or no bracket).
+fn asymptotic_interval(xs: &[f64], alternative: Alternative, conf_level: f64, correct: bool) -> Option<LocationInterval> {
+    const TOL: f64 = 1e-4;
+    const MAX_ITER: usize = 1000;
+    let mumin = xs.iter().copied().fold(f64::INFINITY, f64::min);
+    let mumax = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if xs.is_empty() || mumin >= mumax {
+        return None;
+    }
+    let w = |d: f64| z_of_shift(xs, d, alternative, correct);
+    let (w_min, w_max) = (w(mumin), w(mumax));
+    if !w_min.is_finite() || !w_max.is_finite() {
+        return None;
+    }
+    let root = |zq: f64| -> Option<f64> {
+        let (fl, fu) = (w_min - zq, w_max - zq);
+        if fl * fu > 0.0 || fl.is_nan() || fu.is_nan() {
+            return None;
+        }
+        Some(zeroin(|d| w(d) - zq, mumin, mumax, fl, fu, TOL, MAX_ITER))
+    };
+    // R's qnorm(a, lower.tail = FALSE) and qnorm(a); beyond a = 1 (where R's
+    // doubling loop would stop on NaN) the bracket test is passed.
+    let upper_q = |a: f64| if a >= 1.0 { f64::NEG_INFINITY } else { qnorm(a, false) };
+    let lower_q = |a: f64| if a >= 1.0 { f64::INFINITY } else { qnorm(a, true) };
+    let mut alpha = 1.0 - conf_level;
+    let mut sorted = xs.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let median = median_sorted(&sorted);
+    let (ci_low, ci_high) = match alternative {
+        Alternative::TwoSided => {
+            while w_min - upper_q(alpha / 2.0) < 0.0 || w_max - lower_q(alpha / 2.0) > 0.0 {
+                alpha *= 2.0;
+            }
+            if alpha < 1.0 {
+                (root(upper_q(alpha / 2.0))?, root(lower_q(alpha / 2.0))?)
+            } else {
+                (median, median)
+            }
+        }
+        Alternative::Greater => {
+            while w_min - upper_q(alpha) < 0.0 {
+                alpha *= 2.0;
+            }
+            (if alpha < 1.0 { root(upper_q(alpha))? } else { median }, f64::INFINITY)
+        }
+        Alternative::Less => {
+            // R tests the bracket with α/2 here but takes the root at α.
+            while w_max - lower_q(alpha / 2.0) > 0.0 {
+                alpha *= 2.0;
+            }
+            (f64::NEG_INFINITY, if alpha < 1.0 { root(lower_q(alpha))? } else { median })
+        }
+    };
+    let requested = 1.0 - conf_level;
+    let conf_level = if alpha >= 1.0 || requested < alpha * 0.75 { 1.0 - alpha.min(1.0) } else { conf_level };
+    // The estimate: the root of the uncorrected statistic.
+    let w0 = |d: f64| z_of_shift(xs, d, alternative, false);
+    let (f0l, f0u) = (w0(mumin), w0(mumax));
+    if !(f0l * f0u <= 0.0) {
+        return None;
+    }
+    let estimate = zeroin(w0, mumin, mumax, f0l, f0u, TOL, MAX_ITER);
+    Some(LocationInterval { estimate, ci_low, ci_high, conf_level })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn opts() -> SignedRankOptions {
+        SignedRankOptions::default()
+    }
+
+    #[test]
+    fn exact_small_sample() {
+        // R: wilcox.test(c(1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30),
+        //                c(0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29),
+        //                paired = TRUE, conf.int = TRUE)
+        // V = 40, p-value = 0.0390625; CI 0.010 0.786, (pseudo)median 0.46
+        let x = [1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30];
+        let y = [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29];
+        let r = wilcoxon_paired(&x, &y, &opts()).unwrap();
+        assert_eq!(r.w_plus, 40.0);
+        assert_eq!(r.method, TestMethod::Exact);
+        assert!((r.p - 0.0390625).abs() < 1e-15);
+        let l = r.location.unwrap();
+        assert!((l.ci_low - 0.010).abs() < 1e-12 && (l.ci_high - 0.786).abs() < 1e-12);
+        assert!((l.estimate - 0.46).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors() {
+        assert!(matches!(wilcoxon_signed_rank(&[], &opts()), Err(StatsError::TooFewObservations { .. })));
+        assert!(matches!(wilcoxon_signed_rank(&[0.0, 0.0], &opts()), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(wilcoxon_signed_rank(&[1.0, f64::NAN], &opts()), Err(StatsError::NonFinite { .. })));
+        let exact = SignedRankOptions { method: MethodChoice::Exact, ..opts() };
+        assert!(wilcoxon_signed_rank(&[1.0, 1.0, 2.0], &exact).is_err());
+        assert!(wilcoxon_paired(&[1.0], &[1.0, 2.0], &opts()).is_err());
+        let bad_cl = SignedRankOptions { conf_level: Some(1.0), ..opts() };
+        assert!(wilcoxon_signed_rank(&[1.0, 2.0], &bad_cl).is_err());
+        // all zero under zsplit: p = 1, no estimate
+        let zs = SignedRankOptions { zero_method: ZeroMethod::Zsplit, ..opts() };
+        let r = wilcoxon_signed_rank(&[0.0, 0.0, 0.0], &zs).unwrap();
+        assert_eq!(r.p, 1.0);
+        assert!(r.location.is_none());
+    }
+}

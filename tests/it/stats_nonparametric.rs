@@ -1,0 +1,144 @@
+//! Rank tests against R (`tests/reference/nonparametric.R` →
+//! `tests/fixtures/nonparametric.json`) and SciPy / pingouin
+//! (`tests/reference/nonparametric.py` → `tests/fixtures/nonparametric_scipy.json`).
+//!
+//! Tolerances: relative 1e-10 on statistics, estimates, interval limits and
+//! effect sizes; relative 1e-8 on p-values, or absolute 1e-12 when the
+//! reference p is below 1e-4.
+
+use crate::common;
+use common::vec_f64;
+use serde_json::Value;
+use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitneyOptions};
+use study::stats::nonparametric::wilcoxon::{
+    wilcoxon_paired, wilcoxon_signed_rank, SignedRank, SignedRankOptions,
+};
+use study::stats::nonparametric::{LocationInterval, MethodChoice, TestMethod};
+use study::stats::Alternative;
+
+const STAT_TOL: f64 = 1e-10;
+const P_TOL: f64 = 1e-8;
+const P_ABS_FLOOR: f64 = 1e-12;
+
+fn alt_of(v: &Value) -> Alternative {
+    match v.as_str().expect("alternative") {
+        "two_sided" => Alternative::TwoSided,
+        "less" => Alternative::Less,
+        "greater" => Alternative::Greater,
+        other => panic!("unknown alternative {other}"),
+    }
+}
+
+/// Relative comparison; a JSON null stands for an infinite limit, an exact
+/// zero must be matched to 1e-14.
+#[track_caller]
+fn assert_stat(got: f64, want: &Value, ctx: &str) {
+    match want.as_f64() {
+        None => assert!(got.is_infinite(), "{ctx}: want ±inf (null), got {got}"),
+        Some(w) => {
+            if w == 0.0 {
+                assert!(got.abs() <= 1e-14, "{ctx}: want 0, got {got:e}");
+            } else {
+                let e = ((got - w) / w).abs();
+                assert!(e <= STAT_TOL, "{ctx}: got {got:e}, want {w:e}, rel err {e:.2e}");
+            }
+        }
+    }
+}
+
+#[track_caller]
+fn assert_p(got: f64, want: &Value, ctx: &str) {
+    let w = want.as_f64().unwrap_or_else(|| panic!("{ctx}: p is a number"));
+    let ok = ((got - w) / w).abs() <= P_TOL || (w < 1e-4 && (got - w).abs() <= P_ABS_FLOOR) || got == w;
+    assert!(ok, "{ctx}: p got {got:e}, want {w:e}");
+}
+
+/// The interval and estimate of an R `wilcox.test(conf.int = TRUE)` result,
+/// when R gave one.
+#[track_caller]
+fn assert_location(got: &Option<LocationInterval>, want: &Value, ctx: &str) {
+    if want.get("estimate").is_none() {
+        return;
+    }
+    let l = got.as_ref().unwrap_or_else(|| panic!("{ctx}: R has an estimate, we have none"));
+    assert_stat(l.estimate, &want["estimate"], &format!("{ctx} estimate"));
+    assert_stat(l.ci_low, &want["ci_low"], &format!("{ctx} ci_low"));
+    assert_stat(l.ci_high, &want["ci_high"], &format!("{ctx} ci_high"));
+    assert_stat(l.conf_level, &want["conf_level"], &format!("{ctx} conf_level"));
+}
+
+fn signed_rank_of(c: &Value, opts: &SignedRankOptions) -> SignedRank {
+    if c["paired"].as_bool().unwrap() {
+        wilcoxon_paired(&vec_f64(&c["a"]), &vec_f64(&c["b"]), opts).expect("valid paired data")
+    } else {
+        wilcoxon_signed_rank(&vec_f64(&c["x"]), opts).expect("valid data")
+    }
+}
+
+#[test]
+fn signed_rank_matches_r() {
+    let fx = common::fixture_json("nonparametric.json");
+    let cases = fx["signed_rank"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    let mut exact = 0;
+    for c in cases {
+        let base = SignedRankOptions {
+            mu: c["mu"].as_f64().unwrap(),
+            alternative: alt_of(&c["alternative"]),
+            conf_level: Some(c["conf_level"].as_f64().unwrap()),
+            ..SignedRankOptions::default()
+        };
+        for (key, method, correct) in [
+            ("auto", MethodChoice::Auto, true),
+            ("asymptotic", MethodChoice::Asymptotic, true),
+            ("asymptotic_uncorrected", MethodChoice::Asymptotic, false),
+        ] {
+            let want = &c[key];
+            let ctx = format!("signed-rank case {} {key}", c["id"]);
+            let r = signed_rank_of(c, &SignedRankOptions { method, correct, ..base });
+            assert_stat(r.w_plus, &want["statistic"], &ctx);
+            assert_eq!(r.statistic, r.w_plus);
+            assert_p(r.p, &want["p"], &ctx);
+            let is_exact = want["exact"].as_bool().unwrap();
+            assert_eq!(r.method == TestMethod::Exact, is_exact, "{ctx}: method");
+            assert_eq!(r.z.is_some(), !is_exact, "{ctx}: z only when asymptotic");
+            exact += is_exact as usize;
+            assert_location(&r.location, want, &ctx);
+        }
+    }
+    assert!(exact >= 8, "only {exact} exact cases");
+}
+
+#[test]
+fn mann_whitney_matches_r() {
+    let fx = common::fixture_json("nonparametric.json");
+    let cases = fx["mann_whitney"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    let mut exact = 0;
+    for c in cases {
+        let (x, y) = (vec_f64(&c["x"]), vec_f64(&c["y"]));
+        let base = MannWhitneyOptions {
+            mu: c["mu"].as_f64().unwrap(),
+            alternative: alt_of(&c["alternative"]),
+            conf_level: Some(c["conf_level"].as_f64().unwrap()),
+            ..MannWhitneyOptions::default()
+        };
+        for (key, method, correct) in [
+            ("auto", MethodChoice::Auto, true),
+            ("asymptotic", MethodChoice::Asymptotic, true),
+            ("asymptotic_uncorrected", MethodChoice::Asymptotic, false),
+        ] {
+            let want = &c[key];
+            let ctx = format!("Mann–Whitney case {} {key}", c["id"]);
+            let r = mann_whitney(&x, &y, &MannWhitneyOptions { method, correct, ..base }).expect("valid data");
+            assert_stat(r.u1, &want["statistic"], &ctx);
+            assert_eq!(r.u1 + r.u2, (x.len() * y.len()) as f64);
+            assert_p(r.p, &want["p"], &ctx);
+            let is_exact = want["exact"].as_bool().unwrap();
+            assert_eq!(r.method == TestMethod::Exact, is_exact, "{ctx}: method");
+            exact += is_exact as usize;
+            assert_location(&r.location, want, &ctx);
+        }
+    }
+    assert!(exact >= 8, "only {exact} exact cases");
+}
