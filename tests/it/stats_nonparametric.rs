@@ -9,9 +9,10 @@
 use crate::common;
 use common::vec_f64;
 use serde_json::Value;
+use study::stats::nonparametric::exact::RANKSUM_MAX_MN;
 use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitneyOptions};
 use study::stats::nonparametric::wilcoxon::{
-    wilcoxon_paired, wilcoxon_signed_rank, SignedRank, SignedRankOptions,
+    wilcoxon_paired, wilcoxon_signed_rank, SignedRank, SignedRankOptions, ZeroMethod,
 };
 use study::stats::nonparametric::{LocationInterval, MethodChoice, TestMethod};
 use study::stats::Alternative;
@@ -141,4 +142,101 @@ fn mann_whitney_matches_r() {
         }
     }
     assert!(exact >= 8, "only {exact} exact cases");
+}
+
+fn zero_method_of(v: &Value) -> ZeroMethod {
+    match v.as_str().expect("zero_method") {
+        "wilcox" => ZeroMethod::Wilcox,
+        "pratt" => ZeroMethod::Pratt,
+        "zsplit" => ZeroMethod::Zsplit,
+        other => panic!("unknown zero method {other}"),
+    }
+}
+
+/// SciPy's `wilcoxon`: two-sided statistic min(W+, W−), one-sided W+; its z
+/// is −|z| for the two-sided test.
+#[test]
+fn signed_rank_matches_scipy_zero_methods_and_pingouin() {
+    let fx = common::fixture_json("nonparametric.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    let mut checked = 0;
+    for (c, s) in fx["signed_rank"].as_array().unwrap().iter().zip(sp["signed_rank"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let alt = alt_of(&c["alternative"]);
+        let base = SignedRankOptions { mu: c["mu"].as_f64().unwrap(), alternative: alt, conf_level: None, ..Default::default() };
+        for a in s["asymptotic"].as_array().unwrap() {
+            let opts = SignedRankOptions {
+                zero_method: zero_method_of(&a["zero_method"]),
+                correct: a["correction"].as_bool().unwrap(),
+                method: MethodChoice::Asymptotic,
+                ..base
+            };
+            let ctx = format!("signed-rank case {} {} correction {}", c["id"], a["zero_method"], a["correction"]);
+            let r = signed_rank_of(c, &opts);
+            let statistic = if alt == Alternative::TwoSided { r.w_min } else { r.w_plus };
+            assert_stat(statistic, &a["statistic"], &ctx);
+            assert_p(r.p, &a["p"], &ctx);
+            let z = r.z.expect("asymptotic z");
+            let z = if alt == Alternative::TwoSided { -z.abs() } else { z };
+            assert_stat(z, &a["z"], &format!("{ctx} z"));
+            checked += 1;
+        }
+        if let Some(e) = s.get("exact") {
+            let r = signed_rank_of(c, &SignedRankOptions { method: MethodChoice::Exact, ..base });
+            let ctx = format!("signed-rank case {} exact", c["id"]);
+            assert_stat(if alt == Alternative::TwoSided { r.w_min } else { r.w_plus }, &e["statistic"], &ctx);
+            assert_p(r.p, &e["p"], &ctx);
+        }
+        if let Some(rbc) = s.get("rbc") {
+            let r = signed_rank_of(c, &base);
+            assert_stat(r.rank_biserial, rbc, &format!("signed-rank case {} rank-biserial", c["id"]));
+        }
+    }
+    assert!(checked >= 150, "{checked}");
+}
+
+#[test]
+fn mann_whitney_matches_scipy_and_pingouin() {
+    let fx = common::fixture_json("nonparametric.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    for (c, s) in fx["mann_whitney"].as_array().unwrap().iter().zip(sp["mann_whitney"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let (x, y) = (vec_f64(&c["x"]), vec_f64(&c["y"]));
+        let base = MannWhitneyOptions {
+            mu: c["mu"].as_f64().unwrap(),
+            alternative: alt_of(&c["alternative"]),
+            conf_level: None,
+            ..Default::default()
+        };
+        for (key, method, correct) in [
+            ("asymptotic", MethodChoice::Asymptotic, true),
+            ("asymptotic_uncorrected", MethodChoice::Asymptotic, false),
+            ("exact", MethodChoice::Exact, true),
+        ] {
+            let Some(want) = s.get(key) else { continue };
+            let ctx = format!("Mann–Whitney case {} {key}", c["id"]);
+            if method == MethodChoice::Exact && x.len() * y.len() > RANKSUM_MAX_MN {
+                assert!(mann_whitney(&x, &y, &MannWhitneyOptions { method, ..base }).is_err(), "{ctx}");
+                continue;
+            }
+            let r = mann_whitney(&x, &y, &MannWhitneyOptions { method, correct, ..base }).expect("valid data");
+            assert_stat(r.statistic, &want["statistic"], &ctx);
+            assert_p(r.p, &want["p"], &ctx);
+        }
+        let r = mann_whitney(&x, &y, &base).unwrap();
+        assert_stat(r.rank_biserial, &s["rbc"], &format!("case {} rbc", c["id"]));
+        assert_stat(r.cles, &s["cles"], &format!("case {} cles", c["id"]));
+    }
+}
+
+#[test]
+fn results_round_trip_through_json() {
+    let opts = SignedRankOptions { alternative: Alternative::Greater, ..Default::default() };
+    let r = wilcoxon_signed_rank(&[1.5, -0.3, 2.2, 0.8, 3.1, -1.2, 0.4], &opts).unwrap();
+    assert_eq!(r.location.as_ref().unwrap().ci_high, f64::INFINITY);
+    let text = serde_json::to_string(&r).unwrap();
+    assert_eq!(serde_json::from_str::<SignedRank>(&text).unwrap(), r);
+    let m = mann_whitney(&[1.0, 2.5, 3.0, 4.5], &[0.5, 2.0, 2.2], &MannWhitneyOptions::default()).unwrap();
+    let text = serde_json::to_string(&m).unwrap();
+    assert_eq!(serde_json::from_str::<study::stats::nonparametric::mann_whitney::MannWhitney>(&text).unwrap(), m);
 }
