@@ -1,4 +1,5 @@
-//! Rank tests against R (`tests/reference/nonparametric.R` →
+//! Rank tests (Wilcoxon signed-rank, Mann–Whitney, Friedman, Kruskal–Wallis,
+//! their post-hoc comparisons) against R (`tests/reference/nonparametric.R` →
 //! `tests/fixtures/nonparametric.json`) and SciPy / pingouin
 //! (`tests/reference/nonparametric.py` → `tests/fixtures/nonparametric_scipy.json`).
 //!
@@ -10,11 +11,14 @@ use crate::common;
 use common::vec_f64;
 use serde_json::Value;
 use study::stats::nonparametric::exact::RANKSUM_MAX_MN;
+use study::stats::nonparametric::friedman::{friedman, pairwise_wilcoxon_paired};
+use study::stats::nonparametric::kruskal::{dunn, kruskal_wallis, pairwise_mann_whitney};
 use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitneyOptions};
 use study::stats::nonparametric::wilcoxon::{
     wilcoxon_paired, wilcoxon_signed_rank, SignedRank, SignedRankOptions, ZeroMethod,
 };
 use study::stats::nonparametric::{LocationInterval, MethodChoice, TestMethod};
+use study::stats::pairwise::PAdjust;
 use study::stats::Alternative;
 
 const STAT_TOL: f64 = 1e-10;
@@ -239,4 +243,77 @@ fn results_round_trip_through_json() {
     let m = mann_whitney(&[1.0, 2.5, 3.0, 4.5], &[0.5, 2.0, 2.2], &MannWhitneyOptions::default()).unwrap();
     let text = serde_json::to_string(&m).unwrap();
     assert_eq!(serde_json::from_str::<study::stats::nonparametric::mann_whitney::MannWhitney>(&text).unwrap(), m);
+}
+
+#[test]
+fn friedman_matches_r_and_pingouin() {
+    let fx = common::fixture_json("nonparametric.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    let cases = fx["friedman"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    for (c, s) in cases.iter().zip(sp["friedman"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let (n, k) = (c["n"].as_u64().unwrap() as usize, c["k"].as_u64().unwrap() as usize);
+        let values = vec_f64(&c["values"]);
+        let ctx = format!("Friedman case {}", c["id"]);
+        let r = friedman(&values, n, k).expect("valid data");
+        assert_stat(r.statistic, &c["chisq"], &ctx);
+        assert_stat(r.df, &c["df"], &ctx);
+        assert_p(r.p, &c["p"], &ctx);
+        assert_stat(r.kendall_w, &c["kendall_w"], &ctx);
+        assert_stat(r.kendall_w, &s["W"], &format!("{ctx} pingouin W"));
+        assert_stat(r.statistic, &s["Q"], &format!("{ctx} pingouin Q"));
+        let id = &c["iman_davenport"];
+        assert_stat(r.iman_davenport_f, &id["f"], &format!("{ctx} F"));
+        assert_stat(r.iman_davenport_f, &s["F"], &format!("{ctx} pingouin F"));
+        assert_stat(r.iman_davenport_df2, &id["df2"], &ctx);
+        assert_p(r.iman_davenport_p, &id["p"], &format!("{ctx} F"));
+        let levels: Vec<Vec<f64>> = (0..k).map(|j| (0..n).map(|i| values[i * k + j]).collect()).collect();
+        let refs: Vec<&[f64]> = levels.iter().map(|v| v.as_slice()).collect();
+        for (key, method) in [("pairwise_holm", PAdjust::Holm), ("pairwise_none", PAdjust::None)] {
+            let got = pairwise_wilcoxon_paired(&refs, method).expect("pairs with non-zero differences");
+            let want = c[key].as_array().unwrap();
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(want) {
+                assert_p(g.p_adj, w, &format!("{ctx} {key} ({}, {})", g.a, g.b));
+            }
+        }
+    }
+}
+
+#[test]
+fn kruskal_wallis_and_dunn_match_r_scipy_and_scikit_posthocs() {
+    let fx = common::fixture_json("nonparametric.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    let cases = fx["kruskal"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    for (c, s) in cases.iter().zip(sp["kruskal"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let groups: Vec<Vec<f64>> = c["groups"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = groups.iter().map(|v| v.as_slice()).collect();
+        let ctx = format!("Kruskal–Wallis case {}", c["id"]);
+        let r = kruskal_wallis(&refs).expect("valid data");
+        assert_stat(r.statistic, &c["h"], &ctx);
+        assert_stat(r.statistic, &s["h"], &format!("{ctx} SciPy"));
+        assert_stat(r.df, &c["df"], &ctx);
+        assert_p(r.p, &c["p"], &ctx);
+        assert_p(r.p, &s["p"], &format!("{ctx} SciPy"));
+        assert_stat(r.epsilon_sq, &c["epsilon_sq"], &ctx);
+        for (key, method) in [("pairwise_holm", PAdjust::Holm), ("pairwise_none", PAdjust::None)] {
+            let got = pairwise_mann_whitney(&refs, method).expect("valid data");
+            for (g, w) in got.iter().zip(c[key].as_array().unwrap()) {
+                assert_p(g.p_adj, w, &format!("{ctx} {key} ({}, {})", g.a, g.b));
+            }
+        }
+        for (key, method) in
+            [("dunn_none", PAdjust::None), ("dunn_holm", PAdjust::Holm), ("dunn_bonferroni", PAdjust::Bonferroni)]
+        {
+            let got = dunn(&refs, method).expect("valid data");
+            let want = s[key].as_array().unwrap();
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(want) {
+                assert_p(g.p_adj, w, &format!("{ctx} {key} ({}, {})", g.a, g.b));
+            }
+        }
+    }
 }

@@ -212,7 +212,10 @@ kdims <- list(c(3, 3, 3), c(4, 5, 6), c(5, 5), c(8, 6, 7, 5), c(10, 10, 10), c(1
               c(200, 150), c(14, 16, 12, 18, 10))
 for (i in seq_along(kdims)) {
   kind <- kinds[(i - 1) %% length(kinds) + 1]
-  groups <- lapply(seq_along(kdims[[i]]), function(j) gen(kdims[[i]][j], kind, 0.25 * j))
+  # Rounded to 10 significant digits: kruskal.test counts ties with table(x),
+  # which merges values equal to 15 significant digits (0.1 + 0.25 and 0.35),
+  # while its ranks and SciPy's tie term need exact equality.
+  groups <- lapply(seq_along(kdims[[i]]), function(j) signif(gen(kdims[[i]][j], kind, 0.25 * j), 10))
   kruskal[[i]] <- kruskal_case(i, groups)
 }
 ins <- split(InsectSprays$count, InsectSprays$spray)

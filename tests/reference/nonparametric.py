@@ -10,7 +10,8 @@ Reference functions: scipy.stats.wilcoxon (zero_method wilcox / pratt /
 zsplit, correction False / True, method "asymptotic"; method "exact" on data
 without ties and zeros), scipy.stats.mannwhitneyu (asymptotic with and
 without continuity correction; exact without ties), pingouin.wilcoxon (RBC),
-pingouin.mwu (RBC, CLES), pingouin.friedman (W, Q; F), pingouin.kruskal (H).
+pingouin.mwu (RBC, CLES), pingouin.friedman (W, Q; F), pingouin.kruskal (H),
+scikit_posthocs.posthoc_dunn (no adjustment, Holm, Bonferroni).
 """
 
 import json
@@ -19,6 +20,7 @@ import os
 import numpy as np
 import pandas as pd
 import pingouin as pg
+import scikit_posthocs as sp
 import scipy
 from scipy import stats
 
@@ -104,13 +106,19 @@ def main():
         y = np.concatenate(groups)
         g = np.concatenate([[j] * len(v) for j, v in enumerate(groups)])
         h = pg.kruskal(pd.DataFrame({"y": y, "g": g}), dv="y", between="g")
-        kw.append({"id": c["id"], "h": f(r.statistic), "p": f(r.pvalue), "pingouin_h": f(h["H"].iloc[0])})
+        case = {"id": c["id"], "h": f(r.statistic), "p": f(r.pvalue), "pingouin_h": f(h["H"].iloc[0])}
+        k = len(groups)
+        for adj in [None, "holm", "bonferroni"]:
+            m = sp.posthoc_dunn(pd.DataFrame({"y": y, "g": g}), val_col="y", group_col="g", p_adjust=adj,
+                                sort=False).to_numpy()
+            case["dunn_" + (adj or "none")] = [f(m[a, b]) for a in range(k) for b in range(a + 1, k)]
+        kw.append(case)
     out["kruskal"] = kw
 
     with open(os.path.join(FIXTURES, "nonparametric_scipy.json"), "w") as fh:
         json.dump(out, fh, indent=None)
         fh.write("\n")
-    print("wrote tests/fixtures/nonparametric_scipy.json")
+    print("wrote tests/fixtures/nonparametric_scipy.json (scikit-posthocs", sp.__version__ + ")")
 
 
 if __name__ == "__main__":

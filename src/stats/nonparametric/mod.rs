@@ -1,11 +1,14 @@
-//! Rank-based (nonparametric) tests: the Wilcoxon signed-rank test and the
-//! Mann–Whitney U test.
+//! Rank-based (nonparametric) tests: the Wilcoxon signed-rank test, the
+//! Mann–Whitney U test, and the Friedman and Kruskal–Wallis tests with their
+//! post-hoc comparisons.
 //!
 //! Ranks are midranks ([`super::ranks::average_ranks`]); a run of t tied
 //! values enters the variance of a rank statistic through the tie term
 //! Σ (t³ − t) ([`tie_term`]).
 
 pub mod exact;
+pub mod friedman;
+pub mod kruskal;
 pub mod mann_whitney;
 pub mod qnorm;
 pub mod wilcoxon;
