@@ -18,7 +18,9 @@ use study::stats::nonparametric::wilcoxon::{
     wilcoxon_paired, wilcoxon_signed_rank, SignedRank, SignedRankOptions, ZeroMethod,
 };
 use study::stats::nonparametric::{LocationInterval, MethodChoice, TestMethod};
+use study::stats::normality::shapiro_wilk;
 use study::stats::pairwise::PAdjust;
+use study::stats::variance::{levene, LeveneCenter};
 use study::stats::Alternative;
 
 const STAT_TOL: f64 = 1e-10;
@@ -314,6 +316,66 @@ fn kruskal_wallis_and_dunn_match_r_scipy_and_scikit_posthocs() {
             for (g, w) in got.iter().zip(want) {
                 assert_p(g.p_adj, w, &format!("{ctx} {key} ({}, {})", g.a, g.b));
             }
+        }
+    }
+}
+
+#[test]
+fn shapiro_wilk_matches_r() {
+    let fx = common::fixture_json("nonparametric_assumptions.json");
+    let cases = fx["shapiro"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    for c in cases {
+        let x = vec_f64(&c["x"]);
+        let ctx = format!("Shapiro–Wilk case {} (n = {})", c["id"], x.len());
+        let r = shapiro_wilk(&x).expect("valid data");
+        assert_stat(r.statistic, &c["w"], &ctx);
+        assert_p(r.p, &c["p"], &ctx);
+        assert_eq!(r.n, x.len());
+    }
+}
+
+#[test]
+fn levene_and_brown_forsythe_match_car() {
+    let fx = common::fixture_json("nonparametric_assumptions.json");
+    let cases = fx["levene"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    for c in cases {
+        let groups: Vec<Vec<f64>> = c["groups"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = groups.iter().map(|v| v.as_slice()).collect();
+        for (key, center) in [("mean", LeveneCenter::Mean), ("median", LeveneCenter::Median)] {
+            let want = &c[key];
+            let ctx = format!("Levene case {} center {key}", c["id"]);
+            let r = levene(&refs, center).expect("valid data");
+            assert_stat(r.statistic, &want["f"], &ctx);
+            assert_stat(r.df1, &want["df1"], &ctx);
+            assert_stat(r.df2, &want["df2"], &ctx);
+            assert_p(r.p, &want["p"], &ctx);
+        }
+    }
+}
+
+/// SciPy's `shapiro` runs the same algorithm (AS R94) in its Fortran `swilk`,
+/// in single-precision constants for part of it: W to 1e-6 and p to 1e-4 relative there.
+#[test]
+fn shapiro_wilk_and_levene_agree_with_scipy() {
+    let fx = common::fixture_json("nonparametric_assumptions.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    for (c, s) in fx["shapiro"].as_array().unwrap().iter().zip(sp["shapiro"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let r = shapiro_wilk(&vec_f64(&c["x"])).unwrap();
+        let (w, p) = (s["w"].as_f64().unwrap(), s["p"].as_f64().unwrap());
+        assert!(common::rel_err(r.statistic, w) < 1e-6, "case {}: W {} vs SciPy {w}", c["id"], r.statistic);
+        assert!(common::rel_err(r.p, p) < 1e-4 || (r.p - p).abs() < 1e-12, "case {}: p {} vs SciPy {p}", c["id"], r.p);
+    }
+    for (c, s) in fx["levene"].as_array().unwrap().iter().zip(sp["levene"].as_array().unwrap()) {
+        let groups: Vec<Vec<f64>> = c["groups"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = groups.iter().map(|v| v.as_slice()).collect();
+        for (key, center) in [("mean", LeveneCenter::Mean), ("median", LeveneCenter::Median)] {
+            let r = levene(&refs, center).unwrap();
+            let ctx = format!("Levene case {} center {key} (SciPy)", c["id"]);
+            assert_stat(r.statistic, &s[key]["f"], &ctx);
+            assert_p(r.p, &s[key]["p"], &ctx);
         }
     }
 }

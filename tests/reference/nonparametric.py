@@ -11,7 +11,9 @@ zsplit, correction False / True, method "asymptotic"; method "exact" on data
 without ties and zeros), scipy.stats.mannwhitneyu (asymptotic with and
 without continuity correction; exact without ties), pingouin.wilcoxon (RBC),
 pingouin.mwu (RBC, CLES), pingouin.friedman (W, Q; F), pingouin.kruskal (H),
-scikit_posthocs.posthoc_dunn (no adjustment, Holm, Bonferroni).
+scikit_posthocs.posthoc_dunn (no adjustment, Holm, Bonferroni); and on the data of
+tests/fixtures/nonparametric_assumptions.json (from nonparametric_assumptions.R)
+scipy.stats.shapiro and scipy.stats.levene (center mean / median).
 """
 
 import json
@@ -114,6 +116,19 @@ def main():
             case["dunn_" + (adj or "none")] = [f(m[a, b]) for a in range(k) for b in range(a + 1, k)]
         kw.append(case)
     out["kruskal"] = kw
+
+    with open(os.path.join(FIXTURES, "nonparametric_assumptions.json")) as fh:
+        fa = json.load(fh)
+    out["shapiro"] = [{"id": c["id"], "w": f(stats.shapiro(c["x"]).statistic), "p": f(stats.shapiro(c["x"]).pvalue)}
+                      for c in fa["shapiro"]]
+    lv = []
+    for c in fa["levene"]:
+        case = {"id": c["id"]}
+        for center in ["mean", "median"]:
+            r = stats.levene(*c["groups"], center=center)
+            case[center] = {"f": f(r.statistic), "p": f(r.pvalue)}
+        lv.append(case)
+    out["levene"] = lv
 
     with open(os.path.join(FIXTURES, "nonparametric_scipy.json"), "w") as fh:
         json.dump(out, fh, indent=None)
