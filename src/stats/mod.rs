@@ -14,6 +14,7 @@ pub mod apa;
 pub mod correlation;
 pub mod descriptive;
 pub mod distributions;
+pub mod games_howell;
 pub mod nonparametric;
 pub mod normality;
 pub mod pairwise;

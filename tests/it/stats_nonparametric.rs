@@ -1,15 +1,23 @@
-//! Rank tests (Wilcoxon signed-rank, Mann–Whitney, Friedman, Kruskal–Wallis,
-//! their post-hoc comparisons) against R (`tests/reference/nonparametric.R` →
-//! `tests/fixtures/nonparametric.json`) and SciPy / pingouin
-//! (`tests/reference/nonparametric.py` → `tests/fixtures/nonparametric_scipy.json`).
+//! Nonparametric tests (Wilcoxon signed-rank, Mann–Whitney, Friedman,
+//! Kruskal–Wallis, their post-hoc comparisons, Cochran's Q, McNemar) and the
+//! assumption checks and robust comparisons beside them (Shapiro–Wilk, Levene /
+//! Brown–Forsythe, Games–Howell) against R (`tests/reference/nonparametric.R` →
+//! `tests/fixtures/nonparametric.json`, `tests/reference/nonparametric_assumptions.R`
+//! → `tests/fixtures/nonparametric_assumptions.json`) and SciPy / pingouin /
+//! scikit-posthocs (`tests/reference/nonparametric.py` →
+//! `tests/fixtures/nonparametric_scipy.json`).
 //!
 //! Tolerances: relative 1e-10 on statistics, estimates, interval limits and
 //! effect sizes; relative 1e-8 on p-values, or absolute 1e-12 when the
-//! reference p is below 1e-4.
+//! reference p is below 1e-4. Looser only against SciPy's own approximations:
+//! its Shapiro–Wilk (single-precision constants) and studentized range (see
+//! the tests concerned).
 
 use crate::common;
 use common::vec_f64;
 use serde_json::Value;
+use study::stats::games_howell::games_howell;
+use study::stats::nonparametric::cochran::{cochran_q, mcnemar};
 use study::stats::nonparametric::exact::RANKSUM_MAX_MN;
 use study::stats::nonparametric::friedman::{friedman, pairwise_wilcoxon_paired};
 use study::stats::nonparametric::kruskal::{dunn, kruskal_wallis, pairwise_mann_whitney};
@@ -356,7 +364,8 @@ fn levene_and_brown_forsythe_match_car() {
 }
 
 /// SciPy's `shapiro` runs the same algorithm (AS R94) in its Fortran `swilk`,
-/// in single-precision constants for part of it: W to 1e-6 and p to 1e-4 relative there.
+/// with some constants in single precision: W agrees to 1e-8 and p to 1e-7 relative (checked
+/// here at 1e-7 and 1e-6).
 #[test]
 fn shapiro_wilk_and_levene_agree_with_scipy() {
     let fx = common::fixture_json("nonparametric_assumptions.json");
@@ -365,8 +374,8 @@ fn shapiro_wilk_and_levene_agree_with_scipy() {
         assert_eq!(c["id"], s["id"]);
         let r = shapiro_wilk(&vec_f64(&c["x"])).unwrap();
         let (w, p) = (s["w"].as_f64().unwrap(), s["p"].as_f64().unwrap());
-        assert!(common::rel_err(r.statistic, w) < 1e-6, "case {}: W {} vs SciPy {w}", c["id"], r.statistic);
-        assert!(common::rel_err(r.p, p) < 1e-4 || (r.p - p).abs() < 1e-12, "case {}: p {} vs SciPy {p}", c["id"], r.p);
+        assert!(common::rel_err(r.statistic, w) < 1e-7, "case {}: W {} vs SciPy {w}", c["id"], r.statistic);
+        assert!(common::rel_err(r.p, p) < 1e-6 || (r.p - p).abs() < 1e-12, "case {}: p {} vs SciPy {p}", c["id"], r.p);
     }
     for (c, s) in fx["levene"].as_array().unwrap().iter().zip(sp["levene"].as_array().unwrap()) {
         let groups: Vec<Vec<f64>> = c["groups"].as_array().unwrap().iter().map(vec_f64).collect();
@@ -376,6 +385,62 @@ fn shapiro_wilk_and_levene_agree_with_scipy() {
             let ctx = format!("Levene case {} center {key} (SciPy)", c["id"]);
             assert_stat(r.statistic, &s[key]["f"], &ctx);
             assert_p(r.p, &s[key]["p"], &ctx);
+        }
+    }
+}
+
+/// Games–Howell against pingouin: t, df, se, diff and Hedges' g to 1e-10
+/// relative; p (SciPy's `studentized_range.sf`) to 1e-9 absolute and the
+/// interval (from SciPy's `studentized_range.ppf`) to 1e-9 of its half-width,
+/// the accuracy of SciPy's studentized range (as in `stats_tukey`).
+#[test]
+fn games_howell_matches_pingouin() {
+    let fx = common::fixture_json("nonparametric_assumptions.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    let cases = fx["games_howell"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    for (c, s) in cases.iter().zip(sp["games_howell"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let groups: Vec<Vec<f64>> = c["groups"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = groups.iter().map(|v| v.as_slice()).collect();
+        let r = games_howell(&refs, c["conf_level"].as_f64().unwrap()).expect("valid data");
+        assert_eq!(r.pairs.len(), s["t"].as_array().unwrap().len());
+        for (i, pair) in r.pairs.iter().enumerate() {
+            let ctx = format!("Games–Howell case {} pair ({}, {})", c["id"], pair.a, pair.b);
+            assert_stat(pair.diff, &s["diff"][i], &format!("{ctx} diff"));
+            assert_stat(pair.se, &s["se"][i], &format!("{ctx} se"));
+            assert_stat(pair.statistic, &s["t"][i], &format!("{ctx} t"));
+            assert_stat(pair.df, &s["df"][i], &format!("{ctx} df"));
+            assert_stat(pair.hedges_g, &s["hedges"][i], &format!("{ctx} hedges"));
+            let p = s["p"][i].as_f64().unwrap();
+            assert!((pair.p_adj - p).abs() <= 1e-9, "{ctx}: p {} vs {p}", pair.p_adj);
+            let half = (pair.ci_high - pair.ci_low) / 2.0;
+            for (got, key) in [(pair.ci_low, "ci_low"), (pair.ci_high, "ci_high")] {
+                let want = s[key][i].as_f64().unwrap();
+                assert!((got - want).abs() <= 1e-9 * half, "{ctx}: {key} {got} vs {want}");
+            }
+        }
+    }
+}
+
+#[test]
+fn cochran_q_matches_pingouin_and_mcnemar_matches_r() {
+    let fx = common::fixture_json("nonparametric_assumptions.json");
+    let sp = common::fixture_json("nonparametric_scipy.json");
+    let cases = fx["binary"].as_array().unwrap();
+    assert!(cases.len() >= 30);
+    for (c, s) in cases.iter().zip(sp["cochran"].as_array().unwrap()) {
+        assert_eq!(c["id"], s["id"]);
+        let (n, k) = (c["n"].as_u64().unwrap() as usize, c["k"].as_u64().unwrap() as usize);
+        let ctx = format!("binary case {}", c["id"]);
+        let q = cochran_q(&vec_f64(&c["values"]), n, k).expect("valid data");
+        assert_stat(q.statistic, &s["q"], &format!("{ctx} Q"));
+        assert_p(q.p, &s["p"], &format!("{ctx} Q"));
+        let (b, cc) = (c["b"].as_u64().unwrap(), c["c"].as_u64().unwrap());
+        for (key, correct) in [("mcnemar", true), ("mcnemar_uncorrected", false)] {
+            let m = mcnemar(b, cc, correct).expect("discordant pairs");
+            assert_stat(m.statistic, &c[key]["statistic"], &format!("{ctx} {key}"));
+            assert_p(m.p, &c[key]["p"], &format!("{ctx} {key}"));
         }
     }
 }

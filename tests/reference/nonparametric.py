@@ -13,7 +13,9 @@ without continuity correction; exact without ties), pingouin.wilcoxon (RBC),
 pingouin.mwu (RBC, CLES), pingouin.friedman (W, Q; F), pingouin.kruskal (H),
 scikit_posthocs.posthoc_dunn (no adjustment, Holm, Bonferroni); and on the data of
 tests/fixtures/nonparametric_assumptions.json (from nonparametric_assumptions.R)
-scipy.stats.shapiro and scipy.stats.levene (center mean / median).
+scipy.stats.shapiro, scipy.stats.levene (center mean / median),
+pingouin.pairwise_gameshowell (T, df, p, Hedges' g; the interval from
+scipy.stats.studentized_range.ppf) and pingouin.cochran (Q, p).
 """
 
 import json
@@ -129,6 +131,32 @@ def main():
             case[center] = {"f": f(r.statistic), "p": f(r.pvalue)}
         lv.append(case)
     out["levene"] = lv
+
+    gh = []
+    for c in fa["games_howell"]:
+        groups = c["groups"]
+        y = np.concatenate(groups)
+        g = np.concatenate([[j] * len(v) for j, v in enumerate(groups)])
+        r = pg.pairwise_gameshowell(pd.DataFrame({"y": y, "g": g}), dv="y", between="g")
+        k = len(groups)
+        q = stats.studentized_range.ppf(c["conf_level"], k, r["df"].to_numpy())
+        half = q * r["se"].to_numpy() / np.sqrt(2)
+        gh.append({"id": c["id"], "diff": [f(v) for v in r["diff"]], "se": [f(v) for v in r["se"]],
+                   "t": [f(v) for v in r["T"]], "df": [f(v) for v in r["df"]], "p": [f(v) for v in r["pval"]],
+                   "hedges": [f(v) for v in r["hedges"]],
+                   "ci_low": [f(v) for v in r["diff"].to_numpy() - half],
+                   "ci_high": [f(v) for v in r["diff"].to_numpy() + half]})
+    out["games_howell"] = gh
+
+    cq = []
+    for c in fa["binary"]:
+        n, k = c["n"], c["k"]
+        m = np.array(c["values"]).reshape(n, k)
+        df = pd.DataFrame({"subject": np.repeat(np.arange(n), k), "cond": np.tile(np.arange(k), n),
+                           "y": m.ravel()})
+        r = pg.cochran(df, dv="y", within="cond", subject="subject")
+        cq.append({"id": c["id"], "q": f(r["Q"].iloc[0]), "p": f(r["p_unc"].iloc[0])})
+    out["cochran"] = cq
 
     with open(os.path.join(FIXTURES, "nonparametric_scipy.json"), "w") as fh:
         json.dump(out, fh, indent=None)

@@ -1,11 +1,12 @@
-//! Rank-based (nonparametric) tests: the Wilcoxon signed-rank test, the
-//! Mann–Whitney U test, and the Friedman and Kruskal–Wallis tests with their
-//! post-hoc comparisons.
+//! Nonparametric tests: the rank tests (Wilcoxon signed-rank, Mann–Whitney U,
+//! Friedman and Kruskal–Wallis with their post-hoc comparisons) and Cochran's
+//! Q and McNemar's test for related binary outcomes.
 //!
 //! Ranks are midranks ([`super::ranks::average_ranks`]); a run of t tied
 //! values enters the variance of a rank statistic through the tie term
 //! Σ (t³ − t) ([`tie_term`]).
 
+pub mod cochran;
 pub mod exact;
 pub mod friedman;
 pub mod kruskal;
