@@ -5,12 +5,20 @@
 //! the 4 level means (6 pairs), with their p-values and reduced to their
 //! decisions at α = .05 (as a power sweep computes them).
 //!
+//! The nonparametric kernels and the Shapiro–Wilk test are timed beside them
+//! (measurements only).
+//!
 //! Run with `cargo bench --bench stats`; `benches/peers/peers.sh` reads the
 //! estimates criterion writes and compares them with pingouin and R.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use study::stats::nonparametric::friedman::friedman;
+use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitneyOptions};
+use study::stats::nonparametric::wilcoxon::{wilcoxon_paired, wilcoxon_signed_rank, SignedRankOptions};
+use study::stats::nonparametric::MethodChoice;
+use study::stats::normality::shapiro_wilk;
 use study::stats::rm_anova::rm_anova;
 use study::stats::tukey::{tukey_within, tukey_within_decisions};
 
@@ -73,10 +81,54 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
+/// Deterministic samples for the rank tests: `n` values of a fixed
+/// low-discrepancy sequence, rounded to `step` (ties when step > 0).
+fn sample(n: usize, seed: f64, step: f64) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            let u = ((i as f64 + 1.0) * 0.618_033_988_749_894_9 + seed).fract();
+            // a skewed, heavy-ish tail: the logit of u
+            let v = (u / (1.0 - u)).ln();
+            if step > 0.0 {
+                (v / step).round() * step
+            } else {
+                v
+            }
+        })
+        .collect()
+}
+
+/// The nonparametric kernels and assumption checks at the sizes of a typical
+/// HRI study: Friedman on the shared 15 × 4 dataset, Wilcoxon and
+/// Mann–Whitney on 30 values with ties (normal approximation, Hodges–Lehmann
+/// interval by root finding), the exact signed-rank test of 50 distinct
+/// differences (with the exact interval), Shapiro–Wilk on 60 values.
+fn nonparametric(c: &mut Criterion) {
+    let (matrix, n, k) = dataset();
+    c.bench_function("friedman_n15_k4", |b| b.iter(|| friedman(black_box(&matrix), n, k).expect("valid data")));
+
+    let (a, bb) = (sample(30, 0.1, 0.5), sample(30, 0.35, 0.5));
+    let opts = SignedRankOptions::default();
+    c.bench_function("wilcoxon_paired_n30_ties", |b| {
+        b.iter(|| wilcoxon_paired(black_box(&a), black_box(&bb), &opts).expect("valid data"))
+    });
+    let mw = MannWhitneyOptions::default();
+    c.bench_function("mann_whitney_n30_ties", |b| {
+        b.iter(|| mann_whitney(black_box(&a), black_box(&bb), &mw).expect("valid data"))
+    });
+    let d = sample(50, 0.2, 0.0);
+    let exact = SignedRankOptions { method: MethodChoice::Exact, ..SignedRankOptions::default() };
+    c.bench_function("wilcoxon_exact_n50", |b| {
+        b.iter(|| wilcoxon_signed_rank(black_box(&d), &exact).expect("valid data"))
+    });
+    let x = sample(60, 0.7, 0.0);
+    c.bench_function("shapiro_wilk_n60", |b| b.iter(|| shapiro_wilk(black_box(&x)).expect("valid data")));
+}
+
 // No plots: criterion's plotting needs system fonts, which a bare machine lacks.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = kernels
+    targets = kernels, nonparametric
 }
 criterion_main!(benches);

@@ -444,3 +444,49 @@ fn cochran_q_matches_pingouin_and_mcnemar_matches_r() {
         }
     }
 }
+
+/// Symmetries of the rank tests on the fixture data: swapping the samples of
+/// Mann–Whitney swaps U₁ and U₂ and negates the shift; negating the
+/// differences of the signed-rank test swaps W+ and W− and the one-sided
+/// p-values; rank statistics do not change under an order-preserving transform
+/// (a power-of-two scaling, exact in floating point).
+#[test]
+fn rank_tests_have_their_symmetries() {
+    let fx = common::fixture_json("nonparametric.json");
+    for c in fx["mann_whitney"].as_array().unwrap() {
+        let (x, y) = (vec_f64(&c["x"]), vec_f64(&c["y"]));
+        let o = MannWhitneyOptions { conf_level: None, ..Default::default() };
+        let (r, s) = (mann_whitney(&x, &y, &o).unwrap(), mann_whitney(&y, &x, &o).unwrap());
+        assert_eq!((r.u1, r.u2), (s.u2, s.u1), "case {}", c["id"]);
+        assert!(common::rel_err(r.p, s.p) < 1e-12, "case {}", c["id"]);
+        let f = |v: &f64| 4.0 * v;
+        let (ex, ey): (Vec<f64>, Vec<f64>) = (x.iter().map(f).collect(), y.iter().map(f).collect());
+        let t = mann_whitney(&ex, &ey, &o).unwrap();
+        assert_eq!(t.u1, r.u1, "case {}: monotone transform", c["id"]);
+    }
+    for c in fx["signed_rank"].as_array().unwrap() {
+        let x = if c["paired"].as_bool().unwrap() {
+            vec_f64(&c["a"]).iter().zip(vec_f64(&c["b"])).map(|(a, b)| a - b).collect::<Vec<_>>()
+        } else {
+            vec_f64(&c["x"])
+        };
+        let neg: Vec<f64> = x.iter().map(|v| -v).collect();
+        for alt in [Alternative::TwoSided, Alternative::Less] {
+            let o = SignedRankOptions { alternative: alt, conf_level: Some(0.95), ..Default::default() };
+            let flipped = if alt == Alternative::Less { Alternative::Greater } else { alt };
+            let r = wilcoxon_signed_rank(&x, &o).unwrap();
+            let s = wilcoxon_signed_rank(&neg, &SignedRankOptions { alternative: flipped, ..o }).unwrap();
+            assert_eq!((r.w_plus, r.w_minus), (s.w_minus, s.w_plus), "case {}", c["id"]);
+            assert!(common::rel_err(r.p, s.p) < 1e-12, "case {} {alt:?}: {} vs {}", c["id"], r.p, s.p);
+            assert_eq!(r.rank_biserial, -s.rank_biserial);
+        }
+    }
+    for c in fx["kruskal"].as_array().unwrap() {
+        let groups: Vec<Vec<f64>> = c["groups"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = groups.iter().map(|v| v.as_slice()).collect();
+        let shifted: Vec<Vec<f64>> = groups.iter().map(|g| g.iter().map(|v| 0.25 * v).collect()).collect();
+        let srefs: Vec<&[f64]> = shifted.iter().map(|v| v.as_slice()).collect();
+        let (r, s) = (kruskal_wallis(&refs).unwrap(), kruskal_wallis(&srefs).unwrap());
+        assert_eq!(r.statistic, s.statistic, "case {}", c["id"]);
+    }
+}
