@@ -120,7 +120,8 @@ fn coefficients(n: usize) -> Vec<f64> {
     let a1 = poly(&C1, rsn) - a[1] / ssumm2;
     let (i1, fac) = if n > 5 {
         let a2 = -a[2] / ssumm2 + poly(&C2, rsn);
-        let fac = ((summ2 - 2.0 * (a[1] * a[1]) - 2.0 * (a[2] * a[2])) / (1.0 - 2.0 * (a1 * a1) - 2.0 * (a2 * a2))).sqrt();
+        let fac =
+            ((summ2 - 2.0 * (a[1] * a[1]) - 2.0 * (a[2] * a[2])) / (1.0 - 2.0 * (a1 * a1) - 2.0 * (a2 * a2))).sqrt();
         a[2] = a2;
         (3, fac)
     } else {

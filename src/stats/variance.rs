@@ -113,7 +113,10 @@ mod tests {
     fn errors() {
         assert!(matches!(levene(&[&[1.0, 2.0]], LeveneCenter::Mean), Err(StatsError::TooFewGroups { .. })));
         assert!(matches!(levene(&[&[1.0, 2.0], &[]], LeveneCenter::Mean), Err(StatsError::TooFewObservations { .. })));
-        assert!(matches!(levene(&[&[1.0, 3.0], &[2.0, 6.0]], LeveneCenter::Median), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(
+            levene(&[&[1.0, 3.0], &[2.0, 6.0]], LeveneCenter::Median),
+            Err(StatsError::ZeroVariance { .. })
+        ));
         assert!(levene(&[&[1.0, f64::NAN], &[1.0, 2.0]], LeveneCenter::Mean).is_err());
     }
 }

@@ -31,41 +31,42 @@ use study::stats::pairwise::PAdjust;
 use study::stats::variance::{levene, LeveneCenter};
 use study::stats::Alternative;
 
-const STAT_TOL: f64 = 1e-10;
-const P_TOL: f64 = 1e-8;
-const P_ABS_FLOOR: f64 = 1e-12;
-
-fn alt_of(v: &Value) -> Alternative {
-    match v.as_str().expect("alternative") {
-        "two_sided" => Alternative::TwoSided,
-        "less" => Alternative::Less,
-        "greater" => Alternative::Greater,
-        other => panic!("unknown alternative {other}"),
-    }
+/// What a reference number is, which sets the tolerance (module documentation).
+#[derive(Clone, Copy)]
+enum Kind {
+    Stat,
+    P,
 }
 
-/// Relative comparison; a JSON null stands for an infinite limit, an exact
-/// zero must be matched to 1e-14.
+fn alt_of(v: &Value) -> Alternative {
+    serde_json::from_value(v.clone()).expect("two_sided, less or greater")
+}
+
+/// Compares `got` with the reference `want` (a JSON null stands for an
+/// infinite limit; an exact zero statistic must be matched to 1e-14).
+#[track_caller]
+fn check(got: f64, want: &Value, kind: Kind, ctx: &str) {
+    let Some(w) = want.as_f64() else {
+        assert!(got.is_infinite(), "{ctx}: want ±inf (null), got {got}");
+        return;
+    };
+    let rel = common::rel_err(got, w);
+    let ok = match kind {
+        Kind::Stat if w == 0.0 => got.abs() <= 1e-14,
+        Kind::Stat => rel <= 1e-10,
+        Kind::P => rel <= 1e-8 || (w < 1e-4 && (got - w).abs() <= 1e-12) || got == w,
+    };
+    assert!(ok, "{ctx}: got {got:e}, want {w:e}, rel err {rel:.2e}");
+}
+
 #[track_caller]
 fn assert_stat(got: f64, want: &Value, ctx: &str) {
-    match want.as_f64() {
-        None => assert!(got.is_infinite(), "{ctx}: want ±inf (null), got {got}"),
-        Some(w) => {
-            if w == 0.0 {
-                assert!(got.abs() <= 1e-14, "{ctx}: want 0, got {got:e}");
-            } else {
-                let e = ((got - w) / w).abs();
-                assert!(e <= STAT_TOL, "{ctx}: got {got:e}, want {w:e}, rel err {e:.2e}");
-            }
-        }
-    }
+    check(got, want, Kind::Stat, ctx)
 }
 
 #[track_caller]
 fn assert_p(got: f64, want: &Value, ctx: &str) {
-    let w = want.as_f64().unwrap_or_else(|| panic!("{ctx}: p is a number"));
-    let ok = ((got - w) / w).abs() <= P_TOL || (w < 1e-4 && (got - w).abs() <= P_ABS_FLOOR) || got == w;
-    assert!(ok, "{ctx}: p got {got:e}, want {w:e}");
+    check(got, want, Kind::P, ctx)
 }
 
 /// The interval and estimate of an R `wilcox.test(conf.int = TRUE)` result,
@@ -177,7 +178,12 @@ fn signed_rank_matches_scipy_zero_methods_and_pingouin() {
     for (c, s) in fx["signed_rank"].as_array().unwrap().iter().zip(sp["signed_rank"].as_array().unwrap()) {
         assert_eq!(c["id"], s["id"]);
         let alt = alt_of(&c["alternative"]);
-        let base = SignedRankOptions { mu: c["mu"].as_f64().unwrap(), alternative: alt, conf_level: None, ..Default::default() };
+        let base = SignedRankOptions {
+            mu: c["mu"].as_f64().unwrap(),
+            alternative: alt,
+            conf_level: None,
+            ..Default::default()
+        };
         for a in s["asymptotic"].as_array().unwrap() {
             let opts = SignedRankOptions {
                 zero_method: zero_method_of(&a["zero_method"]),

@@ -19,7 +19,7 @@
 //! References: Cochran (1950), Biometrika 37, 256–266; McNemar (1947),
 //! Psychometrika 12, 153–157; R `mcnemar.test`.
 
-use super::TestMethod;
+use super::{check_layout, TestMethod};
 use crate::stats::distributions::chisq_sf;
 use crate::stats::{StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
@@ -50,15 +50,7 @@ pub struct CochranQ {
 /// subject's outcomes differ between conditions.
 pub fn cochran_q(values: &[f64], n: usize, k: usize) -> StatsResult<CochranQ> {
     let what = "Cochran's Q";
-    if n.checked_mul(k) != Some(values.len()) {
-        return Err(StatsError::LengthMismatch { what: format!("{what}: values vs n·k"), a: values.len(), b: n.saturating_mul(k) });
-    }
-    if n < 2 {
-        return Err(StatsError::TooFewObservations { what: format!("{what} (subjects)"), needed: 2, got: n });
-    }
-    if k < 2 {
-        return Err(StatsError::TooFewGroups { what: what.into(), needed: 2, got: k });
-    }
+    check_layout(values, n, k, what)?;
     if let Some(i) = values.iter().position(|&v| v != 0.0 && v != 1.0) {
         return Err(StatsError::InvalidArgument(format!("{what}: value {i} is {}, not 0 or 1", values[i])));
     }
@@ -75,7 +67,9 @@ pub fn cochran_q(values: &[f64], n: usize, k: usize) -> StatsResult<CochranQ> {
     let total: f64 = cols.iter().sum();
     let denom = kf * total - row_sq;
     if !(denom > 0.0) {
-        return Err(StatsError::ZeroVariance { what: format!("{what}: no subject's outcomes differ between conditions") });
+        return Err(StatsError::ZeroVariance {
+            what: format!("{what}: no subject's outcomes differ between conditions"),
+        });
     }
     let q = (kf - 1.0) * (kf * cols.iter().map(|c| c * c).sum::<f64>() - total * total) / denom;
     let df = kf - 1.0;

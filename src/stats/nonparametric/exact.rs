@@ -15,7 +15,7 @@
 //! n ≤ 52; U up to about C(m+n, m) < 9·10¹⁵) and carry a relative rounding
 //! error of a few ε beyond. Lower-tail sums run over the shorter tail, as R does.
 
-use crate::stats::{StatsError, StatsResult};
+use crate::stats::{Alternative, StatsError, StatsResult};
 
 /// Largest n for the exact signed-rank distribution (n(n + 1)/2 + 1 counts, ~n³/6 additions).
 pub const SIGNRANK_MAX_N: usize = 1000;
@@ -135,11 +135,8 @@ impl ExactDist {
             return if lower { 1.0 } else { 0.0 };
         }
         // R compares q with max/2 in doubles.
-        let (p, flipped) = if 2 * q <= max {
-            (self.head(q as usize + 1), false)
-        } else {
-            (self.head((max - q) as usize), true)
-        };
+        let (p, flipped) =
+            if 2 * q <= max { (self.head(q as usize + 1), false) } else { (self.head((max - q) as usize), true) };
         if lower != flipped {
             p
         } else {
@@ -171,6 +168,48 @@ impl ExactDist {
                 }
             }
             0
+        }
+    }
+}
+
+impl ExactDist {
+    /// The p-value of an integer statistic `stat` as R's `wilcox.test`:
+    /// `Less` P(X ≤ s), `Greater` P(X ≥ s), two-sided min(1, 2 P(X ≤ s)) for
+    /// s ≤ max/2 and min(1, 2 P(X ≥ s)) above.
+    pub fn p_value(&self, stat: f64, alternative: Alternative) -> f64 {
+        let s = stat.round() as i64;
+        match alternative {
+            Alternative::Less => self.cdf(s),
+            Alternative::Greater => self.sf(s - 1),
+            Alternative::TwoSided => {
+                let one = if stat > self.max() as f64 / 2.0 { self.sf(s - 1) } else { self.cdf(s) };
+                (2.0 * one).min(1.0)
+            }
+        }
+    }
+
+    /// R's exact confidence limits from the `sorted` candidate values (Walsh
+    /// averages or pairwise differences, as many as max + 1 − 1 = max): the
+    /// values of order q and max + 1 − q, q = quantile(α/2) (α one-sided, at
+    /// least 1), with the achieved α* = 2 P(X < q) (P(X < q) one-sided).
+    /// Returns (low, high, α*).
+    pub fn limits(&self, sorted: &[f64], alternative: Alternative, conf_level: f64) -> (f64, f64, f64) {
+        let alpha = 1.0 - conf_level;
+        let big_n = sorted.len();
+        let q_of = |a: f64| self.quantile(a).max(1);
+        match alternative {
+            Alternative::TwoSided => {
+                let qu = q_of(alpha / 2.0);
+                (sorted[qu - 1], sorted[big_n - qu], 2.0 * self.cdf(qu as i64 - 1))
+            }
+            Alternative::Greater => {
+                let qu = q_of(alpha);
+                (sorted[qu - 1], f64::INFINITY, self.cdf(qu as i64 - 1))
+            }
+            Alternative::Less => {
+                let qu = q_of(alpha);
+                (f64::NEG_INFINITY, sorted[big_n - qu], self.cdf(qu as i64 - 1))
+            }
         }
     }
 }

@@ -21,9 +21,9 @@
 //! Wolfe & Chicken (2014) §7.1.
 
 use super::wilcoxon::{wilcoxon_paired, SignedRankOptions};
-use super::{tie_term, TestMethod};
+use super::{all_pairs, check_layout, tie_term, PairwiseRank, TestMethod};
 use crate::stats::distributions::{chisq_sf, f_sf};
-use crate::stats::pairwise::{p_adjust, PAdjust};
+use crate::stats::pairwise::PAdjust;
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
@@ -61,19 +61,11 @@ pub struct Friedman {
 /// (block i, treatment j at i·k + j), as R's `friedman.test(matrix)`.
 ///
 /// Errors: `LengthMismatch` unless values has n·k entries, fewer than 2 blocks
-/// or 2 treatments, non-finite values, `ZeroVariance` when every block is
-/// entirely tied.
+/// (`TooFewObservations`) or 2 treatments (`TooFewGroups`), non-finite values,
+/// `ZeroVariance` when every block is entirely tied.
 pub fn friedman(values: &[f64], n: usize, k: usize) -> StatsResult<Friedman> {
     let what = "Friedman test";
-    if n.checked_mul(k) != Some(values.len()) {
-        return Err(StatsError::LengthMismatch { what: format!("{what}: values vs n·k"), a: values.len(), b: n.saturating_mul(k) });
-    }
-    if n < 2 {
-        return Err(StatsError::TooFewObservations { what: format!("{what} (blocks)"), needed: 2, got: n });
-    }
-    if k < 2 {
-        return Err(StatsError::TooFewGroups { what: what.into(), needed: 2, got: k });
-    }
+    check_layout(values, n, k, what)?;
     check_finite(values, what)?;
     let (nf, kf) = (n as f64, k as f64);
     let mut rank_sums = vec![0.0; k];
@@ -96,7 +88,9 @@ pub fn friedman(values: &[f64], n: usize, k: usize) -> StatsResult<Friedman> {
     let kendall_w = chisq / (nf * (kf - 1.0));
     let (df1, df2) = (kf - 1.0, (nf - 1.0) * (kf - 1.0));
     let rest = nf * (kf - 1.0) - chisq;
-    let (f, f_p) = if rest <= 0.0 { (f64::INFINITY, 0.0) } else {
+    let (f, f_p) = if rest <= 0.0 {
+        (f64::INFINITY, 0.0)
+    } else {
         let f = (nf - 1.0) * chisq / rest;
         (f, f_sf(f, df1, df2)?)
     };
@@ -116,25 +110,6 @@ pub fn friedman(values: &[f64], n: usize, k: usize) -> StatsResult<Friedman> {
     })
 }
 
-/// One comparison of [`pairwise_wilcoxon_paired`]: treatment `a` against `b`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PairwiseSignedRank {
-    /// Index of the first treatment.
-    pub a: usize,
-    /// Index of the second treatment (a < b).
-    pub b: usize,
-    /// W+ of the differences a − b (R's V).
-    pub statistic: f64,
-    /// Unadjusted two-sided p-value.
-    pub p: f64,
-    /// p adjusted over all pairs.
-    pub p_adj: f64,
-    /// Exact or asymptotic.
-    pub method: TestMethod,
-    /// Matched-pairs rank-biserial correlation.
-    pub rank_biserial: f64,
-}
-
 /// Two-sided Wilcoxon signed-rank tests (R's defaults: zeros dropped, exact
 /// below 50 pairs without ties or zeros, continuity correction) between all
 /// pairs of treatments, in the order (0,1), (0,2), …, (1,2), …, with p adjusted
@@ -143,31 +118,12 @@ pub struct PairwiseSignedRank {
 ///
 /// Errors: fewer than 2 treatments, treatments of different lengths, and the
 /// errors of [`wilcoxon_paired`] (a pair whose differences are all zero).
-pub fn pairwise_wilcoxon_paired(levels: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseSignedRank>> {
-    if levels.len() < 2 {
-        return Err(StatsError::TooFewGroups { what: "pairwise Wilcoxon tests".into(), needed: 2, got: levels.len() });
-    }
+pub fn pairwise_wilcoxon_paired(levels: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>> {
     let opts = SignedRankOptions { conf_level: None, ..SignedRankOptions::default() };
-    let mut out = Vec::new();
-    for a in 0..levels.len() {
-        for b in a + 1..levels.len() {
-            let r = wilcoxon_paired(levels[a], levels[b], &opts)?;
-            out.push(PairwiseSignedRank {
-                a,
-                b,
-                statistic: r.w_plus,
-                p: r.p,
-                p_adj: f64::NAN,
-                method: r.method,
-                rank_biserial: r.rank_biserial,
-            });
-        }
-    }
-    let adjusted = p_adjust(&out.iter().map(|r| r.p).collect::<Vec<_>>(), method);
-    for (r, p) in out.iter_mut().zip(adjusted) {
-        r.p_adj = p;
-    }
-    Ok(out)
+    all_pairs(levels.len(), method, "pairwise Wilcoxon tests", |a, b| {
+        let r = wilcoxon_paired(levels[a], levels[b], &opts)?;
+        Ok((r.w_plus, r.p, r.method, Some(r.rank_biserial)))
+    })
 }
 
 #[cfg(test)]

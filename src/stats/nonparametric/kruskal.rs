@@ -25,9 +25,9 @@
 
 use super::mann_whitney::{mann_whitney, MannWhitneyOptions};
 use super::wilcoxon::normal_p;
-use super::{tie_term, TestMethod};
+use super::{all_pairs, tie_term, PairwiseRank, TestMethod};
 use crate::stats::distributions::chisq_sf;
-use crate::stats::pairwise::{p_adjust, PAdjust};
+use crate::stats::pairwise::PAdjust;
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
@@ -114,31 +114,6 @@ pub fn kruskal_wallis(groups: &[&[f64]]) -> StatsResult<KruskalWallis> {
     })
 }
 
-/// One comparison of [`dunn`] or [`pairwise_mann_whitney`]: group `a` against `b`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PairwiseRank {
-    /// Index of the first group.
-    pub a: usize,
-    /// Index of the second group (a < b).
-    pub b: usize,
-    /// Dunn's z (mean rank a − mean rank b), or the Mann–Whitney U of group a.
-    pub statistic: f64,
-    /// Unadjusted two-sided p-value.
-    pub p: f64,
-    /// p adjusted over all pairs.
-    pub p_adj: f64,
-    /// Exact or asymptotic.
-    pub method: TestMethod,
-}
-
-fn adjust(mut out: Vec<PairwiseRank>, method: PAdjust) -> Vec<PairwiseRank> {
-    let adjusted = p_adjust(&out.iter().map(|r| r.p).collect::<Vec<_>>(), method);
-    for (r, p) in out.iter_mut().zip(adjusted) {
-        r.p_adj = p;
-    }
-    out
-}
-
 /// Dunn's post-hoc test with the tie-corrected variance, all pairs in the order
 /// (0,1), (0,2), …, (1,2), …, p adjusted by `method`.
 ///
@@ -151,22 +126,11 @@ pub fn dunn(groups: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>
     if !(base > 0.0) {
         return Err(StatsError::ZeroVariance { what: format!("{what}: all values are tied") });
     }
-    let mut out = Vec::new();
-    for a in 0..groups.len() {
-        for b in a + 1..groups.len() {
-            let se = (base * (1.0 / p.sizes[a] as f64 + 1.0 / p.sizes[b] as f64)).sqrt();
-            let z = (p.mean_ranks[a] - p.mean_ranks[b]) / se;
-            out.push(PairwiseRank {
-                a,
-                b,
-                statistic: z,
-                p: normal_p(z, Alternative::TwoSided),
-                p_adj: f64::NAN,
-                method: TestMethod::Asymptotic,
-            });
-        }
-    }
-    Ok(adjust(out, method))
+    all_pairs(groups.len(), method, what, |a, b| {
+        let se = (base * (1.0 / p.sizes[a] as f64 + 1.0 / p.sizes[b] as f64)).sqrt();
+        let z = (p.mean_ranks[a] - p.mean_ranks[b]) / se;
+        Ok((z, normal_p(z, Alternative::TwoSided), TestMethod::Asymptotic, None))
+    })
 }
 
 /// Two-sided Mann–Whitney tests (R's defaults: exact below 50 per group
@@ -175,18 +139,11 @@ pub fn dunn(groups: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>
 ///
 /// Errors: fewer than 2 groups and the errors of [`mann_whitney`].
 pub fn pairwise_mann_whitney(groups: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>> {
-    if groups.len() < 2 {
-        return Err(StatsError::TooFewGroups { what: "pairwise Mann–Whitney tests".into(), needed: 2, got: groups.len() });
-    }
     let opts = MannWhitneyOptions { conf_level: None, ..MannWhitneyOptions::default() };
-    let mut out = Vec::new();
-    for a in 0..groups.len() {
-        for b in a + 1..groups.len() {
-            let r = mann_whitney(groups[a], groups[b], &opts)?;
-            out.push(PairwiseRank { a, b, statistic: r.u1, p: r.p, p_adj: f64::NAN, method: r.method });
-        }
-    }
-    Ok(adjust(out, method))
+    all_pairs(groups.len(), method, "pairwise Mann–Whitney tests", |a, b| {
+        let r = mann_whitney(groups[a], groups[b], &opts)?;
+        Ok((r.u1, r.p, r.method, Some(r.rank_biserial)))
+    })
 }
 
 #[cfg(test)]

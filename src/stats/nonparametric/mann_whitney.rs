@@ -146,21 +146,13 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &MannWhitneyOptions) -> StatsRes
     let ties = has_ties(&ranks);
     let t = tie_term(&ranks);
     let var = (mf * nf / 12.0) * ((mf + nf + 1.0) - t / ((mf + nf) * (mf + nf - 1.0)));
-    let method = match opts.method {
-        MethodChoice::Auto if !ties && m < AUTO_EXACT_BELOW && n < AUTO_EXACT_BELOW => TestMethod::Exact,
-        MethodChoice::Auto | MethodChoice::Asymptotic => TestMethod::Asymptotic,
-        MethodChoice::Exact if ties => {
-            return Err(StatsError::InvalidArgument(format!(
-                "{what}: the exact p-value needs data without ties; use the asymptotic method"
-            )))
-        }
-        MethodChoice::Exact if m.saturating_mul(n) > RANKSUM_MAX_MN => {
-            return Err(StatsError::InvalidArgument(format!(
-                "{what}: the exact p-value is computed up to m·n = {RANKSUM_MAX_MN}, got {m}·{n}; use the asymptotic method"
-            )))
-        }
-        MethodChoice::Exact => TestMethod::Exact,
-    };
+    let method = opts.method.resolve(
+        !ties,
+        m < AUTO_EXACT_BELOW && n < AUTO_EXACT_BELOW,
+        m.saturating_mul(n) <= RANKSUM_MAX_MN,
+        &format!("up to m·n = {RANKSUM_MAX_MN}, got {m}·{n}"),
+        what,
+    )?;
     if method == TestMethod::Asymptotic && !(var > 0.0) {
         return Err(StatsError::ZeroVariance { what: format!("{what}: all values are tied") });
     }
@@ -168,16 +160,7 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &MannWhitneyOptions) -> StatsRes
     let (p, z, dist) = match method {
         TestMethod::Exact => {
             let dist = ExactDist::rank_sum(m, n)?;
-            let u = u1.round() as i64;
-            let p = match alternative {
-                Alternative::Less => dist.cdf(u),
-                Alternative::Greater => dist.sf(u - 1),
-                Alternative::TwoSided => {
-                    let one = if u1 > mf * nf / 2.0 { dist.sf(u - 1) } else { dist.cdf(u) };
-                    (2.0 * one).min(1.0)
-                }
-            };
-            (p, None, Some(dist))
+            (dist.p_value(u1, alternative), None, Some(dist))
         }
         TestMethod::Asymptotic => {
             let diff = u1 - mf * nf / 2.0;
@@ -223,26 +206,17 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &MannWhitneyOptions) -> StatsRes
 }
 
 /// R's exact interval from the sorted pairwise differences xᵢ − yⱼ.
-fn exact_interval(x: &[f64], y: &[f64], dist: &ExactDist, alternative: Alternative, conf_level: f64) -> LocationInterval {
+fn exact_interval(
+    x: &[f64],
+    y: &[f64],
+    dist: &ExactDist,
+    alternative: Alternative,
+    conf_level: f64,
+) -> LocationInterval {
     let mut diffs: Vec<f64> = x.iter().flat_map(|a| y.iter().map(move |b| a - b)).collect();
     diffs.sort_by(f64::total_cmp);
-    let mn = diffs.len();
+    let (ci_low, ci_high, achieved) = dist.limits(&diffs, alternative, conf_level);
     let alpha = 1.0 - conf_level;
-    let q_of = |a: f64| dist.quantile(a).max(1);
-    let (ci_low, ci_high, achieved) = match alternative {
-        Alternative::TwoSided => {
-            let qu = q_of(alpha / 2.0);
-            (diffs[qu - 1], diffs[mn - qu], 2.0 * dist.cdf(qu as i64 - 1))
-        }
-        Alternative::Greater => {
-            let qu = q_of(alpha);
-            (diffs[qu - 1], f64::INFINITY, dist.cdf(qu as i64 - 1))
-        }
-        Alternative::Less => {
-            let qu = q_of(alpha);
-            (f64::NEG_INFINITY, diffs[mn - qu], dist.cdf(qu as i64 - 1))
-        }
-    };
     let conf_level = if achieved - alpha > alpha / 2.0 { 1.0 - achieved } else { conf_level };
     LocationInterval { estimate: median_sorted(&diffs), ci_low, ci_high, conf_level }
 }
@@ -257,8 +231,7 @@ fn z_of_shift(x: &[f64], y: &[f64], d: f64, alternative: Alternative, correct: b
         Err(_) => return f64::NAN,
     };
     let dz = ranks[..x.len()].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0 - mf * nf / 2.0;
-    let sigma =
-        ((mf * nf / 12.0) * ((mf + nf + 1.0) - tie_term(&ranks) / ((mf + nf) * (mf + nf - 1.0)))).sqrt();
+    let sigma = ((mf * nf / 12.0) * ((mf + nf + 1.0) - tie_term(&ranks) / ((mf + nf) * (mf + nf - 1.0)))).sqrt();
     (dz - continuity(dz, alternative, correct)) / sigma
 }
 

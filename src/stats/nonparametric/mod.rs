@@ -15,6 +15,8 @@ pub mod qnorm;
 pub mod wilcoxon;
 pub mod zeroin;
 
+use crate::stats::pairwise::{p_adjust, PAdjust};
+use crate::stats::{StatsError, StatsResult};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// How the p-value of a rank test is to be computed.
@@ -39,6 +41,97 @@ pub enum TestMethod {
     Exact,
     /// From the normal (or χ², F) approximation.
     Asymptotic,
+}
+
+impl MethodChoice {
+    /// The method to use: `Auto` takes the exact distribution when it applies
+    /// (`exact_ok`: no ties or zeros) and the sample is small (`auto_exact`);
+    /// `Exact` is an error when it does not apply or the sample is beyond what
+    /// the exact distribution is computed for (`size_ok`, with `limit` saying so).
+    pub(crate) fn resolve(
+        self,
+        exact_ok: bool,
+        auto_exact: bool,
+        size_ok: bool,
+        limit: &str,
+        what: &str,
+    ) -> StatsResult<TestMethod> {
+        match self {
+            MethodChoice::Auto if exact_ok && auto_exact => Ok(TestMethod::Exact),
+            MethodChoice::Auto | MethodChoice::Asymptotic => Ok(TestMethod::Asymptotic),
+            MethodChoice::Exact if !exact_ok => Err(StatsError::InvalidArgument(format!(
+                "{what}: the exact p-value needs data without ties (and zero differences); use the asymptotic method"
+            ))),
+            MethodChoice::Exact if !size_ok => Err(StatsError::InvalidArgument(format!(
+                "{what}: the exact p-value is computed {limit}; use the asymptotic method"
+            ))),
+            MethodChoice::Exact => Ok(TestMethod::Exact),
+        }
+    }
+}
+
+/// Checks an n × k layout (n rows of k values, row-major) of at least 2 × 2.
+pub(crate) fn check_layout(values: &[f64], n: usize, k: usize, what: &str) -> StatsResult<()> {
+    if n.checked_mul(k) != Some(values.len()) {
+        return Err(StatsError::LengthMismatch {
+            what: format!("{what}: values vs n·k"),
+            a: values.len(),
+            b: n.saturating_mul(k),
+        });
+    }
+    if n < 2 {
+        return Err(StatsError::TooFewObservations { what: format!("{what} (rows)"), needed: 2, got: n });
+    }
+    if k < 2 {
+        return Err(StatsError::TooFewGroups { what: what.into(), needed: 2, got: k });
+    }
+    Ok(())
+}
+
+/// One pairwise comparison of a post-hoc procedure: group (treatment) `a` against `b`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairwiseRank {
+    /// Index of the first group.
+    pub a: usize,
+    /// Index of the second group (a < b).
+    pub b: usize,
+    /// The pair's statistic: Dunn's z (mean rank a − mean rank b), the
+    /// Mann–Whitney U of group a, or the signed-rank W+ of a − b.
+    pub statistic: f64,
+    /// Unadjusted two-sided p-value.
+    pub p: f64,
+    /// p adjusted over all pairs.
+    pub p_adj: f64,
+    /// Exact or asymptotic.
+    pub method: TestMethod,
+    /// Rank-biserial correlation of the pair (Wilcoxon and Mann–Whitney pairs).
+    pub rank_biserial: Option<f64>,
+}
+
+/// Runs `test` on all pairs (0,1), (0,2), …, (1,2), … of k groups and adjusts
+/// the p-values over them with `method`. `test` gives (statistic, p, method,
+/// rank-biserial).
+pub(crate) fn all_pairs(
+    k: usize,
+    method: PAdjust,
+    what: &str,
+    mut test: impl FnMut(usize, usize) -> StatsResult<(f64, f64, TestMethod, Option<f64>)>,
+) -> StatsResult<Vec<PairwiseRank>> {
+    if k < 2 {
+        return Err(StatsError::TooFewGroups { what: what.into(), needed: 2, got: k });
+    }
+    let mut out = Vec::new();
+    for a in 0..k {
+        for b in a + 1..k {
+            let (statistic, p, m, rank_biserial) = test(a, b)?;
+            out.push(PairwiseRank { a, b, statistic, p, p_adj: f64::NAN, method: m, rank_biserial });
+        }
+    }
+    let adjusted = p_adjust(&out.iter().map(|r| r.p).collect::<Vec<_>>(), method);
+    for (r, p) in out.iter_mut().zip(adjusted) {
+        r.p_adj = p;
+    }
+    Ok(out)
 }
 
 /// Σ (t³ − t) over the runs of equal values in `ranks` (midranks, so equal

@@ -53,10 +53,10 @@
 //! `wilcox.test`; SciPy `scipy.stats.wilcoxon`.
 
 use super::exact::{ExactDist, SIGNRANK_MAX_N};
+use super::qnorm::qnorm;
 use super::zeroin::zeroin;
 use super::{has_ties, median_sorted, signif, tie_term, LocationInterval, MethodChoice, TestMethod};
 use crate::stats::descriptive::check_conf_level;
-use super::qnorm::qnorm;
 use crate::stats::distributions::normal_cdf;
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
@@ -214,10 +214,12 @@ fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsRes
                 mean -= z * (z + 1.0) / 4.0;
                 var -= z * (z + 1.0) * (2.0 * z + 1.0);
                 // The zeros' tie group (the smallest ranks) leaves the tie term.
-                let nonzero_ranks: Vec<f64> = d.iter().zip(&ranks).filter(|(v, _)| **v != 0.0).map(|(_, r)| *r).collect();
+                let nonzero_ranks: Vec<f64> =
+                    d.iter().zip(&ranks).filter(|(v, _)| **v != 0.0).map(|(_, r)| *r).collect();
                 var -= tie_term(&nonzero_ranks) / 2.0;
             } else {
-                let zero_half: f64 = d.iter().zip(&ranks).filter(|(v, _)| **v == 0.0).map(|(_, r)| r).sum::<f64>() / 2.0;
+                let zero_half: f64 =
+                    d.iter().zip(&ranks).filter(|(v, _)| **v == 0.0).map(|(_, r)| r).sum::<f64>() / 2.0;
                 wp += zero_half;
                 wm += zero_half;
                 var -= tie_term(&ranks) / 2.0;
@@ -229,37 +231,18 @@ fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsRes
         return Err(StatsError::ZeroVariance { what: format!("{what}: every difference is zero") });
     }
 
-    let exact_ok = n_zero == 0 && !ties;
-    let method = match opts.method {
-        MethodChoice::Auto if exact_ok && n < AUTO_EXACT_BELOW => TestMethod::Exact,
-        MethodChoice::Auto | MethodChoice::Asymptotic => TestMethod::Asymptotic,
-        MethodChoice::Exact if !exact_ok => {
-            return Err(StatsError::InvalidArgument(format!(
-                "{what}: the exact p-value needs data without ties and zeros ({n_zero} zeros, ties: {ties}); use the asymptotic method"
-            )))
-        }
-        MethodChoice::Exact if n > SIGNRANK_MAX_N => {
-            return Err(StatsError::InvalidArgument(format!(
-                "{what}: the exact p-value is computed up to n = {SIGNRANK_MAX_N}, got {n}; use the asymptotic method"
-            )))
-        }
-        MethodChoice::Exact => TestMethod::Exact,
-    };
+    let method = opts.method.resolve(
+        n_zero == 0 && !ties,
+        n < AUTO_EXACT_BELOW,
+        n <= SIGNRANK_MAX_N,
+        &format!("up to n = {SIGNRANK_MAX_N}, got {n}"),
+        what,
+    )?;
     let alternative = opts.alternative;
     let (p, z, dist) = match method {
         TestMethod::Exact => {
             let dist = ExactDist::signed_rank(n)?;
-            // W+ is an integer here (no ties).
-            let v = w_plus.round() as i64;
-            let p = match alternative {
-                Alternative::Less => dist.cdf(v),
-                Alternative::Greater => dist.sf(v - 1),
-                Alternative::TwoSided => {
-                    let one = if w_plus > n as f64 * (n as f64 + 1.0) / 4.0 { dist.sf(v - 1) } else { dist.cdf(v) };
-                    (2.0 * one).min(1.0)
-                }
-            };
-            (p, None, Some(dist))
+            (dist.p_value(w_plus, alternative), None, Some(dist))
         }
         TestMethod::Asymptotic => {
             let diff = w_plus - mean;
@@ -364,23 +347,8 @@ fn exact_interval(xs: &[f64], dist: &ExactDist, alternative: Alternative, conf_l
         }
     }
     walsh.sort_by(f64::total_cmp);
-    let big_n = walsh.len();
+    let (ci_low, ci_high, achieved) = dist.limits(&walsh, alternative, conf_level);
     let alpha = 1.0 - conf_level;
-    let q_of = |a: f64| dist.quantile(a).max(1);
-    let (ci_low, ci_high, achieved) = match alternative {
-        Alternative::TwoSided => {
-            let qu = q_of(alpha / 2.0);
-            (walsh[qu - 1], walsh[big_n - qu], 2.0 * dist.cdf(qu as i64 - 1))
-        }
-        Alternative::Greater => {
-            let qu = q_of(alpha);
-            (walsh[qu - 1], f64::INFINITY, dist.cdf(qu as i64 - 1))
-        }
-        Alternative::Less => {
-            let qu = q_of(alpha);
-            (f64::NEG_INFINITY, walsh[big_n - qu], dist.cdf(qu as i64 - 1))
-        }
-    };
     let conf_level = if achieved - alpha > alpha / 2.0 { 1.0 - signif(achieved, 2) } else { conf_level };
     LocationInterval { estimate: median_sorted(&walsh), ci_low, ci_high, conf_level }
 }
@@ -402,7 +370,12 @@ fn z_of_shift(xs: &[f64], d: f64, alternative: Alternative, correct: bool) -> f6
 
 /// R's asymptotic Hodges–Lehmann interval (see the module documentation);
 /// `None` where R has none (fewer than two distinct values, or no bracket).
-fn asymptotic_interval(xs: &[f64], alternative: Alternative, conf_level: f64, correct: bool) -> Option<LocationInterval> {
+fn asymptotic_interval(
+    xs: &[f64],
+    alternative: Alternative,
+    conf_level: f64,
+    correct: bool,
+) -> Option<LocationInterval> {
     const TOL: f64 = 1e-4;
     const MAX_ITER: usize = 1000;
     let mumin = xs.iter().copied().fold(f64::INFINITY, f64::min);
