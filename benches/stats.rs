@@ -15,9 +15,9 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use study::stats::nonparametric::friedman::friedman;
-use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitneyOptions};
-use study::stats::nonparametric::wilcoxon::{wilcoxon_paired, wilcoxon_signed_rank, SignedRankOptions};
-use study::stats::nonparametric::MethodChoice;
+use study::stats::nonparametric::mann_whitney::mann_whitney;
+use study::stats::nonparametric::wilcoxon::{wilcoxon_paired, wilcoxon_signed_rank, ZeroMethod};
+use study::stats::nonparametric::{MethodChoice, RankTestOptions};
 use study::stats::normality::shapiro_wilk;
 use study::stats::rm_anova::rm_anova;
 use study::stats::tukey::{tukey_within, tukey_within_decisions};
@@ -108,18 +108,17 @@ fn nonparametric(c: &mut Criterion) {
     c.bench_function("friedman_n15_k4", |b| b.iter(|| friedman(black_box(&matrix), n, k).expect("valid data")));
 
     let (a, bb) = (sample(30, 0.1, 0.5), sample(30, 0.35, 0.5));
-    let opts = SignedRankOptions::default();
+    let opts = RankTestOptions::default();
     c.bench_function("wilcoxon_paired_n30_ties", |b| {
-        b.iter(|| wilcoxon_paired(black_box(&a), black_box(&bb), &opts).expect("valid data"))
+        b.iter(|| wilcoxon_paired(black_box(&a), black_box(&bb), ZeroMethod::Wilcox, &opts).expect("valid data"))
     });
-    let mw = MannWhitneyOptions::default();
     c.bench_function("mann_whitney_n30_ties", |b| {
-        b.iter(|| mann_whitney(black_box(&a), black_box(&bb), &mw).expect("valid data"))
+        b.iter(|| mann_whitney(black_box(&a), black_box(&bb), &opts).expect("valid data"))
     });
     let d = sample(50, 0.2, 0.0);
-    let exact = SignedRankOptions { method: MethodChoice::Exact, ..SignedRankOptions::default() };
+    let exact = RankTestOptions { method: MethodChoice::Exact, ..RankTestOptions::default() };
     c.bench_function("wilcoxon_exact_n50", |b| {
-        b.iter(|| wilcoxon_signed_rank(black_box(&d), &exact).expect("valid data"))
+        b.iter(|| wilcoxon_signed_rank(black_box(&d), ZeroMethod::Wilcox, &exact).expect("valid data"))
     });
     let x = sample(60, 0.7, 0.0);
     c.bench_function("shapiro_wilk_n60", |b| b.iter(|| shapiro_wilk(black_box(&x)).expect("valid data")));

@@ -26,6 +26,7 @@
 
 use super::distributions::normal_cdf;
 use super::nonparametric::qnorm::qnorm;
+use super::nonparametric::TestMethod;
 use super::{check_finite, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +40,8 @@ pub struct ShapiroWilk {
     pub statistic: f64,
     /// p-value of H0: the sample is drawn from a normal distribution.
     pub p: f64,
+    /// Exact for n = 3, Royston's normal approximation otherwise.
+    pub method: TestMethod,
     /// Sample size.
     pub n: usize,
 }
@@ -94,7 +97,8 @@ pub fn shapiro_wilk(x: &[f64]) -> StatsResult<ShapiroWilk> {
         range = x[n - 1] - x[0];
     }
     let (w, w1) = statistic(&x, &coefficients(n), range);
-    Ok(ShapiroWilk { statistic: w, p: p_value(w, w1, n), n })
+    let method = if n == 3 { TestMethod::Exact } else { TestMethod::Asymptotic };
+    Ok(ShapiroWilk { statistic: w, p: p_value(w, w1, n), method, n })
 }
 
 /// The coefficients a[1..=n/2] (index 0 unused), R's swilk.c.

@@ -21,11 +21,9 @@ use study::stats::nonparametric::cochran::{cochran_q, mcnemar};
 use study::stats::nonparametric::exact::RANKSUM_MAX_MN;
 use study::stats::nonparametric::friedman::{friedman, pairwise_wilcoxon_paired};
 use study::stats::nonparametric::kruskal::{dunn, kruskal_wallis, pairwise_mann_whitney};
-use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitneyOptions};
-use study::stats::nonparametric::wilcoxon::{
-    wilcoxon_paired, wilcoxon_signed_rank, SignedRank, SignedRankOptions, ZeroMethod,
-};
-use study::stats::nonparametric::{LocationInterval, MethodChoice, TestMethod};
+use study::stats::nonparametric::mann_whitney::{mann_whitney, MannWhitney};
+use study::stats::nonparametric::wilcoxon::{wilcoxon_paired, wilcoxon_signed_rank, SignedRank, ZeroMethod};
+use study::stats::nonparametric::{LocationInterval, MethodChoice, RankTestOptions, TestMethod};
 use study::stats::normality::shapiro_wilk;
 use study::stats::pairwise::PAdjust;
 use study::stats::variance::{levene, LeveneCenter};
@@ -83,12 +81,47 @@ fn assert_location(got: &Option<LocationInterval>, want: &Value, ctx: &str) {
     assert_stat(l.conf_level, &want["conf_level"], &format!("{ctx} conf_level"));
 }
 
-fn signed_rank_of(c: &Value, opts: &SignedRankOptions) -> SignedRank {
+fn signed_rank_of(c: &Value, zero_method: ZeroMethod, opts: &RankTestOptions) -> SignedRank {
     if c["paired"].as_bool().unwrap() {
-        wilcoxon_paired(&vec_f64(&c["a"]), &vec_f64(&c["b"]), opts).expect("valid paired data")
+        wilcoxon_paired(&vec_f64(&c["a"]), &vec_f64(&c["b"]), zero_method, opts).expect("valid paired data")
     } else {
-        wilcoxon_signed_rank(&vec_f64(&c["x"]), opts).expect("valid data")
+        wilcoxon_signed_rank(&vec_f64(&c["x"]), zero_method, opts).expect("valid data")
     }
+}
+
+/// The three R calls of a case: R's defaults (`exact = NULL`), `exact = FALSE`,
+/// and `exact = FALSE, correct = FALSE`, with the case's μ, alternative and level.
+fn r_calls(c: &Value) -> [(&'static str, RankTestOptions); 3] {
+    let base = RankTestOptions {
+        mu: c["mu"].as_f64().unwrap(),
+        alternative: alt_of(&c["alternative"]),
+        conf_level: Some(c["conf_level"].as_f64().unwrap()),
+        ..RankTestOptions::default()
+    };
+    let asymptotic = RankTestOptions { method: MethodChoice::Asymptotic, ..base };
+    [
+        ("auto", base),
+        ("asymptotic", asymptotic),
+        ("asymptotic_uncorrected", RankTestOptions { correct: false, ..asymptotic }),
+    ]
+}
+
+/// Checks a result against one R call; returns whether R's p-value was exact.
+#[track_caller]
+fn check_r_call(
+    want: &Value,
+    statistic: f64,
+    p: f64,
+    method: TestMethod,
+    location: &Option<LocationInterval>,
+    ctx: &str,
+) -> bool {
+    assert_stat(statistic, &want["statistic"], ctx);
+    assert_p(p, &want["p"], ctx);
+    let is_exact = want["exact"].as_bool().unwrap();
+    assert_eq!(method == TestMethod::Exact, is_exact, "{ctx}: method");
+    assert_location(location, want, ctx);
+    is_exact
 }
 
 #[test]
@@ -98,28 +131,13 @@ fn signed_rank_matches_r() {
     assert!(cases.len() >= 30);
     let mut exact = 0;
     for c in cases {
-        let base = SignedRankOptions {
-            mu: c["mu"].as_f64().unwrap(),
-            alternative: alt_of(&c["alternative"]),
-            conf_level: Some(c["conf_level"].as_f64().unwrap()),
-            ..SignedRankOptions::default()
-        };
-        for (key, method, correct) in [
-            ("auto", MethodChoice::Auto, true),
-            ("asymptotic", MethodChoice::Asymptotic, true),
-            ("asymptotic_uncorrected", MethodChoice::Asymptotic, false),
-        ] {
-            let want = &c[key];
+        for (key, opts) in r_calls(c) {
             let ctx = format!("signed-rank case {} {key}", c["id"]);
-            let r = signed_rank_of(c, &SignedRankOptions { method, correct, ..base });
-            assert_stat(r.w_plus, &want["statistic"], &ctx);
+            let r = signed_rank_of(c, ZeroMethod::Wilcox, &opts);
             assert_eq!(r.statistic, r.w_plus);
-            assert_p(r.p, &want["p"], &ctx);
-            let is_exact = want["exact"].as_bool().unwrap();
-            assert_eq!(r.method == TestMethod::Exact, is_exact, "{ctx}: method");
+            let is_exact = check_r_call(&c[key], r.w_plus, r.p, r.method, &r.location, &ctx);
             assert_eq!(r.z.is_some(), !is_exact, "{ctx}: z only when asymptotic");
             exact += is_exact as usize;
-            assert_location(&r.location, want, &ctx);
         }
     }
     assert!(exact >= 8, "only {exact} exact cases");
@@ -133,27 +151,11 @@ fn mann_whitney_matches_r() {
     let mut exact = 0;
     for c in cases {
         let (x, y) = (vec_f64(&c["x"]), vec_f64(&c["y"]));
-        let base = MannWhitneyOptions {
-            mu: c["mu"].as_f64().unwrap(),
-            alternative: alt_of(&c["alternative"]),
-            conf_level: Some(c["conf_level"].as_f64().unwrap()),
-            ..MannWhitneyOptions::default()
-        };
-        for (key, method, correct) in [
-            ("auto", MethodChoice::Auto, true),
-            ("asymptotic", MethodChoice::Asymptotic, true),
-            ("asymptotic_uncorrected", MethodChoice::Asymptotic, false),
-        ] {
-            let want = &c[key];
+        for (key, opts) in r_calls(c) {
             let ctx = format!("Mann–Whitney case {} {key}", c["id"]);
-            let r = mann_whitney(&x, &y, &MannWhitneyOptions { method, correct, ..base }).expect("valid data");
-            assert_stat(r.u1, &want["statistic"], &ctx);
+            let r = mann_whitney(&x, &y, &opts).expect("valid data");
             assert_eq!(r.u1 + r.u2, (x.len() * y.len()) as f64);
-            assert_p(r.p, &want["p"], &ctx);
-            let is_exact = want["exact"].as_bool().unwrap();
-            assert_eq!(r.method == TestMethod::Exact, is_exact, "{ctx}: method");
-            exact += is_exact as usize;
-            assert_location(&r.location, want, &ctx);
+            exact += check_r_call(&c[key], r.u1, r.p, r.method, &r.location, &ctx) as usize;
         }
     }
     assert!(exact >= 8, "only {exact} exact cases");
@@ -178,21 +180,16 @@ fn signed_rank_matches_scipy_zero_methods_and_pingouin() {
     for (c, s) in fx["signed_rank"].as_array().unwrap().iter().zip(sp["signed_rank"].as_array().unwrap()) {
         assert_eq!(c["id"], s["id"]);
         let alt = alt_of(&c["alternative"]);
-        let base = SignedRankOptions {
-            mu: c["mu"].as_f64().unwrap(),
-            alternative: alt,
-            conf_level: None,
-            ..Default::default()
-        };
+        let base =
+            RankTestOptions { mu: c["mu"].as_f64().unwrap(), alternative: alt, conf_level: None, ..Default::default() };
         for a in s["asymptotic"].as_array().unwrap() {
-            let opts = SignedRankOptions {
-                zero_method: zero_method_of(&a["zero_method"]),
+            let opts = RankTestOptions {
                 correct: a["correction"].as_bool().unwrap(),
                 method: MethodChoice::Asymptotic,
                 ..base
             };
             let ctx = format!("signed-rank case {} {} correction {}", c["id"], a["zero_method"], a["correction"]);
-            let r = signed_rank_of(c, &opts);
+            let r = signed_rank_of(c, zero_method_of(&a["zero_method"]), &opts);
             let statistic = if alt == Alternative::TwoSided { r.w_min } else { r.w_plus };
             assert_stat(statistic, &a["statistic"], &ctx);
             assert_p(r.p, &a["p"], &ctx);
@@ -202,13 +199,13 @@ fn signed_rank_matches_scipy_zero_methods_and_pingouin() {
             checked += 1;
         }
         if let Some(e) = s.get("exact") {
-            let r = signed_rank_of(c, &SignedRankOptions { method: MethodChoice::Exact, ..base });
+            let r = signed_rank_of(c, ZeroMethod::Wilcox, &RankTestOptions { method: MethodChoice::Exact, ..base });
             let ctx = format!("signed-rank case {} exact", c["id"]);
             assert_stat(if alt == Alternative::TwoSided { r.w_min } else { r.w_plus }, &e["statistic"], &ctx);
             assert_p(r.p, &e["p"], &ctx);
         }
         if let Some(rbc) = s.get("rbc") {
-            let r = signed_rank_of(c, &base);
+            let r = signed_rank_of(c, ZeroMethod::Wilcox, &base);
             assert_stat(r.rank_biserial, rbc, &format!("signed-rank case {} rank-biserial", c["id"]));
         }
     }
@@ -222,7 +219,7 @@ fn mann_whitney_matches_scipy_and_pingouin() {
     for (c, s) in fx["mann_whitney"].as_array().unwrap().iter().zip(sp["mann_whitney"].as_array().unwrap()) {
         assert_eq!(c["id"], s["id"]);
         let (x, y) = (vec_f64(&c["x"]), vec_f64(&c["y"]));
-        let base = MannWhitneyOptions {
+        let base = RankTestOptions {
             mu: c["mu"].as_f64().unwrap(),
             alternative: alt_of(&c["alternative"]),
             conf_level: None,
@@ -236,10 +233,10 @@ fn mann_whitney_matches_scipy_and_pingouin() {
             let Some(want) = s.get(key) else { continue };
             let ctx = format!("Mann–Whitney case {} {key}", c["id"]);
             if method == MethodChoice::Exact && x.len() * y.len() > RANKSUM_MAX_MN {
-                assert!(mann_whitney(&x, &y, &MannWhitneyOptions { method, ..base }).is_err(), "{ctx}");
+                assert!(mann_whitney(&x, &y, &RankTestOptions { method, ..base }).is_err(), "{ctx}");
                 continue;
             }
-            let r = mann_whitney(&x, &y, &MannWhitneyOptions { method, correct, ..base }).expect("valid data");
+            let r = mann_whitney(&x, &y, &RankTestOptions { method, correct, ..base }).expect("valid data");
             assert_stat(r.statistic, &want["statistic"], &ctx);
             assert_p(r.p, &want["p"], &ctx);
         }
@@ -251,14 +248,14 @@ fn mann_whitney_matches_scipy_and_pingouin() {
 
 #[test]
 fn results_round_trip_through_json() {
-    let opts = SignedRankOptions { alternative: Alternative::Greater, ..Default::default() };
-    let r = wilcoxon_signed_rank(&[1.5, -0.3, 2.2, 0.8, 3.1, -1.2, 0.4], &opts).unwrap();
+    let opts = RankTestOptions { alternative: Alternative::Greater, ..Default::default() };
+    let r = wilcoxon_signed_rank(&[1.5, -0.3, 2.2, 0.8, 3.1, -1.2, 0.4], ZeroMethod::Wilcox, &opts).unwrap();
     assert_eq!(r.location.as_ref().unwrap().ci_high, f64::INFINITY);
     let text = serde_json::to_string(&r).unwrap();
     assert_eq!(serde_json::from_str::<SignedRank>(&text).unwrap(), r);
-    let m = mann_whitney(&[1.0, 2.5, 3.0, 4.5], &[0.5, 2.0, 2.2], &MannWhitneyOptions::default()).unwrap();
+    let m = mann_whitney(&[1.0, 2.5, 3.0, 4.5], &[0.5, 2.0, 2.2], &opts).unwrap();
     let text = serde_json::to_string(&m).unwrap();
-    assert_eq!(serde_json::from_str::<study::stats::nonparametric::mann_whitney::MannWhitney>(&text).unwrap(), m);
+    assert_eq!(serde_json::from_str::<MannWhitney>(&text).unwrap(), m);
 }
 
 #[test]
@@ -461,7 +458,7 @@ fn rank_tests_have_their_symmetries() {
     let fx = common::fixture_json("nonparametric.json");
     for c in fx["mann_whitney"].as_array().unwrap() {
         let (x, y) = (vec_f64(&c["x"]), vec_f64(&c["y"]));
-        let o = MannWhitneyOptions { conf_level: None, ..Default::default() };
+        let o = RankTestOptions { conf_level: None, ..Default::default() };
         let (r, s) = (mann_whitney(&x, &y, &o).unwrap(), mann_whitney(&y, &x, &o).unwrap());
         assert_eq!((r.u1, r.u2), (s.u2, s.u1), "case {}", c["id"]);
         assert!(common::rel_err(r.p, s.p) < 1e-12, "case {}", c["id"]);
@@ -478,10 +475,11 @@ fn rank_tests_have_their_symmetries() {
         };
         let neg: Vec<f64> = x.iter().map(|v| -v).collect();
         for alt in [Alternative::TwoSided, Alternative::Less] {
-            let o = SignedRankOptions { alternative: alt, conf_level: Some(0.95), ..Default::default() };
+            let o = RankTestOptions { alternative: alt, conf_level: Some(0.95), ..Default::default() };
             let flipped = if alt == Alternative::Less { Alternative::Greater } else { alt };
-            let r = wilcoxon_signed_rank(&x, &o).unwrap();
-            let s = wilcoxon_signed_rank(&neg, &SignedRankOptions { alternative: flipped, ..o }).unwrap();
+            let r = wilcoxon_signed_rank(&x, ZeroMethod::Wilcox, &o).unwrap();
+            let s =
+                wilcoxon_signed_rank(&neg, ZeroMethod::Wilcox, &RankTestOptions { alternative: flipped, ..o }).unwrap();
             assert_eq!((r.w_plus, r.w_minus), (s.w_minus, s.w_plus), "case {}", c["id"]);
             assert!(common::rel_err(r.p, s.p) < 1e-12, "case {} {alt:?}: {} vs {}", c["id"], r.p, s.p);
             assert_eq!(r.rank_biserial, -s.rank_biserial);

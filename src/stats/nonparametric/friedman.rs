@@ -20,8 +20,8 @@
 //! (1939); Iman & Davenport (1980), Commun. Stat. A 9, 571–595; Hollander,
 //! Wolfe & Chicken (2014) §7.1.
 
-use super::wilcoxon::{wilcoxon_paired, SignedRankOptions};
-use super::{all_pairs, check_layout, tie_term, PairwiseRank, TestMethod};
+use super::wilcoxon::{wilcoxon_paired, ZeroMethod};
+use super::{all_pairs, check_layout, tie_term, PairwiseRank, RankTestOptions, TestMethod};
 use crate::stats::distributions::{chisq_sf, f_sf};
 use crate::stats::pairwise::PAdjust;
 use crate::stats::ranks::average_ranks;
@@ -117,11 +117,12 @@ pub fn friedman(values: &[f64], n: usize, k: usize) -> StatsResult<Friedman> {
 /// p.adjust.method = ...)`). `levels[j]` holds treatment j of every block.
 ///
 /// Errors: fewer than 2 treatments, treatments of different lengths, and the
-/// errors of [`wilcoxon_paired`] (a pair whose differences are all zero).
+/// errors of [`wilcoxon_paired`] (a pair whose differences are all zero), as
+/// `InvalidArgument` naming the pair.
 pub fn pairwise_wilcoxon_paired(levels: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>> {
-    let opts = SignedRankOptions { conf_level: None, ..SignedRankOptions::default() };
+    let opts = RankTestOptions { conf_level: None, ..RankTestOptions::default() };
     all_pairs(levels.len(), method, "pairwise Wilcoxon tests", |a, b| {
-        let r = wilcoxon_paired(levels[a], levels[b], &opts)?;
+        let r = wilcoxon_paired(levels[a], levels[b], ZeroMethod::Wilcox, &opts)?;
         Ok((r.w_plus, r.p, r.method, Some(r.rank_biserial)))
     })
 }

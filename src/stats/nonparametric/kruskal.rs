@@ -23,9 +23,9 @@
 //! References: Kruskal & Wallis (1952), JASA 47, 583–621; Dunn (1964),
 //! Technometrics 6, 241–252; Tomczak & Tomczak (2014), Trends Sport Sci. 21, 19–25.
 
-use super::mann_whitney::{mann_whitney, MannWhitneyOptions};
+use super::mann_whitney::mann_whitney;
 use super::wilcoxon::normal_p;
-use super::{all_pairs, tie_term, PairwiseRank, TestMethod};
+use super::{all_pairs, tie_term, PairwiseRank, RankTestOptions, TestMethod};
 use crate::stats::distributions::chisq_sf;
 use crate::stats::pairwise::PAdjust;
 use crate::stats::ranks::average_ranks;
@@ -137,9 +137,10 @@ pub fn dunn(groups: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>
 /// without ties, continuity correction) between all pairs of groups, p
 /// adjusted by `method` (R: `pairwise.wilcox.test(y, g, p.adjust.method = ...)`).
 ///
-/// Errors: fewer than 2 groups and the errors of [`mann_whitney`].
+/// Errors: fewer than 2 groups, and the errors of [`mann_whitney`] (a pair
+/// whose values are all tied) as `InvalidArgument` naming the pair.
 pub fn pairwise_mann_whitney(groups: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>> {
-    let opts = MannWhitneyOptions { conf_level: None, ..MannWhitneyOptions::default() };
+    let opts = RankTestOptions { conf_level: None, ..RankTestOptions::default() };
     all_pairs(groups.len(), method, "pairwise Mann–Whitney tests", |a, b| {
         let r = mann_whitney(groups[a], groups[b], &opts)?;
         Ok((r.u1, r.p, r.method, Some(r.rank_biserial)))

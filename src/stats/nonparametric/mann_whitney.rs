@@ -17,7 +17,7 @@
 //! ([`super::exact::ExactDist::rank_sum`]) gives p as R's `wilcox.test`:
 //! `Less` P(U ≤ u), `Greater` P(U ≥ u), two-sided min(1, 2 P(U ≤ u)) for u ≤ mn/2 and
 //! min(1, 2 P(U ≥ u)) above (equal to SciPy's 2 P(U ≥ max(U, mn − U))).
-//! [`MethodChoice::Auto`] follows R: exact when m < 50, n < 50 and no ties
+//! [`super::MethodChoice::Auto`] follows R: exact when m < 50, n < 50 and no ties
 //! (SciPy's `auto` takes the exact distribution only when a sample has at most 8 values).
 //!
 //! Effect sizes, on x and y without μ: the common-language effect size
@@ -42,44 +42,14 @@
 use super::exact::{ExactDist, RANKSUM_MAX_MN};
 use super::qnorm::qnorm;
 use super::wilcoxon::{continuity, normal_p};
-use super::zeroin::zeroin;
-use super::{has_ties, median_sorted, tie_term, LocationInterval, MethodChoice, TestMethod};
-use crate::stats::descriptive::check_conf_level;
+use super::zeroin::{uniroot_wilcox, zeroin, MAX_ITER, WILCOX_TOL};
+use super::{has_ties, median_sorted, tie_term, LocationInterval, RankTestOptions, TestMethod};
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
-/// Sample sizes below which [`MethodChoice::Auto`] takes the exact distribution (R: both < 50).
+/// Sample sizes below which [`super::MethodChoice::Auto`] takes the exact distribution (R: both < 50).
 pub const AUTO_EXACT_BELOW: usize = 50;
-
-/// Options of [`mann_whitney`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MannWhitneyOptions {
-    /// Location shift of x against y under H0.
-    pub mu: f64,
-    /// The alternative hypothesis.
-    pub alternative: Alternative,
-    /// Exact or normal-approximation p-value.
-    pub method: MethodChoice,
-    /// Continuity correction of the normal approximation (R and SciPy: yes).
-    pub correct: bool,
-    /// Level of the Hodges–Lehmann interval; `None` skips the estimate.
-    pub conf_level: Option<f64>,
-}
-
-impl Default for MannWhitneyOptions {
-    /// R's defaults: μ = 0, two-sided, exact below 50 per sample without ties,
-    /// continuity correction, a 95% interval.
-    fn default() -> Self {
-        MannWhitneyOptions {
-            mu: 0.0,
-            alternative: Alternative::TwoSided,
-            method: MethodChoice::Auto,
-            correct: true,
-            conf_level: Some(0.95),
-        }
-    }
-}
 
 /// Result of a Mann–Whitney U test.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -119,8 +89,8 @@ pub struct MannWhitney {
 ///
 /// Errors: an empty sample, non-finite values or μ, a conf_level outside (0, 1),
 /// `ZeroVariance` when all pooled values are equal, `InvalidArgument` for
-/// [`MethodChoice::Exact`] on data with ties or with m·n above [`RANKSUM_MAX_MN`].
-pub fn mann_whitney(x: &[f64], y: &[f64], opts: &MannWhitneyOptions) -> StatsResult<MannWhitney> {
+/// [`super::MethodChoice::Exact`] on data with ties or with m·n above [`RANKSUM_MAX_MN`].
+pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult<MannWhitney> {
     let what = "Mann–Whitney U test";
     for (s, name) in [(x, "x"), (y, "y")] {
         if s.is_empty() {
@@ -128,12 +98,7 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &MannWhitneyOptions) -> StatsRes
         }
         check_finite(s, what)?;
     }
-    if !opts.mu.is_finite() {
-        return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {}", opts.mu)));
-    }
-    if let Some(cl) = opts.conf_level {
-        check_conf_level(cl)?;
-    }
+    opts.check(what)?;
     let (m, n) = (x.len(), y.len());
     let (mf, nf) = (m as f64, n as f64);
     let pooled: Vec<f64> = x.iter().map(|v| v - opts.mu).chain(y.iter().copied()).collect();
@@ -244,8 +209,6 @@ fn asymptotic_interval(
     conf_level: f64,
     correct: bool,
 ) -> Option<LocationInterval> {
-    const TOL: f64 = 1e-4;
-    const MAX_ITER: usize = 1000;
     let min = |s: &[f64]| s.iter().copied().fold(f64::INFINITY, f64::min);
     let max = |s: &[f64]| s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mumin = min(x) - max(y);
@@ -267,7 +230,7 @@ fn asymptotic_interval(
         if fu >= 0.0 {
             return mumax;
         }
-        zeroin(|d| w(d) - zq, mumin, mumax, fl, fu, TOL, MAX_ITER)
+        zeroin(|d| w(d) - zq, mumin, mumax, fl, fu, WILCOX_TOL, MAX_ITER)
     };
     let alpha = 1.0 - conf_level;
     let (ci_low, ci_high) = match alternative {
@@ -275,12 +238,7 @@ fn asymptotic_interval(
         Alternative::Greater => (root(qnorm(alpha, false)), f64::INFINITY),
         Alternative::Less => (f64::NEG_INFINITY, root(qnorm(alpha, true))),
     };
-    let w0 = |d: f64| z_of_shift(x, y, d, alternative, false);
-    let (f0l, f0u) = (w0(mumin), w0(mumax));
-    if !(f0l * f0u <= 0.0) {
-        return None;
-    }
-    let estimate = zeroin(w0, mumin, mumax, f0l, f0u, TOL, MAX_ITER);
+    let estimate = uniroot_wilcox(|d| z_of_shift(x, y, d, alternative, false), mumin, mumax)?;
     Some(LocationInterval { estimate, ci_low, ci_high, conf_level })
 }
 
@@ -295,7 +253,7 @@ mod tests {
         // W = 35, p-value = 0.1272061272061272, shift 0.305, CI from -0.08
         let x = [0.80, 0.83, 1.89, 1.04, 1.45, 1.38, 1.91, 1.64, 0.73, 1.46];
         let y = [1.15, 0.88, 0.90, 0.74, 1.21];
-        let opts = MannWhitneyOptions { alternative: Alternative::Greater, ..MannWhitneyOptions::default() };
+        let opts = RankTestOptions { alternative: Alternative::Greater, ..RankTestOptions::default() };
         let r = mann_whitney(&x, &y, &opts).unwrap();
         assert_eq!(r.u1, 35.0);
         assert_eq!(r.method, TestMethod::Exact);
@@ -309,11 +267,11 @@ mod tests {
 
     #[test]
     fn errors() {
-        let o = MannWhitneyOptions::default();
+        let o = RankTestOptions::default();
         assert!(matches!(mann_whitney(&[], &[1.0], &o), Err(StatsError::TooFewObservations { .. })));
         assert!(matches!(mann_whitney(&[1.0, 1.0], &[1.0], &o), Err(StatsError::ZeroVariance { .. })));
         assert!(mann_whitney(&[1.0, f64::INFINITY], &[1.0], &o).is_err());
-        let exact = MannWhitneyOptions { method: MethodChoice::Exact, ..o };
+        let exact = RankTestOptions { method: crate::stats::nonparametric::MethodChoice::Exact, ..o };
         assert!(mann_whitney(&[1.0, 2.0], &[2.0, 3.0], &exact).is_err());
     }
 }

@@ -16,7 +16,7 @@ pub mod wilcoxon;
 pub mod zeroin;
 
 use crate::stats::pairwise::{p_adjust, PAdjust};
-use crate::stats::{StatsError, StatsResult};
+use crate::stats::{Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// How the p-value of a rank test is to be computed.
@@ -41,6 +41,52 @@ pub enum TestMethod {
     Exact,
     /// From the normal (or χ², F) approximation.
     Asymptotic,
+}
+
+/// Options of the Wilcoxon signed-rank ([`wilcoxon`]) and Mann–Whitney
+/// ([`mann_whitney`]) tests.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RankTestOptions {
+    /// Location under H0 (of x or of the differences a − b), or the location
+    /// shift of x against y.
+    pub mu: f64,
+    /// The alternative hypothesis.
+    pub alternative: Alternative,
+    /// Exact or normal-approximation p-value.
+    pub method: MethodChoice,
+    /// Continuity correction of the normal approximation (R's default for both
+    /// tests and SciPy's for `mannwhitneyu`; SciPy's `wilcoxon` does not correct
+    /// by default).
+    pub correct: bool,
+    /// Level of the Hodges–Lehmann interval; `None` skips the estimate.
+    pub conf_level: Option<f64>,
+}
+
+impl Default for RankTestOptions {
+    /// R's defaults: μ = 0, two-sided, exact below 50 (per sample) without ties
+    /// or zeros, continuity correction, a 95% interval.
+    fn default() -> Self {
+        RankTestOptions {
+            mu: 0.0,
+            alternative: Alternative::TwoSided,
+            method: MethodChoice::Auto,
+            correct: true,
+            conf_level: Some(0.95),
+        }
+    }
+}
+
+impl RankTestOptions {
+    /// Checks μ and the confidence level.
+    pub(crate) fn check(&self, what: &str) -> StatsResult<()> {
+        if !self.mu.is_finite() {
+            return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {}", self.mu)));
+        }
+        if let Some(cl) = self.conf_level {
+            crate::stats::descriptive::check_conf_level(cl)?;
+        }
+        Ok(())
+    }
 }
 
 impl MethodChoice {
@@ -123,7 +169,8 @@ pub(crate) fn all_pairs(
     let mut out = Vec::new();
     for a in 0..k {
         for b in a + 1..k {
-            let (statistic, p, m, rank_biserial) = test(a, b)?;
+            let (statistic, p, m, rank_biserial) =
+                test(a, b).map_err(|e| StatsError::InvalidArgument(format!("{what}, groups {a} and {b}: {e}")))?;
             out.push(PairwiseRank { a, b, statistic, p, p_adj: f64::NAN, method: m, rank_biserial });
         }
     }

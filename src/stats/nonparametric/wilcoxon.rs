@@ -54,15 +54,14 @@
 
 use super::exact::{ExactDist, SIGNRANK_MAX_N};
 use super::qnorm::qnorm;
-use super::zeroin::zeroin;
-use super::{has_ties, median_sorted, signif, tie_term, LocationInterval, MethodChoice, TestMethod};
-use crate::stats::descriptive::check_conf_level;
+use super::zeroin::{uniroot_wilcox, zeroin, MAX_ITER, WILCOX_TOL};
+use super::{has_ties, median_sorted, signif, tie_term, LocationInterval, RankTestOptions, TestMethod};
 use crate::stats::distributions::normal_cdf;
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
-/// Largest n below which [`MethodChoice::Auto`] takes the exact distribution (R: n < 50).
+/// Largest n below which [`super::MethodChoice::Auto`] takes the exact distribution (R: n < 50).
 pub const AUTO_EXACT_BELOW: usize = 50;
 
 /// Treatment of zero differences (SciPy's `zero_method`).
@@ -76,38 +75,6 @@ pub enum ZeroMethod {
     Pratt,
     /// Rank zeros with the others and split their ranks between W+ and W−.
     Zsplit,
-}
-
-/// Options of [`wilcoxon_signed_rank`] and [`wilcoxon_paired`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SignedRankOptions {
-    /// Location under H0 (of x, or of the differences a − b).
-    pub mu: f64,
-    /// The alternative hypothesis.
-    pub alternative: Alternative,
-    /// Treatment of zero differences.
-    pub zero_method: ZeroMethod,
-    /// Exact or normal-approximation p-value.
-    pub method: MethodChoice,
-    /// Continuity correction of the normal approximation (R: yes, SciPy: no by default).
-    pub correct: bool,
-    /// Level of the Hodges–Lehmann interval; `None` skips the estimate.
-    pub conf_level: Option<f64>,
-}
-
-impl Default for SignedRankOptions {
-    /// R's defaults: μ = 0, two-sided, zeros dropped, exact for n < 50 without
-    /// ties or zeros, continuity correction, a 95% interval.
-    fn default() -> Self {
-        SignedRankOptions {
-            mu: 0.0,
-            alternative: Alternative::TwoSided,
-            zero_method: ZeroMethod::Wilcox,
-            method: MethodChoice::Auto,
-            correct: true,
-            conf_level: Some(0.95),
-        }
-    }
 }
 
 /// Result of a Wilcoxon signed-rank test.
@@ -146,24 +113,30 @@ pub struct SignedRank {
     pub location: Option<LocationInterval>,
 }
 
-/// Wilcoxon signed-rank test of H0: x is symmetric about `opts.mu`
-/// (R: `wilcox.test(x, mu = mu)`; SciPy: `wilcoxon(x - mu)`).
+/// Wilcoxon signed-rank test of H0: x is symmetric about `opts.mu`, zeros
+/// treated by `zero_method` (R: `wilcox.test(x, mu = mu)`, which drops them;
+/// SciPy: `wilcoxon(x - mu, zero_method = ...)`).
 ///
 /// Errors: an empty sample, non-finite values or μ, a conf_level outside (0, 1),
 /// `ZeroVariance` when every difference is zero (with the `Wilcox` or `Pratt`
 /// method: nothing is left to rank), `InvalidArgument` for
-/// [`MethodChoice::Exact`] on data with ties or zeros or more than
+/// [`super::MethodChoice::Exact`] on data with ties or zeros or more than
 /// [`SIGNRANK_MAX_N`] values.
-pub fn wilcoxon_signed_rank(x: &[f64], opts: &SignedRankOptions) -> StatsResult<SignedRank> {
+pub fn wilcoxon_signed_rank(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions) -> StatsResult<SignedRank> {
     let what = "Wilcoxon signed-rank test";
     check_finite(x, what)?;
-    signed_rank_core(x, opts, what)
+    signed_rank_core(x, zero_method, opts, what)
 }
 
 /// Wilcoxon signed-rank test on the paired differences a − b
 /// (R: `wilcox.test(a, b, paired = TRUE, mu = mu)`; SciPy: `wilcoxon(a, b)`).
 /// Errors as [`wilcoxon_signed_rank`], and `LengthMismatch`.
-pub fn wilcoxon_paired(a: &[f64], b: &[f64], opts: &SignedRankOptions) -> StatsResult<SignedRank> {
+pub fn wilcoxon_paired(
+    a: &[f64],
+    b: &[f64],
+    zero_method: ZeroMethod,
+    opts: &RankTestOptions,
+) -> StatsResult<SignedRank> {
     let what = "paired Wilcoxon signed-rank test";
     if a.len() != b.len() {
         return Err(StatsError::LengthMismatch { what: what.into(), a: a.len(), b: b.len() });
@@ -174,19 +147,14 @@ pub fn wilcoxon_paired(a: &[f64], b: &[f64], opts: &SignedRankOptions) -> StatsR
     if let Some(index) = d.iter().position(|v| !v.is_finite()) {
         return Err(StatsError::TooLarge { what: format!("{what}: difference {index}") });
     }
-    signed_rank_core(&d, opts, what)
+    signed_rank_core(&d, zero_method, opts, what)
 }
 
-fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsResult<SignedRank> {
+fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, what: &str) -> StatsResult<SignedRank> {
     if x.is_empty() {
         return Err(StatsError::TooFewObservations { what: what.into(), needed: 1, got: 0 });
     }
-    if !opts.mu.is_finite() {
-        return Err(StatsError::InvalidArgument(format!("{what}: mu must be finite, got {}", opts.mu)));
-    }
-    if let Some(cl) = opts.conf_level {
-        check_conf_level(cl)?;
-    }
+    opts.check(what)?;
     let d: Vec<f64> = x.iter().map(|v| v - opts.mu).collect();
     if d.iter().any(|v| !v.is_finite()) {
         return Err(StatsError::TooLarge { what: format!("{what}: x − mu") });
@@ -197,7 +165,7 @@ fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsRes
     let nz_ranks = average_ranks(&nonzero.iter().map(|v| v.abs()).collect::<Vec<_>>())?;
     let ties = has_ties(&nz_ranks);
 
-    let (w_plus, w_minus, mean, var) = match opts.zero_method {
+    let (w_plus, w_minus, mean, var) = match zero_method {
         ZeroMethod::Wilcox => {
             let (wp, wm) = signed_sums(&nonzero, &nz_ranks);
             let m = nonzero.len() as f64;
@@ -209,7 +177,7 @@ fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsRes
             let m = n as f64;
             let mut mean = m * (m + 1.0) / 4.0;
             let mut var = m * (m + 1.0) * (2.0 * m + 1.0);
-            if opts.zero_method == ZeroMethod::Pratt {
+            if zero_method == ZeroMethod::Pratt {
                 let z = n_zero as f64;
                 mean -= z * (z + 1.0) / 4.0;
                 var -= z * (z + 1.0) * (2.0 * z + 1.0);
@@ -284,7 +252,7 @@ fn signed_rank_core(x: &[f64], opts: &SignedRankOptions, what: &str) -> StatsRes
         p,
         method,
         alternative,
-        zero_method: opts.zero_method,
+        zero_method: zero_method,
         correct: opts.correct,
         mu: opts.mu,
         n,
@@ -376,8 +344,6 @@ fn asymptotic_interval(
     conf_level: f64,
     correct: bool,
 ) -> Option<LocationInterval> {
-    const TOL: f64 = 1e-4;
-    const MAX_ITER: usize = 1000;
     let mumin = xs.iter().copied().fold(f64::INFINITY, f64::min);
     let mumax = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if xs.is_empty() || mumin >= mumax {
@@ -393,7 +359,7 @@ fn asymptotic_interval(
         if fl * fu > 0.0 || fl.is_nan() || fu.is_nan() {
             return None;
         }
-        Some(zeroin(|d| w(d) - zq, mumin, mumax, fl, fu, TOL, MAX_ITER))
+        Some(zeroin(|d| w(d) - zq, mumin, mumax, fl, fu, WILCOX_TOL, MAX_ITER))
     };
     // R's qnorm(a, lower.tail = FALSE) and qnorm(a); beyond a = 1 (where R's
     // doubling loop would stop on NaN) the bracket test is passed.
@@ -431,22 +397,19 @@ fn asymptotic_interval(
     let requested = 1.0 - conf_level;
     let conf_level = if alpha >= 1.0 || requested < alpha * 0.75 { 1.0 - alpha.min(1.0) } else { conf_level };
     // The estimate: the root of the uncorrected statistic.
-    let w0 = |d: f64| z_of_shift(xs, d, alternative, false);
-    let (f0l, f0u) = (w0(mumin), w0(mumax));
-    if !(f0l * f0u <= 0.0) {
-        return None;
-    }
-    let estimate = zeroin(w0, mumin, mumax, f0l, f0u, TOL, MAX_ITER);
+    let estimate = uniroot_wilcox(|d| z_of_shift(xs, d, alternative, false), mumin, mumax)?;
     Some(LocationInterval { estimate, ci_low, ci_high, conf_level })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stats::nonparametric::MethodChoice;
 
-    fn opts() -> SignedRankOptions {
-        SignedRankOptions::default()
+    fn opts() -> RankTestOptions {
+        RankTestOptions::default()
     }
+    const W: ZeroMethod = ZeroMethod::Wilcox;
 
     #[test]
     fn exact_small_sample() {
@@ -456,7 +419,7 @@ mod tests {
         // V = 40, p-value = 0.0390625; CI 0.010 0.786, (pseudo)median 0.46
         let x = [1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30];
         let y = [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29];
-        let r = wilcoxon_paired(&x, &y, &opts()).unwrap();
+        let r = wilcoxon_paired(&x, &y, W, &opts()).unwrap();
         assert_eq!(r.w_plus, 40.0);
         assert_eq!(r.method, TestMethod::Exact);
         assert!((r.p - 0.0390625).abs() < 1e-15);
@@ -467,17 +430,17 @@ mod tests {
 
     #[test]
     fn errors() {
-        assert!(matches!(wilcoxon_signed_rank(&[], &opts()), Err(StatsError::TooFewObservations { .. })));
-        assert!(matches!(wilcoxon_signed_rank(&[0.0, 0.0], &opts()), Err(StatsError::ZeroVariance { .. })));
-        assert!(matches!(wilcoxon_signed_rank(&[1.0, f64::NAN], &opts()), Err(StatsError::NonFinite { .. })));
-        let exact = SignedRankOptions { method: MethodChoice::Exact, ..opts() };
-        assert!(wilcoxon_signed_rank(&[1.0, 1.0, 2.0], &exact).is_err());
-        assert!(wilcoxon_paired(&[1.0], &[1.0, 2.0], &opts()).is_err());
-        let bad_cl = SignedRankOptions { conf_level: Some(1.0), ..opts() };
-        assert!(wilcoxon_signed_rank(&[1.0, 2.0], &bad_cl).is_err());
+        assert!(matches!(wilcoxon_signed_rank(&[], W, &opts()), Err(StatsError::TooFewObservations { .. })));
+        assert!(matches!(wilcoxon_signed_rank(&[0.0, 0.0], W, &opts()), Err(StatsError::ZeroVariance { .. })));
+        assert!(matches!(wilcoxon_signed_rank(&[1.0, f64::NAN], W, &opts()), Err(StatsError::NonFinite { .. })));
+        let exact = RankTestOptions { method: MethodChoice::Exact, ..opts() };
+        assert!(wilcoxon_signed_rank(&[1.0, 1.0, 2.0], W, &exact).is_err());
+        assert!(wilcoxon_paired(&[1.0], &[1.0, 2.0], W, &opts()).is_err());
+        let bad_cl = RankTestOptions { conf_level: Some(1.0), ..opts() };
+        assert!(wilcoxon_signed_rank(&[1.0, 2.0], W, &bad_cl).is_err());
         // all zero under zsplit: p = 1, no estimate
-        let zs = SignedRankOptions { zero_method: ZeroMethod::Zsplit, ..opts() };
-        let r = wilcoxon_signed_rank(&[0.0, 0.0, 0.0], &zs).unwrap();
+        let zs = opts();
+        let r = wilcoxon_signed_rank(&[0.0, 0.0, 0.0], ZeroMethod::Zsplit, &zs).unwrap();
         assert_eq!(r.p, 1.0);
         assert!(r.location.is_none());
     }

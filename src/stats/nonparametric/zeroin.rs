@@ -81,6 +81,22 @@ pub fn zeroin(mut f: impl FnMut(f64) -> f64, ax: f64, bx: f64, fa: f64, fb: f64,
     b
 }
 
+/// `uniroot`'s tolerance in `wilcox.test` (its argument `tol.root`).
+pub const WILCOX_TOL: f64 = 1e-4;
+/// `uniroot`'s default iteration budget.
+pub const MAX_ITER: usize = 1000;
+
+/// R's `uniroot(f, lower = a, upper = b, tol = 1e-4)` as `wilcox.test` calls
+/// it for the Hodges–Lehmann estimates: f at both ends, then [`zeroin`];
+/// `None` where R stops with an error (no sign change, or a NaN at an end).
+pub fn uniroot_wilcox(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<f64> {
+    let (fa, fb) = (f(a), f(b));
+    if !(fa * fb <= 0.0) {
+        return None;
+    }
+    Some(zeroin(f, a, b, fa, fb, WILCOX_TOL, MAX_ITER))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,5 +110,7 @@ mod tests {
         // a step function: any point of the jump within tol
         let r = zeroin(|x| if x < 0.3 { -1.0 } else { 1.0 }, 0.0, 1.0, -1.0, 1.0, 1e-4, 1000);
         assert!((r - 0.3).abs() < 1e-4);
+        assert!(uniroot_wilcox(|x| x + 2.0, 0.0, 1.0).is_none());
+        assert!((uniroot_wilcox(|x| x - 0.5, 0.0, 1.0).unwrap() - 0.5).abs() < 1e-4);
     }
 }
