@@ -95,7 +95,7 @@ pub fn games_howell(groups: &[&[f64]], conf_level: f64) -> StatsResult<GamesHowe
             let ((ma, va, na), (mb, vb, nb)) = (stats[a], stats[b]);
             let (wa, wb) = (va / na, vb / nb);
             let se = (wa + wb).sqrt();
-            if !(se > 0.0) {
+            if se.is_nan() || se <= 0.0 {
                 return Err(StatsError::ZeroVariance { what: format!("{what}: groups {a} and {b} are both constant") });
             }
             let diff = ma - mb;

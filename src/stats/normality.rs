@@ -188,8 +188,7 @@ fn p_value(w: f64, w1: f64, n: usize) -> f64 {
     const C6: [f64; 3] = [-0.4803, -0.082676, 0.0030302];
     if n == 3 {
         const PI6: f64 = 1.90985931710274; // 6/π, as R writes it
-        const STQR: f64 = 1.04719755119660; // asin(√(3/4)) = π/3
-        return (PI6 * (w.sqrt().asin() - STQR)).max(0.0);
+        return (PI6 * (w.sqrt().asin() - std::f64::consts::FRAC_PI_3)).max(0.0);
     }
     let an = n as f64;
     let mut y = w1.ln();

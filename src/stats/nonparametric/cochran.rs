@@ -66,7 +66,7 @@ pub fn cochran_q(values: &[f64], n: usize, k: usize) -> StatsResult<CochranQ> {
     }
     let total: f64 = cols.iter().sum();
     let denom = kf * total - row_sq;
-    if !(denom > 0.0) {
+    if denom.is_nan() || denom <= 0.0 {
         return Err(StatsError::ZeroVariance {
             what: format!("{what}: no subject's outcomes differ between conditions"),
         });
@@ -128,6 +128,7 @@ pub fn mcnemar(b: u64, c: u64, correct: bool) -> StatsResult<McNemar> {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision)] // reference values as R prints them (17 digits)
 mod tests {
     use super::*;
 

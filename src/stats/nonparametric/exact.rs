@@ -215,6 +215,7 @@ impl ExactDist {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision)] // reference values as R prints them (17 digits)
 mod tests {
     use super::*;
 

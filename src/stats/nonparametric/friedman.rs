@@ -80,7 +80,7 @@ pub fn friedman(values: &[f64], n: usize, k: usize) -> StatsResult<Friedman> {
     let centre = nf * (kf + 1.0) / 2.0;
     let ss: f64 = rank_sums.iter().map(|r| (r - centre) * (r - centre)).sum();
     let denom = nf * kf * (kf + 1.0) - ties / (kf - 1.0);
-    if !(denom > 0.0) {
+    if denom.is_nan() || denom <= 0.0 {
         return Err(StatsError::ZeroVariance { what: format!("{what}: every block is tied") });
     }
     let chisq = 12.0 * ss / denom;

@@ -96,7 +96,7 @@ pub fn kruskal_wallis(groups: &[&[f64]]) -> StatsResult<KruskalWallis> {
     let p = pool(groups, what)?;
     let nf = p.n as f64;
     let correction = 1.0 - p.ties / (nf * nf * nf - nf);
-    if !(correction > 0.0) {
+    if correction.is_nan() || correction <= 0.0 {
         return Err(StatsError::ZeroVariance { what: format!("{what}: all values are tied") });
     }
     let s: f64 = p.rank_sums.iter().zip(&p.sizes).map(|(r, &m)| r * r / m as f64).sum();
@@ -123,7 +123,7 @@ pub fn dunn(groups: &[&[f64]], method: PAdjust) -> StatsResult<Vec<PairwiseRank>
     let p = pool(groups, what)?;
     let nf = p.n as f64;
     let base = nf * (nf + 1.0) / 12.0 - p.ties / (12.0 * (nf - 1.0));
-    if !(base > 0.0) {
+    if base.is_nan() || base <= 0.0 {
         return Err(StatsError::ZeroVariance { what: format!("{what}: all values are tied") });
     }
     all_pairs(groups.len(), method, what, |a, b| {

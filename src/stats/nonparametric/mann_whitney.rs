@@ -118,7 +118,7 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
         &format!("up to m·n = {RANKSUM_MAX_MN}, got {m}·{n}"),
         what,
     )?;
-    if method == TestMethod::Asymptotic && !(var > 0.0) {
+    if method == TestMethod::Asymptotic && (var.is_nan() || var <= 0.0) {
         return Err(StatsError::ZeroVariance { what: format!("{what}: all values are tied") });
     }
     let alternative = opts.alternative;
@@ -213,7 +213,7 @@ fn asymptotic_interval(
     let max = |s: &[f64]| s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mumin = min(x) - max(y);
     let mumax = max(x) - min(y);
-    if !(mumin < mumax) {
+    if mumin.is_nan() || mumax.is_nan() || mumin >= mumax {
         return None;
     }
     let w = |d: f64| z_of_shift(x, y, d, alternative, correct);

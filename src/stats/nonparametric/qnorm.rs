@@ -111,6 +111,7 @@ pub fn qnorm(p: f64, lower_tail: bool) -> f64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::excessive_precision)] // reference values as R prints them (17 digits)
 mod tests {
     use super::*;
 

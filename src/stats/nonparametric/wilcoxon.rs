@@ -195,7 +195,7 @@ fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, 
             (wp, wm, mean, var / 24.0)
         }
     };
-    if !(var > 0.0) {
+    if var.is_nan() || var <= 0.0 {
         return Err(StatsError::ZeroVariance { what: format!("{what}: every difference is zero") });
     }
 
@@ -252,7 +252,7 @@ fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, 
         p,
         method,
         alternative,
-        zero_method: zero_method,
+        zero_method,
         correct: opts.correct,
         mu: opts.mu,
         n,
@@ -412,6 +412,7 @@ mod tests {
     const W: ZeroMethod = ZeroMethod::Wilcox;
 
     #[test]
+    #[allow(clippy::approx_constant)] // 3.14 is a measurement of the example, not π
     fn exact_small_sample() {
         // R: wilcox.test(c(1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30),
         //                c(0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29),

@@ -91,7 +91,7 @@ pub const MAX_ITER: usize = 1000;
 /// `None` where R stops with an error (no sign change, or a NaN at an end).
 pub fn uniroot_wilcox(mut f: impl FnMut(f64) -> f64, a: f64, b: f64) -> Option<f64> {
     let (fa, fb) = (f(a), f(b));
-    if !(fa * fb <= 0.0) {
+    if fa.is_nan() || fb.is_nan() || fa * fb > 0.0 {
         return None;
     }
     Some(zeroin(f, a, b, fa, fb, WILCOX_TOL, MAX_ITER))
