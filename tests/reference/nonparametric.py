@@ -1,8 +1,10 @@
 """SciPy and pingouin reference values for src/stats/nonparametric/, written
 to tests/fixtures/nonparametric_scipy.json.
 
-Run from the crate root after tests/reference/nonparametric.R (it reads the
-data sets from tests/fixtures/nonparametric.json):
+Run from the crate root after tests/reference/nonparametric.R and
+tests/reference/nonparametric_assumptions.R (it reads the data sets from
+tests/fixtures/nonparametric.json and tests/fixtures/nonparametric_assumptions.json;
+it needs scipy, pandas, pingouin and scikit-posthocs):
 
     python3 tests/reference/nonparametric.py
 
