@@ -36,6 +36,7 @@ mod stats_anova;
 mod stats_correlation;
 mod stats_distributions;
 mod stats_nist_anova;
+mod stats_nonparametric;
 mod stats_paper_values;
 mod stats_regression;
 mod stats_reliability;
