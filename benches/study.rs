@@ -18,14 +18,14 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::RngExt;
 use study::analysis::{count_events, run_plan};
 use study::commands::run::simulate_tables;
-use study::config::load_study;
-use study::power::{evaluate, evaluate_decisions, CohortModel};
+use study::models::{load_study, registry};
+use study::power::{evaluate, evaluate_decisions};
 use study::report::frame::write_csv;
 use study::report::json::{write_results, RunInfo};
 use study::report::tables::write_tables;
 use study::sim::engine::stream_rng;
-use study::sim::handover::robot::phase_space;
-use study::sim::handover::{simulate_participant, HandoverStudy};
+use study::models::handover::robot::phase_space;
+use study::models::handover::{simulate_participant, HandoverStudy};
 use study::sim::learner::{ActionFilter, QTable};
 use study::sim::policy_metrics::{snapshot_metrics, MetricScope};
 
@@ -41,7 +41,7 @@ fn handover(c: &mut Criterion) {
         b.iter(|| (0..N).map(|p| simulate_participant(&study, black_box(seed), p)).collect::<Vec<_>>())
     });
 
-    let model = CohortModel::from_file(&file).expect("resolves");
+    let model = registry::find(&file.study.model).expect("a registered model").power_cohort(&file).expect("resolves");
     let plan = &file.analysis;
     let levels = plan.levels.clone().expect("the plan lists its levels");
     let mut reader = model.reader(plan, &levels);

@@ -14,13 +14,27 @@
 //! | 5 | `sim` | the above |
 //! | 6 | `report`, `check`, `power` | the above (not each other) |
 //! | 7 | `error` | the above |
-//! | 8 | `commands` | the above |
+//! | 8 | `models` (the study models and their registry) | the above |
+//! | 9 | `commands` | the above |
 //!
 //! `config` sits below `sim`: a simulator is built from the typed, validated
-//! study file, while reading and validating the file needs no simulation (what
-//! both need, such as the scope of the Q-table metrics, is a study-file type).
+//! study file, while reading and validating the common part of the file needs
+//! no simulation. `sim` holds what every model shares (the engine and its
+//! seeding, Q-learning, Likert responders, questionnaires, policy metrics).
 //! `error` holds `StudyError`, which wraps every layer's own error for the
-//! commands. `main.rs` (the binary) sits on top and sees the library from outside; it is
+//! commands.
+//!
+//! A study model spans the layers (its study-file table, its simulation, its
+//! report figures, its power cohorts), so each model is one folder of
+//! `models`, above everything it uses; the layers below define the narrow
+//! interface they need of a model and take it as an argument: `config` a
+//! `ModelSchema` (the table and the analysed columns), `report` a
+//! `ModelReport` (plain data: expected figures, paper references, data
+//! files), `power` a `CohortRows` (the analysed rows of a cohort).
+//! `models/mod.rs` lists the models, `models::registry` finds them and hands
+//! them down; no file outside
+//! a model's folder and the registry names a model (a test below keeps it
+//! so). `main.rs` (the binary) sits on top and sees the library from outside; it is
 //! the only file that may use `clap`. The test reads every `use crate::…`
 //! item (with its braces) and every `crate::x::` or `super::` path that leaves
 //! a top-level module, outside comments.
@@ -40,7 +54,8 @@ fn layer(module: &str) -> Option<usize> {
         "sim" => 5,
         "report" | "check" | "power" => 6,
         "error" => 7,
-        "commands" => 8,
+        "models" => 8,
+        "commands" => 9,
         _ => return None,
     })
 }
@@ -331,4 +346,62 @@ fn imports_downwards_and_within_a_module_pass() {
     assert!(violations(Path::new("commands/run.rs"), "use crate::{StudyError, StudyResult};\n").is_empty());
     // Only the binary speaks clap.
     assert_eq!(violations(Path::new("data/long.rs"), "#[derive(clap::ValueEnum)]\n").len(), 1);
+}
+
+/// The lines of `text` before its `#[cfg(test)]` module, without comments.
+fn code_lines(text: &str) -> Vec<String> {
+    strip_comments(text).into_iter().take_while(|l| l.trim() != "#[cfg(test)]").collect()
+}
+
+/// Every `"NAME"` of a registered model in the library's code (comments and
+/// test modules aside) outside `models/NAME/` and `models/registry.rs`.
+fn model_names_outside_their_folders(root: &Path) -> Vec<Violation> {
+    let mut files = Vec::new();
+    sources(root, root, &mut files);
+    let names: Vec<&str> = crate::models::registry::models().iter().map(|m| m.name()).collect();
+    let mut found = Vec::new();
+    for file in files {
+        let relative = file.to_string_lossy().replace('\\', "/");
+        if matches!(relative.as_str(), "models/mod.rs" | "models/registry.rs" | "layering.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(root.join(&file)).unwrap_or_default();
+        for (i, line) in code_lines(&text).iter().enumerate() {
+            for name in &names {
+                if line.contains(&format!("\"{name}\"")) && !relative.starts_with(&format!("models/{name}/")) {
+                    found.push(Violation { file: relative.clone(), line: i + 1, import: format!("\"{name}\"") });
+                }
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn no_model_is_named_outside_its_folder_and_the_registry() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let found = model_names_outside_their_folders(&root);
+    assert!(found.is_empty(), "model names outside their folders:\n{}", found.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("\n"));
+    for model in crate::models::registry::models() {
+        assert!(root.join("models").join(model.name()).is_dir(), "model {} has no folder src/models/{}", model.name(), model.name());
+    }
+}
+
+#[test]
+fn a_model_name_outside_its_folder_is_found() {
+    let dir = std::env::temp_dir().join(format!("study-layering-names-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let name = crate::models::registry::models()[0].name();
+    std::fs::create_dir_all(dir.join("models").join(name)).unwrap();
+    std::fs::create_dir_all(dir.join("report")).unwrap();
+    std::fs::write(dir.join("models").join(name).join("mod.rs"), format!("const N: &str = \"{name}\";\n")).unwrap();
+    std::fs::write(
+        dir.join("report").join("x.rs"),
+        format!("// \"{name}\" in a comment\nfn f(m: &str) -> bool {{ m == \"{name}\" }}\n#[cfg(test)]\nmod tests {{ const T: &str = \"{name}\"; }}\n"),
+    )
+    .unwrap();
+    let found = model_names_outside_their_folders(&dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!((found[0].file.as_str(), found[0].line), ("report/x.rs", 2));
 }

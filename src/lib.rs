@@ -9,7 +9,10 @@
 //! - [`stats`]: numeric kernels (pure functions over slices);
 //! - [`data`]: reading tidy tables and long-format data;
 //! - [`analysis`]: the analysis plan executed over a table;
+//! - [`config`]: the study file, typed and validated;
+//! - [`sim`]: the simulation engine and the parts every model shares;
 //! - [`report`]: results.json, CSV tables, summaries;
+//! - [`models`]: the study models, one folder each, and their registry;
 //! - [`commands`]: the subcommands the binary exposes.
 
 pub mod analysis;
@@ -19,6 +22,7 @@ pub mod config;
 pub mod data;
 pub mod error;
 mod layering;
+pub mod models;
 pub mod power;
 pub mod report;
 pub mod shared;

@@ -77,7 +77,7 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
         // the figures are drawn from the table read above, not from the copy
         let mut memory = InMemory::new();
         memory.add(dir, INPUT_COPY, table.frame(), options.decimal_comma);
-        Ok(render_into(dir, &memory)?)
+        Ok(render_into(dir, &memory, &crate::models::registry::reports())?)
     })?;
     let out = staged.commit()?;
     let summary = summary(&output);

@@ -13,13 +13,13 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::config::{is_folder_name, load_study};
+use crate::config::is_folder_name;
+use crate::models::{load_study, registry};
 use crate::error::{StudyError, StudyResult};
 use crate::power::fast::TestKind;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
-use crate::power::CohortModel;
 use crate::report::ownership::add_file;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
@@ -134,7 +134,11 @@ pub fn power_with_progress(
     config.check()?;
     let plan = &file.analysis;
     let levels = plan.levels.clone().unwrap_or_else(|| file.study.conditions.levels.clone());
-    let model = CohortModel::from_file(&file)?;
+    let model = registry::find(&file.study.model)
+        .ok_or_else(|| {
+            StudyError::Usage(format!("{}: no simulator for model \"{}\"", study.display(), file.study.model))
+        })?
+        .power_cohort(&file)?;
     // Each worker holds one cohort of the largest size at a time.
     let largest = config.ns.iter().copied().max().unwrap_or(0);
     let workers = options.threads.unwrap_or_else(crate::shared::pool::available_cores);

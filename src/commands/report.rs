@@ -59,7 +59,7 @@ pub fn report(dir: &Path) -> StudyResult<ReportOutcome> {
         copy_inputs(&destination, dir, &manifest)?;
         // checked before anything is drawn
         Results::load(dir)?;
-        Ok(render::render_report(dir)?)
+        Ok(render::render_report(dir, &crate::models::registry::reports())?)
     })?;
     let out = staged.commit_locked(lock)?;
     let rendered = RenderedReport { markdown: out.join(MARKDOWN_FILE), html: out.join(HTML_FILE), ..rendered };

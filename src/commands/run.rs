@@ -3,21 +3,16 @@
 
 use std::path::{Path, PathBuf};
 
-use polars::prelude::DataFrame;
-
 use crate::analysis::{count_events, run_plan, AnalysisOutput};
-use crate::config::{load_study, StudyFile};
+use crate::config::StudyFile;
 use crate::data::digest::sha256_hex;
-use crate::data::Table;
 use crate::error::{StudyError, StudyResult};
 use crate::report::frame::write_csv;
 use crate::report::json::{write_results, RunInfo};
-use crate::report::rows::rows_to_frame;
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
-use crate::sim::handover::{self, HandoverStudy};
-use crate::sim::transparency::{self, TransparencyStudy};
+use crate::models::{load_study, registry};
 
 /// What `study run` is asked to do.
 #[derive(Debug, Clone, Default)]
@@ -47,65 +42,18 @@ pub struct RunReport {
     pub summary: String,
 }
 
-/// A simulated cohort as named tidy tables.
-pub struct SimulatedTables {
-    /// `(name, frame)` in the order they are written; names become `data/NAME.csv`.
-    pub tables: Vec<(&'static str, DataFrame)>,
-    /// The table the analysis plan runs on (one row per participant × level).
-    pub analysis_table: &'static str,
-    /// The table with an `events` column, for interaction-pattern counts.
-    pub events_table: Option<&'static str>,
-}
+pub use crate::models::SimulatedTables;
 
-impl SimulatedTables {
-    /// The table called `name`, wrapped for analysis.
-    pub fn table(&self, name: &str) -> Option<Table> {
-        self.tables
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(n, frame)| Table::from_frame(format!("simulated table '{n}'"), frame.clone()))
-    }
-}
-
-/// Simulates `n` participants of the study in `file` with `seed`.
+/// Simulates `n` participants of the study in `file` with `seed`, with the
+/// model the file names ([`crate::models::StudyModel::simulate`]).
 pub fn simulate_tables(file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables> {
-    match file.study.model.as_str() {
-        "handover" => {
-            let study = HandoverStudy::from_file(file)?;
-            let out = handover::simulate(&study, seed, n, threads)?;
-            let mut tables = Vec::new();
-            let mut add = |name: &'static str, frame: Option<DataFrame>| {
-                if let Some(frame) = frame {
-                    tables.push((name, frame));
-                }
-            };
-            add("runs", rows_to_frame(&out.runs)?);
-            add("episodes", rows_to_frame(&out.episodes)?);
-            add("episode_metrics", rows_to_frame(&out.episode_metrics)?);
-            add("items", rows_to_frame(&out.items)?);
-            add("scores", rows_to_frame(&out.scores)?);
-            add("participants", rows_to_frame(&out.participants)?);
-            add("qtables", rows_to_frame(&out.qtables)?);
-            Ok(SimulatedTables { tables, analysis_table: "runs", events_table: Some("episodes") })
-        }
-        "transparency" => {
-            let study = TransparencyStudy::from_file(file)?;
-            let out = transparency::simulate(&study, seed, n, threads)?;
-            let mut tables = Vec::new();
-            for (name, frame) in [
-                ("participants", rows_to_frame(&out.participants)?),
-                ("attempts", rows_to_frame(&out.attempts)?),
-                ("items", rows_to_frame(&out.items)?),
-            ] {
-                if let Some(frame) = frame {
-                    tables.push((name, frame));
-                }
-            }
-            Ok(SimulatedTables { tables, analysis_table: "participants", events_table: None })
-        }
-        other => {
-            Err(StudyError::Usage(format!("{}: no simulator for model \"{other}\"", file.source_path().display())))
-        }
+    match registry::find(&file.study.model) {
+        Some(model) => model.simulate(file, seed, n, threads),
+        None => Err(StudyError::Usage(format!(
+            "{}: no simulator for model \"{}\"",
+            file.source_path().display(),
+            file.study.model
+        ))),
     }
 }
 
@@ -115,9 +63,9 @@ pub fn simulate_tables(file: &StudyFile, seed: u64, n: usize, threads: Option<us
 /// episodes, would fit. `study run`, `study validate` and `study check`
 /// make this one check. It builds the model's simulator to know its
 /// footprint, so a file the model cannot be built from is refused here too
-/// ([`crate::sim::check_study`]).
+/// ([`registry::check_study`]).
 pub fn check_memory(file: &StudyFile, n: usize, concurrent: usize) -> StudyResult<()> {
-    let Some(footprint) = crate::sim::check_study(file)? else { return Ok(()) };
+    let Some(footprint) = registry::check_study(file)? else { return Ok(()) };
     let budget = crate::sim::footprint::memory_budget();
     crate::sim::footprint::check_memory(&footprint, n, concurrent, budget)
         .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))
@@ -195,7 +143,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
         for (name, frame) in &simulated.tables {
             memory.add(dir, &format!("data/{name}.csv"), frame, false);
         }
-        Ok(crate::report::render::render_into(dir, &memory)?)
+        Ok(crate::report::render::render_into(dir, &memory, &registry::reports())?)
     })?;
     let out = staged.commit()?;
     let summary = summary(&output);

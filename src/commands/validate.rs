@@ -7,7 +7,8 @@
 
 use std::path::Path;
 
-use crate::config::{load_study, StudyFile};
+use crate::config::StudyFile;
+use crate::models::load_study;
 use crate::data::Design;
 use crate::error::StudyResult;
 

@@ -99,7 +99,17 @@ impl ConfigError {
     /// Converts a `toml` deserialisation error: its byte span becomes a
     /// line and column, and the key at that span becomes the field.
     pub(crate) fn from_toml(path: &Path, text: &str, err: &toml::de::Error) -> Self {
-        let (location, field) = match err.span() {
+        Self::parse_error(path, text, err.span(), err.message().trim().to_string())
+    }
+
+    /// A parse error with `message` (one line, in serde's wording) about the
+    /// text at byte `span`, as [`ConfigError::from_toml`] makes one.
+    pub(crate) fn parse_at(path: &Path, text: &str, span: std::ops::Range<usize>, message: String) -> Self {
+        Self::parse_error(path, text, Some(span), message)
+    }
+
+    fn parse_error(path: &Path, text: &str, span: Option<std::ops::Range<usize>>, message: String) -> Self {
+        let (location, field) = match &span {
             Some(span) => {
                 let (line, column) = locate::line_column(text, span.start);
                 (Some(Location { line, column }), locate::path_at(text, span.start))
@@ -108,11 +118,10 @@ impl ConfigError {
         };
         // The toml message is one line; keep only that (its Display adds a
         // source excerpt we replace by line:column).
-        let mut message = with_suggestion(err.message().trim().to_string());
+        let mut message = with_suggestion(message);
         if message == "duplicate key" {
             // Name the key: the span covers it.
-            let key =
-                err.span().and_then(|span| text.get(span)).map(str::trim).filter(|k| !k.is_empty() && k.len() < 200);
+            let key = span.and_then(|span| text.get(span)).map(str::trim).filter(|k| !k.is_empty() && k.len() < 200);
             if let Some(key) = key.filter(|k| !k.contains('\n')) {
                 message = format!("duplicate key `{key}`");
             }

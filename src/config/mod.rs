@@ -11,9 +11,9 @@
 //! - `[analysis]`: the analysis plan (design, factor, levels, metrics,
 //!   correlations, correlation matrix);
 //! - one table named after the model with everything model-specific
-//!   (`[handover]` for [`handover::HandoverModel`], `[transparency]` for
-//!   [`transparency::TransparencyModel`]). A new model adds its own optional
-//!   table here and its name to [`KNOWN_MODELS`].
+//!   (`[NAME]` for `model = "NAME"`), parsed and validated by the model
+//!   itself ([`model::ModelSchema`]; the models are listed in
+//!   `crate::models::registry`, which hands them to [`parse_study`]).
 //! - `[check]` (optional): the tolerance policy of `study check`
 //!   ([`tolerance::Tolerance`]).
 //!
@@ -27,11 +27,9 @@
 //! hash of exactly the bytes that produced it.
 
 mod error;
-pub mod handover;
 mod locate;
-pub mod shipped;
+pub mod model;
 pub mod tolerance;
-pub mod transparency;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -41,9 +39,8 @@ use serde::{Deserialize, Serialize};
 use crate::data::{input_file, suggest};
 
 pub use error::{ConfigError, Location};
-pub use handover::HandoverModel;
 pub use locate::line_column;
-pub use transparency::TransparencyModel;
+pub use model::{ModelCatalog, ModelSchema, ModelTable, TableBox};
 
 /// The most participants a study file may ask for: a larger cohort is
 /// almost certainly a typo (and would not fit in memory).
@@ -66,33 +63,28 @@ pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = 
     suggest::closest(word, candidates).map(|c| format!(" (did you mean \"{c}\"?)")).unwrap_or_default()
 }
 
-/// Models this crate can simulate; `[study] model` must be one of them and
-/// the study file must then contain the table of the same name.
-pub const KNOWN_MODELS: &[&str] = &["handover", "transparency"];
+/// The top-level tables every study file has, in the order messages list
+/// them; the models' tables come between `analysis` and `check`.
+const COMMON_TABLES: [&str; 4] = ["study", "questionnaires", "analysis", "check"];
 
 /// A parsed and validated study file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StudyFile {
     /// What is studied and how participants are allocated.
     pub study: StudySection,
     /// Questionnaires by name (`[questionnaires.NAME]`).
-    #[serde(default)]
     pub questionnaires: BTreeMap<String, Questionnaire>,
     /// The analysis plan.
     pub analysis: AnalysisSection,
-    /// The handover model (study 1), when `study.model = "handover"`.
-    #[serde(default)]
-    pub handover: Option<HandoverModel>,
-    /// The transparency model (study 2), when `study.model = "transparency"`.
-    #[serde(default)]
-    pub transparency: Option<TransparencyModel>,
     /// The tolerance policy of `study check` (`[check]`); the defaults when absent.
-    #[serde(default)]
     pub check: Option<tolerance::Tolerance>,
+    /// The models' tables present in the file, by model name
+    /// ([`StudyFile::model_table`]).
+    tables: BTreeMap<&'static str, TableBox>,
     /// Where the file came from and its exact text.
-    #[serde(skip)]
     source: Source,
+    /// The models the file was parsed against.
+    catalog: model::CatalogRef,
 }
 
 /// The file a [`StudyFile`] was read from and its exact text.
@@ -108,7 +100,7 @@ struct Source {
 pub struct StudySection {
     /// Short name, used for the report folder.
     pub name: String,
-    /// Which simulator runs the study (one of [`KNOWN_MODELS`]).
+    /// Which model runs the study (one of the catalog's, see [`model`]).
     pub model: String,
     /// Human-readable title.
     #[serde(default)]
@@ -214,24 +206,82 @@ pub struct Category {
 /// command line.
 pub type AnalysisSection = crate::analysis::AnalysisPlan;
 
-/// Reads, parses and validates the study file at `path`.
+/// Reads, parses and validates the study file at `path` against the models
+/// of `catalog`.
 ///
 /// Errors: [`ConfigError::Io`] when the file cannot be read (it is not a
 /// regular file, is larger than 4 MiB, compressed, or not UTF-8 text),
 /// [`ConfigError::Parse`] for TOML syntax, unknown keys, missing keys and
 /// wrong types (with line and column), [`ConfigError::Invalid`] for values
 /// out of range or inconsistent (with the field and its line).
-pub fn load_study(path: &Path) -> Result<StudyFile, ConfigError> {
+pub fn load_study(path: &Path, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
     let text = input_file::read_text(path, input_file::STUDY_FILE).map_err(ConfigError::Io)?;
-    parse_study(&text, path)
+    parse_study(&text, path, catalog)
 }
 
-/// Parses and validates study-file `text`; `path` is only used in messages.
-pub fn parse_study(text: &str, path: &Path) -> Result<StudyFile, ConfigError> {
-    let mut file: StudyFile = toml::from_str(text).map_err(|e| ConfigError::from_toml(path, text, &e))?;
-    file.source = Source { path: path.to_path_buf(), text: text.to_string() };
+/// Parses and validates study-file `text` against the models of `catalog`;
+/// `path` is only used in messages.
+///
+/// The top-level keys are read in the order the TOML parser holds them
+/// (sorted by name), so of several errors the same one is reported as by a
+/// derived `serde` struct with `deny_unknown_fields`: the common tables are
+/// deserialised by their types, a model's table by its [`ModelSchema`], and
+/// any other key is an unknown field (with the closest known name suggested).
+pub fn parse_study(text: &str, path: &Path, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
+    use toml::de::ValueDeserializer;
+    let toml_err = |e: toml::de::Error| ConfigError::from_toml(path, text, &e);
+    let root = toml::de::DeTable::parse(text).map_err(toml_err)?;
+    let root_span = root.span();
+    let (mut study, mut questionnaires, mut analysis, mut check) = (None, None, None, None);
+    let mut tables = BTreeMap::new();
+    for (key, value) in root.into_inner() {
+        let value = ValueDeserializer::from(value);
+        let name: &str = key.get_ref();
+        match name {
+            "study" => study = Some(StudySection::deserialize(value).map_err(toml_err)?),
+            "questionnaires" => questionnaires = Some(BTreeMap::deserialize(value).map_err(toml_err)?),
+            "analysis" => analysis = Some(AnalysisSection::deserialize(value).map_err(toml_err)?),
+            "check" => check = Option::<tolerance::Tolerance>::deserialize(value).map_err(toml_err)?,
+            name => match catalog.schema(name) {
+                Some(schema) => {
+                    tables.insert(schema.name(), schema.parse_table(value).map_err(toml_err)?);
+                }
+                None => {
+                    let mut expected: Vec<&str> = COMMON_TABLES[..3].to_vec();
+                    expected.extend(catalog.names());
+                    expected.push(COMMON_TABLES[3]);
+                    let message = format!("unknown field `{name}`, {}", one_of(&expected));
+                    return Err(ConfigError::parse_at(path, text, key.span(), message));
+                }
+            },
+        }
+    }
+    let missing = |field: &str| ConfigError::parse_at(path, text, root_span.clone(), format!("missing field `{field}`"));
+    let study = study.ok_or_else(|| missing("study"))?;
+    let analysis = analysis.ok_or_else(|| missing("analysis"))?;
+    let file = StudyFile {
+        study,
+        questionnaires: questionnaires.unwrap_or_default(),
+        analysis,
+        check,
+        tables,
+        source: Source { path: path.to_path_buf(), text: text.to_string() },
+        catalog: model::CatalogRef(Some(catalog)),
+    };
     file.validate()?;
     Ok(file)
+}
+
+/// serde's wording of the expected names of an unknown field: "expected `a`",
+/// "expected `a` or `b`", "expected one of `a`, `b`, `c`".
+fn one_of(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match quoted.as_slice() {
+        [] => "there are no fields".to_string(),
+        [a] => format!("expected {a}"),
+        [a, b] => format!("expected {a} or {b}"),
+        _ => format!("expected one of {}", quoted.join(", ")),
+    }
 }
 
 impl StudyFile {
@@ -273,35 +323,31 @@ impl StudyFile {
         for (name, q) in &self.questionnaires {
             validate_questionnaire(&ck, name, q)?;
         }
-        match self.study.model.as_str() {
-            "handover" => match &self.handover {
-                Some(model) => model.validate(&ck, self)?,
-                None => return Err(ck.err("handover", "`study.model = \"handover\"` needs a [handover] table")),
-            },
-            "transparency" => match &self.transparency {
-                Some(model) => model.validate(&ck, self)?,
-                None => {
-                    return Err(ck.err("transparency", "`study.model = \"transparency\"` needs a [transparency] table"))
+        let names = self.catalog.0.map(|c| c.names()).unwrap_or_default();
+        match self.schema() {
+            Some(schema) => {
+                let name = schema.name();
+                match self.tables.get(name) {
+                    Some(table) => table.validate(&ck, self)?,
+                    None => return Err(ck.err(name, format!("`study.model = \"{name}\"` needs a [{name}] table"))),
                 }
-            },
-            other => {
+            }
+            None => {
+                let other = &self.study.model;
                 return Err(ck.err(
                     "study.model",
                     format!(
                         "unknown model \"{other}\"{}; known models: {}",
-                        did_you_mean(other, KNOWN_MODELS.iter().copied()),
-                        KNOWN_MODELS.join(", ")
+                        did_you_mean(other, names.iter().copied()),
+                        names.join(", ")
                     ),
-                ))
+                ));
             }
         }
-        if self.study.model != "handover" && self.handover.is_some() {
-            return Err(ck.err("handover", "a [handover] table is only allowed with `study.model = \"handover\"`"));
-        }
-        if self.study.model != "transparency" && self.transparency.is_some() {
-            return Err(
-                ck.err("transparency", "a [transparency] table is only allowed with `study.model = \"transparency\"`")
-            );
+        for name in self.tables.keys() {
+            if *name != self.study.model {
+                return Err(ck.err(*name, format!("a [{name}] table is only allowed with `study.model = \"{name}\"`")));
+            }
         }
         self.validate_analysis(&ck)
     }
@@ -467,28 +513,34 @@ impl StudyFile {
         }
     }
 
-    /// Metric columns of the model's analysed table (the runs table of
-    /// handover, the participants table of transparency): what `[analysis]
-    /// metrics` may name.
+    /// The study-file side of the file's model (`None` for a model the
+    /// catalog does not know, which [`StudyFile::validate`] refuses).
+    pub fn schema(&self) -> Option<&'static dyn ModelSchema> {
+        self.catalog.0.and_then(|c| c.schema(&self.study.model))
+    }
+
+    /// The model's own table (`[NAME]` of `model = "NAME"`) as `T`: `None`
+    /// when the file's model has no table of that type.
+    pub fn model_table<T: 'static>(&self) -> Option<&T> {
+        self.tables.get(self.study.model.as_str()).and_then(TableBox::get)
+    }
+
+    /// [`StudyFile::model_table`], mutable (to derive a variant of a study;
+    /// [`StudyFile::validate`] checks it again).
+    pub fn model_table_mut<T: 'static>(&mut self) -> Option<&mut T> {
+        self.tables.get_mut(self.study.model.as_str()).and_then(TableBox::get_mut)
+    }
+
+    /// Metric columns of the model's analysed table (e.g. the runs table of
+    /// handover): what `[analysis] metrics` may name.
     pub fn metric_columns(&self) -> &'static [&'static str] {
-        self.model_metric_columns()
+        self.schema().map_or(&[], |s| s.metric_columns())
     }
 
     /// The column naming the participant in the model's analysed table:
     /// what `[analysis] subject` must be (empty for an unknown model).
     pub fn subject_column(&self) -> &'static str {
-        match self.study.model.as_str() {
-            "handover" | "transparency" => "participant",
-            _ => "",
-        }
-    }
-
-    fn model_metric_columns(&self) -> &'static [&'static str] {
-        match self.study.model.as_str() {
-            "handover" => &handover::RUN_METRICS,
-            "transparency" => &transparency::PARTICIPANT_METRICS,
-            _ => &[],
-        }
+        self.schema().map_or("", |s| s.subject_column())
     }
 }
 
@@ -619,7 +671,7 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
 }
 
 /// Builds located [`ConfigError::Invalid`] errors and checks common ranges.
-pub(crate) struct Checker<'a> {
+pub struct Checker<'a> {
     path: &'a Path,
     text: &'a str,
 }
@@ -659,6 +711,15 @@ impl Checker<'_> {
             Ok(())
         } else {
             Err(self.err(field, format!("must be a finite number > 0, got {value}")))
+        }
+    }
+
+    /// `value` must be in the open interval (0, 1) (a Beta mean).
+    pub(crate) fn open_unit(&self, field: &str, value: f64) -> Result<(), ConfigError> {
+        if value.is_finite() && value > 0.0 && value < 1.0 {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("must be in (0, 1), got {value}")))
         }
     }
 

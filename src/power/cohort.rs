@@ -3,72 +3,63 @@
 //! produced), participants one after the other on the calling thread, and
 //! the analysed rows go straight into [`LongData`] (see [`super::rows`]).
 //!
-//! The analysed table is the one `study run` analyses: `runs` for the
-//! handover model, `participants` for the transparency model. Switching the
-//! other tables off does not change the random draws, so a cohort gives the
-//! same analysed rows here as in `study run` with the same seed and n.
+//! The analysed table is the one `study run` analyses (e.g. the runs of a
+//! within design, one row per participant × level). Switching the other
+//! tables off does not change the random draws, so a cohort gives the same
+//! analysed rows here as in `study run` with the same seed and n.
+//!
+//! The sweep knows no model: a model supplies its analysed rows through
+//! [`CohortRows`] (see `crate::models`), and [`PowerCohort`] is what the
+//! sweep runs.
 
 use crate::analysis::AnalysisPlan;
-use crate::config::StudyFile;
 use crate::data::LongData;
 use crate::power::error::{PowerError, PowerResult};
-use crate::sim::handover::{self, HandoverStudy};
-use crate::sim::transparency::{self, TransparencyStudy};
+use crate::sim::footprint::Footprint;
 
 use super::rows::{RowReader, RowSpec};
 
-/// A study model ready to simulate cohorts for the power sweep.
-#[derive(Debug, Clone)]
-pub enum CohortModel {
-    /// The handover model (analysed table: runs).
-    Handover(Box<HandoverStudy>),
-    /// The transparency model (analysed table: participants).
-    Transparency(Box<TransparencyStudy>),
+/// What a study model gives the power sweep: its simulator, built from the
+/// study file with only the analysed table switched on.
+pub trait CohortRows: Send + Sync {
+    /// What one simulated cohort member holds in memory with the heavy
+    /// tables switched off ([`crate::sim::footprint`]).
+    fn footprint(&self) -> Footprint;
+
+    /// Simulates participants `0..n` with `seed` on the calling thread and
+    /// reads their analysed rows with `reader` ([`RowReader::long_data`]);
+    /// `n` ≥ 1.
+    fn long_data(&self, seed: u64, n: usize, reader: &mut RowReader) -> PowerResult<LongData>;
 }
 
-impl CohortModel {
-    /// Resolves the study file's model and switches off every table but the
-    /// analysed one (`set_output`).
-    pub fn from_file(file: &StudyFile) -> PowerResult<CohortModel> {
-        match file.study.model.as_str() {
-            "handover" => {
-                let mut study = HandoverStudy::from_file(file)?;
-                study.set_output(crate::config::handover::OutputConfig {
-                    episodes: false,
-                    items: false,
-                    episode_metrics: false,
-                    qtables: crate::config::handover::QTableSnapshots::None,
-                    qtable_entries: crate::config::handover::QTableEntries::Valid,
-                });
-                Ok(CohortModel::Handover(Box::new(study)))
-            }
-            "transparency" => {
-                let mut study = TransparencyStudy::from_file(file)?;
-                study.set_output(crate::config::transparency::OutputConfig { attempts: false, items: false });
-                Ok(CohortModel::Transparency(Box::new(study)))
-            }
-            other => Err(PowerError::Invalid(format!(
-                "{}: no simulator for model \"{other}\"",
-                file.source_path().display()
-            ))),
-        }
+/// A study model ready to simulate cohorts for the power sweep.
+pub struct PowerCohort {
+    analysis_table: &'static str,
+    rows: Box<dyn CohortRows>,
+}
+
+impl std::fmt::Debug for PowerCohort {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PowerCohort").field("analysis_table", &self.analysis_table).finish_non_exhaustive()
+    }
+}
+
+impl PowerCohort {
+    /// The cohorts of `rows`, whose analysed table is called `analysis_table`
+    /// (as in `study run`'s `data/` folder).
+    pub fn new(analysis_table: &'static str, rows: Box<dyn CohortRows>) -> PowerCohort {
+        PowerCohort { analysis_table, rows }
     }
 
     /// The name of the analysed table (as in `study run`'s `data/` folder).
     pub fn analysis_table(&self) -> &'static str {
-        match self {
-            CohortModel::Handover(_) => "runs",
-            CohortModel::Transparency(_) => "participants",
-        }
+        self.analysis_table
     }
 
     /// What one simulated cohort member holds in memory with the heavy tables
     /// switched off ([`crate::sim::footprint`]).
-    pub fn footprint(&self) -> crate::sim::footprint::Footprint {
-        match self {
-            CohortModel::Handover(study) => study.footprint(),
-            CohortModel::Transparency(study) => study.footprint(),
-        }
+    pub fn footprint(&self) -> Footprint {
+        self.rows.footprint()
     }
 
     /// A reader of the analysed rows for `plan`, keeping `levels` in that order.
@@ -89,19 +80,6 @@ impl CohortModel {
         if n == 0 {
             return Err(PowerError::Invalid("a cohort needs at least 1 participant".into()));
         }
-        match self {
-            CohortModel::Handover(study) => {
-                let mut runs = Vec::with_capacity(n * study.sequences.first().map_or(1, Vec::len));
-                for p in 0..n {
-                    runs.extend(handover::simulate_participant(study, seed, p).runs);
-                }
-                reader.long_data(&runs)
-            }
-            CohortModel::Transparency(study) => {
-                let rows: Vec<_> =
-                    (0..n).map(|p| transparency::simulate_participant(study, seed, p).participant).collect();
-                reader.long_data(&rows)
-            }
-        }
+        self.rows.long_data(seed, n, reader)
     }
 }

@@ -29,7 +29,8 @@ pub mod rows;
 pub mod summary;
 pub mod sweep;
 
-pub use cohort::CohortModel;
+pub use cohort::{CohortRows, PowerCohort};
+pub use error::{PowerError, PowerResult};
 pub use fast::{evaluate, evaluate_decisions, tests, Outcome, PowerTest, TestKind};
 pub use summary::{power_csv, summarise, PowerRow};
 pub use sweep::{replication_seed, run_sweep, Shard, Sweep, SweepConfig, Tally};

@@ -17,7 +17,7 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::cohort::CohortModel;
+use super::cohort::PowerCohort;
 use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
 use crate::analysis::AnalysisPlan;
 use crate::power::error::{PowerError, PowerResult};
@@ -277,7 +277,7 @@ pub struct Sweep {
 /// simulated table that does not fit the plan. A test that fails on a cohort is not an error: it is
 /// counted in [`Tally::failed`] and as not significant.
 pub fn run_sweep(
-    model: &CohortModel,
+    model: &PowerCohort,
     plan: &AnalysisPlan,
     levels: &[String],
     config: &SweepConfig,

@@ -11,8 +11,24 @@
 //! Marketing Research 38 (2001), with extremity as a scale stretch.
 
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 
 use super::random::normal;
+
+/// The response-style parameters of a population (`[MODEL.population.response_style]`
+/// of a study file): what [`ResponseStyle`]s are drawn from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResponseStyleConfig {
+    /// sd of the acquiescence shift (scale points, agreement items).
+    pub acquiescence_sd: f64,
+    /// Mean extremity (stretch of the latent around the midpoint; 1 = none).
+    pub extremity_mean: f64,
+    /// sd of extremity between participants.
+    pub extremity_sd: f64,
+    /// sd of item-level noise (scale points).
+    pub item_noise: f64,
+}
 
 /// An integer rating scale `min..=max`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

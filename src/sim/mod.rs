@@ -2,28 +2,30 @@
 //!
 //! - [`engine`]: the cohort runner (participants in parallel, results in
 //!   participant order) and the seeding of every random stream;
+//! - [`emotions`]: pointing and feedback emotions of a learning robot;
 //! - [`footprint`]: the memory a simulation will hold, checked before it runs;
 //! - [`learner`]: tabular Q-learning with phase-restricted actions, ε
 //!   schedules, ε-greedy choice and end-of-episode experience replay;
 //! - [`policy_metrics`]: entropy, Q-gap, convergence and action consistency of
 //!   Q-table snapshots;
 //! - [`likert`]: questionnaire responders with response styles;
-//! - [`random`]: the few distributions the models draw from;
-//! - [`handover`]: study 1, co-learning with robot personalities;
-//! - [`transparency`]: study 2, a Mastermind-learning robot expressing
-//!   emotions, between conditions C1 and C2.
+//! - [`questionnaire`]: a questionnaire resolved for answering and scoring;
+//! - [`random`]: the few distributions the models draw from.
 //!
-//! Every model produces plain row structs (`serde::Serialize`), in a
-//! deterministic order that does not depend on the number of threads.
+//! These are the parts every study model shares; the models themselves (one
+//! folder each, with their study-file table, simulation and report figures)
+//! are in `crate::models`. Every model produces plain row structs
+//! (`serde::Serialize`), in a deterministic order that does not depend on the
+//! number of threads.
 
+pub mod emotions;
 pub mod engine;
 pub mod footprint;
-pub mod handover;
 pub mod learner;
 pub mod likert;
 pub mod policy_metrics;
+pub mod questionnaire;
 pub mod random;
-pub mod transparency;
 
 /// `e` with a [`SimError::Parameter`] turned into the study file's error about that
 /// field, at its line (other errors unchanged).
@@ -37,19 +39,6 @@ pub(crate) fn located(file: &crate::config::StudyFile, e: SimError) -> SimError 
         )),
         other => other,
     }
-}
-
-/// Builds the simulator of the study in `file` (its distributions included) without
-/// running it, and returns what one participant of it holds in memory
-/// ([`footprint::Footprint`]; `None` for a model without a simulator): `Ok`
-/// exactly when `study run` can simulate the file. Errors name the field and its
-/// line.
-pub fn check_study(file: &crate::config::StudyFile) -> Result<Option<footprint::Footprint>, SimError> {
-    Ok(match file.study.model.as_str() {
-        "handover" => Some(handover::HandoverStudy::from_file(file)?.footprint()),
-        "transparency" => Some(transparency::TransparencyStudy::from_file(file)?.footprint()),
-        _ => None,
-    })
 }
 
 /// Errors of a simulation.

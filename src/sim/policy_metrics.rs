@@ -38,8 +38,23 @@
 
 use std::cell::RefCell;
 
+use serde::{Deserialize, Serialize};
+
 use super::learner::QTable;
-pub use crate::config::handover::MetricScope;
+/// The states and actions the snapshot metrics of Q-tables range over
+/// (a study file's `metrics.scope`, e.g. `[handover.metrics] scope`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MetricScope {
+    /// Section IV-C4 as written: every state, every action (invalid entries
+    /// count with their value 0); the best action is `argmax_a Q(s, a)`
+    /// over all actions, the lowest index among ties.
+    #[default]
+    AllActions,
+    /// The valid actions of the states with at least two valid actions.
+    ChoiceStates,
+}
+
 
 /// Action indices 0, 1, …: the entries [`MetricScope::AllActions`] reads of
 /// a row (rows wider than this are read through [`scoped`]'s fallback).

@@ -6,11 +6,11 @@
 
 use std::collections::BTreeMap;
 
-use study::config::handover::{ActionSelection, QTableEntries, QTableSnapshots};
-use study::config::shipped;
+use study::models::handover::config::{ActionSelection, HandoverModel, QTableEntries, QTableSnapshots};
+use study::models::handover::shipped;
 use study::config::HandoverModel;
-use study::sim::handover::robot::{phase_space, N_STATES};
-use study::sim::handover::{simulate, simulate_participant, HandoverStudy, RunRow};
+use study::models::handover::robot::{phase_space, N_STATES};
+use study::models::handover::{simulate, simulate_participant, HandoverStudy, RunRow};
 use study::sim::learner::QTable;
 use study::stats::descriptive::describe;
 
@@ -200,7 +200,7 @@ fn edited_study(
     edit: impl FnOnce(&mut HandoverModel),
 ) -> HandoverStudy {
     let mut file = shipped::handover().expect("shipped study parses");
-    edit(file.handover.as_mut().expect("handover table"));
+    edit(file.model_table_mut::<HandoverModel>().expect("handover table"));
     let mut study = HandoverStudy::from_file(&file).expect("resolves");
     let mut output = study.output().clone();
     output.items = false;

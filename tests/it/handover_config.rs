@@ -3,7 +3,9 @@
 
 use std::path::Path;
 
-use study::config::{self, handover::RUN_METRICS, parse_study, ConfigError, Design};
+use study::config::{ConfigError, Design};
+use study::models::handover::config::{HandoverModel, RUN_METRICS};
+use study::models::{self, parse_study};
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/handover.toml"));
 
@@ -27,7 +29,7 @@ fn shipped_study_carries_the_papers_values() {
     assert_eq!(file.study.episodes, 11);
     assert_eq!(file.study.conditions.baseline.as_deref(), Some("baseline"));
     assert_eq!(file.study.conditions.levels, ["patient", "impatient", "leader", "follower"]);
-    let h = file.handover.as_ref().expect("a [handover] table");
+    let h = file.model_table::<HandoverModel>().expect("a [handover] table");
     let p = |n: &str| h.personalities.get(n).unwrap_or_else(|| panic!("personality {n}"));
     // Section III-C6 and III-D.
     for (name, eps0, decay, floor, alpha, bonus, mv, hand) in [
@@ -179,7 +181,7 @@ fn missing_personality_and_unknown_model_are_errors() {
 
 #[test]
 fn unreadable_file_is_an_io_error() {
-    let err = config::load_study(Path::new("/nonexistent/handover.toml")).expect_err("no such file");
+    let err = models::load_study(Path::new("/nonexistent/handover.toml")).expect_err("no such file");
     assert!(matches!(err, ConfigError::Io { .. }));
     assert!(err.to_string().contains("/nonexistent/handover.toml"));
 }

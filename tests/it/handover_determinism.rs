@@ -4,8 +4,8 @@
 
 use std::collections::BTreeMap;
 
-use study::config::shipped;
-use study::sim::handover::{simulate, HandoverOutput, HandoverStudy};
+use study::models::handover::shipped;
+use study::models::handover::{simulate, HandoverOutput, HandoverStudy};
 use study::sim::SimError;
 
 fn study() -> HandoverStudy {
@@ -74,7 +74,7 @@ fn runs_table_has_exactly_the_contract_columns() {
     expected.sort_unstable();
     assert_eq!(got, expected);
     // Every analysis metric of the study file is a column.
-    for m in study::config::handover::RUN_METRICS {
+    for m in study::models::handover::config::RUN_METRICS {
         assert!(keys.contains(&m), "{m}");
     }
 }
@@ -125,14 +125,14 @@ fn derived_columns_agree_with_their_rows() {
         }
         let m = &out.episode_metrics[k * episodes..(k + 1) * episodes];
         let mean =
-            |f: fn(&study::sim::handover::EpisodeMetricRow) -> f64| m.iter().map(f).sum::<f64>() / episodes as f64;
+            |f: fn(&study::models::handover::EpisodeMetricRow) -> f64| m.iter().map(f).sum::<f64>() / episodes as f64;
         assert!((run.avg_entropy - mean(|r| r.entropy)).abs() < 1e-12);
         assert!((run.avg_qgap - mean(|r| r.qgap)).abs() < 1e-12);
         // Convergence and consistency compare consecutive snapshots: none for
         // the first episode, the run value is the mean over the other ten.
         assert!(m[0].convergence.is_none() && m[0].action_consistency.is_none());
         assert!(m[1..].iter().all(|r| r.convergence.is_some() && r.action_consistency.is_some()));
-        let paired_mean = |f: fn(&study::sim::handover::EpisodeMetricRow) -> Option<f64>| {
+        let paired_mean = |f: fn(&study::models::handover::EpisodeMetricRow) -> Option<f64>| {
             m.iter().filter_map(f).sum::<f64>() / (episodes - 1) as f64
         };
         assert!((run.avg_convergence - paired_mean(|r| r.convergence)).abs() < 1e-12);
@@ -156,7 +156,7 @@ fn derived_columns_agree_with_their_rows() {
         assert_eq!(run.leader_follower_score, lf.value as f64);
     }
     // Events are `;`-joined snake_case names.
-    let names = study::sim::handover::interaction::EVENT_NAMES;
+    let names = study::models::handover::interaction::EVENT_NAMES;
     for e in &out.episodes {
         for name in e.events.split(';').filter(|x| !x.is_empty()) {
             assert!(names.contains(&name), "{name}");

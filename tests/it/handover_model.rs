@@ -2,12 +2,12 @@
 //! against hand-computed values, and the interaction model's timing rules on
 //! scripted episodes.
 
-use study::config::handover::{ActionSelection, Orientation, PersonalityConfig};
-use study::config::shipped;
+use study::models::handover::config::{ActionSelection, HandoverModel, Orientation, PersonalityConfig};
+use study::models::handover::shipped;
 use study::sim::engine::stream_rng;
-use study::sim::handover::interaction::{event, run_episode, EpisodeContext, Failure, EVENT_NAMES};
-use study::sim::handover::participant::{Ask, EpisodePlan, Participant, PopulationModel, Release, Strategy};
-use study::sim::handover::robot::{
+use study::models::handover::interaction::{event, run_episode, EpisodeContext, Failure, EVENT_NAMES};
+use study::models::handover::participant::{Ask, EpisodePlan, Participant, PopulationModel, Release, Strategy};
+use study::models::handover::robot::{
     phase1_state, phase2_state, phase3_state, phase_space, Hand, Rewards, Robot, RobotParams, CLOSE, GO_DROP, GO_SERVE,
     INITIATE, MOVE_HOME, N_ACTIONS, N_STATES, OPEN, OPEN_PARTIAL, PHASE_OF_STATE, WAIT,
 };
@@ -24,12 +24,12 @@ fn close(a: f64, b: f64, what: &str) {
 
 fn shipped_personality(name: &str) -> PersonalityConfig {
     let file = shipped::handover().expect("shipped study parses");
-    file.handover.expect("handover table").personalities[name].clone()
+    file.model_table::<HandoverModel>().cloned().expect("handover table").personalities[name].clone()
 }
 
 fn rewards() -> Rewards {
     let file = shipped::handover().expect("shipped study parses");
-    Rewards::new(&file.handover.expect("handover table").reward)
+    Rewards::new(&file.model_table::<HandoverModel>().cloned().expect("handover table").reward)
 }
 
 #[test]
@@ -433,7 +433,7 @@ fn plan(ask: Ask, release: Release, patience: f64) -> EpisodePlan {
 #[test]
 fn an_early_release_drops_the_object() {
     let file = shipped::handover().expect("shipped study");
-    let h = file.handover.expect("handover table");
+    let h = file.model_table::<HandoverModel>().cloned().expect("handover table");
     let ctx = EpisodeContext { task: &h.task, interaction: &h.interaction, arrival_wait_weight: 0.5 };
     let mut robot = scripted_robot("impatient", true);
     let mut rng = stream_rng(1, 0, 0);
@@ -455,7 +455,7 @@ fn an_early_release_drops_the_object() {
 #[test]
 fn a_slow_release_provokes_a_forceful_take() {
     let file = shipped::handover().expect("shipped study");
-    let mut h = file.handover.expect("handover table");
+    let mut h = file.model_table::<HandoverModel>().cloned().expect("handover table");
     h.interaction.force_take_drop = 0.0;
     let ctx = EpisodeContext { task: &h.task, interaction: &h.interaction, arrival_wait_weight: 0.5 };
     let mut robot = scripted_robot("patient", false);
@@ -479,7 +479,7 @@ fn a_slow_release_provokes_a_forceful_take() {
 #[test]
 fn asking_early_and_pulling() {
     let file = shipped::handover().expect("shipped study");
-    let mut h = file.handover.expect("handover table");
+    let mut h = file.model_table::<HandoverModel>().cloned().expect("handover table");
     h.interaction.catch_while_busy = 0.0;
     let ctx = EpisodeContext { task: &h.task, interaction: &h.interaction, arrival_wait_weight: 0.5 };
     let mut robot = scripted_robot("baseline", true);
@@ -507,7 +507,7 @@ fn asking_early_and_pulling() {
 #[test]
 fn the_robots_strategy_is_its_preferred_action_not_its_exploration() {
     let file = shipped::handover().expect("shipped study");
-    let h = file.handover.expect("handover table");
+    let h = file.model_table::<HandoverModel>().cloned().expect("handover table");
     let ctx = EpisodeContext { task: &h.task, interaction: &h.interaction, arrival_wait_weight: 0.5 };
     let mut rng = stream_rng(3, 0, 0);
     let mut explored = false;
@@ -531,7 +531,7 @@ fn the_robots_strategy_is_its_preferred_action_not_its_exploration() {
 #[test]
 fn shipped_robots_choose_among_the_valid_actions() {
     let file = shipped::handover().expect("shipped study");
-    assert_eq!(file.handover.expect("handover").robot.action_selection, ActionSelection::ValidOnly);
+    assert_eq!(file.model_table::<HandoverModel>().cloned().expect("handover").robot.action_selection, ActionSelection::ValidOnly);
 }
 
 /// The run's pace factor k ~ LogNormal(0, σ²) (`run_pace_log_sd`) scales
@@ -542,7 +542,7 @@ fn shipped_robots_choose_among_the_valid_actions() {
 #[test]
 fn a_runs_pace_scales_both_secondary_task_means() {
     let file = shipped::handover().expect("shipped study");
-    let mut pop = file.handover.expect("handover table").population;
+    let mut pop = file.model_table::<HandoverModel>().cloned().expect("handover table").population;
     pop.secondary_task.insertion_sd = 0.0;
     pop.secondary_task.drain_sd = 0.0;
     pop.secondary_task.min_time = 1e-9;

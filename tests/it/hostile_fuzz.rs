@@ -20,7 +20,8 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, TestRunner};
 use study::analysis::{run_plan, AnalysisPlan};
-use study::config::load_study;
+use study::models::load_study;
+use study::models::transparency::config::TransparencyModel;
 use study::data::{CsvFormat, Design, Table};
 
 const HANDOVER: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/handover.toml"));
@@ -400,7 +401,7 @@ fn check_study_file(path: &Path) -> Result<bool, String> {
             let _ = file.metric_columns();
             // An accepted file must also be accepted again from its own text.
             assert!(
-                study::config::parse_study(file.source_text(), path).is_ok(),
+                study::models::parse_study(file.source_text(), path).is_ok(),
                 "a file that validated fails when parsed again"
             );
         }
@@ -569,7 +570,7 @@ fn check_simulation(path: &Path) -> Result<bool, String> {
     let Ok(Ok(file)) = no_panic("load_study", || load_study(path)) else { return Ok(false) };
     let long = file.study.episodes > 30
         || file.study.n > 30
-        || file.transparency.as_ref().is_some_and(|t| t.robot.max_attempts > 300);
+        || file.model_table::<TransparencyModel>().is_some_and(|t| t.robot.max_attempts > 300);
     if long {
         return Ok(false);
     }

@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use study::config::{parse_study, ConfigError};
+use study::config::ConfigError;
+use study::models::parse_study;
 
 const HANDOVER: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/handover.toml"));
 const TRANSPARENCY: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/transparency.toml"));

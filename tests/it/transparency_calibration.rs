@@ -6,9 +6,9 @@
 
 use std::path::Path;
 
-use study::config::parse_study;
-use study::config::transparency::OutputConfig;
-use study::sim::transparency::{simulate, ParticipantRow, TransparencyStudy};
+use study::models::parse_study;
+use study::models::transparency::config::OutputConfig;
+use study::models::transparency::{simulate, ParticipantRow, TransparencyStudy};
 use study::stats::reliability::cronbach_alpha;
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/transparency.toml"));

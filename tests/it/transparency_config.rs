@@ -3,8 +3,10 @@
 
 use std::path::Path;
 
-use study::config::transparency::{EC_ITEMS, PARTICIPANT_METRICS};
-use study::config::{parse_study, ConfigError, Design, StudyFile};
+use study::models::transparency::config::{EC_ITEMS, PARTICIPANT_METRICS};
+use study::config::{ConfigError, Design, StudyFile};
+use study::models::parse_study;
+use study::models::transparency::config::TransparencyModel;
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/transparency.toml"));
 
@@ -27,7 +29,7 @@ fn shipped_study_carries_the_papers_values() {
     assert_eq!(file.study.n, 28);
     assert_eq!(file.study.conditions.factor, "condition");
     assert_eq!(file.study.conditions.levels, ["C1", "C2"]);
-    let t = file.transparency.as_ref().expect("a [transparency] table");
+    let t = file.model_table::<TransparencyModel>().expect("a [transparency] table");
     // Sections 3.1–3.3: thresholds of eq. 2 and tables 1 and 2, feedback range.
     let r = &t.robot;
     assert_eq!(r.valence_threshold, 0.1);

@@ -6,8 +6,8 @@
 
 use std::path::Path;
 
-use study::config::parse_study;
-use study::sim::transparency::{simulate, TransparencyOutput, TransparencyStudy};
+use study::models::parse_study;
+use study::models::transparency::{simulate, TransparencyOutput, TransparencyStudy};
 use study::sim::SimError;
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/transparency.toml"));
@@ -48,7 +48,7 @@ fn bad_arguments_are_errors() {
     let s = study();
     assert!(matches!(simulate(&s, 1, 0, None), Err(SimError::InvalidArgument(_))));
     assert!(matches!(simulate(&s, 1, 3, Some(0)), Err(SimError::InvalidArgument(_))));
-    let handover = study::config::shipped::handover().expect("handover parses");
+    let handover = study::models::handover::shipped::handover().expect("handover parses");
     assert!(matches!(TransparencyStudy::from_file(&handover), Err(SimError::WrongModel { .. })));
 }
 

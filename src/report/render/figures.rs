@@ -31,6 +31,7 @@ use serde_json::Value;
 
 use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel};
+use super::model::{Expected, ModelReport, ModelReports};
 use super::results::{num, text, Results};
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::box_plot::CategorySeries;
@@ -73,11 +74,18 @@ pub const FIGURES_DIR: &str = "figures";
 
 /// Draws every figure of the report in `dir` into `dir/figures/` (created),
 /// taking the tables held in `memory` from there and reading the others.
+/// `models` are the models a run may name: the one of the run says which
+/// figures it should have and their references in its paper.
 ///
 /// A figure whose data are missing or unfit (no rows, a missing column,
 /// non-finite values) is skipped with a note in [`FigureSet::skipped`]; a
 /// failure to write a file is an error.
-pub fn draw_figures(dir: &Path, results: &Results, memory: &InMemory) -> ReportResult<FigureSet> {
+pub fn draw_figures(
+    dir: &Path,
+    results: &Results,
+    memory: &InMemory,
+    models: ModelReports<'_>,
+) -> ReportResult<FigureSet> {
     let out = dir.join(FIGURES_DIR);
     std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
     let mut conditions = results.levels.clone();
@@ -88,7 +96,7 @@ pub fn draw_figures(dir: &Path, results: &Results, memory: &InMemory) -> ReportR
         results,
         style,
         set: FigureSet::default(),
-        model: results.run.model.as_deref(),
+        model: results.run.model.as_deref().and_then(|name| models.iter().copied().find(|m| m.name == name)),
         factor: labels::prettify(&results.factor),
         used: BTreeSet::new(),
     };
@@ -134,7 +142,8 @@ struct Ctx<'a> {
     results: &'a Results,
     style: FigureStyle,
     set: FigureSet,
-    model: Option<&'a str>,
+    /// What the report knows of the run's model (none for `study analyze`).
+    model: Option<&'static ModelReport>,
     /// The factor's display name, e.g. "Personality".
     factor: String,
     used: BTreeSet<String>,
@@ -198,15 +207,21 @@ impl Ctx<'_> {
 
     /// " It stands for fig. N of the paper." when the model's paper has one.
     fn paper(&self, key: &str) -> String {
-        match labels::paper_figure(self.model, key) {
+        match self.model.and_then(|m| m.paper_figure(key)) {
             Some(f) => format!(" It stands for {f} of the paper."),
             None => String::new(),
         }
     }
 
-    /// Whether the run's model is `model`.
-    fn model_is(&self, model: &str) -> bool {
-        self.model == Some(model)
+    /// Whether the run's model should have `figure` (so its absence is explained).
+    fn expects(&self, figure: Expected) -> bool {
+        self.model.is_some_and(|m| m.expects(figure))
+    }
+
+    /// The `*_answer` columns whose answer shares the run's model should have.
+    fn expected_answers(&self) -> Vec<&'static str> {
+        let expected = self.model.map_or(&[][..], |m| m.expected);
+        expected.iter().filter_map(|e| if let Expected::Answers(c) = e { Some(*c) } else { None }).collect()
     }
 
     /// "n = 15 participants" / "n = 14 and 14 per condition".
@@ -911,11 +926,9 @@ fn answer_shares(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
             answer_figure(ctx, &rows, &col)?;
         }
     }
-    if ctx.model_is("transparency") {
-        for col in ["believed_learned_answer", "understood_next_move_answer"] {
-            if !done.contains(col) {
-                ctx.skip(&labels::answer(col).question, format!("no table has the column '{col}'"));
-            }
+    for col in ctx.expected_answers() {
+        if !done.contains(col) {
+            ctx.skip(&labels::answer(col).question, format!("no table has the column '{col}'"));
         }
     }
     Ok(())
@@ -983,7 +996,7 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let title = "Perceived personality";
     let Some(rows) = rows else { return Ok(()) };
     let (Some(xs), Some(ys)) = (rows.by_level(xc), rows.by_level(yc)) else {
-        if ctx.model_is("handover") {
+        if ctx.expects(Expected::Personality) {
             ctx.skip(title, format!("{} lacks '{xc}' or '{yc}'", rows.table.file));
         }
         return Ok(());
@@ -1029,7 +1042,7 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
 fn reward_split(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let title = "Cumulative reward: positive and negative rewards";
     let Some(table) = tables.episodes.as_ref() else {
-        if ctx.model_is("handover") {
+        if ctx.expects(Expected::RewardSplit) {
             ctx.skip(title, "the folder has no data/episodes.csv");
         }
         return Ok(());
@@ -1143,7 +1156,6 @@ fn episode_series(rows: &Rows, column: &str, scale: f64, interval: Interval) -> 
 /// `data/episodes.csv`.
 fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let results = ctx.results;
-    let handover = ctx.model_is("handover");
     let mut specs: Vec<(&DataTable, String, MeasureLabel, f64)> = Vec::new();
     match &tables.episode_metrics {
         Some(t) => {
@@ -1154,7 +1166,7 @@ fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
                 }
             }
         }
-        None if handover => ctx.skip("Metrics over episodes", "the folder has no data/episode_metrics.csv"),
+        None if ctx.expects(Expected::EpisodeMetrics) => ctx.skip("Metrics over episodes", "the folder has no data/episode_metrics.csv"),
         None => {}
     }
     if let Some(t) = &tables.episodes {
@@ -1176,7 +1188,7 @@ fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
             };
             specs.push((t, "reward".into(), l, 1.0));
         }
-    } else if handover {
+    } else if ctx.expects(Expected::EpisodeOutcomes) {
         ctx.skip("Success rate and reward over episodes", "the folder has no data/episodes.csv");
     }
     for (table, column, label, scale) in specs {
@@ -1231,7 +1243,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
         }
     };
     let (Some(ent), Some(gap)) = (rows.per_run("entropy"), rows.per_run("qgap")) else {
-        if ctx.model_is("handover") {
+        if ctx.expects(Expected::EntropyQgap) {
             ctx.skip(title, "data/episode_metrics.csv lacks 'entropy' or 'qgap'");
         }
         return Ok(());
@@ -1286,7 +1298,7 @@ fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
     let title = format!("Interaction patterns per {}", ctx.factor.to_lowercase());
     let records: Vec<&Value> = results.records("interaction_pattern").collect();
     if records.is_empty() {
-        if ctx.model_is("handover") {
+        if ctx.expects(Expected::Patterns) {
             ctx.skip(&title, "results.json has no interaction_pattern records");
         }
         return Ok(());
@@ -1340,7 +1352,7 @@ fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
 fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
     let title = format!("Feedback per {}", ctx.factor.to_lowercase());
     let Some(table) = &tables.attempts else {
-        if ctx.model_is("transparency") {
+        if ctx.expects(Expected::Feedback) {
             ctx.skip(&title, "the folder has no data/attempts.csv");
         }
         return Ok(());

@@ -191,43 +191,6 @@ pub fn answer(name: &str) -> AnswerLabel {
     }
 }
 
-/// The figure or table of the model's paper that a report figure stands
-/// for, e.g. `("handover", "box:stability")` → "fig. 6". Keys: `box:METRIC`,
-/// `episodes:COLUMN`, `scatter`, `heatmap`, `personality`, `patterns`,
-/// `reward_split`, `entropy_qgap`, `answers:COLUMN`, `means:METRIC`, `reward`.
-pub fn paper_figure(model: Option<&str>, key: &str) -> Option<&'static str> {
-    let table: &[(&str, &str)] = match model? {
-        "handover" => &[
-            ("scatter", "fig. 7"),
-            ("heatmap", "fig. 11"),
-            ("personality", "fig. 5"),
-            ("box:stability", "fig. 6"),
-            ("box:avg_action_consistency", "fig. 8"),
-            ("box:avg_convergence", "fig. 12"),
-            ("box:avg_entropy", "fig. 13"),
-            ("box:avg_qgap", "fig. 14"),
-            ("box:fluency_score", "fig. 15"),
-            ("box:performance_rate", "fig. 16"),
-            ("box:total_strategy_changes", "fig. 17"),
-            ("reward_split", "fig. 18"),
-            ("entropy_qgap", "fig. 20"),
-            ("episodes:action_consistency", "fig. 9"),
-            ("episodes:entropy", "fig. 21"),
-            ("episodes:convergence", "fig. 22"),
-            ("episodes:qgap", "fig. 23"),
-            ("patterns", "tables V and VIII"),
-        ],
-        "transparency" => &[
-            ("answers:believed_learned_answer", "fig. 1"),
-            ("answers:understood_next_move_answer", "fig. 2a"),
-            ("means:meets_expectations", "fig. 2b"),
-            ("reward", "fig. 3"),
-        ],
-        _ => return None,
-    };
-    table.iter().find(|t| t.0 == key).map(|t| t.1)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -244,12 +207,5 @@ mod tests {
         assert_eq!(prettify("avg_reaction_time"), "Mean reaction time");
         assert_eq!(pattern("robot_waves"), "Robot waves");
         assert_eq!(prettify(""), "");
-    }
-
-    #[test]
-    fn paper_figures_only_for_known_models() {
-        assert_eq!(paper_figure(Some("handover"), "box:stability"), Some("fig. 6"));
-        assert_eq!(paper_figure(None, "box:stability"), None);
-        assert_eq!(paper_figure(Some("handover"), "box:unknown"), None);
     }
 }

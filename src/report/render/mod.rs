@@ -13,6 +13,8 @@
 //! - [`results`]: reading and checking `results.json`;
 //! - [`data`]: the CSV tables, read tolerantly;
 //! - [`labels`]: names and units of measures, levels and patterns;
+//! - [`model`]: what a study model tells the report (plain data: the figures
+//!   its runs should have, its paper's figure numbers, its data files);
 //! - [`figures`]: which figures a run gets, drawn with [`crate::report::plots`];
 //! - [`sections`]: the report's content as a [`document::Document`];
 //! - [`markdown`], [`html`]: the document written as Markdown and as HTML.
@@ -23,6 +25,7 @@ pub mod figures;
 pub mod html;
 pub mod labels;
 pub mod markdown;
+pub mod model;
 pub mod results;
 pub mod sections;
 
@@ -32,6 +35,7 @@ use crate::report::error::{ReportError, ReportResult};
 use crate::shared::atomic_file::write_atomic;
 pub use data::InMemory;
 pub use figures::{RenderedFigure, FIGURES_DIR};
+pub use model::{Expected, ModelReport, ModelReports};
 
 /// File name of the Markdown report inside a report folder.
 pub const MARKDOWN_FILE: &str = "report.md";
@@ -58,21 +62,22 @@ pub struct RenderedReport {
 /// Errors: `dir/results.json` missing (usage error: not a report folder),
 /// not JSON or lacking a required field (data error), or a file that cannot
 /// be written. A figure whose data are missing is skipped and listed in the
-/// report instead.
-pub fn render_report(dir: &Path) -> ReportResult<RenderedReport> {
-    render_with(dir, &InMemory::new())
+/// report instead. `models` are the study models a run may name
+/// ([`ModelReport`]; the run's own one is picked by its name).
+pub fn render_report(dir: &Path, models: ModelReports<'_>) -> ReportResult<RenderedReport> {
+    render_with(dir, &InMemory::new(), models)
 }
 
 /// [`render_report`], taking the tables held in `memory` from there instead
 /// of reading their files.
-fn render_with(dir: &Path, memory: &InMemory) -> ReportResult<RenderedReport> {
+fn render_with(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> ReportResult<RenderedReport> {
     let results = results::Results::load(dir)?;
-    let figures = figures::draw_figures(dir, &results, memory)?;
+    let figures = figures::draw_figures(dir, &results, memory, models)?;
     remove_stale_figures(dir, &figures.figures)?;
     let markdown = dir.join(MARKDOWN_FILE);
     let html = dir.join(HTML_FILE);
     // the report files are listed too; they exist once this function returns
-    let files = folder_files(dir);
+    let files = folder_files(dir, models);
     let doc = sections::build(&results, &figures, &files);
     write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
     write_atomic(&html, html::to_html(&doc).as_bytes()).map_err(|e| ReportError::io(&html, e))?;
@@ -83,8 +88,8 @@ fn render_with(dir: &Path, memory: &InMemory) -> ReportResult<RenderedReport> {
 /// staging folder before it is committed, so figures and reports appear
 /// together with the results or not at all. `memory` holds the tables the
 /// command has in memory (the same bytes result as from the files).
-pub fn render_into(dir: &Path, memory: &InMemory) -> ReportResult<()> {
-    render_with(dir, memory).map(|_| ())
+pub fn render_into(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> ReportResult<()> {
+    render_with(dir, memory, models).map(|_| ())
 }
 
 /// Removes PNG files in `dir/figures/` that this rendering did not write.
@@ -107,7 +112,7 @@ fn remove_stale_figures(dir: &Path, figures: &[RenderedFigure]) -> ReportResult<
 /// The folder's result and data files with a description each, in a fixed
 /// order: results.json, the reports, then `data/` and `tables/` sorted by
 /// name.
-fn folder_files(dir: &Path) -> Vec<(String, String)> {
+fn folder_files(dir: &Path, models: ModelReports<'_>) -> Vec<(String, String)> {
     let mut files = vec![
         ("results.json".to_string(), "every result with its statistics, machine-readable".to_string()),
         (MARKDOWN_FILE.to_string(), "this report as Markdown".to_string()),
@@ -125,24 +130,22 @@ fn folder_files(dir: &Path) -> Vec<(String, String)> {
             .unwrap_or_default();
         names.sort();
         for n in names {
-            let what = describe_file(sub, &n);
+            let what = describe_file(sub, &n, models);
             files.push((format!("{sub}/{n}"), what));
         }
     }
     files
 }
 
-/// What a data or result table holds.
-fn describe_file(sub: &str, name: &str) -> String {
+/// What a data or result table holds: a data file as the first of `models`
+/// that writes it describes it.
+fn describe_file(sub: &str, name: &str, models: ModelReports<'_>) -> String {
+    if sub == "data" {
+        if let Some(what) = models.iter().find_map(|m| m.data_file(name)) {
+            return what.to_string();
+        }
+    }
     let known = match (sub, name) {
-        ("data", "runs.csv") => "one row per participant × run: the metrics of the run",
-        ("data", "episodes.csv") => "one row per episode: strategies, outcome, reward and observed events",
-        ("data", "episode_metrics.csv") => "one row per episode: Q-table metrics after the episode",
-        ("data", "items.csv") => "one row per questionnaire answer",
-        ("data", "scores.csv") => "questionnaire scores per participant and run",
-        ("data", "participants.csv") => "one row per participant",
-        ("data", "qtables.csv") => "Q-table entries",
-        ("data", "attempts.csv") => "one row per attempt of the robot with its feedback",
         ("data", "input.csv") => "the analysed data as given to study analyze",
         ("tables", "table3.csv") => "repeated-measures ANOVA in the layout of table III",
         ("tables", "rm_anova.csv") => "repeated-measures ANOVA with all corrections",

@@ -11,21 +11,9 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Checker, ConfigError, ResponseKind, StudyFile};
-
-/// The states and actions the snapshot metrics of Q-tables range over
-/// (`[handover.metrics] scope`; the metrics are in `sim::policy_metrics`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum MetricScope {
-    /// Section IV-C4 as written: every state, every action (invalid entries
-    /// count with their value 0); the best action is `argmax_a Q(s, a)`
-    /// over all actions, the lowest index among ties.
-    #[default]
-    AllActions,
-    /// The valid actions of the states with at least two valid actions.
-    ChoiceStates,
-}
+use crate::config::{Checker, ConfigError, ModelTable, ResponseKind, StudyFile};
+pub use crate::sim::likert::ResponseStyleConfig;
+pub use crate::sim::policy_metrics::MetricScope;
 
 /// Metric columns of the handover runs table, in the paper's order
 /// (table III): what `[analysis] metrics` may name.
@@ -293,20 +281,6 @@ pub struct PerceptionNoise {
     pub noise: f64,
 }
 
-/// `[handover.population.response_style]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ResponseStyleConfig {
-    /// sd of the acquiescence shift (scale points, agreement items).
-    pub acquiescence_sd: f64,
-    /// Mean extremity (stretch of the latent around the midpoint; 1 = none).
-    pub extremity_mean: f64,
-    /// sd of extremity between participants.
-    pub extremity_sd: f64,
-    /// sd of item-level noise (scale points).
-    pub item_noise: f64,
-}
-
 /// `[handover.interaction]`: probabilities and delays of the interaction model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -478,9 +452,9 @@ impl Default for OutputConfig {
     }
 }
 
-impl HandoverModel {
+impl ModelTable for HandoverModel {
     /// Checks ranges and references against the rest of `file`.
-    pub(crate) fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
+    fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
         let r = &self.robot;
         ck.non_negative("handover.robot.q_init_scale", r.q_init_scale)?;
         ck.magnitude("handover.robot.q_init_scale", r.q_init_scale)?;
@@ -667,16 +641,5 @@ impl HandoverModel {
             }
         }
         Ok(())
-    }
-}
-
-impl Checker<'_> {
-    /// `value` must be in the open interval (0, 1) (a Beta mean).
-    pub(crate) fn open_unit(&self, field: &str, value: f64) -> Result<(), ConfigError> {
-        if value.is_finite() && value > 0.0 && value < 1.0 {
-            Ok(())
-        } else {
-            Err(self.err(field, format!("must be in (0, 1), got {value}")))
-        }
     }
 }

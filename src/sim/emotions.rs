@@ -1,6 +1,8 @@
 //! The emotion model of sections 3.1–3.2: pointing emotions (fear, hope)
 //! from the learning of the pointed state–action pair, feedback emotions
-//! (sadness, joy) from the participant's feedback.
+//! (sadness, joy) from the participant's feedback (Transparent Interactive
+//! Reinforcement Learning using Emotional Behaviours; the transparency model
+//! expresses them, and any emotion-driven learner may).
 //!
 //! **Pointing emotions** (eqs 1–3, table 1). For the pair (s, a) being
 //! pointed, with Q and Q′ its value before and after its latest update and
@@ -36,8 +38,6 @@
 //!    ΔR = +∞: joy_high or sadness_high.
 //!
 //! A NaN change (it cannot arise from finite inputs) falls in the high row.
-
-use crate::config::transparency::RobotConfig;
 
 /// The four emotion families (section 3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -128,11 +128,6 @@ pub struct Thresholds {
 }
 
 impl Thresholds {
-    /// From `[transparency.robot]`.
-    pub fn new(c: &RobotConfig) -> Self {
-        Thresholds { valence: c.valence_threshold, pointing: c.pointing_thresholds, feedback: c.feedback_thresholds }
-    }
-
     /// The paper's values: 0.1, (0.25, 0.5), (0.25, 0.5).
     pub fn paper() -> Self {
         Thresholds { valence: 0.1, pointing: [0.25, 0.5], feedback: [0.25, 0.5] }

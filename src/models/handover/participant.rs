@@ -35,7 +35,7 @@ use rand::{Rng, RngExt};
 use rand_distr::{Beta, Distribution};
 
 use super::interaction::{EpisodeOutcome, Failure};
-use crate::config::handover::{Orientation, Population};
+use crate::models::handover::config::{Orientation, Population};
 use crate::sim::likert::ResponseStyle;
 use crate::sim::random::{
     bernoulli, beta_mean_concentration, categorical, dirichlet, lognormal_median, normal, normal_at_least,

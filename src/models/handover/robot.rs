@@ -28,7 +28,7 @@
 
 use rand::Rng;
 
-use crate::config::handover::{ActionSelection, Orientation, PersonalityConfig, ReplayShare, RewardConfig};
+use crate::models::handover::config::{ActionSelection, Orientation, PersonalityConfig, ReplayShare, RewardConfig};
 use crate::sim::learner::{
     epsilon_greedy, replay_final_reward, ActionFilter, EpsilonSchedule, Experience, PhaseSpace, QTable,
 };

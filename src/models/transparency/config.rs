@@ -14,8 +14,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::handover::ResponseStyleConfig;
-use super::{Checker, ConfigError, Design, StudyFile};
+use crate::config::{Checker, ConfigError, Design, ModelTable, StudyFile};
+use crate::sim::likert::ResponseStyleConfig;
 
 /// Numeric columns of the transparency participants table: what
 /// `[analysis] metrics` may name.
@@ -313,9 +313,9 @@ impl Default for OutputConfig {
     }
 }
 
-impl TransparencyModel {
+impl ModelTable for TransparencyModel {
     /// Checks ranges and references against the rest of `file`.
-    pub(crate) fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
+    fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
         let s = &file.study;
         if s.design != Design::Between {
             return Err(ck.err(
@@ -382,7 +382,9 @@ impl TransparencyModel {
         }
         validate_questionnaires(ck, file)
     }
+}
 
+impl TransparencyModel {
     fn validate_robot(&self, ck: &Checker<'_>) -> Result<(), ConfigError> {
         let r = &self.robot;
         let b = "transparency.robot";
@@ -402,13 +404,13 @@ impl TransparencyModel {
             );
         }
         let [lo, hi] = r.reward_range;
-        if !(lo < 0 && hi > 0) || lo < -super::MAX_SCALE_END || hi > super::MAX_SCALE_END {
+        if !(lo < 0 && hi > 0) || lo < -crate::config::MAX_SCALE_END || hi > crate::config::MAX_SCALE_END {
             return Err(ck.err(
                 format!("{b}.reward_range"),
                 format!(
                     "needs [lowest, highest] with −{} ≤ lowest < 0 < highest ≤ {} (feedback emotions read its sign), got [{lo}, {hi}]",
-                    super::MAX_SCALE_END,
-                    super::MAX_SCALE_END
+                    crate::config::MAX_SCALE_END,
+                    crate::config::MAX_SCALE_END
                 ),
             ));
         }

@@ -25,9 +25,9 @@
 use rand::Rng;
 
 use super::decoder::{correct_balls, next_state, Decoder, DecoderParams, ROOT};
-use super::emotions::{feedback_emotion, Emotion, Family, Thresholds};
+use crate::sim::emotions::{feedback_emotion, Emotion, Family, Thresholds};
 use super::participant::{display, draws_switch, switch_evidence, wrong_ball, Rewarder, Traits};
-use crate::config::transparency::{ConditionConfig, Population, RobotConfig};
+use crate::models::transparency::config::{ConditionConfig, Population, RobotConfig};
 
 /// What does not change within a session.
 #[derive(Debug, Clone, Copy)]

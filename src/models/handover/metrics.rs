@@ -15,7 +15,7 @@ use super::participant::Strategy;
 
 /// A compact key of a joint strategy: the human's three options and the
 /// robot's three phase actions (its preferred or its taken actions, see
-/// [`crate::config::handover::RobotStrategy`]; 15 for none).
+/// [`crate::models::handover::config::RobotStrategy`]; 15 for none).
 pub fn joint_key(human: &Strategy, robot: [Option<u8>; 3]) -> u32 {
     let h = human.indices();
     let r = robot.map(|a| u32::from(a.unwrap_or(15)));

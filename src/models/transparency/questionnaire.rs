@@ -9,10 +9,10 @@
 
 use rand::Rng;
 
-use super::emotions::Family;
+use crate::sim::emotions::Family;
 use super::session::Session;
-use crate::config::transparency::AnswerModel;
-use crate::sim::handover::questionnaire::ResolvedQuestionnaire;
+use crate::models::transparency::config::AnswerModel;
+use crate::sim::questionnaire::ResolvedQuestionnaire;
 use crate::sim::likert::{keyed_latent, respond, ResponseStyle};
 use crate::sim::random::normal;
 

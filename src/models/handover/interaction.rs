@@ -58,7 +58,7 @@ use super::robot::{
     orientation_of, phase1_state, phase2_state, phase3_state, Hand, Robot, CLOSE, GO_SERVE, HOME, INITIATE, OPEN,
     OPEN_PARTIAL,
 };
-use crate::config::handover::{InteractionConfig, TaskConfig};
+use crate::models::handover::config::{InteractionConfig, TaskConfig};
 use crate::sim::random::bernoulli;
 
 /// The observable events of tables IV, V and VIII, plus the time limit.

@@ -5,11 +5,15 @@
 //! feedback emotions only, C2 feedback and pointing emotions.
 //!
 //! - [`decoder`]: the Mastermind decoder of section 3.4 (states, eqs 6–7);
-//! - [`emotions`]: pointing and feedback emotions (sections 3.1–3.2, tables 1–2);
+//! - emotions: pointing and feedback emotions (sections 3.1–3.2, tables 1–2),
+//!   in [`crate::sim::emotions`];
 //! - [`participant`]: traits, the empathy-biased feedback, strategy switching;
 //! - [`session`]: one teaching session, attempt by attempt;
 //! - [`questionnaire`]: EC, fear of machines and the post-questionnaire;
-//! - [`rows`]: the output tables.
+//! - [`rows`]: the output tables;
+//! - [`config`]: the `[transparency]` table of the study file;
+//! - [`model`]: the model as the rest of the program sees it
+//!   ([`crate::models::StudyModel`]: tables, report figures, power cohorts).
 //!
 //! Random streams (see [`crate::sim::engine`]): participant `p`'s condition
 //! comes from the permuted-block allocation ([`permuted_block`]), their traits
@@ -19,29 +23,33 @@
 //! stream `(seed, p, 0)`. Traits and EC answers therefore do not depend on
 //! the condition.
 
+pub mod config;
 pub mod decoder;
-pub mod emotions;
+pub mod model;
 pub mod participant;
 pub mod questionnaire;
 pub mod rows;
 pub mod session;
 
-use crate::config::transparency::{
+use config::{
     ConditionConfig, OutputConfig, TransparencyModel, ATTITUDE_QUESTIONNAIRE, EC_QUESTIONNAIRE,
     EXPECTATION_QUESTIONNAIRE, LEARNED_QUESTIONNAIRE, MEETS_QUESTIONNAIRE,
 };
 use crate::config::StudyFile;
 use crate::sim::engine::{self, permuted_block, stream_rng, CohortModel, TRAITS_STREAM};
 use crate::sim::footprint::Footprint;
-use crate::sim::handover::questionnaire::ResolvedQuestionnaire;
+use crate::sim::questionnaire::ResolvedQuestionnaire;
 use crate::sim::SimError;
 
 use decoder::{label, DecoderParams};
-use emotions::Thresholds;
+use crate::sim::emotions::Thresholds;
 use participant::{PopulationModel, Traits};
 use questionnaire::{answer_scale, answer_single, SessionView};
 pub use rows::{AttemptRow, ItemRow, ParticipantRow, TransparencyOutput};
 use session::{run_session, SessionContext};
+
+/// The model's name: `[study] model = "transparency"` selects it, `[transparency]` is its table.
+pub const NAME: &str = "transparency";
 
 /// A transparency study resolved for simulation.
 #[derive(Debug, Clone)]
@@ -76,24 +84,24 @@ pub struct TransparencyStudy {
 
 impl TransparencyStudy {
     /// Resolves a study file whose model is `transparency` (validating it
-    /// again, so a file deserialised without [`crate::config::parse_study`]
-    /// is checked too).
+    /// again, so a file changed after [`crate::models::parse_study`] is
+    /// checked too).
     ///
     /// A parameter that passes the range checks but that no distribution of the model
     /// accepts (e.g. an age distribution with sd 0) is reported like a study-file error,
-    /// with the field and its line ([`super::located`]); `study validate` builds the
+    /// with the field and its line ([`crate::sim::located`]); `study validate` builds the
     /// study the same way, so it accepts exactly the files `study run` accepts.
     pub fn from_file(file: &StudyFile) -> Result<Self, SimError> {
-        Self::resolve(file).map_err(|e| super::located(file, e))
+        Self::resolve(file).map_err(|e| crate::sim::located(file, e))
     }
 
     fn resolve(file: &StudyFile) -> Result<Self, SimError> {
-        if file.study.model != "transparency" {
-            return Err(SimError::WrongModel { expected: "transparency", found: file.study.model.clone() });
+        if file.study.model != NAME {
+            return Err(SimError::WrongModel { expected: NAME, found: file.study.model.clone() });
         }
         file.validate()?;
         let missing = |what: &str| SimError::Parameter { field: what.to_string(), message: "missing".into() };
-        let model = file.transparency.clone().ok_or_else(|| missing("transparency"))?;
+        let model = file.model_table::<TransparencyModel>().cloned().ok_or_else(|| missing(NAME))?;
         let conditions = file.study.conditions.levels.clone();
         let shows = conditions
             .iter()
@@ -109,7 +117,11 @@ impl TransparencyStudy {
         Ok(TransparencyStudy {
             seed: file.study.seed,
             n: file.study.n,
-            thresholds: Thresholds::new(r),
+            thresholds: Thresholds {
+                valence: r.valence_threshold,
+                pointing: r.pointing_thresholds,
+                feedback: r.feedback_thresholds,
+            },
             decoder: DecoderParams { alpha: r.alpha, gamma: r.gamma, epsilon: r.epsilon },
             population: PopulationModel::new(&model.population)?,
             empathic_concern: q(EC_QUESTIONNAIRE)?,
@@ -373,7 +385,7 @@ mod tests {
     #[test]
     fn the_footprint_bounds_the_cells_a_participant_writes() {
         let text = include_str!("../../../studies/transparency.toml");
-        let file = crate::config::parse_study(text, std::path::Path::new("studies/transparency.toml")).expect("parses");
+        let file = crate::models::parse_study(text, std::path::Path::new("studies/transparency.toml")).expect("parses");
         let study = TransparencyStudy::from_file(&file).expect("resolves");
         let f = study.footprint();
         for p in 0..20 {

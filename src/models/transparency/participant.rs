@@ -27,8 +27,8 @@ use rand::{Rng, RngExt};
 use rand_distr::{Beta, Distribution};
 
 use super::decoder::{state_of, COLOURS, STATES};
-use super::emotions::{Emotion, Family};
-use crate::config::transparency::{Empathy, Population, Switching};
+use crate::sim::emotions::{Emotion, Family};
+use crate::models::transparency::config::{Empathy, Population, Switching};
 use crate::sim::likert::{ResponseStyle, Scale};
 use crate::sim::random::{bernoulli, beta_mean_concentration, lognormal_median, normal, uniform};
 use crate::sim::SimError;
@@ -339,7 +339,7 @@ impl Rewarder<'_> {
 mod tests {
     use super::*;
     use crate::sim::engine::stream_rng;
-    use crate::sim::transparency::decoder::is_terminal;
+    use crate::models::transparency::decoder::is_terminal;
 
     #[test]
     fn codes_are_terminal_states_and_repeat_as_declared() {

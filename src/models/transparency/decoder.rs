@@ -29,11 +29,11 @@
 //! the ties of an untouched table at random.
 //!
 //! Every update is also recorded in the pair's [`PairHistory`], from which the
-//! pointing emotions of [`super::emotions`] are read.
+//! pointing emotions of [`crate::sim::emotions`] are read.
 
 use rand::Rng;
 
-use super::emotions::{Emotion, PairHistory, Thresholds};
+use crate::sim::emotions::{Emotion, PairHistory, Thresholds};
 use crate::sim::learner::{epsilon_greedy, PhaseSpace, QTable};
 
 /// Number of ball colours.

@@ -7,7 +7,11 @@
 //! - [`interaction`]: one episode, its outcome and observable events;
 //! - [`questionnaire`]: fluency and perceived-personality answers;
 //! - [`metrics`]: the run metrics of section IV-C;
-//! - [`rows`]: the output tables.
+//! - [`rows`]: the output tables;
+//! - [`config`]: the `[handover]` table of the study file;
+//! - [`shipped`]: the shipped study file `studies/handover.toml`;
+//! - [`model`]: the model as the rest of the program sees it
+//!   ([`crate::models::StudyModel`]: tables, report figures, power cohorts).
 //!
 //! Random streams (see [`crate::sim::engine`]): participant `p`'s traits come
 //! from stream `(seed, p, TRAITS_STREAM)`, their run at position `r` of the
@@ -15,14 +19,17 @@
 //! initialisation and exploration, the secondary-task times, the
 //! participant's adaptation and the questionnaire answers of that run.
 
+pub mod config;
 pub mod interaction;
 pub mod metrics;
+pub mod model;
 pub mod participant;
 pub mod questionnaire;
 pub mod robot;
 pub mod rows;
+pub mod shipped;
 
-use crate::config::handover::{
+use config::{
     HandoverModel, OutputConfig, QTableEntries, QTableSnapshots, RobotStrategy, FLUENCY_QUESTIONNAIRE,
     PERCEPTION_QUESTIONNAIRE,
 };
@@ -38,6 +45,9 @@ use participant::{Participant, PopulationModel};
 use questionnaire::{answer_fluency, answer_perception, ResolvedQuestionnaire, RunExperience};
 use robot::{Rewards, Robot, RobotParams};
 pub use rows::{EpisodeMetricRow, EpisodeRow, HandoverOutput, ItemRow, ParticipantRow, QTableRow, RunRow, ScoreRow};
+
+/// The model's name: `[study] model = "handover"` selects it, `[handover]` is its table.
+pub const NAME: &str = "handover";
 
 /// A handover study resolved for simulation: the study file's model with
 /// names turned into indices and distributions built.
@@ -76,24 +86,24 @@ pub struct HandoverStudy {
 
 impl HandoverStudy {
     /// Resolves a study file whose model is `handover` (validating it again,
-    /// so a file deserialised without [`crate::config::parse_study`] is
-    /// checked too).
+    /// so a file changed after [`crate::models::parse_study`] is checked
+    /// too).
     ///
     /// A parameter that passes the range checks but that no distribution of the model
     /// accepts (e.g. an age distribution with sd 0) is reported like a study-file error,
-    /// with the field and its line ([`super::located`]); `study validate` builds the
+    /// with the field and its line ([`crate::sim::located`]); `study validate` builds the
     /// study the same way, so it accepts exactly the files `study run` accepts.
     pub fn from_file(file: &StudyFile) -> Result<Self, SimError> {
-        Self::resolve(file).map_err(|e| super::located(file, e))
+        Self::resolve(file).map_err(|e| crate::sim::located(file, e))
     }
 
     fn resolve(file: &StudyFile) -> Result<Self, SimError> {
-        if file.study.model != "handover" {
-            return Err(SimError::WrongModel { expected: "handover", found: file.study.model.clone() });
+        if file.study.model != NAME {
+            return Err(SimError::WrongModel { expected: NAME, found: file.study.model.clone() });
         }
         file.validate()?;
         let missing = |what: &str| SimError::Parameter { field: what.to_string(), message: "missing".into() };
-        let model = file.handover.clone().ok_or_else(|| missing("handover"))?;
+        let model = file.model_table::<HandoverModel>().cloned().ok_or_else(|| missing(NAME))?;
         let c = &file.study.conditions;
         let mut personalities: Vec<String> = Vec::new();
         if let Some(b) = &c.baseline {
@@ -143,10 +153,10 @@ impl HandoverStudy {
             }
         }
         let patient_impatient_item = perception
-            .item(crate::config::handover::PATIENT_IMPATIENT_ITEM)
+            .item(config::PATIENT_IMPATIENT_ITEM)
             .ok_or_else(|| missing("questionnaires.perception.items.patient_impatient"))?;
         let leader_follower_item = perception
-            .item(crate::config::handover::LEADER_FOLLOWER_ITEM)
+            .item(config::LEADER_FOLLOWER_ITEM)
             .ok_or_else(|| missing("questionnaires.perception.items.leader_follower"))?;
         Ok(HandoverStudy {
             population: PopulationModel::new(&model.population)?,
@@ -582,7 +592,7 @@ mod tests {
 
     #[test]
     fn the_footprint_counts_the_cells_a_participant_writes() {
-        let file = crate::config::shipped::handover().expect("shipped study parses");
+        let file = crate::models::handover::shipped::handover().expect("shipped study parses");
         let mut s = HandoverStudy::from_file(&file).expect("resolves");
         for qtables in [QTableSnapshots::Final, QTableSnapshots::EveryEpisode, QTableSnapshots::None] {
             for entries in [QTableEntries::Valid, QTableEntries::All] {
@@ -605,7 +615,7 @@ mod tests {
 
     #[test]
     fn shipped_study_resolves() {
-        let file = crate::config::shipped::handover().expect("shipped study parses");
+        let file = crate::models::handover::shipped::handover().expect("shipped study parses");
         let s = HandoverStudy::from_file(&file).expect("resolves");
         assert_eq!(s.personalities[0], "baseline");
         assert_eq!(s.sequences.len(), 4);

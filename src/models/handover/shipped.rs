@@ -1,0 +1,15 @@
+//! The shipped handover study (`studies/handover.toml`), embedded in the
+//! library so the defaults live in exactly one place: the TOML file itself.
+
+use std::path::Path;
+
+use crate::config::{ConfigError, StudyFile};
+use crate::models::parse_study;
+
+/// Text of `studies/handover.toml` (study 1).
+pub const HANDOVER_TOML: &str = include_str!("../../../studies/handover.toml");
+
+/// The shipped handover study, parsed and validated.
+pub fn handover() -> Result<StudyFile, ConfigError> {
+    parse_study(HANDOVER_TOML, Path::new("studies/handover.toml"))
+}
