@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use study::models::handover::config::{ActionSelection, HandoverModel, QTableEntries, QTableSnapshots};
 use study::models::handover::shipped;
-use study::config::HandoverModel;
+
 use study::models::handover::robot::{phase_space, N_STATES};
 use study::models::handover::{simulate, simulate_participant, HandoverStudy, RunRow};
 use study::sim::learner::QTable;

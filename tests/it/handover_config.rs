@@ -9,7 +9,7 @@ use study::models::{self, parse_study};
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/handover.toml"));
 
-fn parse(text: &str) -> Result<config::StudyFile, ConfigError> {
+fn parse(text: &str) -> Result<study::config::StudyFile, ConfigError> {
     parse_study(text, Path::new("studies/handover.toml"))
 }
 
@@ -70,7 +70,7 @@ fn shipped_study_carries_the_papers_values() {
 
 #[test]
 fn embedded_copy_is_the_shipped_file() {
-    let file = config::shipped::handover().expect("embedded study parses");
+    let file = models::handover::shipped::handover().expect("embedded study parses");
     assert_eq!(file.source_text(), SHIPPED);
 }
 
