@@ -18,14 +18,14 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use rand::RngExt;
 use study::analysis::{count_events, run_plan};
 use study::commands::run::simulate_tables;
+use study::models::handover::robot::phase_space;
+use study::models::handover::{simulate_participant, HandoverStudy};
 use study::models::{load_study, registry};
 use study::power::{evaluate, evaluate_decisions};
 use study::report::frame::write_csv;
 use study::report::json::{write_results, RunInfo};
 use study::report::tables::write_tables;
 use study::sim::engine::stream_rng;
-use study::models::handover::robot::phase_space;
-use study::models::handover::{simulate_participant, HandoverStudy};
 use study::sim::learner::{ActionFilter, QTable};
 use study::sim::policy_metrics::{snapshot_metrics, MetricScope};
 

@@ -381,9 +381,18 @@ fn model_names_outside_their_folders(root: &Path) -> Vec<Violation> {
 fn no_model_is_named_outside_its_folder_and_the_registry() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let found = model_names_outside_their_folders(&root);
-    assert!(found.is_empty(), "model names outside their folders:\n{}", found.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("\n"));
+    assert!(
+        found.is_empty(),
+        "model names outside their folders:\n{}",
+        found.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("\n")
+    );
     for model in crate::models::registry::models() {
-        assert!(root.join("models").join(model.name()).is_dir(), "model {} has no folder src/models/{}", model.name(), model.name());
+        assert!(
+            root.join("models").join(model.name()).is_dir(),
+            "model {} has no folder src/models/{}",
+            model.name(),
+            model.name()
+        );
     }
 }
 

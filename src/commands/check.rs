@@ -22,9 +22,9 @@ use crate::check::seeds::{seeds_csv, SeedRow, Summary};
 use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
 use crate::commands::run::{check_memory, run, simulate_tables, RunOptions};
 use crate::config::StudyFile;
-use crate::models::load_study;
 use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
 use crate::error::{StudyError, StudyResult};
+use crate::models::load_study;
 use crate::report::ownership::{replace_file, same_file};
 use crate::shared::pool::{available_cores, check_threads, with_threads};
 

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::config::is_folder_name;
-use crate::models::{load_study, registry};
 use crate::error::{StudyError, StudyResult};
+use crate::models::{load_study, registry};
 use crate::power::fast::TestKind;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};

@@ -7,12 +7,12 @@ use crate::analysis::{count_events, run_plan, AnalysisOutput};
 use crate::config::StudyFile;
 use crate::data::digest::sha256_hex;
 use crate::error::{StudyError, StudyResult};
+use crate::models::{load_study, registry};
 use crate::report::frame::write_csv;
 use crate::report::json::{write_results, RunInfo};
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
-use crate::models::{load_study, registry};
 
 /// What `study run` is asked to do.
 #[derive(Debug, Clone, Default)]

@@ -8,9 +8,9 @@
 use std::path::Path;
 
 use crate::config::StudyFile;
-use crate::models::load_study;
 use crate::data::Design;
 use crate::error::StudyResult;
+use crate::models::load_study;
 
 /// What `study validate` found.
 #[derive(Debug, Clone)]

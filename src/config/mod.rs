@@ -256,7 +256,8 @@ pub fn parse_study(text: &str, path: &Path, catalog: &'static dyn ModelCatalog) 
             },
         }
     }
-    let missing = |field: &str| ConfigError::parse_at(path, text, root_span.clone(), format!("missing field `{field}`"));
+    let missing =
+        |field: &str| ConfigError::parse_at(path, text, root_span.clone(), format!("missing field `{field}`"));
     let study = study.ok_or_else(|| missing("study"))?;
     let analysis = analysis.ok_or_else(|| missing("analysis"))?;
     let file = StudyFile {

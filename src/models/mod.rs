@@ -71,8 +71,7 @@ pub trait StudyModel: ModelSchema {
 
     /// Simulates `n` participants of the study in `file` with `seed` on
     /// `threads` threads (the output does not depend on them).
-    fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>)
-        -> StudyResult<SimulatedTables>;
+    fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables>;
 
     /// The model ready for the power sweep: every table but the analysed one
     /// switched off (which does not change the random draws).
@@ -106,4 +105,3 @@ pub(crate) fn present<const N: usize>(
 ) -> Vec<(&'static str, DataFrame)> {
     tables.into_iter().filter_map(|(name, frame)| frame.map(|f| (name, f))).collect()
 }
-

@@ -55,7 +55,6 @@ pub enum MetricScope {
     ChoiceStates,
 }
 
-
 /// Action indices 0, 1, …: the entries [`MetricScope::AllActions`] reads of
 /// a row (rows wider than this are read through [`scoped`]'s fallback).
 const ALL_ACTIONS: [usize; 32] = {

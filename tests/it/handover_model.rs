@@ -3,14 +3,14 @@
 //! scripted episodes.
 
 use study::models::handover::config::{ActionSelection, HandoverModel, Orientation, PersonalityConfig};
-use study::models::handover::shipped;
-use study::sim::engine::stream_rng;
 use study::models::handover::interaction::{event, run_episode, EpisodeContext, Failure, EVENT_NAMES};
 use study::models::handover::participant::{Ask, EpisodePlan, Participant, PopulationModel, Release, Strategy};
 use study::models::handover::robot::{
     phase1_state, phase2_state, phase3_state, phase_space, Hand, Rewards, Robot, RobotParams, CLOSE, GO_DROP, GO_SERVE,
     INITIATE, MOVE_HOME, N_ACTIONS, N_STATES, OPEN, OPEN_PARTIAL, PHASE_OF_STATE, WAIT,
 };
+use study::models::handover::shipped;
+use study::sim::engine::stream_rng;
 use study::sim::learner::{epsilon_greedy, replay_final_reward, ActionFilter, Experience, PhaseSpace, QTable};
 use study::sim::policy_metrics::{
     action_consistency, l1_distance, mean_entropy, mean_gap, state_entropy, state_gap, MetricScope,
@@ -531,7 +531,10 @@ fn the_robots_strategy_is_its_preferred_action_not_its_exploration() {
 #[test]
 fn shipped_robots_choose_among_the_valid_actions() {
     let file = shipped::handover().expect("shipped study");
-    assert_eq!(file.model_table::<HandoverModel>().cloned().expect("handover").robot.action_selection, ActionSelection::ValidOnly);
+    assert_eq!(
+        file.model_table::<HandoverModel>().cloned().expect("handover").robot.action_selection,
+        ActionSelection::ValidOnly
+    );
 }
 
 /// The run's pace factor k ~ LogNormal(0, σ²) (`run_pace_log_sd`) scales

@@ -20,9 +20,9 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, TestRunner};
 use study::analysis::{run_plan, AnalysisPlan};
+use study::data::{CsvFormat, Design, Table};
 use study::models::load_study;
 use study::models::transparency::config::TransparencyModel;
-use study::data::{CsvFormat, Design, Table};
 
 const HANDOVER: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/handover.toml"));
 const TRANSPARENCY: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/transparency.toml"));

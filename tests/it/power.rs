@@ -285,7 +285,8 @@ fn the_fast_path_gives_exactly_the_p_values_of_run_plan() {
     {
         let file = load_study(&shipped(name)).expect("shipped study loads");
         let plan = &file.analysis;
-        let model = registry::find(&file.study.model).expect("a registered model").power_cohort(&file).expect("model resolves");
+        let model =
+            registry::find(&file.study.model).expect("a registered model").power_cohort(&file).expect("model resolves");
         let levels = plan.levels.clone().expect("the shipped plans list their levels");
         let mut reader = model.reader(plan, &levels);
         let tracked = tests(plan, &levels);
@@ -334,7 +335,8 @@ fn the_sweep_tallies_what_the_exact_p_values_decide() {
     // many small cohorts, so that some Tukey pairs are near the critical value
     let file = load_study(&shipped("handover.toml")).expect("shipped study loads");
     let plan = &file.analysis;
-    let model = registry::find(&file.study.model).expect("a registered model").power_cohort(&file).expect("model resolves");
+    let model =
+        registry::find(&file.study.model).expect("a registered model").power_cohort(&file).expect("model resolves");
     let levels = plan.levels.clone().expect("the shipped plan lists its levels");
     let config = SweepConfig { ns: vec![6, 9], reps: 60, alpha: 0.05, seed: 17, shard: Shard::WHOLE, threads: Some(2) };
     let sweep = run_sweep(&model, plan, &levels, &config, &|| {}).expect("sweep runs");

@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use study::models::transparency::config::{EC_ITEMS, PARTICIPANT_METRICS};
 use study::config::{ConfigError, Design, StudyFile};
 use study::models::parse_study;
 use study::models::transparency::config::TransparencyModel;
+use study::models::transparency::config::{EC_ITEMS, PARTICIPANT_METRICS};
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/transparency.toml"));
 

@@ -6,16 +6,16 @@
 use approx::assert_abs_diff_eq;
 
 use study::models::transparency::config::{Empathy, Switching};
-use study::sim::engine::stream_rng;
-use study::sim::learner::QTable;
 use study::models::transparency::decoder::{
     correct_balls, coverage, coverage_pairs, guess_state, is_terminal, label, phase_space, state_of, Decoder,
     DecoderParams, N_STATES, ROOT,
 };
+use study::models::transparency::participant::{display, switch_evidence, wrong_ball};
 use study::sim::emotions::{
     feedback_emotion, pointing_emotion, relative_change, Emotion, Family, Intensity, PairHistory, Thresholds,
 };
-use study::models::transparency::participant::{display, switch_evidence, wrong_ball};
+use study::sim::engine::stream_rng;
+use study::sim::learner::QTable;
 
 fn t() -> Thresholds {
     Thresholds::paper()

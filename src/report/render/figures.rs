@@ -1166,7 +1166,9 @@ fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
                 }
             }
         }
-        None if ctx.expects(Expected::EpisodeMetrics) => ctx.skip("Metrics over episodes", "the folder has no data/episode_metrics.csv"),
+        None if ctx.expects(Expected::EpisodeMetrics) => {
+            ctx.skip("Metrics over episodes", "the folder has no data/episode_metrics.csv")
+        }
         None => {}
     }
     if let Some(t) = &tables.episodes {
