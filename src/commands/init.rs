@@ -6,15 +6,16 @@ use std::path::{Path, PathBuf};
 
 use crate::config::shipped;
 use crate::error::{StudyError, StudyResult};
+use crate::models::registry::{self, CATALOG};
 
 /// Writes the shipped study `name` to `file` (default `NAME.toml` in the
 /// working folder), created new; returns the path written.
 pub fn init(name: &str, file: Option<&Path>) -> StudyResult<PathBuf> {
-    let study = shipped::by_name(name).ok_or_else(|| {
+    let study = shipped::by_name(name, &CATALOG).ok_or_else(|| {
         StudyError::Usage(format!(
             "no shipped study \"{name}\"{}; shipped studies: {}",
-            crate::config::did_you_mean(name, shipped::SHIPPED.iter().map(|s| s.name)),
-            shipped::names()
+            crate::config::did_you_mean(name, registry::shipped().iter().map(|s| s.name)),
+            shipped::names(&CATALOG)
         ))
     })?;
     let path = file.map(Path::to_path_buf).unwrap_or_else(|| PathBuf::from(format!("{name}.toml")));

@@ -2,15 +2,15 @@
 //! paper it reproduces), so a user can run or copy one by name.
 
 use crate::commands::validate::design_name;
-use crate::config::shipped::SHIPPED;
 use crate::error::StudyResult;
+use crate::models::registry::{shipped, CATALOG};
 
 /// The shipped studies as an aligned table: `NAME  MODEL  DESIGN  n  TITLE`
 /// with the reference below each title.
 pub fn list() -> StudyResult<String> {
     let mut rows = Vec::new();
-    for shipped in SHIPPED {
-        let file = shipped.parse()?;
+    for study in shipped() {
+        let file = study.parse(&CATALOG)?;
         let s = &file.study;
         let paper = s.reference.clone().or_else(|| s.title.clone()).unwrap_or_default();
         rows.push([s.name.clone(), design_name(s.design).to_string(), s.n.to_string(), paper]);
@@ -37,14 +37,24 @@ const HEADER: [&str; 4] = ["study", "design", "n", "paper"];
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
-    fn every_shipped_study_has_a_line() {
-        let text = super::list().unwrap();
+    fn every_shipped_study_parses_is_named_after_its_file_and_has_a_line() {
+        let text = list().unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 1 + super::SHIPPED.len(), "{text}");
+        assert_eq!(lines.len(), 1 + shipped().len(), "{text}");
         assert!(lines[0].starts_with("study"));
-        for (line, shipped) in lines[1..].iter().zip(super::SHIPPED) {
-            assert!(line.starts_with(shipped.name), "{line}");
+        for (line, study) in lines[1..].iter().zip(shipped()) {
+            assert!(line.starts_with(study.name), "{line}");
+            assert_eq!(study.parse(&CATALOG).unwrap().study.name, study.name);
         }
+    }
+
+    #[test]
+    fn an_unknown_name_lists_the_shipped_studies_and_the_closest() {
+        let message = crate::models::load_study(std::path::Path::new("handovr.toml")).unwrap_err().to_string();
+        assert!(message.contains("did you mean \"handover\""), "{message}");
+        assert!(message.contains("shipped studies: handover, transparency"), "{message}");
     }
 }

@@ -7,9 +7,10 @@
 
 use std::path::Path;
 
-use crate::config::{load_study, StudyFile};
+use crate::config::StudyFile;
 use crate::data::Design;
 use crate::error::StudyResult;
+use crate::models::load_study;
 
 /// What `study validate` found.
 #[derive(Debug, Clone)]

@@ -15,9 +15,10 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use super::{parse_study, ConfigError, StudyFile};
+use super::{parse_study, ConfigError, ModelCatalog, StudyFile};
 
 /// One shipped study: its name (the file stem in `studies/`) and its text.
+/// Each model's folder lists its own ([`ModelCatalog::shipped`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shipped {
     /// The name the study is called by (`handover` for `studies/handover.toml`).
@@ -26,41 +27,27 @@ pub struct Shipped {
     pub text: &'static str,
 }
 
-/// Every shipped study, in the order `study list` prints them. A new shipped
-/// study is one line here.
-pub const SHIPPED: &[Shipped] = &[
-    Shipped { name: "handover", text: include_str!("../../studies/handover.toml") },
-    Shipped { name: "transparency", text: include_str!("../../studies/transparency.toml") },
-];
-
-/// Text of `studies/handover.toml` (study 1).
-pub const HANDOVER_TOML: &str = SHIPPED[0].text;
-
-/// The shipped handover study, parsed and validated.
-pub fn handover() -> Result<StudyFile, ConfigError> {
-    by_name("handover").expect("handover is shipped").parse()
-}
-
 impl Shipped {
     /// The path the shipped file has in the repository (`studies/NAME.toml`).
     pub fn path(&self) -> PathBuf {
         Path::new("studies").join(format!("{}.toml", self.name))
     }
 
-    /// The study, parsed and validated; messages name `studies/NAME.toml`.
-    pub fn parse(&self) -> Result<StudyFile, ConfigError> {
-        parse_study(self.text, &self.path())
+    /// The study, parsed and validated against `catalog`; messages name
+    /// `studies/NAME.toml`.
+    pub fn parse(&self, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
+        parse_study(self.text, &self.path(), catalog)
     }
 }
 
-/// The shipped study called `name`, if there is one.
-pub fn by_name(name: &str) -> Option<&'static Shipped> {
-    SHIPPED.iter().find(|s| s.name == name)
+/// The shipped study called `name` in `catalog`, if there is one.
+pub fn by_name(name: &str, catalog: &dyn ModelCatalog) -> Option<Shipped> {
+    catalog.shipped().into_iter().find(|s| s.name == name)
 }
 
 /// The names of the shipped studies, comma-separated (for messages).
-pub fn names() -> String {
-    SHIPPED.iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
+pub fn names(catalog: &dyn ModelCatalog) -> String {
+    catalog.shipped().iter().map(|s| s.name).collect::<Vec<_>>().join(", ")
 }
 
 /// The study name a command-line argument can stand for: `NAME`,
@@ -97,35 +84,28 @@ pub fn locate(arg: &Path) -> PathBuf {
 }
 
 /// The embedded study `arg` stands for when nothing is at `arg` (step 3).
-pub(crate) fn embedded_for(arg: &Path) -> Option<&'static Shipped> {
+pub(crate) fn embedded_for(arg: &Path, catalog: &dyn ModelCatalog) -> Option<Shipped> {
     if arg.symlink_metadata().is_ok() {
         return None;
     }
-    name_in(arg).and_then(|name| by_name(&name))
+    name_in(arg).and_then(|name| by_name(&name, catalog))
 }
 
 /// The message for a study argument that names neither a file nor a
 /// shipped study: the shipped names, and the closest one.
-pub(crate) fn not_found(arg: &Path) -> ConfigError {
+pub(crate) fn not_found(arg: &Path, catalog: &dyn ModelCatalog) -> ConfigError {
+    let shipped = catalog.shipped();
     let suggestion =
-        name_in(arg).map(|name| super::did_you_mean(&name, SHIPPED.iter().map(|s| s.name))).unwrap_or_default();
+        name_in(arg).map(|name| super::did_you_mean(&name, shipped.iter().map(|s| s.name))).unwrap_or_default();
     ConfigError::NotFound {
         path: arg.to_path_buf(),
-        message: format!("cannot read the study file: no such file, and no shipped study of that name{suggestion}; shipped studies: {}", names()),
+        message: format!("cannot read the study file: no such file, and no shipped study of that name{suggestion}; shipped studies: {}", names(catalog)),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn every_shipped_study_parses_and_is_named_after_its_file() {
-        for s in SHIPPED {
-            let file = s.parse().unwrap_or_else(|e| panic!("{}: {e}", s.name));
-            assert_eq!(file.study.name, s.name);
-        }
-    }
 
     #[test]
     fn bare_names_and_the_studies_folder_stand_for_a_study_name() {
@@ -136,12 +116,5 @@ mod tests {
         assert_eq!(name_in(Path::new("/studies/handover.toml")), None);
         assert_eq!(name_in(Path::new("../handover.toml")), None);
         assert_eq!(name_in(Path::new(".toml")), None);
-    }
-
-    #[test]
-    fn an_unknown_name_lists_the_shipped_studies_and_the_closest() {
-        let message = not_found(Path::new("handovr.toml")).to_string();
-        assert!(message.contains("did you mean \"handover\""), "{message}");
-        assert!(message.contains("handover, transparency"), "{message}");
     }
 }

@@ -63,13 +63,14 @@ fn an_unknown_name_lists_the_shipped_studies_and_suggests_the_closest() {
 #[test]
 fn a_file_that_exists_wins_over_the_shipped_study() {
     let d = tempfile::tempdir().unwrap();
-    let shipped = study::config::shipped::HANDOVER_TOML.replacen("name = \"handover\"", "name = \"mine\"", 1);
+    let shipped = study::models::handover::shipped::HANDOVER_TOML.replacen("name = \"handover\"", "name = \"mine\"", 1);
     std::fs::write(d.path().join("handover.toml"), shipped).unwrap();
     let text = ok(&study_in(d.path(), &["validate", "handover.toml"]));
     assert!(text.starts_with("ok: mine "), "{text}");
     // A bare name finds studies/NAME.toml in the working folder, as in the repository.
     std::fs::create_dir(d.path().join("studies")).unwrap();
-    let theirs = study::config::shipped::HANDOVER_TOML.replacen("name = \"handover\"", "name = \"theirs\"", 1);
+    let theirs =
+        study::models::handover::shipped::HANDOVER_TOML.replacen("name = \"handover\"", "name = \"theirs\"", 1);
     std::fs::write(d.path().join("studies/handover.toml"), theirs).unwrap();
     let text = ok(&study_in(d.path(), &["validate", "handover"]));
     assert!(text.starts_with("ok: theirs "), "{text}");
@@ -81,7 +82,10 @@ fn init_writes_a_study_to_edit_and_never_replaces_a_file() {
     let text = ok(&study_in(d.path(), &["init", "transparency", "my.toml"]));
     assert!(text.contains("my.toml"), "{text}");
     let written = std::fs::read_to_string(d.path().join("my.toml")).unwrap();
-    assert_eq!(written, study::config::shipped::by_name("transparency").unwrap().text);
+    assert_eq!(
+        written,
+        study::config::shipped::by_name("transparency", &study::models::registry::CATALOG).unwrap().text
+    );
     let edited = written.replacen("name = \"transparency\"", "name = \"pilot\"", 1);
     std::fs::write(d.path().join("my.toml"), &edited).unwrap();
     ok(&study_in(d.path(), &["run", "my.toml", "--quiet"]));

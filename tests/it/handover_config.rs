@@ -3,11 +3,13 @@
 
 use std::path::Path;
 
-use study::config::{self, handover::RUN_METRICS, parse_study, ConfigError, Design};
+use study::config::{ConfigError, Design};
+use study::models::handover::config::{HandoverModel, RUN_METRICS};
+use study::models::{self, parse_study};
 
 const SHIPPED: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/handover.toml"));
 
-fn parse(text: &str) -> Result<config::StudyFile, ConfigError> {
+fn parse(text: &str) -> Result<study::config::StudyFile, ConfigError> {
     parse_study(text, Path::new("studies/handover.toml"))
 }
 
@@ -27,7 +29,7 @@ fn shipped_study_carries_the_papers_values() {
     assert_eq!(file.study.episodes, 11);
     assert_eq!(file.study.conditions.baseline.as_deref(), Some("baseline"));
     assert_eq!(file.study.conditions.levels, ["patient", "impatient", "leader", "follower"]);
-    let h = file.handover.as_ref().expect("a [handover] table");
+    let h = file.model_table::<HandoverModel>().expect("a [handover] table");
     let p = |n: &str| h.personalities.get(n).unwrap_or_else(|| panic!("personality {n}"));
     // Section III-C6 and III-D.
     for (name, eps0, decay, floor, alpha, bonus, mv, hand) in [
@@ -68,7 +70,7 @@ fn shipped_study_carries_the_papers_values() {
 
 #[test]
 fn embedded_copy_is_the_shipped_file() {
-    let file = config::shipped::handover().expect("embedded study parses");
+    let file = models::handover::shipped::handover().expect("embedded study parses");
     assert_eq!(file.source_text(), SHIPPED);
 }
 
@@ -179,7 +181,7 @@ fn missing_personality_and_unknown_model_are_errors() {
 
 #[test]
 fn absent_file_names_the_path_and_the_shipped_studies() {
-    let err = config::load_study(Path::new("/nonexistent/handover.toml")).expect_err("no such file");
+    let err = models::load_study(Path::new("/nonexistent/handover.toml")).expect_err("no such file");
     assert!(matches!(err, ConfigError::NotFound { .. }));
     let message = err.to_string();
     assert!(message.contains("/nonexistent/handover.toml") && message.contains("no such file"), "{message}");
@@ -189,7 +191,7 @@ fn absent_file_names_the_path_and_the_shipped_studies() {
 #[test]
 fn unreadable_file_is_an_io_error() {
     let dir = tempfile::tempdir().unwrap();
-    let err = config::load_study(dir.path()).expect_err("a folder is not a study file");
+    let err = models::load_study(dir.path()).expect_err("a folder is not a study file");
     assert!(matches!(err, ConfigError::Io { .. }));
     assert!(err.to_string().contains(&dir.path().display().to_string()));
 }
