@@ -8,6 +8,7 @@
 pub mod checks;
 pub mod error;
 pub mod events;
+pub mod kinds;
 mod pairs;
 pub mod plan;
 pub mod records;
@@ -15,5 +16,5 @@ mod units;
 
 pub use checks::PlanFault;
 pub use events::count_events;
-pub use plan::{run_plan, AnalysisOutput, AnalysisPlan};
+pub use plan::{analyse_long, run_plan, AnalysisOutput, AnalysisPlan};
 pub use records::AnalysisRecord;

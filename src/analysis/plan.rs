@@ -1,7 +1,11 @@
-//! Executing an analysis plan over long-format data.
+//! Executing an analysis plan over long-format data, and the one place
+//! that decides which tests run for a design ([`metric_tests`],
+//! [`AnalysisPlan::tracked_tests`]): `study run`, `study analyze` and the
+//! power sweep all ask here.
 
 use serde::{Deserialize, Serialize};
 
+use super::kinds::{anova, correlation, posthoc, ttest, Kind};
 use super::units::representable;
 use super::AnalysisRecord;
 use crate::analysis::error::{AnalysisError, AnalysisResult};
@@ -79,6 +83,103 @@ pub fn compares_pairs(levels: usize) -> bool {
     levels <= MAX_POSTHOC_LEVELS
 }
 
+/// The tests of one metric, decided here for [`run_plan`] and the power
+/// sweep alike.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MetricTests {
+    /// The omnibus test: the repeated-measures ANOVA (within), Welch's
+    /// t-test (between, two levels) or the one-way ANOVA (three or more).
+    pub omnibus: &'static Kind,
+    /// The companion of the omnibus test, reported beside it and not
+    /// tracked by the power sweep (it tests the same hypothesis): Student's
+    /// t-test beside Welch's, Welch's ANOVA beside the classical one.
+    pub companion: Option<&'static Kind>,
+    /// The pairwise comparisons of every pair of levels (Tukey), when there
+    /// are more than two levels or the design is within, and at most
+    /// [`MAX_POSTHOC_LEVELS`] levels.
+    pub pairs: Option<&'static Kind>,
+}
+
+/// The tests of each metric for `design` with `levels` levels.
+pub fn metric_tests(design: Design, levels: usize) -> MetricTests {
+    let pairs = compares_pairs(levels).then_some(&posthoc::TUKEY);
+    match (design, levels) {
+        (Design::Within, _) => MetricTests { omnibus: &anova::RM_ANOVA, companion: None, pairs },
+        (Design::Between, 2) => {
+            MetricTests { omnibus: &ttest::WELCH_T, companion: Some(&ttest::STUDENT_T), pairs: None }
+        }
+        (Design::Between, _) => MetricTests { omnibus: &anova::ANOVA, companion: Some(&anova::WELCH_ANOVA), pairs },
+    }
+}
+
+/// One tracked test of a plan (a test with a p-value that is not a
+/// companion): its kind, the metric and, for a pairwise comparison, the
+/// two levels (for a correlation the two variables).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlannedTest {
+    /// The kind of test (written as its name).
+    #[serde(with = "crate::analysis::kinds::by_name")]
+    pub analysis: &'static Kind,
+    /// The metric; for a correlation `"X vs Y"`.
+    pub metric: String,
+    /// First level of a comparison (first variable of a correlation); empty
+    /// for an omnibus test.
+    pub a: String,
+    /// Second level (second variable); empty for an omnibus test.
+    pub b: String,
+}
+
+impl AnalysisPlan {
+    /// The tracked tests of the plan on data with `levels` (in analysis
+    /// order): per metric in plan order its omnibus test then its pairs
+    /// ((0,1), (0,2), …, (k−2,k−1)); then per `correlate` pair Pearson and
+    /// Spearman. The descriptives, Cronbach's α and the exploratory
+    /// correlation matrix have no hypothesis and are not tracked, nor are
+    /// the companions.
+    pub fn tracked_tests(&self, levels: &[String]) -> Vec<PlannedTest> {
+        let k = levels.len();
+        let tests = metric_tests(self.design, k);
+        let mut out = Vec::new();
+        let test = |analysis, metric: &str, a: &str, b: &str| PlannedTest {
+            analysis,
+            metric: metric.to_string(),
+            a: a.to_string(),
+            b: b.to_string(),
+        };
+        for metric in &self.metrics {
+            if tests.omnibus == &ttest::WELCH_T {
+                out.push(test(tests.omnibus, metric, &levels[0], &levels[1]));
+                continue;
+            }
+            out.push(test(tests.omnibus, metric, "", ""));
+            let Some(pairs) = tests.pairs else { continue };
+            for a in 0..k {
+                for b in a + 1..k {
+                    out.push(test(pairs, metric, &levels[a], &levels[b]));
+                }
+            }
+        }
+        for (x, y) in &self.correlate {
+            let name = format!("{x} vs {y}");
+            out.push(test(&correlation::PEARSON, &name, x, y));
+            out.push(test(&correlation::SPEARMAN, &name, x, y));
+        }
+        out
+    }
+
+    /// The numeric columns the analysis reads: the metrics, then the items
+    /// and the `correlate` variables not among them.
+    pub fn columns(&self) -> Vec<String> {
+        let mut columns: Vec<String> = self.metrics.clone();
+        for name in self.items.iter().chain(self.correlate.iter().flat_map(|(x, y)| [x, y])) {
+            if !columns.contains(name) {
+                columns.push(name.clone());
+            }
+        }
+        columns
+    }
+}
+
 /// The note of a report whose post-hoc comparisons were left out.
 fn posthoc_note(factor: &str, levels: usize) -> String {
     format!(
@@ -118,24 +219,40 @@ pub struct AnalysisOutput {
     pub notes: Vec<String>,
 }
 
-/// Runs `plan` on `table`.
+/// Runs `plan` on `table`: the long-format data of the plan's columns
+/// ([`LongData::from_table`]), analysed by [`analyse_long`], with the
+/// descriptives of `plan.describe_levels` read from the table.
 pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOutput> {
+    check_plan(plan)?;
+    let data =
+        LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &plan.columns(), plan.levels.as_deref())?;
+    analyse(&data, plan, Some(table))
+}
+
+/// Runs `plan` on long-format data already built (the power sweep's and
+/// `check --seeds`' cohorts, from [`crate::data::RowReader`]): every test
+/// [`run_plan`] runs, in its order; `plan.describe_levels`, which need the
+/// rows outside the analysed levels, are left out.
+pub fn analyse_long(data: &LongData, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOutput> {
+    check_plan(plan)?;
+    analyse(data, plan, None)
+}
+
+/// The checks of a plan before any data are read.
+fn check_plan(plan: &AnalysisPlan) -> AnalysisResult<()> {
     if plan.metrics.is_empty() {
         return Err(AnalysisError::Invalid("the analysis names no metric".into()));
     }
     if let Some(fault) = plan.fault() {
         return Err(AnalysisError::Invalid(format!("the analysis `{}`: {}", fault.field(), fault.message())));
     }
-    let mut columns: Vec<String> = plan.metrics.clone();
-    for name in plan.items.iter().chain(plan.correlate.iter().flat_map(|(x, y)| [x, y])) {
-        if !columns.contains(name) {
-            columns.push(name.clone());
-        }
-    }
     if let Some(levels) = &plan.levels {
         check_level_count(&plan.factor, levels.len())?;
     }
-    let data = LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &columns, plan.levels.as_deref())?;
+    Ok(())
+}
+
+fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> AnalysisResult<AnalysisOutput> {
     check_level_count(&plan.factor, data.levels.len())?;
     let mut out = AnalysisOutput {
         design: plan.design,
@@ -157,28 +274,30 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOu
         ));
     }
     let k = data.levels.len();
-    let pairs = compares_pairs(k);
+    let tests = metric_tests(plan.design, k);
+    let pairs = tests.pairs.is_some();
     if !pairs && (plan.design == Design::Within || k > 2) {
         out.notes.push(posthoc_note(&plan.factor, k));
     }
     for metric in &plan.metrics {
-        describe_levels(&data, metric, plan.conf_level, &mut out)?;
-        match plan.design {
-            Design::Within => within_metric(&data, metric, plan.conf_level, pairs, &mut out)?,
-            Design::Between => between_metric(&data, metric, plan.conf_level, pairs, &mut out)?,
+        describe_levels(data, metric, plan.conf_level, &mut out)?;
+        if tests.omnibus == &anova::RM_ANOVA {
+            within_metric(data, metric, plan.conf_level, pairs, &mut out)?;
+        } else {
+            between_metric(data, metric, plan.conf_level, tests, &mut out)?;
         }
     }
-    if !plan.describe_levels.is_empty() {
+    if let Some(table) = table.filter(|_| !plan.describe_levels.is_empty()) {
         describe_extra_levels(table, plan, &mut out)?;
     }
     if plan.correlation_matrix && plan.design == Design::Within && plan.metrics.len() >= 2 {
-        correlation_matrix(&data, &plan.metrics, &mut out)?;
+        correlation_matrix(data, &plan.metrics, &mut out)?;
     }
     if !plan.items.is_empty() {
-        reliability(&data, &plan.items, plan.conf_level, &mut out)?;
+        reliability(data, &plan.items, plan.conf_level, &mut out)?;
     }
     for (x, y) in &plan.correlate {
-        correlate(&data, x, y, plan.conf_level, &mut out)?;
+        correlate(data, x, y, plan.conf_level, &mut out)?;
     }
     Ok(out)
 }
@@ -266,12 +385,13 @@ fn between_metric(
     data: &LongData,
     metric: &str,
     conf: f64,
-    pairs: bool,
+    tests: MetricTests,
     out: &mut AnalysisOutput,
 ) -> AnalysisResult<()> {
+    let pairs = tests.pairs.is_some();
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
-    if slices.len() == 2 {
+    if tests.omnibus == &ttest::WELCH_T {
         let (a, b) = (data.levels[0].clone(), data.levels[1].clone());
         let context = format!("Welch t-test of {metric}");
         let welch = stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)

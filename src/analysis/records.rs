@@ -1,9 +1,12 @@
 //! One serialisable record per reported result. `results.json` is
-//! `{"analyses": [record, …]}`; each record carries a `"test"` key and the
-//! field names below, which scripts and baselines rely on.
+//! `{"analyses": [record, …]}`; each record carries a `"test"` key (its
+//! kind's name) and the field names below, which scripts and baselines rely
+//! on. What the fields mean (statistic, df, p, effect, CI) is said once, by
+//! the record's [`Kind`]; read back, a record is a [`super::kinds::Record`].
 
 use serde::Serialize;
 
+use super::kinds::{anova, correlation, describe, posthoc, ttest, Kind, Summary};
 use crate::stats::correlation::{Pearson, Spearman};
 use crate::stats::descriptive::Descriptives;
 use crate::stats::reliability::CronbachAlpha;
@@ -95,39 +98,33 @@ pub enum AnalysisRecord {
 }
 
 impl AnalysisRecord {
-    /// Every test name a record can carry in its `"test"` key, one per
-    /// variant (as [`AnalysisRecord::test_name`] gives them).
-    pub const TEST_NAMES: [&'static str; 12] = [
-        "descriptives",
-        "rm_anova",
-        "tukey",
-        "welch_t",
-        "student_t",
-        "anova",
-        "welch_anova",
-        "cronbach_alpha",
-        "pearson",
-        "spearman",
-        "correlation_matrix",
-        "interaction_pattern",
-    ];
+    /// The record's registered kind: its result contract (see
+    /// [`crate::analysis::kinds`]).
+    pub fn kind(&self) -> &'static Kind {
+        match self {
+            AnalysisRecord::Descriptives { .. } => &describe::DESCRIPTIVES,
+            AnalysisRecord::RmAnova { .. } => &anova::RM_ANOVA,
+            AnalysisRecord::Tukey { .. } => &posthoc::TUKEY,
+            AnalysisRecord::WelchT { .. } => &ttest::WELCH_T,
+            AnalysisRecord::StudentT { .. } => &ttest::STUDENT_T,
+            AnalysisRecord::Anova { .. } => &anova::ANOVA,
+            AnalysisRecord::WelchAnova { .. } => &anova::WELCH_ANOVA,
+            AnalysisRecord::CronbachAlpha { .. } => &describe::CRONBACH_ALPHA,
+            AnalysisRecord::Pearson { .. } => &correlation::PEARSON,
+            AnalysisRecord::Spearman { .. } => &correlation::SPEARMAN,
+            AnalysisRecord::CorrelationMatrix { .. } => &correlation::CORRELATION_MATRIX,
+            AnalysisRecord::InteractionPattern { .. } => &describe::INTERACTION_PATTERN,
+        }
+    }
 
     /// The record's test name as written in the `"test"` key.
     pub fn test_name(&self) -> &'static str {
-        match self {
-            AnalysisRecord::Descriptives { .. } => "descriptives",
-            AnalysisRecord::RmAnova { .. } => "rm_anova",
-            AnalysisRecord::Tukey { .. } => "tukey",
-            AnalysisRecord::WelchT { .. } => "welch_t",
-            AnalysisRecord::StudentT { .. } => "student_t",
-            AnalysisRecord::Anova { .. } => "anova",
-            AnalysisRecord::WelchAnova { .. } => "welch_anova",
-            AnalysisRecord::CronbachAlpha { .. } => "cronbach_alpha",
-            AnalysisRecord::Pearson { .. } => "pearson",
-            AnalysisRecord::Spearman { .. } => "spearman",
-            AnalysisRecord::CorrelationMatrix { .. } => "correlation_matrix",
-            AnalysisRecord::InteractionPattern { .. } => "interaction_pattern",
-        }
+        self.kind().name
+    }
+
+    /// The record read through its kind's contract.
+    pub fn summary(&self) -> Summary {
+        self.kind().summary_of(self)
     }
 }
 
@@ -136,19 +133,42 @@ mod tests {
     use super::*;
 
     #[test]
-    fn test_names_are_distinct_and_match_the_serialised_tag() {
-        let names = AnalysisRecord::TEST_NAMES;
-        for (i, a) in names.iter().enumerate() {
-            assert!(!names[i + 1..].contains(a), "{a} twice");
-        }
+    fn every_record_has_a_registered_kind_matching_its_tag() {
         let records = [
             AnalysisRecord::InteractionPattern { level: "x".into(), pattern: "p".into(), count: 1 },
             AnalysisRecord::CorrelationMatrix { variables: vec![], r: vec![], p: vec![], n: 0 },
+            AnalysisRecord::Tukey {
+                metric: "m".into(),
+                design: crate::data::Design::Within,
+                a: "a".into(),
+                b: "b".into(),
+                diff: -0.5,
+                se: 0.1,
+                df: 28.0,
+                q: 7.07,
+                p_adj: 0.001,
+                ci_low: -0.8,
+                ci_high: -0.2,
+            },
         ];
         for rec in &records {
             let json = serde_json::to_value(rec).expect("a record serialises");
             assert_eq!(json["test"], rec.test_name());
-            assert!(names.contains(&rec.test_name()));
+            assert!(crate::analysis::kinds::kind(rec.test_name()).is_some());
+            // the typed summary and the summary read back agree
+            let back = crate::analysis::kinds::Record::from_value(&json).unwrap().summary().unwrap();
+            let typed = rec.summary();
+            assert_eq!(format!("{typed:?}"), format!("{back:?}"));
         }
+        let s = records[2].summary();
+        assert_eq!((s.statistic, s.p, s.effect, s.df(), s.ci), (7.07, 0.001, -0.5, &[28.0][..], [-0.8, -0.2]));
+    }
+
+    #[test]
+    fn flattened_results_are_read_through_the_contract() {
+        let result = crate::stats::correlation::Spearman { rho: 0.4, p: 0.02, n: 30, t: 2.3, df: 28.0 };
+        let rec = AnalysisRecord::Spearman { x: "a".into(), y: "b".into(), result };
+        let s = rec.summary();
+        assert_eq!((s.statistic, s.p, s.effect, s.df()), (2.3, 0.02, 0.4, &[28.0][..]));
     }
 }

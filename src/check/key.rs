@@ -1,8 +1,10 @@
 //! Which result a record is: a key built from its identifying fields, so
 //! that results are matched by what they are, not by their position.
 //!
-//! The identifying fields are `test` and whichever of [`IDENTIFYING`] the
-//! record has. The key reads as the analysis is named in reports:
+//! The identifying fields are `test` and whichever of [`identifying`] the
+//! record has: the identity fields its kind declares
+//! ([`crate::analysis::kinds::Kind::identity`]), collected over the registry
+//! so that a record of a kind this version does not know is keyed alike. The key reads as the analysis is named in reports:
 //! `rm_anova[stability]`, `tukey[stability: patient − follower]`,
 //! `descriptives[stability: baseline]`, `pearson[stability ~ performance_rate]`,
 //! `interaction_pattern[leader: robot_drops_object]`,
@@ -10,12 +12,16 @@
 
 use serde_json::{Map, Value};
 
-/// Fields that say which result a record is (all other fields are its values).
-pub const IDENTIFYING: &[&str] = &["test", "metric", "a", "b", "level", "x", "y", "pattern", "items", "variables"];
+/// Fields that say which result a record is (all other fields are its
+/// values): `test` and every registered kind's identity fields.
+pub fn identifying() -> &'static [&'static str] {
+    static FIELDS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    FIELDS.get_or_init(crate::analysis::kinds::identifying_fields)
+}
 
 /// Whether `field` is one of the identifying fields.
 pub fn is_identifying(field: &str) -> bool {
-    IDENTIFYING.contains(&field)
+    identifying().contains(&field)
 }
 
 /// A record's key. `abbreviate` shortens lists of more than four names to
@@ -41,6 +47,9 @@ pub fn record_key(record: &Map<String, Value>, abbreviate: bool) -> String {
     if let Some(m) = text("metric") {
         head.push(m);
     }
+    if let Some(e) = text("effect") {
+        head.push(e);
+    }
     match (text("x"), text("y")) {
         (Some(x), Some(y)) => head.push(format!("{x} ~ {y}")),
         (Some(v), None) | (None, Some(v)) => head.push(v),
@@ -62,6 +71,9 @@ pub fn record_key(record: &Map<String, Value>, abbreviate: bool) -> String {
     }
     if let Some(p) = text("pattern") {
         detail.push(p);
+    }
+    if let Some(by) = text("by") {
+        detail.push(format!("by {by}"));
     }
     let head = head.join("; ");
     let detail = detail.join(": ");
@@ -108,6 +120,22 @@ mod tests {
         );
         assert_eq!(key(json!({"test": "cronbach_alpha", "items": ["i1", "i2"]})), "cronbach_alpha[i1, i2]");
         assert_eq!(key(json!({"test": "welch_t", "metric": "m", "a": "C1", "b": "C2"})), "welch_t[m: C1 − C2]");
+    }
+
+    #[test]
+    fn effects_and_by_groups_keep_keys_unique() {
+        let a = key(json!({"test": "anova", "metric": "m", "effect": "noise"}));
+        let b = key(json!({"test": "anova", "metric": "m", "effect": "noise:angle"}));
+        assert_eq!(b, "anova[m; noise:angle]");
+        assert_ne!(a, b);
+        let c = key(json!({"test": "tukey", "metric": "m", "effect": "noise", "a": "lo", "b": "hi", "by": {"angle": "0"}}));
+        let d = key(json!({"test": "tukey", "metric": "m", "effect": "noise", "a": "lo", "b": "hi", "by": {"angle": "90"}}));
+        assert_eq!(c, "tukey[m; noise: lo − hi: by {\"angle\":\"0\"}]");
+        assert_ne!(c, d);
+        for field in ["metric", "effect", "by", "a", "b", "level", "x", "y", "pattern", "items", "variables"] {
+            assert!(is_identifying(field), "{field}");
+        }
+        assert!(!is_identifying("p_gg"));
     }
 
     #[test]

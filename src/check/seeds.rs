@@ -2,12 +2,13 @@
 //! as how often it was significant and the spread of its statistic, so a
 //! robust finding can be told from a lucky seed.
 //!
-//! Each result with a p-value contributes one row: its test statistic (F for
-//! ANOVAs, the mean difference for Tukey comparisons, t, r, ρ) and its
-//! p-value (the Greenhouse–Geisser corrected `p_gg` for repeated-measures
-//! ANOVAs, as in the papers' tables; `p_adj` for Tukey comparisons; `p`
-//! otherwise). A correlation matrix contributes one row per pair of
-//! variables. Quantiles are of type 7 (R's default).
+//! Each result with a p-value contributes one row: its kind's statistic and
+//! p-value, as the kind's contract names them ([`crate::analysis::kinds`]):
+//! F and the Greenhouse–Geisser corrected `p_gg` for repeated-measures
+//! ANOVAs (as in the papers' tables), the studentized range q and `p_adj`
+//! for Tukey comparisons, t and `p` for t-tests and correlations. A
+//! correlation matrix contributes one row per pair of variables (r and p).
+//! Quantiles are of type 7 (R's default).
 
 use crate::data::csv_text::csv_cell;
 use std::collections::{HashMap, HashSet};
@@ -15,6 +16,8 @@ use std::collections::{HashMap, HashSet};
 use serde_json::{Map, Value};
 
 use super::key::record_key;
+use crate::analysis::kinds::correlation::{matrix_pairs, CORRELATION_MATRIX};
+use crate::analysis::kinds::Record;
 use crate::stats::descriptive::quantile_type7;
 
 /// The significance level the share of significant seeds is counted at.
@@ -67,7 +70,8 @@ pub struct SeedRow {
     pub analysis: String,
     /// The key shortened for display.
     pub label: String,
-    /// The field summarised as the statistic (`F`, `diff`, `t`, `r`, `rho`).
+    /// The field summarised as the statistic (`F`, `q`, `t`; `r` for a pair of a
+    /// correlation matrix).
     pub statistic: String,
     /// The field counted as the p-value (`p_gg`, `p_adj`, `p`).
     pub p_field: String,
@@ -101,87 +105,43 @@ struct Observation {
     p: Option<f64>,
 }
 
-/// The statistic field of a record of `test`.
-fn statistic_field(test: &str, record: &Map<String, Value>) -> Option<&'static str> {
-    let preferred: &[&'static str] = match test {
-        "rm_anova" | "anova" | "welch_anova" => &["F"],
-        "tukey" => &["diff"],
-        "welch_t" | "student_t" => &["t"],
-        "pearson" => &["r"],
-        "spearman" => &["rho"],
-        _ => &[],
-    };
-    preferred.iter().chain(["F", "t", "r", "rho", "q", "diff"].iter()).copied().find(|f| record.contains_key(*f))
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
 }
 
-/// The p-value field of a record of `test`.
-fn p_field(test: &str, record: &Map<String, Value>) -> Option<&'static str> {
-    let preferred: &[&'static str] = match test {
-        "rm_anova" => &["p_gg"],
-        "tukey" => &["p_adj"],
-        _ => &[],
-    };
-    preferred.iter().chain(["p_adj", "p"].iter()).copied().find(|f| record.contains_key(*f))
-}
-
-fn number(v: Option<&Value>) -> Option<f64> {
-    v.and_then(Value::as_f64).filter(|x| x.is_finite())
-}
-
-/// The results with a p-value in one document (`{"analyses": [ … ]}`).
+/// The results with a p-value in one document (`{"analyses": [ … ]}`),
+/// each read through its kind's contract: the kind's statistic and p-value.
 fn observations(doc: &Value) -> Vec<Observation> {
     let mut out = Vec::new();
-    let Some(analyses) = doc.get("analyses").and_then(Value::as_array) else {
-        return out;
-    };
-    for record in analyses.iter().filter_map(Value::as_object) {
-        let Some(test) = record.get("test").and_then(Value::as_str) else {
-            continue;
-        };
-        if test == "correlation_matrix" {
-            out.extend(matrix_observations(record));
+    for record in Record::all(doc) {
+        let Some(kind) = record.kind else { continue };
+        if record.is(&CORRELATION_MATRIX) {
+            out.extend(matrix_observations(&record.fields));
             continue;
         }
-        let Some(p_name) = p_field(test, record) else {
-            continue;
-        };
-        let stat_name = statistic_field(test, record).unwrap_or("");
+        let (Some(p_field), Some(statistic)) = (kind.p, kind.statistic) else { continue };
+        let summary = kind.summary_from(&record.fields);
         out.push(Observation {
-            key: record_key(record, false),
-            label: record_key(record, true),
-            statistic: stat_name,
-            p_field: p_name,
-            stat: number(record.get(stat_name)),
-            p: number(record.get(p_name)),
+            key: record_key(&record.fields, false),
+            label: record_key(&record.fields, true),
+            statistic: statistic.field,
+            p_field,
+            stat: finite(summary.statistic),
+            p: finite(summary.p),
         });
     }
     out
 }
 
-/// One observation per pair `i < j` of a correlation matrix.
+/// One observation per pair `i < j` of a correlation matrix: its r and p.
 fn matrix_observations(record: &Map<String, Value>) -> Vec<Observation> {
-    let names: Vec<String> = record
-        .get("variables")
-        .and_then(Value::as_array)
-        .map(|v| v.iter().map(super::key::value_text).collect())
-        .unwrap_or_default();
-    let cell =
-        |field: &str, i: usize, j: usize| number(record.get(field).and_then(|m| m.get(i)).and_then(|row| row.get(j)));
-    let mut out = Vec::new();
-    for i in 0..names.len() {
-        for j in i + 1..names.len() {
-            let key = format!("correlation_matrix[{} ~ {}]", names[i], names[j]);
-            out.push(Observation {
-                label: key.clone(),
-                key,
-                statistic: "r",
-                p_field: "p",
-                stat: cell("r", i, j),
-                p: cell("p", i, j),
-            });
-        }
-    }
-    out
+    matrix_pairs(record)
+        .into_iter()
+        .map(|pair| {
+            let key = format!("correlation_matrix[{} ~ {}]", pair.x, pair.y);
+            Observation { label: key.clone(), key, statistic: "r", p_field: "p", stat: finite(pair.r), p: finite(pair.p) }
+        })
+        .collect()
 }
 
 /// The summary of many seeds, built one document at a time so that only
@@ -303,11 +263,11 @@ mod tests {
         assert!(parse_seeds("0..1000000").unwrap_err().contains("at most"));
     }
 
-    fn doc(f: f64, p: f64, diff: f64, p_adj: f64) -> Value {
+    fn doc(f: f64, p: f64, q: f64, p_adj: f64) -> Value {
         json!({"analyses": [
             {"test": "descriptives", "metric": "m", "level": "a", "mean": 1.0},
             {"test": "rm_anova", "metric": "m", "F": f, "p": 0.5, "p_gg": p},
-            {"test": "tukey", "metric": "m", "a": "x", "b": "y", "diff": diff, "q": 1.0, "p_adj": p_adj},
+            {"test": "tukey", "metric": "m", "a": "x", "b": "y", "diff": -q, "q": q, "p_adj": p_adj},
             {"test": "correlation_matrix", "variables": ["u", "v"], "r": [[1.0, 0.3], [0.3, 1.0]], "p": [[0.0, 0.01], [0.01, 0.0]]},
         ]})
     }
@@ -316,7 +276,7 @@ mod tests {
     fn summary_counts_significance_and_takes_quantiles() {
         // F = 1 … 5 with p_gg < .05 at three seeds; the uncorrected p is never significant.
         let docs: Vec<Value> = (1..=5)
-            .map(|i| doc(i as f64, if i >= 3 { 0.01 } else { 0.2 }, -(i as f64), if i == 5 { f64::NAN } else { 0.5 }))
+            .map(|i| doc(i as f64, if i >= 3 { 0.01 } else { 0.2 }, i as f64, if i == 5 { f64::NAN } else { 0.5 }))
             .collect();
         let rows = summarise(&docs);
         assert_eq!(rows.len(), 3, "descriptives have no p-value");
@@ -330,10 +290,10 @@ mod tests {
         assert!((anova.q025.unwrap() - 1.1).abs() < 1e-12);
         assert!((anova.q975.unwrap() - 4.9).abs() < 1e-12);
         let tukey = &rows[1];
-        assert_eq!((tukey.statistic.as_str(), tukey.p_field.as_str()), ("diff", "p_adj"));
+        assert_eq!((tukey.statistic.as_str(), tukey.p_field.as_str()), ("q", "p_adj"));
         // json! turns NaN into null: that seed has no p-value.
         assert_eq!((tukey.seeds, tukey.significant), (4, 0));
-        assert_eq!(tukey.median, Some(-3.0));
+        assert_eq!(tukey.median, Some(3.0));
         let pair = &rows[2];
         assert_eq!(pair.analysis, "correlation_matrix[u ~ v]");
         assert_eq!((pair.seeds, pair.significant), (5, 5));
@@ -342,14 +302,15 @@ mod tests {
 
     #[test]
     fn csv_quotes_keys_with_commas() {
-        let rows = summarise(&[json!({"analyses": [{"test": "pearson", "x": "a,b", "y": "c", "r": 0.5, "p": 0.01}]})]);
+        let rows =
+            summarise(&[json!({"analyses": [{"test": "pearson", "x": "a,b", "y": "c", "r": 0.5, "t": 0.5, "p": 0.01}]})]);
         let csv = seeds_csv(&rows);
         let mut lines = csv.lines();
         assert_eq!(
             lines.next(),
             Some("analysis,statistic,p_field,seeds,significant,share_significant,median,q2_5,q97_5")
         );
-        assert_eq!(lines.next(), Some("\"pearson[a,b ~ c]\",r,p,1,1,1,0.5,0.5,0.5"));
+        assert_eq!(lines.next(), Some("\"pearson[a,b ~ c]\",t,p,1,1,1,0.5,0.5,0.5"));
     }
 
     #[test]

@@ -34,12 +34,13 @@
 
 use serde_json::Value;
 
-use crate::analysis::records::AnalysisRecord;
 pub use crate::config::tolerance::{FieldTolerance, Tolerance, DEFAULT_P_ABS, DEFAULT_REL};
 
 /// The tests a result record can carry in its `"test"` key (the names
-/// `[check.tests.TEST]` may use).
-pub const KNOWN_TESTS: &[&str] = &AnalysisRecord::TEST_NAMES;
+/// `[check.tests.TEST]` may use): the registered kinds.
+pub fn known_tests() -> Vec<&'static str> {
+    crate::analysis::kinds::names()
+}
 
 /// The class of a field (see the module documentation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -186,10 +187,10 @@ impl Tolerance {
         check("check.p_rel".into(), self.p_rel)?;
         check("check.p_abs".into(), self.p_abs)?;
         for test in self.tests.keys() {
-            if !KNOWN_TESTS.contains(&test.as_str()) {
+            if crate::analysis::kinds::kind(test).is_none() {
                 return Err((
                     format!("check.tests.{test}"),
-                    format!("unknown test \"{test}\"; tests: {}", KNOWN_TESTS.join(", ")),
+                    format!("unknown test \"{test}\"; tests: {}", known_tests().join(", ")),
                 ));
             }
         }

@@ -9,20 +9,24 @@
 //! else `tests/baselines/NAME.json` with NAME the study's name.
 //!
 //! [`check_seeds`] simulates and analyses the study at many seeds (no report
-//! per seed) and summarises every result with a p-value.
+//! per seed) and summarises every result with a p-value; seed r is the
+//! cohort of replication r of `study power` at the study's seed and n.
 
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::analysis::run_plan;
+use crate::analysis::analyse_long;
 use crate::check::render::{differences_table, seeds_table};
 use crate::check::seeds::{seeds_csv, SeedRow, Summary};
 use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
-use crate::commands::run::{check_memory, run, simulate_tables, RunOptions};
+use crate::commands::run::{run, RunOptions};
 use crate::config::{load_study, StudyFile};
 use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
+use crate::data::RowReader;
+use crate::power::sweep::{replication_seed, sweep_levels};
+use crate::power::CohortModel;
 use crate::error::{StudyError, StudyResult};
 use crate::report::ownership::{replace_file, same_file};
 use crate::shared::pool::{available_cores, check_threads, with_threads};
@@ -295,20 +299,24 @@ pub struct SeedsReport {
     pub text: String,
 }
 
-/// The analyses of the study at one seed, as `{"analyses": [ … ]}`.
-fn analyse_seed(file: &StudyFile, seed: u64) -> StudyResult<Value> {
-    let simulated = simulate_tables(file, seed, file.study.n, None)?;
-    let table = simulated.table(simulated.analysis_table).ok_or_else(|| {
-        StudyError::Internal(format!("the simulation produced no '{}' table", simulated.analysis_table))
-    })?;
-    let output = run_plan(&table, &file.analysis)?;
+/// The analyses of replication `r` as `{"analyses": [ … ]}`: the cohort
+/// `study power` simulates as replication r of the study's n (seed
+/// [`replication_seed`]`(study seed, n, r)`), its analysed rows read by the
+/// sweep's reader, analysed by every test of the plan ([`analyse_long`]).
+fn analyse_replication(file: &StudyFile, model: &CohortModel, reader: &RowReader, r: u64) -> StudyResult<Value> {
+    let n = file.study.n;
+    let seed = replication_seed(file.study.seed, n, r as usize);
+    let data = model.long_data(seed, n, &mut reader.clone())?;
+    let output = analyse_long(&data, &file.analysis)?;
     let analyses = serde_json::to_value(&output.analyses)
         .map_err(|e| StudyError::Internal(format!("serialising results: {e}")))?;
     Ok(serde_json::json!({ "analyses": analyses }))
 }
 
 /// Simulates and analyses the study at every seed and summarises each
-/// result with a p-value over the seeds. Seeds run in parallel; the result
+/// result with a p-value over the seeds. Seed r is replication r of a power
+/// sweep at the study's seed and n, simulated and read by the sweep's
+/// machinery ([`analyse_replication`]). Seeds run in parallel; the result
 /// does not depend on the number of threads. A seed whose analysis fails
 /// (say a metric without variance) is reported and left out; if every seed
 /// fails the first error is returned.
@@ -318,9 +326,13 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
     if options.seeds.is_empty() {
         return Err(StudyError::Usage("--seeds names no seed".into()));
     }
+    let model = CohortModel::from_file(&file)?;
+    let reader = model.reader(&file.analysis, &sweep_levels(&file));
     // one cohort in memory per thread at a time
     let concurrent = options.threads.unwrap_or_else(available_cores).min(options.seeds.len());
-    check_memory(&file, file.study.n, concurrent)?;
+    let budget = crate::sim::footprint::memory_budget();
+    crate::sim::footprint::check_memory(&model.footprint(), file.study.n, concurrent, budget)
+        .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))?;
     // Seeds run in parallel a chunk at a time and are added to the summary
     // in seed order, so memory holds one chunk of documents, not all seeds'.
     let chunk = SEEDS_PER_CHUNK.max(options.threads.unwrap_or_else(available_cores));
@@ -329,7 +341,9 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
     let mut failures = Vec::new();
     let mut first_error = None;
     for seeds in options.seeds.chunks(chunk) {
-        let work = || seeds.par_iter().map(|&seed| (seed, analyse_seed(&file, seed))).collect::<Vec<_>>();
+        let work = || {
+            seeds.par_iter().map(|&seed| (seed, analyse_replication(&file, &model, &reader, seed))).collect::<Vec<_>>()
+        };
         for (seed, outcome) in with_threads(options.threads, work)? {
             match outcome {
                 Ok(doc) => {

@@ -15,7 +15,7 @@ use serde::Serialize;
 
 use crate::config::{is_folder_name, load_study};
 use crate::error::{StudyError, StudyResult};
-use crate::power::fast::TestKind;
+use crate::analysis::kinds;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
@@ -133,7 +133,7 @@ pub fn power_with_progress(
     };
     config.check()?;
     let plan = &file.analysis;
-    let levels = plan.levels.clone().unwrap_or_else(|| file.study.conditions.levels.clone());
+    let levels = crate::power::sweep::sweep_levels(&file);
     let model = CohortModel::from_file(&file)?;
     // Each worker holds one cohort of the largest size at a time.
     let largest = config.ns.iter().copied().max().unwrap_or(0);
@@ -247,11 +247,15 @@ fn write_report(dir: &Path, meta: &SweepMeta, sweep: &Sweep) -> StudyResult<Vec<
 
 /// The label of a plotted row (omnibus tests and correlations), else `None`.
 fn curve_label(row: &PowerRow) -> Option<String> {
-    match row.analysis.as_str() {
-        "rm_anova" | "welch_t" | "anova" => Some(row.metric.clone()),
-        "pearson" => Some(format!("{} (Pearson)", row.metric)),
-        "spearman" => Some(format!("{} (Spearman)", row.metric)),
-        _ => None,
+    let kind = kinds::kind(&row.analysis)?;
+    if kind.omnibus {
+        Some(row.metric.clone())
+    } else if kind == &kinds::correlation::PEARSON {
+        Some(format!("{} (Pearson)", row.metric))
+    } else if kind == &kinds::correlation::SPEARMAN {
+        Some(format!("{} (Spearman)", row.metric))
+    } else {
+        None
     }
 }
 
@@ -345,7 +349,7 @@ fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
         }
         s.push('\n');
     }
-    let pairs = rows.iter().filter(|r| r.analysis == TestKind::Tukey.name() && Some(&r.n) == meta.ns.first()).count();
+    let pairs = rows.iter().filter(|r| r.analysis == kinds::posthoc::TUKEY.name && Some(&r.n) == meta.ns.first()).count();
     if pairs > 0 {
         let _ = writeln!(s, "\nplus {pairs} Tukey-adjusted pairwise comparisons per n: see power.csv");
     }

@@ -15,5 +15,5 @@ pub mod shown;
 pub mod suggest;
 pub mod table;
 
-pub use long::{Design, LongData};
+pub use long::{Design, LongData, RowReader, RowSpec};
 pub use table::{CsvFormat, Table};

@@ -1,180 +1,77 @@
-//! The analysis plan's significance tests, computed straight from
-//! [`LongData`] with the same statistics kernels and the same inputs as
-//! [`crate::analysis::run_plan`], keeping only p-value, effect size and
-//! statistic of each test.
+//! The power sweep's hook of the test kinds: the plan's tracked tests
+//! ([`AnalysisPlan::tracked_tests`], decided in [`crate::analysis::plan`]),
+//! computed straight from [`LongData`] with the same statistics kernels and
+//! the same inputs as [`crate::analysis::run_plan`], each result read
+//! through its kind's contract ([`crate::analysis::kinds`]) for its p-value,
+//! effect size and statistic:
 //!
-//! Which tests are tracked (every test of the plan that has a p-value; the
-//! descriptives and Cronbach's α have none):
-//!
-//! | design | per metric | [`TestKind`] | p field | effect | statistic |
+//! | design | per metric | kind | p | effect | statistic |
 //! |---|---|---|---|---|---|
-//! | within | repeated-measures ANOVA | `RmAnova` | `p_gg` (Greenhouse–Geisser corrected) | partial η² | F |
-//! | within | every Tukey pair on the RM error term | `Tukey` | `p_adj` | difference of means a − b | q |
-//! | between, 2 levels | Welch t-test | `WelchT` | `p` | Hedges' g | t |
-//! | between, ≥ 3 levels | one-way ANOVA | `Anova` | `p` | η² | F |
-//! | between, ≥ 3 levels | every Tukey HSD pair | `Tukey` | `p_adj` | difference of means a − b | q |
+//! | within | repeated-measures ANOVA | `rm_anova` | `p_gg` (Greenhouse–Geisser corrected) | partial η² | F |
+//! | within | every Tukey pair on the RM error term | `tukey` | `p_adj` | difference of means a − b | q |
+//! | between, 2 levels | Welch t-test | `welch_t` | `p` | Hedges' g | t |
+//! | between, ≥ 3 levels | one-way ANOVA | `anova` | `p` | η² | F |
+//! | between, ≥ 3 levels | every Tukey HSD pair | `tukey` | `p_adj` | difference of means a − b | q |
 //!
 //! and per `correlate` pair its Pearson (`r`, t) and Spearman (`ρ`, t)
-//! correlation. The Student t-test and Welch's ANOVA duplicate the Welch t
-//! and the ANOVA and are not tracked; nor is the exploratory correlation
+//! correlation. The companions (Student's t, Welch's ANOVA) test the same
+//! hypotheses and are not tracked; nor is the exploratory correlation
 //! matrix of all metrics (one p-value per pair of metrics, no hypothesis).
 
 use serde::Serialize;
 
-use crate::analysis::plan::compares_pairs;
+use crate::analysis::kinds::{Kind, Summary};
+use crate::analysis::plan::{metric_tests, MetricTests};
 use crate::analysis::AnalysisPlan;
-use crate::data::{Design, LongData};
+use crate::data::LongData;
 use crate::stats::{self, Alternative};
 
-/// The kind of a tracked test.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum TestKind {
-    /// Repeated-measures ANOVA of one metric (within design).
-    RmAnova,
-    /// One Tukey-adjusted pairwise comparison (within: RM error term;
-    /// between: Tukey HSD).
-    Tukey,
-    /// Welch's t-test of the two levels (between design, two levels).
-    WelchT,
-    /// One-way ANOVA (between design, three or more levels).
-    Anova,
-    /// Pearson correlation of a `correlate` pair.
-    Pearson,
-    /// Spearman correlation of a `correlate` pair.
-    Spearman,
-}
+pub use crate::analysis::plan::PlannedTest as PowerTest;
 
-impl TestKind {
-    /// The `"test"` name of the matching `results.json` record.
-    pub fn name(self) -> &'static str {
-        match self {
-            TestKind::RmAnova => "rm_anova",
-            TestKind::Tukey => "tukey",
-            TestKind::WelchT => "welch_t",
-            TestKind::Anova => "anova",
-            TestKind::Pearson => "pearson",
-            TestKind::Spearman => "spearman",
-        }
-    }
-
-    /// The field of that record that holds the p-value tracked.
-    pub fn p_field(self) -> &'static str {
-        match self {
-            TestKind::RmAnova => "p_gg",
-            TestKind::Tukey => "p_adj",
-            TestKind::WelchT | TestKind::Anova | TestKind::Pearson | TestKind::Spearman => "p",
-        }
-    }
-
-    /// The effect size reported (a field name of the record).
-    pub fn effect_field(self) -> &'static str {
-        match self {
-            TestKind::RmAnova => "partial_eta_sq",
-            TestKind::Tukey => "diff",
-            TestKind::WelchT => "hedges_g",
-            TestKind::Anova => "eta_sq",
-            TestKind::Pearson => "r",
-            TestKind::Spearman => "rho",
-        }
-    }
-
-    /// The test statistic reported (a field name of the record).
-    pub fn statistic_field(self) -> &'static str {
-        match self {
-            TestKind::RmAnova | TestKind::Anova => "F",
-            TestKind::Tukey => "q",
-            TestKind::WelchT | TestKind::Pearson | TestKind::Spearman => "t",
-        }
-    }
-}
-
-/// One tracked test: its kind, the metric and, for a pairwise comparison,
-/// the two levels (for a correlation the two variables).
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, serde::Deserialize)]
-pub struct PowerTest {
-    /// The kind of test.
-    pub analysis: TestKind,
-    /// The metric; for a correlation `"X vs Y"`.
-    pub metric: String,
-    /// First level of a comparison (first variable of a correlation); empty
-    /// for an omnibus test.
-    pub a: String,
-    /// Second level (second variable); empty for an omnibus test.
-    pub b: String,
-}
-
-/// What one replication gives for one test. `p` is NaN when the test could
-/// not be computed on that cohort (e.g. a metric without variance); such a
-/// replication counts as not significant.
+/// What one replication gives for one test: its kind's p-value, effect
+/// size and statistic ([`Kind::p`], [`Kind::effect`], [`Kind::statistic`]).
+/// `p` is NaN when the test could not be computed on that cohort (e.g. a
+/// metric without variance); such a replication counts as not significant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outcome {
-    /// The p-value tracked ([`TestKind::p_field`]). From
-    /// [`evaluate_decisions`] a Tukey pair has only its decision: p = 0 when
-    /// p_adj < α, p = 1 otherwise.
+    /// The p-value tracked. From [`evaluate_decisions`] a Tukey pair has only
+    /// its decision: p = 0 when p_adj < α, p = 1 otherwise.
     pub p: f64,
-    /// The effect size ([`TestKind::effect_field`]).
+    /// The effect size.
     pub effect: f64,
-    /// The statistic ([`TestKind::statistic_field`]).
+    /// The statistic.
     pub statistic: f64,
 }
 
 impl Outcome {
     /// The outcome of a test that could not be computed.
     pub const FAILED: Outcome = Outcome { p: f64::NAN, effect: f64::NAN, statistic: f64::NAN };
+
+    /// The outcome of a result read through its kind's contract.
+    pub fn of(summary: Summary) -> Outcome {
+        Outcome { p: summary.p, effect: summary.effect, statistic: summary.statistic }
+    }
+
+    /// The outcome of a kernel's result of `kind`, or [`Outcome::FAILED`].
+    fn of_result<T: Serialize, E>(kind: &'static Kind, result: Result<T, E>) -> Outcome {
+        match result {
+            Ok(r) => Outcome::of(kind.summary_of(&r)),
+            Err(_) => Outcome::FAILED,
+        }
+    }
 }
 
 /// The tests `plan` runs on data with `levels` (in analysis order), in the
-/// order [`evaluate`] fills their outcomes: per metric in plan order the
-/// omnibus test then its pairs ((0,1), (0,2), …, (k−2,k−1)); then per
-/// `correlate` pair Pearson and Spearman.
+/// order [`evaluate`] fills their outcomes: [`AnalysisPlan::tracked_tests`].
 pub fn tests(plan: &AnalysisPlan, levels: &[String]) -> Vec<PowerTest> {
-    let k = levels.len();
-    let mut out = Vec::new();
-    let test = |analysis, metric: &str, a: &str, b: &str| PowerTest {
-        analysis,
-        metric: metric.to_string(),
-        a: a.to_string(),
-        b: b.to_string(),
-    };
-    for metric in &plan.metrics {
-        let omnibus = match (plan.design, k) {
-            (Design::Within, _) => TestKind::RmAnova,
-            (Design::Between, 2) => TestKind::WelchT,
-            (Design::Between, _) => TestKind::Anova,
-        };
-        if omnibus == TestKind::WelchT {
-            out.push(test(omnibus, metric, &levels[0], &levels[1]));
-            continue;
-        }
-        out.push(test(omnibus, metric, "", ""));
-        if !compares_pairs(k) {
-            continue;
-        }
-        for a in 0..k {
-            for b in a + 1..k {
-                out.push(test(TestKind::Tukey, metric, &levels[a], &levels[b]));
-            }
-        }
-    }
-    for (x, y) in &plan.correlate {
-        let name = format!("{x} vs {y}");
-        out.push(test(TestKind::Pearson, &name, x, y));
-        out.push(test(TestKind::Spearman, &name, x, y));
-    }
-    out
+    plan.tracked_tests(levels)
 }
 
-/// The numeric columns the tests read: the metrics, then the `correlate`
-/// variables not among them.
+/// The numeric columns a cohort's rows are read for: those of the whole
+/// plan ([`AnalysisPlan::columns`]), so that `check --seeds` can run every
+/// test of the plan on the same cohorts.
 pub fn columns(plan: &AnalysisPlan) -> Vec<String> {
-    let mut columns = plan.metrics.clone();
-    for name in plan.correlate.iter().flat_map(|(x, y)| [x, y]) {
-        if !columns.contains(name) {
-            columns.push(name.clone());
-        }
-    }
-    columns
+    plan.columns()
 }
 
 /// Computes the outcomes of [`tests`]`(plan, &data.levels)` into `out`
@@ -212,40 +109,46 @@ enum TukeyP {
 fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut Vec<Outcome>) {
     out.clear();
     let k = data.levels.len();
+    let tests = metric_tests(plan.design, k);
     // no pairs above the post-hoc bound, as in `run_plan`
-    let pairs = if compares_pairs(k) { k * k.saturating_sub(1) / 2 } else { 0 };
+    let pairs = if tests.pairs.is_some() { k * k.saturating_sub(1) / 2 } else { 0 };
     for metric in &plan.metrics {
-        match plan.design {
-            Design::Within => within(data, metric, plan.conf_level, tukey, pairs, out),
-            Design::Between => between(data, metric, plan.conf_level, tukey, pairs, out),
+        if tests.omnibus == &crate::analysis::kinds::anova::RM_ANOVA {
+            within(data, metric, plan.conf_level, tests, tukey, pairs, out);
+        } else {
+            between(data, metric, plan.conf_level, tests, tukey, pairs, out);
         }
     }
     for (x, y) in &plan.correlate {
         let xs = data.column(x).unwrap_or(&[]);
         let ys = data.column(y).unwrap_or(&[]);
-        out.push(match stats::correlation::pearson(xs, ys, plan.conf_level) {
-            Ok(r) => Outcome { p: r.p, effect: r.r, statistic: r.t },
-            Err(_) => Outcome::FAILED,
-        });
-        out.push(match stats::correlation::spearman(xs, ys) {
-            Ok(r) => Outcome { p: r.p, effect: r.rho, statistic: r.t },
-            Err(_) => Outcome::FAILED,
-        });
+        let (pearson, spearman) = (&crate::analysis::kinds::correlation::PEARSON, &crate::analysis::kinds::correlation::SPEARMAN);
+        out.push(Outcome::of_result(pearson, stats::correlation::pearson(xs, ys, plan.conf_level)));
+        out.push(Outcome::of_result(spearman, stats::correlation::spearman(xs, ys)));
     }
 }
 
-fn within(data: &LongData, metric: &str, conf: f64, tukey: TukeyP, pairs: usize, out: &mut Vec<Outcome>) {
+fn within(
+    data: &LongData,
+    metric: &str,
+    conf: f64,
+    tests: MetricTests,
+    tukey: TukeyP,
+    pairs: usize,
+    out: &mut Vec<Outcome>,
+) {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let matrix = data.within_matrix(metric);
     let Ok(anova) = stats::rm_anova::rm_anova(&matrix, n, k) else {
         out.extend(std::iter::repeat_n(Outcome::FAILED, 1 + pairs));
         return;
     };
-    out.push(Outcome { p: anova.p_gg, effect: anova.partial_eta_sq, statistic: anova.f });
+    out.push(Outcome::of(tests.omnibus.summary_of(&anova)));
     // the level means exactly as `run_plan` forms them
     let means: Vec<f64> = (0..k).map(|l| (0..n).map(|s| matrix[s * k + l]).sum::<f64>() / n as f64).collect();
     let (mse, df) = (anova.mse, anova.df2);
     push_tukey(
+        tests.pairs,
         tukey,
         pairs,
         out,
@@ -254,21 +157,24 @@ fn within(data: &LongData, metric: &str, conf: f64, tukey: TukeyP, pairs: usize,
     );
 }
 
-fn between(data: &LongData, metric: &str, conf: f64, tukey: TukeyP, pairs: usize, out: &mut Vec<Outcome>) {
+fn between(
+    data: &LongData,
+    metric: &str,
+    conf: f64,
+    tests: MetricTests,
+    tukey: TukeyP,
+    pairs: usize,
+    out: &mut Vec<Outcome>,
+) {
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
-    if slices.len() == 2 {
-        out.push(match stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf) {
-            Ok(t) => Outcome { p: t.p, effect: t.hedges_g, statistic: t.t },
-            Err(_) => Outcome::FAILED,
-        });
+    if tests.omnibus == &crate::analysis::kinds::ttest::WELCH_T {
+        out.push(Outcome::of_result(tests.omnibus, stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)));
         return;
     }
-    out.push(match stats::anova::one_way_anova(&slices) {
-        Ok(a) => Outcome { p: a.p, effect: a.eta_sq, statistic: a.f },
-        Err(_) => Outcome::FAILED,
-    });
+    out.push(Outcome::of_result(tests.omnibus, stats::anova::one_way_anova(&slices)));
     push_tukey(
+        tests.pairs,
         tukey,
         pairs,
         out,
@@ -277,28 +183,39 @@ fn between(data: &LongData, metric: &str, conf: f64, tukey: TukeyP, pairs: usize
     );
 }
 
+/// A Tukey pair known only by its decision at α, with p_adj = 0 standing
+/// for "significant" and 1 for "not": read through the kind's contract
+/// like a full pair.
+#[derive(Serialize)]
+struct DecidedPair {
+    diff: f64,
+    q: f64,
+    p_adj: f64,
+}
+
 /// Appends the outcomes of a metric's `pairs` Tukey pairs: from `exact`
 /// (every p-value) or from `decide` (the decisions at α, see [`TukeyP`]);
 /// all [`Outcome::FAILED`] when the kernel fails.
 fn push_tukey(
+    kind: Option<&'static Kind>,
     tukey: TukeyP,
     pairs: usize,
     out: &mut Vec<Outcome>,
     exact: impl FnOnce() -> stats::StatsResult<stats::tukey::TukeyResult>,
     decide: impl FnOnce(f64, &mut Vec<stats::tukey::PairDecision>) -> stats::StatsResult<()>,
 ) {
-    if pairs == 0 {
-        return;
-    }
+    let Some(kind) = kind.filter(|_| pairs > 0) else { return };
     let done = match tukey {
         TukeyP::Exact => exact().map(|t| {
-            out.extend(t.pairs.iter().map(|p| Outcome { p: p.p_adj, effect: p.diff, statistic: p.q }));
+            out.extend(t.pairs.iter().map(|p| Outcome::of(kind.summary_of(p))));
         }),
         TukeyP::DecisionAt(alpha) => {
             let mut decisions = Vec::with_capacity(pairs);
             decide(alpha, &mut decisions).map(|()| {
-                let p = |significant: bool| if significant { 0.0 } else { 1.0 };
-                out.extend(decisions.iter().map(|d| Outcome { p: p(d.significant), effect: d.diff, statistic: d.q }));
+                out.extend(decisions.iter().map(|d| {
+                    let pair = DecidedPair { diff: d.diff, q: d.q, p_adj: if d.significant { 0.0 } else { 1.0 } };
+                    Outcome::of(kind.summary_of(&pair))
+                }));
             })
         }
     };
@@ -310,6 +227,8 @@ fn push_tukey(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::kinds::{anova, correlation, posthoc, ttest};
+    use crate::data::Design;
 
     fn plan(design: Design, metrics: &[&str], correlate: &[(&str, &str)]) -> AnalysisPlan {
         AnalysisPlan {
@@ -335,18 +254,18 @@ mod tests {
     fn test_lists_follow_the_design() {
         let within = tests(&plan(Design::Within, &["x", "y"], &[("x", "y")]), &levels(4));
         assert_eq!(within.len(), 2 * (1 + 6) + 2);
-        assert_eq!(within[0].analysis, TestKind::RmAnova);
+        assert_eq!(within[0].analysis, &anova::RM_ANOVA);
         assert_eq!((within[1].a.as_str(), within[1].b.as_str()), ("L0", "L1"));
         assert_eq!((within[6].a.as_str(), within[6].b.as_str()), ("L2", "L3"));
-        assert_eq!(within[14].analysis, TestKind::Pearson);
+        assert_eq!(within[14].analysis, &correlation::PEARSON);
         assert_eq!(within[15].metric, "x vs y");
         let two = tests(&plan(Design::Between, &["x"], &[]), &levels(2));
         assert_eq!(two.len(), 1);
-        assert_eq!(two[0].analysis, TestKind::WelchT);
+        assert_eq!(two[0].analysis, &ttest::WELCH_T);
         let three = tests(&plan(Design::Between, &["x"], &[]), &levels(3));
         assert_eq!(
-            three.iter().map(|t| t.analysis).collect::<Vec<_>>(),
-            [TestKind::Anova, TestKind::Tukey, TestKind::Tukey, TestKind::Tukey]
+            three.iter().map(|t| t.analysis.name).collect::<Vec<_>>(),
+            [anova::ANOVA.name, posthoc::TUKEY.name, posthoc::TUKEY.name, posthoc::TUKEY.name]
         );
     }
 

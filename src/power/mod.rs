@@ -5,7 +5,8 @@
 //! and runs the plan's significance tests on each; the share of cohorts
 //! with p < α estimates the power of each test at that n.
 //!
-//! - [`rows`]: long-format data straight from a simulator's row structs;
+//! - [`rows`]: the long-format builder of a simulator's row structs (it
+//!   lives in [`crate::data::long`], with the table path's checks);
 //! - [`cohort`]: one cohort of a study model, with only the analysed table;
 //! - [`fast`]: the plan's tests computed from long-format data with the
 //!   statistics kernels, keeping p, effect size and statistic;
@@ -30,6 +31,6 @@ pub mod summary;
 pub mod sweep;
 
 pub use cohort::CohortModel;
-pub use fast::{evaluate, evaluate_decisions, tests, Outcome, PowerTest, TestKind};
+pub use fast::{evaluate, evaluate_decisions, tests, Outcome, PowerTest};
 pub use summary::{power_csv, summarise, PowerRow};
 pub use sweep::{replication_seed, run_sweep, Shard, Sweep, SweepConfig, Tally};

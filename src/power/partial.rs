@@ -308,10 +308,9 @@ pub fn merge(files: &[PathBuf]) -> PowerResult<(SweepMeta, Sweep)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::power::fast::TestKind;
 
     fn sweep(values: &[f32]) -> Sweep {
-        let test = PowerTest { analysis: TestKind::RmAnova, metric: "x".into(), a: String::new(), b: String::new() };
+        let test = PowerTest { analysis: &crate::analysis::kinds::anova::RM_ANOVA, metric: "x".into(), a: String::new(), b: String::new() };
         let mut tally = Tally::new(10, 1);
         tally.replications = values.len();
         tally.significant = vec![1];

@@ -71,11 +71,11 @@ pub fn summarise(sweep: &Sweep) -> PowerResult<Vec<PowerRow>> {
                 wilson_interval(significant, reps as u64, 0.95).map_err(|e| PowerError::stats("Wilson interval", e))?;
             rows.push(PowerRow {
                 n: tally.n,
-                analysis: test.analysis.name().to_string(),
+                analysis: test.analysis.name.to_string(),
                 metric: test.metric.clone(),
                 a: test.a.clone(),
                 b: test.b.clone(),
-                field: test.analysis.p_field().to_string(),
+                field: test.analysis.p.unwrap_or_default().to_string(),
                 reps,
                 significant,
                 power: if reps == 0 { f64::NAN } else { significant as f64 / reps as f64 },

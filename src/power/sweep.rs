@@ -30,6 +30,12 @@ pub fn replication_seed(seed: u64, n: usize, r: usize) -> u64 {
     stream_key(seed, n as u64, r as u64)
 }
 
+/// The levels a sweep's cohorts are read at: the plan's `levels`, else the
+/// study's conditions.
+pub fn sweep_levels(file: &crate::config::StudyFile) -> Vec<String> {
+    file.analysis.levels.clone().unwrap_or_else(|| file.study.conditions.levels.clone())
+}
+
 /// A slice of the replications: replication r belongs to shard `index` of
 /// `count` when r ≡ index (mod count). `Shard { index: 0, count: 1 }` is the
 /// whole sweep.

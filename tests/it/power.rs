@@ -10,7 +10,7 @@ use study::commands::run::simulate_tables;
 use study::config::load_study;
 use study::power::sweep::Compact;
 use study::power::{
-    evaluate, evaluate_decisions, replication_seed, run_sweep, tests, CohortModel, Shard, SweepConfig, Tally, TestKind,
+    evaluate, evaluate_decisions, replication_seed, run_sweep, tests, CohortModel, Shard, SweepConfig, Tally,
 };
 
 fn study(args: &[&str]) -> Output {
@@ -249,27 +249,27 @@ fn bad_arguments_exit_2_with_a_clear_message() {
 fn record_values(records: &[AnalysisRecord], test: &study::power::PowerTest) -> (f64, f64, f64) {
     let found: Vec<(f64, f64, f64)> = records
         .iter()
-        .filter_map(|r| match (test.analysis, r) {
-            (TestKind::RmAnova, AnalysisRecord::RmAnova { metric, result }) if *metric == test.metric => {
+        .filter_map(|r| match (test.analysis.name, r) {
+            ("rm_anova", AnalysisRecord::RmAnova { metric, result }) if *metric == test.metric => {
                 Some((result.p_gg, result.partial_eta_sq, result.f))
             }
-            (TestKind::Anova, AnalysisRecord::Anova { metric, result }) if *metric == test.metric => {
+            ("anova", AnalysisRecord::Anova { metric, result }) if *metric == test.metric => {
                 Some((result.p, result.eta_sq, result.f))
             }
-            (TestKind::Tukey, AnalysisRecord::Tukey { metric, a, b, p_adj, diff, q, .. })
+            ("tukey", AnalysisRecord::Tukey { metric, a, b, p_adj, diff, q, .. })
                 if *metric == test.metric && *a == test.a && *b == test.b =>
             {
                 Some((*p_adj, *diff, *q))
             }
-            (TestKind::WelchT, AnalysisRecord::WelchT { metric, a, b, result })
+            ("welch_t", AnalysisRecord::WelchT { metric, a, b, result })
                 if *metric == test.metric && *a == test.a && *b == test.b =>
             {
                 Some((result.p, result.hedges_g, result.t))
             }
-            (TestKind::Pearson, AnalysisRecord::Pearson { x, y, result }) if *x == test.a && *y == test.b => {
+            ("pearson", AnalysisRecord::Pearson { x, y, result }) if *x == test.a && *y == test.b => {
                 Some((result.p, result.r, result.t))
             }
-            (TestKind::Spearman, AnalysisRecord::Spearman { x, y, result }) if *x == test.a && *y == test.b => {
+            ("spearman", AnalysisRecord::Spearman { x, y, result }) if *x == test.a && *y == test.b => {
                 Some((result.p, result.rho, result.t))
             }
             _ => None,
@@ -319,7 +319,7 @@ fn the_fast_path_gives_exactly_the_p_values_of_run_plan() {
                     assert_eq!(Compact::new(d, alpha), Compact::new(o, alpha), "{what}");
                     assert_eq!(d.effect.to_bits(), o.effect.to_bits(), "{what}");
                     assert_eq!(d.statistic.to_bits(), o.statistic.to_bits(), "{what}");
-                    if test.analysis != TestKind::Tukey {
+                    if test.analysis.name != "tukey" {
                         assert_eq!(d.p.to_bits(), o.p.to_bits(), "{what}");
                     }
                 }

@@ -3,14 +3,7 @@
 //! ([`super::markdown`]) and as HTML ([`super::html`]), so both files carry
 //! the same content.
 
-/// Horizontal alignment of a table column.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Align {
-    /// Text columns.
-    Left,
-    /// Number columns.
-    Right,
-}
+pub use crate::analysis::kinds::table::Align;
 
 /// A table of the report.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use crate::analysis::kinds::Record;
 use crate::data::input_file::{self, RESULTS_JSON};
 use crate::report::error::{ReportError, ReportResult};
 
@@ -170,6 +171,12 @@ impl Results {
     /// The records whose `"test"` is `test`, in file order.
     pub fn records<'a>(&'a self, test: &'a str) -> impl Iterator<Item = &'a Value> + 'a {
         self.analyses.iter().filter(move |r| r.get("test").and_then(Value::as_str) == Some(test))
+    }
+
+    /// Every analysis record read back with its kind, in file order (a
+    /// record of an unknown kind keeps its raw object).
+    pub fn typed_records(&self) -> Vec<Record> {
+        self.analyses.iter().filter_map(Record::from_value).collect()
     }
 
     /// The first record of `test` whose field `key` is the string `value`.
