@@ -128,8 +128,11 @@ mod tests {
         let b = key(json!({"test": "anova", "metric": "m", "effect": "noise:angle"}));
         assert_eq!(b, "anova[m; noise:angle]");
         assert_ne!(a, b);
-        let c = key(json!({"test": "tukey", "metric": "m", "effect": "noise", "a": "lo", "b": "hi", "by": {"angle": "0"}}));
-        let d = key(json!({"test": "tukey", "metric": "m", "effect": "noise", "a": "lo", "b": "hi", "by": {"angle": "90"}}));
+        let c =
+            key(json!({"test": "tukey", "metric": "m", "effect": "noise", "a": "lo", "b": "hi", "by": {"angle": "0"}}));
+        let d = key(
+            json!({"test": "tukey", "metric": "m", "effect": "noise", "a": "lo", "b": "hi", "by": {"angle": "90"}}),
+        );
         assert_eq!(c, "tukey[m; noise: lo − hi: by {\"angle\":\"0\"}]");
         assert_ne!(c, d);
         for field in ["metric", "effect", "by", "a", "b", "level", "x", "y", "pattern", "items", "variables"] {

@@ -139,7 +139,14 @@ fn matrix_observations(record: &Map<String, Value>) -> Vec<Observation> {
         .into_iter()
         .map(|pair| {
             let key = format!("correlation_matrix[{} ~ {}]", pair.x, pair.y);
-            Observation { label: key.clone(), key, statistic: "r", p_field: "p", stat: finite(pair.r), p: finite(pair.p) }
+            Observation {
+                label: key.clone(),
+                key,
+                statistic: "r",
+                p_field: "p",
+                stat: finite(pair.r),
+                p: finite(pair.p),
+            }
         })
         .collect()
 }
@@ -302,8 +309,9 @@ mod tests {
 
     #[test]
     fn csv_quotes_keys_with_commas() {
-        let rows =
-            summarise(&[json!({"analyses": [{"test": "pearson", "x": "a,b", "y": "c", "r": 0.5, "t": 0.5, "p": 0.01}]})]);
+        let rows = summarise(&[
+            json!({"analyses": [{"test": "pearson", "x": "a,b", "y": "c", "r": 0.5, "t": 0.5, "p": 0.01}]}),
+        ]);
         let csv = seeds_csv(&rows);
         let mut lines = csv.lines();
         assert_eq!(

@@ -25,9 +25,9 @@ use crate::commands::run::{run, RunOptions};
 use crate::config::{load_study, StudyFile};
 use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
 use crate::data::RowReader;
+use crate::error::{StudyError, StudyResult};
 use crate::power::sweep::{replication_seed, sweep_levels};
 use crate::power::CohortModel;
-use crate::error::{StudyError, StudyResult};
 use crate::report::ownership::{replace_file, same_file};
 use crate::shared::pool::{available_cores, check_threads, with_threads};
 

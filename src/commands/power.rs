@@ -13,9 +13,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::analysis::kinds;
 use crate::config::{is_folder_name, load_study};
 use crate::error::{StudyError, StudyResult};
-use crate::analysis::kinds;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
@@ -349,7 +349,8 @@ fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
         }
         s.push('\n');
     }
-    let pairs = rows.iter().filter(|r| r.analysis == kinds::posthoc::TUKEY.name && Some(&r.n) == meta.ns.first()).count();
+    let pairs =
+        rows.iter().filter(|r| r.analysis == kinds::posthoc::TUKEY.name && Some(&r.n) == meta.ns.first()).count();
     if pairs > 0 {
         let _ = writeln!(s, "\nplus {pairs} Tukey-adjusted pairwise comparisons per n: see power.csv");
     }

@@ -198,7 +198,12 @@ fn assemble(
                     format!("participant {} (a between design has one row per participant)", quoted(name))
                 }
             };
-            return Err(error(format!("{what} appears twice: rows {} and {}{}", first + 1, row + 1, lines(first, row))));
+            return Err(error(format!(
+                "{what} appears twice: rows {} and {}{}",
+                first + 1,
+                row + 1,
+                lines(first, row)
+            )));
         }
     }
     drop(seen);

@@ -122,7 +122,8 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
     for (x, y) in &plan.correlate {
         let xs = data.column(x).unwrap_or(&[]);
         let ys = data.column(y).unwrap_or(&[]);
-        let (pearson, spearman) = (&crate::analysis::kinds::correlation::PEARSON, &crate::analysis::kinds::correlation::SPEARMAN);
+        let (pearson, spearman) =
+            (&crate::analysis::kinds::correlation::PEARSON, &crate::analysis::kinds::correlation::SPEARMAN);
         out.push(Outcome::of_result(pearson, stats::correlation::pearson(xs, ys, plan.conf_level)));
         out.push(Outcome::of_result(spearman, stats::correlation::spearman(xs, ys)));
     }
@@ -169,7 +170,10 @@ fn between(
     let groups = data.groups(metric);
     let slices: Vec<&[f64]> = groups.iter().map(Vec::as_slice).collect();
     if tests.omnibus == &crate::analysis::kinds::ttest::WELCH_T {
-        out.push(Outcome::of_result(tests.omnibus, stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)));
+        out.push(Outcome::of_result(
+            tests.omnibus,
+            stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf),
+        ));
         return;
     }
     out.push(Outcome::of_result(tests.omnibus, stats::anova::one_way_anova(&slices)));

@@ -310,7 +310,12 @@ mod tests {
     use super::*;
 
     fn sweep(values: &[f32]) -> Sweep {
-        let test = PowerTest { analysis: &crate::analysis::kinds::anova::RM_ANOVA, metric: "x".into(), a: String::new(), b: String::new() };
+        let test = PowerTest {
+            analysis: &crate::analysis::kinds::anova::RM_ANOVA,
+            metric: "x".into(),
+            a: String::new(),
+            b: String::new(),
+        };
         let mut tally = Tally::new(10, 1);
         tally.replications = values.len();
         tally.significant = vec![1];

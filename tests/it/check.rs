@@ -358,15 +358,14 @@ fn hash_containers_in_src_are_only_used_for_lookups() {
         "src/data/long.rs",
         "src/data/scan.rs",
         "src/data/table.rs",
-        "src/power/rows.rs",
         // Glyph side bearings looked up by character.
         "src/report/plots/font.rs",
         // Positions of results, levels, patterns and conditions looked up by
         // name, and seen-sets of names; the output follows Vecs in order.
+        "src/analysis/kinds/describe.rs",
         "src/check/seeds.rs",
         "src/report/render/figures.rs",
         "src/report/render/results.rs",
-        "src/report/render/sections.rs",
         "src/report/plots/style.rs",
     ];
     let mut found = Vec::new();

@@ -89,7 +89,8 @@ pub fn tabulate_rm(records: &[Record], ctx: &TableContext) -> Option<Section> {
             ]
         })
         .collect();
-    let n = recs.first().map(|x| x.num("n")).filter(|n| n.is_finite()).map(|n| format!(", n = {n}")).unwrap_or_default();
+    let n =
+        recs.first().map(|x| x.num("n")).filter(|n| n.is_finite()).map(|n| format!(", n = {n}")).unwrap_or_default();
     let main = KindTable::new(
         &["rm_anova"],
         format!(

@@ -15,7 +15,6 @@
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-
 /// A reported quantity: how it is printed and the record field that holds it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Named {

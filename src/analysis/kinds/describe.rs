@@ -221,7 +221,8 @@ pub fn tabulate_descriptives(records: &[Record], ctx: &TableContext) -> Option<S
             let sd = x.num("sd");
             let r = if sd > 0.0 { sd } else { x.num("mean") };
             let level = x.text("level");
-            let level = if position.contains_key(level) { level.to_string() } else { format!("{level} (described only)") };
+            let level =
+                if position.contains_key(level) { level.to_string() } else { format!("{level} (described only)") };
             vec![
                 (ctx.metric)(x.text("metric")),
                 level,

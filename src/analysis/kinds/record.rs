@@ -29,7 +29,10 @@ impl Record {
     /// The records of a document `{"analyses": [ … ]}` (entries that are not
     /// records are skipped).
     pub fn all(doc: &Value) -> Vec<Record> {
-        doc.get("analyses").and_then(Value::as_array).map(|a| a.iter().filter_map(Record::from_value).collect()).unwrap_or_default()
+        doc.get("analyses")
+            .and_then(Value::as_array)
+            .map(|a| a.iter().filter_map(Record::from_value).collect())
+            .unwrap_or_default()
     }
 
     /// The summary through its kind's contract (`None` for an unknown kind).
@@ -70,12 +73,12 @@ mod tests {
     #[test]
     fn known_and_unknown_records() {
         let r = Record::from_value(&json!({"test": "rm_anova", "metric": "m", "F": 2.0, "p_gg": 0.04, "p": 0.01,
-            "df1_gg": 1.5, "df2_gg": 20.0, "partial_eta_sq": null}))
+            "df1_gg": 1.5, "df2_gg": 20.5, "partial_eta_sq": null}))
         .unwrap();
         let s = r.summary().unwrap();
-        assert_eq!((s.statistic, s.p, s.df()), (2.0, 0.04, &[1.5, 20.0][..]));
+        assert_eq!((s.statistic, s.p, s.df()), (2.0, 0.04, &[1.5, 20.5][..]));
         assert!(s.effect.is_nan(), "null reads as NaN");
-        assert_eq!(s.apa().unwrap(), "F(1.50, 20.00) = 2.00, p = .040");
+        assert_eq!(s.apa().unwrap(), "F(1.50, 20.50) = 2.00, p = .040");
         let u = Record::from_value(&json!({"test": "friedman", "metric": "m", "chi_sq": 3.0})).unwrap();
         assert!(u.kind.is_none() && u.summary().is_none());
         assert_eq!(u.fields["chi_sq"], 3.0);

@@ -10,8 +10,8 @@ use super::document::{Align, Block, Document, TableBlock};
 use super::figures::FigureSet;
 use super::labels;
 use super::results::Results;
-use crate::analysis::kinds::table::{stat, KindTable, TableContext};
 use crate::analysis::kinds;
+use crate::analysis::kinds::table::{stat, KindTable, TableContext};
 
 /// Builds the report of `results` with its `figures` and the folder's
 /// `files` (`(relative path, description)`).
@@ -161,8 +161,7 @@ fn results_section(b: &mut Builder, results: &Results) {
         }
     }
 
-    let others: Vec<String> =
-        results.tests_present().into_iter().filter(|t| kinds::kind(t).is_none()).collect();
+    let others: Vec<String> = results.tests_present().into_iter().filter(|t| kinds::kind(t).is_none()).collect();
     if !others.is_empty() {
         b.doc.heading(3, "Other results");
         for kind in others {
