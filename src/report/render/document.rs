@@ -4,25 +4,10 @@
 //! the same content.
 
 pub use crate::analysis::kinds::table::Align;
-
-/// A table of the report.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TableBlock {
-    /// The `"test"` kinds of `results.json` whose records the table shows
-    /// (empty for tables of run information); the HTML marks the table with
-    /// them in a `data-tests` attribute.
-    pub tests: Vec<String>,
-    /// Caption above the table, e.g. "Table 1. Repeated-measures ANOVA …".
-    pub caption: String,
-    /// Column headers.
-    pub header: Vec<String>,
-    /// Alignment per column (missing entries are left-aligned).
-    pub align: Vec<Align>,
-    /// Rows of cells (as many cells as headers).
-    pub rows: Vec<Vec<String>>,
-    /// Explanation under the table (abbreviations, corrections); may be empty.
-    pub note: String,
-}
+/// A table of the report: a kind family's table (or the run's), its caption
+/// numbered by the report ("Table 1. …"); the HTML marks it with its
+/// `tests` in a `data-tests` attribute.
+pub use crate::analysis::kinds::table::KindTable as TableBlock;
 
 /// One block of the report.
 #[derive(Debug, Clone, PartialEq)]

@@ -6,7 +6,7 @@
 
 use serde_json::Value;
 
-use super::document::{Align, Block, Document, TableBlock};
+use super::document::{Align, Block, Document};
 use super::figures::FigureSet;
 use super::labels;
 use super::results::Results;
@@ -38,16 +38,10 @@ struct Builder<'d> {
 
 impl Builder<'_> {
     /// Appends `table`, numbered.
-    fn table(&mut self, table: KindTable) {
+    fn table(&mut self, mut table: KindTable) {
         self.tables += 1;
-        self.doc.table(TableBlock {
-            tests: table.tests,
-            caption: format!("Table {}. {}", self.tables, table.caption),
-            header: table.header,
-            align: table.align,
-            rows: table.rows,
-            note: table.note,
-        });
+        table.caption = format!("Table {}. {}", self.tables, table.caption);
+        self.doc.table(table);
     }
 }
 
