@@ -65,3 +65,16 @@ pub fn parse_study(text: &str, path: &Path) -> Result<StudyFile, ConfigError> {
 pub fn check_study(file: &StudyFile) -> Result<Option<Footprint>, SimError> {
     find(&file.study.model).map(|m| m.footprint(file)).transpose()
 }
+
+/// The study's model ready for the power sweep and `check --seeds`
+/// ([`StudyModel::power_cohort`]).
+pub fn power_cohort(file: &StudyFile) -> crate::error::StudyResult<crate::power::PowerCohort> {
+    let model = find(&file.study.model).ok_or_else(|| {
+        crate::error::StudyError::Usage(format!(
+            "{}: no simulator for model \"{}\"",
+            file.source_path().display(),
+            file.study.model
+        ))
+    })?;
+    Ok(model.power_cohort(file)?)
+}
