@@ -36,6 +36,7 @@ mod stats_correlation;
 mod stats_distributions;
 mod stats_nist_anova;
 mod stats_paper_values;
+mod stats_realdata;
 mod stats_regression;
 mod stats_reliability;
 mod stats_rm_anova;
