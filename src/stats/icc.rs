@@ -23,8 +23,9 @@
 //!   ((n − 1)k²ICC2²F_J² + (n(1 + (k − 1)ICC2) − k·ICC2)²), F_J = MSJ/MSE,
 //!   F* = q(n − 1, v), F** = q(v, n − 1):
 //!   L = n(MSB − F*·MSE) / (F*(k·MSJ + (kn − k − n)MSE) + n·MSB),
-//!   U = n(F**·MSB − MSE) / (k·MSJ + (kn − k − n)MSE + n·F**·MSB), and for ICC2k
-//!   the Spearman–Brown step-up L·k/(1 + (k − 1)L), U·k/(1 + (k − 1)U).
+//!   U = n(F**·MSB − MSE) / (k·MSJ + (kn − k − n)MSE + n·F**·MSB) (evaluated divided
+//!   through by F* and F**, so that an infinite quantile gives the limit), and for
+//!   ICC2k the Spearman–Brown step-up L·k/(1 + (k − 1)L), U·k/(1 + (k − 1)U).
 //!
 //! Reference implementations: R `psych::ICC(x, lmer = FALSE)` and pingouin
 //! `intraclass_corr` (which rounds its intervals to 2 decimals); the formulas above are
@@ -63,8 +64,10 @@ pub enum IccKind {
 pub struct IccForm {
     /// Which form.
     pub kind: IccKind,
-    /// The coefficient.
-    pub icc: f64,
+    /// The coefficient; `None` only for ICC2 and ICC2k when their denominator is 0
+    /// (possible when the raters' and residual mean squares offset the targets' one;
+    /// psych reports ±Inf there). The other forms always have a value.
+    pub icc: Option<f64>,
     /// F statistic: MSB/MSW (ICC1, ICC1k) or MSB/MSE (the others).
     #[serde(rename = "F")]
     pub f: f64,
@@ -74,10 +77,12 @@ pub struct IccForm {
     pub df2: f64,
     /// p = P(F(df1, df2) > F).
     pub p: f64,
-    /// Lower confidence limit.
-    pub ci_low: f64,
-    /// Upper confidence limit.
-    pub ci_high: f64,
+    /// Lower confidence limit; `None` where the formula has no finite value: only for
+    /// ICC2 when ICC2 itself is undefined, and for ICC2k also when the ICC2 limit is
+    /// L = −1/(k − 1), where the step-up divides by zero.
+    pub ci_low: Option<f64>,
+    /// Upper confidence limit; `None` where the formula has no finite value.
+    pub ci_high: Option<f64>,
 }
 
 /// Result of [`icc`]: the six forms in the order ICC1, ICC2, ICC3, ICC1k, ICC2k,
@@ -121,7 +126,7 @@ impl Icc {
 ///
 /// Errors: `TooFewObservations` (n < 2 targets), `TooFewGroups` (k < 2 raters),
 /// `LengthMismatch` (ratings.len() ≠ n·k), `NonFinite`, `InvalidArgument` (conf_level
-/// outside (0, 1), or a degenerate Satterthwaite df for the ICC2 interval),
+/// outside (0, 1)),
 /// `ZeroVariance` when the residual or the targets' sum of squares is zero at the
 /// resolution of the data (raters differ by constant shifts only, or all targets have
 /// the same mean), where F or the ICCk forms are unbounded.
@@ -208,26 +213,30 @@ pub fn icc(ratings: &[f64], n_targets: usize, k_raters: usize, conf_level: f64) 
     let vn = df_j * df_b * (kf * icc2 * fj + a).powi(2);
     let vd = df_b * kf * kf * icc2 * icc2 * fj * fj + a * a;
     let v = vn / vd;
-    if !(v.is_finite() && v > 0.0) {
-        return Err(StatsError::InvalidArgument(format!("{what}: Satterthwaite df of the ICC2 interval is {v}")));
-    }
-    let fs = f_quantile(q, df_b, v)?;
-    let fss = f_quantile(q, v, df_b)?;
-    let mix = kf * msj + (kf * nf - kf - nf) * mse;
-    let l2 = nf * (msb - fs * mse) / (fs * mix + nf * msb);
-    let u2 = nf * (fss * msb - mse) / (mix + nf * fss * msb);
+    let (l2, u2) = if v.is_finite() && v > 0.0 {
+        let fs = f_quantile(q, df_b, v)?;
+        let fss = f_quantile(q, v, df_b)?;
+        let mix = kf * msj + (kf * nf - kf - nf) * mse;
+        // psych's L and U divided through by F* and F**: the same values, and the limits
+        // −n·MSE/mix and 1 when a quantile is +∞ (tiny v), where psych's Inf/Inf is NaN.
+        (nf * (msb / fs - mse) / (mix + nf * msb / fs), nf * (msb - mse / fss) / (mix / fss + nf * msb))
+    } else {
+        // ICC2 undefined (its denominator is 0), so is v: no interval.
+        (f64::NAN, f64::NAN)
+    };
     let step_up = |r: f64| r * kf / (1.0 + r * (kf - 1.0));
     let (l2k, u2k) = (step_up(l2), step_up(u2));
 
-    let form = |kind, icc, f, df2, p, (ci_low, ci_high): (f64, f64)| IccForm {
+    let finite = |v: f64| Some(v).filter(|v| v.is_finite());
+    let form = |kind, icc, f, df2, p, (lo, hi): (f64, f64)| IccForm {
         kind,
-        icc,
+        icc: finite(icc),
         f,
         df1: df_b,
         df2,
         p,
-        ci_low,
-        ci_high,
+        ci_low: finite(lo),
+        ci_high: finite(hi),
     };
     let forms = vec![
         form(IccKind::Icc1, icc1, f1, df_w, p1, (l1, u1)),
@@ -264,9 +273,29 @@ mod tests {
             4.0, 7.0,
         ];
         let res = icc(&x, 6, 4, 0.95).unwrap();
-        let got: Vec<f64> = res.forms.iter().map(|f| (f.icc * 100.0).round() / 100.0).collect();
+        let got: Vec<f64> = res.forms.iter().map(|f| (f.icc.unwrap() * 100.0).round() / 100.0).collect();
         assert_eq!(got, vec![0.17, 0.29, 0.71, 0.44, 0.62, 0.91]);
         assert_eq!(res.get(IccKind::Icc3k).kind, IccKind::Icc3k);
+    }
+
+    #[test]
+    fn infinite_quantile_gives_the_limit() {
+        // Satterthwaite's v = 0.0032 here, so F*(0.975; 1, v) = +∞ (psych: NaN): the ICC2
+        // lower limit is its limit −n·MSE/(k·MSJ + (kn − k − n)MSE) = −MSE/MSJ = −1, and
+        // ICC2k's step-up −2/(1 − 1) has no value.
+        let res = icc(&[2.0, 7.0, 4.0, 4.0], 2, 2, 0.95).unwrap();
+        assert_eq!(res.get(IccKind::Icc2).ci_low, Some(-1.0));
+        assert_eq!(res.get(IccKind::Icc2k).ci_low, None);
+        assert!(res.forms.iter().all(|f| f.ci_high.is_some()));
+    }
+
+    #[test]
+    fn zero_denominator_leaves_icc2k_undefined() {
+        // MSB = 4, MSJ = 1, MSE = 9: MSB + (MSJ − MSE)/n = 0.
+        let res = icc(&[6.0, 2.0, 1.0, 3.0], 2, 2, 0.95).unwrap();
+        assert_eq!(res.get(IccKind::Icc2k).icc, None);
+        assert_eq!(res.get(IccKind::Icc2).icc, Some(-1.0));
+        assert!(res.forms.iter().filter(|f| f.kind != IccKind::Icc2k).all(|f| f.icc.is_some()));
     }
 
     #[test]

@@ -133,3 +133,129 @@ proptest! {
         prop_assert!(a.ci_low <= a.r && a.r <= a.ci_high);
     }
 }
+
+// ---------------------------------------------------------------------------
+// Intraclass correlation
+// ---------------------------------------------------------------------------
+
+const ICC_KINDS: [(IccKind, &str); 6] = [
+    (IccKind::Icc1, "ICC1"),
+    (IccKind::Icc2, "ICC2"),
+    (IccKind::Icc3, "ICC3"),
+    (IccKind::Icc1k, "ICC1k"),
+    (IccKind::Icc2k, "ICC2k"),
+    (IccKind::Icc3k, "ICC3k"),
+];
+
+#[test]
+fn icc_matches_psych_and_pingouin() {
+    let fx = common::fixture_json("icc.json");
+    let cases = fx["cases"].as_array().unwrap();
+    let (mut max_icc, mut max_p, mut max_ci, mut max_ms) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    for case in cases {
+        let name = case["name"].as_str().unwrap();
+        let ratings = vec_f64(&case["ratings"]);
+        let (n, k) = (case["n"].as_u64().unwrap() as usize, case["k"].as_u64().unwrap() as usize);
+        let res = icc(&ratings, n, k, num(case, "conf_level")).unwrap();
+        let exp = &case["expected"];
+        assert_eq!((res.n_targets, res.k_raters), (n, k), "{name}");
+        for (key, actual) in [
+            ("ms_targets", res.ms_targets),
+            ("ms_raters", res.ms_raters),
+            ("ms_error", res.ms_error),
+            ("ms_within", res.ms_within),
+        ] {
+            check_stat(name, key, actual, num(exp, key), &mut max_ms);
+        }
+        let forms = exp["forms"].as_array().unwrap();
+        let psych = &case["psych"];
+        for (j, ((kind, label), e)) in ICC_KINDS.iter().zip(forms).enumerate() {
+            assert_eq!(e["kind"].as_str().unwrap(), *label);
+            let got = res.get(*kind);
+            assert_eq!(got.kind, res.forms[j].kind, "{name}: form order");
+            let what = |s: &str| format!("{label} {s}");
+            let value = got.icc.unwrap_or_else(|| panic!("{name}: {label} has no value"));
+            check_stat(name, &what("icc"), value, num(e, "icc"), &mut max_icc);
+            check_stat(name, &what("F"), got.f, num(e, "F"), &mut max_icc);
+            assert_eq!((got.df1, got.df2), (num(e, "df1"), num(e, "df2")), "{name}: {label} df");
+            check_p(name, &what("p"), got.p, num(e, "p"), &mut max_p);
+            let lo = got.ci_low.unwrap_or_else(|| panic!("{name}: {label} has no lower limit"));
+            let hi = got.ci_high.unwrap_or_else(|| panic!("{name}: {label} has no upper limit"));
+            check_stat(name, &what("ci_low"), lo, num(e, "ci_low"), &mut max_ci);
+            check_stat(name, &what("ci_high"), hi, num(e, "ci_high"), &mut max_ci);
+            // psych::ICC's own numbers (on the data with offset and unit removed).
+            assert!(rel_err(value, vec_f64(&psych["icc"])[j]) <= 1e-9, "{name}: psych {label}");
+            assert!(rel_err(got.p, vec_f64(&psych["p"])[j]) <= 1e-8, "{name}: psych {label} p");
+            assert!((lo - vec_f64(&psych["lower"])[j]).abs() <= 1e-9, "{name}: psych {label} lower");
+            assert!((hi - vec_f64(&psych["upper"])[j]).abs() <= 1e-9, "{name}: psych {label} upper");
+        }
+        let back: Icc = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
+        assert_eq!(back, res, "{name}: serde round trip");
+    }
+    assert!(cases.len() >= 30);
+    println!(
+        "icc: {} cases, max rel err ICC/F {max_icc:e}, p {max_p:e}, CI {max_ci:e}, mean squares {max_ms:e}",
+        cases.len()
+    );
+}
+
+#[test]
+fn icc_invalid_inputs_are_errors() {
+    let x = [1.0, 2.0, 2.0, 4.0, 4.0, 3.0];
+    assert!(icc(&x, 3, 2, 0.95).is_ok());
+    assert!(matches!(icc(&x[..2], 1, 2, 0.95), Err(StatsError::TooFewObservations { .. })));
+    assert!(matches!(icc(&x[..3], 3, 1, 0.95), Err(StatsError::TooFewGroups { .. })));
+    assert!(matches!(icc(&x, 2, 2, 0.95), Err(StatsError::LengthMismatch { .. })));
+    assert!(matches!(icc(&x, usize::MAX, 2, 0.95), Err(StatsError::InvalidArgument(_))));
+    assert!(matches!(icc(&x, 3, 2, 1.0), Err(StatsError::InvalidArgument(_))));
+    assert!(matches!(icc(&[1.0, 2.0, f64::NAN, 3.0], 2, 2, 0.95), Err(StatsError::NonFinite { .. })));
+    // Raters differ by a constant: zero residual.
+    assert!(matches!(icc(&[1.0, 3.0, 2.0, 4.0, 7.0, 9.0], 3, 2, 0.95), Err(StatsError::ZeroVariance { .. })));
+    // A constant table.
+    assert!(matches!(icc(&[5.0; 6], 3, 2, 0.95), Err(StatsError::ZeroVariance { .. })));
+}
+
+fn tables() -> impl Strategy<Value = (usize, usize, Vec<f64>)> {
+    (2usize..10, 2usize..6)
+        .prop_flat_map(|(n, k)| (Just(n), Just(k), prop::collection::vec(1u8..=7, n * k)))
+        .prop_map(|(n, k, v)| (n, k, v.into_iter().map(f64::from).collect::<Vec<f64>>()))
+        .prop_filter("the ICCs are defined", |(n, k, v)| icc(v, *n, *k, 0.95).is_ok())
+}
+
+proptest! {
+    #[test]
+    fn icc_unchanged_by_offset_units_and_target_order((n, k, v) in tables(), seed in any::<u64>()) {
+        let a = icc(&v, n, k, 0.95).unwrap();
+        let moved: Vec<f64> = v.iter().map(|x| x * 2f64.powi(900)).collect();
+        let b = icc(&moved, n, k, 0.95).unwrap();
+        prop_assert_eq!(&a.forms, &b.forms);
+        let shifted: Vec<f64> = v.iter().map(|x| x + 1e6).collect();
+        let c = icc(&shifted, n, k, 0.95).unwrap();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&i| (i as u64 + 1).wrapping_mul(seed | 1).rotate_left(29) ^ seed);
+        let permuted: Vec<f64> = order.iter().flat_map(|&i| v[i * k..(i + 1) * k].iter().copied()).collect();
+        let d = icc(&permuted, n, k, 0.95).unwrap();
+        for (fa, (fc, fd)) in a.forms.iter().zip(c.forms.iter().zip(&d.forms)) {
+            for other in [fc, fd] {
+                prop_assert_eq!(fa.icc.is_some(), other.icc.is_some());
+                if let (Some(a), Some(b)) = (fa.icc, other.icc) {
+                    prop_assert!((a - b).abs() <= 1e-10 * (1.0 + a.abs()), "{:?}: {} vs {}", fa.kind, a, b);
+                }
+                prop_assert!((fa.p - other.p).abs() <= 1e-9);
+                prop_assert_eq!(fa.ci_low.is_some(), other.ci_low.is_some());
+                if let (Some(a), Some(b)) = (fa.ci_low, other.ci_low) {
+                    // ICC2k's lower limit can be ill-conditioned (a step-up near its pole).
+                    let tol = if fa.kind == IccKind::Icc2k { 1e-6 } else { 1e-9 };
+                    prop_assert!((a - b).abs() <= tol * (1.0 + a.abs()), "{:?}: {} vs {}", fa.kind, a, b);
+                }
+            }
+            // The exact F intervals contain the estimate (F_L ≤ F ≤ F_U); the ICC2 forms'
+            // Satterthwaite interval is approximate and need not.
+            if !matches!(fa.kind, IccKind::Icc2 | IccKind::Icc2k) {
+                let (lo, hi) = (fa.ci_low.unwrap(), fa.ci_high.unwrap());
+                let v = fa.icc.unwrap();
+                prop_assert!(lo <= v && v <= hi);
+            }
+        }
+    }
+}
