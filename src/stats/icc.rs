@@ -64,9 +64,9 @@ pub enum IccKind {
 pub struct IccForm {
     /// Which form.
     pub kind: IccKind,
-    /// The coefficient; `None` only for ICC2 and ICC2k when their denominator is 0
-    /// (possible when the raters' and residual mean squares offset the targets' one;
-    /// psych reports ±Inf there). The other forms always have a value.
+    /// The coefficient; `None` only for ICC2 and ICC2k when their denominator is 0 to
+    /// rounding (possible when the raters' and residual mean squares offset the
+    /// targets' one; psych reports ±Inf there). The other forms always have a value.
     pub icc: Option<f64>,
     /// F statistic: MSB/MSW (ICC1, ICC1k) or MSB/MSE (the others).
     #[serde(rename = "F")]
@@ -79,7 +79,7 @@ pub struct IccForm {
     pub p: f64,
     /// Lower confidence limit; `None` where the formula has no finite value: only for
     /// ICC2 when ICC2 itself is undefined, and for ICC2k also when the ICC2 limit is
-    /// L = −1/(k − 1), where the step-up divides by zero.
+    /// L = −1/(k − 1) (to rounding), where the step-up divides by zero.
     pub ci_low: Option<f64>,
     /// Upper confidence limit; `None` where the formula has no finite value.
     pub ci_high: Option<f64>,
@@ -184,10 +184,19 @@ pub fn icc(ratings: &[f64], n_targets: usize, k_raters: usize, conf_level: f64) 
     let msw = (ssj + sse) / df_w;
 
     let icc1 = (msb - msw) / (msb + (kf - 1.0) * msw);
-    let icc2 = (msb - mse) / (msb + (kf - 1.0) * mse + kf * (msj - mse) / nf);
+    // ICC2 and ICC2k have denominators that can cancel to 0 (then ±∞ in psych); one
+    // that is 0 to rounding (64 ε of the sum of its terms' magnitudes) leaves them NaN,
+    // reported as `None`.
+    let ratio =
+        |num: f64, den: f64, size: f64| if den.abs() <= 64.0 * f64::EPSILON * size { f64::NAN } else { num / den };
+    let icc2 = ratio(
+        msb - mse,
+        msb + (kf - 1.0) * mse + kf * (msj - mse) / nf,
+        msb + (kf - 1.0) * mse + kf * (msj + mse) / nf,
+    );
     let icc3 = (msb - mse) / (msb + (kf - 1.0) * mse);
     let icc1k = (msb - msw) / msb;
-    let icc2k = (msb - mse) / (msb + (msj - mse) / nf);
+    let icc2k = ratio(msb - mse, msb + (msj - mse) / nf, msb + (msj + mse) / nf);
     let icc3k = (msb - mse) / msb;
 
     let f1 = msb / msw;
@@ -213,7 +222,7 @@ pub fn icc(ratings: &[f64], n_targets: usize, k_raters: usize, conf_level: f64) 
     let vn = df_j * df_b * (kf * icc2 * fj + a).powi(2);
     let vd = df_b * kf * kf * icc2 * icc2 * fj * fj + a * a;
     let v = vn / vd;
-    let (l2, u2) = if v.is_finite() && v > 0.0 {
+    let (l2, u2) = if icc2.is_finite() && v.is_finite() && v > 0.0 {
         let fs = f_quantile(q, df_b, v)?;
         let fss = f_quantile(q, v, df_b)?;
         let mix = kf * msj + (kf * nf - kf - nf) * mse;
@@ -224,7 +233,7 @@ pub fn icc(ratings: &[f64], n_targets: usize, k_raters: usize, conf_level: f64) 
         // ICC2 undefined (its denominator is 0), so is v: no interval.
         (f64::NAN, f64::NAN)
     };
-    let step_up = |r: f64| r * kf / (1.0 + r * (kf - 1.0));
+    let step_up = |r: f64| ratio(r * kf, 1.0 + r * (kf - 1.0), 1.0 + r.abs() * (kf - 1.0));
     let (l2k, u2k) = (step_up(l2), step_up(u2));
 
     let finite = |v: f64| Some(v).filter(|v| v.is_finite());
@@ -269,8 +278,8 @@ mod tests {
         // ICC(1,1) = .17, ICC(2,1) = .29, ICC(3,1) = .71, ICC(1,4) = .44, ICC(2,4) = .62,
         // ICC(3,4) = .91.
         let x = [
-            9.0, 2.0, 5.0, 8.0, 6.0, 1.0, 3.0, 2.0, 8.0, 4.0, 6.0, 8.0, 7.0, 1.0, 2.0, 6.0, 10.0, 5.0, 6.0, 9.0, 6.0, 2.0,
-            4.0, 7.0,
+            9.0, 2.0, 5.0, 8.0, 6.0, 1.0, 3.0, 2.0, 8.0, 4.0, 6.0, 8.0, 7.0, 1.0, 2.0, 6.0, 10.0, 5.0, 6.0, 9.0, 6.0,
+            2.0, 4.0, 7.0,
         ];
         let res = icc(&x, 6, 4, 0.95).unwrap();
         let got: Vec<f64> = res.forms.iter().map(|f| (f.icc.unwrap() * 100.0).round() / 100.0).collect();

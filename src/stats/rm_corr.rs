@@ -79,7 +79,11 @@ pub fn rm_corr<S: Eq + Hash>(subjects: &[S], x: &[f64], y: &[f64], conf_level: f
         return Err(StatsError::LengthMismatch { what: format!("{what}: x vs y"), a: x.len(), b: y.len() });
     }
     if subjects.len() != x.len() {
-        return Err(StatsError::LengthMismatch { what: format!("{what}: subjects vs x"), a: subjects.len(), b: x.len() });
+        return Err(StatsError::LengthMismatch {
+            what: format!("{what}: subjects vs x"),
+            a: subjects.len(),
+            b: x.len(),
+        });
     }
     check_finite(x, &format!("{what}: x"))?;
     check_finite(y, &format!("{what}: y"))?;

@@ -73,10 +73,7 @@ fn rm_corr_matches_pingouin() {
         assert_eq!(back, res, "{name}: serde round trip");
     }
     assert!(cases.len() >= 30);
-    println!(
-        "rm_corr: {} cases, max rel err r/t/slope {max_r:e}, p {max_p:e}, CI {max_ci:e}",
-        cases.len()
-    );
+    println!("rm_corr: {} cases, max rel err r/t/slope {max_r:e}, p {max_p:e}, CI {max_ci:e}", cases.len());
 }
 
 #[test]
