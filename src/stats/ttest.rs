@@ -19,6 +19,9 @@
 //! for two samples and 1 − 3/(4n − 5) for n pairs, as pingouin's
 //! `convert_effsize`; for Welch's test ν = n_a + n_b − 2 too, not Welch's df).
 //! J is a large-sample approximation (Hedges 1981): it is 0 for n = 2 pairs.
+//!
+//! [`paired_effect_sizes`] adds, for paired samples, the d_z interval and the
+//! d_av / g_av pair of pingouin's paired `compute_effsize` (see there).
 
 use super::descriptive::{check_conf_level, mean_unchecked, variance_unchecked};
 use super::distributions::{t_cdf, t_quantile, t_sf};
@@ -233,6 +236,85 @@ pub fn paired_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64)
         cohen_d: r.cohen_d,
         hedges_g: r.hedges_g,
         alternative,
+        conf_level,
+    })
+}
+
+/// Standardized effect sizes of a paired comparison ([`paired_effect_sizes`]);
+/// differences are a − b.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct PairedEffectSizes {
+    /// Number of pairs.
+    pub n: usize,
+    /// Cohen's d_z = mean(a − b) / sd(a − b) (pingouin `eftype="cohen_dz"`).
+    pub d_z: f64,
+    /// Lower confidence limit of d_z, d_z − t_{(1+c)/2, n−1}·se (see [`paired_effect_sizes`]).
+    pub d_z_ci_low: f64,
+    /// Upper confidence limit of d_z, d_z + t_{(1+c)/2, n−1}·se.
+    pub d_z_ci_high: f64,
+    /// Cohen's d_av = (mean a − mean b) / √((s_a² + s_b²)/2) (Cumming 2012; pingouin's
+    /// paired `eftype="cohen"`).
+    pub d_av: f64,
+    /// Hedges' g_av = d_av·(1 − 3/(4·2n − 9)) (pingouin's paired `eftype="hedges"`).
+    pub g_av: f64,
+    /// Confidence level of the d_z interval.
+    pub conf_level: f64,
+}
+
+/// Cohen's d_z with a `conf_level` interval, Cohen's d_av and Hedges' g_av of paired
+/// samples `a`, `b` (n ≥ 2 pairs), as pingouin computes them:
+///
+/// - d_z = d̄ / s_d, d = a − b (Cohen 1988, §2.3.5);
+/// - d_av = (ā − b̄) / √((s_a² + s_b²)/2) (Cumming 2012, Understanding the New
+///   Statistics, §11; Lakens 2013, Front. Psychol. 4:863, with Cumming's denominator);
+/// - g_av = d_av·J, J = 1 − 3/(4(n_a + n_b) − 9) = 1 − 3/(8n − 9) (pingouin's
+///   `convert_effsize` with n_a = n_b = n; this J is not the paired-t J of
+///   [`paired_t`]'s `hedges_g`);
+/// - interval of d_z: d_z ∓ t_{(1+c)/2, n−1}·√(1/n + d_z²/(2n)), the large-sample
+///   standard error of Hedges & Olkin (1985, ch. 5) used by pingouin's `compute_esci`
+///   for one-sample and paired d (a normal-theory approximation, not the exact
+///   noncentral-t interval).
+///
+/// Computed on the data multiplied by an exact power of two ([`unit_scale`]); ā − b̄
+/// is taken as the mean of the differences, so offsets like 1e6 ± 1 keep their digits.
+///
+/// Errors: `LengthMismatch`, `TooFewObservations` (n < 2), `NonFinite`,
+/// `InvalidArgument` (conf_level outside (0, 1)), `ZeroVariance` when the differences
+/// are constant (d_z undefined).
+pub fn paired_effect_sizes(a: &[f64], b: &[f64], conf_level: f64) -> StatsResult<PairedEffectSizes> {
+    let what = "paired effect sizes";
+    if a.len() != b.len() {
+        return Err(StatsError::LengthMismatch { what: what.into(), a: a.len(), b: b.len() });
+    }
+    check_len(a, 2, what)?;
+    check_finite(a, what)?;
+    check_finite(b, what)?;
+    check_conf_level(conf_level)?;
+    let sc = unit_scale(a.iter().chain(b));
+    let (a, b) = (scaled(a, sc), scaled(b, sc));
+    let d: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+    let n = d.len();
+    let nf = n as f64;
+    let mean_d = mean_unchecked(&d);
+    let sd_d = variance_unchecked(&d, mean_d).sqrt();
+    if sd_d <= 0.0 || sd_d < 10.0 * f64::EPSILON * mean_d.abs() {
+        return Err(StatsError::ZeroVariance { what: format!("{what}: differences a − b") });
+    }
+    let var_a = variance_unchecked(&a, mean_unchecked(&a));
+    let var_b = variance_unchecked(&b, mean_unchecked(&b));
+    // Var(a − b) > 0 implies s_a² + s_b² > 0.
+    let d_z = mean_d / sd_d;
+    let d_av = mean_d / ((var_a + var_b) / 2.0).sqrt();
+    let g_av = d_av * (1.0 - 3.0 / (8.0 * nf - 9.0));
+    let se = (1.0 / nf + d_z * d_z / (2.0 * nf)).sqrt();
+    let crit = t_quantile((1.0 + conf_level) / 2.0, nf - 1.0)?;
+    Ok(PairedEffectSizes {
+        n,
+        d_z,
+        d_z_ci_low: d_z - crit * se,
+        d_z_ci_high: d_z + crit * se,
+        d_av,
+        g_av,
         conf_level,
     })
 }

@@ -1,7 +1,10 @@
 //! Kernels for analyses of real participants' data against pingouin and R psych:
-//! repeated-measures correlation (tests/fixtures/rm_corr.json, written by
-//! tests/reference/rm_corr.py) and the six intraclass correlations
-//! (tests/fixtures/icc.json, tests/reference/icc.py + icc.R).
+//! - repeated-measures correlation: tests/fixtures/rm_corr.json, written by
+//!   tests/reference/rm_corr.py;
+//! - the six intraclass correlations: tests/fixtures/icc.json, tests/reference/icc.py
+//!   (which calls icc.R);
+//! - the paired effect sizes d_z (with its interval), d_av and g_av:
+//!   tests/fixtures/paired_effsize.json, tests/reference/paired_effsize.py.
 //! Tolerances: statistics 1e-10 relative, p 1e-8 relative (1e-12 absolute below 1e-4).
 
 use crate::common;
@@ -10,7 +13,8 @@ use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::icc::{icc, Icc, IccKind};
 use study::stats::rm_corr::{rm_corr, RmCorr};
-use study::stats::StatsError;
+use study::stats::ttest::{paired_effect_sizes, paired_t, PairedEffectSizes};
+use study::stats::{Alternative, StatsError};
 
 const STAT_REL: f64 = 1e-10;
 const P_REL: f64 = 1e-8;
@@ -255,4 +259,53 @@ proptest! {
             }
         }
     }
+}
+
+// ---------------------------------------------------------------------------
+// Paired effect sizes
+// ---------------------------------------------------------------------------
+
+#[test]
+fn paired_effect_sizes_match_pingouin() {
+    let fx = common::fixture_json("paired_effsize.json");
+    let cases = fx["cases"].as_array().unwrap();
+    let mut max = 0.0_f64;
+    for case in cases {
+        let name = case["name"].as_str().unwrap();
+        let (a, b) = (vec_f64(&case["a"]), vec_f64(&case["b"]));
+        let res = paired_effect_sizes(&a, &b, num(case, "conf_level")).unwrap();
+        let exp = &case["expected"];
+        assert_eq!(res.n as u64, exp["n"].as_u64().unwrap(), "{name}: n");
+        for (key, actual) in [
+            ("d_z", res.d_z),
+            ("d_z_ci_low", res.d_z_ci_low),
+            ("d_z_ci_high", res.d_z_ci_high),
+            ("d_av", res.d_av),
+            ("g_av", res.g_av),
+        ] {
+            check_stat(name, key, actual, num(exp, key), &mut max);
+        }
+        let pg = &case["pingouin"];
+        assert!(rel_err(res.d_z, num(pg, "cohen_dz")) <= 1e-9, "{name}: pingouin cohen_dz");
+        assert!(rel_err(res.d_av, num(pg, "cohen")) <= 1e-9, "{name}: pingouin cohen (d_av)");
+        assert!(rel_err(res.g_av, num(pg, "hedges")) <= 1e-9, "{name}: pingouin hedges (g_av)");
+        // d_z is the paired t-test's cohen_d.
+        let t = paired_t(&a, &b, Alternative::TwoSided, 0.95).unwrap();
+        assert!(rel_err(res.d_z, t.cohen_d) <= 1e-13, "{name}: d_z vs paired_t");
+        let back: PairedEffectSizes = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
+        assert_eq!(back, res, "{name}: serde round trip");
+    }
+    assert!(cases.len() >= 30);
+    println!("paired effect sizes: {} cases, max rel err {max:e}", cases.len());
+}
+
+#[test]
+fn paired_effect_sizes_invalid_inputs_are_errors() {
+    let a = [1.0, 2.0, 4.0];
+    assert!(paired_effect_sizes(&a, &[1.5, 1.0, 3.0], 0.95).is_ok());
+    assert!(matches!(paired_effect_sizes(&a, &[1.0, 2.0], 0.95), Err(StatsError::LengthMismatch { .. })));
+    assert!(matches!(paired_effect_sizes(&[1.0], &[2.0], 0.95), Err(StatsError::TooFewObservations { .. })));
+    assert!(matches!(paired_effect_sizes(&a, &[1.0, f64::NAN, 2.0], 0.95), Err(StatsError::NonFinite { .. })));
+    assert!(matches!(paired_effect_sizes(&a, &[0.0, 1.0, 3.0], 0.95), Err(StatsError::ZeroVariance { .. })));
+    assert!(matches!(paired_effect_sizes(&a, &[1.5, 1.0, 3.0], 1.5), Err(StatsError::InvalidArgument(_))));
 }
