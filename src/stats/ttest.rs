@@ -308,15 +308,7 @@ pub fn paired_effect_sizes(a: &[f64], b: &[f64], conf_level: f64) -> StatsResult
     let g_av = d_av * (1.0 - 3.0 / (8.0 * nf - 9.0));
     let se = (1.0 / nf + d_z * d_z / (2.0 * nf)).sqrt();
     let crit = t_quantile((1.0 + conf_level) / 2.0, nf - 1.0)?;
-    Ok(PairedEffectSizes {
-        n,
-        d_z,
-        d_z_ci_low: d_z - crit * se,
-        d_z_ci_high: d_z + crit * se,
-        d_av,
-        g_av,
-        conf_level,
-    })
+    Ok(PairedEffectSizes { n, d_z, d_z_ci_low: d_z - crit * se, d_z_ci_high: d_z + crit * se, d_av, g_av, conf_level })
 }
 
 /// One-sample t-test of H0: E[x] = mu (R: `t.test(x, mu = mu)`):

@@ -4,7 +4,10 @@
 //! - the six intraclass correlations: tests/fixtures/icc.json, tests/reference/icc.py
 //!   (which calls icc.R);
 //! - the paired effect sizes d_z (with its interval), d_av and g_av:
-//!   tests/fixtures/paired_effsize.json, tests/reference/paired_effsize.py.
+//!   tests/fixtures/paired_effsize.json, tests/reference/paired_effsize.py;
+//! - McDonald's ω total from a one-factor minres model: tests/fixtures/omega.json,
+//!   tests/reference/omega.py (which calls omega.R). psych's own values are met to
+//!   1e-4 only (its optimiser's tolerance), the converged reference to 1e-10.
 //! Tolerances: statistics 1e-10 relative, p 1e-8 relative (1e-12 absolute below 1e-4).
 
 use crate::common;
@@ -12,6 +15,7 @@ use common::{num, rel_err, vec_f64};
 use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::icc::{icc, Icc, IccKind};
+use study::stats::omega::{omega_total, OmegaTotal};
 use study::stats::rm_corr::{rm_corr, RmCorr};
 use study::stats::ttest::{paired_effect_sizes, paired_t, PairedEffectSizes};
 use study::stats::{Alternative, StatsError};
@@ -308,4 +312,97 @@ fn paired_effect_sizes_invalid_inputs_are_errors() {
     assert!(matches!(paired_effect_sizes(&a, &[1.0, f64::NAN, 2.0], 0.95), Err(StatsError::NonFinite { .. })));
     assert!(matches!(paired_effect_sizes(&a, &[0.0, 1.0, 3.0], 0.95), Err(StatsError::ZeroVariance { .. })));
     assert!(matches!(paired_effect_sizes(&a, &[1.5, 1.0, 3.0], 1.5), Err(StatsError::InvalidArgument(_))));
+}
+
+// ---------------------------------------------------------------------------
+// McDonald's omega
+// ---------------------------------------------------------------------------
+
+#[test]
+fn omega_matches_converged_minres_and_psych() {
+    let fx = common::fixture_json("omega.json");
+    let psych_rel = num(&fx["tolerance"], "psych_rel");
+    let cases = fx["cases"].as_array().unwrap();
+    let (mut max, mut max_psych) = (0.0_f64, 0.0_f64);
+    for case in cases {
+        let name = case["name"].as_str().unwrap();
+        let items: Vec<Vec<f64>> = case["items"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = items.iter().map(|v| v.as_slice()).collect();
+        let res = omega_total(&refs).unwrap();
+        let exp = &case["expected"];
+        assert_eq!((res.k as u64, res.n as u64), (exp["k"].as_u64().unwrap(), exp["n"].as_u64().unwrap()));
+        check_stat(name, "omega_total", res.omega_total, num(exp, "omega_total"), &mut max);
+        check_stat(name, "omega_h", res.omega_h, num(exp, "omega_h"), &mut max);
+        let lam = vec_f64(&exp["loadings"]);
+        assert_eq!(res.loadings.len(), lam.len());
+        for (i, (&a, &e)) in res.loadings.iter().zip(&lam).enumerate() {
+            check_stat(name, &format!("loading {i}"), a, e, &mut max);
+        }
+        let rev: Vec<bool> = exp["reversed"].as_array().unwrap().iter().map(|b| b.as_bool().unwrap()).collect();
+        assert_eq!(res.reversed, rev, "{name}: reversed items");
+        let psych = &case["psych"];
+        let mut diffs =
+            vec![rel_err(res.omega_total, num(psych, "omega_total")), rel_err(res.omega_h, num(psych, "omega_h"))];
+        diffs.extend(res.loadings.iter().zip(vec_f64(&psych["loadings"])).map(|(&a, e)| rel_err(a, e)));
+        let worst = diffs.iter().copied().fold(0.0, f64::max);
+        max_psych = max_psych.max(worst);
+        assert!(worst <= psych_rel, "{name}: psych differs by {worst:e}");
+        let back: OmegaTotal = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
+        assert_eq!(back, res, "{name}: serde round trip");
+    }
+    assert!(cases.len() >= 30);
+    println!("omega: {} cases, max rel err {max:e} (psych: {max_psych:e})", cases.len());
+}
+
+#[test]
+fn omega_invalid_inputs_are_errors() {
+    let a = [8.0, 3.0, 3.0, 4.0, 9.0, 2.0, 3.0, 4.0];
+    let b = [6.0, 6.0, 3.0, 1.0, 5.0, 0.0, -1.0, 6.0];
+    let c = [9.0, 4.0, 3.0, 4.0, 5.0, 2.0, -1.0, 7.0];
+    let d = [8.0, 7.0, 6.0, 4.0, 6.0, 3.0, -1.0, 3.0];
+    assert!(omega_total(&[&a, &b, &c, &d]).is_ok());
+    assert!(matches!(omega_total(&[&a, &b]), Err(StatsError::TooFewGroups { .. })));
+    assert!(matches!(omega_total(&[&a, &b, &c[..4]]), Err(StatsError::LengthMismatch { .. })));
+    let mut bad = d;
+    bad[2] = f64::INFINITY;
+    assert!(matches!(omega_total(&[&a, &b, &bad]), Err(StatsError::NonFinite { .. })));
+    assert!(matches!(omega_total(&[&a, &b, &[3.0; 8]]), Err(StatsError::ZeroVariance { .. })));
+    // Three items that fit only with a communality above 1 (a Heywood case).
+    let x = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let y = [2.0, 1.0, 4.0, 3.0, 6.0, 5.0];
+    let z = [1.0, 3.0, 2.0, 5.0, 4.0, 6.0];
+    assert!(matches!(omega_total(&[&x, &y, &z]), Err(StatsError::InvalidArgument(_))));
+    assert!(matches!(omega_total(&[&a[..2], &b[..2], &c[..2]]), Err(StatsError::TooFewObservations { .. })));
+}
+
+proptest! {
+    #[test]
+    fn omega_unchanged_by_item_units_and_order(items in omega_items(), seed in any::<u64>()) {
+        let refs: Vec<&[f64]> = items.iter().map(|v| v.as_slice()).collect();
+        let Ok(a) = omega_total(&refs) else { return Ok(()) };
+        let k = items.len();
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by_key(|&i| (i as u64 + 1).wrapping_mul(seed | 1).rotate_left(31) ^ seed);
+        let moved: Vec<Vec<f64>> = order.iter().enumerate()
+            .map(|(p, &i)| items[i].iter().map(|x| x * 10f64.powi(p as i32 - 2) + 1e3).collect())
+            .collect();
+        let mrefs: Vec<&[f64]> = moved.iter().map(|v| v.as_slice()).collect();
+        let b = omega_total(&mrefs).unwrap();
+        prop_assert!((a.omega_total - b.omega_total).abs() <= 1e-9);
+        prop_assert!((a.omega_h - b.omega_h).abs() <= 1e-9);
+        for (p, &i) in order.iter().enumerate() {
+            prop_assert!((a.loadings[i] - b.loadings[p]).abs() <= 1e-8);
+        }
+        prop_assert!(a.omega_total <= 1.0 + 1e-12);
+    }
+}
+
+fn omega_items() -> impl Strategy<Value = Vec<Vec<f64>>> {
+    (3usize..7, 8usize..40)
+        .prop_flat_map(|(k, n)| {
+            (prop::collection::vec(-3i32..=3, n), prop::collection::vec(prop::collection::vec(-2i32..=2, n), k))
+        })
+        .prop_map(|(f, noise)| {
+            noise.iter().map(|e| f.iter().zip(e).map(|(&f, &e)| f64::from(2 * f + e)).collect()).collect()
+        })
 }
