@@ -11,7 +11,11 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use study::stats::icc::icc;
+use study::stats::omega::omega_total;
 use study::stats::rm_anova::rm_anova;
+use study::stats::rm_corr::rm_corr;
+use study::stats::ttest::paired_effect_sizes;
 use study::stats::tukey::{tukey_within, tukey_within_decisions};
 
 /// The participant × level matrix (row-major) of the shared dataset, with
@@ -73,10 +77,30 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
+/// The kernels for real-data analyses on the same matrix read as 15 targets × 4 raters
+/// (ICC), 4 items of 15 participants (ω), levels 1 vs 2 (paired effect sizes) and the
+/// level index against the score within participants (repeated-measures correlation).
+fn realdata_kernels(c: &mut Criterion) {
+    let (matrix, n, k) = dataset();
+    c.bench_function("icc_n15_k4", |b| b.iter(|| icc(black_box(&matrix), n, k, 0.95).expect("valid data")));
+    let items: Vec<Vec<f64>> = (0..k).map(|l| (0..n).map(|s| matrix[s * k + l]).collect()).collect();
+    let refs: Vec<&[f64]> = items.iter().map(|v| v.as_slice()).collect();
+    // A Heywood case is an error, not a panic, and costs the same iterations.
+    c.bench_function("omega_total_n15_k4", |b| b.iter(|| omega_total(black_box(&refs)).is_ok()));
+    c.bench_function("paired_effect_sizes_n15", |b| {
+        b.iter(|| paired_effect_sizes(black_box(&items[0]), black_box(&items[1]), 0.95).expect("valid data"))
+    });
+    let subjects: Vec<usize> = (0..n * k).map(|i| i / k).collect();
+    let x: Vec<f64> = (0..n * k).map(|i| (i % k) as f64).collect();
+    c.bench_function("rm_corr_n15_k4", |b| {
+        b.iter(|| rm_corr(black_box(&subjects), black_box(&x), black_box(&matrix), 0.95).expect("valid data"))
+    });
+}
+
 // No plots: criterion's plotting needs system fonts, which a bare machine lacks.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = kernels
+    targets = kernels, realdata_kernels
 }
 criterion_main!(benches);

@@ -20,7 +20,8 @@
 //!   variance of the unit-weighted total due to the single factor).
 
 use super::descriptive::mean_unchecked as mean;
-use super::{check_finite, scaled, unit_scale, StatsError, StatsResult};
+use super::reliability::check_items;
+use super::{scaled, unit_scale, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
 /// Iteration cap of the principal-axes loop.
@@ -60,19 +61,7 @@ pub struct OmegaTotal {
 pub fn omega_total(items: &[&[f64]]) -> StatsResult<OmegaTotal> {
     let what = "omega_total";
     let k = items.len();
-    if k < 3 {
-        return Err(StatsError::TooFewGroups { what: what.to_string(), needed: 3, got: k });
-    }
-    let n = items[0].len();
-    for (i, item) in items.iter().enumerate() {
-        if item.len() != n {
-            return Err(StatsError::LengthMismatch { what: format!("{what}: item {i}"), a: n, b: item.len() });
-        }
-        check_finite(item, &format!("{what}: item {i}"))?;
-    }
-    if n < 3 {
-        return Err(StatsError::TooFewObservations { what: what.to_string(), needed: 3, got: n });
-    }
+    let n = check_items(items, 3, 3, what)?;
     let r = correlations(items, what)?;
 
     // Iterated principal axes from h²_i = max_j |r_ij|.

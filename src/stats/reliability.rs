@@ -36,6 +36,28 @@ pub struct CronbachAlpha {
     pub item_total_corrected: Vec<f64>,
 }
 
+/// Checks the item slices of a scale: at least `min_items` items (else `TooFewGroups`),
+/// all of one length (`LengthMismatch`), finite (`NonFinite`), with at least `min_n`
+/// participants (`TooFewObservations`), in that order; returns the number of
+/// participants n.
+pub(crate) fn check_items(items: &[&[f64]], min_items: usize, min_n: usize, what: &str) -> StatsResult<usize> {
+    let k = items.len();
+    if k < min_items {
+        return Err(StatsError::TooFewGroups { what: what.to_string(), needed: min_items, got: k });
+    }
+    let n = items[0].len();
+    for (i, item) in items.iter().enumerate() {
+        if item.len() != n {
+            return Err(StatsError::LengthMismatch { what: format!("{what}: item {i}"), a: n, b: item.len() });
+        }
+        check_finite(item, &format!("{what}: item {i}"))?;
+    }
+    if n < min_n {
+        return Err(StatsError::TooFewObservations { what: what.to_string(), needed: min_n, got: n });
+    }
+    Ok(n)
+}
+
 /// Raw α of the items whose indices are `keep`, from the covariance matrix `c`.
 fn alpha_of(c: &[Vec<f64>], keep: &[usize]) -> f64 {
     let k = keep.len() as f64;
@@ -70,19 +92,7 @@ fn alpha_of(c: &[Vec<f64>], keep: &[usize]) -> f64 {
 pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<CronbachAlpha> {
     let what = "cronbach_alpha";
     let k = items.len();
-    if k < 2 {
-        return Err(StatsError::TooFewGroups { what: what.to_string(), needed: 2, got: k });
-    }
-    let n = items[0].len();
-    for (i, item) in items.iter().enumerate() {
-        if item.len() != n {
-            return Err(StatsError::LengthMismatch { what: format!("{what}: item {i}"), a: n, b: item.len() });
-        }
-        check_finite(item, &format!("{what}: item {i}"))?;
-    }
-    if n < 2 {
-        return Err(StatsError::TooFewObservations { what: what.to_string(), needed: 2, got: n });
-    }
+    let n = check_items(items, 2, 2, what)?;
     if !(conf_level > 0.0 && conf_level < 1.0) {
         return Err(StatsError::InvalidArgument(format!("confidence level must be in (0, 1), got {conf_level}")));
     }

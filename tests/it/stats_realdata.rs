@@ -7,7 +7,10 @@
 //!   tests/fixtures/paired_effsize.json, tests/reference/paired_effsize.py;
 //! - McDonald's ω total from a one-factor minres model: tests/fixtures/omega.json,
 //!   tests/reference/omega.py (which calls omega.R). psych's own values are met to
-//!   1e-4 only (its optimiser's tolerance), the converged reference to 1e-10.
+//!   1e-4 only (its optimiser's tolerance), the converged reference to 1e-10;
+//! - Cronbach's α, its Feldt interval and the item statistics on more real-data shapes
+//!   (tiny n, ties, offsets, units): tests/fixtures/alpha_realdata.json,
+//!   tests/reference/alpha_realdata.py.
 //! Tolerances: statistics 1e-10 relative, p 1e-8 relative (1e-12 absolute below 1e-4).
 
 use crate::common;
@@ -16,6 +19,7 @@ use proptest::prelude::*;
 use serde_json::Value;
 use study::stats::icc::{icc, Icc, IccKind};
 use study::stats::omega::{omega_total, OmegaTotal};
+use study::stats::reliability::cronbach_alpha;
 use study::stats::rm_corr::{rm_corr, RmCorr};
 use study::stats::ttest::{paired_effect_sizes, paired_t, PairedEffectSizes};
 use study::stats::{Alternative, StatsError};
@@ -37,6 +41,12 @@ fn check_p(name: &str, what: &str, actual: f64, expected: f64, max: &mut f64) {
         *max = max.max(d / expected);
     }
     assert!(d <= tol, "{name}: {what} = {actual:e}, expected {expected:e}");
+}
+
+/// The result survives a JSON round trip.
+fn round_trip<T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug>(name: &str, res: &T) {
+    let back: T = serde_json::from_str(&serde_json::to_string(res).unwrap()).unwrap();
+    assert_eq!(&back, res, "{name}: serde round trip");
 }
 
 fn strings(v: &Value) -> Vec<String> {
@@ -76,9 +86,7 @@ fn rm_corr_matches_pingouin() {
             assert!((res.ci_low - ci[0]).abs() <= 0.005 + 1e-12, "{name}: pingouin CI95 low");
             assert!((res.ci_high - ci[1]).abs() <= 0.005 + 1e-12, "{name}: pingouin CI95 high");
         }
-        // The result survives a JSON round trip.
-        let back: RmCorr = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
-        assert_eq!(back, res, "{name}: serde round trip");
+        round_trip::<RmCorr>(name, &res);
     }
     assert!(cases.len() >= 30);
     println!("rm_corr: {} cases, max rel err r/t/slope {max_r:e}, p {max_p:e}, CI {max_ci:e}", cases.len());
@@ -194,8 +202,7 @@ fn icc_matches_psych_and_pingouin() {
             assert!((lo - vec_f64(&psych["lower"])[j]).abs() <= 1e-9, "{name}: psych {label} lower");
             assert!((hi - vec_f64(&psych["upper"])[j]).abs() <= 1e-9, "{name}: psych {label} upper");
         }
-        let back: Icc = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
-        assert_eq!(back, res, "{name}: serde round trip");
+        round_trip::<Icc>(name, &res);
     }
     assert!(cases.len() >= 30);
     println!(
@@ -296,8 +303,7 @@ fn paired_effect_sizes_match_pingouin() {
         // d_z is the paired t-test's cohen_d.
         let t = paired_t(&a, &b, Alternative::TwoSided, 0.95).unwrap();
         assert!(rel_err(res.d_z, t.cohen_d) <= 1e-13, "{name}: d_z vs paired_t");
-        let back: PairedEffectSizes = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
-        assert_eq!(back, res, "{name}: serde round trip");
+        round_trip::<PairedEffectSizes>(name, &res);
     }
     assert!(cases.len() >= 30);
     println!("paired effect sizes: {} cases, max rel err {max:e}", cases.len());
@@ -347,8 +353,7 @@ fn omega_matches_converged_minres_and_psych() {
         let worst = diffs.iter().copied().fold(0.0, f64::max);
         max_psych = max_psych.max(worst);
         assert!(worst <= psych_rel, "{name}: psych differs by {worst:e}");
-        let back: OmegaTotal = serde_json::from_str(&serde_json::to_string(&res).unwrap()).unwrap();
-        assert_eq!(back, res, "{name}: serde round trip");
+        round_trip::<OmegaTotal>(name, &res);
     }
     assert!(cases.len() >= 30);
     println!("omega: {} cases, max rel err {max:e} (psych: {max_psych:e})", cases.len());
@@ -405,4 +410,41 @@ fn omega_items() -> impl Strategy<Value = Vec<Vec<f64>>> {
         .prop_map(|(f, noise)| {
             noise.iter().map(|e| f.iter().zip(e).map(|(&f, &e)| f64::from(2 * f + e)).collect()).collect()
         })
+}
+
+// ---------------------------------------------------------------------------
+// Cronbach's alpha on more data shapes
+// ---------------------------------------------------------------------------
+
+#[test]
+fn alpha_matches_exact_psych_and_pingouin_on_more_shapes() {
+    let fx = common::fixture_json("alpha_realdata.json");
+    let cases = fx["cases"].as_array().unwrap();
+    let mut max = 0.0_f64;
+    for case in cases {
+        let name = case["name"].as_str().unwrap();
+        let items: Vec<Vec<f64>> = case["items"].as_array().unwrap().iter().map(vec_f64).collect();
+        let refs: Vec<&[f64]> = items.iter().map(|v| v.as_slice()).collect();
+        let res = cronbach_alpha(&refs, num(case, "conf_level")).unwrap();
+        let exp = &case["expected"];
+        assert_eq!((res.k as u64, res.n as u64), (exp["k"].as_u64().unwrap(), exp["n"].as_u64().unwrap()));
+        for (key, actual) in
+            [("alpha", res.alpha), ("alpha_std", res.alpha_std), ("ci_low", res.ci_low), ("ci_high", res.ci_high)]
+        {
+            check_stat(name, key, actual, num(exp, key), &mut max);
+        }
+        for (key, actual) in
+            [("alpha_if_deleted", &res.alpha_if_deleted), ("item_total_corrected", &res.item_total_corrected)]
+        {
+            let e = vec_f64(&exp[key]);
+            assert_eq!(actual.len(), e.len(), "{name}: {key} length");
+            for (i, (&a, &e)) in actual.iter().zip(&e).enumerate() {
+                check_stat(name, &format!("{key}[{i}]"), a, e, &mut max);
+            }
+        }
+        assert!(rel_err(res.alpha, num(&case["psych"], "alpha")) <= 1e-9, "{name}: psych alpha");
+        assert!(rel_err(res.alpha, num(&case["pingouin"], "alpha")) <= 1e-9, "{name}: pingouin alpha");
+    }
+    assert!(cases.len() >= 30);
+    println!("alpha (more shapes): {} cases, max rel err {max:e}", cases.len());
 }

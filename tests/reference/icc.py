@@ -24,11 +24,6 @@ subtracted and any power-of-two unit divided out (exact), since their least squa
 digits on 1e9 + O(1).
 """
 
-import json
-import os
-import subprocess
-import sys
-import tempfile
 from fractions import Fraction
 
 import mpmath
@@ -37,17 +32,12 @@ import pandas as pd
 import pingouin
 import scipy
 from scipy.stats import f as fdist
+from realdata_common import mp, run_r, write_fixture
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-OUT = os.path.join(HERE, "..", "fixtures", "icc.json")
 mpmath.mp.dps = 50
 KINDS = ["ICC1", "ICC2", "ICC3", "ICC1k", "ICC2k", "ICC3k"]
 # pingouin 0.7 labels the same six rows in McGraw & Wong's notation.
 PINGOUIN_NAMES = ["ICC(1,1)", "ICC(A,1)", "ICC(C,1)", "ICC(1,k)", "ICC(A,k)", "ICC(C,k)"]
-
-
-def mp(q):
-    return mpmath.mpf(q.numerator) / q.denominator
 
 
 def exact(ratings, n, k, conf):
@@ -181,19 +171,9 @@ def cases():
     return out
 
 
-def run_r(payload):
-    with tempfile.TemporaryDirectory() as tmp:
-        src, dst = os.path.join(tmp, "in.json"), os.path.join(tmp, "out.json")
-        with open(src, "w") as fh:
-            json.dump(payload, fh)
-        subprocess.run(["Rscript", os.path.join(HERE, "icc.R"), src, dst], check=True)
-        with open(dst) as fh:
-            return json.load(fh)
-
-
 def main():
     cs = cases()
-    r_out = run_r({"cases": cs})
+    r_out = run_r("icc.R", {"cases": cs})
     fixture_cases = []
     for case, ref in zip(cs, r_out["cases"]):
         name = case["name"]
@@ -252,10 +232,7 @@ def main():
         "tolerance": {"statistic_rel": 1e-10, "p_rel": 1e-8},
         "cases": fixture_cases,
     }
-    with open(OUT, "w") as fh:
-        json.dump(fixture, fh, indent=1)
-        fh.write("\n")
-    print(f"wrote {OUT}: {len(fixture_cases)} datasets", file=sys.stderr)
+    write_fixture("icc.json", fixture)
 
 
 if __name__ == "__main__":

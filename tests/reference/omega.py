@@ -26,20 +26,15 @@ loading; the largest differences seen are printed, about 1e-5) and stores psych'
 values; the Rust test checks the tight values to 1e-10.
 """
 
-import json
-import os
-import subprocess
 import sys
-import tempfile
 from fractions import Fraction
 
 import mpmath
 import numpy as np
 import pingouin
 import scipy
+from realdata_common import mp, run_r, write_fixture
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-OUT = os.path.join(HERE, "..", "fixtures", "omega.json")
 mpmath.mp.dps = 40
 # psych's L-BFGS-B stops at its default tolerance: its loadings and omegas agree with
 # the converged fixed point to about 1e-5.
@@ -53,7 +48,6 @@ def correlations(items):
     for v in fr:
         m = sum(v) / len(v)
         cen.append([x - m for x in v])
-    mp = lambda q: mpmath.mpf(q.numerator) / q.denominator
     ss = [mp(sum(d * d for d in c)) for c in cen]
     r = mpmath.matrix(k, k)
     for i in range(k):
@@ -181,19 +175,9 @@ def cases():
     return out
 
 
-def run_r(payload):
-    with tempfile.TemporaryDirectory() as tmp:
-        src, dst = os.path.join(tmp, "in.json"), os.path.join(tmp, "out.json")
-        with open(src, "w") as fh:
-            json.dump(payload, fh)
-        subprocess.run(["Rscript", os.path.join(HERE, "omega.R"), src, dst], check=True)
-        with open(dst) as fh:
-            return json.load(fh)
-
-
 def main():
     cs = cases()
-    r_out = run_r({"cases": cs})
+    r_out = run_r("omega.R", {"cases": cs})
     rel = lambda a, b: abs(a - b) / abs(b)
     fixture_cases = []
     for case, ref in zip(cs, r_out["cases"]):
@@ -224,10 +208,7 @@ def main():
         "tolerance": {"statistic_rel": 1e-10, "psych_rel": PSYCH_REL},
         "cases": fixture_cases,
     }
-    with open(OUT, "w") as fh:
-        json.dump(fixture, fh, indent=1)
-        fh.write("\n")
-    print(f"wrote {OUT}: {len(fixture_cases)} datasets", file=sys.stderr)
+    write_fixture("omega.json", fixture)
 
 
 if __name__ == "__main__":

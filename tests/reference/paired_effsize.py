@@ -21,9 +21,6 @@ difference above 1e-9. pingouin is given the data with any offset subtracted and
 divided out (exact), as its float arithmetic loses digits on 1e9 + O(1).
 """
 
-import json
-import os
-import sys
 from fractions import Fraction
 
 import mpmath
@@ -31,14 +28,9 @@ import numpy as np
 import pingouin
 import scipy
 from scipy.stats import t as tdist
+from realdata_common import mp, write_fixture
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-OUT = os.path.join(HERE, "..", "fixtures", "paired_effsize.json")
 mpmath.mp.dps = 50
-
-
-def mp(q):
-    return mpmath.mpf(q.numerator) / q.denominator
 
 
 def var(xs):
@@ -152,10 +144,7 @@ def main():
         "tolerance": {"statistic_rel": 1e-10},
         "cases": fixture_cases,
     }
-    with open(OUT, "w") as fh:
-        json.dump(fixture, fh, indent=1)
-        fh.write("\n")
-    print(f"wrote {OUT}: {len(fixture_cases)} datasets", file=sys.stderr)
+    write_fixture("paired_effsize.json", fixture)
 
 
 if __name__ == "__main__":

@@ -23,9 +23,6 @@ digit on 1e9 + O(1), and with units far from 1 divided out (powers of two, exact
 its r on the raw data is stored as `r_on_raw_data`.
 """
 
-import json
-import os
-import sys
 from fractions import Fraction
 
 import mpmath
@@ -34,9 +31,8 @@ import pandas as pd
 import pingouin
 import scipy
 from scipy.stats import norm, t as tdist
+from realdata_common import mp, write_fixture
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-OUT = os.path.join(HERE, "..", "fixtures", "rm_corr.json")
 mpmath.mp.dps = 50
 
 
@@ -53,7 +49,6 @@ def exact(subjects, x, y):
             syy += (b - my) ** 2
             sxy += (a - mx) * (b - my)
     df = len(x) - len(groups) - 1
-    mp = lambda q: mpmath.mpf(q.numerator) / q.denominator
     r = mp(sxy) / mpmath.sqrt(mp(sxx) * mp(syy))
     t = r * mpmath.sqrt(df / (1 - r * r))
     slope = mp(sxy) / mp(sxx)
@@ -198,10 +193,7 @@ def main():
         "tolerance": {"statistic_rel": 1e-10, "p_rel": 1e-8},
         "cases": cs,
     }
-    with open(OUT, "w") as fh:
-        json.dump(fixture, fh, indent=1)
-        fh.write("\n")
-    print(f"wrote {OUT}: {len(cs)} datasets", file=sys.stderr)
+    write_fixture("rm_corr.json", fixture)
 
 
 if __name__ == "__main__":
