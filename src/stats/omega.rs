@@ -169,10 +169,11 @@ fn leading_eigenpair(a: &[Vec<f64>]) -> (f64, Vec<f64>) {
                     row[p] = c * x - s * y;
                     row[q] = s * x + c * y;
                 }
-                for j in 0..k {
-                    let (x, y) = (m[p][j], m[q][j]);
-                    m[p][j] = c * x - s * y;
-                    m[q][j] = s * x + c * y;
+                let (upper, lower) = m.split_at_mut(q);
+                for (x, y) in upper[p].iter_mut().zip(lower[0].iter_mut()) {
+                    let (a, b) = (*x, *y);
+                    *x = c * a - s * b;
+                    *y = s * a + c * b;
                 }
                 for row in v.iter_mut() {
                     let (x, y) = (row[p], row[q]);

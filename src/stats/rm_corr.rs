@@ -72,7 +72,8 @@ fn group_index<S: Eq + Hash>(subjects: &[S]) -> (Vec<usize>, usize) {
 ///
 /// Errors: `LengthMismatch` (subjects, x and y differ in length), `NonFinite`,
 /// `TooFewGroups` (fewer than 3 subjects, as pingouin), `TooFewObservations` (a subject
-/// with a single row), `InvalidArgument` (conf_level outside (0, 1)), `ZeroVariance` (x, or y, constant within every subject).
+/// with a single row), `InvalidArgument` (conf_level outside (0, 1)), `ZeroVariance`
+/// (x, or y, constant within every subject).
 pub fn rm_corr<S: Eq + Hash>(subjects: &[S], x: &[f64], y: &[f64], conf_level: f64) -> StatsResult<RmCorr> {
     let what = "rm_corr";
     if x.len() != y.len() {

@@ -11,6 +11,7 @@
 //! - Cronbach's α, its Feldt interval and the item statistics on more real-data shapes
 //!   (tiny n, ties, offsets, units): tests/fixtures/alpha_realdata.json,
 //!   tests/reference/alpha_realdata.py.
+//!
 //! Tolerances: statistics 1e-10 relative, p 1e-8 relative (1e-12 absolute below 1e-4).
 
 use crate::common;
@@ -137,8 +138,9 @@ proptest! {
         // Reordering the rows permutes nothing but the sums.
         let mut order: Vec<usize> = (0..s.len()).collect();
         order.sort_by_key(|&i| (i as u64 + 1).wrapping_mul(seed | 1).rotate_left(23) ^ seed);
-        let (sp, xp, yp): (Vec<u32>, Vec<f64>, Vec<f64>) =
-            (order.iter().map(|&i| s[i]).collect(), order.iter().map(|&i| x[i]).collect(), order.iter().map(|&i| y[i]).collect());
+        let sp: Vec<u32> = order.iter().map(|&i| s[i]).collect();
+        let xp: Vec<f64> = order.iter().map(|&i| x[i]).collect();
+        let yp: Vec<f64> = order.iter().map(|&i| y[i]).collect();
         let c = rm_corr(&sp, &xp, &yp, 0.95).unwrap();
         prop_assert!((a.r - c.r).abs() <= 1e-12);
         prop_assert!((a.p - c.p).abs() <= 1e-12);
