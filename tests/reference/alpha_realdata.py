@@ -24,7 +24,7 @@ import pandas as pd
 import pingouin
 import scipy
 from scipy.stats import f as fdist
-from realdata_common import mp, run_r, write_fixture
+from realdata_common import mp, one_factor_items, run_r, write_fixture
 
 mpmath.mp.dps = 40
 
@@ -61,17 +61,14 @@ def exact(items, conf):
             "ci_high": float(hi), "alpha_if_deleted": aid, "item_total_corrected": itc}
 
 
-def simulate(rng, n, loadings, likert=None, decimals=2):
-    while True:
-        f = rng.standard_normal(n)
-        items = []
-        for lam in loadings:
-            x = lam * f + np.sqrt(1 - lam * lam) * rng.standard_normal(n)
-            items.append(np.clip(np.round(x + (likert + 1) / 2), 1, likert) if likert else np.round(x, decimals))
-        total = np.sum(items, axis=0)
-        rests = [total - v for v in items]
-        if all(np.ptp(v) > 0 for v in items) and np.ptp(total) > 0 and all(np.ptp(r) > 0 for r in rests):
-            return [[float(v) for v in item] for item in items]
+def totals_vary(items):
+    """The total and every leave-one-out total vary (alpha and r.drop are defined)."""
+    total = np.sum(items, axis=0)
+    return np.ptp(total) > 0 and all(np.ptp(total - v) > 0 for v in items)
+
+
+def simulate(rng, n, loadings, **kw):
+    return one_factor_items(rng, n, loadings, accept=totals_vary, **kw)
 
 
 def cases():

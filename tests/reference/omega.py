@@ -33,7 +33,7 @@ import mpmath
 import numpy as np
 import pingouin
 import scipy
-from realdata_common import mp, run_r, write_fixture
+from realdata_common import mp, one_factor_items, run_r, write_fixture
 
 mpmath.mp.dps = 40
 # psych's L-BFGS-B stops at its default tolerance: its loadings and omegas agree with
@@ -109,19 +109,8 @@ def expected(items):
             "k": k, "n": len(items[0]), "max_communality": max(h2)}
 
 
-def simulate(rng, n, loadings, likert=None, decimals=2):
-    while True:
-        f = rng.standard_normal(n)
-        items = []
-        for lam in loadings:
-            x = lam * f + np.sqrt(1 - lam * lam) * rng.standard_normal(n)
-            if likert:
-                x = np.clip(np.round(x + (likert + 1) / 2), 1, likert)
-            else:
-                x = np.round(x, decimals)
-            items.append(x)
-        if all(np.ptp(v) > 0 for v in items):
-            return [[float(v) for v in item] for item in items]
+def simulate(rng, n, loadings, **kw):
+    return one_factor_items(rng, n, loadings, **kw)
 
 
 def cases():

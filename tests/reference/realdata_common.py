@@ -1,6 +1,6 @@
 """Pieces shared by the reference scripts of the real-data kernels (rm_corr.py,
-icc.py, paired_effsize.py, omega.py): exact rationals to mpmath, calling an R script
-on a JSON payload, and writing a fixture.
+icc.py, paired_effsize.py, omega.py, alpha_realdata.py): exact rationals to mpmath,
+one-factor item data, calling an R script on a JSON payload, and writing a fixture.
 """
 
 import json
@@ -10,6 +10,7 @@ import sys
 import tempfile
 
 import mpmath
+import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -37,3 +38,17 @@ def write_fixture(name, fixture):
         json.dump(fixture, fh, indent=1)
         fh.write("\n")
     print(f"wrote {out}: {len(fixture['cases'])} datasets", file=sys.stderr)
+
+
+def one_factor_items(rng, n, loadings, likert=None, decimals=2, accept=None):
+    """Items x_j = l_j f + sqrt(1 - l_j^2) e_j of n participants (f, e standard
+    normal), rounded to `decimals` or onto a 1..`likert` scale; drawn again until every
+    item varies and `accept(items)` (if given) holds. Lists of floats, one per item."""
+    while True:
+        f = rng.standard_normal(n)
+        items = []
+        for lam in loadings:
+            x = lam * f + np.sqrt(1 - lam * lam) * rng.standard_normal(n)
+            items.append(np.clip(np.round(x + (likert + 1) / 2), 1, likert) if likert else np.round(x, decimals))
+        if all(np.ptp(v) > 0 for v in items) and (accept is None or accept(items)):
+            return [[float(v) for v in item] for item in items]
