@@ -20,8 +20,7 @@ use super::descriptive::mean_unchecked as mean;
 use super::distributions::{normal_quantile, t_sf};
 use super::{check_finite, unit_scale, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
-use std::hash::Hash;
+use std::collections::BTreeMap;
 
 /// Result of [`rm_corr`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -50,8 +49,8 @@ pub struct RmCorr {
 
 /// Group index of every row, numbering subjects in order of first appearance, and the
 /// number of subjects.
-fn group_index<S: Eq + Hash>(subjects: &[S]) -> (Vec<usize>, usize) {
-    let mut ids: HashMap<&S, usize> = HashMap::new();
+fn group_index<S: Ord>(subjects: &[S]) -> (Vec<usize>, usize) {
+    let mut ids: BTreeMap<&S, usize> = BTreeMap::new();
     let idx = subjects
         .iter()
         .map(|s| {
@@ -74,7 +73,7 @@ fn group_index<S: Eq + Hash>(subjects: &[S]) -> (Vec<usize>, usize) {
 /// `TooFewGroups` (fewer than 3 subjects, as pingouin), `TooFewObservations` (a subject
 /// with a single row), `InvalidArgument` (conf_level outside (0, 1)), `ZeroVariance`
 /// (x, or y, constant within every subject).
-pub fn rm_corr<S: Eq + Hash>(subjects: &[S], x: &[f64], y: &[f64], conf_level: f64) -> StatsResult<RmCorr> {
+pub fn rm_corr<S: Ord>(subjects: &[S], x: &[f64], y: &[f64], conf_level: f64) -> StatsResult<RmCorr> {
     let what = "rm_corr";
     if x.len() != y.len() {
         return Err(StatsError::LengthMismatch { what: format!("{what}: x vs y"), a: x.len(), b: y.len() });
