@@ -62,7 +62,7 @@ fn group_index<S: Ord>(subjects: &[S]) -> (Vec<usize>, usize) {
 }
 
 /// Repeated-measures correlation between `x` and `y`, each row belonging to the subject
-/// `subjects[i]` (any label type; rows of one subject need not be adjacent), with a
+/// `subjects[i]` (any ordered label type; rows of one subject need not be adjacent), with a
 /// `conf_level` confidence interval. See the module documentation for the formulas.
 ///
 /// Each subject's mean is taken about its first value and refined once, and x and y are
