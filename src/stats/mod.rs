@@ -14,6 +14,7 @@ pub mod apa;
 pub mod correlation;
 pub mod descriptive;
 pub mod distributions;
+pub mod factorial;
 pub mod pairwise;
 pub mod proportion;
 pub mod ranks;

@@ -8,7 +8,8 @@
 //! written out here because k is small (up to ~20).
 
 use super::anova::{shifted_mean, ss_is_negligible};
-use super::distributions::{chisq_sf, f_sf};
+use super::distributions::f_sf;
+use super::factorial::sphericity::{helmert, sphericity};
 use super::{check_finite, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
@@ -78,69 +79,6 @@ const fn workspace_len(k: usize) -> usize {
 }
 const STACK_LEN: usize = workspace_len(STACK_K);
 
-/// y = C v for the normalised Helmert contrasts C ((k−1) × k, orthonormal rows,
-/// each orthogonal to 1): row a (0-based) has 1/√((a+1)(a+2)) in columns 0..=a and
-/// −(a+1)/√((a+1)(a+2)) in column a+1. `out.len()` = `v.len()` − 1.
-fn helmert(v: &[f64], out: &mut [f64]) {
-    let mut prefix = 0.0;
-    for (a, o) in out.iter_mut().enumerate() {
-        prefix += v[a];
-        let m = (a + 1) as f64;
-        *o = (prefix - m * v[a + 1]) / (m * (m + 1.0)).sqrt();
-    }
-}
-
-/// log det(S)/c^p of a symmetric positive semi-definite p × p matrix `s`
-/// (row-major, overwritten), by Cholesky: det = Π d_i with d_i the squared pivots.
-/// Returns −∞ when a pivot is not positive (S singular to working precision).
-fn log_det_scaled(s: &mut [f64], p: usize, c: f64) -> f64 {
-    let mut log_det = 0.0;
-    for j in 0..p {
-        let mut d = s[j * p + j];
-        for l in 0..j {
-            d -= s[j * p + l] * s[j * p + l];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return f64::NEG_INFINITY;
-        }
-        log_det += (d / c).ln();
-        let r = d.sqrt();
-        s[j * p + j] = r;
-        for i in (j + 1)..p {
-            let mut v = s[i * p + j];
-            for l in 0..j {
-                v -= s[i * p + l] * s[j * p + l];
-            }
-            s[i * p + j] = v / r;
-        }
-    }
-    log_det
-}
-
-/// p-value of Mauchly's test from log W, with `nu` = n − 1 error df and
-/// `p` = k − 1 contrasts: z = −ν ρ log W, ρ = 1 − (2p² + p + 2)/(6pν),
-/// f = p(p+1)/2 − 1, p-value = P₁ + ω₂(P₂ − P₁) with P₁ = P(χ²_f > z),
-/// P₂ = P(χ²_{f+4} > z) and ω₂ = (p+2)(p−1)(p−2)(2p³ + 6p² + 3k + 2) / (288 (νpρ)²)
-/// (Anderson 2003, *An Introduction to Multivariate Statistical Analysis*, 3rd ed., the
-/// sphericity test; Mauchly 1940). The `3k` term follows R (`stats:::mauchly.test.SSD`,
-/// car's `summary.Anova.mlm`, and pingouin, which copies R): Anderson has 3p there.
-/// The difference is an O(ν⁻²) term: on the reference datasets it changes the p-value by
-/// 1e-5 to 5e-3 relative (more for small n), far beyond the agreement with R tested here.
-fn mauchly_p(log_w: f64, nu: f64, p: usize, k: usize) -> StatsResult<f64> {
-    let pf = p as f64;
-    let rho = 1.0 - (2.0 * pf * pf + pf + 2.0) / (6.0 * pf * nu);
-    let w2 = (pf + 2.0) * (pf - 1.0) * (pf - 2.0) * (2.0 * pf.powi(3) + 6.0 * pf * pf + 3.0 * k as f64 + 2.0)
-        / (288.0 * (nu * pf * rho).powi(2));
-    let z = -nu * rho * log_w;
-    let f = pf * (pf + 1.0) / 2.0 - 1.0;
-    if z.is_infinite() {
-        return Ok(0.0);
-    }
-    let p1 = chisq_sf(z, f)?;
-    let p2 = chisq_sf(z, f + 4.0)?;
-    Ok(p1 + w2 * (p2 - p1))
-}
-
 /// One-way repeated-measures ANOVA on a complete n × k matrix (`values` row-major:
 /// n subjects as rows, k levels as columns).
 ///
@@ -162,7 +100,8 @@ fn mauchly_p(log_w: f64, nu: f64, p: usize, k: usize) -> StatsResult<f64> {
 ///   k ≥ 3) the estimate is unbounded and reported as +∞ (JSON `null`), i.e. no correction;
 /// * lower bound ε = 1/p; corrected df = ε·df;
 /// * Mauchly's (1940) W = det(S) / (tr(S)/p)^p with the χ² approximation of R (see
-///   `mauchly_p` in the source for the formula).
+///   `mauchly_p` in `factorial/sphericity.rs` for the formula; the factorial kernel
+///   [`super::factorial::mixed_anova`] shares this code).
 ///
 /// For k = 2 there is a single contrast and sphericity holds trivially: ε_GG = ε_HF =
 /// ε_LB = 1, W = 1 and `mauchly_p` = 1 (car / afex print no sphericity test and apply no
@@ -311,23 +250,8 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
                 s[a * p + b] = ha / nu;
             }
         }
-        let tr: f64 = (0..p).map(|a| s[a * p + a]).sum();
-        let tr2: f64 = s.iter().map(|x| x * x).sum();
-        let pf = p as f64;
-        let gg = tr * tr / (pf * tr2);
-        // HF's denominator p(n − 1 − p·ε_GG) is ≥ 0 in exact arithmetic (p·ε_GG ≤ rank S ≤ n − 1)
-        // and 0 when n ≤ k with equal non-zero eigenvalues (always for n = 2): then the
-        // estimate is unbounded. Treat a denominator within rounding of 0 (relative to the
-        // scale p·(n − 1) of its terms) as 0 rather than dividing rounding noise by noise.
-        let den = pf * (nu - pf * gg);
-        let hf = if den > 64.0 * f64::EPSILON * pf * nu { (nf * pf * gg - 2.0) / den } else { f64::INFINITY };
-        let (w, mp) = if n - 1 < p {
-            (0.0, f64::NAN)
-        } else {
-            let log_w = log_det_scaled(s, p, tr / pf);
-            (log_w.exp(), mauchly_p(log_w, nu, p, k)?)
-        };
-        (gg, hf, w, mp)
+        let sph = sphericity(s, p, n - 1)?;
+        (sph.gg, sph.hf, sph.w, sph.p)
     };
 
     let eps_hf_used = eps_hf.min(1.0);
@@ -369,37 +293,6 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn helmert_is_orthonormal() {
-        let k = 5;
-        let mut rows = vec![vec![0.0; k]; k - 1];
-        for j in 0..k {
-            let mut unit = vec![0.0; k];
-            unit[j] = 1.0;
-            let mut out = vec![0.0; k - 1];
-            helmert(&unit, &mut out);
-            for a in 0..k - 1 {
-                rows[a][j] = out[a];
-            }
-        }
-        for a in 0..k - 1 {
-            assert!(rows[a].iter().sum::<f64>().abs() < 1e-15);
-            for b in 0..k - 1 {
-                let dot: f64 = rows[a].iter().zip(&rows[b]).map(|(x, y)| x * y).sum();
-                assert!((dot - if a == b { 1.0 } else { 0.0 }).abs() < 1e-15);
-            }
-        }
-    }
-
-    #[test]
-    fn cholesky_determinant() {
-        // det [[4, 2], [2, 3]] = 8.
-        let mut s = [4.0, 2.0, 2.0, 3.0];
-        assert!((log_det_scaled(&mut s, 2, 1.0) - 8.0_f64.ln()).abs() < 1e-14);
-        let mut singular = [1.0, 1.0, 1.0, 1.0];
-        assert_eq!(log_det_scaled(&mut singular, 2, 1.0), f64::NEG_INFINITY);
-    }
 
     #[test]
     fn errors() {

@@ -1,0 +1,18 @@
+//! Factorial designs: any number of within-subject and between-subject factors,
+//! fully crossed, analysed with type III sums of squares (sum-to-zero contrasts) by
+//! the univariate approach to repeated measures, as `afex::aov_ez` and `car::Anova`
+//! report them.
+//!
+//! * [`design`]: the factors, the cell layout of the data and the model terms;
+//! * [`mixed`]: the within × between ANOVA ([`mixed_anova`]) with sphericity tests
+//!   and corrections;
+//! * `sphericity`: Mauchly's test and the ε estimates, shared with the one-way
+//!   kernel [`super::rm_anova`].
+
+pub mod design;
+mod linalg;
+pub mod mixed;
+pub(crate) mod sphericity;
+
+pub use design::{Design, Factor};
+pub use mixed::{mixed_anova, FactorialEffect, MixedAnova, SphericityTest, Stratum};
