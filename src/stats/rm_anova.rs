@@ -250,7 +250,7 @@ pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
                 s[a * p + b] = ha / nu;
             }
         }
-        let sph = sphericity(s, p, n - 1)?;
+        let sph = sphericity(s, p, n - 1, k)?;
         (sph.gg, sph.hf, sph.w, sph.p)
     };
 

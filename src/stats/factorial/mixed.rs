@@ -260,7 +260,8 @@ fn transform(
 ///
 /// Sphericity (for m ≥ 2): S = E_W / ν; ε_GG, ε_HF (Lecoutre's correction with
 /// N − g + 1, as car: ((ν+1) p ε_GG − 2)/(p (ν − p ε_GG))) and Mauchly's W with R's
-/// χ² approximation on ν df (see `factorial/sphericity.rs`). Every effect B × W uses
+/// χ² approximation on ν df (see `factorial/sphericity.rs`; like car it takes the number
+/// of all within cells w in its ω₂ term, for every within effect). Every effect B × W uses
 /// the ε of its stratum W: df·ε and the p-value of F on those df; ε_HF is capped at 1
 /// for df and p, as car and afex do. Effects with m = 1 have ε = 1.
 ///
@@ -361,7 +362,7 @@ pub fn mixed_anova(design: &Design, values: &[f64], groups: &[usize]) -> StatsRe
         }
         let (eps_gg, eps_hf) = if m > 1 {
             let mut s: Vec<f64> = t.sscp.iter().map(|x| x / nu as f64).collect();
-            let sph = sphericity(&mut s, m, nu)?;
+            let sph = sphericity(&mut s, m, nu, cells)?;
             tests.push(SphericityTest {
                 effect: name_of(w),
                 contrasts: m,

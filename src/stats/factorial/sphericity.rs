@@ -45,8 +45,8 @@ pub(crate) fn log_det_scaled(s: &mut [f64], p: usize, c: f64) -> f64 {
     log_det
 }
 
-/// p-value of Mauchly's test from log W, with `nu` error df and `p` contrasts
-/// (`k` = p + 1): z = −ν ρ log W, ρ = 1 − (2p² + p + 2)/(6pν),
+/// p-value of Mauchly's test from log W, with `nu` error df, `p` contrasts and `k`
+/// within-subject cells (k = p + 1 for one within factor): z = −ν ρ log W, ρ = 1 − (2p² + p + 2)/(6pν),
 /// f = p(p+1)/2 − 1, p-value = P₁ + ω₂(P₂ − P₁) with P₁ = P(χ²_f > z),
 /// P₂ = P(χ²_{f+4} > z) and ω₂ = (p+2)(p−1)(p−2)(2p³ + 6p² + 3k + 2) / (288 (νpρ)²)
 /// (Anderson 2003, *An Introduction to Multivariate Statistical Analysis*, 3rd ed., the
@@ -84,14 +84,15 @@ pub(crate) struct Sphericity {
 
 /// ε and Mauchly's test of the p × p contrast covariance `s` = SSCP/ν (row-major,
 /// overwritten; p ≥ 2) with `nu` = ν error degrees of freedom (n − 1 for one group of
-/// n subjects, N − g for g between-subject groups):
+/// n subjects, N − g for g between-subject groups) in a design of `cells` within-subject
+/// cells:
 /// * ε_GG = tr(S)² / (p·tr(S²)) (Greenhouse & Geisser 1959);
 /// * ε_HF = ((ν + 1) p ε_GG − 2) / (p (ν − p ε_GG)) (Huynh & Feldt 1976 with the
 ///   Lecoutre 1991 correction, as car / afex compute it), +∞ when its denominator is 0
 ///   to rounding (relative to p·ν), possible only if ν < p + 1;
 /// * Mauchly's W = det(S) / (tr(S)/p)^p with the χ² approximation of `mauchly_p`;
 ///   W = 0 and p = NaN when ν < p (S has rank ≤ ν < p and the test is undefined).
-pub(crate) fn sphericity(s: &mut [f64], p: usize, nu: usize) -> StatsResult<Sphericity> {
+pub(crate) fn sphericity(s: &mut [f64], p: usize, nu: usize, cells: usize) -> StatsResult<Sphericity> {
     let nuf = nu as f64;
     let tr: f64 = (0..p).map(|a| s[a * p + a]).sum();
     let tr2: f64 = s.iter().map(|x| x * x).sum();
@@ -107,7 +108,7 @@ pub(crate) fn sphericity(s: &mut [f64], p: usize, nu: usize) -> StatsResult<Sphe
         (0.0, f64::NAN)
     } else {
         let log_w = log_det_scaled(s, p, tr / pf);
-        (log_w.exp(), mauchly_p(log_w, nuf, p, p + 1)?)
+        (log_w.exp(), mauchly_p(log_w, nuf, p, cells)?)
     };
     Ok(Sphericity { gg, hf, w, p: mp })
 }
@@ -150,7 +151,7 @@ mod tests {
     #[test]
     fn spherical_covariance_has_unit_epsilon() {
         let mut s = [2.0, 0.0, 0.0, 2.0];
-        let r = sphericity(&mut s, 2, 10).unwrap();
+        let r = sphericity(&mut s, 2, 10, 3).unwrap();
         assert!((r.gg - 1.0).abs() < 1e-15 && (r.w - 1.0).abs() < 1e-15);
         assert!(r.hf > 1.0);
     }
