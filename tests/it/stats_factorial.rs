@@ -10,13 +10,21 @@
 //! compared for that case (afex/car and pingouin lose digits on data at 1e6 ± 1 and with
 //! subject offsets up to 3e6).
 //!
+//! The between-subjects kernels (`between_anova` type II / III, `levene_test`) are
+//! compared with car (`r_type2`, `r_type3_lm`: car::Anova on lm with contr.sum, partial ω²
+//! by hand from car's sums of squares; `levene_mean`, `levene_median`: car::leveneTest),
+//! afex (`r`) and exact rational values (`exact_between`: differences of exact residual
+//! sums of squares of the cell-level models; Levene on exact deviations).
+//!
 //! Tolerances: relative 1e-10 on statistics (SS, F, MSE, η², ε, W, df); p-values
 //! relative 1e-8 with an absolute floor of 1e-12 when the reference p < 1e-4.
 
 use crate::common;
 use serde_json::Value;
 use std::collections::BTreeMap;
-use study::stats::factorial::{mixed_anova, Design, Factor, MixedAnova};
+use study::stats::factorial::{
+    between_anova, levene_test, mixed_anova, BetweenAnova, Design, Factor, LeveneCenter, MixedAnova, SsType,
+};
 use study::stats::rm_anova::rm_anova;
 use study::stats::StatsError;
 
@@ -360,4 +368,128 @@ fn results_round_trip_through_json() {
     }
     assert_eq!(r.effects.len(), 15);
     assert_eq!(r.sphericity.len(), 3);
+}
+
+fn between_field(r: &BetweenAnova, name: &str, key: &str) -> Option<f64> {
+    let e = r.effect(name)?;
+    Some(match key {
+        "ss" => e.ss,
+        "df1" => e.df1,
+        "df2" => e.df2,
+        "mse" => e.mse,
+        "F" => e.f,
+        "p" => e.p,
+        "partial_eta_sq" => e.partial_eta_sq,
+        "partial_omega_sq" => e.partial_omega_sq,
+        // Error SS and generalised η² (= partial η² without within factors) are checked
+        // through the mixed kernel.
+        "ss_error" | "generalized_eta_sq" => return None,
+        _ => panic!("unknown reference field {key}"),
+    })
+}
+
+#[test]
+fn between_anova_matches_references() {
+    let fx = fixture();
+    let mut ck = Checker::default();
+    let mut seen = 0;
+    for case in fx["cases"].as_array().unwrap().iter().filter(|c| c["within"].as_array().unwrap().is_empty()) {
+        seen += 1;
+        let name = case["name"].as_str().unwrap();
+        let fs = factors(&case["between"]);
+        let values = common::vec_f64(&case["values"]);
+        let groups = groups(case);
+        let t2 = between_anova(&fs, &values, &groups, SsType::Two).unwrap();
+        let t3 = between_anova(&fs, &values, &groups, SsType::Three).unwrap();
+        let r_ok = case.get("inaccurate").and_then(|f| f.get("r")).is_none();
+        let eb = &case["exact_between"];
+        let mut refs = vec![(&t2, "exact_type2", &eb["type2"]), (&t3, "exact_type3", &eb["type3"]), (&t3, "exact", &case["exact"]["effects"])];
+        if r_ok {
+            refs.extend([(&t2, "r_type2", &case["r_type2"]), (&t3, "r_type3_lm", &case["r_type3_lm"]), (&t3, "r", &case["r"]["effects"])]);
+        }
+        for (r, source, effects) in refs {
+            let effects = effects.as_object().unwrap();
+            assert_eq!(effects.len(), r.effects.len(), "{name} {source}");
+            for (effect, want) in effects {
+                for (key, v) in want.as_object().unwrap() {
+                    let Some(want) = v.as_f64() else { continue };
+                    let Some(got) = between_field(r, effect, key) else { continue };
+                    ck.check(name, source, key, got, want);
+                }
+            }
+        }
+        // Type III is the mixed kernel without within factors.
+        let mixed = mixed_anova(&design(case), &values, &groups).unwrap();
+        for (a, b) in t3.effects.iter().zip(&mixed.effects) {
+            assert_eq!(a.effect, b.effect);
+            ck.check(name, "mixed_anova", "ss", a.ss, b.ss);
+            ck.check(name, "mixed_anova", "F", a.f, b.f);
+            ck.check(name, "mixed_anova", "p", a.p, b.p);
+        }
+        let cells = fs.iter().map(|f| f.levels).product();
+        for (center, key) in [(LeveneCenter::Mean, "levene_mean"), (LeveneCenter::Median, "levene_median")] {
+            let l = levene_test(&values, &groups, cells, center).unwrap();
+            let mut sources = vec![(format!("exact_{key}"), &eb[key])];
+            if r_ok {
+                sources.push((key.to_string(), &case[key]));
+            }
+            for (source, want) in sources {
+                for (field, got) in [("F", l.f), ("df1", l.df1), ("df2", l.df2), ("p", l.p)] {
+                    ck.check(name, &source, field, got, common::num(want, field));
+                }
+            }
+        }
+    }
+    assert!(seen >= 63, "{seen} between-subjects cases");
+    ck.finish("between_anova / levene_test");
+}
+
+#[test]
+fn unbalanced_types_differ_and_balanced_agree() {
+    let fx = fixture();
+    let cases = fx["cases"].as_array().unwrap();
+    for name in ["toothgrowth", "toothgrowth_unbalanced"] {
+        let case = cases.iter().find(|c| c["name"] == name).unwrap();
+        let fs = factors(&case["between"]);
+        let values = common::vec_f64(&case["values"]);
+        let t2 = between_anova(&fs, &values, &groups(case), SsType::Two).unwrap();
+        let t3 = between_anova(&fs, &values, &groups(case), SsType::Three).unwrap();
+        let main = common::rel_err(t2.effects[0].ss, t3.effects[0].ss);
+        if name == "toothgrowth" {
+            assert!(main < 1e-12, "balanced: {main}");
+        } else {
+            assert!(main > 1e-4, "unbalanced: {main}");
+        }
+        // The highest interaction is adjusted for everything in both types.
+        let (a, b) = (t2.effects.last().unwrap(), t3.effects.last().unwrap());
+        assert!(common::rel_err(a.ss, b.ss) < 1e-12);
+    }
+}
+
+#[test]
+fn between_input_errors() {
+    let fs = [Factor::new("a", 2), Factor::new("b", 2)];
+    let y = [1.0, 2.0, 3.0, 5.0, 2.0, 2.5, 4.0, 1.0];
+    let g = [0, 0, 1, 1, 2, 2, 3, 3];
+    assert!(between_anova(&fs, &y, &g, SsType::Three).is_ok());
+    assert!(matches!(between_anova(&fs, &y[..7], &g, SsType::Two), Err(StatsError::LengthMismatch { .. })));
+    assert!(matches!(between_anova(&fs, &y[..4], &g[..4], SsType::Two), Err(StatsError::TooFewObservations { .. })));
+    assert!(matches!(between_anova(&fs, &y, &[0, 0, 1, 1, 2, 2, 3, 4], SsType::Two), Err(StatsError::InvalidArgument(_))));
+    let mut nan = y;
+    nan[2] = f64::INFINITY;
+    assert!(matches!(between_anova(&fs, &nan, &g, SsType::Two), Err(StatsError::NonFinite { .. })));
+    assert!(matches!(between_anova(&[], &y, &g, SsType::Two), Err(StatsError::InvalidArgument(_))));
+    let constant = [1.0, 1.0, 2.0, 2.0, 3.0, 3.0, 4.0, 4.0];
+    assert!(matches!(between_anova(&fs, &constant, &g, SsType::Two), Err(StatsError::ZeroVariance { .. })));
+    let y3 = [1.0, 2.0, 4.0, 3.0, 5.0, 6.5, 2.0, 2.5, 5.0, 4.0, 1.0, 0.0];
+    let g3 = [0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3];
+    assert!(levene_test(&y3, &g3, 4, LeveneCenter::Median).is_ok());
+    // Two values per cell lie at the same distance from their median.
+    assert!(matches!(levene_test(&y, &g, 4, LeveneCenter::Median), Err(StatsError::ZeroVariance { .. })));
+    assert!(matches!(levene_test(&y, &g[..7], 4, LeveneCenter::Median), Err(StatsError::LengthMismatch { .. })));
+    // |y − median| is the same within every cell: Levene's ANOVA has no error variance.
+    assert!(matches!(levene_test(&constant, &g, 4, LeveneCenter::Mean), Err(StatsError::ZeroVariance { .. })));
+    let r = between_anova(&fs, &y, &g, SsType::Two).unwrap();
+    let back: BetweenAnova = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+    assert_eq!(back, r);
 }

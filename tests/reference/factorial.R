@@ -9,7 +9,8 @@
 #     es = c("ges", "pes"))) for F, df, MSE, p, ges, pes, and summary() of its Anova.mlm
 #     (car::summary.Anova.mlm, multivariate = FALSE) for the sums of squares, Mauchly's
 #     W and p, the GG and HF epsilons (HF uncapped) and the corrected p-values;
-#   * r_type2 (between-only designs): car::Anova(lm, type = 2) sums of squares, F, p;
+#   * r_type2 / r_type3_lm (between-only designs): car::Anova(lm with contr.sum,
+#     type = 2 / 3) sums of squares, F, p, and partial omega^2 by hand from them;
 #   * levene_mean / levene_median (between-only designs): car::leveneTest over the cells.
 # Design families (30 generated datasets each, balanced and unbalanced groups, levels
 # 2 to 4, spherical / random / AR(1) / heteroscedastic / near-singular covariances,
@@ -108,16 +109,26 @@ between_extras <- function(cs) {
   fit <- lm(f, data = d, contrasts = ctr)
   t2 <- Anova(fit, type = 2)
   res <- t2["Residuals", ]
+  # Partial omega^2 by hand from car's sums of squares: (SS - df MSE) / (SS + (N - df) MSE).
+  omega <- function(ss, df, mse) (ss - df * mse) / (ss + (nrow(d) - df) * mse)
   eff2 <- list()
   for (e in setdiff(rownames(t2), "Residuals")) {
-    eff2[[e]] <- list(ss = t2[e, "Sum Sq"], df1 = t2[e, "Df"], df2 = res[["Df"]], ss_error = res[["Sum Sq"]],
-                      F = t2[e, "F value"], p = t2[e, "Pr(>F)"])
+    mse <- res[["Sum Sq"]] / res[["Df"]]
+    eff2[[e]] <- list(ss = t2[e, "Sum Sq"], df1 = t2[e, "Df"], df2 = res[["Df"]], mse = mse,
+                      F = t2[e, "F value"], p = t2[e, "Pr(>F)"], partial_omega_sq = omega(t2[e, "Sum Sq"], t2[e, "Df"], mse))
+  }
+  t3 <- Anova(fit, type = 3)
+  eff3 <- list()
+  for (e in setdiff(rownames(t3), c("Residuals", "(Intercept)"))) {
+    mse <- res[["Sum Sq"]] / res[["Df"]]
+    eff3[[e]] <- list(ss = t3[e, "Sum Sq"], F = t3[e, "F value"], p = t3[e, "Pr(>F)"],
+                      partial_omega_sq = omega(t3[e, "Sum Sq"], t3[e, "Df"], mse))
   }
   lev <- function(center) {
     l <- leveneTest(f, data = d, center = center)
     list(F = l[1, "F value"], df1 = l[1, "Df"], df2 = l[2, "Df"], p = l[1, "Pr(>F)"])
   }
-  list(r_type2 = eff2, levene_mean = lev(mean), levene_median = lev(median))
+  list(r_type2 = eff2, r_type3_lm = eff3, levene_mean = lev(mean), levene_median = lev(median))
 }
 
 # ---- generated datasets ------------------------------------------------------------

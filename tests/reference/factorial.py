@@ -190,6 +190,66 @@ def exact(case):
     return {"effects": effects, "sphericity": sph}
 
 
+def rss_cells(x_cols, means, counts):
+    """Sum over cells of n_c (mean_c - fitted_c)^2 of the weighted least-squares fit of
+    the cell means on the columns `x_cols` (each a list over the cells), exactly."""
+    a = [[sum(Fraction(n) * u * v for u, v, n in zip(ci, cj, counts)) for cj in x_cols] for ci in x_cols]
+    b = [sum(Fraction(n) * u * m for u, m, n in zip(ci, means, counts)) for ci in x_cols]
+    ainv = inverse(a)
+    fit = sum(b[i] * ainv[i][j] * b[j] for i in range(len(b)) for j in range(len(b)))
+    return sum(Fraction(n) * m * m for m, n in zip(means, counts)) - fit
+
+
+def exact_between(case):
+    """Type II and III sums of squares (as differences of exact residual sums of squares
+    of the cell-level model), F, p and partial omega^2; Levene's test on the exact
+    absolute deviations from cell means and medians."""
+    bl = [f["levels"] for f in case["between"]]
+    g = math.prod(bl)
+    groups = case["groups"]
+    y = [Fraction(v) for v in case["values"]]
+    n = len(y)
+    counts = [groups.count(c) for c in range(g)]
+    means = [sum(v for v, c in zip(y, groups) if c == cell) / counts[cell] for cell in range(g)]
+    sse = sum((v - means[c]) ** 2 for v, c in zip(y, groups))
+    df2 = n - g
+    mse = sse / df2
+    all_terms = terms(len(bl))
+    cols = {t: contrast(bl, t) for t in all_terms}  # each row is a column of X over the cells
+    out = {}
+    for kind in ("type2", "type3"):
+        eff = {}
+        for b in all_terms[1:]:
+            m0 = [t for t in all_terms if t != b and (kind == "type3" or not set(b) <= set(t))]
+            x0 = [c for t in m0 for c in cols[t]]
+            ss = rss_cells(x0, means, counts) - rss_cells(x0 + cols[b], means, counts)
+            df1 = len(cols[b])
+            f = (ss / df1) / mse
+            eff[name_of(case, b, ())] = {
+                "ss": float(ss), "df1": df1, "df2": df2, "mse": float(mse), "F": float(f),
+                "p": float(stats.f.sf(float(f), df1, df2)), "partial_eta_sq": float(ss / (ss + sse)),
+                "partial_omega_sq": float((ss - df1 * mse) / (ss + (n - df1) * mse))}
+        out[kind] = eff
+    for center in ("mean", "median"):
+        dev = []
+        for v, c in zip(y, groups):
+            cell = sorted(u for u, d in zip(y, groups) if d == c)
+            if center == "mean":
+                m = means[c]
+            else:
+                k = len(cell)
+                m = cell[k // 2] if k % 2 else (cell[k // 2 - 1] + cell[k // 2]) / 2
+            dev.append(abs(v - m))
+        dm = [sum(v for v, c in zip(dev, groups) if c == cell) / counts[cell] for cell in range(g)]
+        grand = sum(dev) / n
+        ssb = sum(counts[c] * (dm[c] - grand) ** 2 for c in range(g))
+        ssw = sum((v - dm[c]) ** 2 for v, c in zip(dev, groups))
+        f = (ssb / (g - 1)) / (ssw / (n - g))
+        out["levene_" + center] = {"F": float(f), "df1": g - 1, "df2": n - g,
+                                   "p": float(stats.f.sf(float(f), g - 1, n - g))}
+    return out
+
+
 def long_frame(case):
     wl = [f["levels"] for f in case["within"]]
     bl = [f["levels"] for f in case["between"]]
@@ -258,6 +318,8 @@ def main():
     for case in fx["cases"]:
         ref = exact(case)
         case["exact"] = ref
+        if not case["within"]:
+            case["exact_between"] = exact_between(case)
         worst = flag(case, "r", ref)
         if worst > 1e-11:
             case.setdefault("inaccurate", {})["r"] = worst

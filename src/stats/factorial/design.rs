@@ -122,6 +122,32 @@ impl Design {
     }
 }
 
+/// Checks the between-subject cell of every subject (`groups`, one per subject, each
+/// below `g`) and returns the number of subjects per cell: every cell needs one
+/// subject and there must be more subjects than cells (N − g ≥ 1 error df).
+pub(crate) fn group_counts(groups: &[usize], g: usize, what: &str) -> StatsResult<Vec<usize>> {
+    let mut counts = vec![0usize; g];
+    for (s, &cell) in groups.iter().enumerate() {
+        if cell >= g {
+            return Err(StatsError::InvalidArgument(format!(
+                "{what}: subject {s} is in group {cell}, but the design has {g} between-subject cells"
+            )));
+        }
+        counts[cell] += 1;
+    }
+    if let Some(cell) = counts.iter().position(|&c| c == 0) {
+        return Err(StatsError::TooFewObservations { what: format!("{what} between-subject cell {cell}"), needed: 1, got: 0 });
+    }
+    if groups.len() <= g {
+        return Err(StatsError::TooFewObservations {
+            what: format!("{what} subjects (error df N − {g} groups)"),
+            needed: g + 1,
+            got: groups.len(),
+        });
+    }
+    Ok(counts)
+}
+
 fn cell_of(factors: &[Factor], levels: &[usize], kind: &str) -> StatsResult<usize> {
     if levels.len() != factors.len() {
         return Err(StatsError::LengthMismatch {

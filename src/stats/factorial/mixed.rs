@@ -2,7 +2,7 @@
 //! squares with sum-to-zero contrasts), as `afex::aov_ez` and `car::Anova` on a
 //! multivariate linear model with `idata` / `idesign` compute it.
 
-use super::design::{contrast_matrix, effect_name, term_df, terms, Design, Factor, Term};
+use super::design::{contrast_matrix, effect_name, group_counts, term_df, terms, Design, Factor, Term};
 use super::linalg::{cholesky, inverse_quadratic_form};
 use super::sphericity::sphericity;
 use crate::stats::anova::ss_is_negligible;
@@ -300,29 +300,7 @@ pub fn mixed_anova(design: &Design, values: &[f64], groups: &[usize]) -> StatsRe
         });
     }
     check_finite(values, WHAT)?;
-    let mut counts = vec![0usize; g];
-    for (s, &cell) in groups.iter().enumerate() {
-        if cell >= g {
-            return Err(StatsError::InvalidArgument(format!(
-                "{WHAT}: subject {s} is in group {cell}, but the design has {g} between-subject cells"
-            )));
-        }
-        counts[cell] += 1;
-    }
-    if let Some(cell) = counts.iter().position(|&c| c == 0) {
-        return Err(StatsError::TooFewObservations {
-            what: format!("{WHAT} between-subject cell {cell}"),
-            needed: 1,
-            got: 0,
-        });
-    }
-    if n <= g {
-        return Err(StatsError::TooFewObservations {
-            what: format!("{WHAT} subjects (error df N − {g} groups)"),
-            needed: g + 1,
-            got: n,
-        });
-    }
+    let counts = group_counts(groups, g, WHAT)?;
     let nu = n - g;
     let sc = unit_scale(values);
     let scale = values.iter().fold(0.0_f64, |a, x| a.max((x * sc).abs()));

@@ -6,13 +6,17 @@
 //! * [`design`]: the factors, the cell layout of the data and the model terms;
 //! * [`mixed`]: the within × between ANOVA ([`mixed_anova`]) with sphericity tests
 //!   and corrections;
+//! * [`between`]: the between-subjects ANOVA with type II or III sums of squares
+//!   ([`between_anova`]) and Levene's test ([`levene_test`]);
 //! * `sphericity`: Mauchly's test and the ε estimates, shared with the one-way
 //!   kernel [`super::rm_anova`].
 
+pub mod between;
 pub mod design;
 mod linalg;
 pub mod mixed;
 pub(crate) mod sphericity;
 
+pub use between::{between_anova, levene_test, BetweenAnova, BetweenEffect, Levene, LeveneCenter, SsType};
 pub use design::{Design, Factor};
 pub use mixed::{mixed_anova, FactorialEffect, MixedAnova, SphericityTest, Stratum};
