@@ -16,14 +16,25 @@
 //! afex (`r`) and exact rational values (`exact_between`: differences of exact residual
 //! sums of squares of the cell-level models; Levene on exact deviations).
 //!
+//! Estimated marginal means and their pairwise contrasts (`marginal_means`,
+//! `pairwise_contrasts`) are compared with `emmeans` on the afex object (`emmeans` in the
+//! fixture, model = "multivariate"), on the cases R is not flagged for.
+//!
 //! Tolerances: relative 1e-10 on statistics (SS, F, MSE, η², ε, W, df); p-values
-//! relative 1e-8 with an absolute floor of 1e-12 when the reference p < 1e-4.
+//! relative 1e-8 with an absolute floor of 1e-12 when the reference p < 1e-4. For the
+//! marginal means and contrasts, estimates are compared relative to max(|value|, se);
+//! Tukey p-values 1e-9 absolute against SciPy's studentized range (computed by
+//! factorial.py from emmeans' t) and 2e-8 against R (its `ptukey` is accurate to about
+//! 1e-8 at small df: 6.6e-9 off SciPy and this crate on one case here), Tukey limits 1e-9
+//! of the half-width against SciPy and 1e-4 against R (its `qtukey` stops at 1e-4), as in
+//! stats_tukey.
 
 use crate::common;
 use serde_json::Value;
 use std::collections::BTreeMap;
 use study::stats::factorial::{
-    between_anova, levene_test, mixed_anova, BetweenAnova, Design, Factor, LeveneCenter, MixedAnova, SsType,
+    between_anova, levene_test, marginal_means, mixed_anova, pairwise_contrasts, BetweenAnova, Design, EmmAdjust,
+    Factor, LeveneCenter, MarginalMeans, MixedAnova, SsType,
 };
 use study::stats::rm_anova::rm_anova;
 use study::stats::StatsError;
@@ -492,4 +503,107 @@ fn between_input_errors() {
     let r = between_anova(&fs, &y, &g, SsType::Two).unwrap();
     let back: BetweenAnova = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
     assert_eq!(back, r);
+}
+
+fn levels(v: &Value) -> Vec<usize> {
+    v.as_array().unwrap().iter().map(|x| x.as_u64().unwrap() as usize).collect()
+}
+
+fn names(v: &Value) -> Vec<String> {
+    v.as_array().unwrap().iter().map(|x| x.as_str().unwrap().to_string()).collect()
+}
+
+/// |got − want| / max(|want|, scale) against `tol`, recorded in `worst`.
+fn close_scaled(
+    worst: &mut BTreeMap<String, f64>,
+    failures: &mut Vec<String>,
+    tag: &str,
+    field: &str,
+    got: f64,
+    want: f64,
+    scale: f64,
+    tol: f64,
+) {
+    let err = (got - want).abs() / want.abs().max(scale);
+    let w = worst.entry(field.to_string()).or_insert(0.0);
+    *w = w.max(err);
+    if !(err <= tol) {
+        failures.push(format!("{tag} {field}: got {got:e}, want {want:e}, err {err:e}"));
+    }
+}
+
+#[test]
+fn marginal_means_and_contrasts_match_emmeans() {
+    let fx = fixture();
+    let mut worst = BTreeMap::new();
+    let mut failures = Vec::new();
+    let (mut cases, mut compared) = (0, 0);
+    for case in fx["cases"].as_array().unwrap() {
+        let Some(entries) = case.get("emmeans").and_then(|e| e.as_array()) else { continue };
+        cases += 1;
+        if case.get("inaccurate").and_then(|f| f.get("r")).is_some() {
+            continue;
+        }
+        let name = case["name"].as_str().unwrap();
+        let (d, values, groups) = (design(case), common::vec_f64(&case["values"]), groups(case));
+        for entry in entries {
+            let (spec, by) = (names(&entry["spec"]), names(&entry["by"]));
+            let spec: Vec<&str> = spec.iter().map(String::as_str).collect();
+            let by: Vec<&str> = by.iter().map(String::as_str).collect();
+            let mm: MarginalMeans = marginal_means(&d, &values, &groups, &spec, &by, 0.95).unwrap();
+            let tag = format!("{name} ~{spec:?}|{by:?}");
+            assert_eq!(mm.means.len(), entry["means"].as_array().unwrap().len(), "{tag}");
+            for want in entry["means"].as_array().unwrap() {
+                let (lv, bl) = (levels(&want["levels"]), levels(&want["by_levels"]));
+                let got = mm.means.iter().find(|m| m.levels == lv && m.by_levels == bl).unwrap();
+                let se = common::num(want, "se");
+                let half = common::num(want, "upper") - common::num(want, "emmean");
+                close_scaled(&mut worst, &mut failures, &tag, "emmean", got.emmean, common::num(want, "emmean"), se, STAT_TOL);
+                close_scaled(&mut worst, &mut failures, &tag, "se", got.se, se, 0.0, STAT_TOL);
+                close_scaled(&mut worst, &mut failures, &tag, "df", got.df, common::num(want, "df"), 0.0, 0.0);
+                close_scaled(&mut worst, &mut failures, &tag, "lower", got.lower, common::num(want, "lower"), half, STAT_TOL);
+                close_scaled(&mut worst, &mut failures, &tag, "upper", got.upper, common::num(want, "upper"), half, STAT_TOL);
+                compared += 1;
+            }
+            for (adjust, key) in [(EmmAdjust::Tukey, "tukey"), (EmmAdjust::Holm, "holm"), (EmmAdjust::Bonferroni, "bonferroni")] {
+                let pc = pairwise_contrasts(&mm, adjust).unwrap();
+                let wants = entry["pairs"][key].as_array().unwrap();
+                assert_eq!(pc.contrasts.len(), wants.len(), "{tag} {key}");
+                for want in wants {
+                    let (a, b, bl) = (levels(&want["a"]), levels(&want["b"]), levels(&want["by_levels"]));
+                    let got = pc.contrasts.iter().find(|c| c.a == a && c.b == b && c.by_levels == bl).unwrap();
+                    let se = common::num(want, "se");
+                    let half = common::num(want, "upper") - common::num(want, "estimate");
+                    let t = format!("{tag} {key}");
+                    close_scaled(&mut worst, &mut failures, &t, "estimate", got.estimate, common::num(want, "estimate"), se, STAT_TOL);
+                    close_scaled(&mut worst, &mut failures, &t, "contrast se", got.se, se, 0.0, STAT_TOL);
+                    close_scaled(&mut worst, &mut failures, &t, "t", got.t, common::num(want, "t"), 1.0, STAT_TOL);
+                    let p = common::num(want, "p");
+                    let ci_tol = if adjust == EmmAdjust::Tukey { 1e-4 } else { STAT_TOL };
+                    for (field, g, w) in [("lower", got.lower, common::num(want, "lower")), ("upper", got.upper, common::num(want, "upper"))] {
+                        close_scaled(&mut worst, &mut failures, &t, &format!("{key} {field}"), g, w, half.abs(), ci_tol);
+                    }
+                    if adjust == EmmAdjust::Tukey {
+                        close_scaled(&mut worst, &mut failures, &t, "tukey p vs R (abs)", got.p, p, 1.0, 2e-8);
+                        let ps = common::num(want, "p_scipy");
+                        close_scaled(&mut worst, &mut failures, &t, "tukey p vs SciPy (abs)", got.p, ps, 1.0, 1e-9);
+                        for (field, g) in [("lower_scipy", got.lower), ("upper_scipy", got.upper)] {
+                            let w = common::num(want, field);
+                            close_scaled(&mut worst, &mut failures, &t, &format!("tukey {field}"), g, w, half.abs(), 1e-9);
+                        }
+                    } else {
+                        let floor = if p < 1e-4 { P_FLOOR / P_TOL } else { 0.0 };
+                        close_scaled(&mut worst, &mut failures, &t, &format!("{key} p"), got.p, p, floor, P_TOL);
+                    }
+                    compared += 1;
+                }
+            }
+        }
+    }
+    println!("emmeans: {cases} cases, {compared} means and contrasts; worst error per field:");
+    for (k, v) in &worst {
+        println!("  {k:24} {v:.2e}");
+    }
+    assert!(cases >= 100, "{cases} cases with emmeans values");
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }

@@ -11,7 +11,12 @@
 #     W and p, the GG and HF epsilons (HF uncapped) and the corrected p-values;
 #   * r_type2 / r_type3_lm (between-only designs): car::Anova(lm with contr.sum,
 #     type = 2 / 3) sums of squares, F, p, and partial omega^2 by hand from them;
-#   * levene_mean / levene_median (between-only designs): car::leveneTest over the cells.
+#   * levene_mean / levene_median (between-only designs): car::leveneTest over the cells;
+#   * emmeans (the first 12 cases of each family and the R datasets): emmeans() on the
+#     afex object with model = "multivariate" (afex's default) for every factor and for
+#     the first factor within the levels of the second (~ A | B), pairs() with adjust =
+#     "tukey", "holm", "bonferroni" and confint() of those (emmeans gives Bonferroni limits
+#     for "holm"). Level indices are 0-based.
 # Design families (30 generated datasets each, balanced and unbalanced groups, levels
 # 2 to 4, spherical / random / AR(1) / heteroscedastic / near-singular covariances,
 # offsets of 1e6 and subject offsets up to 1e5) and R datasets (afex::obk.long,
@@ -20,7 +25,7 @@
 # pingouin values to the file.
 #
 # Run from the crate root:  Rscript tests/reference/factorial.R
-suppressMessages({library(jsonlite); library(afex); library(car)})
+suppressMessages({library(jsonlite); library(afex); library(car); library(emmeans)})
 afex_options(include_aov = FALSE)
 set.seed(20261217)
 r4 <- function(x) round(x, 4)
@@ -217,11 +222,50 @@ cases[[length(cases) + 1]] <- from_long("toothgrowth", tg, "id", "len", characte
 tgu <- tg[-c(1, 2, 3, 11, 31, 32, 45, 58), ]
 cases[[length(cases) + 1]] <- from_long("toothgrowth_unbalanced", tgu, "id", "len", character(0), c("supp", "dose"))
 
+# 0-based level index of a label such as "A3" of factor A.
+level_index <- function(f, label) as.integer(sub(paste0("^", f), "", label)) - 1L
+
+emmeans_values <- function(cs) {
+  d <- long_data(cs)
+  wn <- names(cs$.within); bn <- names(cs$.between)
+  a <- suppressMessages(suppressWarnings(aov_ez("id", "y", d,
+    within = if (length(wn)) wn else NULL, between = if (length(bn)) bn else NULL, type = 3)))
+  emm <- function(f) suppressMessages(if (length(wn)) emmeans(a, f, model = "multivariate") else emmeans(a, f))
+  one <- function(spec, by) {
+    f <- if (length(by)) as.formula(paste("~", spec, "|", by)) else as.formula(paste("~", spec))
+    e <- emm(f)
+    s <- as.data.frame(summary(e))
+    means <- lapply(seq_len(nrow(s)), function(i) list(
+      levels = list(level_index(spec, as.character(s[i, spec]))),
+      by_levels = if (length(by)) list(level_index(by, as.character(s[i, by]))) else list(),
+      emmean = s$emmean[i], se = s$SE[i], df = s$df[i], lower = s$lower.CL[i], upper = s$upper.CL[i]))
+    pairs_of <- function(adj) {
+      pr <- suppressMessages(pairs(e, adjust = adj))
+      ps <- as.data.frame(summary(pr)); ci <- suppressMessages(as.data.frame(confint(pr)))
+      lapply(seq_len(nrow(ps)), function(i) {
+        ab <- strsplit(as.character(ps$contrast[i]), " - ", fixed = TRUE)[[1]]
+        list(a = list(level_index(spec, ab[1])), b = list(level_index(spec, ab[2])),
+             by_levels = if (length(by)) list(level_index(by, as.character(ps[i, by]))) else list(),
+             estimate = ps$estimate[i], se = ps$SE[i], df = ps$df[i], t = ps$t.ratio[i], p = ps$p.value[i],
+             lower = ci$lower.CL[i], upper = ci$upper.CL[i])
+      })
+    }
+    list(spec = list(spec), by = as.list(by), means = means,
+         pairs = list(tukey = pairs_of("tukey"), holm = pairs_of("holm"), bonferroni = pairs_of("bonferroni")))
+  }
+  all <- c(bn, wn)
+  res <- lapply(all, function(f) one(f, character(0)))
+  if (length(all) >= 2) res[[length(res) + 1]] <- one(all[1], all[2])
+  res
+}
+
 out <- lapply(cases, function(cs) {
   r <- afex_values(cs)
   res <- cs[c("name", "family", "within", "between", "groups", "values")]
   res$r <- r
   if (length(cs$.within) == 0) res <- c(res, between_extras(cs))
+  if (cs$family == "r_dataset" || as.integer(sub("^[a-z0-9_]*?_([0-9]{2})_.*$", "\\1", cs$name)) < 12)
+    res$emmeans <- emmeans_values(cs)
   res
 })
 fx <- list(description = paste("Factorial (within x between) ANOVA reference values; values row-major N x w",

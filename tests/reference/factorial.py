@@ -12,6 +12,9 @@ to every case:
     T = E (C C')^-1 are exact; p-values from SciPy on the exact F and df, Mauchly's p
     from R's chi-square approximation on the exact log W. Generalised eta^2 as afex:
     SS / (SS + sum of the error SS of every stratum).
+  * emmeans Tukey pairs: p_scipy = scipy.stats.studentized_range.sf(|t| sqrt 2, k, df) and
+    lower_scipy / upper_scipy from its ppf, with R's t (accurate to 1e-13) and k the
+    number of means in the by group: R's ptukey is accurate to only about 1e-8.
   * pingouin: pingouin.rm_anova (two within factors) and pingouin.mixed_anova (one
     between, one within factor), where pingouin defines the same quantities.
 A source (r) that is more than 1e-11 relative off the exact value on a statistic is
@@ -310,6 +313,22 @@ def flag(case, source, ref):
     return worst
 
 
+def tukey_scipy(case):
+    for entry in case.get("emmeans", []):
+        pairs = entry["pairs"]["tukey"]
+        groups = {}
+        for pr in pairs:
+            groups.setdefault(tuple(pr["by_levels"]), []).append(pr)
+        for prs in groups.values():
+            k = round((1 + math.sqrt(1 + 8 * len(prs))) / 2)  # m = k (k - 1) / 2 pairs
+            for pr in prs:
+                df = pr["df"]
+                pr["p_scipy"] = float(stats.studentized_range.sf(abs(pr["t"]) * math.sqrt(2), k, df))
+                half = float(stats.studentized_range.ppf(0.95, k, df)) / math.sqrt(2) * pr["se"]
+                pr["lower_scipy"] = pr["estimate"] - half
+                pr["upper_scipy"] = pr["estimate"] + half
+
+
 def main():
     with open(PATH) as fh:
         fx = json.load(fh)
@@ -324,6 +343,7 @@ def main():
         if worst > 1e-11:
             case.setdefault("inaccurate", {})["r"] = worst
             flagged.append((case["name"], worst))
+        tukey_scipy(case)
         pv = pingouin_values(case)
         if pv is not None:
             case["pingouin"] = pv

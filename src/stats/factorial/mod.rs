@@ -8,15 +8,19 @@
 //!   and corrections;
 //! * [`between`]: the between-subjects ANOVA with type II or III sums of squares
 //!   ([`between_anova`]) and Levene's test ([`levene_test`]);
+//! * [`emmeans`]: estimated marginal means ([`marginal_means`]) and their pairwise
+//!   contrasts ([`pairwise_contrasts`]) with Tukey, Holm or Bonferroni adjustment;
 //! * `sphericity`: Mauchly's test and the ε estimates, shared with the one-way
 //!   kernel [`super::rm_anova`].
 
 pub mod between;
 pub mod design;
+pub mod emmeans;
 mod linalg;
 pub mod mixed;
 pub(crate) mod sphericity;
 
 pub use between::{between_anova, levene_test, BetweenAnova, BetweenEffect, Levene, LeveneCenter, SsType};
 pub use design::{Design, Factor};
+pub use emmeans::{marginal_means, pairwise_contrasts, EmmAdjust, EmmContrast, EmmContrasts, MarginalMean, MarginalMeans};
 pub use mixed::{mixed_anova, FactorialEffect, MixedAnova, SphericityTest, Stratum};
