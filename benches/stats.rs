@@ -5,12 +5,17 @@
 //! the 4 level means (6 pairs), with their p-values and reduced to their
 //! decisions at α = .05 (as a power sweep computes them).
 //!
+//! The factorial kernels are timed on generated data: a 2 × 2 within design with
+//! n = 20 and a 2 (between) × 3 (within) design with n = 30 (the ANOVA with its
+//! sphericity tests, and the marginal means of the within factor with Tukey pairs).
+//!
 //! Run with `cargo bench --bench stats`; `benches/peers/peers.sh` reads the
 //! estimates criterion writes and compares them with pingouin and R.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use study::stats::factorial::{marginal_means, mixed_anova, pairwise_contrasts, Design, EmmAdjust, Factor};
 use study::stats::rm_anova::rm_anova;
 use study::stats::tukey::{tukey_within, tukey_within_decisions};
 
@@ -73,10 +78,41 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
+/// `n` subjects × `cells` values from a fixed linear congruential sequence (uniform
+/// noise plus a per-cell trend), and the group of each subject (`groups` groups in turn).
+fn factorial_data(n: usize, cells: usize, groups: usize) -> (Vec<f64>, Vec<usize>) {
+    let mut state = 0x2545_F491_4F6C_DD1D_u64;
+    let mut unit = || {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let values = (0..n * cells).map(|i| unit() * 2.0 + 0.3 * (i % cells) as f64).collect();
+    (values, (0..n).map(|s| s % groups).collect())
+}
+
+fn factorial(c: &mut Criterion) {
+    let within = Design::new(vec![Factor::new("a", 2), Factor::new("b", 2)], vec![]);
+    let (values, groups) = factorial_data(20, 4, 1);
+    c.bench_function("mixed_anova_within_2x2_n20", |b| {
+        b.iter(|| mixed_anova(&within, black_box(&values), &groups).expect("valid data"))
+    });
+    let mixed = Design::new(vec![Factor::new("time", 3)], vec![Factor::new("group", 2)]);
+    let (values, groups) = factorial_data(30, 3, 2);
+    c.bench_function("mixed_anova_2between_3within_n30", |b| {
+        b.iter(|| mixed_anova(&mixed, black_box(&values), &groups).expect("valid data"))
+    });
+    c.bench_function("marginal_means_tukey_2between_3within_n30", |b| {
+        b.iter(|| {
+            let mm = marginal_means(&mixed, black_box(&values), &groups, &["time"], &[], 0.95).expect("valid data");
+            pairwise_contrasts(&mm, EmmAdjust::Tukey).expect("valid means")
+        })
+    });
+}
+
 // No plots: criterion's plotting needs system fonts, which a bare machine lacks.
 criterion_group! {
     name = benches;
     config = Criterion::default().without_plots();
-    targets = kernels
+    targets = kernels, factorial
 }
 criterion_main!(benches);

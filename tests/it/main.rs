@@ -34,6 +34,7 @@ mod report_render;
 mod stats_anova;
 mod stats_correlation;
 mod stats_distributions;
+mod stats_factorial;
 mod stats_nist_anova;
 mod stats_paper_values;
 mod stats_regression;

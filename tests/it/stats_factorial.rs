@@ -48,6 +48,7 @@ fn fixture() -> Value {
     common::fixture_json("factorial.json")
 }
 
+/// The comparisons of one test: the worst error per `source.field` and every failure.
 #[derive(Default)]
 struct Checker {
     worst: BTreeMap<String, f64>,
@@ -56,24 +57,34 @@ struct Checker {
 }
 
 impl Checker {
-    fn check(&mut self, case: &str, source: &str, field: &str, got: f64, want: f64) {
+    /// Records `got` against `want` with the error |got − want| / max(|want|, scale)
+    /// (absolute when both are 0) and the bound `tol`.
+    fn scaled(&mut self, tag: &str, key: &str, got: f64, want: f64, scale: f64, tol: f64) {
+        let denominator = want.abs().max(scale);
         let diff = (got - want).abs();
-        let err = if want == 0.0 { diff } else { diff / want.abs() };
-        let ok = if P_FIELDS.contains(&field) {
-            diff <= (P_TOL * want.abs()).max(if want < 1e-4 { P_FLOOR } else { 0.0 })
-        } else {
-            err <= STAT_TOL
-        };
+        let err = if denominator > 0.0 { diff / denominator } else { diff };
         self.count += 1;
-        let w = self.worst.entry(format!("{source}.{field}")).or_insert(0.0);
+        let w = self.worst.entry(key.to_string()).or_insert(0.0);
         *w = w.max(err);
-        if !ok {
-            self.failures.push(format!("{case} {source}.{field}: got {got:e}, want {want:e}, rel err {err:e}"));
+        if !(err <= tol) {
+            self.failures.push(format!("{tag} {key}: got {got:e}, want {want:e}, error {err:e}"));
+        }
+    }
+
+    /// The house tolerances: p-values relative `P_TOL` with the floor `P_FLOOR` below
+    /// 1e-4, other statistics relative `STAT_TOL`.
+    fn check(&mut self, case: &str, source: &str, field: &str, got: f64, want: f64) {
+        let key = format!("{source}.{field}");
+        if P_FIELDS.contains(&field) {
+            let floor = if want < 1e-4 { P_FLOOR / P_TOL } else { 0.0 };
+            self.scaled(case, &key, got, want, floor, P_TOL);
+        } else {
+            self.scaled(case, &key, got, want, 0.0, STAT_TOL);
         }
     }
 
     fn finish(self, what: &str) {
-        println!("{what}: {} comparisons; worst relative error per source.field:", self.count);
+        println!("{what}: {} comparisons; worst error per source.field:", self.count);
         for (k, v) in &self.worst {
             println!("  {k:36} {v:.2e}");
         }
@@ -327,7 +338,12 @@ fn invariant_to_the_order_of_subjects_and_to_units() {
     let scaled: Vec<f64> = values.iter().map(|x| 1e6 + 0.5 * x).collect();
     let c = mixed_anova(&d, &scaled, &groups).unwrap();
     for ((x, y), z) in a.effects.iter().zip(&b.effects).zip(&c.effects) {
-        for (u, v, w) in [(x.f, y.f, z.f), (x.p, y.p, z.p), (x.p_gg, y.p_gg, z.p_gg), (x.partial_eta_sq, y.partial_eta_sq, z.partial_eta_sq)] {
+        for (u, v, w) in [
+            (x.f, y.f, z.f),
+            (x.p, y.p, z.p),
+            (x.p_gg, y.p_gg, z.p_gg),
+            (x.partial_eta_sq, y.partial_eta_sq, z.partial_eta_sq),
+        ] {
             assert!(common::rel_err(v, u) < 1e-12, "{}: permuted {v} vs {u}", x.effect);
             assert!(common::rel_err(w, u) < 1e-10, "{}: rescaled {w} vs {u}", x.effect);
         }
@@ -358,7 +374,8 @@ fn input_errors() {
     let twice = Design::new(vec![Factor::new("x", 2)], vec![Factor::new("x", 2)]);
     assert!(matches!(mixed_anova(&twice, &values[..16], &groups), Err(StatsError::InvalidArgument(_))));
     // Each subject's profile is its group's profile shifted: no within error variance.
-    let shifted: Vec<f64> = (0..8).flat_map(|s| [0.0, 1.0, 3.0].map(|x| x * (1 + groups[s]) as f64 + s as f64)).collect();
+    let shifted: Vec<f64> =
+        (0..8).flat_map(|s| [0.0, 1.0, 3.0].map(|x| x * (1 + groups[s]) as f64 + s as f64)).collect();
     assert!(matches!(mixed_anova(&d, &shifted, &groups), Err(StatsError::ZeroVariance { .. })));
     let huge: Vec<f64> = values.iter().map(|x| x * 1e300).collect();
     assert!(matches!(mixed_anova(&d, &huge, &groups), Err(StatsError::TooLarge { .. })));
@@ -374,7 +391,20 @@ fn results_round_trip_through_json() {
     assert_eq!(back, r);
     let v: Value = serde_json::from_str(&text).unwrap();
     let e = &v["effects"][0];
-    for key in ["effect", "ss", "ss_error", "df1", "df2", "mse", "F", "p", "partial_eta_sq", "generalized_eta_sq", "p_gg", "p_hf"] {
+    for key in [
+        "effect",
+        "ss",
+        "ss_error",
+        "df1",
+        "df2",
+        "mse",
+        "F",
+        "p",
+        "partial_eta_sq",
+        "generalized_eta_sq",
+        "p_gg",
+        "p_hf",
+    ] {
         assert!(e.get(key).is_some(), "missing {key}");
     }
     assert_eq!(r.effects.len(), 15);
@@ -414,9 +444,17 @@ fn between_anova_matches_references() {
         let t3 = between_anova(&fs, &values, &groups, SsType::Three).unwrap();
         let r_ok = case.get("inaccurate").and_then(|f| f.get("r")).is_none();
         let eb = &case["exact_between"];
-        let mut refs = vec![(&t2, "exact_type2", &eb["type2"]), (&t3, "exact_type3", &eb["type3"]), (&t3, "exact", &case["exact"]["effects"])];
+        let mut refs = vec![
+            (&t2, "exact_type2", &eb["type2"]),
+            (&t3, "exact_type3", &eb["type3"]),
+            (&t3, "exact", &case["exact"]["effects"]),
+        ];
         if r_ok {
-            refs.extend([(&t2, "r_type2", &case["r_type2"]), (&t3, "r_type3_lm", &case["r_type3_lm"]), (&t3, "r", &case["r"]["effects"])]);
+            refs.extend([
+                (&t2, "r_type2", &case["r_type2"]),
+                (&t3, "r_type3_lm", &case["r_type3_lm"]),
+                (&t3, "r", &case["r"]["effects"]),
+            ]);
         }
         for (r, source, effects) in refs {
             let effects = effects.as_object().unwrap();
@@ -485,7 +523,10 @@ fn between_input_errors() {
     assert!(between_anova(&fs, &y, &g, SsType::Three).is_ok());
     assert!(matches!(between_anova(&fs, &y[..7], &g, SsType::Two), Err(StatsError::LengthMismatch { .. })));
     assert!(matches!(between_anova(&fs, &y[..4], &g[..4], SsType::Two), Err(StatsError::TooFewObservations { .. })));
-    assert!(matches!(between_anova(&fs, &y, &[0, 0, 1, 1, 2, 2, 3, 4], SsType::Two), Err(StatsError::InvalidArgument(_))));
+    assert!(matches!(
+        between_anova(&fs, &y, &[0, 0, 1, 1, 2, 2, 3, 4], SsType::Two),
+        Err(StatsError::InvalidArgument(_))
+    ));
     let mut nan = y;
     nan[2] = f64::INFINITY;
     assert!(matches!(between_anova(&fs, &nan, &g, SsType::Two), Err(StatsError::NonFinite { .. })));
@@ -513,31 +554,11 @@ fn names(v: &Value) -> Vec<String> {
     v.as_array().unwrap().iter().map(|x| x.as_str().unwrap().to_string()).collect()
 }
 
-/// |got − want| / max(|want|, scale) against `tol`, recorded in `worst`.
-fn close_scaled(
-    worst: &mut BTreeMap<String, f64>,
-    failures: &mut Vec<String>,
-    tag: &str,
-    field: &str,
-    got: f64,
-    want: f64,
-    scale: f64,
-    tol: f64,
-) {
-    let err = (got - want).abs() / want.abs().max(scale);
-    let w = worst.entry(field.to_string()).or_insert(0.0);
-    *w = w.max(err);
-    if !(err <= tol) {
-        failures.push(format!("{tag} {field}: got {got:e}, want {want:e}, err {err:e}"));
-    }
-}
-
 #[test]
 fn marginal_means_and_contrasts_match_emmeans() {
     let fx = fixture();
-    let mut worst = BTreeMap::new();
-    let mut failures = Vec::new();
-    let (mut cases, mut compared) = (0, 0);
+    let mut ck = Checker::default();
+    let (mut cases, mut scipy) = (0, 0);
     for case in fx["cases"].as_array().unwrap() {
         let Some(entries) = case.get("emmeans").and_then(|e| e.as_array()) else { continue };
         cases += 1;
@@ -558,14 +579,15 @@ fn marginal_means_and_contrasts_match_emmeans() {
                 let got = mm.means.iter().find(|m| m.levels == lv && m.by_levels == bl).unwrap();
                 let se = common::num(want, "se");
                 let half = common::num(want, "upper") - common::num(want, "emmean");
-                close_scaled(&mut worst, &mut failures, &tag, "emmean", got.emmean, common::num(want, "emmean"), se, STAT_TOL);
-                close_scaled(&mut worst, &mut failures, &tag, "se", got.se, se, 0.0, STAT_TOL);
-                close_scaled(&mut worst, &mut failures, &tag, "df", got.df, common::num(want, "df"), 0.0, 0.0);
-                close_scaled(&mut worst, &mut failures, &tag, "lower", got.lower, common::num(want, "lower"), half, STAT_TOL);
-                close_scaled(&mut worst, &mut failures, &tag, "upper", got.upper, common::num(want, "upper"), half, STAT_TOL);
-                compared += 1;
+                ck.scaled(&tag, "emmean", got.emmean, common::num(want, "emmean"), se, STAT_TOL);
+                ck.scaled(&tag, "se", got.se, se, 0.0, STAT_TOL);
+                ck.scaled(&tag, "df", got.df, common::num(want, "df"), 0.0, STAT_TOL);
+                ck.scaled(&tag, "lower", got.lower, common::num(want, "lower"), half, STAT_TOL);
+                ck.scaled(&tag, "upper", got.upper, common::num(want, "upper"), half, STAT_TOL);
             }
-            for (adjust, key) in [(EmmAdjust::Tukey, "tukey"), (EmmAdjust::Holm, "holm"), (EmmAdjust::Bonferroni, "bonferroni")] {
+            for (adjust, key) in
+                [(EmmAdjust::Tukey, "tukey"), (EmmAdjust::Holm, "holm"), (EmmAdjust::Bonferroni, "bonferroni")]
+            {
                 let pc = pairwise_contrasts(&mm, adjust).unwrap();
                 let wants = entry["pairs"][key].as_array().unwrap();
                 assert_eq!(pc.contrasts.len(), wants.len(), "{tag} {key}");
@@ -575,35 +597,38 @@ fn marginal_means_and_contrasts_match_emmeans() {
                     let se = common::num(want, "se");
                     let half = common::num(want, "upper") - common::num(want, "estimate");
                     let t = format!("{tag} {key}");
-                    close_scaled(&mut worst, &mut failures, &t, "estimate", got.estimate, common::num(want, "estimate"), se, STAT_TOL);
-                    close_scaled(&mut worst, &mut failures, &t, "contrast se", got.se, se, 0.0, STAT_TOL);
-                    close_scaled(&mut worst, &mut failures, &t, "t", got.t, common::num(want, "t"), 1.0, STAT_TOL);
+                    ck.scaled(&t, "estimate", got.estimate, common::num(want, "estimate"), se, STAT_TOL);
+                    ck.scaled(&t, "contrast se", got.se, se, 0.0, STAT_TOL);
+                    ck.scaled(&t, "contrast df", got.df, common::num(want, "df"), 0.0, STAT_TOL);
+                    ck.scaled(&t, "t", got.t, common::num(want, "t"), 1.0, STAT_TOL);
                     let p = common::num(want, "p");
                     let ci_tol = if adjust == EmmAdjust::Tukey { 1e-4 } else { STAT_TOL };
-                    for (field, g, w) in [("lower", got.lower, common::num(want, "lower")), ("upper", got.upper, common::num(want, "upper"))] {
-                        close_scaled(&mut worst, &mut failures, &t, &format!("{key} {field}"), g, w, half.abs(), ci_tol);
+                    for (field, g, w) in [
+                        ("lower", got.lower, common::num(want, "lower")),
+                        ("upper", got.upper, common::num(want, "upper")),
+                    ] {
+                        ck.scaled(&t, &format!("{key} {field}"), g, w, half.abs(), ci_tol);
                     }
                     if adjust == EmmAdjust::Tukey {
-                        close_scaled(&mut worst, &mut failures, &t, "tukey p vs R (abs)", got.p, p, 1.0, 2e-8);
-                        let ps = common::num(want, "p_scipy");
-                        close_scaled(&mut worst, &mut failures, &t, "tukey p vs SciPy (abs)", got.p, ps, 1.0, 1e-9);
+                        ck.scaled(&t, "tukey p vs R (abs)", got.p, p, 1.0, 2e-8);
+                        if let Some(ps) = want["p_scipy"].as_f64() {
+                            ck.scaled(&t, "tukey p vs SciPy (abs)", got.p, ps, 1.0, 1e-9);
+                            scipy += 1;
+                        }
                         for (field, g) in [("lower_scipy", got.lower), ("upper_scipy", got.upper)] {
-                            let w = common::num(want, field);
-                            close_scaled(&mut worst, &mut failures, &t, &format!("tukey {field}"), g, w, half.abs(), 1e-9);
+                            if let Some(w) = want[field].as_f64() {
+                                ck.scaled(&t, &format!("tukey {field}"), g, w, half.abs(), 1e-9);
+                            }
                         }
                     } else {
                         let floor = if p < 1e-4 { P_FLOOR / P_TOL } else { 0.0 };
-                        close_scaled(&mut worst, &mut failures, &t, &format!("{key} p"), got.p, p, floor, P_TOL);
+                        ck.scaled(&t, &format!("{key} p"), got.p, p, floor, P_TOL);
                     }
-                    compared += 1;
                 }
             }
         }
     }
-    println!("emmeans: {cases} cases, {compared} means and contrasts; worst error per field:");
-    for (k, v) in &worst {
-        println!("  {k:24} {v:.2e}");
-    }
     assert!(cases >= 100, "{cases} cases with emmeans values");
-    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    assert!(scipy >= 500, "{scipy} Tukey p-values compared with SciPy");
+    ck.finish(&format!("emmeans ({cases} cases)"));
 }

@@ -2,6 +2,7 @@
 //! (unequal cell sizes allowed), partial η² and ω², and Levene's test of equal
 //! variances over the cells.
 
+use super::cells::{group_means, residual_sscp};
 use super::design::{contrast_matrix, effect_name, group_counts, term_df, terms, Design, Factor, Term};
 use super::linalg::householder_qty;
 use crate::stats::anova::{one_way_anova, shifted_mean, ss_is_negligible};
@@ -76,26 +77,24 @@ impl BetweenAnova {
 /// squares of the scaled values, with the shift c = first value.
 fn cell_means(values: &[f64], groups: &[usize], counts: &[usize], sc: f64) -> (Vec<f64>, f64) {
     let c = values[0] * sc;
-    let g = counts.len();
-    let mut means = vec![0.0; g];
-    for (x, &cell) in values.iter().zip(groups) {
-        means[cell] += x * sc - c;
-    }
-    means.iter_mut().zip(counts).for_each(|(m, &n)| *m /= n as f64);
-    let mut correction = vec![0.0; g];
-    for (x, &cell) in values.iter().zip(groups) {
-        correction[cell] += (x * sc - c) - means[cell];
-    }
-    means.iter_mut().zip(counts).zip(&correction).for_each(|((m, &n), d)| *m += d / n as f64);
-    let ss = values
-        .iter()
-        .zip(groups)
-        .map(|(x, &cell)| {
-            let d = (x * sc - c) - means[cell];
-            d * d
-        })
-        .sum();
+    let z: Vec<f64> = values.iter().map(|x| x * sc - c).collect();
+    let means = group_means(&z, 1, groups, counts);
+    let ss = residual_sscp(&z, 1, groups, &means)[0];
     (means, ss)
+}
+
+/// Checks one value per subject (`values` and `groups` of equal length, finite values,
+/// valid and non-empty cells, N > g) and returns the cell sizes.
+fn check_one_per_subject(values: &[f64], groups: &[usize], g: usize, what: &str) -> StatsResult<Vec<usize>> {
+    if values.len() != groups.len() {
+        return Err(StatsError::LengthMismatch {
+            what: format!("{what} values vs groups"),
+            a: values.len(),
+            b: groups.len(),
+        });
+    }
+    check_finite(values, what)?;
+    group_counts(groups, g, what)
 }
 
 /// Factorial between-subjects ANOVA over the cells of `factors` (a full factorial;
@@ -130,11 +129,7 @@ pub fn between_anova(
     const WHAT: &str = "between_anova";
     let design = Design::new(Vec::new(), factors.to_vec());
     let (_, g) = design.check(WHAT)?;
-    if values.len() != groups.len() {
-        return Err(StatsError::LengthMismatch { what: format!("{WHAT} values vs groups"), a: values.len(), b: groups.len() });
-    }
-    check_finite(values, WHAT)?;
-    let counts = group_counts(groups, g, WHAT)?;
+    let counts = check_one_per_subject(values, groups, g, WHAT)?;
     let n = values.len();
     let sc = unit_scale(values);
     let scale = values.iter().fold(0.0_f64, |a, x| a.max((x * sc).abs()));
@@ -242,11 +237,7 @@ pub fn levene_test(values: &[f64], groups: &[usize], cells: usize, center: Leven
     if cells < 2 {
         return Err(StatsError::TooFewGroups { what: WHAT.to_string(), needed: 2, got: cells });
     }
-    if values.len() != groups.len() {
-        return Err(StatsError::LengthMismatch { what: format!("{WHAT} values vs groups"), a: values.len(), b: groups.len() });
-    }
-    check_finite(values, WHAT)?;
-    let counts = group_counts(groups, cells, WHAT)?;
+    let counts = check_one_per_subject(values, groups, cells, WHAT)?;
     let mut by_cell: Vec<Vec<f64>> = counts.iter().map(|&c| Vec::with_capacity(c)).collect();
     for (&x, &c) in values.iter().zip(groups) {
         by_cell[c].push(x);
@@ -296,10 +287,25 @@ mod tests {
     #[test]
     fn errors() {
         let f = [Factor::new("a", 2)];
-        assert!(matches!(between_anova(&f, &[1.0, 2.0], &[0, 1], SsType::Two), Err(StatsError::TooFewObservations { .. })));
-        assert!(matches!(between_anova(&f, &[1.0, 2.0, 3.0], &[0, 1], SsType::Two), Err(StatsError::LengthMismatch { .. })));
-        assert!(matches!(between_anova(&f, &[1.0, 1.0, 2.0], &[0, 0, 1], SsType::Two), Err(StatsError::ZeroVariance { .. })));
-        assert!(matches!(levene_test(&[1.0, 2.0, 3.0], &[0, 0, 0], 1, LeveneCenter::Mean), Err(StatsError::TooFewGroups { .. })));
-        assert!(matches!(levene_test(&[1.0, 2.0, 3.0], &[0, 0, 2], 2, LeveneCenter::Mean), Err(StatsError::InvalidArgument(_))));
+        assert!(matches!(
+            between_anova(&f, &[1.0, 2.0], &[0, 1], SsType::Two),
+            Err(StatsError::TooFewObservations { .. })
+        ));
+        assert!(matches!(
+            between_anova(&f, &[1.0, 2.0, 3.0], &[0, 1], SsType::Two),
+            Err(StatsError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            between_anova(&f, &[1.0, 1.0, 2.0], &[0, 0, 1], SsType::Two),
+            Err(StatsError::ZeroVariance { .. })
+        ));
+        assert!(matches!(
+            levene_test(&[1.0, 2.0, 3.0], &[0, 0, 0], 1, LeveneCenter::Mean),
+            Err(StatsError::TooFewGroups { .. })
+        ));
+        assert!(matches!(
+            levene_test(&[1.0, 2.0, 3.0], &[0, 0, 2], 2, LeveneCenter::Mean),
+            Err(StatsError::InvalidArgument(_))
+        ));
     }
 }

@@ -2,7 +2,7 @@
 //! levels, the cell layout of the data, the terms of the full factorial model
 //! and the orthonormal contrast matrices that test each term.
 
-use crate::stats::{StatsError, StatsResult};
+use crate::stats::{check_finite, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
 /// Largest number of within-subject cells (the product of the within factors'
@@ -136,7 +136,11 @@ pub(crate) fn group_counts(groups: &[usize], g: usize, what: &str) -> StatsResul
         counts[cell] += 1;
     }
     if let Some(cell) = counts.iter().position(|&c| c == 0) {
-        return Err(StatsError::TooFewObservations { what: format!("{what} between-subject cell {cell}"), needed: 1, got: 0 });
+        return Err(StatsError::TooFewObservations {
+            what: format!("{what} between-subject cell {cell}"),
+            needed: 1,
+            got: 0,
+        });
     }
     if groups.len() <= g {
         return Err(StatsError::TooFewObservations {
@@ -146,6 +150,33 @@ pub(crate) fn group_counts(groups: &[usize], g: usize, what: &str) -> StatsResul
         });
     }
     Ok(counts)
+}
+
+impl Design {
+    /// Checks the design and the data of [`super::mixed_anova`] and the kernels that take
+    /// the same input (`values` N × w row-major, `groups` one between cell per subject):
+    /// lengths, finite values, valid non-empty groups, N > g. Returns (w, g, group sizes).
+    pub(crate) fn check_data(
+        &self,
+        values: &[f64],
+        groups: &[usize],
+        what: &str,
+    ) -> StatsResult<(usize, usize, Vec<usize>)> {
+        let (cells, g) = self.check(what)?;
+        let total = groups
+            .len()
+            .checked_mul(cells)
+            .ok_or_else(|| StatsError::InvalidArgument(format!("{what}: subjects × cells overflows")))?;
+        if values.len() != total {
+            return Err(StatsError::LengthMismatch {
+                what: format!("{what} values vs subjects × within cells"),
+                a: values.len(),
+                b: total,
+            });
+        }
+        check_finite(values, what)?;
+        Ok((cells, g, group_counts(groups, g, what)?))
+    }
 }
 
 fn cell_of(factors: &[Factor], levels: &[usize], kind: &str) -> StatsResult<usize> {
@@ -173,8 +204,7 @@ fn cell_of(factors: &[Factor], levels: &[usize], kind: &str) -> StatsResult<usiz
 /// `~ A * B * C`: the intercept (empty), the main effects, the two-way interactions
 /// in lexicographic order of their factors, and so on.
 pub(crate) fn terms(k: usize) -> Vec<Term> {
-    let mut all: Vec<Term> =
-        (0u32..1 << k).map(|mask| (0..k).filter(|&i| mask & (1 << i) != 0).collect()).collect();
+    let mut all: Vec<Term> = (0u32..1 << k).map(|mask| (0..k).filter(|&i| mask & (1 << i) != 0).collect()).collect();
     all.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
     all
 }
@@ -250,7 +280,10 @@ mod tests {
 
     #[test]
     fn terms_in_r_order() {
-        assert_eq!(terms(3), vec![vec![], vec![0], vec![1], vec![2], vec![0, 1], vec![0, 2], vec![1, 2], vec![0, 1, 2]]);
+        assert_eq!(
+            terms(3),
+            vec![vec![], vec![0], vec![1], vec![2], vec![0, 1], vec![0, 2], vec![1, 2], vec![0, 1, 2]]
+        );
         assert_eq!(terms(0), vec![Vec::<usize>::new()]);
     }
 

@@ -2,11 +2,12 @@
 //! contrasts (main-effect pairs and simple effects), as R's `emmeans` computes
 //! them for an `afex` object with its default multivariate model.
 
-use super::design::{group_counts, Design, Factor};
+use super::cells::{group_means, residual_sscp};
+use super::design::{Design, Factor};
 use crate::stats::distributions::{t_quantile, t_sf};
 use crate::stats::pairwise::{p_adjust, PAdjust};
 use crate::stats::studentized_range::{ptukey_sf, qtukey};
-use crate::stats::{check_finite, unit_scale, StatsError, StatsResult};
+use crate::stats::{unit_scale, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
 /// One estimated marginal mean.
@@ -147,8 +148,8 @@ fn combination(lv: &[usize], levels: &[usize]) -> usize {
 /// levels (emmeans' default `weights = "equal"`), and Cov(θ_a, θ_b) =
 /// Σ_c (1/n_c) L_a,c Σ̂ L_b,cᵀ; df = N − g; limits θ ± t_{(1+conf)/2, df} · se
 /// (Searle, Speed & Milliken 1980; Lenth 2016, J. Stat. Softw. 69(1)).
-/// The univariate model (`model = "univariate"`, the `aov` error strata with
-/// Satterthwaite df) is not computed here.
+/// The univariate model (`model = "univariate"`: the `aov` error strata, pooled error
+/// variances and Satterthwaite df) is not computed here.
 ///
 /// Input as [`super::mixed_anova`].
 ///
@@ -180,59 +181,15 @@ pub fn marginal_means(
     }
     let slots: Vec<(Slot, usize)> = names.iter().map(|n| find_factor(design, n, WHAT)).collect::<StatsResult<_>>()?;
     let n = groups.len();
-    let total = n.checked_mul(w).ok_or_else(|| StatsError::InvalidArgument(format!("{WHAT}: subjects × cells overflows")))?;
-    if values.len() != total {
-        return Err(StatsError::LengthMismatch {
-            what: format!("{WHAT} values vs subjects × within cells"),
-            a: values.len(),
-            b: total,
-        });
-    }
-    check_finite(values, WHAT)?;
-    let counts = group_counts(groups, g, WHAT)?;
+    let (_, _, counts) = design.check_data(values, groups, WHAT)?;
     let nu = (n - g) as f64;
 
     // Cell means (two-pass, refined) and residual covariance of the scaled, shifted data.
     let sc = unit_scale(values);
     let shift = values[0] * sc;
-    let mut means = vec![0.0; g * w];
-    for (s, &c) in groups.iter().enumerate() {
-        for j in 0..w {
-            means[c * w + j] += values[s * w + j] * sc - shift;
-        }
-    }
-    for (c, &nc) in counts.iter().enumerate() {
-        means[c * w..(c + 1) * w].iter_mut().for_each(|m| *m /= nc as f64);
-    }
-    let mut fix = vec![0.0; g * w];
-    for (s, &c) in groups.iter().enumerate() {
-        for j in 0..w {
-            fix[c * w + j] += (values[s * w + j] * sc - shift) - means[c * w + j];
-        }
-    }
-    for (c, &nc) in counts.iter().enumerate() {
-        for j in 0..w {
-            means[c * w + j] += fix[c * w + j] / nc as f64;
-        }
-    }
-    let mut cov = vec![0.0; w * w];
-    let mut r = vec![0.0; w];
-    for (s, &c) in groups.iter().enumerate() {
-        for j in 0..w {
-            r[j] = (values[s * w + j] * sc - shift) - means[c * w + j];
-        }
-        for a in 0..w {
-            for b in a..w {
-                cov[a * w + b] += r[a] * r[b];
-            }
-        }
-    }
-    for a in 0..w {
-        for b in a..w {
-            cov[a * w + b] /= nu;
-            cov[b * w + a] = cov[a * w + b];
-        }
-    }
+    let z: Vec<f64> = values.iter().map(|x| x * sc - shift).collect();
+    let means = group_means(&z, w, groups, &counts);
+    let cov: Vec<f64> = residual_sscp(&z, w, groups, &means).iter().map(|x| x / nu).collect();
 
     // The combination (by group, spec levels) of every cell (c, j).
     let blv = cell_levels(&design.between, g);
@@ -289,7 +246,15 @@ pub fn marginal_means(
         let se = vcov[e * k + e].sqrt() * inv;
         let emmean = th * inv + values[0];
         let (sl, bl) = (decode(e % n_spec, &spec_levels), decode(e / n_spec, &by_levels));
-        out.push(MarginalMean { levels: sl, by_levels: bl, emmean, se, df: nu, lower: emmean - tq * se, upper: emmean + tq * se });
+        out.push(MarginalMean {
+            levels: sl,
+            by_levels: bl,
+            emmean,
+            se,
+            df: nu,
+            lower: emmean - tq * se,
+            upper: emmean + tq * se,
+        });
     }
     let vcov = vcov.iter().map(|v| v * inv * inv).collect::<Vec<f64>>();
     if vcov.iter().any(|v| !v.is_finite()) || out.iter().any(|m| !m.emmean.is_finite()) {
@@ -360,7 +325,10 @@ pub fn pairwise_contrasts(mm: &MarginalMeans, adjust: EmmAdjust) -> StatsResult<
         let (adjusted, half): (Vec<f64>, f64) = match adjust {
             EmmAdjust::Tukey => {
                 let q = qtukey(mm.conf_level, per, df)? / std::f64::consts::SQRT_2;
-                let p = raw.iter().map(|r| ptukey_sf(r.4.abs() * std::f64::consts::SQRT_2, per, df)).collect::<StatsResult<_>>()?;
+                let p = raw
+                    .iter()
+                    .map(|r| ptukey_sf(r.4.abs() * std::f64::consts::SQRT_2, per, df))
+                    .collect::<StatsResult<_>>()?;
                 (p, q)
             }
             EmmAdjust::Holm | EmmAdjust::Bonferroni => {

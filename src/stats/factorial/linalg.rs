@@ -4,32 +4,47 @@
 
 use crate::stats::{StatsError, StatsResult};
 
+/// Cholesky factorisation in place (Golub & Van Loan 2013, *Matrix Computations*, 4th
+/// ed., Algorithm 4.2.1): the lower triangle of the symmetric p × p matrix `s` (row-major;
+/// only the lower triangle is read) is overwritten with L, A = L Lᵀ; `pivot` sees each
+/// squared pivot d_j = L_jj² in turn. Returns false, stopping there, at the first pivot
+/// that is not positive (A not positive definite to working precision).
+pub(crate) fn cholesky_in_place(s: &mut [f64], p: usize, mut pivot: impl FnMut(f64)) -> bool {
+    for j in 0..p {
+        let mut d = s[j * p + j];
+        for l in 0..j {
+            d -= s[j * p + l] * s[j * p + l];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return false;
+        }
+        pivot(d);
+        let r = d.sqrt();
+        s[j * p + j] = r;
+        for i in (j + 1)..p {
+            let mut v = s[i * p + j];
+            for l in 0..j {
+                v -= s[i * p + l] * s[j * p + l];
+            }
+            s[i * p + j] = v / r;
+        }
+    }
+    true
+}
+
 /// The lower Cholesky factor L (row-major d × d, upper triangle zero) of the
-/// symmetric positive definite `a` (row-major, only its lower triangle read):
-/// A = L Lᵀ (Golub & Van Loan 2013, *Matrix Computations*, 4th ed., Algorithm 4.2.1).
+/// symmetric positive definite `a` (only its lower triangle read), see
+/// [`cholesky_in_place`].
 ///
 /// # Errors
-/// [`StatsError::InvalidArgument`] when a pivot is not positive (A not positive
-/// definite to working precision); `what` names the matrix.
+/// [`StatsError::InvalidArgument`] when a pivot is not positive; `what` names the matrix.
 pub(crate) fn cholesky(a: &[f64], d: usize, what: &str) -> StatsResult<Vec<f64>> {
-    let mut l = vec![0.0; d * d];
-    for j in 0..d {
-        let mut s = a[j * d + j];
-        for k in 0..j {
-            s -= l[j * d + k] * l[j * d + k];
-        }
-        if s.is_nan() || s <= 0.0 {
-            return Err(StatsError::InvalidArgument(format!("{what}: matrix is not positive definite")));
-        }
-        let r = s.sqrt();
-        l[j * d + j] = r;
-        for i in (j + 1)..d {
-            let mut v = a[i * d + j];
-            for k in 0..j {
-                v -= l[i * d + k] * l[j * d + k];
-            }
-            l[i * d + j] = v / r;
-        }
+    let mut l = a.to_vec();
+    if !cholesky_in_place(&mut l, d, |_| {}) {
+        return Err(StatsError::InvalidArgument(format!("{what}: matrix is not positive definite")));
+    }
+    for i in 0..d {
+        l[i * d + i + 1..(i + 1) * d].iter_mut().for_each(|x| *x = 0.0);
     }
     Ok(l)
 }

@@ -2,12 +2,13 @@
 //! squares with sum-to-zero contrasts), as `afex::aov_ez` and `car::Anova` on a
 //! multivariate linear model with `idata` / `idesign` compute it.
 
-use super::design::{contrast_matrix, effect_name, group_counts, term_df, terms, Design, Factor, Term};
+use super::cells::{group_means, residual_sscp};
+use super::design::{contrast_matrix, effect_name, term_df, terms, Design, Factor, Term};
 use super::linalg::{cholesky, inverse_quadratic_form};
 use super::sphericity::sphericity;
 use crate::stats::anova::ss_is_negligible;
 use crate::stats::distributions::f_sf;
-use crate::stats::{check_finite, unit_scale, StatsError, StatsResult};
+use crate::stats::{unit_scale, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
 
 /// One effect (main effect or interaction) of [`mixed_anova`].
@@ -184,7 +185,6 @@ fn transform(
 ) -> Transformed {
     let (m, cells, c) = contrast_matrix(within, w);
     let n = groups.len();
-    let g = counts.len();
     let global = values[0] * sc;
     let mut z = vec![0.0; n * m];
     let mut row = vec![0.0; cells];
@@ -196,43 +196,8 @@ fn transform(
             z[s * m + a] = c[a * cells..(a + 1) * cells].iter().zip(&row).map(|(ci, y)| ci * y).sum();
         }
     }
-    let mut means = vec![0.0; g * m];
-    for (s, &cell) in groups.iter().enumerate() {
-        for a in 0..m {
-            means[cell * m + a] += z[s * m + a];
-        }
-    }
-    for (cell, &count) in counts.iter().enumerate() {
-        means[cell * m..(cell + 1) * m].iter_mut().for_each(|x| *x /= count as f64);
-    }
-    let mut correction = vec![0.0; g * m];
-    for (s, &cell) in groups.iter().enumerate() {
-        for a in 0..m {
-            correction[cell * m + a] += z[s * m + a] - means[cell * m + a];
-        }
-    }
-    for (cell, &count) in counts.iter().enumerate() {
-        for a in 0..m {
-            means[cell * m + a] += correction[cell * m + a] / count as f64;
-        }
-    }
-    let mut sscp = vec![0.0; m * m];
-    let mut r = vec![0.0; m];
-    for (s, &cell) in groups.iter().enumerate() {
-        for a in 0..m {
-            r[a] = z[s * m + a] - means[cell * m + a];
-        }
-        for a in 0..m {
-            for b in a..m {
-                sscp[a * m + b] += r[a] * r[b];
-            }
-        }
-    }
-    for a in 0..m {
-        for b in 0..a {
-            sscp[a * m + b] = sscp[b * m + a];
-        }
-    }
+    let means = group_means(&z, m, groups, counts);
+    let sscp = residual_sscp(&z, m, groups, &means);
     Transformed { m, means, sscp }
 }
 
@@ -287,20 +252,8 @@ fn transform(
 ///   largest double.
 pub fn mixed_anova(design: &Design, values: &[f64], groups: &[usize]) -> StatsResult<MixedAnova> {
     const WHAT: &str = "mixed_anova";
-    let (cells, g) = design.check(WHAT)?;
+    let (cells, g, counts) = design.check_data(values, groups, WHAT)?;
     let n = groups.len();
-    let total = n
-        .checked_mul(cells)
-        .ok_or_else(|| StatsError::InvalidArgument(format!("{WHAT}: subjects × cells overflows")))?;
-    if values.len() != total {
-        return Err(StatsError::LengthMismatch {
-            what: format!("{WHAT} values vs subjects × within cells"),
-            a: values.len(),
-            b: total,
-        });
-    }
-    check_finite(values, WHAT)?;
-    let counts = group_counts(groups, g, WHAT)?;
     let nu = n - g;
     let sc = unit_scale(values);
     let scale = values.iter().fold(0.0_f64, |a, x| a.max((x * sc).abs()));

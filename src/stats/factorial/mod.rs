@@ -14,6 +14,7 @@
 //!   kernel [`super::rm_anova`].
 
 pub mod between;
+mod cells;
 pub mod design;
 pub mod emmeans;
 mod linalg;
@@ -22,5 +23,7 @@ pub(crate) mod sphericity;
 
 pub use between::{between_anova, levene_test, BetweenAnova, BetweenEffect, Levene, LeveneCenter, SsType};
 pub use design::{Design, Factor};
-pub use emmeans::{marginal_means, pairwise_contrasts, EmmAdjust, EmmContrast, EmmContrasts, MarginalMean, MarginalMeans};
+pub use emmeans::{
+    marginal_means, pairwise_contrasts, EmmAdjust, EmmContrast, EmmContrasts, MarginalMean, MarginalMeans,
+};
 pub use mixed::{mixed_anova, FactorialEffect, MixedAnova, SphericityTest, Stratum};

@@ -3,6 +3,7 @@
 //! one-way repeated-measures kernel ([`crate::stats::rm_anova`]) and the
 //! factorial within × between kernel ([`super::mixed_anova`]).
 
+use super::linalg::cholesky_in_place;
 use crate::stats::distributions::chisq_sf;
 use crate::stats::StatsResult;
 
@@ -23,26 +24,11 @@ pub(crate) fn helmert(v: &[f64], out: &mut [f64]) {
 /// Returns −∞ when a pivot is not positive (S singular to working precision).
 pub(crate) fn log_det_scaled(s: &mut [f64], p: usize, c: f64) -> f64 {
     let mut log_det = 0.0;
-    for j in 0..p {
-        let mut d = s[j * p + j];
-        for l in 0..j {
-            d -= s[j * p + l] * s[j * p + l];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return f64::NEG_INFINITY;
-        }
-        log_det += (d / c).ln();
-        let r = d.sqrt();
-        s[j * p + j] = r;
-        for i in (j + 1)..p {
-            let mut v = s[i * p + j];
-            for l in 0..j {
-                v -= s[i * p + l] * s[j * p + l];
-            }
-            s[i * p + j] = v / r;
-        }
+    if cholesky_in_place(s, p, |d| log_det += (d / c).ln()) {
+        log_det
+    } else {
+        f64::NEG_INFINITY
     }
-    log_det
 }
 
 /// p-value of Mauchly's test from log W, with `nu` error df, `p` contrasts and `k`
