@@ -66,7 +66,7 @@ impl Checker {
         self.count += 1;
         let w = self.worst.entry(key.to_string()).or_insert(0.0);
         *w = w.max(err);
-        if !(err <= tol) {
+        if err.is_nan() || err > tol {
             self.failures.push(format!("{tag} {key}: got {got:e}, want {want:e}, error {err:e}"));
         }
     }

@@ -313,7 +313,7 @@ pub fn pairwise_contrasts(mm: &MarginalMeans, adjust: EmmAdjust) -> StatsResult<
                 let (a, b) = (base + i, base + j);
                 let est = mm.means[a].emmean - mm.means[b].emmean;
                 let var = mm.vcov[a * k + a] + mm.vcov[b * k + b] - 2.0 * mm.vcov[a * k + b];
-                if !(var > 0.0) {
+                if var.is_nan() || var <= 0.0 {
                     return Err(StatsError::ZeroVariance { what: format!("{WHAT} (difference of means {a} and {b})") });
                 }
                 let se = var.sqrt();

@@ -78,7 +78,7 @@ pub(crate) fn householder_qty(x: &mut [f64], rows: usize, cols: usize, y: &mut [
     for j in 0..cols {
         let original: f64 = (0..rows).map(|i| x[i * cols + j] * x[i * cols + j]).sum::<f64>().sqrt();
         let norm: f64 = (j..rows).map(|i| x[i * cols + j] * x[i * cols + j]).sum::<f64>().sqrt();
-        if !(norm > 1e-10 * original) {
+        if norm.is_nan() || norm <= 1e-10 * original {
             return Err(StatsError::InvalidArgument(format!("{what}: the model matrix is rank deficient")));
         }
         let alpha = if x[j * cols + j] > 0.0 { -norm } else { norm };
