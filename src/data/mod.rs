@@ -7,6 +7,7 @@
 pub mod csv_text;
 pub mod digest;
 pub mod error;
+pub mod factorial;
 pub(crate) mod flat_rows;
 pub mod input_file;
 pub mod long;

@@ -131,7 +131,11 @@ pub fn between_anova(
     let design = Design::new(Vec::new(), factors.to_vec());
     let (_, g) = design.check(WHAT)?;
     if values.len() != groups.len() {
-        return Err(StatsError::LengthMismatch { what: format!("{WHAT} values vs groups"), a: values.len(), b: groups.len() });
+        return Err(StatsError::LengthMismatch {
+            what: format!("{WHAT} values vs groups"),
+            a: values.len(),
+            b: groups.len(),
+        });
     }
     check_finite(values, WHAT)?;
     let counts = group_counts(groups, g, WHAT)?;
@@ -243,7 +247,11 @@ pub fn levene_test(values: &[f64], groups: &[usize], cells: usize, center: Leven
         return Err(StatsError::TooFewGroups { what: WHAT.to_string(), needed: 2, got: cells });
     }
     if values.len() != groups.len() {
-        return Err(StatsError::LengthMismatch { what: format!("{WHAT} values vs groups"), a: values.len(), b: groups.len() });
+        return Err(StatsError::LengthMismatch {
+            what: format!("{WHAT} values vs groups"),
+            a: values.len(),
+            b: groups.len(),
+        });
     }
     check_finite(values, WHAT)?;
     let counts = group_counts(groups, cells, WHAT)?;
@@ -296,10 +304,25 @@ mod tests {
     #[test]
     fn errors() {
         let f = [Factor::new("a", 2)];
-        assert!(matches!(between_anova(&f, &[1.0, 2.0], &[0, 1], SsType::Two), Err(StatsError::TooFewObservations { .. })));
-        assert!(matches!(between_anova(&f, &[1.0, 2.0, 3.0], &[0, 1], SsType::Two), Err(StatsError::LengthMismatch { .. })));
-        assert!(matches!(between_anova(&f, &[1.0, 1.0, 2.0], &[0, 0, 1], SsType::Two), Err(StatsError::ZeroVariance { .. })));
-        assert!(matches!(levene_test(&[1.0, 2.0, 3.0], &[0, 0, 0], 1, LeveneCenter::Mean), Err(StatsError::TooFewGroups { .. })));
-        assert!(matches!(levene_test(&[1.0, 2.0, 3.0], &[0, 0, 2], 2, LeveneCenter::Mean), Err(StatsError::InvalidArgument(_))));
+        assert!(matches!(
+            between_anova(&f, &[1.0, 2.0], &[0, 1], SsType::Two),
+            Err(StatsError::TooFewObservations { .. })
+        ));
+        assert!(matches!(
+            between_anova(&f, &[1.0, 2.0, 3.0], &[0, 1], SsType::Two),
+            Err(StatsError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            between_anova(&f, &[1.0, 1.0, 2.0], &[0, 0, 1], SsType::Two),
+            Err(StatsError::ZeroVariance { .. })
+        ));
+        assert!(matches!(
+            levene_test(&[1.0, 2.0, 3.0], &[0, 0, 0], 1, LeveneCenter::Mean),
+            Err(StatsError::TooFewGroups { .. })
+        ));
+        assert!(matches!(
+            levene_test(&[1.0, 2.0, 3.0], &[0, 0, 2], 2, LeveneCenter::Mean),
+            Err(StatsError::InvalidArgument(_))
+        ));
     }
 }

@@ -136,7 +136,11 @@ pub(crate) fn group_counts(groups: &[usize], g: usize, what: &str) -> StatsResul
         counts[cell] += 1;
     }
     if let Some(cell) = counts.iter().position(|&c| c == 0) {
-        return Err(StatsError::TooFewObservations { what: format!("{what} between-subject cell {cell}"), needed: 1, got: 0 });
+        return Err(StatsError::TooFewObservations {
+            what: format!("{what} between-subject cell {cell}"),
+            needed: 1,
+            got: 0,
+        });
     }
     if groups.len() <= g {
         return Err(StatsError::TooFewObservations {
@@ -173,8 +177,7 @@ fn cell_of(factors: &[Factor], levels: &[usize], kind: &str) -> StatsResult<usiz
 /// `~ A * B * C`: the intercept (empty), the main effects, the two-way interactions
 /// in lexicographic order of their factors, and so on.
 pub(crate) fn terms(k: usize) -> Vec<Term> {
-    let mut all: Vec<Term> =
-        (0u32..1 << k).map(|mask| (0..k).filter(|&i| mask & (1 << i) != 0).collect()).collect();
+    let mut all: Vec<Term> = (0u32..1 << k).map(|mask| (0..k).filter(|&i| mask & (1 << i) != 0).collect()).collect();
     all.sort_by(|a, b| a.len().cmp(&b.len()).then_with(|| a.cmp(b)));
     all
 }
@@ -250,7 +253,10 @@ mod tests {
 
     #[test]
     fn terms_in_r_order() {
-        assert_eq!(terms(3), vec![vec![], vec![0], vec![1], vec![2], vec![0, 1], vec![0, 2], vec![1, 2], vec![0, 1, 2]]);
+        assert_eq!(
+            terms(3),
+            vec![vec![], vec![0], vec![1], vec![2], vec![0, 1], vec![0, 2], vec![1, 2], vec![0, 1, 2]]
+        );
         assert_eq!(terms(0), vec![Vec::<usize>::new()]);
     }
 

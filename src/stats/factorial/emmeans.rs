@@ -180,7 +180,8 @@ pub fn marginal_means(
     }
     let slots: Vec<(Slot, usize)> = names.iter().map(|n| find_factor(design, n, WHAT)).collect::<StatsResult<_>>()?;
     let n = groups.len();
-    let total = n.checked_mul(w).ok_or_else(|| StatsError::InvalidArgument(format!("{WHAT}: subjects × cells overflows")))?;
+    let total =
+        n.checked_mul(w).ok_or_else(|| StatsError::InvalidArgument(format!("{WHAT}: subjects × cells overflows")))?;
     if values.len() != total {
         return Err(StatsError::LengthMismatch {
             what: format!("{WHAT} values vs subjects × within cells"),
@@ -289,7 +290,15 @@ pub fn marginal_means(
         let se = vcov[e * k + e].sqrt() * inv;
         let emmean = th * inv + values[0];
         let (sl, bl) = (decode(e % n_spec, &spec_levels), decode(e / n_spec, &by_levels));
-        out.push(MarginalMean { levels: sl, by_levels: bl, emmean, se, df: nu, lower: emmean - tq * se, upper: emmean + tq * se });
+        out.push(MarginalMean {
+            levels: sl,
+            by_levels: bl,
+            emmean,
+            se,
+            df: nu,
+            lower: emmean - tq * se,
+            upper: emmean + tq * se,
+        });
     }
     let vcov = vcov.iter().map(|v| v * inv * inv).collect::<Vec<f64>>();
     if vcov.iter().any(|v| !v.is_finite()) || out.iter().any(|m| !m.emmean.is_finite()) {
@@ -360,7 +369,10 @@ pub fn pairwise_contrasts(mm: &MarginalMeans, adjust: EmmAdjust) -> StatsResult<
         let (adjusted, half): (Vec<f64>, f64) = match adjust {
             EmmAdjust::Tukey => {
                 let q = qtukey(mm.conf_level, per, df)? / std::f64::consts::SQRT_2;
-                let p = raw.iter().map(|r| ptukey_sf(r.4.abs() * std::f64::consts::SQRT_2, per, df)).collect::<StatsResult<_>>()?;
+                let p = raw
+                    .iter()
+                    .map(|r| ptukey_sf(r.4.abs() * std::f64::consts::SQRT_2, per, df))
+                    .collect::<StatsResult<_>>()?;
                 (p, q)
             }
             EmmAdjust::Holm | EmmAdjust::Bonferroni => {

@@ -22,5 +22,7 @@ pub(crate) mod sphericity;
 
 pub use between::{between_anova, levene_test, BetweenAnova, BetweenEffect, Levene, LeveneCenter, SsType};
 pub use design::{Design, Factor};
-pub use emmeans::{marginal_means, pairwise_contrasts, EmmAdjust, EmmContrast, EmmContrasts, MarginalMean, MarginalMeans};
+pub use emmeans::{
+    marginal_means, pairwise_contrasts, EmmAdjust, EmmContrast, EmmContrasts, MarginalMean, MarginalMeans,
+};
 pub use mixed::{mixed_anova, FactorialEffect, MixedAnova, SphericityTest, Stratum};
