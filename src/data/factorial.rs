@@ -15,7 +15,7 @@
 //!   named with the cells it lacks ([`FactorialData::dropped`]);
 //! - a factor with one level, or a between cell without subjects, is an error.
 
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
@@ -160,7 +160,7 @@ impl FactorialData {
         let mut subject_slot: Vec<Option<usize>> = vec![None; subject_names.len()];
         let mut subjects_all: Vec<usize> = Vec::new();
         let mut group_of: Vec<(usize, usize)> = Vec::new(); // (between cell, first row)
-        let mut rows_in_cell: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+        let mut rows_in_cell: BTreeMap<(usize, usize), Vec<usize>> = BTreeMap::new();
         'rows: for (row, &s) in subject_codes.iter().enumerate() {
             let mut level = Vec::with_capacity(ordered.len());
             for (k, codes) in codes_of.iter().enumerate() {
