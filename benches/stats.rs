@@ -17,14 +17,14 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use study::stats::factorial::{marginal_means, mixed_anova, pairwise_contrasts, Design, EmmAdjust, Factor};
+use study::stats::icc::icc;
 use study::stats::nonparametric::friedman::friedman;
 use study::stats::nonparametric::mann_whitney::mann_whitney;
 use study::stats::nonparametric::wilcoxon::{wilcoxon_paired, wilcoxon_signed_rank, ZeroMethod};
 use study::stats::nonparametric::{MethodChoice, RankTestOptions};
 use study::stats::normality::shapiro_wilk;
-use study::stats::icc::icc;
 use study::stats::omega::omega_total;
-use study::stats::factorial::{marginal_means, mixed_anova, pairwise_contrasts, Design, EmmAdjust, Factor};
 use study::stats::rm_anova::rm_anova;
 use study::stats::rm_corr::rm_corr;
 use study::stats::ttest::paired_effect_sizes;
@@ -130,6 +130,8 @@ fn nonparametric(c: &mut Criterion) {
     });
     let x = sample(60, 0.7, 0.0);
     c.bench_function("shapiro_wilk_n60", |b| b.iter(|| shapiro_wilk(black_box(&x)).expect("valid data")));
+}
+
 /// The kernels for real-data analyses on the same matrix read as 15 targets × 4 raters
 /// (ICC), 4 items of 15 participants (ω), levels 1 vs 2 (paired effect sizes) and the
 /// level index against the score within participants (repeated-measures correlation).
@@ -147,6 +149,9 @@ fn realdata_kernels(c: &mut Criterion) {
     let x: Vec<f64> = (0..n * k).map(|i| (i % k) as f64).collect();
     c.bench_function("rm_corr_n15_k4", |b| {
         b.iter(|| rm_corr(black_box(&subjects), black_box(&x), black_box(&matrix), 0.95).expect("valid data"))
+    });
+}
+
 /// `n` subjects × `cells` values from a fixed linear congruential sequence (uniform
 /// noise plus a per-cell trend), and the group of each subject (`groups` groups in turn).
 fn factorial_data(n: usize, cells: usize, groups: usize) -> (Vec<f64>, Vec<usize>) {
