@@ -394,8 +394,21 @@ fn between_metric(
     if tests.omnibus == &ttest::WELCH_T {
         let (a, b) = (data.levels[0].clone(), data.levels[1].clone());
         let context = format!("Welch t-test of {metric}");
-        let welch = stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf)
-            .map_err(|e| AnalysisError::stats(&context, e))?;
+        let welch = match stats::ttest::welch_t(slices[0], slices[1], Alternative::TwoSided, conf) {
+            Ok(welch) => welch,
+            // Both groups constant: no t-test is defined (a pilot cohort
+            // can have a metric at its floor in both groups); the report
+            // says so instead of failing as a whole.
+            Err(stats::StatsError::ZeroVariance { .. }) => {
+                out.notes.push(format!(
+                    "{metric}: the t-tests are undefined because both levels ({} and {}) have zero variance; not tested",
+                    quoted(&a),
+                    quoted(&b)
+                ));
+                return Ok(());
+            }
+            Err(e) => return Err(AnalysisError::stats(&context, e)),
+        };
         representable(&context, metric, &[welch.diff, welch.ci_low, welch.ci_high])?;
         let context = format!("Student t-test of {metric}");
         let student = stats::ttest::student_t(slices[0], slices[1], Alternative::TwoSided, conf)

@@ -241,3 +241,25 @@ fn every_subcommand_has_help() {
         assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
     }
 }
+
+#[test]
+fn a_metric_constant_in_both_groups_is_a_note_not_a_failed_run() {
+    let d = tempfile::tempdir().unwrap();
+    let data = d.path().join("data.csv");
+    std::fs::write(&data, "s,g,floor,score\n1,a,0,1.5\n2,a,0,2.5\n3,a,0,2\n4,b,0,4\n5,b,0,3.5\n6,b,0,5\n").unwrap();
+    let out = d.path().join("out");
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "s", "g", "floor,score");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = study(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let res = results(&out);
+    assert!(records(&res, "welch_t", Some("floor")).is_empty(), "no t-test of a constant metric");
+    assert_eq!(records(&res, "welch_t", Some("score")).len(), 1);
+    let notes = res["notes"].to_string();
+    assert!(
+        notes.contains("floor: the t-tests are undefined because both levels ('a' and 'b') have zero variance"),
+        "{notes}"
+    );
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("the t-tests are undefined"), "the report says so");
+}

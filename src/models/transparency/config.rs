@@ -1,7 +1,7 @@
 //! The `[transparency]` table: everything specific to study 2, a robot that
 //! learns a Mastermind code from a participant's feedback and expresses
 //! emotions about its learning (*Transparent Interactive Reinforcement
-//! Learning using Emotional Behaviours*, seed `000_f80352ff37135694`; "the
+//! Learning using Emotional Behaviours*; "the
 //! paper" below).
 //!
 //! Every number the paper fixes is a value in `studies/transparency.toml`

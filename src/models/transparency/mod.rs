@@ -1,7 +1,7 @@
 //! Study 2, `transparency`: cohorts of virtual participants teaching a
 //! Mastermind code to a robot that expresses emotions about its learning
 //! (*Transparent Interactive Reinforcement Learning using Emotional
-//! Behaviours*, seed `000_f80352ff37135694`), between participants: C1 shows
+//! Behaviours*), between participants: C1 shows
 //! feedback emotions only, C2 feedback and pointing emotions.
 //!
 //! - [`decoder`]: the Mastermind decoder of section 3.4 (states, eqs 6–7);
