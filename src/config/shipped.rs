@@ -6,8 +6,9 @@
 //! [`crate::config::load_study`]:
 //!
 //! 1. a path that exists is always the file read;
-//! 2. otherwise a bare name (`handover`, `handover.toml`) is looked up as
-//!    `studies/NAME.toml` under the working folder (the repository's copy);
+//! 2. otherwise a bare name `NAME` is looked up as `NAME.toml` (the copy
+//!    `study init` writes), then `NAME` or `NAME.toml` as `studies/NAME.toml`
+//!    under the working folder (the repository's copy);
 //! 3. otherwise a bare name, or `studies/NAME.toml`, names the embedded copy
 //!    of the shipped study of that name;
 //! 4. anything else is a missing file, and the message lists the shipped
@@ -66,8 +67,8 @@ pub fn name_in(arg: &Path) -> Option<String> {
 }
 
 /// The file a study argument names (steps 1 and 2 of the module's rule):
-/// `arg` itself when anything is there; `studies/NAME.toml` when `arg` is a
-/// bare name and that file exists; otherwise `arg` unchanged, which
+/// `arg` itself when anything is there; `NAME.toml` for a bare `NAME`, then
+/// `studies/NAME.toml`, when that file exists; otherwise `arg` unchanged, which
 /// [`crate::config::load_study`] then reads as the embedded shipped study
 /// of that name, or reports as missing.
 pub fn locate(arg: &Path) -> PathBuf {
@@ -75,6 +76,11 @@ pub fn locate(arg: &Path) -> PathBuf {
         return arg.to_path_buf();
     }
     if let Some(name) = name_in(arg) {
+        // `study init NAME` writes NAME.toml here: a bare NAME runs that copy.
+        let here = arg.with_extension("toml");
+        if arg.extension().is_none() && here.symlink_metadata().is_ok() {
+            return here;
+        }
         let in_repo = Path::new("studies").join(format!("{name}.toml"));
         if in_repo.symlink_metadata().is_ok() {
             return in_repo;

@@ -72,6 +72,12 @@ fn a_file_that_exists_wins_over_the_shipped_study() {
     let theirs =
         study::models::handover::shipped::HANDOVER_TOML.replacen("name = \"handover\"", "name = \"theirs\"", 1);
     std::fs::write(d.path().join("studies/handover.toml"), theirs).unwrap();
+    let text = ok(&study_in(d.path(), &["validate", "studies/handover.toml"]));
+    assert!(text.starts_with("ok: theirs "), "{text}");
+    // …after NAME.toml here, the copy `study init NAME` writes.
+    let text = ok(&study_in(d.path(), &["validate", "handover"]));
+    assert!(text.starts_with("ok: mine "), "{text}");
+    std::fs::remove_file(d.path().join("handover.toml")).unwrap();
     let text = ok(&study_in(d.path(), &["validate", "handover"]));
     assert!(text.starts_with("ok: theirs "), "{text}");
 }
