@@ -77,8 +77,8 @@ enum Command {
 }
 
 /// The file a study argument names: the path when it exists, else
-/// `studies/NAME.toml` for a bare name, else the argument (read as the
-/// shipped study of that name, or reported as missing).
+/// `NAME.toml` or `studies/NAME.toml` for a bare name, else the argument
+/// (read as the shipped study of that name, or reported as missing).
 fn locate(arg: &std::path::Path) -> PathBuf {
     study::config::shipped::locate(arg)
 }
@@ -347,15 +347,16 @@ fn run_check(args: CheckArgs) -> ExitCode {
 }
 
 /// Writes `text` to standard output. A reader that has gone away (`study …
-/// | head`) ends the program quietly with success, as other command-line
-/// tools do: the work is done by the time anything is printed. Any other
-/// failure to write is an error.
+/// | head`) is not an error, as for other command-line tools: the work is
+/// done by the time anything is printed, so the rest of the text is dropped
+/// and the command ends with its own exit code (`check` still exits 1 on a
+/// difference). Any other failure to write is an error.
 fn say(text: &str) {
     use std::io::Write;
     let mut out = std::io::stdout().lock();
     if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
+            return;
         }
         complain(&format!("error: cannot write to standard output: {e}"));
         std::process::exit(2);
