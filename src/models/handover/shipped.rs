@@ -1,11 +1,9 @@
 //! The shipped handover study (`studies/handover.toml`), embedded in the
 //! library so the defaults live in exactly one place: the TOML file itself.
 
-use std::path::Path;
-
 use crate::config::shipped::Shipped;
 use crate::config::{ConfigError, StudyFile};
-use crate::models::parse_study;
+use crate::models::registry::CATALOG;
 
 /// Text of `studies/handover.toml` (study 1).
 pub const HANDOVER_TOML: &str = include_str!("../../../studies/handover.toml");
@@ -13,7 +11,8 @@ pub const HANDOVER_TOML: &str = include_str!("../../../studies/handover.toml");
 /// The model's shipped studies, found by name from any folder.
 pub static SHIPPED: &[Shipped] = &[Shipped { name: super::NAME, text: HANDOVER_TOML }];
 
-/// The shipped handover study, parsed and validated.
+/// The shipped handover study, parsed and validated (messages name
+/// `studies/handover.toml`).
 pub fn handover() -> Result<StudyFile, ConfigError> {
-    parse_study(HANDOVER_TOML, Path::new("studies/handover.toml"))
+    SHIPPED[0].parse(&CATALOG)
 }
