@@ -189,6 +189,91 @@ pub fn l1_distance(a: &QTable, b: &QTable) -> f64 {
     a.values().iter().zip(b.values()).map(|(x, y)| (x - y).abs()).sum()
 }
 
+/// What the Q-gap and the convergence of a snapshot are computed on.
+///
+/// Section IV-C4 writes both on the Q-values: `gap(s) = max_a Q(s,a) −
+/// max_{a ≠ argmax} Q(s,a)` and `d_L1 = Σ_s Σ_a |Q⁽ⁱ⁾(s,a) − Q⁽ⁱ⁺¹⁾(s,a)|`
+/// ([`MetricBasis::QValues`]). [`MetricBasis::Policy`] computes them on the
+/// softmax policy `p(a|s)` of the entropy instead (the gap between the two
+/// most probable actions, the L1 distance between consecutive policies), a
+/// reading of "confidence in the policy" and "a more stable (converged)
+/// policy" that does not grow with the scale of the values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MetricBasis {
+    /// The Q-values, as section IV-C4's formulas.
+    #[default]
+    QValues,
+    /// The softmax probabilities at the entropy's temperature.
+    Policy,
+}
+
+/// The softmax probabilities `p(a|s) ∝ exp(Q(s,a)/t)` of the entries `acts`
+/// of `row`, in the order of `acts` (empty for fewer than two entries, whose
+/// gap and distance are then 0 as for the Q-values).
+fn row_policy(row: &[f64], acts: &[usize], t: f64) -> Vec<f64> {
+    if acts.len() < 2 {
+        return Vec::new();
+    }
+    let x = |a: usize| row.get(a).copied().unwrap_or(0.0) / t;
+    let m = acts.iter().map(|&a| x(a)).fold(f64::NEG_INFINITY, f64::max);
+    let e: Vec<f64> = acts.iter().map(|&a| (x(a) - m).exp()).collect();
+    let z: f64 = e.iter().sum();
+    e.into_iter().map(|v| v / z).collect()
+}
+
+/// The entries of state `s` under `scope` (every action when a table is
+/// wider than [`ALL_ACTIONS`]).
+fn scoped_or_all(q: &QTable, s: usize, scope: MetricScope) -> Vec<usize> {
+    scoped(q, s, scope).map_or_else(|| (0..q.n_actions()).collect(), <[usize]>::to_vec)
+}
+
+/// Mean over the scope's states of the gap between the two most probable
+/// actions of the softmax policy at temperature `t`.
+pub fn mean_policy_gap(q: &QTable, t: f64, scope: MetricScope) -> f64 {
+    mean(scope_states(q, scope).map(|s| {
+        let p = row_policy(q.row(s), &scoped_or_all(q, s, scope), t);
+        let idx: Vec<usize> = (0..p.len()).collect();
+        row_gap(&p, &idx)
+    }))
+}
+
+/// `Σ_s Σ_a |p_prev(a|s) − p_cur(a|s)|` over the scope's states and entries:
+/// the L1 distance between two softmax policies at temperature `t` (∞ if the
+/// tables' shapes differ).
+pub fn policy_l1_distance(prev: &QTable, cur: &QTable, t: f64, scope: MetricScope) -> f64 {
+    if prev.values().len() != cur.values().len() {
+        return f64::INFINITY;
+    }
+    scope_states(cur, scope)
+        .map(|s| {
+            let acts = scoped_or_all(cur, s, scope);
+            let a = row_policy(prev.row(s), &acts, t);
+            let b = row_policy(cur.row(s), &acts, t);
+            a.iter().zip(&b).map(|(x, y)| (x - y).abs()).sum::<f64>()
+        })
+        .sum()
+}
+
+/// [`snapshot_metrics`] with the Q-gap and convergence on `basis`.
+pub fn snapshot_metrics_on(
+    prev: &QTable,
+    cur: &QTable,
+    temperature: f64,
+    scope: MetricScope,
+    basis: MetricBasis,
+) -> SnapshotMetrics {
+    let sm = snapshot_metrics(prev, cur, temperature, scope);
+    match basis {
+        MetricBasis::QValues => sm,
+        MetricBasis::Policy => SnapshotMetrics {
+            qgap: mean_policy_gap(cur, temperature, scope),
+            convergence: policy_l1_distance(prev, cur, temperature, scope),
+            ..sm
+        },
+    }
+}
+
 /// Share of the scope's states whose best action is the same in `prev` and `cur`.
 pub fn action_consistency(prev: &QTable, cur: &QTable, scope: MetricScope) -> f64 {
     mean(scope_states(cur, scope).map(|s| {

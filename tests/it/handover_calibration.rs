@@ -5,7 +5,9 @@
 //! Run with `--nocapture` to see the measured values.
 
 use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
+use study::commands::check::{check_seeds, SeedsOptions};
 use study::models::handover::config::{ActionSelection, HandoverModel, QTableEntries, QTableSnapshots};
 use study::models::handover::shipped;
 
@@ -515,4 +517,151 @@ fn follower_only_ties_the_leader_when_invalid_choices_are_redrawn() {
     let (lead, se) = mean_and_standard_error(&t.follower_minus_leader_consistency);
     assert!(lead <= 2.0 * se, "consistency follower − leader {lead} ± {se}");
     assert!(share(&t.follower_consistency_margin, |d| d > 0.0) <= 0.5);
+}
+
+// ---------------------------------------------------------------------------
+// Table III over 40 cohorts: for every metric, the simulated median F and
+// the share of cohorts with p_GG < .05 against the paper's F and
+// significance (`data/papers/handover_table3.csv`), as
+// `study check studies/handover.toml --seeds 1..41` prints them, for the
+// shipped study file and for the readings of section IV-C4 the README's
+// table lists. Run with `--nocapture` to see every figure.
+//
+// A metric *reproduces* table III when its median F lies within
+// max(1.5, 0.5 × paper F) of the paper's F and it is significant in at
+// least half of the cohorts exactly where the paper found it significant.
+
+/// The paper's table III: (metric, F, significant at .05).
+fn paper() -> Vec<(String, f64, bool)> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/papers/handover_table3.csv");
+    let text = std::fs::read_to_string(path).expect("data/papers/handover_table3.csv");
+    text.lines()
+        .skip(1)
+        .map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            (f[0].to_string(), f[4].parse().expect("F"), f[6] != "ns")
+        })
+        .collect()
+}
+
+/// Median F and share significant of one metric over the seeds.
+#[derive(Debug, Clone, Copy)]
+struct Simulated {
+    median_f: f64,
+    share: f64,
+}
+
+impl Simulated {
+    /// Whether the metric reproduces the paper's row (module docs).
+    fn reproduces(self, paper_f: f64, paper_significant: bool) -> bool {
+        let close = (self.median_f - paper_f).abs() <= (0.5 * paper_f).max(1.5);
+        close && (self.share >= 0.5) == paper_significant
+    }
+}
+
+/// The shipped study file with `edits` applied (each replaces the first
+/// occurrence of an exact text).
+fn study_file(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/handover.toml");
+    let mut text = std::fs::read_to_string(shipped).expect("studies/handover.toml");
+    for (from, to) in edits {
+        assert!(text.contains(from), "{from:?} is not a line of the shipped study file");
+        text = text.replacen(from, to, 1);
+    }
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).expect("writes the study file");
+    path
+}
+
+/// Table III over seeds 1..41 for the study file `path`.
+fn table3(path: &Path) -> BTreeMap<String, Simulated> {
+    let report =
+        check_seeds(&SeedsOptions { study: path.to_path_buf(), seeds: (1..41).collect(), threads: None, out: None })
+            .expect("the seeds run");
+    assert!(report.failures.is_empty(), "{:?}", report.failures);
+    report
+        .rows
+        .iter()
+        .filter_map(|r| {
+            let metric = r.analysis.strip_prefix("rm_anova[")?.strip_suffix(']')?;
+            Some((metric.to_string(), Simulated { median_f: r.median?, share: r.share()? }))
+        })
+        .collect()
+}
+
+/// Prints the reading's table and returns the metrics that reproduce the paper.
+fn reproduced(name: &str, table: &BTreeMap<String, Simulated>) -> Vec<String> {
+    println!("{name}:");
+    let mut ok = Vec::new();
+    for (metric, f, significant) in paper() {
+        let s = table[&metric];
+        let yes = s.reproduces(f, significant);
+        println!(
+            "  {metric:<26} paper F {f:>5.2} {:<3}  simulated median F {:>6.2}, significant in {:>3.0} %  {}",
+            if significant { "sig" } else { "ns" },
+            s.median_f,
+            100.0 * s.share,
+            if yes { "reproduces" } else { "differs" }
+        );
+        if yes {
+            ok.push(metric);
+        }
+    }
+    ok
+}
+
+#[test]
+fn shipped_reading_reproduces_eight_rows_and_not_the_followers_q_scale() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let t = table3(&study_file(dir.path(), "shipped", &[]));
+    let ok = reproduced("shipped", &t);
+    let expected = [
+        "cumulative_reward",
+        "fluency_score",
+        "leader_follower_score",
+        "patient_impatient_score",
+        "performance_rate",
+        "stability",
+        "total_strategy_changes",
+        "avg_entropy",
+    ];
+    for m in expected {
+        assert!(ok.iter().any(|o| o == m), "{m} no longer reproduces table III: {:?}", t[m]);
+    }
+    // The follower's α = 0.5 moves its Q-values more per update: Q-gap and
+    // convergence separate the personalities in every cohort (README).
+    assert!(t["avg_qgap"].median_f > 10.0 && t["avg_qgap"].share > 0.9, "{:?}", t["avg_qgap"]);
+    assert!(t["avg_convergence"].median_f > 20.0 && t["avg_convergence"].share > 0.9, "{:?}", t["avg_convergence"]);
+    // Action consistency: F near the paper's, significant in too few cohorts.
+    let ac = t["avg_action_consistency"];
+    assert!((ac.median_f - 3.35).abs() <= 1.675 && ac.share < 0.5, "{ac:?}");
+}
+
+#[test]
+fn a_q_table_carried_over_the_runs_brings_qgap_to_the_paper_but_not_convergence() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = study_file(dir.path(), "carried", &[("q_table = \"per_run\"", "q_table = \"per_participant\"")]);
+    let t = table3(&path);
+    let ok = reproduced("q_table = per_participant", &t);
+    assert!(ok.iter().any(|m| m == "avg_qgap"), "{:?}", t["avg_qgap"]);
+    assert!(t["avg_convergence"].median_f > 20.0, "{:?}", t["avg_convergence"]);
+    // … at the price of the strategy effects the paper found.
+    assert!(t["stability"].share < 0.5, "{:?}", t["stability"]);
+    assert!(t["avg_entropy"].median_f < 1.0, "{:?}", t["avg_entropy"]);
+}
+
+#[test]
+fn on_the_softmax_policy_qgap_and_convergence_no_longer_separate_the_personalities() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = study_file(dir.path(), "policy", &[("measured_on = \"q_values\"", "measured_on = \"policy\"")]);
+    let t = table3(&path);
+    reproduced("measured_on = policy", &t);
+    for m in ["avg_qgap", "avg_convergence"] {
+        assert!(t[m].median_f < 4.0 && t[m].share < 0.5, "{m}: {:?}", t[m]);
+    }
+    // The other rows do not read the Q-gap or the convergence.
+    let shipped = table3(&study_file(dir.path(), "shipped", &[]));
+    for m in ["stability", "avg_entropy", "avg_action_consistency"] {
+        assert_eq!(t[m].median_f, shipped[m].median_f, "{m}");
+    }
 }

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{Checker, ConfigError, ModelTable, ResponseKind, StudyFile};
 pub use crate::sim::likert::ResponseStyleConfig;
-pub use crate::sim::policy_metrics::MetricScope;
+pub use crate::sim::policy_metrics::{MetricBasis, MetricScope};
 
 /// Metric columns of the handover runs table, in the paper's order
 /// (table III): what `[analysis] metrics` may name.
@@ -79,6 +79,27 @@ pub struct RobotConfig {
     /// How invalid actions are handled by the ε-greedy choice and the
     /// bootstrap max.
     pub action_selection: ActionSelection,
+    /// Whether the robot's Q-table starts afresh for every run or carries
+    /// over the participant's runs (default: afresh).
+    #[serde(default)]
+    pub q_table: QTableLifetime,
+}
+
+/// How long one Q-table lives. Section IV-B runs the baseline and then the
+/// four personalities with each participant and takes Q-table snapshots "to
+/// see how the robot strategies evolved over the episodes"; whether a
+/// personality's run starts from a fresh table (algorithm 2's initialisation)
+/// or from the table the participant's previous run left is not said.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum QTableLifetime {
+    /// Every run starts from algorithm 2's `0.01 · U(0, 1)` initialisation.
+    #[default]
+    PerRun,
+    /// The first run (the baseline) starts fresh; every later run of the
+    /// participant starts from the table the previous run left, learning with
+    /// the new personality's ε schedule, α and rewards.
+    PerParticipant,
 }
 
 /// How the learner treats actions invalid in the current phase.
@@ -375,6 +396,30 @@ pub struct MetricsConfig {
     /// its policy prefers).
     #[serde(default)]
     pub robot_strategy: RobotStrategy,
+    /// What the Q-gap and convergence are computed on (default: the
+    /// Q-values, as section IV-C4's formulas).
+    #[serde(default)]
+    pub measured_on: MetricBasis,
+    /// Whether the table a run starts from counts as its first snapshot, so
+    /// that convergence and consistency also compare it with the table after
+    /// the first episode (default: it does not; the snapshots are those taken
+    /// after the episodes).
+    #[serde(default)]
+    pub first_snapshot: FirstSnapshot,
+}
+
+/// The first Q-table snapshot of a run (section IV-B: "snapshots of the
+/// Q-table are taken to see how the robot strategies evolved over the
+/// episodes"; when is not said).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FirstSnapshot {
+    /// The table after the first episode: 11 snapshots, 10 consecutive pairs.
+    #[default]
+    AfterFirstEpisode,
+    /// The table the run starts from: 12 snapshots, 11 pairs (entropy and
+    /// Q-gap still average the 11 tables after the episodes).
+    RunStart,
 }
 
 /// The robot's part of a joint strategy (section IV-C3: "the robot's chosen

@@ -30,14 +30,14 @@ pub mod rows;
 pub mod shipped;
 
 use config::{
-    HandoverModel, OutputConfig, QTableEntries, QTableSnapshots, RobotStrategy, FLUENCY_QUESTIONNAIRE,
+    FirstSnapshot, HandoverModel, OutputConfig, QTableEntries, QTableLifetime, QTableSnapshots, RobotStrategy, FLUENCY_QUESTIONNAIRE,
     PERCEPTION_QUESTIONNAIRE,
 };
 use crate::config::StudyFile;
 use crate::sim::engine::{self, stream_rng, CohortModel, TRAITS_STREAM};
 use crate::sim::footprint::Footprint;
 use crate::sim::learner::QTable;
-use crate::sim::policy_metrics::{self, snapshot_metrics};
+use crate::sim::policy_metrics::{self, snapshot_metrics_on};
 use crate::sim::SimError;
 
 use interaction::{event, run_episode, EpisodeContext};
@@ -381,6 +381,7 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
     let mut ep_metrics: [Vec<f64>; 4] = Default::default();
     let mut answers: Vec<i64> = Vec::with_capacity(study.fluency.items.len());
     let rs = &m.population.response_style;
+    let mut carried: Option<QTable> = None;
     for (order, &pi) in seq.iter().enumerate() {
         let name = &study.personalities[pi];
         let params = &study.robots[pi];
@@ -399,6 +400,11 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
             m.robot.action_selection,
             &mut rng,
         );
+        // The fresh table is drawn either way, so a carried table leaves every
+        // later draw of the run where it was.
+        if let Some(q) = carried.take() {
+            robot = Robot::with_table(q, params.clone(), study.rewards.clone(), m.robot.home_orientation);
+        }
         let mut prev = robot.q().clone();
         keys.clear();
         ep_metrics.iter_mut().for_each(Vec::clear);
@@ -408,12 +414,12 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
             let plan = person.plan_episode(&study.population, m.interaction.busy_touch, &mut rng);
             let epsilon = robot.epsilon();
             let res = run_episode(&mut robot, &plan, ctx, &mut rng);
-            let sm = snapshot_metrics(&prev, robot.q(), m.metrics.softmax_temperature, m.metrics.scope);
+            let sm = snapshot_metrics_on(&prev, robot.q(), m.metrics.softmax_temperature, m.metrics.scope, m.metrics.measured_on);
             prev.clone_from(robot.q());
-            // Convergence and consistency compare consecutive snapshots taken
-            // after episodes: the first has no predecessor (the initial table
-            // is not a snapshot of the run).
-            let paired = e > 0;
+            // Convergence and consistency compare consecutive snapshots: the
+            // table after the first episode has no predecessor unless the
+            // run's starting table counts as a snapshot.
+            let paired = e > 0 || m.metrics.first_snapshot == FirstSnapshot::RunStart;
             ep_metrics[0].push(sm.entropy);
             ep_metrics[1].push(sm.qgap);
             if paired {
@@ -486,6 +492,9 @@ pub fn simulate_participant(study: &HandoverStudy, seed: u64, p: usize) -> Parti
                 push_qtable(&mut out.qtables, p, name, e, robot.q(), output.qtable_entries);
             }
             person.adapt(&res, &study.population, &mut rng);
+        }
+        if m.robot.q_table == QTableLifetime::PerParticipant {
+            carried = Some(robot.q().clone());
         }
 
         // Questionnaires after the run.
