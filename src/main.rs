@@ -24,10 +24,20 @@ struct Cli {
 struct ValidateArgs {
     /// The study file (e.g. studies/handover.toml), or a shipped study by name (handover).
     study: PathBuf,
+    #[command(flatten)]
+    profile: ProfileArg,
+}
+
+/// `--profile NAME`: a profile of the study file (`[profile.NAME]`).
+#[derive(Args)]
+struct ProfileArg {
+    /// Apply the study file's profile NAME ([profile.NAME] tables override the file's).
+    #[arg(long, value_name = "NAME")]
+    profile: Option<String>,
 }
 
 fn run_validate(args: ValidateArgs) -> Result<(), StudyError> {
-    let report = study::commands::validate::validate(&locate(&args.study))?;
+    let report = study::commands::validate::validate_profile(&locate(&args.study), args.profile.profile.as_deref())?;
     say(&format!("{}\n", report.summary));
     Ok(())
 }
@@ -68,6 +78,23 @@ enum Command {
         /** The shell. */
         #[arg(value_enum)]
         shell: clap_complete::Shell,
+    },
+    /// Print the JSON Schema of the study file, for editors (Taplo, VS Code's Even Better TOML).
+    Schema,
+    /// Add up the partial results that the shards of a sweep wrote into a folder (run, power, check --seeds).
+    Merge {
+        /** The folder the shards wrote into (or their .part files). */
+        #[arg(required = true, value_name = "DIR")]
+        inputs: Vec<PathBuf>,
+        /** Where the merged output goes (run: default reports/<study>; power: reports/<study>-power; seeds: DIR). */
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /** Replace --out even if it is not a previous report of study. */
+        #[arg(long)]
+        force: bool,
+        /** Print nothing but errors. */
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Print the manual page in roff (e.g. study man > study.1; man ./study.1).
     Man {
@@ -113,12 +140,14 @@ struct PowerArgs {
     /// Report folder (default: reports/<study name>-power).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Run only replications r ≡ I (mod N), shards numbered from 0, and write their raw results for --merge.
-    #[arg(long, value_name = "I/N")]
+    /// Run only replications r ≡ I (mod N), shards numbered from 0, and write their raw results for study merge; "slurm" takes I and N from the Slurm job array.
+    #[arg(long, value_name = "I/N|slurm")]
     shard: Option<String>,
     /// Add up the partial results of finished shards (their --out folders or .part files) into one report.
-    #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["study", "shard", "seed", "n", "reps", "alpha", "threads"])]
+    #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["study", "shard", "seed", "n", "reps", "alpha", "threads", "profile"])]
     merge: Vec<PathBuf>,
+    #[command(flatten)]
+    profile: ProfileArg,
     /// Replace --out even if it is not a previous report of study.
     #[arg(long)]
     force: bool,
@@ -146,9 +175,14 @@ struct CheckArgs {
     /// Run the study at these seeds (A..B, B excluded, or a comma list) and summarise every result with a p-value.
     #[arg(long, conflicts_with_all = ["baseline", "update", "run"])]
     seeds: Option<String>,
-    /// With --seeds: folder to write seeds.csv into.
+    /// With --seeds: folder to write seeds.csv into (with --shard: the folder the shards share).
     #[arg(long, requires = "seeds")]
     out: Option<PathBuf>,
+    /// With --seeds: analyse only the seeds at positions p ≡ I (mod N) of the list and write their results into --out for study merge; "slurm" takes I and N from the Slurm job array.
+    #[arg(long, value_name = "I/N|slurm", requires_all = ["seeds", "out"])]
+    shard: Option<String>,
+    #[command(flatten)]
+    profile: ProfileArg,
 }
 
 #[derive(Args)]
@@ -173,6 +207,11 @@ struct RunArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
+    #[command(flatten)]
+    profile: ProfileArg,
+    /// Simulate only participants ⌊I·n/N⌋ … ⌊(I+1)·n/N⌋ − 1 and write them into --out (default reports/<study>-shards) for study merge; "slurm" takes I and N from the Slurm job array.
+    #[arg(long, value_name = "I/N|slurm")]
+    shard: Option<String>,
 }
 
 /// `--design`: the command line's spelling of [`Design`].
@@ -270,6 +309,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
 }
 
 fn run_study(args: RunArgs) -> Result<(), StudyError> {
+    let shard = args.shard.as_deref().map(study::commands::shard::parse_shard).transpose()?;
     let options = RunOptions {
         study: locate(&args.study),
         out: args.out,
@@ -277,12 +317,16 @@ fn run_study(args: RunArgs) -> Result<(), StudyError> {
         n: args.n,
         threads: args.threads,
         force: args.force,
+        profile: args.profile.profile,
+        shard,
     };
     let progress = Progress::new(!args.quiet);
     let report = run_with_progress(&options, &|step| progress.step(step));
     progress.finish();
     let report = report?;
-    if !args.quiet {
+    if !args.quiet && shard.is_some() {
+        say(&report.summary);
+    } else if !args.quiet {
         say(&format!("{}\nReport written to {}\n", report.summary, report.out.display()));
     }
     Ok(())
@@ -290,7 +334,7 @@ fn run_study(args: RunArgs) -> Result<(), StudyError> {
 
 fn run_power(args: PowerArgs) -> Result<(), StudyError> {
     use study::commands::power::{power_with_progress, PowerOptions, TerminalProgress};
-    let shard = args.shard.as_deref().map(study::power::Shard::parse).transpose()?;
+    let shard = args.shard.as_deref().map(study::commands::shard::parse_shard).transpose()?;
     let options = PowerOptions {
         study: args.study.as_deref().map(locate),
         ns: args.n,
@@ -302,6 +346,7 @@ fn run_power(args: PowerArgs) -> Result<(), StudyError> {
         shard,
         merge: args.merge,
         force: args.force,
+        profile: args.profile.profile,
     };
     let progress = TerminalProgress::new(!args.quiet);
     let report = power_with_progress(&options, &|event| progress.update(event));
@@ -315,11 +360,20 @@ fn run_power(args: PowerArgs) -> Result<(), StudyError> {
 
 fn run_check(args: CheckArgs) -> ExitCode {
     use study::commands::check::{check, check_seeds, CheckOptions, SeedsOptions};
+    let profile = args.profile.profile;
     let result = match args.seeds {
         Some(seeds) => study::check::seeds::parse_seeds(&seeds)
             .map_err(|e| StudyError::Usage(format!("--seeds: {e}")))
             .and_then(|seeds| {
-                check_seeds(&SeedsOptions { study: locate(&args.study), seeds, threads: args.threads, out: args.out })
+                let shard = args.shard.as_deref().map(study::commands::shard::parse_shard).transpose()?;
+                check_seeds(&SeedsOptions {
+                    study: locate(&args.study),
+                    seeds,
+                    threads: args.threads,
+                    out: args.out,
+                    profile,
+                    shard,
+                })
             })
             .map(|report| {
                 say(&report.text);
@@ -331,6 +385,7 @@ fn run_check(args: CheckArgs) -> ExitCode {
             update: args.update,
             run: args.run,
             threads: args.threads,
+            profile,
         })
         .map(|report| {
             say(&report.text);
@@ -455,6 +510,18 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Man { subcommand } => write_man(subcommand),
+        Command::Schema => {
+            say(&study::models::registry::study_schema_text());
+            Ok(())
+        }
+        Command::Merge { inputs, out, force, quiet } => {
+            let options = study::commands::merge::MergeOptions { inputs, out, force };
+            study::commands::merge::merge(&options).map(|text| {
+                if !quiet {
+                    say(&text);
+                }
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

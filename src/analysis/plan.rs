@@ -14,7 +14,7 @@ use crate::data::{Design, LongData, Table};
 use crate::stats::{self, Alternative};
 
 /// What to analyse: the design, the columns and the optional extras.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AnalysisPlan {
     /// Within or between participants.

@@ -17,6 +17,7 @@ pub mod diff;
 pub mod key;
 pub mod render;
 pub mod seeds;
+pub mod seeds_partial;
 pub mod tolerance;
 
 pub use diff::{compare, Comparison, Difference, DifferenceKind};

@@ -95,14 +95,23 @@ impl SeedRow {
     }
 }
 
-/// One observation of a result at one seed.
-struct Observation {
-    key: String,
-    label: String,
-    statistic: &'static str,
-    p_field: &'static str,
-    stat: Option<f64>,
-    p: Option<f64>,
+/// One observation of a result at one seed: what [`Summary`] keeps of a
+/// document, and what a shard of `--seeds` writes per seed
+/// ([`super::seeds_partial`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Observation {
+    /// The result's key.
+    pub key: String,
+    /// The key shortened for display.
+    pub label: String,
+    /// The field summarised as the statistic.
+    pub statistic: String,
+    /// The field counted as the p-value.
+    pub p_field: String,
+    /// The statistic, when finite.
+    pub stat: Option<f64>,
+    /// The p-value, when finite.
+    pub p: Option<f64>,
 }
 
 fn finite(x: f64) -> Option<f64> {
@@ -111,7 +120,7 @@ fn finite(x: f64) -> Option<f64> {
 
 /// The results with a p-value in one document (`{"analyses": [ … ]}`),
 /// each read through its kind's contract: the kind's statistic and p-value.
-fn observations(doc: &Value) -> Vec<Observation> {
+pub fn observations(doc: &Value) -> Vec<Observation> {
     let mut out = Vec::new();
     for record in Record::all(doc) {
         let Some(kind) = record.kind else { continue };
@@ -124,8 +133,8 @@ fn observations(doc: &Value) -> Vec<Observation> {
         out.push(Observation {
             key: record_key(&record.fields, false),
             label: record_key(&record.fields, true),
-            statistic: statistic.field,
-            p_field,
+            statistic: statistic.field.to_string(),
+            p_field: p_field.to_string(),
             stat: finite(summary.statistic),
             p: finite(summary.p),
         });
@@ -142,8 +151,8 @@ fn matrix_observations(record: &Map<String, Value>) -> Vec<Observation> {
             Observation {
                 label: key.clone(),
                 key,
-                statistic: "r",
-                p_field: "p",
+                statistic: "r".to_string(),
+                p_field: "p".to_string(),
                 stat: finite(pair.r),
                 p: finite(pair.p),
             }
@@ -168,15 +177,21 @@ impl Summary {
 
     /// Adds the document of the next seed (`{"analyses": [ … ]}`).
     pub fn add(&mut self, doc: &Value) {
-        for obs in observations(doc) {
+        self.add_observations(observations(doc));
+    }
+
+    /// Adds the observations of the next seed ([`observations`] of its
+    /// document).
+    pub fn add_observations(&mut self, observations: Vec<Observation>) {
+        for obs in observations {
             let i = match self.index.get(&obs.key) {
                 Some(&i) => i,
                 None => {
                     let row = SeedRow {
                         analysis: obs.key.clone(),
                         label: obs.label.clone(),
-                        statistic: obs.statistic.to_string(),
-                        p_field: obs.p_field.to_string(),
+                        statistic: obs.statistic.clone(),
+                        p_field: obs.p_field.clone(),
                         seeds: 0,
                         significant: 0,
                         median: None,

@@ -53,6 +53,7 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     let mut output = run_plan(&table, &options.plan)?;
     output.table = Some(INPUT_COPY.into());
     let info = RunInfo {
+        profile: None,
         command: "analyze".into(),
         input: options.data.display().to_string(),
         version: env!("CARGO_PKG_VERSION").into(),

@@ -26,7 +26,8 @@ use crate::config::StudyFile;
 use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
 use crate::data::RowReader;
 use crate::error::{StudyError, StudyResult};
-use crate::models::{load_study, registry};
+use crate::models::registry::load_study_profile;
+use crate::models::registry;
 use crate::power::sweep::{replication_seed, sweep_levels};
 use crate::power::PowerCohort;
 use crate::report::ownership::{replace_file, same_file};
@@ -49,6 +50,8 @@ pub struct CheckOptions {
     pub run: Option<PathBuf>,
     /// Worker threads of the run (default: all cores).
     pub threads: Option<usize>,
+    /// The study file's profile to apply (`[profile.NAME]`).
+    pub profile: Option<String>,
 }
 
 /// How a check ended.
@@ -87,7 +90,7 @@ pub struct CheckReport {
 
 /// The baseline file of `file`: `explicit`, else `[study] baseline`
 /// resolved against the study file's folder, else
-/// `tests/baselines/NAME.json`.
+/// `tests/baselines/NAME.json` (`NAME-PROFILE.json` with a profile applied).
 pub fn baseline_path(file: &StudyFile, explicit: Option<&Path>) -> PathBuf {
     if let Some(p) = explicit {
         return p.to_path_buf();
@@ -99,7 +102,11 @@ pub fn baseline_path(file: &StudyFile, explicit: Option<&Path>) -> PathBuf {
         let dir = file.source_path().parent().unwrap_or_else(|| Path::new(""));
         return dir.join(p);
     }
-    Path::new("tests").join("baselines").join(format!("{}.json", file.study.name))
+    let name = match file.profile() {
+        Some(profile) => format!("{}-{profile}.json", file.study.name),
+        None => format!("{}.json", file.study.name),
+    };
+    Path::new("tests").join("baselines").join(name)
 }
 
 /// A folder under the system's temporary folder, removed when dropped.
@@ -157,6 +164,8 @@ fn results(options: &CheckOptions) -> StudyResult<Value> {
         n: None,
         threads: options.threads,
         force: true,
+        profile: options.profile.clone(),
+        shard: None,
     })?;
     read_json(&report.out.join("results.json"), RESULTS_JSON)
 }
@@ -168,7 +177,7 @@ fn results(options: &CheckOptions) -> StudyResult<Value> {
 /// baseline is missing (without `update`) or is not a baseline.
 pub fn check(options: &CheckOptions) -> StudyResult<CheckReport> {
     check_threads(options.threads)?;
-    let file = load_study(&options.study)?;
+    let file = load_study_profile(&options.study, options.profile.as_deref())?;
     let tolerance = file.check.clone().unwrap_or_default();
     let baseline_file = baseline_path(&file, options.baseline.as_deref());
     // The baseline is read first, so a missing one is reported before the run.
@@ -283,8 +292,13 @@ pub struct SeedsOptions {
     pub seeds: Vec<u64>,
     /// Worker threads (default: all cores). The output does not depend on it.
     pub threads: Option<usize>,
-    /// Folder for `seeds.csv`.
+    /// Folder for `seeds.csv` (with `shard`: the folder the shards share).
     pub out: Option<PathBuf>,
+    /// The study file's profile to apply (`[profile.NAME]`).
+    pub profile: Option<String>,
+    /// Analyse only the seeds at positions p ≡ I (mod N) of the list and
+    /// write their partial results into `out` for `study merge`.
+    pub shard: Option<crate::power::Shard>,
 }
 
 /// What `study check --seeds` found.
@@ -323,48 +337,86 @@ fn analyse_replication(file: &StudyFile, model: &PowerCohort, reader: &RowReader
 /// fails the first error is returned.
 pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
     check_threads(options.threads)?;
-    let file = load_study(&options.study)?;
+    let file = load_study_profile(&options.study, options.profile.as_deref())?;
     if options.seeds.is_empty() {
         return Err(StudyError::Usage("--seeds names no seed".into()));
     }
-    let model = registry::power_cohort(&file)?;
-    let reader = model.reader(&file.analysis, &sweep_levels(&file));
-    // one cohort in memory per thread at a time
-    let concurrent = options.threads.unwrap_or_else(available_cores).min(options.seeds.len());
-    let budget = crate::sim::footprint::memory_budget();
-    crate::sim::footprint::check_memory(&model.footprint(), file.study.n, concurrent, budget)
-        .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))?;
-    // Seeds run in parallel a chunk at a time and are added to the summary
-    // in seed order, so memory holds one chunk of documents, not all seeds'.
-    let chunk = SEEDS_PER_CHUNK.max(options.threads.unwrap_or_else(available_cores));
+    if let Some(shard) = options.shard {
+        return super::seeds_shard::run_shard(options, &file, shard);
+    }
     let mut summary = Summary::new();
     let mut analysed = 0usize;
     let mut failures = Vec::new();
     let mut first_error = None;
-    for seeds in options.seeds.chunks(chunk) {
-        let work = || {
-            seeds.par_iter().map(|&seed| (seed, analyse_replication(&file, &model, &reader, seed))).collect::<Vec<_>>()
-        };
-        for (seed, outcome) in with_threads(options.threads, work)? {
-            match outcome {
-                Ok(doc) => {
-                    summary.add(&doc);
-                    analysed += 1;
-                }
-                Err(e) => {
-                    failures.push((seed, e.to_string()));
-                    first_error.get_or_insert(e);
-                }
-            }
+    analyse_seeds(&file, &options.seeds, options.threads, |seed, outcome| match outcome {
+        Ok(doc) => {
+            summary.add(&doc);
+            analysed += 1;
         }
-    }
+        Err(e) => {
+            failures.push((seed, e.to_string()));
+            first_error.get_or_insert(e);
+        }
+    })?;
     if analysed == 0 {
         if let Some(e) = first_error {
             return Err(e);
         }
     }
+    let tally = SeedsTally { summary, analysed, failures };
+    seeds_report(&file.study.name, file.study.n, tally, options.out.as_deref(), &[options.study.clone()])
+}
+
+/// Simulates and analyses the study in `file` at each of `seeds` (in
+/// parallel, a chunk at a time, so memory holds one chunk of documents)
+/// and hands every seed's document or error to `each`, in seed-list order.
+pub(crate) fn analyse_seeds(
+    file: &StudyFile,
+    seeds: &[u64],
+    threads: Option<usize>,
+    mut each: impl FnMut(u64, StudyResult<Value>),
+) -> StudyResult<()> {
+    let model = registry::power_cohort(file)?;
+    let reader = model.reader(&file.analysis, &sweep_levels(file));
+    // one cohort in memory per thread at a time
+    let concurrent = threads.unwrap_or_else(available_cores).min(seeds.len());
+    let budget = crate::sim::footprint::memory_budget();
+    crate::sim::footprint::check_memory(&model.footprint(), file.study.n, concurrent, budget)
+        .map_err(|e| StudyError::Usage(format!("{}: {e}", file.source_path().display())))?;
+    let chunk = SEEDS_PER_CHUNK.max(threads.unwrap_or_else(available_cores));
+    for seeds in seeds.chunks(chunk) {
+        let work = || {
+            seeds.par_iter().map(|&seed| (seed, analyse_replication(file, &model, &reader, seed))).collect::<Vec<_>>()
+        };
+        for (seed, outcome) in with_threads(threads, work)? {
+            each(seed, outcome);
+        }
+    }
+    Ok(())
+}
+
+/// What the seeds of a `--seeds` sweep added up to.
+pub(crate) struct SeedsTally {
+    /// The summary of the analysed seeds.
+    pub summary: Summary,
+    /// Seeds analysed.
+    pub analysed: usize,
+    /// Seeds that failed, with the error, in seed-list order.
+    pub failures: Vec<(u64, String)>,
+}
+
+/// The report of a `--seeds` sweep of study `name` (n per seed): the printed
+/// text and, with `out`, `out/seeds.csv` (never replacing one of `inputs`).
+pub(crate) fn seeds_report(
+    name: &str,
+    n: usize,
+    tally: SeedsTally,
+    out: Option<&Path>,
+    inputs: &[PathBuf],
+) -> StudyResult<SeedsReport> {
+    let SeedsTally { summary, analysed, failures } = tally;
     let rows = summary.rows();
-    let mut text = format!("{}: n = {} per seed\n", file.study.name, file.study.n);
+    let mut text = format!("{name}: n = {n} per seed\n");
     text.push_str(&seeds_table(&rows, analysed));
     if !failures.is_empty() {
         text.push_str(&format!("\n{} seed(s) failed and are left out:\n", failures.len()));
@@ -372,9 +424,9 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
             text.push_str(&format!("  seed {seed}: {e}\n"));
         }
     }
-    let csv = match &options.out {
+    let csv = match out {
         Some(dir) => {
-            let path = write_seeds_csv(dir, &rows, &options.study)?;
+            let path = write_seeds_csv(dir, &rows, inputs)?;
             text.push_str(&format!("\nWritten to {}\n", path.display()));
             Some(path)
         }
@@ -385,7 +437,7 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
 
 /// Writes `dir/seeds.csv` atomically, replacing only a `seeds.csv` that
 /// `study` wrote (its header line) and never the study file.
-fn write_seeds_csv(dir: &Path, rows: &[SeedRow], study: &Path) -> StudyResult<PathBuf> {
+fn write_seeds_csv(dir: &Path, rows: &[SeedRow], inputs: &[PathBuf]) -> StudyResult<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
     let path = dir.join("seeds.csv");
     let csv = seeds_csv(rows);
@@ -394,6 +446,6 @@ fn write_seeds_csv(dir: &Path, rows: &[SeedRow], study: &Path) -> StudyResult<Pa
         Some(first) if first == header => Ok(()),
         _ => Err("its first line is not the header of study check --seeds".to_string()),
     };
-    replace_file(&path, csv.as_bytes(), "a seeds.csv", &[study.to_path_buf()], ours)?;
+    replace_file(&path, csv.as_bytes(), "a seeds.csv", inputs, ours)?;
     Ok(path)
 }

@@ -16,7 +16,7 @@ use serde::Serialize;
 use crate::analysis::kinds;
 use crate::config::is_folder_name;
 use crate::error::{StudyError, StudyResult};
-use crate::models::{load_study, registry};
+use crate::models::registry;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
@@ -58,6 +58,8 @@ pub struct PowerOptions {
     pub merge: Vec<PathBuf>,
     /// Replace `out` even if it is not a previous report.
     pub force: bool,
+    /// The study file's profile to apply (`[profile.NAME]`).
+    pub profile: Option<String>,
 }
 
 impl Default for PowerOptions {
@@ -73,6 +75,7 @@ impl Default for PowerOptions {
             shard: None,
             merge: Vec::new(),
             force: false,
+            profile: None,
         }
     }
 }
@@ -111,9 +114,9 @@ pub fn power_with_progress(
     progress: &(dyn Fn(PowerProgress) + Sync),
 ) -> StudyResult<PowerReport> {
     if !options.merge.is_empty() {
-        if options.study.is_some() || options.shard.is_some() {
+        if options.study.is_some() || options.shard.is_some() || options.profile.is_some() {
             return Err(StudyError::Usage(
-                "--merge adds up finished shards: give it no study file and no --shard".into(),
+                "--merge adds up finished shards: give it no study file, no --shard and no --profile".into(),
             ));
         }
         return merge(options);
@@ -122,7 +125,7 @@ pub fn power_with_progress(
         StudyError::Usage("study power needs a study file (or --merge with the folders of finished shards)".into())
     })?;
     let shard = options.shard.unwrap_or(Shard::WHOLE);
-    let file = load_study(study)?;
+    let file = registry::load_study_profile(study, options.profile.as_deref())?;
     let config = SweepConfig {
         ns: options.ns.clone(),
         reps: options.reps,
@@ -151,6 +154,7 @@ pub fn power_with_progress(
         ns: config.ns.clone(),
         reps: config.reps,
         alpha: config.alpha,
+        profile: file.profile().map(str::to_string),
     };
     let out_dir = options.out.clone().unwrap_or_else(|| match options.shard {
         Some(s) => PathBuf::from("reports").join(format!("{}-power-shard-{}-of-{}", meta.study, s.index, s.count)),

@@ -7,7 +7,7 @@ use crate::analysis::{count_events, run_plan, AnalysisOutput};
 use crate::config::StudyFile;
 use crate::data::digest::sha256_hex;
 use crate::error::{StudyError, StudyResult};
-use crate::models::{load_study, registry};
+use crate::models::registry::{self, load_study_profile};
 use crate::report::frame::write_csv;
 use crate::report::json::{write_results, RunInfo};
 use crate::report::summary::summary;
@@ -29,6 +29,11 @@ pub struct RunOptions {
     pub threads: Option<usize>,
     /// Replace `out` even if it is not a previous report.
     pub force: bool,
+    /// The study file's profile to apply (`[profile.NAME]`).
+    pub profile: Option<String>,
+    /// Simulate only this slice of the units and write it into `out` (the
+    /// folder the shards share) for `study merge` ([`super::run_shard`]).
+    pub shard: Option<crate::power::Shard>,
 }
 
 /// What `study run` produced.
@@ -85,7 +90,7 @@ pub fn run(options: &RunOptions) -> StudyResult<RunReport> {
 /// "simulating 15 participants"), for a progress display.
 pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> StudyResult<RunReport> {
     crate::shared::pool::check_threads(options.threads)?;
-    let file = load_study(&options.study)?;
+    let file = load_study_profile(&options.study, options.profile.as_deref())?;
     let seed = options.seed.unwrap_or(file.study.seed);
     let n = options.n.unwrap_or(file.study.n);
     if n == 0 {
@@ -94,12 +99,35 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     if n > crate::config::MAX_PARTICIPANTS {
         return Err(StudyError::Usage(format!("--n must be at most {}", crate::config::MAX_PARTICIPANTS)));
     }
-    check_memory(&file, n, 1)?;
+    // A shard holds only its own units.
+    let units = options.shard.map_or(n, |shard| super::run_shard::units(shard, n).len().max(1));
+    check_memory(&file, units, 1)?;
+    if let Some(shard) = options.shard {
+        progress(&format!("simulating shard {}/{} of {n} participants", shard.index, shard.count));
+        return super::run_shard::run_shard(options, &file, seed, n, shard);
+    }
     let out_dir = options.out.clone().unwrap_or_else(|| default_out(&file));
     let staged = StagedDir::with_inputs(&out_dir, options.force, std::slice::from_ref(&options.study))?;
 
     progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;
+    finish_run(options, &file, seed, n, staged, simulated, progress)
+}
+
+/// Writes the report of the simulated cohort `simulated` (of the study in
+/// `file`, seed `seed`, `n` units) into `staged`: the data tables, the
+/// analysis, results.json, the tables and the rendered report; what
+/// `study run` does after simulating, and `study merge` after stacking the
+/// shards' tables.
+pub(crate) fn finish_run(
+    options: &RunOptions,
+    file: &StudyFile,
+    seed: u64,
+    n: usize,
+    staged: StagedDir,
+    simulated: SimulatedTables,
+    progress: &dyn Fn(&str),
+) -> StudyResult<RunReport> {
     progress("writing the data tables");
     staged.fill(|dir| -> StudyResult<_> {
         let data_dir = dir.join("data");
@@ -127,6 +155,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     }
 
     let info = RunInfo {
+        profile: file.profile().map(str::to_string),
         command: "run".into(),
         input: options.study.display().to_string(),
         version: env!("CARGO_PKG_VERSION").into(),

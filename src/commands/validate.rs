@@ -10,7 +10,7 @@ use std::path::Path;
 use crate::config::StudyFile;
 use crate::data::Design;
 use crate::error::StudyResult;
-use crate::models::load_study;
+use crate::models::registry::{load_study_profile, parse_study_profile};
 
 /// What `study validate` found.
 #[derive(Debug, Clone)]
@@ -24,11 +24,28 @@ pub struct ValidateReport {
 /// Reads, parses and checks the study file at `path`. The error names the
 /// file, the field and its line ([`crate::config::ConfigError`]).
 pub fn validate(path: &Path) -> StudyResult<ValidateReport> {
-    let file = load_study(path)?;
+    validate_profile(path, None)
+}
+
+/// [`validate`] with the file's profile `profile` applied. Without one,
+/// every profile of the file is checked too (each applied in turn), and
+/// the summary names them.
+pub fn validate_profile(path: &Path, profile: Option<&str>) -> StudyResult<ValidateReport> {
+    let file = load_study_profile(path, profile)?;
     // The model's own construction (its distributions) and the memory its
     // cohort needs, as `study run` checks them.
     crate::commands::run::check_memory(&file, file.study.n, 1)?;
-    let summary = summary_line(&file);
+    let mut summary = summary_line(&file);
+    if profile.is_none() && !file.profiles().is_empty() {
+        for name in file.profiles() {
+            let applied = parse_study_profile(file.source_text(), path, Some(name))?;
+            crate::commands::run::check_memory(&applied, applied.study.n, 1)?;
+        }
+        summary.push_str(&format!("; profiles: {}", file.profiles().join(", ")));
+    }
+    if let Some(name) = file.profile() {
+        summary.push_str(&format!(" with profile {name}"));
+    }
     Ok(ValidateReport { file, summary })
 }
 

@@ -15,7 +15,12 @@
 //!   itself ([`model::ModelSchema`]; the models are listed in
 //!   `crate::models::registry`, which hands them to [`parse_study`]).
 //! - `[check]` (optional): the tolerance policy of `study check`
-//!   ([`tolerance::Tolerance`]).
+//!   ([`tolerance::Tolerance`]);
+//! - `[profile.NAME]` (optional): named variants of the file whose tables
+//!   override the file's when selected (`--profile NAME`, [`profile`]).
+//!
+//! [`schema`] derives the JSON Schema of all of it from the same types
+//! (`study schema`).
 //!
 //! Unknown keys anywhere are errors (`deny_unknown_fields`), with the closest
 //! known key suggested ([`crate::data::suggest`]). After parsing, [`StudyFile::validate`]
@@ -29,6 +34,8 @@
 mod error;
 mod locate;
 pub mod model;
+pub mod profile;
+pub mod schema;
 pub mod shipped;
 pub mod tolerance;
 
@@ -86,6 +93,10 @@ pub struct StudyFile {
     source: Source,
     /// The models the file was parsed against.
     catalog: model::CatalogRef,
+    /// The profile applied (`[profile.NAME]`, [`profile`]), if any.
+    profile: Option<String>,
+    /// The names of the file's profiles, in order.
+    profiles: Vec<String>,
 }
 
 /// The file a [`StudyFile`] was read from and its exact text.
@@ -96,7 +107,7 @@ struct Source {
 }
 
 /// `[study]`: the design common to every model.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StudySection {
     /// Short name, used for the report folder.
@@ -129,7 +140,7 @@ pub struct StudySection {
 pub use crate::data::Design;
 
 /// `[study.conditions]`: the factor, its levels and their order.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Conditions {
     /// Name of the factor (the column of the runs table).
@@ -146,7 +157,7 @@ pub struct Conditions {
 }
 
 /// `[questionnaires.NAME]`: a questionnaire answered after each run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Questionnaire {
     /// Lowest and highest answer of the rating scale, e.g. `[1, 7]`.
@@ -168,7 +179,7 @@ pub struct Questionnaire {
 }
 
 /// How a questionnaire is answered.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ResponseKind {
     /// Agreement with a statement (acquiescence applies).
@@ -178,7 +189,7 @@ pub enum ResponseKind {
 }
 
 /// One questionnaire item.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Item {
     /// Identifier used in the items table.
@@ -191,7 +202,7 @@ pub struct Item {
 }
 
 /// A category (subscale) of a questionnaire.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Category {
     /// Score name (snake_case).
@@ -221,14 +232,24 @@ pub type AnalysisSection = crate::analysis::AnalysisPlan;
 /// catalog's shipped study of that name is read ([`shipped`]);
 /// [`ConfigError::NotFound`] when there is none, listing the shipped studies.
 pub fn load_study(path: &Path, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
+    load_study_profile(path, None, catalog)
+}
+
+/// [`load_study`] with the file's profile `profile` applied ([`profile`];
+/// `None`: the file as it is).
+pub fn load_study_profile(
+    path: &Path,
+    profile: Option<&str>,
+    catalog: &'static dyn ModelCatalog,
+) -> Result<StudyFile, ConfigError> {
     if let Some(study) = shipped::embedded_for(path, catalog) {
-        return parse_study(study.text, path, catalog);
+        return parse_study_profile(study.text, path, profile, catalog);
     }
     let text = input_file::read_text(path, input_file::STUDY_FILE).map_err(|e| match e.problem {
         input_file::Problem::Missing => shipped::not_found(path, catalog),
         _ => ConfigError::Io(e),
     })?;
-    parse_study(&text, path, catalog)
+    parse_study_profile(&text, path, profile, catalog)
 }
 
 /// Parses and validates study-file `text` against the models of `catalog`;
@@ -240,13 +261,26 @@ pub fn load_study(path: &Path, catalog: &'static dyn ModelCatalog) -> Result<Stu
 /// deserialised by their types, a model's table by its [`ModelSchema`], and
 /// any other key is an unknown field (with the closest known name suggested).
 pub fn parse_study(text: &str, path: &Path, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
+    parse_study_profile(text, path, None, catalog)
+}
+
+/// [`parse_study`] with the file's profile `profile` applied first
+/// ([`profile::apply`]; `None`: the `[profile]` table is set aside).
+pub fn parse_study_profile(
+    text: &str,
+    path: &Path,
+    profile: Option<&str>,
+    catalog: &'static dyn ModelCatalog,
+) -> Result<StudyFile, ConfigError> {
     use toml::de::ValueDeserializer;
     let toml_err = |e: toml::de::Error| ConfigError::from_toml(path, text, &e);
     let root = toml::de::DeTable::parse(text).map_err(toml_err)?;
     let root_span = root.span();
+    let mut root = root.into_inner();
+    let profiles = profile::apply(&mut root, profile, path, text)?;
     let (mut study, mut questionnaires, mut analysis, mut check) = (None, None, None, None);
     let mut tables = BTreeMap::new();
-    for (key, value) in root.into_inner() {
+    for (key, value) in root {
         let value = ValueDeserializer::from(value);
         let name: &str = key.get_ref();
         match name {
@@ -261,7 +295,7 @@ pub fn parse_study(text: &str, path: &Path, catalog: &'static dyn ModelCatalog) 
                 None => {
                     let mut expected: Vec<&str> = COMMON_TABLES[..3].to_vec();
                     expected.extend(catalog.names());
-                    expected.push(COMMON_TABLES[3]);
+                    expected.extend([COMMON_TABLES[3], profile::KEY]);
                     let message = format!("unknown field `{name}`, {}", one_of(&expected));
                     return Err(ConfigError::parse_at(path, text, key.span(), message));
                 }
@@ -280,6 +314,8 @@ pub fn parse_study(text: &str, path: &Path, catalog: &'static dyn ModelCatalog) 
         tables,
         source: Source { path: path.to_path_buf(), text: text.to_string() },
         catalog: model::CatalogRef(Some(catalog)),
+        profile: profile.map(str::to_string),
+        profiles,
     };
     file.validate()?;
     Ok(file)
@@ -309,6 +345,16 @@ impl StudyFile {
         &self.source.path
     }
 
+    /// The profile applied to the file (`--profile NAME`), if any.
+    pub fn profile(&self) -> Option<&str> {
+        self.profile.as_deref()
+    }
+
+    /// The names of the file's profiles (`[profile.NAME]`), in order.
+    pub fn profiles(&self) -> &[String] {
+        &self.profiles
+    }
+
     /// The levels in the order participant `participant` experiences them:
     /// the baseline (if any) first, then row `participant mod rows` of the
     /// Latin square. Between designs have no sequence (empty).
@@ -328,7 +374,7 @@ impl StudyFile {
 
     /// Checks every range and cross-reference; called by [`parse_study`].
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let ck = Checker { path: &self.source.path, text: &self.source.text };
+        let ck = Checker { path: &self.source.path, text: &self.source.text, profile: self.profile.as_deref() };
         self.validate_study(&ck)?;
         if let Some(check) = &self.check {
             check.validate().map_err(|(field, message)| ck.err(field, message))?;
@@ -687,11 +733,26 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
 pub struct Checker<'a> {
     path: &'a Path,
     text: &'a str,
+    /// The profile applied: a field it sets is named and located in it.
+    profile: Option<&'a str>,
 }
 
 impl Checker<'_> {
-    /// An error about `field`.
+    /// An error about `field`; when the applied profile sets it, about
+    /// `profile.NAME.field` (where its line is).
     pub(crate) fn err(&self, field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+        let field = field.into();
+        if let Some(name) = self.profile {
+            let overridden = format!("{}.{name}.{field}", profile::KEY);
+            // span_of stops at the deepest key it finds: the profile sets the
+            // field only when the key found is the field (or inside it).
+            let found = locate::span_of(self.text, &overridden)
+                .and_then(|span| locate::path_at(self.text, span.start))
+                .is_some_and(|at| at.starts_with(&overridden));
+            if found {
+                return ConfigError::invalid(self.path, self.text, overridden, message);
+            }
+        }
         ConfigError::invalid(self.path, self.text, field, message)
     }
 

@@ -105,6 +105,12 @@ pub trait ModelSchema: Sync {
     /// The metric columns of the analysed table: what `[analysis] metrics`
     /// may name.
     fn metric_columns(&self) -> &'static [&'static str];
+
+    /// The JSON Schema of the model's table, derived from the type
+    /// [`ModelSchema::parse_table`] reads (`generator.subschema_for::<T>()`
+    /// with `T: schemars::JsonSchema`); `study schema` puts it under the
+    /// table's name ([`super::schema`]).
+    fn table_schema(&self, generator: &mut schemars::SchemaGenerator) -> schemars::Schema;
 }
 
 /// The models a study file may name.

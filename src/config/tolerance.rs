@@ -13,7 +13,7 @@ pub const DEFAULT_REL: f64 = 1e-9;
 pub const DEFAULT_P_ABS: f64 = 1e-12;
 
 /// The `[check]` table of a study file: the tolerance policy of `study check`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Tolerance {
     /// Relative tolerance of statistics (every number that is not a count,
@@ -62,7 +62,7 @@ impl Default for Tolerance {
 }
 
 /// The rule for one field, overriding its class's.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FieldTolerance {
     /// Relative tolerance.

@@ -17,7 +17,7 @@ use crate::data::error::{DataError, DataResult};
 
 /// How the factor varies: within participants (each one sees every level) or
 /// between them (each one sees one level).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Design {
     /// Repeated measures: every participant contributes one row per level.

@@ -9,6 +9,7 @@ pub mod digest;
 pub mod error;
 pub mod factorial;
 pub(crate) mod flat_rows;
+pub mod frame_codec;
 pub mod input_file;
 pub mod long;
 mod scan;

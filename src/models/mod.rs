@@ -23,7 +23,9 @@
 //!   [`crate::power::CohortRows`].
 //!
 //! Adding a model: a folder `src/models/NAME/` with its table type
-//! (implementing [`crate::config::ModelTable`]), its simulation, and a unit
+//! (implementing [`crate::config::ModelTable`] and deriving
+//! `schemars::JsonSchema` beside serde's traits, so `study schema` has it),
+//! its simulation, and a unit
 //! struct implementing [`crate::config::ModelSchema`] and [`StudyModel`];
 //! then one line in the list below (which declares the folder's module and
 //! registers the model; [`registry`] finds models in it).
@@ -78,6 +80,21 @@ pub trait StudyModel: ModelSchema {
     /// Simulates `n` participants of the study in `file` with `seed` on
     /// `threads` threads (the output does not depend on them).
     fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables>;
+
+    /// Simulates only the participants (or trials) `range` of the cohort
+    /// seeded with `seed`: their rows of the tables [`StudyModel::simulate`]
+    /// writes, exactly as they are there, so the slices of consecutive
+    /// ranges stacked in order are the whole cohort's tables (`study run
+    /// --shard`). `None` for a model whose units cannot be simulated apart.
+    fn simulate_range(
+        &self,
+        _file: &StudyFile,
+        _seed: u64,
+        _range: std::ops::Range<usize>,
+        _threads: Option<usize>,
+    ) -> StudyResult<Option<SimulatedTables>> {
+        Ok(None)
+    }
 
     /// The model ready for the power sweep: every table but the analysed one
     /// switched off (which does not change the random draws).

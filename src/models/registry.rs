@@ -53,6 +53,23 @@ pub fn load_study(path: &Path) -> Result<StudyFile, ConfigError> {
     crate::config::load_study(path, &CATALOG)
 }
 
+/// [`load_study`] with the file's profile `profile` applied
+/// ([`crate::config::profile`]; `None`: the file as it is).
+pub fn load_study_profile(path: &Path, profile: Option<&str>) -> Result<StudyFile, ConfigError> {
+    crate::config::load_study_profile(path, profile, &CATALOG)
+}
+
+/// [`parse_study`] with the file's profile `profile` applied.
+pub fn parse_study_profile(text: &str, path: &Path, profile: Option<&str>) -> Result<StudyFile, ConfigError> {
+    crate::config::parse_study_profile(text, path, profile, &CATALOG)
+}
+
+/// The JSON Schema of the study file with the registry's models
+/// ([`crate::config::schema`]), as `study schema` prints it.
+pub fn study_schema_text() -> String {
+    crate::config::schema::study_schema_text(&CATALOG)
+}
+
 /// Parses and validates study-file `text`; `path` is only used in messages
 /// ([`crate::config::parse_study`] with the registry's models).
 pub fn parse_study(text: &str, path: &Path) -> Result<StudyFile, ConfigError> {

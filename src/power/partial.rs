@@ -55,6 +55,9 @@ pub struct SweepMeta {
     pub reps: usize,
     /// Significance level.
     pub alpha: f64,
+    /// The study file's profile applied, if any (absent without one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<String>,
 }
 
 /// The counts of one cohort size in one shard.
@@ -193,7 +196,7 @@ pub fn find_partials(inputs: &[PathBuf]) -> PowerResult<Vec<PathBuf>> {
                 .collect();
             if found.is_empty() {
                 return Err(PowerError::Invalid(format!(
-                    "{}: no partial results (*.{EXTENSION}) in this folder; pass the --out folders of `study power --shard` runs",
+                    "{}: no partial results (*.{EXTENSION}) in this folder; pass the --out folders of the shards (`--shard` runs)",
                     input.display()
                 )));
             }
@@ -335,6 +338,7 @@ mod tests {
             ns: vec![10],
             reps: 3,
             alpha: 0.05,
+            profile: None,
         }
     }
 

@@ -28,6 +28,9 @@ pub struct RunInfo {
     /// The number of simulated participants (`study run`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub n: Option<usize>,
+    /// The study file's profile applied (`--profile NAME`); absent without one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile: Option<String>,
 }
 
 #[derive(Serialize)]

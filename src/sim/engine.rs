@@ -114,6 +114,34 @@ pub trait CohortModel: Sync {
     fn simulate_participant(&self, seed: u64, index: usize) -> Result<Self::Participant, SimError>;
 }
 
+/// Runs `per_participant(i)` for the participants `range` of a cohort, in
+/// parallel, returning the results in participant order ([`run_cohort`]
+/// over a slice of the cohort: a shard of `study run --shard`).
+pub fn run_cohort_range<T, F>(
+    range: std::ops::Range<usize>,
+    threads: Option<usize>,
+    per_participant: F,
+) -> Result<Vec<T>, SimError>
+where
+    T: Send,
+    F: Fn(usize) -> Result<T, SimError> + Sync + Send,
+{
+    let work = || range.clone().into_par_iter().map(&per_participant).collect::<Result<Vec<T>, SimError>>();
+    with_threads(threads, work)?
+}
+
+/// Simulates the participants `range` of `model`'s cohort seeded with
+/// `seed` ([`run_cohort_range`]): exactly what those participants are in
+/// a cohort of any size, as nothing is shared between participants.
+pub fn simulate_cohort_range<M: CohortModel>(
+    model: &M,
+    seed: u64,
+    range: std::ops::Range<usize>,
+    threads: Option<usize>,
+) -> Result<Vec<M::Participant>, SimError> {
+    run_cohort_range(range, threads, |i| model.simulate_participant(seed, i))
+}
+
 /// Simulates `n` participants of `model` (see [`run_cohort`]).
 pub fn simulate_cohort<M: CohortModel>(
     model: &M,

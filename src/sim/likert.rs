@@ -17,7 +17,7 @@ use super::random::normal;
 
 /// The response-style parameters of a population (`[MODEL.population.response_style]`
 /// of a study file): what [`ResponseStyle`]s are drawn from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ResponseStyleConfig {
     /// sd of the acquiescence shift (scale points, agreement items).

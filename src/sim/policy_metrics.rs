@@ -43,7 +43,7 @@ use serde::{Deserialize, Serialize};
 use super::learner::QTable;
 /// The states and actions the snapshot metrics of Q-tables range over
 /// (a study file's `metrics.scope`, e.g. `[handover.metrics] scope`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MetricScope {
     /// Section IV-C4 as written: every state, every action (invalid entries

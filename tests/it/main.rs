@@ -13,8 +13,11 @@ mod common;
 
 mod check;
 mod cli_analyze;
+mod cli_cluster;
 mod cli_install;
+mod cli_profile;
 mod cli_run;
+mod cli_schema;
 mod handover_calibration;
 mod handover_config;
 mod handover_determinism;

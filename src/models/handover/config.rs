@@ -41,7 +41,7 @@ pub const PATIENT_IMPATIENT_ITEM: &str = "patient_impatient";
 pub const LEADER_FOLLOWER_ITEM: &str = "leader_follower";
 
 /// `[handover]`: the robot, the task, the participants and the outputs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HandoverModel {
     /// Learner settings shared by all personalities (section III-C).
@@ -68,7 +68,7 @@ pub struct HandoverModel {
 }
 
 /// `[handover.robot]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
     /// Q(s, a) ~ `q_init_scale` · U(0, 1) on valid pairs (algorithm 2: 0.01).
@@ -82,7 +82,7 @@ pub struct RobotConfig {
 }
 
 /// How the learner treats actions invalid in the current phase.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ActionSelection {
     /// Algorithm 2: ε-greedy over all actions, an invalid choice is recorded
@@ -93,7 +93,7 @@ pub enum ActionSelection {
 }
 
 /// A hand orientation (table II, table VII).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Orientation {
     /// Palm facing up.
@@ -104,7 +104,7 @@ pub enum Orientation {
 
 /// How the final reward is spread over the trajectory by the experience
 /// replay (section III-C4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ReplayShare {
     /// Every valid step gets `R / (number of valid steps)`, so the shares add
@@ -115,7 +115,7 @@ pub enum ReplayShare {
 }
 
 /// `[handover.reward]` (section III-C5).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RewardConfig {
     /// Number of phases a handover completes (phases 0–3).
@@ -133,7 +133,7 @@ pub struct RewardConfig {
 }
 
 /// `[handover.task]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TaskConfig {
     /// Seconds from the episode start within which the handover must be
@@ -147,7 +147,7 @@ pub struct TaskConfig {
 }
 
 /// `[handover.personalities.NAME]` (section III-D).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PersonalityConfig {
     /// Exploration rate of the first episode.
@@ -172,7 +172,7 @@ pub struct PersonalityConfig {
 }
 
 /// `[handover.population]`: trait distributions of the virtual participants.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Population {
     /// The secondary task (section III-A).
@@ -194,7 +194,7 @@ pub struct Population {
 /// run a pace factor k ~ LogNormal(0, run_pace_log_sd²) scales both:
 /// mean_ir = k · mean_i. Per episode a time ~ N(mean_ir, sd), truncated below
 /// at `min_time`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SecondaryTask {
     /// Mean time to push the needle to the epidural space.
@@ -219,7 +219,7 @@ pub struct SecondaryTask {
 /// `[handover.population.strategies]`: population preference weights over
 /// the options of each phase; a participant's own preferences are a
 /// Dirichlet draw centred on them.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StrategyPreferences {
     /// H1 (ask as soon as draining starts), H2 (ask after draining), H3 (do not ask).
@@ -234,7 +234,7 @@ pub struct StrategyPreferences {
 
 /// `[handover.population.adaptation]`: win-stay / lose-shift with a
 /// per-participant adaptability, strategy switchers and carry-over.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Adaptation {
     /// Mean of the Beta distribution of P(shift | failed episode).
@@ -261,7 +261,7 @@ pub struct Adaptation {
 
 /// `[handover.population.patience]`: seconds a free participant waits at the
 /// robot's hand before taking the object with force; log-normal.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Patience {
     /// Median patience (s).
@@ -274,7 +274,7 @@ pub struct Patience {
 }
 
 /// `[handover.population.perception]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PerceptionNoise {
     /// sd (scale points) of a participant's perception of a robot in one run.
@@ -282,7 +282,7 @@ pub struct PerceptionNoise {
 }
 
 /// `[handover.interaction]`: probabilities and delays of the interaction model.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InteractionConfig {
     /// P(a participant still draining catches an object released into their raised hand).
@@ -311,7 +311,7 @@ pub struct InteractionConfig {
 ///
 /// Leader_Follower latent = midpoint + `leader_bias` + `lead_weight`·(2ℓ − 1)
 /// + noise, where ℓ is the share of observed leading acts of the robot.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PerceptionConfig {
     /// The personality the participant compares with (the first one they met).
@@ -336,7 +336,7 @@ pub struct PerceptionConfig {
 /// `misalignment_weight`·misalignment share + attitude_i + noise; items of
 /// the improvement category add `improvement_weight`·(success share of the
 /// second half − first half).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FluencyConfig {
     /// Overall shift.
@@ -360,7 +360,7 @@ pub struct FluencyConfig {
 }
 
 /// `[handover.metrics]` (section IV-C).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsConfig {
     /// Temperature T of the softmax p(a|s) ∝ exp(Q(s,a)/T) (the paper: 1).
@@ -379,7 +379,7 @@ pub struct MetricsConfig {
 
 /// The robot's part of a joint strategy (section IV-C3: "the robot's chosen
 /// strategy, linked to its action space"), per phase.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RobotStrategy {
     /// The action the robot's policy prefers at each decision (its greedy
@@ -392,7 +392,7 @@ pub enum RobotStrategy {
 }
 
 /// Which Q-table snapshots the qtables output holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum QTableSnapshots {
     /// None.
@@ -405,7 +405,7 @@ pub enum QTableSnapshots {
 }
 
 /// Which Q-table entries a snapshot holds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum QTableEntries {
     /// The learnable (valid) state–action pairs only.
@@ -416,7 +416,7 @@ pub enum QTableEntries {
 }
 
 /// `[handover.output]`: what the simulation produces besides the runs table.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputConfig {
     /// Produce the episodes table.

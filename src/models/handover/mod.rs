@@ -302,7 +302,19 @@ pub fn simulate(
     if n == 0 {
         return Err(SimError::InvalidArgument("n must be at least 1".into()));
     }
-    let parts = engine::simulate_cohort(study, seed, n, threads)?;
+    simulate_range(study, seed, 0..n, threads)
+}
+
+/// Simulates the participants `range` of the cohort seeded with `seed`
+/// ([`simulate`] of a slice: their rows are the ones they have in the whole
+/// cohort's tables, in participant order).
+pub fn simulate_range(
+    study: &HandoverStudy,
+    seed: u64,
+    range: std::ops::Range<usize>,
+    threads: Option<usize>,
+) -> Result<HandoverOutput, SimError> {
+    let parts = engine::simulate_cohort_range(study, seed, range, threads)?;
     let mut out = HandoverOutput::default();
     let total = |f: fn(&ParticipantOutput) -> usize| parts.iter().map(f).sum::<usize>();
     out.participants.reserve(parts.len());

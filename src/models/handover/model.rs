@@ -74,6 +74,10 @@ impl ModelSchema for Handover {
         HandoverModel::deserialize(value).map(TableBox::new)
     }
 
+    fn table_schema(&self, generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        generator.subschema_for::<HandoverModel>()
+    }
+
     fn subject_column(&self) -> &'static str {
         "participant"
     }
@@ -104,17 +108,18 @@ impl StudyModel for Handover {
         threads: Option<usize>,
     ) -> StudyResult<SimulatedTables> {
         let study = HandoverStudy::from_file(file)?;
-        let out = simulate(&study, seed, n, threads)?;
-        let tables = present([
-            (ANALYSIS_TABLE, rows_to_frame(&out.runs)?),
-            ("episodes", rows_to_frame(&out.episodes)?),
-            ("episode_metrics", rows_to_frame(&out.episode_metrics)?),
-            ("items", rows_to_frame(&out.items)?),
-            ("scores", rows_to_frame(&out.scores)?),
-            ("participants", rows_to_frame(&out.participants)?),
-            ("qtables", rows_to_frame(&out.qtables)?),
-        ]);
-        Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: Some("episodes") })
+        tables(simulate(&study, seed, n, threads)?)
+    }
+
+    fn simulate_range(
+        &self,
+        file: &StudyFile,
+        seed: u64,
+        range: std::ops::Range<usize>,
+        threads: Option<usize>,
+    ) -> StudyResult<Option<SimulatedTables>> {
+        let study = HandoverStudy::from_file(file)?;
+        tables(super::simulate_range(&study, seed, range, threads)?).map(Some)
     }
 
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
@@ -128,6 +133,20 @@ impl StudyModel for Handover {
         });
         Ok(PowerCohort::new(ANALYSIS_TABLE, Box::new(Cohort(study))))
     }
+}
+
+/// The tables of a simulated cohort (or slice of one), in the order they are written.
+fn tables(out: super::HandoverOutput) -> StudyResult<SimulatedTables> {
+    let tables = present([
+        (ANALYSIS_TABLE, rows_to_frame(&out.runs)?),
+        ("episodes", rows_to_frame(&out.episodes)?),
+        ("episode_metrics", rows_to_frame(&out.episode_metrics)?),
+        ("items", rows_to_frame(&out.items)?),
+        ("scores", rows_to_frame(&out.scores)?),
+        ("participants", rows_to_frame(&out.participants)?),
+        ("qtables", rows_to_frame(&out.qtables)?),
+    ]);
+    Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: Some("episodes") })
 }
 
 /// Handover cohorts producing only their runs.

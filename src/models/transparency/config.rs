@@ -61,7 +61,7 @@ pub const ATTITUDE_QUESTIONNAIRE: &str = "attitude";
 pub const FEAR_ITEM: &str = "fear_of_machines";
 
 /// `[transparency]`: allocation, robot, conditions, participants, answers, outputs.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TransparencyModel {
     /// How participants are assigned to the conditions (section 4.1).
@@ -83,7 +83,7 @@ pub struct TransparencyModel {
 /// `b·k … b·k + k − 1` form block b; every block holds each condition
 /// `k / levels` times in a random order (Schulz & Grimes, "Generation of
 /// allocation sequences in randomised trials", Lancet 359, 2002).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AllocationConfig {
     /// Block size k, a multiple of the number of levels.
@@ -91,7 +91,7 @@ pub struct AllocationConfig {
 }
 
 /// `[transparency.robot]` (sections 3.1–3.4).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
     /// Learning rate α of eqs 6–7 (not in the paper).
@@ -118,7 +118,7 @@ pub struct RobotConfig {
 
 /// `[transparency.conditions.NAME]`: which emotion categories the robot
 /// expresses (section 3.3: C1 feedback emotions, C2 both).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ConditionConfig {
     /// Fear / hope while pointing (section 3.1).
@@ -128,7 +128,7 @@ pub struct ConditionConfig {
 }
 
 /// `[transparency.population]`: trait distributions of the virtual participants.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Population {
     /// P(the secret code is two balls of one colour); otherwise two different
@@ -149,7 +149,7 @@ pub struct Population {
 }
 
 /// A normally distributed latent trait.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LatentTrait {
     /// Population mean.
@@ -163,7 +163,7 @@ pub struct LatentTrait {
 /// ε ~ N(0, `noise`²), rounded and clamped to the feedback range; an extreme
 /// value (±3) is pulled one step inwards with the participant's avoidance
 /// probability.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Rewarding {
     /// Grade of a guess with 0, 1 and 2 right balls.
@@ -186,7 +186,7 @@ pub struct Rewarding {
 /// the sum, over the emotions expressed since the previous feedback (that
 /// feedback's emotion and the attempt's pointing emotions), of the family
 /// weight times the intensity weight.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Empathy {
     /// Feedback points per unit of display at the highest empathic concern.
@@ -212,7 +212,7 @@ pub struct Empathy {
 /// switch the empathic bonus is gone and only `retained_bias` of the
 /// positivity bias is left. The condition enters only through what the robot
 /// shows: C1 shows no pointing emotions, so only the repeat is evidence there.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Switching {
     /// Median propensity λ.
@@ -228,7 +228,7 @@ pub struct Switching {
 }
 
 /// `[transparency.population.demographics]` (section 5).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Demographics {
     /// Mean age: age = `age_min` + a log-normal excess truncated at
@@ -250,7 +250,7 @@ pub struct Demographics {
 }
 
 /// `[transparency.answers]`: one latent model per post-questionnaire item.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Answers {
     /// "Do you think the robot learned from your feedback?"
@@ -270,7 +270,7 @@ pub struct Answers {
 /// session), h that share in the second half (p and h are 0 and ½ when no
 /// pointing emotion was shown), and x the emotions shown per attempt. It is
 /// answered through the participant's response style.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AnswerModel {
     /// Shift.
@@ -292,7 +292,7 @@ pub struct AnswerModel {
 }
 
 /// `[transparency.output]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputConfig {
     /// Produce the attempts table.

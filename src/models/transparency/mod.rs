@@ -211,7 +211,19 @@ pub fn simulate(
     if n == 0 {
         return Err(SimError::InvalidArgument("n must be at least 1".into()));
     }
-    let parts = engine::simulate_cohort(study, seed, n, threads)?;
+    simulate_range(study, seed, 0..n, threads)
+}
+
+/// Simulates the participants `range` of the cohort seeded with `seed`
+/// ([`simulate`] of a slice: their rows are the ones they have in the whole
+/// cohort's tables, in participant order).
+pub fn simulate_range(
+    study: &TransparencyStudy,
+    seed: u64,
+    range: std::ops::Range<usize>,
+    threads: Option<usize>,
+) -> Result<TransparencyOutput, SimError> {
+    let parts = engine::simulate_cohort_range(study, seed, range, threads)?;
     let mut out = TransparencyOutput::default();
     out.participants.reserve(parts.len());
     out.attempts.reserve(parts.iter().map(|p| p.attempts.len()).sum());

@@ -53,6 +53,10 @@ impl ModelSchema for Transparency {
         TransparencyModel::deserialize(value).map(TableBox::new)
     }
 
+    fn table_schema(&self, generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        generator.subschema_for::<TransparencyModel>()
+    }
+
     fn subject_column(&self) -> &'static str {
         "participant"
     }
@@ -83,13 +87,18 @@ impl StudyModel for Transparency {
         threads: Option<usize>,
     ) -> StudyResult<SimulatedTables> {
         let study = TransparencyStudy::from_file(file)?;
-        let out = simulate(&study, seed, n, threads)?;
-        let tables = present([
-            (ANALYSIS_TABLE, rows_to_frame(&out.participants)?),
-            ("attempts", rows_to_frame(&out.attempts)?),
-            ("items", rows_to_frame(&out.items)?),
-        ]);
-        Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
+        tables(simulate(&study, seed, n, threads)?)
+    }
+
+    fn simulate_range(
+        &self,
+        file: &StudyFile,
+        seed: u64,
+        range: std::ops::Range<usize>,
+        threads: Option<usize>,
+    ) -> StudyResult<Option<SimulatedTables>> {
+        let study = TransparencyStudy::from_file(file)?;
+        tables(super::simulate_range(&study, seed, range, threads)?).map(Some)
     }
 
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
@@ -97,6 +106,16 @@ impl StudyModel for Transparency {
         study.set_output(OutputConfig { attempts: false, items: false });
         Ok(PowerCohort::new(ANALYSIS_TABLE, Box::new(Cohort(study))))
     }
+}
+
+/// The tables of a simulated cohort (or slice of one), in the order they are written.
+fn tables(out: super::TransparencyOutput) -> StudyResult<SimulatedTables> {
+    let tables = present([
+        (ANALYSIS_TABLE, rows_to_frame(&out.participants)?),
+        ("attempts", rows_to_frame(&out.attempts)?),
+        ("items", rows_to_frame(&out.items)?),
+    ]);
+    Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
 }
 
 /// Transparency cohorts producing only their participants rows.
