@@ -197,15 +197,17 @@ impl From<DesignArg> for Design {
 struct AnalyzeArgs {
     /// Long-format CSV: one row per participant × level (within) or per participant (between).
     data: PathBuf,
-    /// Whether the factor varies within or between participants.
-    #[arg(long, value_enum)]
-    design: DesignArg,
+    /// Whether the factor varies within or between participants (one-factor form; see --within/--between).
+    #[arg(long, value_enum, required_unless_present_any = ["within", "between"], conflicts_with_all = ["within", "between"])]
+    design: Option<DesignArg>,
     /// Column naming the participant.
     #[arg(long)]
     subject: String,
-    /// Column naming the level of the factor.
-    #[arg(long)]
-    factor: String,
+    /// Column naming the level of the factor (one-factor form).
+    #[arg(long, required_unless_present_any = ["within", "between"], conflicts_with_all = ["within", "between"])]
+    factor: Option<String>,
+    #[command(flatten)]
+    factorial: FactorialArgs,
     /// Metric columns to analyse, comma-separated.
     #[arg(long, value_delimiter = ',', required = true)]
     metrics: Vec<String>,
@@ -235,7 +237,107 @@ struct AnalyzeArgs {
     quiet: bool,
 }
 
+/// The factorial form of `study analyze`: several within and between factors.
+#[derive(Args)]
+#[group(skip)]
+#[command(group(clap::ArgGroup::new("factorial_form").multiple(true).args(["within", "between"])))]
+struct FactorialArgs {
+    /// Within-subject factor columns, comma-separated (factorial form; with or instead of --between).
+    #[arg(long, value_delimiter = ',', value_name = "A,B")]
+    within: Vec<String>,
+    /// Between-subject factor columns, comma-separated (factorial form).
+    #[arg(long, value_delimiter = ',', value_name = "G")]
+    between: Vec<String>,
+    /// Several rows of a participant in one within cell: average them (afex's fun_aggregate = mean).
+    #[arg(long, value_enum, requires = "factorial_form")]
+    aggregate: Option<AggregateArg>,
+    /// Type of the sums of squares: 3 (default) or 2 (between-subjects designs only).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(2..=3), requires = "factorial_form")]
+    ss_type: Option<u8>,
+    /// Model of the post-hoc contrasts: multivariate (default; each contrast its own SE, valid without sphericity) or univariate.
+    #[arg(long, value_enum, requires = "factorial_form")]
+    posthoc_model: Option<PosthocModelArg>,
+    /// Adjustment of the post-hoc contrasts within each family (default tukey).
+    #[arg(long, value_enum, requires = "factorial_form")]
+    adjust: Option<AdjustArg>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AggregateArg {
+    /// The mean of the rows.
+    Mean,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PosthocModelArg {
+    /// emmeans' multivariate model (afex's default).
+    Multivariate,
+    /// emmeans' univariate model: pooled error strata, Satterthwaite df.
+    Univariate,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AdjustArg {
+    /// Tukey's studentized range.
+    Tukey,
+    /// Holm's step-down adjustment.
+    Holm,
+    /// Bonferroni's adjustment.
+    Bonferroni,
+}
+
+/// `study analyze --within/--between`: the factorial analysis.
+fn run_factorial_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
+    use study::analysis::factorial::{Adjust, PosthocModel};
+    use study::data::factorial::{Aggregate, FactorSpec, Role};
+    for (flag, given) in [("--items", !args.items.is_empty()), ("--correlate", !args.correlate.is_empty()), ("--levels", !args.levels.is_empty())] {
+        if given {
+            return Err(StudyError::Usage(format!("{flag} belongs to the one-factor form (--design, --factor); the factorial form (--within, --between) analyses the metrics")));
+        }
+    }
+    let f = args.factorial;
+    let factors = f
+        .within
+        .iter()
+        .map(|n| (n, Role::Within))
+        .chain(f.between.iter().map(|n| (n, Role::Between)))
+        .map(|(name, role)| FactorSpec { name: name.clone(), role, levels: None })
+        .collect();
+    let plan = study::analysis::FactorialPlan {
+        subject: args.subject,
+        factors,
+        metrics: args.metrics,
+        aggregate: if f.aggregate.is_some() { Aggregate::Mean } else { Aggregate::None },
+        ss_type: f.ss_type.unwrap_or(3),
+        posthoc_model: match f.posthoc_model.unwrap_or(PosthocModelArg::Multivariate) {
+            PosthocModelArg::Multivariate => PosthocModel::Multivariate,
+            PosthocModelArg::Univariate => PosthocModel::Univariate,
+        },
+        adjust: match f.adjust.unwrap_or(AdjustArg::Tukey) {
+            AdjustArg::Tukey => Adjust::Tukey,
+            AdjustArg::Holm => Adjust::Holm,
+            AdjustArg::Bonferroni => Adjust::Bonferroni,
+        },
+        conf_level: args.conf_level,
+    };
+    let out = args.out.unwrap_or_else(|| default_out(&args.data));
+    let report = study::commands::analyze::analyze_factorial(&study::commands::analyze::FactorialOptions {
+        data: args.data,
+        plan,
+        out,
+        force: args.force,
+        decimal_comma: args.decimal_comma,
+    })?;
+    if !args.quiet {
+        say(&format!("{}\nReport written to {}\n", report.summary, report.out.display()));
+    }
+    Ok(())
+}
+
 fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
+    let (Some(design), Some(factor)) = (args.design, args.factor.clone()) else {
+        return run_factorial_analyze(args);
+    };
     if !args.correlate.is_empty() && args.correlate.len() != 2 {
         return Err(StudyError::Usage(format!("--correlate takes two columns, X,Y; got {}", args.correlate.join(","))));
     }
@@ -244,9 +346,9 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         _ => Vec::new(),
     };
     let plan = AnalysisPlan {
-        design: args.design.into(),
+        design: design.into(),
         subject: args.subject,
-        factor: args.factor,
+        factor,
         levels: (!args.levels.is_empty()).then_some(args.levels),
         describe_levels: Vec::new(),
         metrics: args.metrics,

@@ -8,6 +8,7 @@
 pub mod checks;
 pub mod error;
 pub mod events;
+pub mod factorial;
 pub mod kinds;
 mod pairs;
 pub mod plan;
@@ -16,5 +17,6 @@ mod units;
 
 pub use checks::PlanFault;
 pub use events::count_events;
+pub use factorial::{run_factorial, FactorialPlan};
 pub use plan::{analyse_long, run_plan, AnalysisOutput, AnalysisPlan};
 pub use records::AnalysisRecord;

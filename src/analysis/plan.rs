@@ -217,6 +217,10 @@ pub struct AnalysisOutput {
     pub analyses: Vec<AnalysisRecord>,
     /// Things a reader must know: deleted participants, failed assumptions.
     pub notes: Vec<String>,
+    /// The factors of a factorial design, between factors first (empty, and
+    /// not written, for the one-factor design of `factor` and `levels`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub factors: Vec<crate::data::factorial::FactorLevels>,
 }
 
 /// Runs `plan` on `table`: the long-format data of the plan's columns
@@ -264,6 +268,7 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
         n_subjects: data.subjects.len(),
         analyses: Vec::new(),
         notes: Vec::new(),
+        factors: Vec::new(),
     };
     if !data.dropped_subjects.is_empty() {
         out.notes.push(format!(

@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::kinds::{anova, correlation, describe, posthoc, ttest, Kind, Summary};
+use super::kinds::{anova, correlation, describe, factorial, posthoc, ttest, Kind, Summary};
 use crate::stats::correlation::{Pearson, Spearman};
 use crate::stats::descriptive::Descriptives;
 use crate::stats::reliability::CronbachAlpha;
@@ -95,6 +95,24 @@ pub enum AnalysisRecord {
     InteractionPattern { level: String, pattern: String, count: usize },
     /// A matrix of pairwise Pearson correlations with their p-values.
     CorrelationMatrix { variables: Vec<String>, r: Vec<Vec<f64>>, p: Vec<Vec<f64>>, n: usize },
+    /// One effect of a factorial ANOVA.
+    FactorialAnova {
+        metric: String,
+        #[serde(flatten)]
+        result: super::factorial::FactorialAnovaRow,
+    },
+    /// One estimated marginal mean of a factorial design.
+    Emmean {
+        metric: String,
+        #[serde(flatten)]
+        result: super::factorial::EmmeanRow,
+    },
+    /// One pairwise contrast of estimated marginal means.
+    EmmeansContrast {
+        metric: String,
+        #[serde(flatten)]
+        result: super::factorial::EmmContrastRow,
+    },
 }
 
 impl AnalysisRecord {
@@ -114,6 +132,9 @@ impl AnalysisRecord {
             AnalysisRecord::Spearman { .. } => &correlation::SPEARMAN,
             AnalysisRecord::CorrelationMatrix { .. } => &correlation::CORRELATION_MATRIX,
             AnalysisRecord::InteractionPattern { .. } => &describe::INTERACTION_PATTERN,
+            AnalysisRecord::FactorialAnova { .. } => &factorial::FACTORIAL_ANOVA,
+            AnalysisRecord::Emmean { .. } => &factorial::EMMEAN,
+            AnalysisRecord::EmmeansContrast { .. } => &factorial::EMMEANS_CONTRAST,
         }
     }
 

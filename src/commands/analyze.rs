@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
+use crate::analysis::{run_factorial, run_plan, AnalysisOutput, AnalysisPlan, FactorialPlan};
 use crate::data::{input_file, CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
@@ -29,6 +29,14 @@ pub struct AnalyzeOptions {
     pub decimal_comma: bool,
 }
 
+/// The files of an analysis.
+struct Inputs {
+    data: PathBuf,
+    out: PathBuf,
+    force: bool,
+    decimal_comma: bool,
+}
+
 /// What `study analyze` produced.
 #[derive(Debug, Clone)]
 pub struct AnalyzeReport {
@@ -46,11 +54,45 @@ pub fn default_out(data: &Path) -> PathBuf {
     PathBuf::from("reports").join(stem)
 }
 
+/// What `study analyze` is asked to do with a design of several factors.
+#[derive(Debug, Clone)]
+pub struct FactorialOptions {
+    /// The long-format CSV file.
+    pub data: PathBuf,
+    /// The factorial analysis.
+    pub plan: FactorialPlan,
+    /// The report folder.
+    pub out: PathBuf,
+    /// Replace `out` even if it is not a previous report.
+    pub force: bool,
+    /// The CSV uses decimal commas (`3,5`) and `;` between fields.
+    pub decimal_comma: bool,
+}
+
 /// Reads the data, runs the plan and writes the report (atomically).
 pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
+    let (data, out) = (&options.data, &options.out);
+    analyze_with(data, out, options.force, options.decimal_comma, |table| Ok(run_plan(table, &options.plan)?))
+}
+
+/// [`analyze`] for a design of several factors ([`crate::analysis::run_factorial`]).
+pub fn analyze_factorial(options: &FactorialOptions) -> StudyResult<AnalyzeReport> {
+    let (data, out) = (&options.data, &options.out);
+    analyze_with(data, out, options.force, options.decimal_comma, |table| Ok(run_factorial(table, &options.plan)?))
+}
+
+/// Reads `data`, analyses it with `run` and writes the report into `out` (atomically).
+fn analyze_with(
+    data: &Path,
+    out: &Path,
+    force: bool,
+    decimal_comma: bool,
+    run: impl FnOnce(&Table) -> StudyResult<AnalysisOutput>,
+) -> StudyResult<AnalyzeReport> {
+    let options = Inputs { data: data.to_path_buf(), out: out.to_path_buf(), force, decimal_comma };
     let staged = StagedDir::with_inputs(&options.out, options.force, std::slice::from_ref(&options.data))?;
     let table = Table::read_csv_with(&options.data, CsvFormat { decimal_comma: options.decimal_comma })?;
-    let mut output = run_plan(&table, &options.plan)?;
+    let mut output = run(&table)?;
     output.table = Some(INPUT_COPY.into());
     let info = RunInfo {
         command: "analyze".into(),

@@ -2,6 +2,7 @@
 //! the terminal. Each writer is its own module.
 
 pub mod error;
+mod factorial_summary;
 pub mod frame;
 pub mod json;
 pub mod output_dir;

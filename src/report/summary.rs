@@ -5,21 +5,21 @@ use crate::data::Design;
 use crate::stats::apa;
 
 /// A plain-text table with left-aligned first column and right-aligned rest.
-struct TextTable {
+pub(super) struct TextTable {
     header: Vec<String>,
     rows: Vec<Vec<String>>,
 }
 
 impl TextTable {
-    fn new(header: &[&str]) -> Self {
+    pub(super) fn new(header: &[&str]) -> Self {
         TextTable { header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new() }
     }
 
-    fn push(&mut self, row: Vec<String>) {
+    pub(super) fn push(&mut self, row: Vec<String>) {
         self.rows.push(row);
     }
 
-    fn render(&self) -> String {
+    pub(super) fn render(&self) -> String {
         let widths: Vec<usize> = (0..self.header.len())
             .map(|c| {
                 std::iter::once(&self.header[c])
@@ -57,12 +57,15 @@ impl TextTable {
 }
 
 /// p without a leading zero, three decimals, as the papers print it.
-fn p_short(p: f64) -> String {
+pub(super) fn p_short(p: f64) -> String {
     apa::apa_p(p).trim_start_matches("p ").trim_start_matches("= ").to_string()
 }
 
 /// The summary of `output` as text.
 pub fn summary(output: &AnalysisOutput) -> String {
+    if !output.factors.is_empty() {
+        return super::factorial_summary::summary(output);
+    }
     let mut text = String::new();
     let levels = output.levels.join(", ");
     match output.design {

@@ -13,6 +13,7 @@ mod common;
 
 mod check;
 mod cli_analyze;
+mod cli_factorial;
 mod cli_install;
 mod cli_run;
 mod handover_calibration;

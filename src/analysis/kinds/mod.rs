@@ -20,6 +20,7 @@ pub mod anova;
 pub mod contract;
 pub mod correlation;
 pub mod describe;
+pub mod factorial;
 mod fields;
 pub mod posthoc;
 pub mod record;
@@ -44,6 +45,9 @@ pub static KINDS: &[&Kind] = &[
     &correlation::SPEARMAN,
     &correlation::CORRELATION_MATRIX,
     &describe::INTERACTION_PATTERN,
+    &factorial::FACTORIAL_ANOVA,
+    &factorial::EMMEAN,
+    &factorial::EMMEANS_CONTRAST,
 ];
 
 /// The report's sections, in report order: each family's tabulation of its
@@ -51,6 +55,7 @@ pub static KINDS: &[&Kind] = &[
 pub static SECTIONS: &[table::Tabulate] = &[
     anova::tabulate_rm,
     anova::tabulate_one_way,
+    factorial::tabulate,
     ttest::tabulate,
     posthoc::tabulate,
     correlation::tabulate_pairs,

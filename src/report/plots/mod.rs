@@ -15,6 +15,7 @@
 //! | perceived-personality map (means with error bars on both axes) | [`personality_plot()`] | handover fig. 5 |
 //! | grouped bars: answer shares / mean ± CI | [`share_bars()`], [`mean_bars()`] | transparency figs. 1–3 |
 //! | interaction-pattern counts | [`pattern_counts()`] | handover table V |
+//! | interaction plot: cell means ± 95 % CI, lines per level of a second factor | [`interaction_plot()`] | factorial designs |
 //!
 //! Text is drawn with DejaVu Sans taken from the `dejavu` crate's embedded
 //! bytes (see [`style::ensure_fonts`]), so figures render identically on a
@@ -36,6 +37,7 @@ pub mod episodes;
 mod error;
 mod font;
 pub mod heatmap;
+pub mod interaction;
 pub mod patterns;
 pub mod personality;
 pub mod power_curve;
@@ -48,6 +50,7 @@ pub use box_plot::{box_plot, box_stats, grouped_box_plot, BoxPlot, BoxStats, Cat
 pub use episodes::{episode_plot, EpisodePlot, EpisodePoint, EpisodeSeries};
 pub use error::PlotError;
 pub use heatmap::{correlation_heatmap, CorrelationHeatmap};
+pub use interaction::{interaction_plot, CellMean, InteractionLine, InteractionPlot};
 pub use patterns::{pattern_counts, PatternCounts};
 pub use personality::{personality_plot, PersonalityPlot, PersonalityPoint};
 pub use power_curve::{power_curve, PowerCurve, PowerPoint, PowerSeries};

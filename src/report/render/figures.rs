@@ -88,6 +88,9 @@ pub fn draw_figures(
 ) -> ReportResult<FigureSet> {
     let out = dir.join(FIGURES_DIR);
     std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
+    if results.is_factorial() {
+        return super::factorial_figures::draw(&out, results);
+    }
     let mut conditions = results.levels.clone();
     conditions.extend(results.extra_levels());
     let style = FigureStyle::new(&conditions)?;
@@ -251,7 +254,7 @@ const MAX_STEM: usize = 64;
 /// characters: a longer one is cut and ends in `_` and 8 hex digits of the SHA-256 of
 /// `name`, so that names sharing a long prefix still get different files (the report
 /// names the metric in full).
-fn file_stem(name: &str) -> String {
+pub(super) fn file_stem(name: &str) -> String {
     let mut s: String =
         name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
     while s.contains("__") {

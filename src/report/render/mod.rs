@@ -21,6 +21,7 @@
 
 pub mod data;
 pub mod document;
+mod factorial_figures;
 pub mod figures;
 pub mod html;
 pub mod labels;

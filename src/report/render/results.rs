@@ -56,6 +56,19 @@ pub struct Results {
     pub analyses: Vec<Value>,
     /// The notes of the run.
     pub notes: Vec<String>,
+    /// The factors of a factorial design (empty for a one-factor design).
+    pub factors: Vec<FactorView>,
+}
+
+/// One factor of a factorial design as `results.json` names it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FactorView {
+    /// The factor's column.
+    pub name: String,
+    /// Whether it varies within participants.
+    pub within: bool,
+    /// Its levels, in analysis order.
+    pub levels: Vec<String>,
 }
 
 impl Results {
@@ -148,6 +161,7 @@ impl Results {
             None => RunView::default(),
             Some(_) => return Err(err("field 'run' is not an object".into())),
         };
+        let factors = factor_views(obj.get("factors")).map_err(err)?;
         Ok(Results {
             path: path.to_path_buf(),
             run,
@@ -160,7 +174,13 @@ impl Results {
             n_subjects: obj.get("n_subjects").and_then(Value::as_u64),
             analyses,
             notes,
+            factors,
         })
+    }
+
+    /// Whether the run analysed a factorial design (`factors` in `results.json`).
+    pub fn is_factorial(&self) -> bool {
+        !self.factors.is_empty()
     }
 
     /// Whether the factor varies within participants.
@@ -201,6 +221,10 @@ impl Results {
     /// were not analysed, e.g. a baseline run that is only described; in order
     /// of first appearance.
     pub fn extra_levels(&self) -> Vec<String> {
+        // a factorial design describes its cells, and its marginal means name single levels
+        if self.is_factorial() {
+            return Vec::new();
+        }
         // a set, not a search: a report may hold thousands of levels
         let mut seen: std::collections::HashSet<&str> = self.levels.iter().map(String::as_str).collect();
         let mut extra: Vec<String> = Vec::new();
@@ -213,6 +237,34 @@ impl Results {
         }
         extra
     }
+}
+
+/// The `factors` of `results.json`: absent for a one-factor design, else a list of
+/// `{"name", "role": "within" | "between", "levels": [..]}` with at least two levels each.
+fn factor_views(value: Option<&Value>) -> Result<Vec<FactorView>, String> {
+    let Some(value) = value else { return Ok(Vec::new()) };
+    let items = value.as_array().ok_or("field 'factors' is not a list")?;
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let name = f.get("name").and_then(Value::as_str).ok_or(format!("factors[{i}] has no name"))?;
+            let within = match f.get("role").and_then(Value::as_str) {
+                Some("within") => true,
+                Some("between") => false,
+                _ => return Err(format!("factors[{i}] has no role \"within\" or \"between\"")),
+            };
+            let levels: Vec<String> = f
+                .get("levels")
+                .and_then(Value::as_array)
+                .map(|l| l.iter().filter_map(Value::as_str).map(str::to_string).collect())
+                .unwrap_or_default();
+            if levels.len() < 2 {
+                return Err(format!("factors[{i}] ({name}) has fewer than two levels"));
+            }
+            Ok(FactorView { name: name.to_string(), within, levels })
+        })
+        .collect()
 }
 
 /// Field `key` of `record` as a number (NaN when absent or not a number, so

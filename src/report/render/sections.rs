@@ -73,9 +73,17 @@ fn run_section(b: &mut Builder, results: &Results) {
     if let Some(m) = &run.model {
         row("Model", m.clone());
     }
-    row("Design", design.to_string());
-    row("Factor", format!("{} (column {})", labels::prettify(&results.factor), results.factor));
-    row("Levels analysed", results.levels.join(", "));
+    if results.is_factorial() {
+        row("Design", "factorial (every combination of the factors' levels)".to_string());
+        for f in &results.factors {
+            let role = if f.within { "within participants" } else { "between participants" };
+            row("Factor", format!("{} ({role}): {}", f.name, f.levels.join(", ")));
+        }
+    } else {
+        row("Design", design.to_string());
+        row("Factor", format!("{} (column {})", labels::prettify(&results.factor), results.factor));
+        row("Levels analysed", results.levels.join(", "));
+    }
     let extra = results.extra_levels();
     if !extra.is_empty() {
         row("Levels described only", extra.join(", "));

@@ -10,6 +10,8 @@
 //!   ([`between_anova`]) and Levene's test ([`levene_test`]);
 //! * [`emmeans`]: estimated marginal means ([`marginal_means`]) and their pairwise
 //!   contrasts ([`pairwise_contrasts`]) with Tukey, Holm or Bonferroni adjustment;
+//! * [`univariate`]: the same under emmeans' univariate model ([`univariate_means`],
+//!   [`univariate_contrasts`]: pooled strata, Satterthwaite df);
 //! * `sphericity`: Mauchly's test and the ε estimates, shared with the one-way
 //!   kernel [`super::rm_anova`].
 
@@ -20,6 +22,7 @@ pub mod emmeans;
 mod linalg;
 pub mod mixed;
 pub(crate) mod sphericity;
+pub mod univariate;
 
 pub use between::{between_anova, levene_test, BetweenAnova, BetweenEffect, Levene, LeveneCenter, SsType};
 pub use design::{Design, Factor};
@@ -27,3 +30,4 @@ pub use emmeans::{
     marginal_means, pairwise_contrasts, EmmAdjust, EmmContrast, EmmContrasts, MarginalMean, MarginalMeans,
 };
 pub use mixed::{mixed_anova, FactorialEffect, MixedAnova, SphericityTest, Stratum};
+pub use univariate::{univariate_contrasts, univariate_means, UnivariateMeans};

@@ -1,0 +1,131 @@
+//! The figures of a factorial design: one interaction plot per metric (and
+//! per combination of the levels of a third and further factors, the plot's
+//! panels), drawn from the cell descriptives of `results.json`.
+//!
+//! The x axis is the first within factor (the first factor when there is
+//! none), the lines are the levels of the next factor; with a single factor
+//! there is one line.
+
+use std::path::Path;
+
+use super::figures::{file_stem, FigureSet, RenderedFigure, FIGURES_DIR};
+use super::labels;
+use super::results::{num, text, FactorView, Results};
+use crate::report::error::{ReportError, ReportResult};
+use crate::report::plots::{interaction_plot, CellMean, FigureStyle, InteractionLine, InteractionPlot, Labels, PlotError};
+
+/// The most panels (combinations of the third and further factors) drawn per metric.
+const MAX_PANELS: usize = 12;
+
+/// Draws the interaction plots into `out` (the figures folder).
+pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
+    let mut set = FigureSet::default();
+    let factors = &results.factors;
+    // Cell names in results.json order: levels joined by " × ", the last factor fastest.
+    let x = factors.iter().position(|f| f.within).unwrap_or(0);
+    let line = (0..factors.len()).find(|&i| i != x);
+    let panels: Vec<usize> = (0..factors.len()).filter(|&i| i != x && Some(i) != line).collect();
+    let line_levels: Vec<String> = match line {
+        Some(i) => factors[i].levels.clone(),
+        None => vec!["all participants".to_string()],
+    };
+    let style = match FigureStyle::new(&line_levels) {
+        Ok(s) => s,
+        Err(e) => {
+            set.skipped.push(format!("Interaction plots: not drawn, {e}."));
+            return Ok(set);
+        }
+    };
+    let panel_count: usize = panels.iter().map(|&i| factors[i].levels.len()).product();
+    for metric in &results.metrics {
+        let label = labels::measure(metric);
+        for panel in 0..panel_count.min(MAX_PANELS) {
+            let panel_levels = decode(panel, &panels, factors);
+            let mut lines = Vec::new();
+            let mut missing = None;
+            for (li, name) in line_levels.iter().enumerate() {
+                let mut cells = Vec::new();
+                for xi in 0..factors[x].levels.len() {
+                    let mut levels = vec![0usize; factors.len()];
+                    levels[x] = xi;
+                    if let Some(l) = line {
+                        levels[l] = li;
+                    }
+                    for (&p, &v) in panels.iter().zip(&panel_levels) {
+                        levels[p] = v;
+                    }
+                    let cell = cell_name(factors, &levels);
+                    match results
+                        .records("descriptives")
+                        .find(|r| text(r, "metric") == metric && text(r, "level") == cell)
+                    {
+                        Some(r) => cells.push(CellMean { mean: num(r, "mean"), lower: num(r, "ci_low"), upper: num(r, "ci_high") }),
+                        None => missing = Some(cell),
+                    }
+                }
+                lines.push(InteractionLine { label: name.clone(), cells });
+            }
+            let panel_text: Vec<String> =
+                panels.iter().zip(&panel_levels).map(|(&p, &v)| format!("{} = {}", factors[p].name, factors[p].levels[v])).collect();
+            let suffix = if panel_text.is_empty() { String::new() } else { format!(" ({})", panel_text.join(", ")) };
+            let title = format!("{} by {}{}{suffix}", label.short, factors[x].name, line.map(|l| format!(" and {}", factors[l].name)).unwrap_or_default());
+            if let Some(cell) = missing {
+                set.skipped.push(format!("{title}: not drawn, results.json has no descriptives of cell {cell}."));
+                continue;
+            }
+            let conf = results.records("descriptives").map(|r| num(r, "conf_level")).find(|c| c.is_finite()).unwrap_or(0.95);
+            let fig = InteractionPlot {
+                labels: Labels::new(title.clone(), labels::prettify(&factors[x].name), label.axis()),
+                x_levels: factors[x].levels.clone(),
+                lines,
+                error_label: format!("Error bars: {} % CI of the cell mean", crate::stats::apa::fmt_fixed(100.0 * conf, 0)),
+            };
+            let stem = file_stem(&format!("interaction_{metric}{}", panel_text.join("_")));
+            let path = out.join(format!("{stem}.png"));
+            match interaction_plot(&path, &style, &fig) {
+                Ok(()) => set.figures.push(RenderedFigure {
+                    file: format!("{FIGURES_DIR}/{stem}.png"),
+                    title: title.clone(),
+                    caption: format!(
+                        "Interaction plot of {}: the mean of each cell with its {} % confidence interval (t, per cell), \
+                         {} on the x axis{}{suffix}. Parallel lines mean no interaction.",
+                        label.short,
+                        crate::stats::apa::fmt_fixed(100.0 * conf, 0),
+                        factors[x].name,
+                        line.map(|l| format!(", one line per level of {}", factors[l].name)).unwrap_or_default()
+                    ),
+                    width: style.width(),
+                    height: style.height(),
+                }),
+                Err(e @ (PlotError::Empty { .. } | PlotError::NonFinite { .. } | PlotError::LengthMismatch { .. })) => {
+                    let _ = std::fs::remove_file(&path);
+                    set.skipped.push(format!("{title}: not drawn, the data do not allow it ({e})."));
+                }
+                Err(e) => return Err(ReportError::Output(format!("{}: {e}", path.display()))),
+            }
+        }
+        if panel_count > MAX_PANELS {
+            set.skipped.push(format!(
+                "Interaction plots of {}: {} of {panel_count} panels drawn (at most {MAX_PANELS}).",
+                label.short, MAX_PANELS
+            ));
+        }
+    }
+    Ok(set)
+}
+
+/// The level of each panel factor for panel number `panel` (last factor fastest).
+fn decode(mut panel: usize, panels: &[usize], factors: &[FactorView]) -> Vec<usize> {
+    let mut out = vec![0; panels.len()];
+    for (k, &p) in panels.iter().enumerate().rev() {
+        let n = factors[p].levels.len();
+        out[k] = panel % n;
+        panel /= n;
+    }
+    out
+}
+
+/// The name of the cell at `levels` (one per factor): the levels joined by ` × `.
+fn cell_name(factors: &[FactorView], levels: &[usize]) -> String {
+    factors.iter().zip(levels).map(|(f, &l)| f.levels[l].as_str()).collect::<Vec<_>>().join(" × ")
+}
