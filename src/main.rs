@@ -254,11 +254,11 @@ struct FactorialArgs {
     /// Type of the sums of squares: 3 (default) or 2 (between-subjects designs only).
     #[arg(long, value_parser = clap::value_parser!(u8).range(2..=3), requires = "factorial_form")]
     ss_type: Option<u8>,
-    /// Model of the post-hoc contrasts: multivariate (default; each contrast its own SE, valid without sphericity) or univariate.
-    #[arg(long, value_enum, requires = "factorial_form")]
+    /// Model of the post-hoc contrasts: multivariate (default of the factorial form; each contrast its own SE, valid without sphericity) or univariate. With --design/--factor it switches to emmeans contrasts (multivariate with Holm or Bonferroni: paired t-tests).
+    #[arg(long, value_enum)]
     posthoc_model: Option<PosthocModelArg>,
     /// Adjustment of the post-hoc contrasts within each family (default tukey).
-    #[arg(long, value_enum, requires = "factorial_form")]
+    #[arg(long, value_enum)]
     adjust: Option<AdjustArg>,
 }
 
@@ -286,23 +286,41 @@ enum AdjustArg {
     Bonferroni,
 }
 
-/// `study analyze --within/--between`: the factorial analysis.
-fn run_factorial_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
+/// `study analyze --within/--between`: the factorial analysis; also the
+/// one-factor form (`one`: the factor, its role and levels) asked for
+/// `--posthoc-model` or `--adjust`.
+fn run_factorial_analyze(args: AnalyzeArgs, one: Option<(String, Design, Vec<String>)>) -> Result<(), StudyError> {
     use study::analysis::factorial::{Adjust, PosthocModel};
     use study::data::factorial::{Aggregate, FactorSpec, Role};
-    for (flag, given) in [("--items", !args.items.is_empty()), ("--correlate", !args.correlate.is_empty()), ("--levels", !args.levels.is_empty())] {
+    let form = if one.is_some() {
+        "--posthoc-model and --adjust analyse the metrics only"
+    } else {
+        "the factorial form (--within, --between) analyses the metrics"
+    };
+    let levels_given = one.is_none() && !args.levels.is_empty();
+    for (flag, given) in
+        [("--items", !args.items.is_empty()), ("--correlate", !args.correlate.is_empty()), ("--levels", levels_given)]
+    {
         if given {
-            return Err(StudyError::Usage(format!("{flag} belongs to the one-factor form (--design, --factor); the factorial form (--within, --between) analyses the metrics")));
+            return Err(StudyError::Usage(format!(
+                "{flag} belongs to the one-factor form (--design, --factor); {form}"
+            )));
         }
     }
     let f = args.factorial;
-    let factors = f
-        .within
-        .iter()
-        .map(|n| (n, Role::Within))
-        .chain(f.between.iter().map(|n| (n, Role::Between)))
-        .map(|(name, role)| FactorSpec { name: name.clone(), role, levels: None })
-        .collect();
+    let factors = match one {
+        Some((name, design, levels)) => {
+            let role = if design == Design::Within { Role::Within } else { Role::Between };
+            vec![FactorSpec { name, role, levels: (!levels.is_empty()).then_some(levels) }]
+        }
+        None => f
+            .within
+            .iter()
+            .map(|n| (n, Role::Within))
+            .chain(f.between.iter().map(|n| (n, Role::Between)))
+            .map(|(name, role)| FactorSpec { name: name.clone(), role, levels: None })
+            .collect(),
+    };
     let plan = study::analysis::FactorialPlan {
         subject: args.subject,
         factors,
@@ -336,8 +354,12 @@ fn run_factorial_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
 
 fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
     let (Some(design), Some(factor)) = (args.design, args.factor.clone()) else {
-        return run_factorial_analyze(args);
+        return run_factorial_analyze(args, None);
     };
+    if args.factorial.posthoc_model.is_some() || args.factorial.adjust.is_some() {
+        let levels = args.levels.clone();
+        return run_factorial_analyze(args, Some((factor, design.into(), levels)));
+    }
     if !args.correlate.is_empty() && args.correlate.len() != 2 {
         return Err(StudyError::Usage(format!("--correlate takes two columns, X,Y; got {}", args.correlate.join(","))));
     }

@@ -256,7 +256,10 @@ fn check_plan(plan: &FactorialPlan) -> AnalysisResult<()> {
         return Err(AnalysisError::Invalid("a factorial analysis needs at least one factor".into()));
     }
     if plan.ss_type != 2 && plan.ss_type != 3 {
-        return Err(AnalysisError::Invalid(format!("sums of squares of type {} are not defined; use 2 or 3", plan.ss_type)));
+        return Err(AnalysisError::Invalid(format!(
+            "sums of squares of type {} are not defined; use 2 or 3",
+            plan.ss_type
+        )));
     }
     if plan.ss_type == 2 && plan.factors.iter().any(|f| f.role == Role::Within) {
         return Err(AnalysisError::Invalid(
@@ -273,7 +276,9 @@ fn check_plan(plan: &FactorialPlan) -> AnalysisResult<()> {
             return Err(AnalysisError::Invalid(format!("metric '{m}' is named twice")));
         }
         if *m == plan.subject || plan.factors.iter().any(|f| f.name == *m) {
-            return Err(AnalysisError::Invalid(format!("column '{m}' cannot be both a metric and a factor or the subject")));
+            return Err(AnalysisError::Invalid(format!(
+                "column '{m}' cannot be both a metric and a factor or the subject"
+            )));
         }
     }
     Ok(())
@@ -360,15 +365,17 @@ fn analyse(data: &FactorialData, plan: &FactorialPlan) -> AnalysisResult<Analysi
     }
     let cells = cell_names(&order);
     for metric in &plan.metrics {
-        let values = data.values(metric).ok_or_else(|| AnalysisError::Invalid(format!("metric '{metric}' was not read")))?;
+        let values =
+            data.values(metric).ok_or_else(|| AnalysisError::Invalid(format!("metric '{metric}' was not read")))?;
         // Descriptives per cell: between cells outer, within cells inner.
         for c in 0..g {
             for j in 0..w {
-                let xs: Vec<f64> = (0..data.groups.len()).filter(|&s| data.groups[s] == c).map(|s| values[s * w + j]).collect();
+                let xs: Vec<f64> =
+                    (0..data.groups.len()).filter(|&s| data.groups[s] == c).map(|s| values[s * w + j]).collect();
                 let name = &cells[c * w + j];
                 let context = format!("{metric} in cell {name}");
-                let result =
-                    stats::descriptive::describe(&xs, plan.conf_level).map_err(|e| AnalysisError::stats(&context, e))?;
+                let result = stats::descriptive::describe(&xs, plan.conf_level)
+                    .map_err(|e| AnalysisError::stats(&context, e))?;
                 representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
                 out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: name.clone(), result });
             }
@@ -530,7 +537,9 @@ fn posthocs(
             let (mm, pairs) =
                 means_and_pairs(model, &design, values, &data.groups, &f.name, &by_names, plan.conf_level, plan.adjust)
                     .map_err(|e| AnalysisError::stats(&context, e))?;
-            let by_of = |levels: &[usize]| By(by.iter().zip(levels).map(|(b, &l)| (b.name.clone(), b.levels[l].clone())).collect());
+            let by_of = |levels: &[usize]| {
+                By(by.iter().zip(levels).map(|(b, &l)| (b.name.clone(), b.levels[l].clone())).collect())
+            };
             if by.is_empty() {
                 for m in &mm.means {
                     representable(&context, metric, &[m.emmean, m.se, m.lower, m.upper])?;

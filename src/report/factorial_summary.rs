@@ -66,8 +66,10 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 _ => None,
             })
             .collect();
-        if let Some(AnalysisRecord::EmmeansContrast { result, .. }) =
-            output.analyses.iter().find(|r| matches!(r, AnalysisRecord::EmmeansContrast { metric: m, .. } if m == metric))
+        if let Some(AnalysisRecord::EmmeansContrast { result, .. }) = output
+            .analyses
+            .iter()
+            .find(|r| matches!(r, AnalysisRecord::EmmeansContrast { metric: m, .. } if m == metric))
         {
             text.push_str(&format!(
                 "Pairwise contrasts ({} model, {}-adjusted) with p < .05:{}\n",

@@ -3,6 +3,7 @@
 
 pub mod error;
 mod factorial_summary;
+mod factorial_tables;
 pub mod frame;
 pub mod json;
 pub mod output_dir;

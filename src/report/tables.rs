@@ -27,7 +27,7 @@ pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> ReportResult<()> {
             write_csv(&mut frame, &dir.join(name))?;
         }
     }
-    Ok(())
+    super::factorial_tables::write(dir, records)
 }
 
 type Frame = Option<polars::prelude::DataFrame>;

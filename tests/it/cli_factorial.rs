@@ -129,18 +129,30 @@ fn the_shipped_mixed_data_set_gives_afex_and_emmeans_numbers() {
                 for f in ["p_gg", "p_hf", "mauchly_p"] {
                     close(&got[f], &w[f], 1e-8, &format!("{what} {f}"));
                 }
-                close(&got["df1_gg"], &(w["eps_gg"].as_f64().unwrap() * w["df1"].as_f64().unwrap()).into(), 1e-10, &what);
+                close(
+                    &got["df1_gg"],
+                    &(w["eps_gg"].as_f64().unwrap() * w["df1"].as_f64().unwrap()).into(),
+                    1e-10,
+                    &what,
+                );
             } else {
                 assert!(got.get("p_gg").is_none(), "{what}: a between effect has no correction");
             }
         }
         // The marginal means of the main effects (multivariate model).
-        for w in m["contrasts"].as_array().unwrap().iter().filter(|c| c["model"] == "means" && c["by"] == Value::Object(Default::default())) {
+        for w in m["contrasts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["model"] == "means" && c["by"] == Value::Object(Default::default()))
+        {
             let got = records(&r, "emmean", metric)
                 .into_iter()
                 .find(|o| o["effect"] == w["effect"] && o["level"] == w["level"])
                 .unwrap_or_else(|| panic!("{metric}: no mean of {} {}", w["effect"], w["level"]));
-            for (ours, theirs) in [("emmean", "emmean"), ("se", "se"), ("df", "df"), ("ci_low", "lower"), ("ci_high", "upper")] {
+            for (ours, theirs) in
+                [("emmean", "emmean"), ("se", "se"), ("df", "df"), ("ci_low", "lower"), ("ci_high", "upper")]
+            {
                 close(&got[ours], &w[theirs], 1e-10, &format!("{metric} mean {} {ours}", w["level"]));
             }
         }
@@ -149,11 +161,24 @@ fn the_shipped_mixed_data_set_gives_afex_and_emmeans_numbers() {
     check_contrasts(&r, &reference, "multivariate", "tukey");
     // Mauchly rejects for completion_time: the report says so.
     let notes = r["notes"].as_array().unwrap();
-    assert!(notes.iter().any(|n| n.as_str().unwrap().contains("completion_time: Mauchly's test rejects sphericity for session")), "{notes:?}");
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.as_str().unwrap().contains("completion_time: Mauchly's test rejects sphericity for session")),
+        "{notes:?}"
+    );
     assert!(!notes.iter().any(|n| n.as_str().unwrap().starts_with("trust: Mauchly")), "{notes:?}");
     // The report: the APA table, the sphericity table, the interaction plots.
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
-    for text in ["Factorial ANOVA", "ANOVA of", "explanation:session", "Mauchly W", "Estimated marginal means", "Pairwise comparisons of", "Multivariate model"] {
+    for text in [
+        "Factorial ANOVA",
+        "ANOVA of",
+        "explanation:session",
+        "Mauchly W",
+        "Estimated marginal means",
+        "Pairwise comparisons of",
+        "Multivariate model",
+    ] {
         assert!(md.contains(text), "report.md lacks {text:?}");
     }
     for metric in ["trust", "completion_time"] {
@@ -167,7 +192,13 @@ fn the_shipped_mixed_data_set_gives_afex_and_emmeans_numbers() {
 #[test]
 fn every_model_and_adjustment_matches_emmeans() {
     let reference = fixture_json("robot_sessions.json");
-    for (model, adjust) in [("multivariate", "holm"), ("multivariate", "bonferroni"), ("univariate", "tukey"), ("univariate", "holm"), ("univariate", "bonferroni")] {
+    for (model, adjust) in [
+        ("multivariate", "holm"),
+        ("multivariate", "bonferroni"),
+        ("univariate", "tukey"),
+        ("univariate", "holm"),
+        ("univariate", "bonferroni"),
+    ] {
         let out = tmp(&format!("{model}-{adjust}"));
         let r = analyze(&out, &["--posthoc-model", model, "--adjust", adjust]);
         check_contrasts(&r, &reference, model, adjust);
@@ -236,7 +267,7 @@ fn bad_designs_are_clear_errors() {
     let e = fails("type2", mixed, &["--within", "t", "--between", "g", "--metrics", "y", "--ss-type", "2"]);
     assert!(e.contains("type II sums of squares are computed for between-subjects designs only"), "{e}");
     // the factorial flags need the factorial form
-    let e = fails("form", mixed, &["--design", "within", "--factor", "t", "--metrics", "y", "--adjust", "holm"]);
+    let e = fails("form", mixed, &["--design", "within", "--factor", "t", "--metrics", "y", "--aggregate", "mean"]);
     assert!(e.contains("--within") || e.contains("factorial_form"), "{e}");
     // --factor and --within together
     let e = fails("both", mixed, &["--factor", "t", "--within", "t", "--metrics", "y"]);
@@ -251,7 +282,21 @@ fn trial_level_rows_are_averaged_when_asked() {
     let file = dir.join("data.csv");
     std::fs::write(&file, trials).unwrap();
     let (file_s, out_s) = (file.display().to_string(), dir.join("report").display().to_string());
-    let o = study(&["analyze", &file_s, "--subject", "s", "--within", "t", "--metrics", "y", "--aggregate", "mean", "--out", &out_s, "--quiet"]);
+    let o = study(&[
+        "analyze",
+        &file_s,
+        "--subject",
+        "s",
+        "--within",
+        "t",
+        "--metrics",
+        "y",
+        "--aggregate",
+        "mean",
+        "--out",
+        &out_s,
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r = results(&dir.join("report"));
     // subject 1 at x is the mean of 1 and 3: differences z − x are 1, 2, 5 → paired t on 2 df.
@@ -262,5 +307,88 @@ fn trial_level_rows_are_averaged_when_asked() {
     let t2 = mean * mean / (var / 3.0);
     close(&f["F"], &t2.into(), 1e-12, "F = t² of the paired differences");
     assert!(r["notes"].as_array().unwrap().iter().any(|n| n.as_str().unwrap().contains("mean of its rows")));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `study analyze` of the shipped data set in the one-factor form (session
+/// within, explanation ignored) with `extra` flags, into `out`.
+fn one_factor(out: &Path, extra: &[&str]) -> Value {
+    let (data, out_s) = (data(), out.display().to_string());
+    let mut args = vec!["analyze", &data, "--design", "within", "--subject", "participant", "--factor", "session"];
+    args.extend_from_slice(&["--metrics", "trust", "--out", &out_s, "--quiet"]);
+    args.extend_from_slice(extra);
+    let o = study(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    results(out)
+}
+
+#[test]
+fn the_one_factor_form_takes_holm_and_bonferroni_paired_t_tests() {
+    let reference = fixture_json("robot_sessions.json");
+    let want = &reference["one_factor"][0];
+    for adjust in ["holm", "bonferroni", "tukey"] {
+        let out = tmp(&format!("one-{adjust}"));
+        let r = one_factor(&out, &["--adjust", adjust]);
+        // the multivariate model of one within factor is the paired t-test (df = n − 1)
+        let doc = serde_json::json!({"metrics": [want]});
+        check_contrasts(&r, &doc, "multivariate", adjust);
+        assert!(records(&r, "emmeans_contrast", "trust").iter().all(|c| c["df"] == 23.0));
+        assert!(records(&r, "tukey", "trust").is_empty());
+        let _ = std::fs::remove_dir_all(&out);
+    }
+    // without --posthoc-model or --adjust the one-factor form keeps its Tukey records
+    let out = tmp("one-default");
+    let r = one_factor(&out, &[]);
+    assert_eq!(records(&r, "tukey", "trust").len(), 3);
+    assert!(r.get("factors").is_none());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_two_way_between_design_gives_type_two_or_three() {
+    // 2 × 2 between, balanced: type II and III agree, η²G = η²p.
+    let mut csv = String::from("s,a,b,y\n");
+    let ys = [3.1, 4.0, 2.2, 5.5, 6.1, 4.9, 7.2, 6.6, 3.3, 2.8, 4.1, 3.9, 8.0, 7.1, 6.4, 9.2];
+    for (i, y) in ys.iter().enumerate() {
+        csv.push_str(&format!("{i},{},{},{y}\n", ["a1", "a2"][i / 8], ["b1", "b2"][(i / 4) % 2]));
+    }
+    let dir = tmp("between");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("data.csv");
+    std::fs::write(&file, csv).unwrap();
+    let file_s = file.display().to_string();
+    let mut effects = Vec::new();
+    for ss in ["2", "3"] {
+        let out_s = dir.join(format!("report{ss}")).display().to_string();
+        let o = study(&[
+            "analyze",
+            &file_s,
+            "--subject",
+            "s",
+            "--between",
+            "a,b",
+            "--metrics",
+            "y",
+            "--ss-type",
+            ss,
+            "--out",
+            &out_s,
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let r = results(&dir.join(format!("report{ss}")));
+        let rec: Vec<Value> = records(&r, "factorial_anova", "y").into_iter().cloned().collect();
+        assert_eq!(rec.len(), 3);
+        assert_eq!(rec[2]["effect"], "a:b");
+        for x in &rec {
+            assert_eq!(x["ss_type"].as_u64().unwrap().to_string(), ss);
+            assert!(x.get("p_gg").is_none());
+            close(&x["generalized_eta_sq"], &x["partial_eta_sq"], 1e-12, "η²G = η²p");
+        }
+        effects.push(rec);
+    }
+    for (a, b) in effects[0].iter().zip(&effects[1]) {
+        close(&a["F"], &b["F"], 1e-10, "balanced: type II = type III");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -97,10 +97,30 @@ metric <- function(y) {
   list(metric = scalar(y), effects = effects, contrasts = contrasts)
 }
 
+# The one-factor form: session alone (explanation ignored), multivariate model = paired
+# t-tests, with Holm and Bonferroni (emmeans; the same p-values as pairwise.t.test(paired = TRUE)).
+one_factor <- function(y) {
+  a <- suppressMessages(aov_ez("participant", y, d, within = "session", type = 3))
+  emm <- suppressMessages(emmeans(a, ~ session, model = "multivariate"))
+  out <- list()
+  for (adjust in c("holm", "bonferroni", "tukey")) {
+    p <- as.data.frame(summary(pairs(emm, adjust = adjust)))
+    for (i in seq_len(nrow(p))) {
+      ab <- strsplit(as.character(p$contrast[i]), " - ")[[1]]
+      out[[length(out) + 1]] <- list(
+        model = scalar("multivariate"), effect = scalar("session"), by = structure(list(), names = character(0)),
+        adjust = scalar(adjust), a = scalar(ab[1]), b = scalar(ab[2]), estimate = scalar(p$estimate[i]),
+        se = scalar(p$SE[i]), df = scalar(p$df[i]), t = scalar(p$t.ratio[i]), p_adj = scalar(p$p.value[i]))
+    }
+  }
+  list(metric = scalar(y), contrasts = out)
+}
+
 out <- list(source = scalar("tests/reference/robot_sessions.R"),
             r_version = scalar(R.version.string),
             afex = scalar(as.character(packageVersion("afex"))),
             emmeans = scalar(as.character(packageVersion("emmeans"))),
-            metrics = list(metric("trust"), metric("completion_time")))
+            metrics = list(metric("trust"), metric("completion_time")),
+            one_factor = list(one_factor("trust")))
 # json17 writes an empty named list (a main effect's `by`) as "{:}".
 writeLines(gsub("{:}", "{}", to_json17(out), fixed = TRUE), "tests/fixtures/robot_sessions.json")

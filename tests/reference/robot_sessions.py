@@ -17,7 +17,7 @@ from scipy.stats import studentized_range
 PATH = "tests/fixtures/robot_sessions.json"
 with open(PATH) as f:
     doc = json.load(f)
-for m in doc["metrics"]:
+for m in doc["metrics"] + doc["one_factor"]:
     contrasts = m["contrasts"]
     for c in contrasts:
         if c.get("adjust") != "tukey":

@@ -29,7 +29,8 @@ fn apa_contrast(s: &Summary) -> String {
 /// One effect (main effect or interaction) of a factorial ANOVA.
 pub static FACTORIAL_ANOVA: Kind = Kind {
     name: "factorial_anova",
-    method: "Factorial ANOVA (univariate approach to repeated measures, type III sums of squares unless type II was asked)",
+    method:
+        "Factorial ANOVA (univariate approach to repeated measures, type III sums of squares unless type II was asked)",
     statistic: Some(Named { label: "F", field: "F" }),
     df: &["df1", "df2"],
     p: Some("p"),
@@ -77,11 +78,9 @@ pub static EMMEANS_CONTRAST: Kind = Kind {
 /// `factor = level, …` of a record's `by` object (empty for a main effect).
 pub fn by_text(record: &Record) -> String {
     match record.fields.get("by") {
-        Some(Value::Object(map)) => map
-            .iter()
-            .map(|(k, v)| format!("{k} = {}", v.as_str().unwrap_or_default()))
-            .collect::<Vec<_>>()
-            .join(", "),
+        Some(Value::Object(map)) => {
+            map.iter().map(|(k, v)| format!("{k} = {}", v.as_str().unwrap_or_default())).collect::<Vec<_>>().join(", ")
+        }
         _ => String::new(),
     }
 }
@@ -170,7 +169,17 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
         tables.push(KindTable::new(
             &["factorial_anova"],
             "Sphericity of the within-subject effects with more than one df, and the corrected tests.",
-            &["Metric", "Effect", "Mauchly W", "p (Mauchly)", "ε (GG)", "ε (HF)", "Uncorrected test", "p (GG)", "p (HF)"],
+            &[
+                "Metric",
+                "Effect",
+                "Mauchly W",
+                "p (Mauchly)",
+                "ε (GG)",
+                "ε (HF)",
+                "Uncorrected test",
+                "p (GG)",
+                "p (HF)",
+            ],
             &[l, l, r, r, r, r, l, r, r],
             rows,
             "Mauchly's test of sphericity; where it rejects (p < .05), read the Greenhouse–Geisser (GG) or \

@@ -103,8 +103,12 @@ pub fn interaction_plot(path: &Path, style: &FigureStyle, fig: &InteractionPlot)
     for &i in &order {
         let line = &fig.lines[i];
         let colour = style.colour(&line.label)?;
-        let pts: Vec<(f64, f64)> =
-            line.cells.iter().enumerate().map(|(x, cell)| (frame.px(x as f64 + offset(i)), frame.py(cell.mean))).collect();
+        let pts: Vec<(f64, f64)> = line
+            .cells
+            .iter()
+            .enumerate()
+            .map(|(x, cell)| (frame.px(x as f64 + offset(i)), frame.py(cell.mean)))
+            .collect();
         c.line(&pts, colour.to_rgba(), lw)?;
         for (x, cell) in line.cells.iter().enumerate() {
             let px = frame.px(x as f64 + offset(i));

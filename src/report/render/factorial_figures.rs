@@ -12,7 +12,9 @@ use super::figures::{file_stem, FigureSet, RenderedFigure, FIGURES_DIR};
 use super::labels;
 use super::results::{num, text, FactorView, Results};
 use crate::report::error::{ReportError, ReportResult};
-use crate::report::plots::{interaction_plot, CellMean, FigureStyle, InteractionLine, InteractionPlot, Labels, PlotError};
+use crate::report::plots::{
+    interaction_plot, CellMean, FigureStyle, InteractionLine, InteractionPlot, Labels, PlotError,
+};
 
 /// The most panels (combinations of the third and further factors) drawn per metric.
 const MAX_PANELS: usize = 12;
@@ -59,26 +61,42 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
                         .records("descriptives")
                         .find(|r| text(r, "metric") == metric && text(r, "level") == cell)
                     {
-                        Some(r) => cells.push(CellMean { mean: num(r, "mean"), lower: num(r, "ci_low"), upper: num(r, "ci_high") }),
+                        Some(r) => cells.push(CellMean {
+                            mean: num(r, "mean"),
+                            lower: num(r, "ci_low"),
+                            upper: num(r, "ci_high"),
+                        }),
                         None => missing = Some(cell),
                     }
                 }
                 lines.push(InteractionLine { label: name.clone(), cells });
             }
-            let panel_text: Vec<String> =
-                panels.iter().zip(&panel_levels).map(|(&p, &v)| format!("{} = {}", factors[p].name, factors[p].levels[v])).collect();
+            let panel_text: Vec<String> = panels
+                .iter()
+                .zip(&panel_levels)
+                .map(|(&p, &v)| format!("{} = {}", factors[p].name, factors[p].levels[v]))
+                .collect();
             let suffix = if panel_text.is_empty() { String::new() } else { format!(" ({})", panel_text.join(", ")) };
-            let title = format!("{} by {}{}{suffix}", label.short, factors[x].name, line.map(|l| format!(" and {}", factors[l].name)).unwrap_or_default());
+            let title = format!(
+                "{} by {}{}{suffix}",
+                label.short,
+                factors[x].name,
+                line.map(|l| format!(" and {}", factors[l].name)).unwrap_or_default()
+            );
             if let Some(cell) = missing {
                 set.skipped.push(format!("{title}: not drawn, results.json has no descriptives of cell {cell}."));
                 continue;
             }
-            let conf = results.records("descriptives").map(|r| num(r, "conf_level")).find(|c| c.is_finite()).unwrap_or(0.95);
+            let conf =
+                results.records("descriptives").map(|r| num(r, "conf_level")).find(|c| c.is_finite()).unwrap_or(0.95);
             let fig = InteractionPlot {
                 labels: Labels::new(title.clone(), labels::prettify(&factors[x].name), label.axis()),
                 x_levels: factors[x].levels.clone(),
                 lines,
-                error_label: format!("Error bars: {} % CI of the cell mean", crate::stats::apa::fmt_fixed(100.0 * conf, 0)),
+                error_label: format!(
+                    "Error bars: {} % CI of the cell mean",
+                    crate::stats::apa::fmt_fixed(100.0 * conf, 0)
+                ),
             };
             let stem = file_stem(&format!("interaction_{metric}{}", panel_text.join("_")));
             let path = out.join(format!("{stem}.png"));

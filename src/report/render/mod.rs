@@ -157,6 +157,9 @@ fn describe_file(sub: &str, name: &str, models: ModelReports<'_>) -> String {
         ("tables", "descriptives.csv") => "descriptive statistics per level",
         ("tables", "reliability.csv") => "Cronbach's α",
         ("tables", "interaction_patterns.csv") => "interaction-pattern counts",
+        ("tables", "factorial_anova.csv") => "factorial ANOVA: every effect with its sphericity corrections",
+        ("tables", "emmeans.csv") => "estimated marginal means",
+        ("tables", "emmeans_contrasts.csv") => "pairwise contrasts of the marginal means",
         ("data", _) => "data table",
         _ => "result table",
     };

@@ -319,7 +319,15 @@ impl Grid {
             let emmean = th * inv + values[0];
             let (sl, bl) = (decode(e % self.n_spec, &self.spec_levels), decode(e / self.n_spec, &self.by_levels));
             let (df, tq) = df_t(e);
-            out.push(MarginalMean { levels: sl, by_levels: bl, emmean, se, df, lower: emmean - tq * se, upper: emmean + tq * se });
+            out.push(MarginalMean {
+                levels: sl,
+                by_levels: bl,
+                emmean,
+                se,
+                df,
+                lower: emmean - tq * se,
+                upper: emmean + tq * se,
+            });
         }
         let vcov = vcov.iter().map(|v| v * inv * inv).collect::<Vec<f64>>();
         if vcov.iter().any(|v| !v.is_finite()) || out.iter().any(|m| !m.emmean.is_finite()) {

@@ -63,19 +63,17 @@ pub fn univariate_means(
         let (m, _, c) = contrast_matrix(&design.within, &term);
         // MSE_W = tr(C Σ̂ Cᵀ) / m and the projector P = Cᵀ C.
         let mut trace = 0.0;
-        for a in 0..m {
-            let row = &c[a * w..(a + 1) * w];
+        for row in c.chunks_exact(w).take(m) {
             for (j, cj) in row.iter().enumerate() {
                 trace += cj * row.iter().zip(&grid.cov[j * w..(j + 1) * w]).map(|(x, s)| x * s).sum::<f64>();
             }
         }
         let mse = trace / m as f64;
         let mut projector = vec![0.0; w * w];
-        for a in 0..m {
-            let row = &c[a * w..(a + 1) * w];
-            for i in 0..w {
-                for j in 0..w {
-                    projector[i * w + j] += row[i] * row[j];
+        for row in c.chunks_exact(w).take(m) {
+            for (i, ri) in row.iter().enumerate() {
+                for (j, rj) in row.iter().enumerate() {
+                    projector[i * w + j] += ri * rj;
                 }
             }
         }
@@ -111,4 +109,48 @@ pub fn univariate_contrasts(um: &UnivariateMeans, adjust: EmmAdjust) -> StatsRes
         let var: f64 = parts.clone().map(|(q, _)| q).sum();
         Ok((var, satterthwaite(parts)))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{marginal_means, pairwise_contrasts, Factor};
+    use super::*;
+
+    #[test]
+    fn without_within_factors_it_is_the_multivariate_model() {
+        let d = Design::new(vec![], vec![Factor::new("g", 3)]);
+        let y = [1.0, 2.0, 4.0, 5.0, 7.0, 6.5, 9.0, 8.0];
+        let groups = [0, 0, 0, 1, 1, 2, 2, 2];
+        let u = univariate_means(&d, &y, &groups, &["g"], &[], 0.95).unwrap();
+        let m = marginal_means(&d, &y, &groups, &["g"], &[], 0.95).unwrap();
+        for (a, b) in u.means.means.iter().zip(&m.means) {
+            assert!((a.se - b.se).abs() < 1e-14 && (a.df - b.df).abs() < 1e-12 && (a.lower - b.lower).abs() < 1e-12);
+        }
+        let (cu, cm) =
+            (univariate_contrasts(&u, EmmAdjust::Holm).unwrap(), pairwise_contrasts(&m, EmmAdjust::Holm).unwrap());
+        for (a, b) in cu.contrasts.iter().zip(&cm.contrasts) {
+            assert!((a.p - b.p).abs() < 1e-14 && (a.df - b.df).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_within_contrast_uses_its_stratum_and_a_simple_effect_pools_two() {
+        // 2 × 2 within, 4 subjects: a main-effect contrast of A lies in the A stratum
+        // (df = (N − 1)·1 = 3); a simple effect of A within B pools A and A:B (3 < df ≤ 6).
+        let d = Design::new(vec![Factor::new("a", 2), Factor::new("b", 2)], vec![]);
+        let y = [1.0, 2.0, 4.0, 3.5, 2.0, 2.5, 5.0, 6.0, 0.5, 2.0, 3.0, 4.5, 1.0, 3.5, 4.0, 4.0];
+        let groups = [0; 4];
+        let main = univariate_means(&d, &y, &groups, &["a"], &[], 0.95).unwrap();
+        let c = univariate_contrasts(&main, EmmAdjust::None).unwrap();
+        assert!((c.contrasts[0].df - 3.0).abs() < 1e-9, "{}", c.contrasts[0].df);
+        let simple = univariate_means(&d, &y, &groups, &["a"], &["b"], 0.95).unwrap();
+        let c = univariate_contrasts(&simple, EmmAdjust::None).unwrap();
+        assert!(c.contrasts[0].df > 3.0 && c.contrasts[0].df <= 6.0 + 1e-9, "{}", c.contrasts[0].df);
+        // the strata's parts add up to the covariance of the means
+        let k = simple.means.means.len();
+        for i in 0..k * k {
+            let sum: f64 = simple.strata.iter().map(|(_, p)| p[i]).sum();
+            assert!((sum - simple.means.vcov[i]).abs() < 1e-12);
+        }
+    }
 }
