@@ -2,6 +2,8 @@
 //! the terminal. Each writer is its own module.
 
 pub mod error;
+mod factorial_summary;
+mod factorial_tables;
 pub mod frame;
 pub mod json;
 pub mod output_dir;

@@ -198,7 +198,7 @@ pub fn l1_distance(a: &QTable, b: &QTable) -> f64 {
 /// most probable actions, the L1 distance between consecutive policies), a
 /// reading of "confidence in the policy" and "a more stable (converged)
 /// policy" that does not grow with the scale of the values.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MetricBasis {
     /// The Q-values, as section IV-C4's formulas.

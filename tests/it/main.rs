@@ -14,6 +14,7 @@ mod common;
 mod check;
 mod cli_analyze;
 mod cli_cluster;
+mod cli_factorial;
 mod cli_install;
 mod cli_profile;
 mod cli_run;

@@ -90,7 +90,7 @@ pub struct RobotConfig {
 /// see how the robot strategies evolved over the episodes"; whether a
 /// personality's run starts from a fresh table (algorithm 2's initialisation)
 /// or from the table the participant's previous run left is not said.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum QTableLifetime {
     /// Every run starts from algorithm 2's `0.01 · U(0, 1)` initialisation.
@@ -411,7 +411,7 @@ pub struct MetricsConfig {
 /// The first Q-table snapshot of a run (section IV-B: "snapshots of the
 /// Q-table are taken to see how the robot strategies evolved over the
 /// episodes"; when is not said).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum FirstSnapshot {
     /// The table after the first episode: 11 snapshots, 10 consecutive pairs.
