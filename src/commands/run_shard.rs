@@ -164,6 +164,7 @@ pub(crate) fn run_shard(
         metrics: plan.metrics.clone(),
         table: None,
         levels: Vec::new(),
+        factors: Vec::new(),
         n_subjects: 0,
         analyses: Vec::new(),
         notes: Vec::new(),
