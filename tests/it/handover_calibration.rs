@@ -576,7 +576,7 @@ fn study_file(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
 /// Table III over seeds 1..41 for the study file `path`.
 fn table3(path: &Path) -> BTreeMap<String, Simulated> {
     let report =
-        check_seeds(&SeedsOptions { study: path.to_path_buf(), seeds: (1..41).collect(), threads: None, out: None })
+        check_seeds(&SeedsOptions { study: path.to_path_buf(), seeds: (1..41).collect(), ..SeedsOptions::default() })
             .expect("the seeds run");
     assert!(report.failures.is_empty(), "{:?}", report.failures);
     report
