@@ -145,7 +145,12 @@ pub fn merge(parts: Vec<(PathBuf, SeedsPartial)>) -> Result<(SeedsMeta, Vec<Seed
             return Err(differs("the numbers of shards"));
         }
         if let Some(other) = seen[part.index] {
-            return Err(format!("shard {}/{count} is given twice: {} and {}", part.index, other.display(), path.display()));
+            return Err(format!(
+                "shard {}/{count} is given twice: {} and {}",
+                part.index,
+                other.display(),
+                path.display()
+            ));
         }
         seen[part.index] = Some(path);
     }

@@ -73,10 +73,7 @@ pub fn merge(options: &MergeOptions) -> StudyResult<String> {
     let mut kind = None;
     for file in &files {
         let this = PartKind::of(file).ok_or_else(|| {
-            StudyError::data(
-                file,
-                "is not a partial file of a shard (power-, seeds- or run-shard-I-of-N.part)",
-            )
+            StudyError::data(file, "is not a partial file of a shard (power-, seeds- or run-shard-I-of-N.part)")
         })?;
         match kind {
             None => kind = Some(this),

@@ -186,7 +186,8 @@ fn decode(bytes: &[u8], path: &Path) -> StudyResult<(RunPartialHeader, Vec<u8>)>
         return Err(bad(&format!("format '{}' version {}", header.format, header.version)));
     }
     let shard = Shard { index: header.index, count: header.count };
-    if shard.check().is_err() || header.count > header.n || units(shard, header.n) != (header.units[0]..header.units[1]) {
+    if shard.check().is_err() || header.count > header.n || units(shard, header.n) != (header.units[0]..header.units[1])
+    {
         return Err(bad("its shard and units do not agree"));
     }
     Ok((header, body.to_vec()))
@@ -227,12 +228,8 @@ pub fn merge_run(files: &[PathBuf], out: Option<&Path>, force: bool) -> StudyRes
         }
         seen[header.index] = Some(path.clone());
     }
-    let missing: Vec<String> = seen
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.is_none())
-        .map(|(i, _)| format!("{i}/{}", first.count))
-        .collect();
+    let missing: Vec<String> =
+        seen.iter().enumerate().filter(|(_, s)| s.is_none()).map(|(i, _)| format!("{i}/{}", first.count)).collect();
     if !missing.is_empty() {
         return Err(StudyError::Usage(format!("shards missing from the merge: {}", missing.join(", "))));
     }

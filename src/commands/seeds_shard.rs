@@ -81,8 +81,7 @@ pub fn merge_seeds(files: &[PathBuf], out: Option<&Path>) -> StudyResult<SeedsRe
         let part = seeds_partial::decode(&bytes).map_err(|e| StudyError::data(path, e))?;
         parts.push((path.clone(), part));
     }
-    let (meta, outcomes): (SeedsMeta, Vec<SeedOutcome>) =
-        seeds_partial::merge(parts).map_err(StudyError::Usage)?;
+    let (meta, outcomes): (SeedsMeta, Vec<SeedOutcome>) = seeds_partial::merge(parts).map_err(StudyError::Usage)?;
     let mut summary = Summary::new();
     let (mut analysed, mut failures) = (0usize, Vec::new());
     for outcome in outcomes {

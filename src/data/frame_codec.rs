@@ -33,9 +33,7 @@ impl Values {
             DataType::Int64 => Values::Int(column.i64().map_err(e)?.iter().collect()),
             DataType::Float64 => Values::Float(column.f64().map_err(e)?.iter().collect()),
             DataType::Boolean => Values::Bool(column.bool().map_err(e)?.iter().collect()),
-            DataType::String => {
-                Values::Text(column.str().map_err(e)?.iter().map(|v| v.map(str::to_string)).collect())
-            }
+            DataType::String => Values::Text(column.str().map_err(e)?.iter().map(|v| v.map(str::to_string)).collect()),
             other => return Err(format!("column '{}' has type {other}, which a shard cannot carry", column.name())),
         })
     }
@@ -200,7 +198,11 @@ impl<'a> FrameReader<'a> {
         String::from_utf8(self.take(len)?.to_vec()).map_err(|_| "a text cell is not UTF-8".to_string())
     }
 
-    fn cells<T>(&mut self, rows: usize, mut get: impl FnMut(&mut Self) -> Result<T, String>) -> Result<Vec<Option<T>>, String> {
+    fn cells<T>(
+        &mut self,
+        rows: usize,
+        mut get: impl FnMut(&mut Self) -> Result<T, String>,
+    ) -> Result<Vec<Option<T>>, String> {
         // every cell takes at least its validity byte: a count larger than
         // the bytes left is refused before anything is allocated for it
         if rows > self.bytes.len() {
@@ -249,8 +251,8 @@ pub fn stack(parts: Vec<FrameParts>) -> Result<DataFrame, String> {
     let first = parts.next().ok_or_else(|| "no shard holds the table".to_string())?;
     let mut columns = first.columns;
     for part in parts {
-        let names_match = part.columns.len() == columns.len()
-            && part.columns.iter().zip(&columns).all(|((a, _), (b, _))| a == b);
+        let names_match =
+            part.columns.len() == columns.len() && part.columns.iter().zip(&columns).all(|((a, _), (b, _))| a == b);
         if !names_match {
             return Err("the shards' tables have different columns".into());
         }
@@ -298,7 +300,8 @@ mod tests {
         let b = frame(vec![Some(-3)], vec![Some(-0.0)], vec![Some("ü")], 1);
         let whole = stack(vec![round_trip(&a), round_trip(&b)]).expect("stacks");
         assert_eq!(whole.height(), 3);
-        let f: Vec<Option<u64>> = whole.column("f").unwrap().f64().unwrap().iter().map(|v| v.map(f64::to_bits)).collect();
+        let f: Vec<Option<u64>> =
+            whole.column("f").unwrap().f64().unwrap().iter().map(|v| v.map(f64::to_bits)).collect();
         assert_eq!(f, vec![Some(0.1f64.to_bits()), Some(f64::NAN.to_bits()), Some((-0.0f64).to_bits())]);
         assert_eq!(whole.column("n").unwrap().dtype(), &DataType::String);
         assert_eq!(whole.column("s").unwrap().str().unwrap().get(2), Some("ü"));

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::common::{study_limited, Limits, LimitedOutput};
+use crate::common::{study_limited, LimitedOutput, Limits};
 
 fn study_in(dir: &Path, args: &[&str]) -> LimitedOutput {
     let out = study_limited(args, Some(dir), Limits::seconds(120));
