@@ -7,7 +7,8 @@
 //!
 //! The nonparametric kernels and the Shapiro–Wilk test are timed beside them
 //! (measurements only).
-//! The factorial kernels are timed on generated data: a 2 × 2 within design with
+//! The factorial kernels are timed on generated data (`benches/data/factorial_*.csv`,
+//! written by `benches/peers/make_data.py`): a 2 × 2 within design with
 //! n = 20 and a 2 (between) × 3 (within) design with n = 30 (the ANOVA with its
 //! sphericity tests, and the marginal means of the within factor with Tukey pairs).
 //!
@@ -89,20 +90,15 @@ fn kernels(c: &mut Criterion) {
     });
 }
 
-/// Deterministic samples for the rank tests: `n` values of a fixed
-/// low-discrepancy sequence, rounded to `step` (ties when step > 0).
-fn sample(n: usize, seed: f64, step: f64) -> Vec<f64> {
-    (0..n)
-        .map(|i| {
-            let u = ((i as f64 + 1.0) * 0.618_033_988_749_894_9 + seed).fract();
-            // a skewed, heavy-ish tail: the logit of u
-            let v = (u / (1.0 - u)).ln();
-            if step > 0.0 {
-                (v / step).round() * step
-            } else {
-                v
-            }
-        })
+/// Column `col` of `benches/data/NAME` (a header line, then numbers; written
+/// by `benches/peers/make_data.py`, which the peers read too).
+fn data_column(name: &str, col: usize) -> Vec<f64> {
+    let path = format!("{}/benches/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| l.split(',').nth(col).expect("a column").parse::<f64>().expect("a number"))
         .collect()
 }
 
@@ -115,7 +111,7 @@ fn nonparametric(c: &mut Criterion) {
     let (matrix, n, k) = dataset();
     c.bench_function("friedman_n15_k4", |b| b.iter(|| friedman(black_box(&matrix), n, k).expect("valid data")));
 
-    let (a, bb) = (sample(30, 0.1, 0.5), sample(30, 0.35, 0.5));
+    let (a, bb) = (data_column("np_pairs_n30.csv", 0), data_column("np_pairs_n30.csv", 1));
     let opts = RankTestOptions::default();
     c.bench_function("wilcoxon_paired_n30_ties", |b| {
         b.iter(|| wilcoxon_paired(black_box(&a), black_box(&bb), ZeroMethod::Wilcox, &opts).expect("valid data"))
@@ -123,12 +119,12 @@ fn nonparametric(c: &mut Criterion) {
     c.bench_function("mann_whitney_n30_ties", |b| {
         b.iter(|| mann_whitney(black_box(&a), black_box(&bb), &opts).expect("valid data"))
     });
-    let d = sample(50, 0.2, 0.0);
+    let d = data_column("np_exact_n50.csv", 0);
     let exact = RankTestOptions { method: MethodChoice::Exact, ..RankTestOptions::default() };
     c.bench_function("wilcoxon_exact_n50", |b| {
         b.iter(|| wilcoxon_signed_rank(black_box(&d), ZeroMethod::Wilcox, &exact).expect("valid data"))
     });
-    let x = sample(60, 0.7, 0.0);
+    let x = data_column("np_shapiro_n60.csv", 0);
     c.bench_function("shapiro_wilk_n60", |b| b.iter(|| shapiro_wilk(black_box(&x)).expect("valid data")));
 }
 
@@ -152,26 +148,22 @@ fn realdata_kernels(c: &mut Criterion) {
     });
 }
 
-/// `n` subjects × `cells` values from a fixed linear congruential sequence (uniform
-/// noise plus a per-cell trend), and the group of each subject (`groups` groups in turn).
-fn factorial_data(n: usize, cells: usize, groups: usize) -> (Vec<f64>, Vec<usize>) {
-    let mut state = 0x2545_F491_4F6C_DD1D_u64;
-    let mut unit = || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let values = (0..n * cells).map(|i| unit() * 2.0 + 0.3 * (i % cells) as f64).collect();
+/// The values of `benches/data/NAME` (subject-major, the last within factor
+/// fastest) and the group of each of its `n` subjects (`groups` groups in turn).
+fn factorial_data(name: &str, n: usize, groups: usize) -> (Vec<f64>, Vec<usize>) {
+    let file = format!("factorial_{name}.csv");
+    let values = data_column(&file, 3);
     (values, (0..n).map(|s| s % groups).collect())
 }
 
 fn factorial(c: &mut Criterion) {
     let within = Design::new(vec![Factor::new("a", 2), Factor::new("b", 2)], vec![]);
-    let (values, groups) = factorial_data(20, 4, 1);
+    let (values, groups) = factorial_data("within_2x2_n20", 20, 1);
     c.bench_function("mixed_anova_within_2x2_n20", |b| {
         b.iter(|| mixed_anova(&within, black_box(&values), &groups).expect("valid data"))
     });
     let mixed = Design::new(vec![Factor::new("time", 3)], vec![Factor::new("group", 2)]);
-    let (values, groups) = factorial_data(30, 3, 2);
+    let (values, groups) = factorial_data("mixed_2x3_n30", 30, 2);
     c.bench_function("mixed_anova_2between_3within_n30", |b| {
         b.iter(|| mixed_anova(&mixed, black_box(&values), &groups).expect("valid data"))
     });

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use study::analysis::families::Tests;
 use study::analysis::AnalysisPlan;
 use study::commands::analyze::{analyze, default_out, AnalyzeOptions};
 use study::commands::run::{run_with_progress, RunOptions};
@@ -233,6 +234,44 @@ struct AnalyzeArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
+    #[command(flatten)]
+    families: TestFamilyArgs,
+}
+
+/// Which families of tests `study analyze` runs.
+#[derive(Args)]
+struct TestFamilyArgs {
+    /// Run the rank-based tests beside the parametric ones, with the assumption checks (as --tests both).
+    #[arg(long, conflicts_with = "tests")]
+    nonparametric: bool,
+    /// The families of tests: parametric (the default), nonparametric, or both (with the assumption checks).
+    #[arg(long, value_enum)]
+    tests: Option<TestsArg>,
+    /// Run the assumption checks (Shapiro–Wilk, Levene / Brown–Forsythe, Games–Howell) beside the parametric tests.
+    #[arg(long)]
+    assumptions: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TestsArg {
+    Parametric,
+    Nonparametric,
+    Both,
+}
+
+impl TestFamilyArgs {
+    fn tests(&self) -> Tests {
+        let tests = match (self.nonparametric, self.tests) {
+            (true, _) | (_, Some(TestsArg::Both)) => Tests::BOTH,
+            (_, Some(TestsArg::Nonparametric)) => Tests::NONPARAMETRIC,
+            _ => Tests::PARAMETRIC,
+        };
+        if self.assumptions {
+            tests.with_assumptions()
+        } else {
+            tests
+        }
+    }
 }
 
 fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
@@ -255,6 +294,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         conf_level: args.conf_level,
         correlation_matrix: true,
         event_counts: false,
+        tests: args.families.tests(),
     };
     // The study file's checks of `[analysis]`, named by the flag here.
     if let Some(fault) = plan.fault() {

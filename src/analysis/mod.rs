@@ -5,10 +5,14 @@
 //! same plan from the study file's `[analysis]` table, so simulated and real
 //! data go through one code path.
 
+pub mod assumptions;
 pub mod checks;
 pub mod error;
 pub mod events;
+pub mod families;
 pub mod kinds;
+pub mod nonpar_records;
+pub mod nonparametric;
 mod pairs;
 pub mod plan;
 pub mod records;

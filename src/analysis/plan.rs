@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::families::Tests;
 use super::kinds::{anova, correlation, posthoc, ttest, Kind};
 use super::units::representable;
 use super::AnalysisRecord;
@@ -51,6 +52,10 @@ pub struct AnalysisPlan {
     /// an episodes table with an `events` column, so only `study run` does it.
     #[serde(default)]
     pub event_counts: bool,
+    /// The families of tests: parametric (the default), nonparametric, and
+    /// the assumption checks (see [`super::families`]).
+    #[serde(default, skip_serializing_if = "Tests::is_default")]
+    pub tests: Tests,
 }
 
 /// The most levels a factor may have. Every test is linear in the levels
@@ -147,16 +152,22 @@ impl AnalysisPlan {
             b: b.to_string(),
         };
         for metric in &self.metrics {
-            if tests.omnibus == &ttest::WELCH_T {
-                out.push(test(tests.omnibus, metric, &levels[0], &levels[1]));
-                continue;
-            }
-            out.push(test(tests.omnibus, metric, "", ""));
-            let Some(pairs) = tests.pairs else { continue };
-            for a in 0..k {
-                for b in a + 1..k {
-                    out.push(test(pairs, metric, &levels[a], &levels[b]));
+            if self.tests.parametric {
+                if tests.omnibus == &ttest::WELCH_T {
+                    out.push(test(tests.omnibus, metric, &levels[0], &levels[1]));
+                } else {
+                    out.push(test(tests.omnibus, metric, "", ""));
+                    if let Some(pairs) = tests.pairs {
+                        for a in 0..k {
+                            for b in a + 1..k {
+                                out.push(test(pairs, metric, &levels[a], &levels[b]));
+                            }
+                        }
+                    }
                 }
+            }
+            if self.tests.nonparametric {
+                super::nonparametric::track(self.design, levels, metric, &mut out);
             }
         }
         for (x, y) in &self.correlate {
@@ -276,16 +287,19 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
     let k = data.levels.len();
     let tests = metric_tests(plan.design, k);
     let pairs = tests.pairs.is_some();
-    if !pairs && (plan.design == Design::Within || k > 2) {
+    if plan.tests.parametric && !pairs && (plan.design == Design::Within || k > 2) {
         out.notes.push(posthoc_note(&plan.factor, k));
     }
     for metric in &plan.metrics {
         describe_levels(data, metric, plan.conf_level, &mut out)?;
-        if tests.omnibus == &anova::RM_ANOVA {
-            within_metric(data, metric, plan.conf_level, pairs, &mut out)?;
-        } else {
-            between_metric(data, metric, plan.conf_level, tests, &mut out)?;
+        if plan.tests.parametric {
+            if tests.omnibus == &anova::RM_ANOVA {
+                within_metric(data, metric, plan.conf_level, pairs, &mut out)?;
+            } else {
+                between_metric(data, metric, plan.conf_level, tests, &mut out)?;
+            }
         }
+        super::nonparametric::run_metric(data, plan, metric, &mut out);
     }
     if let Some(table) = table.filter(|_| !plan.describe_levels.is_empty()) {
         describe_extra_levels(table, plan, &mut out)?;

@@ -95,6 +95,9 @@ pub enum AnalysisRecord {
     InteractionPattern { level: String, pattern: String, count: usize },
     /// A matrix of pairwise Pearson correlations with their p-values.
     CorrelationMatrix { variables: Vec<String>, r: Vec<Vec<f64>>, p: Vec<Vec<f64>>, n: usize },
+    /// A rank test or an assumption check (tagged by its own test).
+    #[serde(untagged)]
+    Nonparametric(super::nonpar_records::NonparRecord),
 }
 
 impl AnalysisRecord {
@@ -114,6 +117,7 @@ impl AnalysisRecord {
             AnalysisRecord::Spearman { .. } => &correlation::SPEARMAN,
             AnalysisRecord::CorrelationMatrix { .. } => &correlation::CORRELATION_MATRIX,
             AnalysisRecord::InteractionPattern { .. } => &describe::INTERACTION_PATTERN,
+            AnalysisRecord::Nonparametric(r) => r.kind(),
         }
     }
 

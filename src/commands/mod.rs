@@ -6,6 +6,7 @@ pub mod check;
 pub mod init;
 pub mod list;
 pub mod power;
+pub mod power_ranks;
 pub mod report;
 pub mod run;
 pub mod validate;

@@ -242,6 +242,7 @@ fn write_report(dir: &Path, meta: &SweepMeta, sweep: &Sweep) -> StudyResult<Vec<
     let path = dir.join("power.json");
     std::fs::write(&path, text + "\n").map_err(|e| StudyError::io(&path, e))?;
     figure(&dir.join("power_curve.png"), meta, &rows)?;
+    super::power_ranks::figure(&dir.join("power_rank_tests.png"), meta, &rows)?;
     Ok(rows)
 }
 
@@ -250,6 +251,8 @@ fn curve_label(row: &PowerRow) -> Option<String> {
     let kind = kinds::kind(&row.analysis)?;
     if kind.omnibus {
         Some(row.metric.clone())
+    } else if super::power_ranks::is_rank_omnibus(row) {
+        Some(format!("{} ({})", row.metric, super::power_ranks::compared_test(row).unwrap_or_default()))
     } else if kind == &kinds::correlation::PEARSON {
         Some(format!("{} (Pearson)", row.metric))
     } else if kind == &kinds::correlation::SPEARMAN {

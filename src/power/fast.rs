@@ -113,10 +113,15 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
     // no pairs above the post-hoc bound, as in `run_plan`
     let pairs = if tests.pairs.is_some() { k * k.saturating_sub(1) / 2 } else { 0 };
     for metric in &plan.metrics {
-        if tests.omnibus == &crate::analysis::kinds::anova::RM_ANOVA {
-            within(data, metric, plan.conf_level, tests, tukey, pairs, out);
-        } else {
-            between(data, metric, plan.conf_level, tests, tukey, pairs, out);
+        if plan.tests.parametric {
+            if tests.omnibus == &crate::analysis::kinds::anova::RM_ANOVA {
+                within(data, metric, plan.conf_level, tests, tukey, pairs, out);
+            } else {
+                between(data, metric, plan.conf_level, tests, tukey, pairs, out);
+            }
+        }
+        if plan.tests.nonparametric {
+            rank_tests(data, metric, out);
         }
     }
     for (x, y) in &plan.correlate {
@@ -127,6 +132,18 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
         out.push(Outcome::of_result(pearson, stats::correlation::pearson(xs, ys, plan.conf_level)));
         out.push(Outcome::of_result(spearman, stats::correlation::spearman(xs, ys)));
     }
+}
+
+/// Appends the outcomes of the metric's tracked rank tests
+/// ([`crate::analysis::nonparametric::compute`] without the Hodges–Lehmann
+/// intervals, which do not change a p-value): [`Outcome::FAILED`] where a
+/// test is undefined on the cohort.
+fn rank_tests(data: &LongData, metric: &str, out: &mut Vec<Outcome>) {
+    let results = crate::analysis::nonparametric::compute(data, metric, None);
+    out.extend(results.tracked.iter().map(|r| match r {
+        Some(r) => Outcome::of(r.kind().summary_of(r)),
+        None => Outcome::FAILED,
+    }));
 }
 
 fn within(
@@ -247,6 +264,7 @@ mod tests {
             conf_level: 0.95,
             correlation_matrix: true,
             event_counts: false,
+            tests: Default::default(),
         }
     }
 
@@ -271,6 +289,69 @@ mod tests {
             three.iter().map(|t| t.analysis.name).collect::<Vec<_>>(),
             [anova::ANOVA.name, posthoc::TUKEY.name, posthoc::TUKEY.name, posthoc::TUKEY.name]
         );
+    }
+
+    /// A cohort of `n` participants at `k` levels (within) or `n` per level (between).
+    fn cohort(design: Design, n: usize, k: usize) -> LongData {
+        let mut cells = Vec::new();
+        let mut x = Vec::new();
+        let subjects = if design == Design::Within { n } else { n * k };
+        for s in 0..subjects {
+            for l in 0..k {
+                if design == Design::Between && s % k != l {
+                    continue;
+                }
+                cells.push((s, l));
+                x.push(((s * 7 + l * 3) % 11) as f64 * 0.5 + l as f64 * 0.7 + ((s * l) % 4) as f64);
+            }
+        }
+        LongData {
+            design,
+            levels: levels(k),
+            subjects: (0..subjects).map(|s| s.to_string()).collect(),
+            dropped_subjects: Vec::new(),
+            columns: vec![("x".into(), x)],
+            cells,
+        }
+    }
+
+    #[test]
+    fn rank_tests_are_tracked_with_the_p_values_of_the_analysis() {
+        use crate::analysis::families::Tests;
+        for (design, k) in [(Design::Within, 2), (Design::Within, 4), (Design::Between, 2), (Design::Between, 3)] {
+            for families in [Tests::BOTH, Tests::NONPARAMETRIC] {
+                let data = cohort(design, 9, k);
+                let mut p = plan(design, &["x"], &[]);
+                p.tests = families;
+                let planned = tests(&p, &data.levels);
+                let mut out = Vec::new();
+                evaluate(&data, &p, &mut out);
+                assert_eq!(out.len(), planned.len(), "{design:?} k = {k}");
+                let analysed = crate::analysis::analyse_long(&data, &p).unwrap();
+                for (t, o) in planned.iter().zip(&out) {
+                    let record = analysed
+                        .analyses
+                        .iter()
+                        .find(|r| {
+                            let json = serde_json::to_value(r).unwrap();
+                            let field = |f: &str| json.get(f).and_then(|v| v.as_str()).unwrap_or("").to_string();
+                            r.kind() == t.analysis
+                                && field("metric") == t.metric
+                                && field("a") == t.a
+                                && field("b") == t.b
+                        })
+                        .unwrap_or_else(|| panic!("{} {} {} {}", t.analysis.name, t.metric, t.a, t.b));
+                    let s = record.summary();
+                    assert_eq!(o.p.to_bits(), s.p.to_bits(), "{} {}–{}", t.analysis.name, t.a, t.b);
+                    assert_eq!(o.statistic.to_bits(), s.statistic.to_bits());
+                }
+                let rank = planned.iter().filter(|t| t.analysis.name != "rm_anova" && !t.analysis.omnibus).count();
+                assert!(rank >= 1);
+                if families == Tests::NONPARAMETRIC {
+                    assert!(planned.iter().all(|t| !t.analysis.omnibus), "no parametric test");
+                }
+            }
+        }
     }
 
     #[test]

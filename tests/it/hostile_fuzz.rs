@@ -423,6 +423,7 @@ fn plan_for(name: &str) -> AnalysisPlan {
         conf_level: 0.95,
         correlation_matrix: true,
         event_counts: false,
+        tests: Default::default(),
     };
     if name.starts_with("between2") {
         plan(Design::Between, "participant", "condition", &["meets", "ec1"], &["ec1", "ec2", "ec3", "ec4", "ec5"])

@@ -14,6 +14,7 @@ mod common;
 mod check;
 mod cli_analyze;
 mod cli_install;
+mod cli_nonparametric;
 mod cli_run;
 mod handover_calibration;
 mod handover_config;

@@ -17,10 +17,12 @@
 //! - [`table`]: how a family's records become report tables ([`SECTIONS`]).
 
 pub mod anova;
+pub mod assumptions;
 pub mod contract;
 pub mod correlation;
 pub mod describe;
 mod fields;
+pub mod nonparametric;
 pub mod posthoc;
 pub mod record;
 pub mod table;
@@ -44,6 +46,16 @@ pub static KINDS: &[&Kind] = &[
     &correlation::SPEARMAN,
     &correlation::CORRELATION_MATRIX,
     &describe::INTERACTION_PATTERN,
+    &nonparametric::FRIEDMAN,
+    &nonparametric::WILCOXON,
+    &nonparametric::PAIRWISE_WILCOXON,
+    &nonparametric::MANN_WHITNEY,
+    &nonparametric::KRUSKAL,
+    &nonparametric::DUNN,
+    &nonparametric::COCHRAN_Q,
+    &assumptions::SHAPIRO,
+    &assumptions::LEVENE,
+    &assumptions::GAMES_HOWELL,
 ];
 
 /// The report's sections, in report order: each family's tabulation of its
@@ -53,6 +65,8 @@ pub static SECTIONS: &[table::Tabulate] = &[
     anova::tabulate_one_way,
     ttest::tabulate,
     posthoc::tabulate,
+    assumptions::tabulate,
+    nonparametric::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,
     describe::tabulate_reliability,

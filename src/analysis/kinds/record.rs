@@ -79,7 +79,7 @@ mod tests {
         assert_eq!((s.statistic, s.p, s.df()), (2.0, 0.04, &[1.5, 20.5][..]));
         assert!(s.effect.is_nan(), "null reads as NaN");
         assert_eq!(s.apa().unwrap(), "F(1.50, 20.50) = 2.00, p = .040");
-        let u = Record::from_value(&json!({"test": "friedman", "metric": "m", "chi_sq": 3.0})).unwrap();
+        let u = Record::from_value(&json!({"test": "bayes_factor", "metric": "m", "chi_sq": 3.0})).unwrap();
         assert!(u.kind.is_none() && u.summary().is_none());
         assert_eq!(u.fields["chi_sq"], 3.0);
         assert!(u.identity().contains(&"metric"));

@@ -15,6 +15,7 @@
 //! | perceived-personality map (means with error bars on both axes) | [`personality_plot()`] | handover fig. 5 |
 //! | grouped bars: answer shares / mean ± CI | [`share_bars()`], [`mean_bars()`] | transparency figs. 1–3 |
 //! | interaction-pattern counts | [`pattern_counts()`] | handover table V |
+//! | normal Q–Q plot with 95 % envelope | [`qq_plot()`] | the Shapiro–Wilk checks |
 //!
 //! Text is drawn with DejaVu Sans taken from the `dejavu` crate's embedded
 //! bytes (see [`style::ensure_fonts`]), so figures render identically on a
@@ -39,6 +40,7 @@ pub mod heatmap;
 pub mod patterns;
 pub mod personality;
 pub mod power_curve;
+pub mod qq;
 pub mod sample;
 pub mod scatter;
 pub mod style;
@@ -51,6 +53,7 @@ pub use heatmap::{correlation_heatmap, CorrelationHeatmap};
 pub use patterns::{pattern_counts, PatternCounts};
 pub use personality::{personality_plot, PersonalityPlot, PersonalityPoint};
 pub use power_curve::{power_curve, PowerCurve, PowerPoint, PowerSeries};
+pub use qq::{qq_plot, QqPlot};
 pub use scatter::{scatter_plot, BandSample, ScatterPlot, ScatterPoint};
 pub use style::{ConditionPalette, FigureStyle};
 

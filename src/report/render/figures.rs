@@ -45,6 +45,8 @@ use crate::report::plots::{
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed};
 use crate::stats::{correlation, descriptive, proportion, regression};
 
+mod qq;
+
 /// A figure written to `figures/`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderedFigure {
@@ -113,6 +115,7 @@ pub fn draw_figures(
         heatmap(&mut ctx)?;
         personality(&mut ctx, analysed.as_ref())?;
         box_plots(&mut ctx, analysed.as_ref())?;
+        qq::qq_plots(&mut ctx, analysed.as_ref())?;
         binary_means(&mut ctx, analysed.as_ref())?;
         reward_split(&mut ctx, &tables)?;
         episode_figures(&mut ctx, &tables)?;
@@ -125,6 +128,7 @@ pub fn draw_figures(
         between_means(&mut ctx, analysed.as_ref())?;
         attempt_rewards(&mut ctx, &tables)?;
         box_plots(&mut ctx, analysed.as_ref())?;
+        qq::qq_plots(&mut ctx, analysed.as_ref())?;
         scatter_first_pair(&mut ctx, analysed.as_ref())?;
         heatmap(&mut ctx)?;
         personality(&mut ctx, analysed.as_ref())?;
@@ -732,7 +736,8 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         } else {
             "one per participant".to_string()
         };
-        let test = omnibus(results, metric).map(|t| format!(" Test: {t}.")).unwrap_or_default();
+        let test = omnibus(results, metric).map(|t| format!(" Test: {t}.")).unwrap_or_default()
+            + &qq::rank_caption(results, metric);
         let shown = box_subsample_caption(groups.iter().map(|g| g.1.len()));
         let caption = format!(
             "{} per {} ({}). Box: first quartile, median, third quartile; whiskers: the most extreme values within 1.5 × IQR of the box; points: {per}, spread sideways so they do not overlap.{shown}{test}{}{}",
@@ -743,7 +748,7 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
             ctx.paper(&format!("box:{metric}"))
         );
         let fig = BoxPlot {
-            labels: Labels::new(&title, &ctx.factor, label.axis()),
+            labels: Labels::new(&title, qq::axis_with_rank_test(&ctx.factor, results, metric), label.axis()),
             series: groups.into_iter().map(|(l, v)| Series::new(l, v)).collect(),
         };
         ctx.emit(&format!("box_{metric}"), &title, caption, |p, s| box_plot(p, s, &fig))?;

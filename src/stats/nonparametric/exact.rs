@@ -15,7 +15,26 @@
 //! n ≤ 52; U up to about C(m+n, m) < 9·10¹⁵) and carry a relative rounding
 //! error of a few ε beyond. Lower-tail sums run over the shorter tail, as R does.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::rc::Rc;
+
 use crate::stats::{Alternative, StatsError, StatsResult};
+
+/// Largest n whose signed-rank distribution [`ExactDist::signed_rank_cached`] keeps.
+const CACHE_SIGNRANK_N: usize = 100;
+/// Largest m·n whose rank-sum distribution [`ExactDist::rank_sum_cached`] keeps.
+const CACHE_RANKSUM_MN: usize = 2500;
+/// Most rank-sum distributions kept per thread.
+const CACHE_RANKSUM_ENTRIES: usize = 64;
+
+thread_local! {
+    /// Per thread: the signed-rank distributions by n, the rank-sum ones by (m, n).
+    /// A kept distribution is the one computed (the same counts), so results do
+    /// not depend on what was asked before; at most ~1.4 MB per thread.
+    static SIGNRANK: RefCell<HashMap<usize, Rc<ExactDist>>> = RefCell::new(HashMap::new());
+    static RANKSUM: RefCell<HashMap<(usize, usize), Rc<ExactDist>>> = RefCell::new(HashMap::new());
+}
 
 /// Largest n for the exact signed-rank distribution (n(n + 1)/2 + 1 counts, ~n³/6 additions).
 pub const SIGNRANK_MAX_N: usize = 1000;
@@ -91,6 +110,38 @@ impl ExactDist {
         let counts = row.pop().unwrap_or_default();
         let total = counts.iter().sum();
         Ok(ExactDist { counts, norm: Norm::Over(total) })
+    }
+
+    /// [`ExactDist::signed_rank`], kept per thread for n ≤ 100 (a power sweep
+    /// asks for the same n on every replication).
+    pub fn signed_rank_cached(n: usize) -> StatsResult<Rc<ExactDist>> {
+        if n > CACHE_SIGNRANK_N {
+            return ExactDist::signed_rank(n).map(Rc::new);
+        }
+        if let Some(d) = SIGNRANK.with(|c| c.borrow().get(&n).cloned()) {
+            return Ok(d);
+        }
+        let d = Rc::new(ExactDist::signed_rank(n)?);
+        SIGNRANK.with(|c| c.borrow_mut().insert(n, d.clone()));
+        Ok(d)
+    }
+
+    /// [`ExactDist::rank_sum`], kept per thread for m·n ≤ 2500 (at most 64 of them).
+    pub fn rank_sum_cached(m: usize, n: usize) -> StatsResult<Rc<ExactDist>> {
+        if m.saturating_mul(n) > CACHE_RANKSUM_MN {
+            return ExactDist::rank_sum(m, n).map(Rc::new);
+        }
+        if let Some(d) = RANKSUM.with(|c| c.borrow().get(&(m, n)).cloned()) {
+            return Ok(d);
+        }
+        let d = Rc::new(ExactDist::rank_sum(m, n)?);
+        RANKSUM.with(|c| {
+            let mut c = c.borrow_mut();
+            if c.len() < CACHE_RANKSUM_ENTRIES {
+                c.insert((m, n), d.clone());
+            }
+        });
+        Ok(d)
     }
 
     /// Largest value of the statistic.
@@ -194,24 +245,53 @@ impl ExactDist {
     /// least 1), with the achieved α* = 2 P(X < q) (P(X < q) one-sided).
     /// Returns (low, high, α*).
     pub fn limits(&self, sorted: &[f64], alternative: Alternative, conf_level: f64) -> (f64, f64, f64) {
+        let (low, high, achieved) = self.limit_positions(sorted.len(), alternative, conf_level);
+        (low.map_or(f64::NEG_INFINITY, |i| sorted[i]), high.map_or(f64::INFINITY, |i| sorted[i]), achieved)
+    }
+
+    /// The 0-based positions among `big_n` sorted candidates of the limits of
+    /// [`ExactDist::limits`] (`None` for an infinite one) and α*.
+    pub fn limit_positions(
+        &self,
+        big_n: usize,
+        alternative: Alternative,
+        conf_level: f64,
+    ) -> (Option<usize>, Option<usize>, f64) {
         let alpha = 1.0 - conf_level;
-        let big_n = sorted.len();
         let q_of = |a: f64| self.quantile(a).max(1);
         match alternative {
             Alternative::TwoSided => {
                 let qu = q_of(alpha / 2.0);
-                (sorted[qu - 1], sorted[big_n - qu], 2.0 * self.cdf(qu as i64 - 1))
+                (Some(qu - 1), Some(big_n - qu), 2.0 * self.cdf(qu as i64 - 1))
             }
             Alternative::Greater => {
                 let qu = q_of(alpha);
-                (sorted[qu - 1], f64::INFINITY, self.cdf(qu as i64 - 1))
+                (Some(qu - 1), None, self.cdf(qu as i64 - 1))
             }
             Alternative::Less => {
                 let qu = q_of(alpha);
-                (f64::NEG_INFINITY, sorted[big_n - qu], self.cdf(qu as i64 - 1))
+                (None, Some(big_n - qu), self.cdf(qu as i64 - 1))
             }
         }
     }
+}
+
+/// The values at the 0-based `positions` of `values` sorted by
+/// `f64::total_cmp`, by selection (O(len) per position instead of a sort),
+/// in the order of `positions`. The order statistics of a total order are
+/// unique, so they are the values a sort puts there. `values` is reordered.
+pub fn order_statistics(values: &mut [f64], positions: &[usize]) -> Vec<f64> {
+    let mut wanted: Vec<usize> = positions.to_vec();
+    wanted.sort_unstable();
+    wanted.dedup();
+    let mut found: Vec<(usize, f64)> = Vec::with_capacity(wanted.len());
+    let mut start = 0;
+    for &k in &wanted {
+        let (_, x, _) = values[start..].select_nth_unstable_by(k - start, f64::total_cmp);
+        found.push((k, *x));
+        start = k;
+    }
+    positions.iter().map(|p| found.iter().find(|(k, _)| k == p).map_or(f64::NAN, |(_, x)| *x)).collect()
 }
 
 #[cfg(test)]

@@ -57,6 +57,9 @@ pub struct Friedman {
     pub k: usize,
 }
 
+/// Treatments up to which a block is ranked by counting (k² comparisons).
+const SMALL_K: usize = 16;
+
 /// Friedman test on `values`, n blocks × k treatments in row-major order
 /// (block i, treatment j at i·k + j), as R's `friedman.test(matrix)`.
 ///
@@ -70,12 +73,30 @@ pub fn friedman(values: &[f64], n: usize, k: usize) -> StatsResult<Friedman> {
     let (nf, kf) = (n as f64, k as f64);
     let mut rank_sums = vec![0.0; k];
     let mut ties = 0.0;
-    for block in values.chunks(k) {
-        let r = average_ranks(block)?;
-        for (s, v) in rank_sums.iter_mut().zip(&r) {
-            *s += v;
+    if k <= SMALL_K {
+        // midranks by counting (no sort, no allocation): value j has rank
+        // 1 + #{less} + (#{equal} − 1)/2, and a run of t ties adds t³ − t =
+        // Σ over its members of (t² − 1) to the tie term — the numbers
+        // `average_ranks` and `tie_term` give, exactly (halves and integers)
+        for block in values.chunks(k) {
+            for (j, &x) in block.iter().enumerate() {
+                let (mut less, mut equal) = (0usize, 0usize);
+                for &y in block {
+                    less += usize::from(y < x);
+                    equal += usize::from(y == x);
+                }
+                rank_sums[j] += (2 * less + equal + 1) as f64 / 2.0;
+                ties += (equal * equal - 1) as f64;
+            }
         }
-        ties += tie_term(&r);
+    } else {
+        for block in values.chunks(k) {
+            let r = average_ranks(block)?;
+            for (s, v) in rank_sums.iter_mut().zip(&r) {
+                *s += v;
+            }
+            ties += tie_term(&r);
+        }
     }
     let centre = nf * (kf + 1.0) / 2.0;
     let ss: f64 = rank_sums.iter().map(|r| (r - centre) * (r - centre)).sum();

@@ -41,9 +41,9 @@
 
 use super::exact::{ExactDist, RANKSUM_MAX_MN};
 use super::qnorm::qnorm;
-use super::wilcoxon::{continuity, normal_p};
+use super::wilcoxon::{continuity, normal_p, selected_limits};
 use super::zeroin::{uniroot_wilcox, zeroin, MAX_ITER, WILCOX_TOL};
-use super::{has_ties, median_sorted, tie_term, LocationInterval, RankTestOptions, TestMethod};
+use super::{tie_term, LocationInterval, RankTestOptions, TestMethod};
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
@@ -108,8 +108,8 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
     let ranks = average_ranks(&pooled)?;
     let u1 = ranks[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0;
     let u2 = mf * nf - u1;
-    let ties = has_ties(&ranks);
     let t = tie_term(&ranks);
+    let ties = t > 0.0;
     let var = (mf * nf / 12.0) * ((mf + nf + 1.0) - t / ((mf + nf) * (mf + nf - 1.0)));
     let method = opts.method.resolve(
         !ties,
@@ -124,7 +124,7 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
     let alternative = opts.alternative;
     let (p, z, dist) = match method {
         TestMethod::Exact => {
-            let dist = ExactDist::rank_sum(m, n)?;
+            let dist = ExactDist::rank_sum_cached(m, n)?;
             (dist.p_value(u1, alternative), None, Some(dist))
         }
         TestMethod::Asymptotic => {
@@ -135,9 +135,12 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
     };
 
     // Effect sizes on the unshifted samples.
-    let raw: Vec<f64> = x.iter().chain(y).copied().collect();
-    let raw_ranks = average_ranks(&raw)?;
-    let u_raw = raw_ranks[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0;
+    let u_raw = if opts.mu == 0.0 {
+        u1
+    } else {
+        let raw: Vec<f64> = x.iter().chain(y).copied().collect();
+        average_ranks(&raw)?[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0
+    };
     let cles = u_raw / (mf * nf);
 
     let location = match opts.conf_level {
@@ -179,16 +182,72 @@ fn exact_interval(
     conf_level: f64,
 ) -> LocationInterval {
     let mut diffs: Vec<f64> = x.iter().flat_map(|a| y.iter().map(move |b| a - b)).collect();
-    diffs.sort_by(f64::total_cmp);
-    let (ci_low, ci_high, achieved) = dist.limits(&diffs, alternative, conf_level);
+    let (ci_low, ci_high, estimate, achieved) = selected_limits(&mut diffs, dist, alternative, conf_level);
     let alpha = 1.0 - conf_level;
     let conf_level = if achieved - alpha > alpha / 2.0 { 1.0 - achieved } else { conf_level };
-    LocationInterval { estimate: median_sorted(&diffs), ci_low, ci_high, conf_level }
+    LocationInterval { estimate, ci_low, ci_high, conf_level }
 }
 
 /// The z statistic of the rank-sum test of (x − d, y), as the function `W`
-/// inside R's `wilcox.test`.
-fn z_of_shift(x: &[f64], y: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
+/// inside R's `wilcox.test`. Both samples are sorted once; each evaluation
+/// merges the ascending x − d with y in O(m + n), without sorting or
+/// allocating: the midranks, the rank sum of x and the tie term are those of
+/// ranking the pooled values (the same floating-point values compared the
+/// same way; rank sums are exact in halves), so z is the number the ranking
+/// gives (`slow_z_of_shift` in the tests).
+struct ShiftedRankSum {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl ShiftedRankSum {
+    fn new(x: &[f64], y: &[f64]) -> ShiftedRankSum {
+        let sorted = |s: &[f64]| {
+            let mut v = s.to_vec();
+            v.sort_by(f64::total_cmp);
+            v
+        };
+        ShiftedRankSum { x: sorted(x), y: sorted(y) }
+    }
+
+    fn z(&self, d: f64, alternative: Alternative, correct: bool) -> f64 {
+        let (x, y) = (&self.x, &self.y);
+        let (mf, nf) = (x.len() as f64, y.len() as f64);
+        // an overflowing shift is no rankable value (the ranking fails on it)
+        if [x.first(), x.last()].into_iter().flatten().any(|v| !(v - d).is_finite()) {
+            return f64::NAN;
+        }
+        let (mut i, mut j, mut placed) = (0usize, 0usize, 0usize);
+        let (mut sum_x, mut ties) = (0.0, 0.0);
+        while i < x.len() || j < y.len() {
+            let a = if i < x.len() { x[i] - d } else { f64::INFINITY };
+            let b = if j < y.len() { y[j] } else { f64::INFINITY };
+            let v = a.min(b);
+            let (mut t, mut from_x) = (0usize, 0usize);
+            while i < x.len() && x[i] - d == v {
+                i += 1;
+                t += 1;
+                from_x += 1;
+            }
+            while j < y.len() && y[j] == v {
+                j += 1;
+                t += 1;
+            }
+            let mid = (2 * placed + t + 1) as f64 / 2.0;
+            sum_x += from_x as f64 * mid;
+            let tf = t as f64;
+            ties += tf * tf * tf - tf;
+            placed += t;
+        }
+        let dz = sum_x - mf * (mf + 1.0) / 2.0 - mf * nf / 2.0;
+        let sigma = ((mf * nf / 12.0) * ((mf + nf + 1.0) - ties / ((mf + nf) * (mf + nf - 1.0)))).sqrt();
+        (dz - continuity(dz, alternative, correct)) / sigma
+    }
+}
+
+/// [`ShiftedRankSum::z`] by ranking the pooled sample, as R computes it.
+#[cfg(test)]
+fn slow_z_of_shift(x: &[f64], y: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
     let (mf, nf) = (x.len() as f64, y.len() as f64);
     let pooled: Vec<f64> = x.iter().map(|v| v - d).chain(y.iter().copied()).collect();
     let ranks = match average_ranks(&pooled) {
@@ -216,7 +275,8 @@ fn asymptotic_interval(
     if mumin.is_nan() || mumax.is_nan() || mumin >= mumax {
         return None;
     }
-    let w = |d: f64| z_of_shift(x, y, d, alternative, correct);
+    let shifted = ShiftedRankSum::new(x, y);
+    let w = |d: f64| shifted.z(d, alternative, correct);
     let (w_min, w_max) = (w(mumin), w(mumax));
     if !w_min.is_finite() || !w_max.is_finite() {
         return None;
@@ -238,7 +298,7 @@ fn asymptotic_interval(
         Alternative::Greater => (root(qnorm(alpha, false)), f64::INFINITY),
         Alternative::Less => (f64::NEG_INFINITY, root(qnorm(alpha, true))),
     };
-    let estimate = uniroot_wilcox(|d| z_of_shift(x, y, d, alternative, false), mumin, mumax)?;
+    let estimate = uniroot_wilcox(|d| shifted.z(d, alternative, false), mumin, mumax)?;
     Some(LocationInterval { estimate, ci_low, ci_high, conf_level })
 }
 
@@ -263,6 +323,28 @@ mod tests {
         let l = r.location.unwrap();
         assert!((l.estimate - 0.305).abs() < 1e-12 && (l.ci_low + 0.08).abs() < 1e-12);
         assert_eq!(l.ci_high, f64::INFINITY);
+    }
+
+    #[test]
+    fn merged_z_is_the_ranked_z() {
+        let x = [0.5, 1.0, 1.0, 2.5, -3.0, 4.0, 4.0, 1e-300];
+        let y = [1.0, 1.5, 2.0, 2.0, -1.0, 0.0, 6.5];
+        let mut shifts = vec![-10.0, 0.0, 0.5, 1e-300, -1e-300, 3.0, 10.0];
+        for a in x {
+            for b in y {
+                shifts.push(a - b);
+            }
+        }
+        shifts.extend((0..300).map(|i| -9.5 + 0.0613 * i as f64));
+        let fast = ShiftedRankSum::new(&x, &y);
+        for alt in [Alternative::TwoSided, Alternative::Less, Alternative::Greater] {
+            for correct in [true, false] {
+                for &d in &shifts {
+                    let (a, b) = (fast.z(d, alt, correct), slow_z_of_shift(&x, &y, d, alt, correct));
+                    assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "d = {d}: {a} vs {b}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -52,7 +52,7 @@
 //! Wolfe & Chicken (2014), *Nonparametric Statistical Methods*, ch. 3; R
 //! `wilcox.test`; SciPy `scipy.stats.wilcoxon`.
 
-use super::exact::{ExactDist, SIGNRANK_MAX_N};
+use super::exact::{order_statistics, ExactDist, SIGNRANK_MAX_N};
 use super::qnorm::qnorm;
 use super::zeroin::{uniroot_wilcox, zeroin, MAX_ITER, WILCOX_TOL};
 use super::{has_ties, median_sorted, signif, tie_term, LocationInterval, RankTestOptions, TestMethod};
@@ -209,7 +209,7 @@ fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, 
     let alternative = opts.alternative;
     let (p, z, dist) = match method {
         TestMethod::Exact => {
-            let dist = ExactDist::signed_rank(n)?;
+            let dist = ExactDist::signed_rank_cached(n)?;
             (dist.p_value(w_plus, alternative), None, Some(dist))
         }
         TestMethod::Asymptotic => {
@@ -305,7 +305,27 @@ pub(crate) fn normal_p(z: f64, alternative: Alternative) -> f64 {
     }
 }
 
-/// R's exact Hodges–Lehmann interval from the sorted Walsh averages.
+/// The exact limits of `candidates` (Walsh averages or pairwise differences,
+/// in any order), their median and α*, as [`ExactDist::limits`] and
+/// [`median_sorted`] give them on the sorted candidates, by selection.
+pub(crate) fn selected_limits(
+    candidates: &mut [f64],
+    dist: &ExactDist,
+    alternative: Alternative,
+    conf_level: f64,
+) -> (f64, f64, f64, f64) {
+    let big_n = candidates.len();
+    let (low, high, achieved) = dist.limit_positions(big_n, alternative, conf_level);
+    let (m1, m2) = if big_n % 2 == 1 { (big_n / 2, big_n / 2) } else { (big_n / 2 - 1, big_n / 2) };
+    let positions = [low.unwrap_or(m1), high.unwrap_or(m1), m1, m2];
+    let v = order_statistics(candidates, &positions);
+    let median = median_sorted(&[v[2], v[3]][..if big_n % 2 == 1 { 1 } else { 2 }]);
+    let ci_low = if low.is_some() { v[0] } else { f64::NEG_INFINITY };
+    let ci_high = if high.is_some() { v[1] } else { f64::INFINITY };
+    (ci_low, ci_high, median, achieved)
+}
+
+/// R's exact Hodges–Lehmann interval from the Walsh averages.
 fn exact_interval(xs: &[f64], dist: &ExactDist, alternative: Alternative, conf_level: f64) -> LocationInterval {
     let n = xs.len();
     let mut walsh = Vec::with_capacity(n * (n + 1) / 2);
@@ -314,16 +334,77 @@ fn exact_interval(xs: &[f64], dist: &ExactDist, alternative: Alternative, conf_l
             walsh.push(xs[i] * 0.5 + xs[j] * 0.5);
         }
     }
-    walsh.sort_by(f64::total_cmp);
-    let (ci_low, ci_high, achieved) = dist.limits(&walsh, alternative, conf_level);
+    let (ci_low, ci_high, estimate, achieved) = selected_limits(&mut walsh, dist, alternative, conf_level);
     let alpha = 1.0 - conf_level;
     let conf_level = if achieved - alpha > alpha / 2.0 { 1.0 - signif(achieved, 2) } else { conf_level };
-    LocationInterval { estimate: median_sorted(&walsh), ci_low, ci_high, conf_level }
+    LocationInterval { estimate, ci_low, ci_high, conf_level }
 }
 
 /// The z statistic of the signed-rank test of xs − d (zeros dropped), as the
 /// function `W` inside R's `wilcox.test`; NaN when nothing is left to rank.
-fn z_of_shift(xs: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
+/// The values are sorted once; each evaluation merges the ascending
+/// |xs − d| of the values below d (walked down) and above d (walked up) in
+/// O(n), without sorting or allocating. The midranks, W+ and the tie term
+/// are those of ranking |xs − d| (the same floating-point differences
+/// compared the same way, the rank sums exact in halves), so z is the same
+/// number the ranking gives (`slow_z_of_shift` in the tests).
+struct ShiftedSignedRank {
+    sorted: Vec<f64>,
+}
+
+impl ShiftedSignedRank {
+    fn new(xs: &[f64]) -> ShiftedSignedRank {
+        let mut sorted = xs.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        ShiftedSignedRank { sorted }
+    }
+
+    fn z(&self, d: f64, alternative: Alternative, correct: bool) -> f64 {
+        let s = &self.sorted;
+        // an overflowing shift is no rankable value (the ranking fails on it)
+        if [s.first(), s.last()].into_iter().flatten().any(|v| !(v - d).is_finite()) {
+            return f64::NAN;
+        }
+        // s[..lo] − d < 0, s[hi..] − d > 0, the zeros between are dropped
+        let lo = s.partition_point(|&x| x - d < 0.0);
+        let hi = lo + s[lo..].partition_point(|&x| x - d == 0.0);
+        let (mut neg, mut pos) = (lo, hi); // next negative is s[neg − 1], next positive s[pos]
+        let mut placed = 0usize;
+        let (mut plus, mut ties) = (0.0, 0.0);
+        while neg > 0 || pos < s.len() {
+            let a_neg = if neg > 0 { -(s[neg - 1] - d) } else { f64::INFINITY };
+            let a_pos = if pos < s.len() { s[pos] - d } else { f64::INFINITY };
+            let v = a_neg.min(a_pos);
+            let (mut t, mut positives) = (0usize, 0usize);
+            while neg > 0 && -(s[neg - 1] - d) == v {
+                neg -= 1;
+                t += 1;
+            }
+            while pos < s.len() && s[pos] - d == v {
+                pos += 1;
+                t += 1;
+                positives += 1;
+            }
+            let mid = (2 * placed + t + 1) as f64 / 2.0;
+            plus += positives as f64 * mid;
+            let tf = t as f64;
+            ties += tf * tf * tf - tf;
+            placed += t;
+        }
+        if placed == 0 {
+            return f64::NAN;
+        }
+        let nx = placed as f64;
+        let zd = plus - nx * (nx + 1.0) / 4.0;
+        let sigma = (nx * (nx + 1.0) * (2.0 * nx + 1.0) / 24.0 - ties / 48.0).sqrt();
+        (zd - continuity(zd, alternative, correct)) / sigma
+    }
+}
+
+/// [`ShiftedSignedRank::z`] by ranking, as R computes it: the reference the
+/// fast form is tested against.
+#[cfg(test)]
+fn slow_z_of_shift(xs: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
     let xd: Vec<f64> = xs.iter().map(|x| x - d).filter(|v| *v != 0.0).collect();
     let nx = xd.len() as f64;
     let ranks = match average_ranks(&xd.iter().map(|v| v.abs()).collect::<Vec<_>>()) {
@@ -349,7 +430,8 @@ fn asymptotic_interval(
     if xs.is_empty() || mumin >= mumax {
         return None;
     }
-    let w = |d: f64| z_of_shift(xs, d, alternative, correct);
+    let shifted = ShiftedSignedRank::new(xs);
+    let w = |d: f64| shifted.z(d, alternative, correct);
     let (w_min, w_max) = (w(mumin), w(mumax));
     if !w_min.is_finite() || !w_max.is_finite() {
         return None;
@@ -397,7 +479,7 @@ fn asymptotic_interval(
     let requested = 1.0 - conf_level;
     let conf_level = if alpha >= 1.0 || requested < alpha * 0.75 { 1.0 - alpha.min(1.0) } else { conf_level };
     // The estimate: the root of the uncorrected statistic.
-    let estimate = uniroot_wilcox(|d| z_of_shift(xs, d, alternative, false), mumin, mumax)?;
+    let estimate = uniroot_wilcox(|d| shifted.z(d, alternative, false), mumin, mumax)?;
     Some(LocationInterval { estimate, ci_low, ci_high, conf_level })
 }
 
@@ -410,6 +492,29 @@ mod tests {
         RankTestOptions::default()
     }
     const W: ZeroMethod = ZeroMethod::Wilcox;
+
+    #[test]
+    fn merged_z_is_the_ranked_z() {
+        // ties, negative and positive values, shifts at data values, Walsh averages and between
+        let xs = [-1.5, -0.5, -0.5, 0.25, 0.5, 0.5, 1.0, 1.75, 2.0, 2.0, 3.5, 1e-300, -7.0];
+        let mut shifts = vec![-8.0, -7.0, 0.0, 0.1, 0.5, 0.75, 1.0, 4.0, 1e-300];
+        for i in 0..xs.len() {
+            for j in i..xs.len() {
+                shifts.push(xs[i] * 0.5 + xs[j] * 0.5);
+            }
+        }
+        shifts.extend((0..200).map(|i| -7.5 + 0.0537 * i as f64));
+        let fast = ShiftedSignedRank::new(&xs);
+        for alt in [Alternative::TwoSided, Alternative::Less, Alternative::Greater] {
+            for correct in [true, false] {
+                for &d in &shifts {
+                    let (a, b) = (fast.z(d, alt, correct), slow_z_of_shift(&xs, d, alt, correct));
+                    assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "d = {d}: {a} vs {b}");
+                }
+            }
+        }
+        assert!(ShiftedSignedRank::new(&[2.0, 2.0]).z(2.0, Alternative::TwoSided, true).is_nan());
+    }
 
     #[test]
     #[allow(clippy::approx_constant)] // 3.14 is a measurement of the example, not π
