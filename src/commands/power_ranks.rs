@@ -2,7 +2,8 @@
 //! rank tests: per metric the power of the parametric omnibus test and of
 //! its rank-based alternative on the same simulated cohorts
 //! (`power_rank_tests.png`), e.g. the repeated-measures ANOVA against
-//! Friedman's test.
+//! Friedman's test, for the first four metrics (all of them are in
+//! `power.csv`).
 
 use std::path::Path;
 
@@ -11,6 +12,9 @@ use crate::error::StudyResult;
 use crate::power::partial::SweepMeta;
 use crate::power::summary::PowerRow;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
+
+/// The most metrics drawn (two curves each); every row is in `power.csv`.
+const MAX_METRICS: usize = 4;
 
 /// The rank tests compared, with their short names.
 const RANK: [(&Kind, &str); 4] = [
@@ -50,8 +54,15 @@ pub fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<b
         return Ok(false);
     }
     let mut series: Vec<PowerSeries> = Vec::new();
+    let mut metrics: Vec<&str> = Vec::new();
     for row in rows {
         let Some(test) = compared_test(row) else { continue };
+        if !metrics.contains(&row.metric.as_str()) {
+            metrics.push(&row.metric);
+        }
+        if metrics.iter().position(|m| *m == row.metric).is_some_and(|i| i >= MAX_METRICS) {
+            continue;
+        }
         if !row.power.is_finite() {
             continue;
         }
@@ -70,8 +81,15 @@ pub fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<b
     let fig = PowerCurve {
         labels: Labels::new(
             format!(
-                "Power of the parametric and the rank tests on the same cohorts, {} (α = {}, {} cohorts per n)",
-                meta.study, meta.alpha, meta.reps
+                "Power of the parametric and the rank tests on the same cohorts, {}{} (α = {}, {} cohorts per n)",
+                meta.study,
+                if metrics.len() > MAX_METRICS {
+                    format!(", first {MAX_METRICS} of {} metrics", metrics.len())
+                } else {
+                    String::new()
+                },
+                meta.alpha,
+                meta.reps
             ),
             "Participants (n)",
             "Power (share of cohorts with p < α)",
