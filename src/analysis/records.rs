@@ -113,6 +113,9 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: super::factorial::EmmContrastRow,
     },
+    /// A rank test or an assumption check (tagged by its own test).
+    #[serde(untagged)]
+    Nonparametric(super::nonpar_records::NonparRecord),
 }
 
 impl AnalysisRecord {
@@ -135,6 +138,7 @@ impl AnalysisRecord {
             AnalysisRecord::FactorialAnova { .. } => &factorial::FACTORIAL_ANOVA,
             AnalysisRecord::Emmean { .. } => &factorial::EMMEAN,
             AnalysisRecord::EmmeansContrast { .. } => &factorial::EMMEANS_CONTRAST,
+            AnalysisRecord::Nonparametric(r) => r.kind(),
         }
     }
 

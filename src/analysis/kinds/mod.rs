@@ -17,11 +17,13 @@
 //! - [`table`]: how a family's records become report tables ([`SECTIONS`]).
 
 pub mod anova;
+pub mod assumptions;
 pub mod contract;
 pub mod correlation;
 pub mod describe;
 pub mod factorial;
 mod fields;
+pub mod nonparametric;
 pub mod posthoc;
 pub mod record;
 pub mod table;
@@ -48,6 +50,16 @@ pub static KINDS: &[&Kind] = &[
     &factorial::FACTORIAL_ANOVA,
     &factorial::EMMEAN,
     &factorial::EMMEANS_CONTRAST,
+    &nonparametric::FRIEDMAN,
+    &nonparametric::WILCOXON,
+    &nonparametric::PAIRWISE_WILCOXON,
+    &nonparametric::MANN_WHITNEY,
+    &nonparametric::KRUSKAL,
+    &nonparametric::DUNN,
+    &nonparametric::COCHRAN_Q,
+    &assumptions::SHAPIRO,
+    &assumptions::LEVENE,
+    &assumptions::GAMES_HOWELL,
 ];
 
 /// The report's sections, in report order: each family's tabulation of its
@@ -58,6 +70,8 @@ pub static SECTIONS: &[table::Tabulate] = &[
     factorial::tabulate,
     ttest::tabulate,
     posthoc::tabulate,
+    assumptions::tabulate,
+    nonparametric::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,
     describe::tabulate_reliability,

@@ -16,6 +16,7 @@
 //! | grouped bars: answer shares / mean ± CI | [`share_bars()`], [`mean_bars()`] | transparency figs. 1–3 |
 //! | interaction-pattern counts | [`pattern_counts()`] | handover table V |
 //! | interaction plot: cell means ± 95 % CI, lines per level of a second factor | [`interaction_plot()`] | factorial designs |
+//! | normal Q–Q plot with 95 % envelope | [`qq_plot()`] | the Shapiro–Wilk checks |
 //!
 //! Text is drawn with DejaVu Sans taken from the `dejavu` crate's embedded
 //! bytes (see [`style::ensure_fonts`]), so figures render identically on a
@@ -41,6 +42,7 @@ pub mod interaction;
 pub mod patterns;
 pub mod personality;
 pub mod power_curve;
+pub mod qq;
 pub mod sample;
 pub mod scatter;
 pub mod style;
@@ -54,6 +56,7 @@ pub use interaction::{interaction_plot, CellMean, InteractionLine, InteractionPl
 pub use patterns::{pattern_counts, PatternCounts};
 pub use personality::{personality_plot, PersonalityPlot, PersonalityPoint};
 pub use power_curve::{power_curve, PowerCurve, PowerPoint, PowerSeries};
+pub use qq::{qq_plot, QqPlot};
 pub use scatter::{scatter_plot, BandSample, ScatterPlot, ScatterPoint};
 pub use style::{ConditionPalette, FigureStyle};
 
