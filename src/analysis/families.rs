@@ -25,7 +25,8 @@
 use serde::{de, Deserialize, Deserializer, Serialize, Serializer};
 
 /// One family a plan's `tests` can name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum TestFamily {
     /// The parametric tests.
     Parametric,

@@ -55,6 +55,7 @@ pub struct AnalysisPlan {
     /// The families of tests: parametric (the default), nonparametric, and
     /// the assumption checks (see [`super::families`]).
     #[serde(default, skip_serializing_if = "Tests::is_default")]
+    #[schemars(with = "Vec<super::families::TestFamily>")]
     pub tests: Tests,
 }
 
