@@ -139,6 +139,9 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     staged.fill(|dir| -> StudyResult<_> {
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
+        if let Some(model) = registry::find(&file.study.model) {
+            model.extra_outputs(&file, &simulated, dir)?;
+        }
         let mut memory = crate::report::render::InMemory::new();
         for (name, frame) in &simulated.tables {
             memory.add(dir, &format!("data/{name}.csv"), frame, false);

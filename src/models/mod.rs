@@ -42,6 +42,7 @@ macro_rules! study_models {
 study_models! {
     handover => handover::model::Handover,
     transparency => transparency::model::Transparency,
+    emotion => emotion::model::Emotion,
 }
 
 pub mod registry;
@@ -82,6 +83,14 @@ pub trait StudyModel: ModelSchema {
     /// The model ready for the power sweep: every table but the analysed one
     /// switched off (which does not change the random draws).
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort>;
+
+    /// Writes the model's own tables and figures into the report folder
+    /// `dir` beside the generic ones (for example a paper's table beside the
+    /// simulated values), from the simulated tables; nothing by default.
+    /// Figures go below `figures/NAME/`, which re-rendering leaves alone.
+    fn extra_outputs(&self, _file: &StudyFile, _simulated: &SimulatedTables, _dir: &std::path::Path) -> StudyResult<()> {
+        Ok(())
+    }
 }
 
 /// A simulated cohort as named tidy tables.

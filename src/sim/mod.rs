@@ -10,7 +10,11 @@
 //!   Q-table snapshots;
 //! - [`likert`]: questionnaire responders with response styles;
 //! - [`questionnaire`]: a questionnaire resolved for answering and scoring;
-//! - [`random`]: the few distributions the models draw from.
+//! - [`random`]: the few distributions the models draw from;
+//! - [`world2d`]: a continuous 2-D world (walls, discs, ray casts, collisions,
+//!   differential drive) for small mobile robots;
+//! - [`qnet`]: a one-hidden-layer network as a Q-value approximator and
+//!   Boltzmann selection.
 //!
 //! These are the parts every study model shares; the models themselves (one
 //! folder each, with their study-file table, simulation and report figures)
@@ -24,8 +28,10 @@ pub mod footprint;
 pub mod learner;
 pub mod likert;
 pub mod policy_metrics;
+pub mod qnet;
 pub mod questionnaire;
 pub mod random;
+pub mod world2d;
 
 /// `e` with a [`SimError::Parameter`] turned into the study file's error about that
 /// field, at its line (other errors unchanged).

@@ -1,0 +1,116 @@
+//! The emotion model as the rest of the program sees it: its study-file
+//! table, its tables, its report entries, its power cohorts and the tables
+//! and figures it writes beside the generic report (table 1 beside the
+//! paper's, the event-vs-interval contrast, the learning curves, the arena).
+
+use std::path::Path;
+
+use serde::Deserialize;
+
+use super::config::{EmotionModel, OutputConfig, TRIAL_METRICS};
+use super::{simulate, trial::run_trial, EmotionStudy, NAME};
+use crate::config::{ModelSchema, StudyFile, TableBox};
+use crate::data::LongData;
+use crate::error::StudyResult;
+use crate::models::{present, SimulatedTables, StudyModel};
+use crate::power::rows::RowReader;
+use crate::power::{CohortRows, PowerCohort, PowerResult};
+use crate::report::render::ModelReport;
+use crate::report::rows::rows_to_frame;
+use crate::sim::footprint::Footprint;
+use crate::sim::SimError;
+
+/// The table `study run` analyses: one row per trial.
+const ANALYSIS_TABLE: &str = "trials";
+
+/// Study 3, emotion-triggered learning of a simulated Khepera robot.
+#[derive(Debug, Clone, Copy)]
+pub struct Emotion;
+
+/// What the report knows of the emotion model (the paper's table 1 is in
+/// `tables/table1.csv` beside the simulated values).
+static REPORT: ModelReport = ModelReport {
+    name: NAME,
+    expected: &[],
+    paper_figures: &[
+        ("box:reinforcement", "table 1"),
+        ("box:event_reinforcement", "table 1"),
+        ("box:energy", "table 1"),
+        ("box:collisions_pct", "table 1"),
+        ("box:events_pct", "table 1"),
+    ],
+    data_files: &[
+        ("trials.csv", "one row per robot trial: the means over the summary periods (table 1's unit)"),
+        ("periods.csv", "one row per trial × evaluation period (fig. 5) or 500-event interval (fig. 6)"),
+        ("triggers.csv", "the first triggers of each trial: rule, emotions, reward, behaviours, utilities"),
+        ("trace.csv", "trial 0 every k-th step: pose, energy, emotions, behaviour"),
+    ],
+};
+
+impl ModelSchema for Emotion {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn parse_table(&self, value: toml::de::ValueDeserializer<'_>) -> Result<TableBox, toml::de::Error> {
+        EmotionModel::deserialize(value).map(TableBox::new)
+    }
+
+    fn subject_column(&self) -> &'static str {
+        "trial"
+    }
+
+    fn metric_columns(&self) -> &'static [&'static str] {
+        &TRIAL_METRICS
+    }
+}
+
+impl StudyModel for Emotion {
+    fn report(&self) -> &'static ModelReport {
+        &REPORT
+    }
+
+    fn shipped(&self) -> &'static [crate::config::shipped::Shipped] {
+        super::shipped::SHIPPED
+    }
+
+    fn footprint(&self, file: &StudyFile) -> Result<Footprint, SimError> {
+        Ok(EmotionStudy::from_file(file)?.footprint())
+    }
+
+    fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables> {
+        let study = EmotionStudy::from_file(file)?;
+        let out = simulate(&study, seed, n, threads)?;
+        let tables = present([
+            (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
+            ("periods", rows_to_frame(&out.periods)?),
+            ("triggers", rows_to_frame(&out.triggers)?),
+            ("trace", rows_to_frame(&out.trace)?),
+        ]);
+        Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
+    }
+
+    fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
+        let mut study = EmotionStudy::from_file(file)?;
+        study.model.output = OutputConfig { periods: false, triggers_per_trial: 0, trace_every: 0, ..OutputConfig::default() };
+        Ok(PowerCohort::new(ANALYSIS_TABLE, Box::new(Cohort(study))))
+    }
+
+    fn extra_outputs(&self, file: &StudyFile, simulated: &SimulatedTables, dir: &Path) -> StudyResult<()> {
+        super::tables::write_extras(file, simulated, dir)
+    }
+}
+
+/// Emotion cohorts producing only their trials rows.
+struct Cohort(EmotionStudy);
+
+impl CohortRows for Cohort {
+    fn footprint(&self) -> Footprint {
+        self.0.footprint()
+    }
+
+    fn long_data(&self, seed: u64, n: usize, reader: &mut RowReader) -> PowerResult<LongData> {
+        let rows: Vec<_> = (0..n).map(|i| run_trial(&self.0, seed, i, self.0.level_of(i)).trial).collect();
+        reader.long_data(&rows)
+    }
+}
