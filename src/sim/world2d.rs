@@ -154,6 +154,19 @@ impl Obstacles {
         best
     }
 
+    /// The point of obstacle `i` (an index as [`Obstacles::near`] gives them)
+    /// closest to `p`.
+    pub fn closest(&self, i: usize, p: Vec2) -> Vec2 {
+        let nw = self.walls.len();
+        if i < nw {
+            return closest_on_segment(&self.walls[i], p);
+        }
+        let d = &self.discs[i - nw];
+        let dist = distance(d.centre, p);
+        let k = if dist > 0.0 { d.radius / dist } else { 0.0 };
+        [d.centre[0] + (p[0] - d.centre[0]) * k, d.centre[1] + (p[1] - d.centre[1]) * k]
+    }
+
     /// The first obstacle of `near` that a disc of radius `r` at `p`
     /// overlaps (a wall before a disc), with its closest point.
     pub fn overlap(&self, p: Vec2, r: f64, near: &[usize]) -> Option<Contact> {

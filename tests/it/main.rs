@@ -15,6 +15,7 @@ mod check;
 mod cli_analyze;
 mod cli_install;
 mod cli_run;
+mod emotion_calibration;
 mod emotion_model;
 mod handover_calibration;
 mod handover_config;

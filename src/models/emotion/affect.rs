@@ -123,8 +123,8 @@ impl Affect {
 
     /// Eqs 5 and 4 with the current hormones (the re-evaluation at a trigger).
     pub fn evaluate(&mut self, p: &AffectParams, s: &[f64; 8]) {
-        for f in 0..8 {
-            self.feelings[f] = (p.hormone * self.hormones[f] + s[f]).clamp(0.0, 1.0);
+        for ((i, h), s) in self.feelings.iter_mut().zip(&self.hormones).zip(s) {
+            *i = (p.hormone * h + s).clamp(0.0, 1.0);
         }
         for e in 0..4 {
             let z = p.bias[e] + p.coupling[e].iter().zip(&self.feelings).map(|(c, i)| c * i).sum::<f64>();

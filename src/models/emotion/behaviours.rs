@@ -124,7 +124,8 @@ fn wall(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
 }
 
 /// The hand-crafted rules (in priority order): fear dominant or proximity
-/// above its threshold → avoid; smell or eating → avoid (with no obstacle
+/// above its threshold → avoid; smell or eating above theirs (feelings carry
+/// hormones, so a happy robot always feels a little smell) → avoid (with no obstacle
 /// avoid stops, back to the lamp, and the robot eats); hunger above its
 /// threshold with a light seen → seek; anger dominant → one of the other
 /// behaviours at random (`coin` ∈ [0, 1) picks it; the paper's "random number
@@ -140,7 +141,7 @@ pub fn hand_crafted(
     if dominant == Some(FEAR) || feelings[PROXIMITY] > c.proximity {
         return AVOID;
     }
-    if feelings[SMELL] > 0.0 || feelings[EATING] > 0.0 {
+    if feelings[SMELL] > c.smell || feelings[EATING] > c.eating {
         return AVOID;
     }
     if feelings[HUNGER] > c.hunger && feelings[WARMTH] > light_seen {
@@ -234,7 +235,7 @@ pub(crate) mod tests {
 
     #[test]
     fn the_hand_crafted_rules_follow_their_priorities() {
-        let c = HandCraftedConfig { proximity: 0.3, hunger: 0.4 };
+        let c = HandCraftedConfig { proximity: 0.3, hunger: 0.4, smell: 0.5, eating: 0.1 };
         let mut f = [0.0; 8];
         assert_eq!(hand_crafted(&c, 0.05, &f, Some(0), AVOID, 0.0), WALL);
         f[HUNGER] = 0.5;

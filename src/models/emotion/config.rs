@@ -332,6 +332,10 @@ pub struct HandCraftedConfig {
     pub proximity: f64,
     /// Seek light when hunger exceeds this and a light is seen.
     pub hunger: f64,
+    /// Avoid (to eat) when the smell feeling exceeds this.
+    pub smell: f64,
+    /// Avoid (to keep eating) when the eating feeling exceeds this.
+    pub eating: f64,
 }
 
 /// When a controller triggers.
@@ -639,6 +643,8 @@ impl EmotionModel {
         ck.closed("emotion.learner.init_weight", l.init_weight, 0.0, 10.0)?;
         ck.probability("emotion.hand_crafted.proximity", self.hand_crafted.proximity)?;
         ck.probability("emotion.hand_crafted.hunger", self.hand_crafted.hunger)?;
+        ck.probability("emotion.hand_crafted.smell", self.hand_crafted.smell)?;
+        ck.probability("emotion.hand_crafted.eating", self.hand_crafted.eating)?;
         for (name, c) in &self.controllers {
             let f = |k: &str| format!("emotion.controllers.{name}.{k}");
             match c.trigger {

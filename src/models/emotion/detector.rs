@@ -146,7 +146,8 @@ mod tests {
     #[test]
     fn a_linear_drift_fires_at_xi_1_5_but_not_at_2() {
         // (max − mean)/sd of a uniform spread tends to √3 ≈ 1.73: between the two ξ
-        let drift = || (0..20_000).map(|i| 0.2 + 1e-5 * i as f64);
+        // 9 000 steps: below the 10 000-step limit, which would fire on its own
+        let drift = || (0..9_000).map(|i| 0.2 + 1e-5 * i as f64);
         assert_eq!(fires(2.0, drift()), 0);
         assert!(fires(1.5, drift()) > 0);
     }

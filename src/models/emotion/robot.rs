@@ -5,7 +5,9 @@
 //!
 //! - Distance reading of a sensor: three rays at its facing ± the ray
 //!   offsets; a ray meeting an obstacle at distance d < range reads
-//!   `1023 · (1 − d / range)`, the sensor the largest of its rays; a reading
+//!   `1023 · (1 − d / range)`, the sensor the largest of its rays and of the
+//!   closest point of every obstacle that lies within the rays' fan (so a
+//!   wall's end between two rays is seen, as a bitmap sensor sees it); a reading
 //!   below the floor is replaced by uniform noise in [0, floor), any other
 //!   gets multiplicative noise × (1 + U(−a, a)), clamped to [0, 1023].
 //! - Light reading: 500 (dark) minus, for every lit lamp within range and
@@ -155,12 +157,24 @@ impl Body {
             return 0.0;
         }
         let o = self.sensor_origin(pose, i);
+        let facing = pose.heading + self.facing[i];
         let mut best: f64 = 0.0;
         for off in self.ir_rays {
-            let a = pose.heading + self.facing[i] + off;
+            let a = facing + off;
             let d = arena.obstacles.ray(o, [a.cos(), a.sin()], self.ir_range, near);
             if d < self.ir_range {
                 best = best.max(IR_MAX * (1.0 - d / self.ir_range));
+            }
+        }
+        let (lo, hi) = self.ir_rays.iter().fold((0.0f64, 0.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+        for &k in near {
+            let q = arena.obstacles.closest(k, o);
+            let d = distance(o, q);
+            if d < self.ir_range {
+                let bearing = wrap_angle((q[1] - o[1]).atan2(q[0] - o[0]) - facing);
+                if (lo..=hi).contains(&bearing) {
+                    best = best.max(IR_MAX * (1.0 - d / self.ir_range));
+                }
             }
         }
         best
@@ -313,7 +327,8 @@ pub(crate) mod tests {
         let mut rng = stream_rng(1, 0, 0);
         let r = body.sense(&arena, &far, &[true], &near, &mut rng);
         assert!(r.ir.iter().all(|&v| (0.0..7.0).contains(&v)), "noise below the floor: {:?}", r.ir);
-        assert!(r.light.iter().all(|&v| v == DARK), "no lamp within range: {:?}", r.light);
+        // no lamp within range: dark up to the ±5 % noise
+        assert!(r.light.iter().all(|&v| (0.95 * DARK..=DARK).contains(&v)), "{:?}", r.light);
     }
 
     #[test]
