@@ -88,7 +88,12 @@ pub trait StudyModel: ModelSchema {
     /// `dir` beside the generic ones (for example a paper's table beside the
     /// simulated values), from the simulated tables; nothing by default.
     /// Figures go below `figures/NAME/`, which re-rendering leaves alone.
-    fn extra_outputs(&self, _file: &StudyFile, _simulated: &SimulatedTables, _dir: &std::path::Path) -> StudyResult<()> {
+    fn extra_outputs(
+        &self,
+        _file: &StudyFile,
+        _simulated: &SimulatedTables,
+        _dir: &std::path::Path,
+    ) -> StudyResult<()> {
         Ok(())
     }
 }

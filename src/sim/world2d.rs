@@ -222,7 +222,11 @@ impl Pose {
         let turn = (right - left) / base;
         let forward = 0.5 * (left + right);
         let mid = self.heading + 0.5 * turn;
-        Pose { x: self.x + forward * mid.cos(), y: self.y + forward * mid.sin(), heading: wrap_angle(self.heading + turn) }
+        Pose {
+            x: self.x + forward * mid.cos(),
+            y: self.y + forward * mid.sin(),
+            heading: wrap_angle(self.heading + turn),
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use study::models::emotion::{simulate, EmotionStudy};
 use study::models::parse_study;
 
 const QUICK: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/emotion_quick.toml"));
-const MAIN: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion.toml"));
+const MAIN: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion/emotion.toml"));
 
 fn quick() -> EmotionStudy {
     let file = parse_study(QUICK, Path::new("tests/fixtures/emotion_quick.toml")).expect("quick study parses");
@@ -25,11 +25,14 @@ fn edited(from: &str, to: &str) -> Result<study::config::StudyFile, String> {
 #[test]
 fn the_shipped_studies_parse_and_resolve() {
     for (name, text) in [
-        ("studies/emotion.toml", MAIN),
-        ("studies/emotion_events.toml", include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion_events.toml"))),
+        ("studies/emotion/emotion.toml", MAIN),
         (
-            "studies/emotion_demanding.toml",
-            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion_demanding.toml")),
+            "studies/emotion/emotion_events.toml",
+            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion/emotion_events.toml")),
+        ),
+        (
+            "studies/emotion/emotion_demanding.toml",
+            include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion/emotion_demanding.toml")),
         ),
     ] {
         let file = parse_study(text, Path::new(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -61,7 +64,11 @@ fn same_seed_same_rows_for_any_thread_count_and_cohort_size() {
     assert_eq!(names, ["hand_crafted", "event_triggered", "interval_triggered", "random"]);
     // the random controller triggers every step but the first; the interval one every 35
     let random = &one.periods[9..12];
-    assert!(random.iter().skip(1).all(|p| p.events == 2_000), "{:?}", random.iter().map(|p| p.events).collect::<Vec<_>>());
+    assert!(
+        random.iter().skip(1).all(|p| p.events == 2_000),
+        "{:?}",
+        random.iter().map(|p| p.events).collect::<Vec<_>>()
+    );
     let interval: u64 = one.periods[6..9].iter().map(|p| p.events).sum();
     assert_eq!(interval, 5_999 / 35);
     for p in &one.periods {
@@ -81,7 +88,9 @@ fn study_run_writes_the_contract_tables_and_figures() {
     let dir = tempfile::tempdir().expect("temp dir");
     let out = dir.path().join("report");
     let path = dir.path().join("quick.toml");
-    let text = QUICK.replace("steps = 60_000", "steps = 20_000").replace("summary_periods = [4, 6]", "summary_periods = [1, 2]");
+    let text = QUICK
+        .replace("steps = 60_000", "steps = 20_000")
+        .replace("summary_periods = [4, 6]", "summary_periods = [1, 2]");
     std::fs::write(&path, text).expect("writes");
     let run = crate::common::study(&["run", path.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
@@ -101,7 +110,16 @@ fn study_run_writes_the_contract_tables_and_figures() {
     }
     let trials = std::fs::read_to_string(out.join("data/trials.csv")).expect("reads");
     let header = trials.lines().next().expect("header");
-    for c in ["experiment", "controller", "trial", "reinforcement", "event_reinforcement", "energy", "collisions_pct", "events_pct"] {
+    for c in [
+        "experiment",
+        "controller",
+        "trial",
+        "reinforcement",
+        "event_reinforcement",
+        "energy",
+        "collisions_pct",
+        "events_pct",
+    ] {
         assert!(header.split(',').any(|h| h == c), "{c} not in {header}");
     }
     let table1 = std::fs::read_to_string(out.join("tables/table1.csv")).expect("reads");

@@ -419,10 +419,16 @@ impl ModelTable for EmotionModel {
     fn validate(&self, ck: &Checker<'_>, file: &StudyFile) -> Result<(), ConfigError> {
         let s = &file.study;
         if s.design != Design::Between {
-            return Err(ck.err("study.design", "the emotion study compares controllers between trials (`design = \"between\"`)"));
+            return Err(ck.err(
+                "study.design",
+                "the emotion study compares controllers between trials (`design = \"between\"`)",
+            ));
         }
         if s.episodes != 1 {
-            return Err(ck.err("study.episodes", "one trial per robot (`episodes = 1`); its length is `emotion.protocol.steps`"));
+            return Err(ck.err(
+                "study.episodes",
+                "one trial per robot (`episodes = 1`); its length is `emotion.protocol.steps`",
+            ));
         }
         for level in &s.conditions.levels {
             if !self.controllers.contains_key(level) {
@@ -441,7 +447,10 @@ impl ModelTable for EmotionModel {
         if let Some(c) = &self.contrast {
             for (field, level) in [("a", &c.a), ("b", &c.b)] {
                 if !s.conditions.levels.contains(level) {
-                    return Err(ck.err(format!("emotion.contrast.{field}"), format!("\"{level}\" is not a controller of the study")));
+                    return Err(ck.err(
+                        format!("emotion.contrast.{field}"),
+                        format!("\"{level}\" is not a controller of the study"),
+                    ));
                 }
             }
             if c.a == c.b {
@@ -449,12 +458,18 @@ impl ModelTable for EmotionModel {
             }
             for (i, m) in c.metrics.iter().enumerate() {
                 if !TRIAL_METRICS.contains(&m.as_str()) {
-                    return Err(ck.err(format!("emotion.contrast.metrics[{i}]"), format!("unknown metric \"{m}\"; the trials table has: {}", TRIAL_METRICS.join(", "))));
+                    return Err(ck.err(
+                        format!("emotion.contrast.metrics[{i}]"),
+                        format!("unknown metric \"{m}\"; the trials table has: {}", TRIAL_METRICS.join(", ")),
+                    ));
                 }
             }
             for (m, d) in &c.equivalence {
                 if !c.metrics.contains(m) {
-                    return Err(ck.err(format!("emotion.contrast.equivalence.{m}"), "a margin for a metric the contrast does not compare"));
+                    return Err(ck.err(
+                        format!("emotion.contrast.equivalence.{m}"),
+                        "a margin for a metric the contrast does not compare",
+                    ));
                 }
                 ck.positive(&format!("emotion.contrast.equivalence.{m}"), *d)?;
             }
@@ -529,7 +544,9 @@ impl EmotionModel {
         ck.closed("emotion.robot.speed_mm_per_step", r.speed_mm_per_step, 0.01, r.radius_mm)?;
         ck.closed("emotion.robot.motion_noise", r.motion_noise, 0.0, 0.5)?;
         if r.sensors_deg.len() != 8 {
-            return Err(ck.err("emotion.robot.sensors_deg", format!("needs the 8 sensors, got {}", r.sensors_deg.len())));
+            return Err(
+                ck.err("emotion.robot.sensors_deg", format!("needs the 8 sensors, got {}", r.sensors_deg.len()))
+            );
         }
         for (i, s) in r.sensors_deg.iter().enumerate() {
             for (j, v) in s.iter().enumerate() {

@@ -155,9 +155,7 @@ impl Policy {
                 let coin = uniform(rng);
                 Decision { behaviour: hand_crafted(c, *seen, y, dominant, current, coin), ..Decision::default() }
             }
-            Policy::Uniform => {
-                Decision { behaviour: ((uniform(rng) * 3.0) as usize).min(2), ..Decision::default() }
-            }
+            Policy::Uniform => Decision { behaviour: ((uniform(rng) * 3.0) as usize).min(2), ..Decision::default() },
         }
     }
 }

@@ -126,7 +126,9 @@ fn arena(model: &EmotionModel, trace: Option<&polars::prelude::DataFrame>, path:
     let outer = [(0.0, 0.0), (w, 0.0), (w, h), (0.0, h), (0.0, 0.0)];
     chart.draw_series(std::iter::once(PathElement::new(outer.to_vec(), wall))).map_err(plot_err)?;
     for s in &a.walls {
-        chart.draw_series(std::iter::once(PathElement::new(vec![(s[0], s[1]), (s[2], s[3])], wall))).map_err(plot_err)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![(s[0], s[1]), (s[2], s[3])], wall)))
+            .map_err(plot_err)?;
     }
     let px_per_mm = side as f64 / w;
     for l in &a.lamps {
@@ -135,7 +137,11 @@ fn arena(model: &EmotionModel, trace: Option<&polars::prelude::DataFrame>, path:
             .draw_series(std::iter::once(Circle::new((l[0], l[1]), ring, RGBColor(0xA0, 0x52, 0x2D).filled())))
             .map_err(plot_err)?;
         chart
-            .draw_series(std::iter::once(Circle::new((l[0], l[1]), (ring / 3).max(2), RGBColor(0xFF, 0xD7, 0x00).filled())))
+            .draw_series(std::iter::once(Circle::new(
+                (l[0], l[1]),
+                (ring / 3).max(2),
+                RGBColor(0xFF, 0xD7, 0x00).filled(),
+            )))
             .map_err(plot_err)?;
     }
     root.present().map_err(plot_err)

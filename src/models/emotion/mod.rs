@@ -36,12 +36,12 @@ pub mod shipped;
 pub mod tables;
 pub mod trial;
 
-use config::{ControllerConfig, EmotionModel};
-use rows::EmotionOutput;
 use crate::config::StudyFile;
 use crate::sim::engine::{self, CohortModel};
 use crate::sim::footprint::Footprint;
 use crate::sim::SimError;
+use config::{ControllerConfig, EmotionModel};
+use rows::EmotionOutput;
 
 /// The model's name: `[study] model = "emotion"` selects it, `[emotion]` is its table.
 pub const NAME: &str = "emotion";
@@ -99,14 +99,7 @@ impl EmotionStudy {
                 message: format!("no start position {clear} mm clear of every obstacle was found in the arena"),
             });
         }
-        Ok(EmotionStudy {
-            affect: affect::AffectParams::new(&model.emotions),
-            levels,
-            controllers,
-            arena,
-            body,
-            model,
-        })
+        Ok(EmotionStudy { affect: affect::AffectParams::new(&model.emotions), levels, controllers, arena, body, model })
     }
 
     /// The level (controller index) of trial `i`.
@@ -120,7 +113,12 @@ impl EmotionStudy {
         let periods = if o.periods { self.model.periods() as u64 * 26 } else { 0 };
         let triggers = o.triggers_per_trial as u64 * 15;
         let trace = if o.trace_every > 0 { o.trace_rows as u64 * 16 } else { 0 };
-        Footprint { fixed_cells: 18 + periods + triggers + trace, cells_per_episode: 0, episodes: 1, per_episode_note: "" }
+        Footprint {
+            fixed_cells: 18 + periods + triggers + trace,
+            cells_per_episode: 0,
+            episodes: 1,
+            per_episode_note: "",
+        }
     }
 }
 

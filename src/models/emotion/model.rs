@@ -92,7 +92,8 @@ impl StudyModel for Emotion {
 
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
         let mut study = EmotionStudy::from_file(file)?;
-        study.model.output = OutputConfig { periods: false, triggers_per_trial: 0, trace_every: 0, ..OutputConfig::default() };
+        study.model.output =
+            OutputConfig { periods: false, triggers_per_trial: 0, trace_every: 0, ..OutputConfig::default() };
         Ok(PowerCohort::new(ANALYSIS_TABLE, Box::new(Cohort(study))))
     }
 

@@ -48,8 +48,12 @@ impl Arena {
     pub fn new(c: &ArenaConfig) -> Arena {
         let mut walls = boundary(c.size_mm[0], c.size_mm[1]).to_vec();
         walls.extend(c.walls.iter().map(|w| Segment { a: [w[0], w[1]], b: [w[2], w[3]] }));
-        let discs =
-            c.lamps.iter().enumerate().map(|(i, l)| Disc { centre: *l, radius: c.ring_radius_mm, tag: Some(i) }).collect();
+        let discs = c
+            .lamps
+            .iter()
+            .enumerate()
+            .map(|(i, l)| Disc { centre: *l, radius: c.ring_radius_mm, tag: Some(i) })
+            .collect();
         Arena {
             obstacles: Obstacles { walls, discs },
             lamps: c.lamps.clone(),

@@ -39,7 +39,8 @@ const PAPER_TABLE1: &str = include_str!("../../../data/papers/emotion_table1.csv
 const PAPER_TABLE2: &str = include_str!("../../../data/papers/emotion_table2.csv");
 
 /// Table 1's metrics, in the paper's column order.
-pub const TABLE1_METRICS: [&str; 5] = ["reinforcement", "event_reinforcement", "energy", "collisions_pct", "events_pct"];
+pub const TABLE1_METRICS: [&str; 5] =
+    ["reinforcement", "event_reinforcement", "energy", "collisions_pct", "events_pct"];
 
 /// One cell of table 1.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -206,7 +207,12 @@ fn by_controller(controllers: &[String], values: &[Option<f64>], controller: &st
 }
 
 /// Table 1 from the trials and periods frames.
-pub fn table1(model: &EmotionModel, levels: &[String], trials: &DataFrame, periods: Option<&DataFrame>) -> StudyResult<Vec<Table1Row>> {
+pub fn table1(
+    model: &EmotionModel,
+    levels: &[String],
+    trials: &DataFrame,
+    periods: Option<&DataFrame>,
+) -> StudyResult<Vec<Table1Row>> {
     let controllers = text(trials, "controller")?;
     let [a, b] = model.protocol.summary_periods;
     let mut rows = Vec::new();
