@@ -168,6 +168,9 @@ pub(crate) fn finish_run(
     staged.fill(|dir| -> StudyResult<_> {
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
+        if let Some(model) = registry::find(&file.study.model) {
+            model.extra_outputs(&file, &simulated, dir)?;
+        }
         let mut memory = crate::report::render::InMemory::new();
         for (name, frame) in &simulated.tables {
             memory.add(dir, &format!("data/{name}.csv"), frame, false);

@@ -20,6 +20,8 @@ mod cli_nonparametric;
 mod cli_profile;
 mod cli_run;
 mod cli_schema;
+mod emotion_calibration;
+mod emotion_model;
 mod handover_calibration;
 mod handover_config;
 mod handover_determinism;
