@@ -38,7 +38,7 @@ pub const MAX_STEPS: u64 = 1_000_000_000;
 pub const MAX_OBJECTS: usize = 10_000;
 
 /// `[emotion]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EmotionModel {
     /// Trial length and evaluation periods (*Results*).
@@ -72,7 +72,7 @@ pub struct EmotionModel {
 /// `[emotion.contrast]`: the planned comparison of two controllers, with
 /// Welch's t, Hedges' g, Holm's correction over the metrics and a TOST
 /// equivalence test where a margin is given.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ContrastConfig {
     /// The first controller (the difference is a − b).
@@ -87,7 +87,7 @@ pub struct ContrastConfig {
 }
 
 /// What ends a trial and cuts it into periods.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Unit {
     /// Steps: a trial of `steps` steps in periods of `period` steps (fig. 5).
@@ -98,7 +98,7 @@ pub enum Unit {
 }
 
 /// `[emotion.protocol]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Protocol {
     /// The experiment's name in the tables (`main`, `events`, `demanding`).
@@ -147,7 +147,7 @@ fn steps_unit() -> Unit {
 }
 
 /// `[emotion.robot]` (Khepera Simulator, `robot.h`; not in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RobotConfig {
     /// Body radius (mm).
@@ -183,7 +183,7 @@ pub struct RobotConfig {
 
 /// `[emotion.arena]`: walls, lamps and their brick rings (figure 2 or 7;
 /// the layout is not in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ArenaConfig {
     /// Width and height (mm); the outer wall is added.
@@ -199,7 +199,7 @@ pub struct ArenaConfig {
 }
 
 /// `[emotion.energy]` (all not in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EnergyConfig {
     /// Consumption per step at rest (`motor_dependent = true`).
@@ -230,7 +230,7 @@ fn yes() -> bool {
 }
 
 /// `[emotion.sensations]` (formulas of the spec, constants not in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SensationConfig {
     /// Pain: 1 on a bump, otherwise this × the previous value.
@@ -251,7 +251,7 @@ pub struct SensationConfig {
 }
 
 /// One emotion's bias and couplings (eq. 4), in the feelings' order.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EmotionConstants {
     /// Whether the emotion is positive (only happiness).
@@ -263,7 +263,7 @@ pub struct EmotionConstants {
 }
 
 /// `[emotion.emotions]` (appendix eqs 4–9; no value is in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EmotionsConfig {
     /// C_h of eq. 5.
@@ -287,7 +287,7 @@ pub struct EmotionsConfig {
 }
 
 /// `[emotion.behaviours]`: the motor laws (not in the paper).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BehaviourConfig {
     /// An infrared reading above this is an obstacle.
@@ -309,7 +309,7 @@ pub struct BehaviourConfig {
 }
 
 /// `[emotion.learner]` (*The Adaptive Controller*; Lin 1992).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LearnerConfig {
     /// γ ("set to 0.9").
@@ -325,7 +325,7 @@ pub struct LearnerConfig {
 }
 
 /// `[emotion.hand_crafted]`: thresholds of the hand-crafted rules.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HandCraftedConfig {
     /// Avoid when proximity exceeds this.
@@ -339,7 +339,7 @@ pub struct HandCraftedConfig {
 }
 
 /// When a controller triggers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum TriggerKind {
     /// Emotion events (dominant change, ξ-sd test, step limit).
@@ -351,7 +351,7 @@ pub enum TriggerKind {
 }
 
 /// How a controller selects a behaviour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PolicyKind {
     /// Q-networks and Boltzmann selection, learning at every trigger.
@@ -363,7 +363,7 @@ pub enum PolicyKind {
 }
 
 /// `[emotion.controllers.NAME]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerConfig {
     /// When it triggers.
@@ -385,7 +385,7 @@ pub struct ControllerConfig {
 }
 
 /// `[emotion.output]`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputConfig {
     /// Write `data/periods.csv`.

@@ -63,6 +63,10 @@ impl ModelSchema for Emotion {
     fn metric_columns(&self) -> &'static [&'static str] {
         &TRIAL_METRICS
     }
+
+    fn table_schema(&self, generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        generator.subschema_for::<EmotionModel>()
+    }
 }
 
 impl StudyModel for Emotion {
