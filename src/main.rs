@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use study::analysis::AnalysisPlan;
-use study::commands::analyze::{analyze, default_out, AnalyzeOptions};
+use study::commands::analyze::{analyze, default_out, AnalyzeOptions, InputOptions};
 use study::commands::run::{run_with_progress, RunOptions};
 use study::data::Design;
 use study::StudyError;
@@ -197,17 +197,17 @@ impl From<DesignArg> for Design {
 struct AnalyzeArgs {
     /// Long-format CSV: one row per participant × level (within) or per participant (between).
     data: PathBuf,
-    /// Whether the factor varies within or between participants.
-    #[arg(long, value_enum)]
-    design: DesignArg,
+    /// Whether the factor varies within or between participants (with --factor).
+    #[arg(long, value_enum, requires = "factor")]
+    design: Option<DesignArg>,
     /// Column naming the participant.
     #[arg(long)]
-    subject: String,
-    /// Column naming the level of the factor.
+    subject: Option<String>,
+    /// Column naming the level of the factor (without it: one row per unit, for --items, --scale, --correlate, --icc).
     #[arg(long)]
-    factor: String,
+    factor: Option<String>,
     /// Metric columns to analyse, comma-separated.
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',')]
     metrics: Vec<String>,
     /// Questionnaire item columns for Cronbach's α, comma-separated.
     #[arg(long, value_delimiter = ',')]
@@ -233,6 +233,93 @@ struct AnalyzeArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
+    #[command(flatten)]
+    real: RealDataArgs,
+}
+
+/// `--missing`: the command line's spelling of [`study::data::Missing`].
+#[derive(Clone, Copy, ValueEnum)]
+enum MissingArg {
+    /// Each analysis leaves out the participants with a missing value in its columns, and names them.
+    Listwise,
+    /// As listwise, but a correlation matrix uses every pair's complete rows.
+    Pairwise,
+    /// A missing value is an error naming its row and line.
+    Fail,
+}
+
+impl From<MissingArg> for study::data::Missing {
+    fn from(m: MissingArg) -> Self {
+        match m {
+            MissingArg::Listwise => study::data::Missing::Listwise,
+            MissingArg::Pairwise => study::data::Missing::Pairwise,
+            MissingArg::Fail => study::data::Missing::Fail,
+        }
+    }
+}
+
+/// The flags of `study analyze` for real data files: missing values, the
+/// file's layout, the paired design and the figures.
+#[derive(Args)]
+struct RealDataArgs {
+    /// Missing values (empty cells, NA, NaN, N/A, NULL, …).
+    #[arg(long, value_enum, default_value = "listwise")]
+    missing: MissingArg,
+    /// Field separator: ',', ';', 'tab' or '|' (default: detected from the header line).
+    #[arg(long, value_parser = study::data::delimiter::parse)]
+    delimiter: Option<u8>,
+    /// A wide file: these columns are the levels of the within factor --factor names (one row per participant; --metrics names the value).
+    #[arg(long, value_delimiter = ',', value_name = "COL1,COL2,…")]
+    wide: Vec<String>,
+    /// With two within levels, report the repeated-measures ANOVA (F = t², same p) beside the paired t-test.
+    #[arg(long)]
+    paired_anova: bool,
+    /// Write no figures (report.md and index.html only), for batch use.
+    #[arg(long)]
+    no_figures: bool,
+    /// A questionnaire scale, NAME=ITEM1,ITEM2,-ITEM3 ('-' reverse-keys an item on the scale's range); repeatable.
+    #[arg(long = "scale", value_name = "NAME=I1,I2,-I3")]
+    scales: Vec<String>,
+    /// Intraclass correlations of the one metric: this column names the rater, --subject the rated target.
+    #[arg(long, value_name = "RATER_COLUMN")]
+    icc: Option<String>,
+}
+
+/// The plan of an analysis without a factor (`--items`, `--scale`,
+/// `--correlate`, `--icc` or `--metrics` alone): one row per unit.
+fn unit_plan(
+    args: &AnalyzeArgs,
+    correlate: &[(String, String)],
+) -> Result<study::analysis::unitwise::UnitPlan, StudyError> {
+    let scales = args
+        .real
+        .scales
+        .iter()
+        .map(|s| study::analysis::unitwise::Scale::parse(s))
+        .collect::<Result<Vec<_>, String>>()
+        .map_err(StudyError::Usage)?;
+    if args.items.is_empty()
+        && scales.is_empty()
+        && correlate.is_empty()
+        && args.real.icc.is_none()
+        && args.metrics.is_empty()
+    {
+        return Err(StudyError::Usage(
+            "nothing to analyse: name a factor (--design, --subject, --factor, --metrics), or without one \
+             --items, --scale, --correlate, --icc or --metrics"
+                .into(),
+        ));
+    }
+    Ok(study::analysis::unitwise::UnitPlan {
+        subject: args.subject.clone(),
+        metrics: args.metrics.clone(),
+        items: args.items.clone(),
+        scales,
+        correlate: correlate.to_vec(),
+        icc_rater: args.real.icc.clone(),
+        conf_level: args.conf_level,
+        missing: args.real.missing.into(),
+    })
 }
 
 fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
@@ -243,26 +330,58 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         [x, y] => vec![(x.clone(), y.clone())],
         _ => Vec::new(),
     };
+    let units = match &args.factor {
+        None => Some(unit_plan(&args, &correlate)?),
+        Some(_) => None,
+    };
+    if units.is_none() {
+        let lacking: Vec<&str> = [
+            ("--design", args.design.is_none()),
+            ("--subject", args.subject.is_none()),
+            ("--metrics", args.metrics.is_empty()),
+        ]
+        .into_iter()
+        .filter_map(|(flag, absent)| absent.then_some(flag))
+        .collect();
+        if !lacking.is_empty() {
+            return Err(StudyError::Usage(format!("--factor needs {} too", lacking.join(" and "))));
+        }
+        if !args.real.scales.is_empty() || args.real.icc.is_some() {
+            return Err(StudyError::Usage("--scale and --icc analyse one row per unit: leave out --factor".into()));
+        }
+    }
     let plan = AnalysisPlan {
-        design: args.design.into(),
-        subject: args.subject,
-        factor: args.factor,
+        design: args.design.map_or(Design::Between, Design::from),
+        subject: args.subject.clone().unwrap_or_default(),
+        factor: args.factor.clone().unwrap_or_default(),
         levels: (!args.levels.is_empty()).then_some(args.levels),
         describe_levels: Vec::new(),
-        metrics: args.metrics,
-        items: args.items,
+        metrics: args.metrics.clone(),
+        items: args.items.clone(),
         correlate,
         conf_level: args.conf_level,
         correlation_matrix: true,
         event_counts: false,
+        choices: study::analysis::choices::Choices {
+            missing: args.real.missing.into(),
+            paired_anova: args.real.paired_anova,
+        },
     };
     // The study file's checks of `[analysis]`, named by the flag here.
     if let Some(fault) = plan.fault() {
         return Err(StudyError::Usage(format!("--{}: {}", fault.list().replace('_', "-"), fault.message())));
     }
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
-    let report =
-        analyze(&AnalyzeOptions { data: args.data, plan, out, force: args.force, decimal_comma: args.decimal_comma })?;
+    let input =
+        InputOptions { delimiter: args.real.delimiter, wide: args.real.wide, no_figures: args.real.no_figures, units };
+    let report = analyze(&AnalyzeOptions {
+        data: args.data,
+        plan,
+        out,
+        force: args.force,
+        decimal_comma: args.decimal_comma,
+        input,
+    })?;
     if !args.quiet {
         say(&format!("{}\nReport written to {}\n", report.summary, report.out.display()));
     }

@@ -6,13 +6,16 @@
 //! data go through one code path.
 
 pub mod checks;
+pub mod choices;
 pub mod error;
 pub mod events;
 pub mod kinds;
 mod pairs;
 pub mod plan;
+mod realdata;
 pub mod records;
 mod units;
+pub mod unitwise;
 
 pub use checks::PlanFault;
 pub use events::count_events;

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::kinds::{anova, correlation, posthoc, ttest, Kind};
+use super::realdata;
 use super::units::representable;
 use super::AnalysisRecord;
 use crate::analysis::error::{AnalysisError, AnalysisResult};
@@ -51,6 +52,9 @@ pub struct AnalysisPlan {
     /// an episodes table with an `events` column, so only `study run` does it.
     #[serde(default)]
     pub event_counts: bool,
+    /// Missing values and the paired design ([`super::choices::Choices`]).
+    #[serde(default)]
+    pub choices: super::choices::Choices,
 }
 
 /// The most levels a factor may have. Every test is linear in the levels
@@ -224,9 +228,21 @@ pub struct AnalysisOutput {
 /// descriptives of `plan.describe_levels` read from the table.
 pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOutput> {
     check_plan(plan)?;
-    let data =
-        LongData::from_table(table, plan.design, &plan.subject, &plan.factor, &plan.columns(), plan.levels.as_deref())?;
-    analyse(&data, plan, Some(table))
+    let (subject, factor, columns) = (&plan.subject, &plan.factor, plan.columns());
+    let read = LongData::from_table_with(
+        table,
+        plan.design,
+        subject,
+        factor,
+        &columns,
+        plan.levels.as_deref(),
+        plan.choices.missing,
+    )?;
+    let mut out = analyse(&read.data, plan, Some(table))?;
+    if let Some(note) = realdata::skipped_note(&read.skipped_rows) {
+        out.notes.insert(0, note);
+    }
+    Ok(out)
 }
 
 /// Runs `plan` on long-format data already built (the power sweep's and
@@ -280,8 +296,15 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
         out.notes.push(posthoc_note(&plan.factor, k));
     }
     for metric in &plan.metrics {
+        let kept = realdata::complete(data, &[metric], metric, &mut out.notes)?;
+        let data = kept.as_ref();
         describe_levels(data, metric, plan.conf_level, &mut out)?;
-        if tests.omnibus == &anova::RM_ANOVA {
+        if realdata::paired(plan.design, k) {
+            realdata::paired_metric(data, metric, plan.conf_level, &mut out)?;
+            if plan.choices.paired_anova {
+                within_metric(data, metric, plan.conf_level, false, &mut out)?;
+            }
+        } else if tests.omnibus == &anova::RM_ANOVA {
             within_metric(data, metric, plan.conf_level, pairs, &mut out)?;
         } else {
             between_metric(data, metric, plan.conf_level, tests, &mut out)?;
@@ -291,13 +314,19 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
         describe_extra_levels(table, plan, &mut out)?;
     }
     if plan.correlation_matrix && plan.design == Design::Within && plan.metrics.len() >= 2 {
-        correlation_matrix(data, &plan.metrics, &mut out)?;
+        realdata::correlation_matrix(data, &plan.metrics, plan.choices.missing, &mut out)?;
     }
     if !plan.items.is_empty() {
-        reliability(data, &plan.items, plan.conf_level, &mut out)?;
+        let items: Vec<&str> = plan.items.iter().map(String::as_str).collect();
+        let kept = realdata::complete(data, &items, "Cronbach's α", &mut out.notes)?;
+        reliability(&kept, &plan.items, plan.conf_level, &mut out)?;
     }
     for (x, y) in &plan.correlate {
-        correlate(data, x, y, plan.conf_level, &mut out)?;
+        let kept = realdata::complete(data, &[x, y], &format!("{x} vs {y}"), &mut out.notes)?;
+        if plan.design == Design::Within {
+            realdata::rm_corr(&kept, x, y, plan.conf_level, &mut out);
+        }
+        correlate(&kept, x, y, plan.conf_level, &mut out)?;
     }
     Ok(out)
 }
@@ -503,24 +532,16 @@ fn push_tukey(
     }
 }
 
-fn correlation_matrix(data: &LongData, metrics: &[String], out: &mut AnalysisOutput) -> AnalysisResult<()> {
-    let vars: Vec<&[f64]> = metrics.iter().map(|m| data.column(m).unwrap_or(&[])).collect();
-    let matrix = stats::correlation::correlation_matrix(&vars, stats::correlation::CorrMethod::Pearson)
-        .map_err(|e| AnalysisError::stats("correlation matrix of the metrics", e))?;
-    out.analyses.push(AnalysisRecord::CorrelationMatrix {
-        variables: metrics.to_vec(),
-        r: matrix.r,
-        p: matrix.p,
-        n: matrix.n,
-    });
-    Ok(())
-}
-
 fn reliability(data: &LongData, items: &[String], conf: f64, out: &mut AnalysisOutput) -> AnalysisResult<()> {
     let slices: Vec<&[f64]> = items.iter().map(|c| data.column(c).unwrap_or(&[])).collect();
     let result = stats::reliability::cronbach_alpha(&slices, conf)
         .map_err(|e| AnalysisError::stats(format!("Cronbach's alpha of {}", items.join(", ")), e))?;
-    out.analyses.push(AnalysisRecord::CronbachAlpha { items: items.to_vec(), result });
+    out.analyses.push(AnalysisRecord::CronbachAlpha {
+        scale: None,
+        items: items.to_vec(),
+        reversed: Vec::new(),
+        result,
+    });
     Ok(())
 }
 

@@ -73,7 +73,13 @@ pub enum AnalysisRecord {
     },
     /// Cronbach's α over a set of items.
     CronbachAlpha {
+        /// The scale's name (`--scale NAME=…`), absent for `--items`.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        scale: Option<String>,
         items: Vec<String>,
+        /// The reverse-keyed items, absent when none is.
+        #[serde(skip_serializing_if = "Vec::is_empty")]
+        reversed: Vec<String>,
         #[serde(flatten)]
         result: CronbachAlpha,
     },
@@ -95,6 +101,40 @@ pub enum AnalysisRecord {
     InteractionPattern { level: String, pattern: String, count: usize },
     /// A matrix of pairwise Pearson correlations with their p-values.
     CorrelationMatrix { variables: Vec<String>, r: Vec<Vec<f64>>, p: Vec<Vec<f64>>, n: usize },
+    /// The paired t-test of two within levels.
+    PairedT {
+        metric: String,
+        a: String,
+        b: String,
+        #[serde(flatten)]
+        result: super::kinds::paired::PairedResult,
+    },
+    /// McDonald's ω total of a scale.
+    McdonaldOmega { scale: String, items: Vec<String>, omega_total: f64, omega_h: f64, k: usize, n: usize },
+    /// One of the six intraclass correlations of a metric.
+    Icc {
+        metric: String,
+        #[serde(rename = "type")]
+        form: crate::stats::icc::IccKind,
+        icc: Option<f64>,
+        #[serde(rename = "F")]
+        f: f64,
+        df1: f64,
+        df2: f64,
+        p: f64,
+        ci_low: Option<f64>,
+        ci_high: Option<f64>,
+        n_targets: usize,
+        k_raters: usize,
+        conf_level: f64,
+    },
+    /// The repeated-measures correlation of two metrics.
+    RmCorr {
+        x: String,
+        y: String,
+        #[serde(flatten)]
+        result: crate::stats::rm_corr::RmCorr,
+    },
 }
 
 impl AnalysisRecord {
@@ -114,6 +154,10 @@ impl AnalysisRecord {
             AnalysisRecord::Spearman { .. } => &correlation::SPEARMAN,
             AnalysisRecord::CorrelationMatrix { .. } => &correlation::CORRELATION_MATRIX,
             AnalysisRecord::InteractionPattern { .. } => &describe::INTERACTION_PATTERN,
+            AnalysisRecord::PairedT { .. } => &super::kinds::paired::PAIRED_T,
+            AnalysisRecord::RmCorr { .. } => &super::kinds::rm_corr::RM_CORR,
+            AnalysisRecord::McdonaldOmega { .. } => &super::kinds::scales::MCDONALD_OMEGA,
+            AnalysisRecord::Icc { .. } => &super::kinds::scales::ICC,
         }
     }
 

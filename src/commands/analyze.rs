@@ -2,11 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::analysis::unitwise::{run_units, ScaleScores, UnitPlan};
 use crate::analysis::{run_plan, AnalysisOutput, AnalysisPlan};
+use crate::data::wide::{self, Wide};
 use crate::data::{input_file, CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
-use crate::report::render::{render_into, InMemory};
+use crate::report::render::{render_into, render_into_without_figures, InMemory};
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
@@ -27,6 +29,24 @@ pub struct AnalyzeOptions {
     pub force: bool,
     /// The CSV uses decimal commas (`3,5`) and `;` between fields.
     pub decimal_comma: bool,
+    /// How the file is laid out and what the report holds ([`InputOptions`]).
+    pub input: InputOptions,
+}
+
+/// The layout of the data file and the parts of the report to leave out.
+#[derive(Debug, Clone, Default)]
+pub struct InputOptions {
+    /// The field separator; `None`: detected from the header.
+    pub delimiter: Option<u8>,
+    /// A wide file: these columns are the levels of the plan's factor, one
+    /// row per participant (melted into the plan's factor and its single
+    /// metric).
+    pub wide: Vec<String>,
+    /// Write no figures.
+    pub no_figures: bool,
+    /// Analyse without a factor (one row per unit): this plan instead of
+    /// [`AnalyzeOptions::plan`].
+    pub units: Option<UnitPlan>,
 }
 
 /// What `study analyze` produced.
@@ -49,8 +69,17 @@ pub fn default_out(data: &Path) -> PathBuf {
 /// Reads the data, runs the plan and writes the report (atomically).
 pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     let staged = StagedDir::with_inputs(&options.out, options.force, std::slice::from_ref(&options.data))?;
-    let table = Table::read_csv_with(&options.data, CsvFormat { decimal_comma: options.decimal_comma })?;
-    let mut output = run_plan(&table, &options.plan)?;
+    let format = CsvFormat { decimal_comma: options.decimal_comma, delimiter: options.input.delimiter };
+    let table = Table::read_csv_with(&options.data, format)?;
+    let table = if options.input.wide.is_empty() { table } else { melt_wide(&table, options)? };
+    // The copy of the data in the report is the file itself when it is a
+    // long comma- (or, with decimal commas, semicolon-) separated file;
+    // otherwise the table as read, written as CSV.
+    let verbatim = options.input.wide.is_empty() && (options.decimal_comma || table.separator() == b',');
+    let (mut output, scores) = match &options.input.units {
+        Some(units) => run_units(&table, units)?,
+        None => (run_plan(&table, &options.plan)?, None),
+    };
     output.table = Some(INPUT_COPY.into());
     let info = RunInfo {
         command: "analyze".into(),
@@ -67,13 +96,24 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
         let copy = dir.join(INPUT_COPY);
         let data_dir = dir.join("data");
         std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
-        // Copied through a checked handle: a path swapped for a FIFO since
-        // it was read cannot block the copy.
-        let mut source = input_file::open(&options.data, input_file::CSV_FILE)?.file;
-        let mut target = std::fs::File::create(&copy).map_err(|e| StudyError::io(&copy, e))?;
-        std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(&copy, e))?;
+        if verbatim {
+            // Copied through a checked handle: a path swapped for a FIFO since
+            // it was read cannot block the copy.
+            let mut source = input_file::open(&options.data, input_file::CSV_FILE)?.file;
+            let mut target = std::fs::File::create(&copy).map_err(|e| StudyError::io(&copy, e))?;
+            std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(&copy, e))?;
+        } else {
+            let mut frame = table.frame().clone();
+            crate::report::frame::write_csv(&mut frame, &copy)?;
+        }
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
+        if let Some(scores) = &scores {
+            write_scale_scores(&dir.join("tables/scale_scores.csv"), scores)?;
+        }
+        if options.input.no_figures || options.input.units.is_some() {
+            return Ok(render_into_without_figures(dir, &crate::models::registry::reports())?);
+        }
         // the figures are drawn from the table read above, not from the copy
         let mut memory = InMemory::new();
         memory.add(dir, INPUT_COPY, table.frame(), options.decimal_comma);
@@ -82,4 +122,28 @@ pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(AnalyzeReport { out, output, summary })
+}
+
+/// Writes each participant's scale scores, one column per scale.
+fn write_scale_scores(path: &Path, scores: &ScaleScores) -> StudyResult<()> {
+    let mut builder = crate::report::frame::FrameBuilder::new().text("participant", scores.units.iter());
+    for (name, values) in &scores.scores {
+        builder = builder.float(name, values.iter().copied());
+    }
+    let mut frame = builder.build()?;
+    Ok(crate::report::frame::write_csv(&mut frame, path)?)
+}
+
+/// The long table of a wide file: the `--wide` columns become the levels of
+/// the plan's factor and their cells the values of its one metric.
+fn melt_wide(table: &Table, options: &AnalyzeOptions) -> StudyResult<Table> {
+    let plan = &options.plan;
+    let [value] = plan.metrics.as_slice() else {
+        return Err(StudyError::Usage(format!(
+            "--wide melts the columns into one metric: give its name with --metrics (one name, got {})",
+            plan.metrics.join(",")
+        )));
+    };
+    let wide = Wide { subject: &plan.subject, levels: &options.input.wide, factor: &plan.factor, value };
+    Ok(wide::melt(table, &wide)?)
 }

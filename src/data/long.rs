@@ -11,6 +11,7 @@ use std::collections::HashMap;
 use serde::{Deserialize, Serialize};
 
 use super::flat_rows::{scalar, visit_fields, FieldVisitor, RowError, Scalar};
+use super::missing::{LongRead, Missing, SkippedRow};
 use super::shown::{quoted, shown};
 use super::Table;
 use crate::data::error::{DataError, DataResult};
@@ -58,11 +59,48 @@ impl LongData {
         columns: &[String],
         only_levels: Option<&[String]>,
     ) -> DataResult<LongData> {
+        let read = LongData::from_table_with(table, design, subject, factor, columns, only_levels, Missing::Fail)?;
+        Ok(read.data)
+    }
+
+    /// [`LongData::from_table`] with missing cells handled by `missing`:
+    /// with [`Missing::Fail`] an empty or missing cell (`NA`, …) is an error
+    /// naming its row and line; otherwise a missing metric value is kept as
+    /// NaN (each analysis then leaves out what it cannot use,
+    /// [`LongData::complete`]) and a row without a participant or a level
+    /// is left out, listed in [`LongRead::skipped_rows`].
+    pub fn from_table_with(
+        table: &Table,
+        design: Design,
+        subject: &str,
+        factor: &str,
+        columns: &[String],
+        only_levels: Option<&[String]>,
+        missing: Missing,
+    ) -> DataResult<LongRead> {
         let path = table.source();
-        let (subject_names, subject_codes) = table.coded_column(subject)?;
-        let (level_names, level_codes) = table.coded_column(factor)?;
-        let metric_values =
-            columns.iter().map(|m| Ok((m.clone(), table.numeric_column(m)?))).collect::<DataResult<Vec<_>>>()?;
+        let strict = missing == Missing::Fail;
+        let coded = |name: &str| -> DataResult<(Vec<String>, Vec<Option<u32>>)> {
+            if strict {
+                let (names, codes) = table.coded_column(name)?;
+                Ok((names, codes.into_iter().map(Some).collect()))
+            } else {
+                table.optional_coded_column(name)
+            }
+        };
+        let (subject_names, subject_codes) = coded(subject)?;
+        let (level_names, level_codes) = coded(factor)?;
+        let metric_values = columns
+            .iter()
+            .map(|m| {
+                let values = if strict {
+                    table.numeric_column(m)?
+                } else {
+                    table.optional_numeric_column(m)?.into_iter().map(|v| v.unwrap_or(f64::NAN)).collect()
+                };
+                Ok((m.clone(), values))
+            })
+            .collect::<DataResult<Vec<_>>>()?;
 
         // Position of every level of the file in the analysis (None: left out).
         let (levels, level_slot): (Vec<String>, Vec<Option<usize>>) = match only_levels {
@@ -77,7 +115,11 @@ impl LongData {
                     if !level_names.contains(l) {
                         return Err(DataError::data(
                             path,
-                            format!("column '{factor}' has no rows at level {}", quoted(l)),
+                            format!(
+                                "column '{factor}' has no rows at level {}{}",
+                                quoted(l),
+                                super::hints::other_levels(l, &level_names)
+                            ),
                         ));
                     }
                 }
@@ -98,7 +140,16 @@ impl LongData {
         let mut subjects: Vec<String> = Vec::new();
         let mut rows: Vec<usize> = Vec::new();
         let mut cells: Vec<(usize, usize)> = Vec::with_capacity(subject_codes.len());
+        let mut skipped_rows = Vec::new();
         for (row, (&s, &l)) in subject_codes.iter().zip(&level_codes).enumerate() {
+            let (Some(s), Some(l)) = (s, l) else {
+                skipped_rows.push(SkippedRow {
+                    row,
+                    line: table.line(row),
+                    column: if s.is_none() { subject.to_string() } else { factor.to_string() },
+                });
+                continue;
+            };
             let Some(level) = level_slot[l as usize] else { continue };
             let slot = &mut subject_slot[s as usize];
             let subj = *slot.get_or_insert_with(|| {
@@ -110,12 +161,20 @@ impl LongData {
         }
         let source_rows = subject_codes.len();
         drop((subject_codes, level_codes, subject_slot));
-        let lines = |first: usize, second: usize| format!(" (lines {} and {})", table.line(first), table.line(second));
-        assemble(
+        let lines = |first: usize, second: usize| {
+            format!(
+                " (lines {} and {}){}",
+                table.line(first),
+                table.line(second),
+                super::hints::differing(table, first, second)
+            )
+        };
+        let data = assemble(
             Analysed { design, factor, levels, subjects, cells, rows, source_rows, columns: metric_values },
             &|message| DataError::data(path, message),
             &lines,
-        )
+        )?;
+        Ok(LongRead { data, skipped_rows })
     }
 
     /// The values of column `name` over the kept rows, if it was read.
@@ -198,8 +257,12 @@ fn assemble(
                     format!("participant {} (a between design has one row per participant)", quoted(name))
                 }
             };
+            let hint = match design {
+                Design::Between => super::hints::looks_within(&cells, subjects_all.len(), levels.len()),
+                Design::Within => String::new(),
+            };
             return Err(error(format!(
-                "{what} appears twice: rows {} and {}{}",
+                "{what} appears twice: rows {} and {}{}{hint}",
                 first + 1,
                 row + 1,
                 lines(first, row)
@@ -233,10 +296,16 @@ fn assemble(
     }
     if design == Design::Within && subjects.len() < 2 {
         return Err(error(format!(
-            "only {} of {all_subjects} participants have a row for every level of '{factor}' ({}); a within analysis needs at least 2",
+            "only {} of {all_subjects} participants have a row for every level of '{factor}' ({}); a within analysis needs at least 2{}",
             subjects.len(),
-            levels.iter().map(|l| shown(l)).collect::<Vec<_>>().join(", ")
+            levels.iter().map(|l| shown(l)).collect::<Vec<_>>().join(", "),
+            super::hints::looks_between(&cells, all_subjects)
         )));
+    }
+    if design == Design::Between {
+        if let Some(message) = super::hints::one_row_per_level(&cells, factor, levels.len()) {
+            return Err(error(message));
+        }
     }
 
     // The values of the kept rows; a column is moved, not copied, when

@@ -5,16 +5,21 @@
 //! structs are read field by field through [`flat_rows`].
 
 pub mod csv_text;
+pub mod delimiter;
 pub mod digest;
 pub mod error;
 pub mod factorial;
 pub(crate) mod flat_rows;
+mod hints;
 pub mod input_file;
 pub mod long;
+pub mod missing;
 mod scan;
 pub mod shown;
 pub mod suggest;
 pub mod table;
+pub mod wide;
 
 pub use long::{Design, LongData, RowReader, RowSpec};
+pub use missing::Missing;
 pub use table::{CsvFormat, Table};

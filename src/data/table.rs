@@ -33,15 +33,19 @@ pub struct CsvFormat {
     /// export them; fields are then separated by `;`. Off: a decimal point
     /// and `,` between fields.
     pub decimal_comma: bool,
+    /// The field separator (`--delimiter`); `None`: `;` with decimal
+    /// commas, else detected from the header line ([`super::delimiter`]).
+    pub delimiter: Option<u8>,
 }
 
 impl CsvFormat {
-    /// The field separator: `;` with decimal commas, `,` otherwise.
+    /// The field separator: the one named, else `;` with decimal commas,
+    /// `,` otherwise (before detection).
     pub fn separator(&self) -> u8 {
-        if self.decimal_comma {
-            b';'
-        } else {
-            b','
+        match self.delimiter {
+            Some(d) => d,
+            None if self.decimal_comma => b';',
+            None => b',',
         }
     }
 }
@@ -54,6 +58,9 @@ pub struct Table {
     format: CsvFormat,
     /// Where the rows are in the file; `None` for a frame built in memory.
     layout: Option<Layout>,
+    /// The file line of every row of a frame built from a file's rows (a
+    /// melted wide file); overrides `layout`.
+    lines: Option<Vec<usize>>,
 }
 
 impl Table {
@@ -79,6 +86,12 @@ impl Table {
     pub fn read_csv_with(path: &Path, format: CsvFormat) -> DataResult<Table> {
         let mut file = input_file::open(path, input_file::CSV_FILE)?.file;
         let structure = |message: String| DataError::data(path, format!("cannot read as CSV: {message}"));
+        let mut format = format;
+        if format.delimiter.is_none() && !format.decimal_comma {
+            let detected = super::delimiter::detect(&file).map_err(|e| DataError::io(path, e))?;
+            file.seek(SeekFrom::Start(0)).map_err(|e| DataError::io(path, e))?;
+            format.delimiter = Some(detected);
+        }
         let layout = scan::scan(&file, format.separator())
             .map_err(|e| DataError::io(path, e))?
             .map_err(|fault| structure(fault.message))?;
@@ -108,14 +121,26 @@ impl Table {
                 frame.width()
             )));
         }
-        let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout) };
+        let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout), lines: None };
         table.use_scanned_names();
         Ok(table)
     }
 
     /// Wraps a frame built in memory; `source` names it in error messages.
     pub fn from_frame(source: impl Into<PathBuf>, frame: DataFrame) -> Table {
-        Table { source: source.into(), frame, format: CsvFormat::default(), layout: None }
+        Table { source: source.into(), frame, format: CsvFormat::default(), layout: None, lines: None }
+    }
+
+    /// Wraps a frame made from the rows of the file `source`, row `i`
+    /// coming from line `lines[i]` (errors name that line).
+    /// `format` is how its cells are written (decimal commas).
+    pub fn with_lines(source: impl Into<PathBuf>, frame: DataFrame, format: CsvFormat, lines: Vec<usize>) -> Table {
+        Table { source: source.into(), frame, format, layout: None, lines: Some(lines) }
+    }
+
+    /// How the cells were written.
+    pub fn format(&self) -> CsvFormat {
+        self.format
     }
 
     /// Where the table came from (a file path or the name of a simulated table).
@@ -142,6 +167,9 @@ impl Table {
     /// starts; for a frame built in memory, the line it has when written as
     /// CSV with a header (`row + 2`).
     pub fn line(&self, row: usize) -> usize {
+        if let Some(line) = self.lines.as_ref().and_then(|lines| lines.get(row)) {
+            return *line;
+        }
         match &self.layout {
             Some(layout) => layout.line_of(row),
             None => row + 2,
@@ -262,12 +290,59 @@ impl Table {
                     return Err(self.cell_error(
                         i,
                         name,
-                        &format!("{shown}; missing data are not imputed: fill the cell or remove the row"),
+                        &format!(
+                            "{shown}; with --missing fail a missing value is an error (the default, --missing listwise, \
+                             leaves out the participant's rows of the analyses that use the cell, and says so)"
+                        ),
                     ));
                 }
                 parse_cell(t, decimal_comma).map_err(|why| self.cell_error(i, name, &why))
             })
             .collect()
+    }
+
+    /// The cells of column `name` as numbers, `None` for an empty or
+    /// missing cell (`NA`, `NaN`, …: [`MISSING_MARKERS`]); a cell that is
+    /// neither a number nor missing is an error as in
+    /// [`Table::numeric_column`].
+    pub fn optional_numeric_column(&self, name: &str) -> DataResult<Vec<Option<f64>>> {
+        let column = self.column(name)?;
+        if column.dtype().is_primitive_numeric() {
+            let values = column
+                .cast(&DataType::Float64)
+                .map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
+            let values = values.f64().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
+            return values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| match v {
+                    Some(x) if x.is_finite() => Ok(Some(x)),
+                    Some(x) if x.is_nan() => Ok(None),
+                    None => Ok(None),
+                    Some(_) => Err(self.cell_error(i, name, "non-finite value")),
+                })
+                .collect();
+        }
+        let text = column.str().map_err(|_| {
+            DataError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype()))
+        })?;
+        let decimal_comma = self.format.decimal_comma;
+        text.iter()
+            .enumerate()
+            .map(|(i, cell)| {
+                let t = cell.map(str::trim).unwrap_or("");
+                if MISSING_MARKERS.contains(&t) {
+                    return Ok(None);
+                }
+                parse_cell(t, decimal_comma).map(Some).map_err(|why| self.cell_error(i, name, &why))
+            })
+            .collect()
+    }
+
+    /// The field separator the file was read with (`,` for a frame built
+    /// in memory).
+    pub fn separator(&self) -> u8 {
+        self.format.separator()
     }
 
     /// Column `name` cast to text.

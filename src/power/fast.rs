@@ -247,6 +247,7 @@ mod tests {
             conf_level: 0.95,
             correlation_matrix: true,
             event_counts: false,
+            choices: Default::default(),
         }
     }
 

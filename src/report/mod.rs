@@ -10,6 +10,8 @@ pub mod plots;
 pub mod render;
 pub mod rows;
 pub mod summary;
+mod summary_paired;
 pub mod tables;
+mod tables_paired;
 
 pub use output_dir::StagedDir;

@@ -5,21 +5,21 @@ use crate::data::Design;
 use crate::stats::apa;
 
 /// A plain-text table with left-aligned first column and right-aligned rest.
-struct TextTable {
+pub(super) struct TextTable {
     header: Vec<String>,
     rows: Vec<Vec<String>>,
 }
 
 impl TextTable {
-    fn new(header: &[&str]) -> Self {
+    pub(super) fn new(header: &[&str]) -> Self {
         TextTable { header: header.iter().map(|s| s.to_string()).collect(), rows: Vec::new() }
     }
 
-    fn push(&mut self, row: Vec<String>) {
+    pub(super) fn push(&mut self, row: Vec<String>) {
         self.rows.push(row);
     }
 
-    fn render(&self) -> String {
+    pub(super) fn render(&self) -> String {
         let widths: Vec<usize> = (0..self.header.len())
             .map(|c| {
                 std::iter::once(&self.header[c])
@@ -61,11 +61,30 @@ fn p_short(p: f64) -> String {
     apa::apa_p(p).trim_start_matches("p ").trim_start_matches("= ").to_string()
 }
 
+/// The Tukey-adjusted comparisons with p < .05, one line each.
+fn significant_pairs(output: &AnalysisOutput) -> Vec<String> {
+    output
+        .analyses
+        .iter()
+        .filter_map(|r| match r {
+            AnalysisRecord::Tukey { metric, a, b, diff, p_adj, .. } if *p_adj < 0.05 => Some(format!(
+                "  {metric}: {a} − {b} = {}, {}",
+                apa::fmt_fixed(*diff, 3),
+                apa::apa_p(*p_adj).replacen('p', "p(Tukey)", 1)
+            )),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The summary of `output` as text.
 pub fn summary(output: &AnalysisOutput) -> String {
     let mut text = String::new();
     let levels = output.levels.join(", ");
+    let paired = super::summary_paired::paired_tests(output);
     match output.design {
+        _ if output.factor.is_empty() => text.push_str(&super::summary_paired::unit_head(output)),
+        Design::Within if paired.is_some() => text.push_str(paired.as_deref().unwrap_or_default()),
         Design::Within => {
             text.push_str(&format!(
                 "Repeated-measures ANOVA, n = {} participants, levels: {levels}\n\
@@ -78,7 +97,7 @@ pub fn summary(output: &AnalysisOutput) -> String {
                     t.push(vec![
                         metric.clone(),
                         format!("({:.2}, {:.2})", result.df1_gg, result.df2_gg),
-                        apa::fmt_fixed(result.mse, 2),
+                        crate::analysis::kinds::table::stat(result.mse),
                         apa::fmt_fixed(result.f, 2),
                         p_short(result.p_gg),
                         apa::sig(result.p_gg).to_string(),
@@ -86,18 +105,7 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 }
             }
             text.push_str(&t.render());
-            let significant: Vec<String> = output
-                .analyses
-                .iter()
-                .filter_map(|r| match r {
-                    AnalysisRecord::Tukey { metric, a, b, diff, p_adj, .. } if *p_adj < 0.05 => Some(format!(
-                        "  {metric}: {a} − {b} = {}, {}",
-                        apa::fmt_fixed(*diff, 3),
-                        apa::apa_p(*p_adj).replacen('p', "p(Tukey)", 1)
-                    )),
-                    _ => None,
-                })
-                .collect();
+            let significant = significant_pairs(output);
             if !significant.is_empty() {
                 text.push_str("\nTukey-adjusted comparisons with p < .05:\n");
                 text.push_str(&significant.join("\n"));
@@ -152,12 +160,22 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 }
             }
             text.push_str(&t.render());
+            let significant = significant_pairs(output);
+            if !significant.is_empty() {
+                text.push_str("\nTukey HSD comparisons with p < .05:\n");
+                text.push_str(&significant.join("\n"));
+                text.push('\n');
+            }
         }
     }
     for r in &output.analyses {
+        if let Some(line) = super::summary_paired::extra_line(r) {
+            text.push_str(&line);
+        }
         match r {
-            AnalysisRecord::CronbachAlpha { items, result } => text.push_str(&format!(
-                "\nCronbach's α over {} items (n = {}): α = {:.3} [{:.3}, {:.3}], standardised {:.3}\n",
+            AnalysisRecord::CronbachAlpha { items, result, scale, .. } => text.push_str(&format!(
+                "\nCronbach's α{} over {} items (n = {}): α = {:.3} [{:.3}, {:.3}], standardised {:.3}\n",
+                scale.as_ref().map(|s| format!(" of {s}")).unwrap_or_default(),
                 items.len(),
                 result.n,
                 result.alpha,

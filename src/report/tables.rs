@@ -17,6 +17,7 @@ pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> ReportResult<()> {
         ("rm_anova.csv", rm_anova(records)?),
         ("tukey.csv", tukey(records)?),
         ("ttests.csv", ttests(records)?),
+        ("paired_ttests.csv", super::tables_paired::paired_ttests(records)?),
         ("anova.csv", anova(records)?),
         ("correlations.csv", correlations(records)?),
         ("reliability.csv", reliability(records)?),
@@ -30,9 +31,9 @@ pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> ReportResult<()> {
     Ok(())
 }
 
-type Frame = Option<polars::prelude::DataFrame>;
+pub(super) type Frame = Option<polars::prelude::DataFrame>;
 
-fn build(b: FrameBuilder, rows: usize) -> ReportResult<Frame> {
+pub(super) fn build(b: FrameBuilder, rows: usize) -> ReportResult<Frame> {
     if rows == 0 {
         Ok(None)
     } else {
@@ -198,6 +199,9 @@ fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
             AnalysisRecord::Spearman { x, y, result } => {
                 rows.push(("spearman".into(), x.clone(), y.clone(), result.rho, result.p, result.n))
             }
+            AnalysisRecord::RmCorr { x, y, result } => {
+                rows.push(("rm_corr".into(), x.clone(), y.clone(), result.r, result.p, result.n))
+            }
             AnalysisRecord::CorrelationMatrix { variables, r, p, n } => {
                 for i in 0..variables.len() {
                     for j in i + 1..variables.len() {
@@ -230,7 +234,7 @@ fn reliability(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
         .filter_map(|r| match r {
-            AnalysisRecord::CronbachAlpha { items, result } => Some((items.join(";"), result)),
+            AnalysisRecord::CronbachAlpha { items, result, .. } => Some((items.join(";"), result)),
             _ => None,
         })
         .collect();

@@ -186,11 +186,11 @@ fn bad_inputs_get_clear_messages_and_exit_2() {
         &analyze_text(d, "s,f,y\n1,a,1\n1,b,x2\n2,a,2\n2,b,3\n", "y"),
         &["row 2 (line 3)", "column 'y'", "'x2' is not a number"],
     );
-    assert_fails_with(
-        &analyze_text(d, "s,f,y\n1,a,1\n1,b,\n2,a,2\n2,b,3\n", "y"),
-        &["row 2", "column 'y'", "empty value"],
-    );
-    assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,NA\n2,a,2\n2,b,3\n", "y"), &["row 2", "'NA'"]);
+    // a missing cell leaves its participant out; too few left is an error naming them
+    for cell in ["", "NA"] {
+        let text = format!("s,f,y\n1,a,1\n1,b,{cell}\n2,a,2\n2,b,3\n");
+        assert_fails_with(&analyze_text(d, &text, "y"), &["listwise deletion", "'1' (y at 'b')", "only 1 participant"]);
+    }
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,3,5\n", "y"), &["cannot read as CSV"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n2,a,2\n", "y"), &["only one level"]);
     assert_fails_with(

@@ -39,9 +39,13 @@ fn f_of(out: &Path) -> f64 {
         .as_array()
         .unwrap()
         .iter()
-        .find(|r| r["test"] == "rm_anova")
-        .and_then(|r| r["F"].as_f64())
-        .expect("an rm_anova record")
+        .find_map(|r| match r["test"].as_str() {
+            Some("rm_anova") => r["F"].as_f64(),
+            // two within levels: the paired t-test, whose t² is the RM-ANOVA's F
+            Some("paired_t") => r["t"].as_f64().map(|t| t * t),
+            _ => None,
+        })
+        .expect("an rm_anova or paired_t record")
 }
 
 /// The F of the plain file, computed by hand: with two levels the RM-ANOVA F
@@ -112,11 +116,12 @@ fn decimal_commas_are_read_with_the_flag_only() {
     let (o, _) = analyze(d, quoted_comma.as_bytes(), &[]);
     assert_fails_with(&o, &["row 2 (line 3), column 'y'", "'2,5' is not a number", "write 2.5", "--decimal-comma"]);
 
+    // ';' between fields is detected; its decimal commas need the flag
     let (o, _) = analyze(d, german.as_bytes(), &[]);
-    assert_fails_with(&o, &["line 3 has 2 field(s), the header has 1", "--decimal-comma"]);
+    assert_fails_with(&o, &["row 2 (line 3), column 'y'", "'2,5' is not a number", "--decimal-comma"]);
 
-    let (o, _) = analyze(d, "s;f;y\n1;a;1\n1;b;2\n".as_bytes(), &[]);
-    assert_fails_with(&o, &["no column 's'", "one column containing ';'", "--decimal-comma"]);
+    let (o, out) = analyze(d, "s;f;y\n1;a;1\n1;b;2.5\n2;a;2\n2;b;2\n3;a;3\n3;b;5\n".as_bytes(), &[]);
+    assert_ok_with_good_f(&o, &out, "';' with decimal points");
 
     let (o, _) = analyze(d, GOOD.as_bytes(), &["--decimal-comma"]);
     assert_fails_with(&o, &["--decimal-comma", "separated by ';'"]);
@@ -160,7 +165,7 @@ fn cell_faults_name_the_row_the_line_and_the_column() {
     let d = tmp.path();
     for (text, needles) in [
         ("s,f,y\n1,a,1\n1,b,x2\n", &["row 2 (line 3), column 'y'", "'x2' is not a number"][..]),
-        ("s,f,y\n1,a,1\n1,b,\n", &["row 2 (line 3), column 'y'", "empty value", "not imputed"]),
+        ("s,f,y\n1,a,1\n1,b,\n", &["row 2 (line 3), column 'y'", "empty value", "--missing fail"]),
         ("s,f,y\n1,a,1\n1,b,NA\n", &["row 2 (line 3)", "missing value 'NA'"]),
         ("s,f,y\n1,a,1\n1,b,NaN\n", &["row 2 (line 3)", "missing value 'NaN'"]),
         ("s,f,y\n1,a,1\n1,b,#N/A\n", &["row 2 (line 3)", "missing value '#N/A'"]),
@@ -172,7 +177,8 @@ fn cell_faults_name_the_row_the_line_and_the_column() {
         ("s,f,y,note\n1,a,1,\"two\nlines\"\n\n1,b,oops,\n", &["row 2 (line 5), column 'y'", "'oops'"]),
         ("s,f,y,note\n1,a,1,\"a\n\nb\"\n1,b,2,\n2,a,x,\n", &["row 3 (line 6), column 'y'", "'x'"]),
     ] {
-        let (o, _) = analyze(d, text.as_bytes(), &[]);
+        // with --missing fail, as without it for cells that are not missing
+        let (o, _) = analyze(d, text.as_bytes(), &["--missing", "fail"]);
         assert_fails_with(&o, needles);
     }
 }
@@ -197,8 +203,9 @@ fn a_missing_column_gets_a_hint() {
     assert_fails_with(&o, &["no column 'y'; the columns are: s, f, Y", "did you mean 'Y'?"]);
     let (o, _) = analyze(d, b"s,f, y\n1,a,1\n1,b,2\n", &[]);
     assert_fails_with(&o, &["no column 'y'", "' y' has spaces around its name"]);
+    // a tab-separated file is detected and read
     let (o, _) = analyze(d, b"s\tf\ty\n1\ta\t1\n", &[]);
-    assert_fails_with(&o, &["tab-separated"]);
+    assert_fails_with(&o, &["column 'f' has only one level"]);
 }
 
 #[test]
@@ -229,7 +236,7 @@ fn the_reader_strips_the_bom_and_maps_rows_to_lines() {
     assert_eq!(t.text_column("participant").unwrap(), ["1", "2"]);
 
     std::fs::write(&path, "a;b\n1;2,5\n").unwrap();
-    let t = Table::read_csv_with(&path, CsvFormat { decimal_comma: true }).unwrap();
+    let t = Table::read_csv_with(&path, CsvFormat { decimal_comma: true, ..CsvFormat::default() }).unwrap();
     assert_eq!(t.numeric_column("b").unwrap(), [2.5]);
     assert_eq!(CsvFormat::default().separator(), b',');
 }

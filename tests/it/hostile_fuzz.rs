@@ -423,6 +423,7 @@ fn plan_for(name: &str) -> AnalysisPlan {
         conf_level: 0.95,
         correlation_matrix: true,
         event_counts: false,
+        choices: Default::default(),
     };
     if name.starts_with("between2") {
         plan(Design::Between, "participant", "condition", &["meets", "ec1"], &["ec1", "ec2", "ec3", "ec4", "ec5"])
@@ -438,7 +439,7 @@ fn plan_for(name: &str) -> AnalysisPlan {
 /// clean error) and every column answers the accessors.
 fn check_csv(path: &Path, plan: &AnalysisPlan) -> Result<bool, String> {
     let mut analysed = false;
-    for format in [CsvFormat::default(), CsvFormat { decimal_comma: true }] {
+    for format in [CsvFormat::default(), CsvFormat { decimal_comma: true, ..CsvFormat::default() }] {
         let table = no_panic("Table::read_csv_with", || Table::read_csv_with(path, format))?;
         let Ok(table) = table else { continue };
         no_panic("column access", || {

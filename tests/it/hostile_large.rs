@@ -88,6 +88,7 @@ fn a_million_rows_stream_through_the_reader_and_the_analysis() {
         conf_level: 0.95,
         correlation_matrix: true,
         event_counts: false,
+        choices: Default::default(),
     };
     let start = Instant::now();
     let output = run_plan(&table, &plan).expect("the analysis runs");

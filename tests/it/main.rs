@@ -31,6 +31,7 @@ mod hostile_ownership;
 mod hostile_study_file;
 mod plots;
 mod power;
+mod realdata_inputs;
 mod report_render;
 mod stats_anova;
 mod stats_correlation;

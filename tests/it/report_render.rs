@@ -98,9 +98,19 @@ fn references(html: &str) -> Vec<String> {
         while let Some(i) = rest.find(attr) {
             rest = &rest[i + attr.len()..];
             let end = rest.find('"').expect("closed attribute");
-            out.push(rest[..end].to_string());
+            // an embedded figure is named by its data-file attribute
+            if !rest.starts_with("data:") {
+                out.push(rest[..end].to_string());
+            }
             rest = &rest[end..];
         }
+    }
+    let mut rest = html;
+    while let Some(i) = rest.find("data-file=\"") {
+        rest = &rest[i + 11..];
+        let end = rest.find('"').expect("closed attribute");
+        out.push(rest[..end].to_string());
+        rest = &rest[end..];
     }
     out
 }
@@ -142,8 +152,10 @@ fn check_reports(dir: &Path) {
         assert!(refs.contains(&rel), "{rel} is not shown in index.html");
         // the <img> states the PNG's real size
         let png = decode(&f);
-        let tag = format!("<img src=\"{rel}\"");
+        let tag = format!("data-file=\"{rel}\"");
         let at = html.find(&tag).unwrap();
+        let at = html[..at].rfind("<img").unwrap();
+        assert!(html[at..].starts_with("<img src=\"data:image/png;base64,"), "the figure is embedded");
         let end = at + html[at..].find('>').unwrap();
         let img = &html[at..end];
         let size = format!("width=\"{}\" height=\"{}\"", png.width, png.height);

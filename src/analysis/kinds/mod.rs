@@ -21,8 +21,11 @@ pub mod contract;
 pub mod correlation;
 pub mod describe;
 mod fields;
+pub mod paired;
 pub mod posthoc;
 pub mod record;
+pub mod rm_corr;
+pub mod scales;
 pub mod table;
 pub mod ttest;
 
@@ -44,6 +47,10 @@ pub static KINDS: &[&Kind] = &[
     &correlation::SPEARMAN,
     &correlation::CORRELATION_MATRIX,
     &describe::INTERACTION_PATTERN,
+    &paired::PAIRED_T,
+    &rm_corr::RM_CORR,
+    &scales::MCDONALD_OMEGA,
+    &scales::ICC,
 ];
 
 /// The report's sections, in report order: each family's tabulation of its
@@ -52,10 +59,13 @@ pub static SECTIONS: &[table::Tabulate] = &[
     anova::tabulate_rm,
     anova::tabulate_one_way,
     ttest::tabulate,
+    paired::tabulate,
     posthoc::tabulate,
+    rm_corr::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,
     describe::tabulate_reliability,
+    scales::tabulate,
     describe::tabulate_patterns,
     describe::tabulate_descriptives,
 ];

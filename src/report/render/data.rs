@@ -67,7 +67,8 @@ impl DataTable {
         let prefix = format!("{}/", dir.display());
         let message = |e: crate::data::error::DataError| e.to_string().replace(&prefix, "");
         let decimal_comma = decimal_comma_file(&path);
-        let table = Table::read_csv_with(&path, CsvFormat { decimal_comma }).map_err(message)?;
+        let table =
+            Table::read_csv_with(&path, CsvFormat { decimal_comma, ..CsvFormat::default() }).map_err(message)?;
         Ok(Some(DataTable::wrap(rel, table, decimal_comma)))
     }
 

@@ -1,6 +1,8 @@
 //! `index.html`: the [`Document`] as one self-contained HTML file (inline
 //! CSS, no scripts, no external resources); figures are `<img>` elements
-//! with paths relative to the report folder.
+//! holding the PNG as a `data:` URI (RFC 2397), with the file inside the
+//! report folder named in `data-file` (a figure whose file cannot be read
+//! links it by its relative path instead).
 
 use super::document::{Align, Block, Document, TableBlock};
 
@@ -24,8 +26,14 @@ code{font-size:.95em}
 nav ul{columns:2;font-size:.9em}
 ";
 
-/// The HTML text of `doc`.
+/// The HTML text of `doc`, figures linked by their relative paths.
 pub fn to_html(doc: &Document) -> String {
+    to_html_embedding(doc, &|_| None)
+}
+
+/// The HTML text of `doc`, each figure embedded with the bytes `read` gives
+/// for its file (linked by its path when `read` gives none).
+pub fn to_html_embedding(doc: &Document, read: &dyn Fn(&str) -> Option<Vec<u8>>) -> String {
     let mut out = String::new();
     out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     out.push_str("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n");
@@ -75,10 +83,18 @@ pub fn to_html(doc: &Document) -> String {
             }
             Block::Table(t) => table(&mut out, t),
             Block::Figure { number, file, title, caption, width, height } => {
+                let source = match read(file) {
+                    Some(bytes) => format!(
+                        "data:image/png;base64,{}\" data-file=\"{}",
+                        crate::shared::base64::encode(&bytes),
+                        escape(file)
+                    ),
+                    None => escape(file),
+                };
                 out.push_str(&format!(
                     "<figure id=\"figure-{number}\">\n<img src=\"{}\" alt=\"{}\" width=\"{width}\" height=\"{height}\">\n\
                      <figcaption><b>Figure {number}.</b> {}</figcaption>\n</figure>\n",
-                    escape(file),
+                    source,
                     escape(title),
                     escape(caption)
                 ));

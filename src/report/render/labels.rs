@@ -3,8 +3,11 @@
 //! table row of a report says what it shows and in which unit.
 //!
 //! Known names (the measures of the shipped studies) get a fixed label; any
-//! other snake_case name is prettified (`avg_reaction_time` →
-//! "Mean reaction time"), with no unit, since none can be inferred.
+//! other measure keeps the name its data give it (`rt` stays `rt`: a
+//! researcher's column names are often abbreviations that recasing would
+//! garble), with no unit, since none can be inferred. Pattern codes and
+//! questionnaire stems are prettified (`avg_reaction_time` → "Mean reaction
+//! time").
 
 /// How a measure is labelled.
 #[derive(Debug, Clone, PartialEq)]
@@ -112,7 +115,9 @@ pub fn measure(name: &str) -> MeasureLabel {
         Some(&(_, short, unit, scale, anchors)) => {
             MeasureLabel { short: short.into(), unit: unit.into(), scale, anchors: anchors.into() }
         }
-        None => MeasureLabel { short: prettify(name), unit: String::new(), scale: None, anchors: String::new() },
+        None => {
+            MeasureLabel { short: name.trim().to_string(), unit: String::new(), scale: None, anchors: String::new() }
+        }
     }
 }
 
@@ -202,8 +207,9 @@ mod tests {
     }
 
     #[test]
-    fn unknown_names_are_prettified() {
-        assert_eq!(measure("reaction_time").axis(), "Reaction time");
+    fn unknown_names_are_kept_as_written() {
+        assert_eq!(measure("reaction_time").axis(), "reaction_time");
+        assert_eq!(measure("rt").axis(), "rt");
         assert_eq!(prettify("avg_reaction_time"), "Mean reaction time");
         assert_eq!(pattern("robot_waves"), "Robot waves");
         assert_eq!(prettify(""), "");

@@ -71,8 +71,23 @@ pub fn render_report(dir: &Path, models: ModelReports<'_>) -> ReportResult<Rende
 /// [`render_report`], taking the tables held in `memory` from there instead
 /// of reading their files.
 fn render_with(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> ReportResult<RenderedReport> {
+    render_choosing(dir, memory, models, true)
+}
+
+/// [`render_with`], drawing the figures only when `draw` is set (`study
+/// analyze --no-figures` writes the reports without them).
+fn render_choosing(
+    dir: &Path,
+    memory: &InMemory,
+    models: ModelReports<'_>,
+    draw: bool,
+) -> ReportResult<RenderedReport> {
     let results = results::Results::load(dir)?;
-    let figures = figures::draw_figures(dir, &results, memory, models)?;
+    let figures = if draw {
+        figures::draw_figures(dir, &results, memory, models)?
+    } else {
+        figures::FigureSet { figures: Vec::new(), skipped: vec!["Figures: not drawn (--no-figures).".into()] }
+    };
     remove_stale_figures(dir, &figures.figures)?;
     let markdown = dir.join(MARKDOWN_FILE);
     let html = dir.join(HTML_FILE);
@@ -80,7 +95,10 @@ fn render_with(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> Repor
     let files = folder_files(dir, models);
     let doc = sections::build(&results, &figures, &files);
     write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
-    write_atomic(&html, html::to_html(&doc).as_bytes()).map_err(|e| ReportError::io(&html, e))?;
+    // index.html is self-contained: the figures are embedded
+    let read = |file: &str| std::fs::read(dir.join(file)).ok();
+    let text = html::to_html_embedding(&doc, &read);
+    write_atomic(&html, text.as_bytes()).map_err(|e| ReportError::io(&html, e))?;
     Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
 }
 
@@ -90,6 +108,11 @@ fn render_with(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> Repor
 /// command has in memory (the same bytes result as from the files).
 pub fn render_into(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> ReportResult<()> {
     render_with(dir, memory, models).map(|_| ())
+}
+
+/// [`render_into`] without figures: `report.md` and `index.html` only.
+pub fn render_into_without_figures(dir: &Path, models: ModelReports<'_>) -> ReportResult<()> {
+    render_choosing(dir, &InMemory::new(), models, false).map(|_| ())
 }
 
 /// Removes PNG files in `dir/figures/` that this rendering did not write.

@@ -1,0 +1,21 @@
+//! The choices of an analysis of real data, beside the plan's columns: how
+//! missing values are handled and what a design with two within levels
+//! reports. A study file writes them under `[analysis.choices]`; `study
+//! analyze` takes them from its flags (`--missing`, `--paired-anova`).
+
+use serde::{Deserialize, Serialize};
+
+use crate::data::Missing;
+
+/// Choices of an analysis; the defaults are those of `study analyze`.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Choices {
+    /// What to do with missing values ([`Missing`]; default listwise).
+    #[serde(default)]
+    pub missing: Missing,
+    /// With two within levels, also the repeated-measures ANOVA (F = t²,
+    /// the same p) beside the paired t-test.
+    #[serde(default)]
+    pub paired_anova: bool,
+}
