@@ -198,7 +198,12 @@ fn bad_inputs_get_clear_messages_and_exit_2() {
         &["participant '1' at level 'a' appears twice", "rows 1 and 2"],
     );
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,2\n2,a,1\n", "y"), &["only 1 of 2 participants"]);
-    assert_fails_with(&analyze_text(d, "s,f,y\n1,a,1\n1,b,2\n2,a,3\n2,b,4\n3,a,5\n3,b,6\n", "y"), &["zero variance"]);
+    // the same difference for every participant: the paired t-test is undefined, and a note says so
+    let o = analyze_text(d, "s,f,y\n1,a,1\n1,b,2\n2,a,3\n2,b,4\n3,a,5\n3,b,6\n", "y");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("every participant has the same difference"));
+    let three = "s,f,y\n1,a,1\n1,b,2\n1,c,3\n2,a,3\n2,b,4\n2,c,5\n3,a,5\n3,b,6\n3,c,7\n";
+    assert_fails_with(&analyze_text(d, three, "y"), &["zero variance"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,2,5\n", "y"), &["cannot read as CSV"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n", "y"), &["no data rows"]);
     assert_fails_with(&analyze_text(d, "s,f,y\n1,a,\"3,5\"\n1,b,2\n", "y"), &["decimal commas", "3.5"]);
