@@ -7,6 +7,7 @@
 
 pub mod assumptions;
 pub mod checks;
+pub mod choices;
 pub mod error;
 pub mod events;
 pub mod factorial;
@@ -16,8 +17,10 @@ pub mod nonpar_records;
 pub mod nonparametric;
 mod pairs;
 pub mod plan;
+mod realdata;
 pub mod records;
 mod units;
+pub mod unitwise;
 
 pub use checks::PlanFault;
 pub use events::count_events;

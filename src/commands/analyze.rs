@@ -2,11 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::analysis::unitwise::{run_units, ScaleScores, UnitPlan};
 use crate::analysis::{run_factorial, run_plan, AnalysisOutput, AnalysisPlan, FactorialPlan};
+use crate::data::wide::{self, Wide};
 use crate::data::{input_file, CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
-use crate::report::render::{render_into, InMemory};
+use crate::report::render::{render_into, render_into_without_figures, InMemory};
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
@@ -27,14 +29,24 @@ pub struct AnalyzeOptions {
     pub force: bool,
     /// The CSV uses decimal commas (`3,5`) and `;` between fields.
     pub decimal_comma: bool,
+    /// How the file is laid out and what the report holds ([`InputOptions`]).
+    pub input: InputOptions,
 }
 
-/// The files of an analysis.
-struct Inputs {
-    data: PathBuf,
-    out: PathBuf,
-    force: bool,
-    decimal_comma: bool,
+/// The layout of the data file and the parts of the report to leave out.
+#[derive(Debug, Clone, Default)]
+pub struct InputOptions {
+    /// The field separator; `None`: detected from the header.
+    pub delimiter: Option<u8>,
+    /// A wide file: these columns are the levels of the plan's factor, one
+    /// row per participant (melted into the plan's factor and its single
+    /// metric).
+    pub wide: Vec<String>,
+    /// Write no figures.
+    pub no_figures: bool,
+    /// Analyse without a factor (one row per unit): this plan instead of
+    /// [`AnalyzeOptions::plan`].
+    pub units: Option<UnitPlan>,
 }
 
 /// What `study analyze` produced.
@@ -67,32 +79,64 @@ pub struct FactorialOptions {
     pub force: bool,
     /// The CSV uses decimal commas (`3,5`) and `;` between fields.
     pub decimal_comma: bool,
+    /// The field separator and the parts of the report to leave out (a wide
+    /// layout and a plan without a factor are refused).
+    pub input: InputOptions,
 }
 
 /// Reads the data, runs the plan and writes the report (atomically).
 pub fn analyze(options: &AnalyzeOptions) -> StudyResult<AnalyzeReport> {
-    let (data, out) = (&options.data, &options.out);
-    analyze_with(data, out, options.force, options.decimal_comma, |table| Ok(run_plan(table, &options.plan)?))
+    let inputs =
+        Inputs { data: &options.data, out: &options.out, force: options.force, decimal_comma: options.decimal_comma };
+    analyze_with(&inputs, &options.input, |table| {
+        let table = if options.input.wide.is_empty() { table } else { melt_wide(&table, options)? };
+        let (output, scores) = match &options.input.units {
+            Some(units) => run_units(&table, units)?,
+            None => (run_plan(&table, &options.plan)?, None),
+        };
+        Ok((table, output, scores))
+    })
 }
 
 /// [`analyze`] for a design of several factors ([`crate::analysis::run_factorial`]).
 pub fn analyze_factorial(options: &FactorialOptions) -> StudyResult<AnalyzeReport> {
-    let (data, out) = (&options.data, &options.out);
-    analyze_with(data, out, options.force, options.decimal_comma, |table| Ok(run_factorial(table, &options.plan)?))
+    if !options.input.wide.is_empty() || options.input.units.is_some() {
+        return Err(StudyError::Usage(
+            "the factorial form (--within, --between) reads a long file with one row per participant and cell".into(),
+        ));
+    }
+    let inputs =
+        Inputs { data: &options.data, out: &options.out, force: options.force, decimal_comma: options.decimal_comma };
+    analyze_with(&inputs, &options.input, |table| {
+        let output = run_factorial(&table, &options.plan)?;
+        Ok((table, output, None))
+    })
 }
 
-/// Reads `data`, analyses it with `run` and writes the report into `out` (atomically).
-fn analyze_with(
-    data: &Path,
-    out: &Path,
+/// The files of an analysis.
+struct Inputs<'a> {
+    data: &'a Path,
+    out: &'a Path,
     force: bool,
     decimal_comma: bool,
-    run: impl FnOnce(&Table) -> StudyResult<AnalysisOutput>,
+}
+
+/// Reads the data, analyses it with `analyse` (which returns the table it
+/// analysed, melted or as read, its results and any scale scores) and writes
+/// the report (atomically).
+fn analyze_with(
+    options: &Inputs<'_>,
+    input: &InputOptions,
+    analyse: impl FnOnce(Table) -> StudyResult<(Table, AnalysisOutput, Option<ScaleScores>)>,
 ) -> StudyResult<AnalyzeReport> {
-    let options = Inputs { data: data.to_path_buf(), out: out.to_path_buf(), force, decimal_comma };
-    let staged = StagedDir::with_inputs(&options.out, options.force, std::slice::from_ref(&options.data))?;
-    let table = Table::read_csv_with(&options.data, CsvFormat { decimal_comma: options.decimal_comma })?;
-    let mut output = run(&table)?;
+    let staged = StagedDir::with_inputs(options.out, options.force, &[options.data.to_path_buf()])?;
+    let format = CsvFormat { decimal_comma: options.decimal_comma, delimiter: input.delimiter };
+    let table = Table::read_csv_with(options.data, format)?;
+    // The copy of the data in the report is the file itself when it is a
+    // long comma- (or, with decimal commas, semicolon-) separated file;
+    // otherwise the table as read, written as CSV.
+    let verbatim = input.wide.is_empty() && (options.decimal_comma || table.separator() == b',');
+    let (table, mut output, scores) = analyse(table)?;
     output.table = Some(INPUT_COPY.into());
     let info = RunInfo {
         profile: None,
@@ -110,13 +154,24 @@ fn analyze_with(
         let copy = dir.join(INPUT_COPY);
         let data_dir = dir.join("data");
         std::fs::create_dir_all(&data_dir).map_err(|e| StudyError::io(&data_dir, e))?;
-        // Copied through a checked handle: a path swapped for a FIFO since
-        // it was read cannot block the copy.
-        let mut source = input_file::open(&options.data, input_file::CSV_FILE)?.file;
-        let mut target = std::fs::File::create(&copy).map_err(|e| StudyError::io(&copy, e))?;
-        std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(&copy, e))?;
+        if verbatim {
+            // Copied through a checked handle: a path swapped for a FIFO since
+            // it was read cannot block the copy.
+            let mut source = input_file::open(&options.data, input_file::CSV_FILE)?.file;
+            let mut target = std::fs::File::create(&copy).map_err(|e| StudyError::io(&copy, e))?;
+            std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(&copy, e))?;
+        } else {
+            let mut frame = table.frame().clone();
+            crate::report::frame::write_csv(&mut frame, &copy)?;
+        }
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
+        if let Some(scores) = &scores {
+            write_scale_scores(&dir.join("tables/scale_scores.csv"), scores)?;
+        }
+        if input.no_figures || input.units.is_some() {
+            return Ok(render_into_without_figures(dir, &crate::models::registry::reports())?);
+        }
         // the figures are drawn from the table read above, not from the copy
         let mut memory = InMemory::new();
         memory.add(dir, INPUT_COPY, table.frame(), options.decimal_comma);
@@ -125,4 +180,28 @@ fn analyze_with(
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(AnalyzeReport { out, output, summary })
+}
+
+/// Writes each participant's scale scores, one column per scale.
+fn write_scale_scores(path: &Path, scores: &ScaleScores) -> StudyResult<()> {
+    let mut builder = crate::report::frame::FrameBuilder::new().text("participant", scores.units.iter());
+    for (name, values) in &scores.scores {
+        builder = builder.float(name, values.iter().copied());
+    }
+    let mut frame = builder.build()?;
+    Ok(crate::report::frame::write_csv(&mut frame, path)?)
+}
+
+/// The long table of a wide file: the `--wide` columns become the levels of
+/// the plan's factor and their cells the values of its one metric.
+fn melt_wide(table: &Table, options: &AnalyzeOptions) -> StudyResult<Table> {
+    let plan = &options.plan;
+    let [value] = plan.metrics.as_slice() else {
+        return Err(StudyError::Usage(format!(
+            "--wide melts the columns into one metric: give its name with --metrics (one name, got {})",
+            plan.metrics.join(",")
+        )));
+    };
+    let wide = Wide { subject: &plan.subject, levels: &options.input.wide, factor: &plan.factor, value };
+    Ok(wide::melt(table, &wide)?)
 }

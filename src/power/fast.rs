@@ -265,6 +265,7 @@ mod tests {
             correlation_matrix: true,
             event_counts: false,
             tests: Default::default(),
+            choices: Default::default(),
         }
     }
 

@@ -89,6 +89,7 @@ fn a_million_rows_stream_through_the_reader_and_the_analysis() {
         correlation_matrix: true,
         event_counts: false,
         tests: Default::default(),
+        choices: Default::default(),
     };
     let start = Instant::now();
     let output = run_plan(&table, &plan).expect("the analysis runs");

@@ -24,8 +24,11 @@ pub mod describe;
 pub mod factorial;
 mod fields;
 pub mod nonparametric;
+pub mod paired;
 pub mod posthoc;
 pub mod record;
+pub mod rm_corr;
+pub mod scales;
 pub mod table;
 pub mod ttest;
 
@@ -60,6 +63,10 @@ pub static KINDS: &[&Kind] = &[
     &assumptions::SHAPIRO,
     &assumptions::LEVENE,
     &assumptions::GAMES_HOWELL,
+    &paired::PAIRED_T,
+    &rm_corr::RM_CORR,
+    &scales::MCDONALD_OMEGA,
+    &scales::ICC,
 ];
 
 /// The report's sections, in report order: each family's tabulation of its
@@ -69,12 +76,15 @@ pub static SECTIONS: &[table::Tabulate] = &[
     anova::tabulate_one_way,
     factorial::tabulate,
     ttest::tabulate,
+    paired::tabulate,
     posthoc::tabulate,
     assumptions::tabulate,
     nonparametric::tabulate,
+    rm_corr::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,
     describe::tabulate_reliability,
+    scales::tabulate,
     describe::tabulate_patterns,
     describe::tabulate_descriptives,
 ];
