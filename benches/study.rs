@@ -92,6 +92,7 @@ fn handover(c: &mut Criterion) {
         study_sha256: None,
         seed: Some(seed),
         n: Some(N),
+        profile: None,
     };
     c.bench_function("study_run_no_figures_handover_n15", |b| {
         b.iter(|| {

@@ -364,7 +364,7 @@ pub fn check_seeds(options: &SeedsOptions) -> StudyResult<SeedsReport> {
         }
     }
     let tally = SeedsTally { summary, analysed, failures };
-    seeds_report(&file.study.name, file.study.n, tally, options.out.as_deref(), &[options.study.clone()])
+    seeds_report(&file.study.name, file.study.n, tally, options.out.as_deref(), std::slice::from_ref(&options.study))
 }
 
 /// Simulates and analyses the study in `file` at each of `seeds` (in
