@@ -32,8 +32,8 @@ thread_local! {
     /// Per thread: the signed-rank distributions by n, the rank-sum ones by (m, n).
     /// A kept distribution is the one computed (the same counts), so results do
     /// not depend on what was asked before; at most ~1.4 MB per thread.
-    static SIGNRANK: RefCell<BTreeMap<usize, Rc<ExactDist>>> = RefCell::new(BTreeMap::new());
-    static RANKSUM: RefCell<BTreeMap<(usize, usize), Rc<ExactDist>>> = RefCell::new(BTreeMap::new());
+    static SIGNRANK: RefCell<BTreeMap<usize, Rc<ExactDist>>> = const { RefCell::new(BTreeMap::new()) };
+    static RANKSUM: RefCell<BTreeMap<(usize, usize), Rc<ExactDist>>> = const { RefCell::new(BTreeMap::new()) };
 }
 
 /// Largest n for the exact signed-rank distribution (n(n + 1)/2 + 1 counts, ~n³/6 additions).
