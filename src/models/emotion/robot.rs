@@ -342,7 +342,7 @@ pub(crate) mod tests {
         // 150 mm below the lamp, facing it
         let pose = Pose { x: 200.0, y: 650.0, heading: std::f64::consts::FRAC_PI_2 };
         let front = body.light_exact(&arena, &pose, 2, &[true]);
-        assert!(front < 350.0 && front >= BRIGHT, "{front}");
+        assert!((BRIGHT..350.0).contains(&front), "{front}");
         assert_eq!(body.light_exact(&arena, &pose, 2, &[false]), DARK, "an empty source is dark");
         // the rear sensors face away: dark; turned round they are bright
         assert_eq!(body.light_exact(&arena, &pose, 6, &[true]), DARK);
