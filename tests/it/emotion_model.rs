@@ -1,4 +1,4 @@
-//! The emotion study (seed 001): the quick configuration runs end to end,
+//! The emotion study: the quick configuration runs end to end,
 //! the same seed gives the same bytes whatever the thread count, a trial's
 //! rows do not depend on the cohort, the tables of the contract are written,
 //! and bad study files are clear errors.

@@ -1,7 +1,7 @@
 //! The `[emotion]` table: everything specific to study 3, a Khepera-like
 //! robot whose emotions decide when its behaviour-based Q-learner re-decides
-//! (*Emotion-triggered Learning in Autonomous Robot Control*, seed
-//! 001_a022a92fb31c81be, "the paper" below; appendix eqs 1–9).
+//! (Gadanho & Hallam, *Emotion-triggered Learning in Autonomous Robot
+//! Control*, "the paper" below; appendix eqs 1–9).
 //!
 //! Every number the paper fixes is a value in `studies/emotion.toml` (γ, ξ,
 //! the tolerance, the 10 000-step limit, the 35-step interval, the protocol);

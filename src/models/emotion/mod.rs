@@ -1,7 +1,7 @@
 //! Study 3, `emotion`: a simulated Khepera robot whose emotions decide when
 //! its behaviour-based Q-learner re-evaluates what it is doing
-//! (*Emotion-triggered Learning in Autonomous Robot Control*, seed
-//! 001_a022a92fb31c81be; Gadanho & Hallam). The "participants" are robot
+//! (Gadanho & Hallam, *Emotion-triggered Learning in Autonomous Robot
+//! Control*). The "participants" are robot
 //! trials, between trials: trial i runs controller `levels[i mod k]`.
 //!
 //! - [`robot`]: the arena as data, the 8 infrared and light sensors and the
