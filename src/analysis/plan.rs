@@ -114,6 +114,7 @@ pub struct MetricTests {
 pub fn metric_tests(design: Design, levels: usize) -> MetricTests {
     let pairs = compares_pairs(levels).then_some(&posthoc::TUKEY);
     match (design, levels) {
+        (Design::Within, 2) => MetricTests { omnibus: &super::kinds::paired::PAIRED_T, companion: None, pairs: None },
         (Design::Within, _) => MetricTests { omnibus: &anova::RM_ANOVA, companion: None, pairs },
         (Design::Between, 2) => {
             MetricTests { omnibus: &ttest::WELCH_T, companion: Some(&ttest::STUDENT_T), pairs: None }
@@ -158,7 +159,7 @@ impl AnalysisPlan {
         };
         for metric in &self.metrics {
             if self.tests.parametric {
-                if tests.omnibus == &ttest::WELCH_T {
+                if tests.omnibus == &ttest::WELCH_T || tests.omnibus == &super::kinds::paired::PAIRED_T {
                     out.push(test(tests.omnibus, metric, &levels[0], &levels[1]));
                 } else {
                     out.push(test(tests.omnibus, metric, "", ""));
@@ -309,7 +310,7 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
     let k = data.levels.len();
     let tests = metric_tests(plan.design, k);
     let pairs = tests.pairs.is_some();
-    if plan.tests.parametric && !pairs && (plan.design == Design::Within || k > 2) {
+    if plan.tests.parametric && !compares_pairs(k) {
         out.notes.push(posthoc_note(&plan.factor, k));
     }
     for metric in &plan.metrics {

@@ -7,7 +7,8 @@
 //!
 //! | design | per metric | kind | p | effect | statistic |
 //! |---|---|---|---|---|---|
-//! | within | repeated-measures ANOVA | `rm_anova` | `p_gg` (Greenhouse–Geisser corrected) | partial η² | F |
+//! | within, 2 levels | paired t-test | `paired_t` | `p` | d_z | t |
+//! | within, ≥ 3 levels | repeated-measures ANOVA | `rm_anova` | `p_gg` (Greenhouse–Geisser corrected) | partial η² | F |
 //! | within | every Tukey pair on the RM error term | `tukey` | `p_adj` | difference of means a − b | q |
 //! | between, 2 levels | Welch t-test | `welch_t` | `p` | Hedges' g | t |
 //! | between, ≥ 3 levels | one-way ANOVA | `anova` | `p` | η² | F |
@@ -116,6 +117,8 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
         if plan.tests.parametric {
             if tests.omnibus == &crate::analysis::kinds::anova::RM_ANOVA {
                 within(data, metric, plan.conf_level, tests, tukey, pairs, out);
+            } else if tests.omnibus == &crate::analysis::kinds::paired::PAIRED_T {
+                out.push(paired(data, metric, plan.conf_level));
             } else {
                 between(data, metric, plan.conf_level, tests, tukey, pairs, out);
             }
@@ -144,6 +147,23 @@ fn rank_tests(data: &LongData, metric: &str, out: &mut Vec<Outcome>) {
         Some(r) => Outcome::of(r.kind().summary_of(r)),
         None => Outcome::FAILED,
     }));
+}
+
+/// The paired t-test of two within levels, first minus second, as
+/// [`crate::analysis::run_plan`] computes it (`paired_t` and
+/// `paired_effect_sizes` on the subject × level matrix).
+fn paired(data: &LongData, metric: &str, conf: f64) -> Outcome {
+    use crate::analysis::kinds::paired::{PairedResult, PAIRED_T};
+    let n = data.subjects.len();
+    let matrix = data.within_matrix(metric);
+    let a: Vec<f64> = (0..n).map(|s| matrix[s * 2]).collect();
+    let b: Vec<f64> = (0..n).map(|s| matrix[s * 2 + 1]).collect();
+    let mean = |v: &[f64]| stats::descriptive::describe(v, conf).map(|d| d.mean);
+    let result = stats::ttest::paired_t(&a, &b, Alternative::TwoSided, conf).and_then(|t| {
+        let e = stats::ttest::paired_effect_sizes(&a, &b, conf)?;
+        Ok(PairedResult::new(&t, &e, mean(&a)?, mean(&b)?))
+    });
+    Outcome::of_result(&PAIRED_T, result)
 }
 
 fn within(
