@@ -157,7 +157,7 @@ fn analyze_with(
         if verbatim {
             // Copied through a checked handle: a path swapped for a FIFO since
             // it was read cannot block the copy.
-            let mut source = input_file::open(&options.data, input_file::CSV_FILE)?.file;
+            let mut source = input_file::open(options.data, input_file::CSV_FILE)?.file;
             let mut target = std::fs::File::create(&copy).map_err(|e| StudyError::io(&copy, e))?;
             std::io::copy(&mut source, &mut target).map_err(|e| StudyError::io(&copy, e))?;
         } else {

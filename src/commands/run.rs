@@ -169,7 +169,7 @@ pub(crate) fn finish_run(
         write_results(dir, &info, &output)?;
         write_tables(&dir.join("tables"), &output)?;
         if let Some(model) = registry::find(&file.study.model) {
-            model.extra_outputs(&file, &simulated, dir)?;
+            model.extra_outputs(file, &simulated, dir)?;
         }
         let mut memory = crate::report::render::InMemory::new();
         for (name, frame) in &simulated.tables {
