@@ -401,6 +401,12 @@ fn run_factorial_analyze(args: AnalyzeArgs, one: Option<(String, Design, Vec<Str
     if !args.real.wide.is_empty() || !args.real.scales.is_empty() || args.real.icc.is_some() {
         return Err(StudyError::Usage(format!("--wide, --scale and --icc belong to the one-factor form; {form}")));
     }
+    if !matches!(args.real.missing, MissingArg::Listwise) || args.real.paired_anova {
+        return Err(StudyError::Usage(format!(
+            "--missing and --paired-anova belong to the one-factor form (this form leaves out incomplete \
+             participants listwise and names them); {form}"
+        )));
+    }
     let f = args.factorial;
     let factors = match one {
         Some((name, design, levels)) => {

@@ -272,6 +272,13 @@ fn bad_designs_are_clear_errors() {
     // --factor and --within together
     let e = fails("both", mixed, &["--factor", "t", "--within", "t", "--metrics", "y"]);
     assert!(e.contains("cannot be used with"), "{e}");
+    // one-factor choices are refused, not ignored
+    for flags in [&["--missing", "fail"][..], &["--paired-anova"][..]] {
+        let args: Vec<&str> =
+            ["--within", "t", "--between", "g", "--metrics", "y"].iter().chain(flags).copied().collect();
+        let e = fails("one-factor-choice", mixed, &args);
+        assert!(e.contains("belong to the one-factor form"), "{flags:?}: {e}");
+    }
 }
 
 #[test]
