@@ -261,44 +261,26 @@ impl Table {
     /// row, the line and the column; a decimal comma gets a hint (or, with
     /// [`CsvFormat::decimal_comma`], is read).
     pub fn numeric_column(&self, name: &str) -> DataResult<Vec<f64>> {
-        let column = self.column(name)?;
-        if column.dtype().is_primitive_numeric() {
-            let values = column
-                .cast(&DataType::Float64)
-                .map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
-            let values = values.f64().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
-            return values
-                .iter()
-                .enumerate()
-                .map(|(i, v)| match v {
-                    Some(x) if x.is_finite() => Ok(x),
-                    _ => Err(self.cell_error(i, name, "missing or non-finite value")),
-                })
-                .collect();
-        }
-        let text = column.str().map_err(|_| {
-            DataError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype()))
-        })?;
-        let decimal_comma = self.format.decimal_comma;
-        text.iter()
-            .enumerate()
-            .map(|(i, cell)| {
-                let t = cell.map(str::trim).unwrap_or("");
-                if MISSING_MARKERS.contains(&t) {
-                    let shown =
-                        if t.is_empty() { "empty value".to_string() } else { format!("missing value {}", quoted(t)) };
-                    return Err(self.cell_error(
-                        i,
-                        name,
-                        &format!(
-                            "{shown}; with --missing fail a missing value is an error (the default, --missing listwise, \
-                             leaves out the participant's rows of the analyses that use the cell, and says so)"
-                        ),
-                    ));
-                }
-                parse_cell(t, decimal_comma).map_err(|why| self.cell_error(i, name, &why))
-            })
-            .collect()
+        self.numeric_cells(
+            name,
+            |i, v| match v {
+                Some(x) if x.is_finite() => Ok(x),
+                _ => Err(self.cell_error(i, name, "missing or non-finite value")),
+            },
+            |i, t| {
+                let shown =
+                    if t.is_empty() { "empty value".to_string() } else { format!("missing value {}", quoted(t)) };
+                Err(self.cell_error(
+                    i,
+                    name,
+                    &format!(
+                        "{shown}; with --missing fail a missing value is an error (the default, --missing listwise, \
+                         leaves out the participant's rows of the analyses that use the cell, and says so)"
+                    ),
+                ))
+            },
+            |x| x,
+        )
     }
 
     /// The cells of column `name` as numbers, `None` for an empty or
@@ -306,22 +288,38 @@ impl Table {
     /// neither a number nor missing is an error as in
     /// [`Table::numeric_column`].
     pub fn optional_numeric_column(&self, name: &str) -> DataResult<Vec<Option<f64>>> {
+        self.numeric_cells(
+            name,
+            |i, v| match v {
+                Some(x) if x.is_finite() => Ok(Some(x)),
+                Some(x) if x.is_nan() => Ok(None),
+                None => Ok(None),
+                Some(_) => Err(self.cell_error(i, name, "non-finite value")),
+            },
+            |_, _| Ok(None),
+            Some,
+        )
+    }
+
+    /// The cells of column `name` read one way for both accessors: a numeric
+    /// column's values (null as `None`) through `stored`; a text column's
+    /// cells trimmed, a missing marker ([`MISSING_MARKERS`]) through
+    /// `missing`, any other cell parsed ([`parse_cell`], decimal comma as the
+    /// format says) and passed to `parsed`.
+    fn numeric_cells<T>(
+        &self,
+        name: &str,
+        stored: impl Fn(usize, Option<f64>) -> DataResult<T>,
+        missing: impl Fn(usize, &str) -> DataResult<T>,
+        parsed: impl Fn(f64) -> T,
+    ) -> DataResult<Vec<T>> {
         let column = self.column(name)?;
         if column.dtype().is_primitive_numeric() {
             let values = column
                 .cast(&DataType::Float64)
                 .map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
             let values = values.f64().map_err(|e| DataError::data(&self.source, format!("column '{name}': {e}")))?;
-            return values
-                .iter()
-                .enumerate()
-                .map(|(i, v)| match v {
-                    Some(x) if x.is_finite() => Ok(Some(x)),
-                    Some(x) if x.is_nan() => Ok(None),
-                    None => Ok(None),
-                    Some(_) => Err(self.cell_error(i, name, "non-finite value")),
-                })
-                .collect();
+            return values.iter().enumerate().map(|(i, v)| stored(i, v)).collect();
         }
         let text = column.str().map_err(|_| {
             DataError::data(&self.source, format!("column '{name}' holds {}, not numbers", column.dtype()))
@@ -332,9 +330,9 @@ impl Table {
             .map(|(i, cell)| {
                 let t = cell.map(str::trim).unwrap_or("");
                 if MISSING_MARKERS.contains(&t) {
-                    return Ok(None);
+                    return missing(i, t);
                 }
-                parse_cell(t, decimal_comma).map(Some).map_err(|why| self.cell_error(i, name, &why))
+                parse_cell(t, decimal_comma).map(&parsed).map_err(|why| self.cell_error(i, name, &why))
             })
             .collect()
     }
