@@ -144,6 +144,18 @@ fn check_groups(groups: &[&[f64]], what: &str, min_per_group: usize) -> StatsRes
 ///   (no within-group degrees of freedom);
 /// * [`StatsError::NonFinite`] for a NaN or infinite value;
 /// * [`StatsError::ZeroVariance`] when SS_within is zero (at the resolution of the data).
+///
+/// # Example
+/// R's `PlantGrowth`, `summary(aov(weight ~ group))`: F(2, 27) = 4.846, p = .0159.
+/// ```
+/// use study::stats::anova::one_way_anova;
+/// let ctrl = [4.17, 5.58, 5.18, 6.11, 4.50, 4.61, 5.17, 4.53, 5.33, 5.14];
+/// let trt1 = [4.81, 4.17, 4.41, 3.59, 5.87, 3.83, 6.03, 4.89, 4.32, 4.69];
+/// let trt2 = [6.31, 5.12, 5.54, 5.50, 5.37, 5.29, 4.92, 6.15, 5.80, 5.26];
+/// let a = one_way_anova(&[&ctrl, &trt1, &trt2]).unwrap();
+/// assert!((a.f - 4.846_087_862_4).abs() < 1e-9);
+/// assert!((a.p - 0.015_909_958_33).abs() < 1e-10);
+/// ```
 pub fn one_way_anova(groups: &[&[f64]]) -> StatsResult<OneWayAnova> {
     const WHAT: &str = "one_way_anova";
     check_groups(groups, WHAT, 1)?;

@@ -160,6 +160,16 @@ fn check_conf(conf_level: f64) -> StatsResult<()> {
 ///
 /// Errors: `LengthMismatch`, `NonFinite`, `TooFewObservations` (n < 3),
 /// `ZeroVariance` (x or y constant), `InvalidArgument` (conf_level outside (0, 1)).
+///
+/// # Example
+/// ```
+/// use study::stats::correlation::pearson;
+/// // R: cor.test(c(1, 2, 3, 4, 5), c(2, 1, 4, 3, 5)): r = 0.8, t(3) = 2.3094, p = .1041
+/// let r = pearson(&[1.0, 2.0, 3.0, 4.0, 5.0], &[2.0, 1.0, 4.0, 3.0, 5.0], 0.95).unwrap();
+/// assert!((r.r - 0.8).abs() < 1e-12);
+/// assert!((r.t - 2.309_401_076_8).abs() < 1e-9);
+/// assert!((r.p - 0.104_088_038_7).abs() < 1e-9);
+/// ```
 pub fn pearson(x: &[f64], y: &[f64], conf_level: f64) -> StatsResult<Pearson> {
     check_pair(x, y, "pearson")?;
     check_conf(conf_level)?;

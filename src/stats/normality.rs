@@ -64,6 +64,16 @@ fn poly(c: &[f64], x: f64) -> f64 {
 ///
 /// Errors: fewer than 3 or more than 5000 values, non-finite values,
 /// `ZeroVariance` when all values are equal.
+///
+/// # Example
+/// R's `shapiro.test` on the first group of the sleep data: W = 0.92581, p = .4079.
+/// ```
+/// use study::stats::normality::shapiro_wilk;
+/// let x = [0.7, -1.6, -0.2, -1.2, -0.1, 3.4, 3.7, 0.8, 0.0, 2.0];
+/// let s = shapiro_wilk(&x).unwrap();
+/// assert!((s.statistic - 0.925_806_028_9).abs() < 1e-9);
+/// assert!((s.p - 0.407_928_796_4).abs() < 1e-8);
+/// ```
 pub fn shapiro_wilk(x: &[f64]) -> StatsResult<ShapiroWilk> {
     let what = "Shapiro–Wilk test";
     check_finite(x, what)?;

@@ -124,6 +124,20 @@ const STACK_LEN: usize = workspace_len(STACK_K);
 /// * [`StatsError::NonFinite`] for a NaN or infinite value;
 /// * [`StatsError::ZeroVariance`] when SS_error is zero at the resolution of the data
 ///   (every subject's profile is a constant shift of every other's).
+///
+/// # Example
+/// Six subjects under three conditions, afex `aov_ez("id", "y", d, within = "cond")`:
+/// F(2, 10) = 12.534, p = .00189, ε_GG = 0.6384, p_GG = .00899.
+/// ```
+/// use study::stats::rm_anova::rm_anova;
+/// let y = [45.0, 50.0, 55.0, 42.0, 42.0, 45.0, 36.0, 41.0, 43.0,
+///          39.0, 35.0, 40.0, 51.0, 55.0, 59.0, 44.0, 49.0, 56.0];
+/// let a = rm_anova(&y, 6, 3).unwrap();
+/// assert!((a.f - 12.533_980_582_5).abs() < 1e-9);
+/// assert!((a.p - 0.001_885_590_647).abs() < 1e-11);
+/// assert!((a.eps_gg - 0.638_379_554_5).abs() < 1e-9);
+/// assert!((a.p_gg - 0.008_985_215_285).abs() < 1e-11);
+/// ```
 pub fn rm_anova(values: &[f64], n: usize, k: usize) -> StatsResult<RmAnova> {
     const WHAT: &str = "rm_anova";
     if n < 2 {

@@ -137,6 +137,18 @@ pub struct OneSampleT {
 /// Errors: fewer than 2 values in either sample, non-finite values, a
 /// conf_level outside (0, 1), or `ZeroVariance` when se is zero or below
 /// 10 ε max(|x̄_a|, |x̄_b|) (R: "data are essentially constant").
+///
+/// # Example
+/// Student's sleep data, R's `t.test(a, b)`: t = −1.8608, df = 17.776, p = .0794.
+/// ```
+/// use study::stats::{ttest::welch_t, Alternative};
+/// let a = [0.7, -1.6, -0.2, -1.2, -0.1, 3.4, 3.7, 0.8, 0.0, 2.0];
+/// let b = [1.9, 0.8, 1.1, 0.1, -0.1, 4.4, 5.5, 1.6, 4.6, 3.4];
+/// let w = welch_t(&a, &b, Alternative::TwoSided, 0.95).unwrap();
+/// assert!((w.t - -1.860_813_467_5).abs() < 1e-9);
+/// assert!((w.df - 17.776_473_516_2).abs() < 1e-9);
+/// assert!((w.p - 0.079_394_140_19).abs() < 1e-10);
+/// ```
 pub fn welch_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64) -> StatsResult<TwoSampleT> {
     two_sample(a, b, alternative, conf_level, false)
 }
@@ -211,6 +223,20 @@ fn two_sample(
 /// Errors: `LengthMismatch` if the samples differ in length, fewer than 2
 /// pairs, non-finite values, a conf_level outside (0, 1), `ZeroVariance`
 /// when all differences are (essentially) equal.
+///
+/// # Example
+/// The sleep data as pairs, R's `t.test(a, b, paired = TRUE)`: t(9) = −4.0621,
+/// p = .00283, 95 % CI [−2.4599, −0.7001].
+/// ```
+/// use study::stats::{ttest::paired_t, Alternative};
+/// let a = [0.7, -1.6, -0.2, -1.2, -0.1, 3.4, 3.7, 0.8, 0.0, 2.0];
+/// let b = [1.9, 0.8, 1.1, 0.1, -0.1, 4.4, 5.5, 1.6, 4.6, 3.4];
+/// let t = paired_t(&a, &b, Alternative::TwoSided, 0.95).unwrap();
+/// assert!((t.t - -4.062_127_683_4).abs() < 1e-9);
+/// assert_eq!(t.df, 9.0);
+/// assert!((t.p - 0.002_832_890_197).abs() < 1e-11);
+/// assert!((t.ci_low - -2.459_885_763_3).abs() < 1e-9 && (t.ci_high - -0.700_114_236_7).abs() < 1e-9);
+/// ```
 pub fn paired_t(a: &[f64], b: &[f64], alternative: Alternative, conf_level: f64) -> StatsResult<PairedT> {
     let what = "paired t-test";
     if a.len() != b.len() {

@@ -90,6 +90,21 @@ pub struct PairDecision {
 /// Errors: fewer than 2 groups (`TooFewGroups`), a group with fewer than 2
 /// values (`TooFewObservations`), a non-finite value (`NonFinite`), all
 /// groups constant (`ZeroVariance`), `conf_level` outside (0, 1).
+///
+/// # Example
+/// R's `TukeyHSD(aov(weight ~ group, PlantGrowth))`: trt2 − trt1 = 0.865,
+/// 95 % CI [0.1738, 1.5562], p adj = .0120.
+/// ```
+/// use study::stats::tukey::tukey_hsd;
+/// let ctrl = [4.17, 5.58, 5.18, 6.11, 4.50, 4.61, 5.17, 4.53, 5.33, 5.14];
+/// let trt1 = [4.81, 4.17, 4.41, 3.59, 5.87, 3.83, 6.03, 4.89, 4.32, 4.69];
+/// let trt2 = [6.31, 5.12, 5.54, 5.50, 5.37, 5.29, 4.92, 6.15, 5.80, 5.26];
+/// let t = tukey_hsd(&[&ctrl, &trt1, &trt2], 0.95).unwrap();
+/// let pair = t.pairs.iter().find(|p| (p.a, p.b) == (1, 2)).unwrap();
+/// assert!((pair.diff.abs() - 0.865).abs() < 1e-12);
+/// assert!((pair.p_adj - 0.012_006_424_0).abs() < 1e-9);
+/// assert!((pair.ci_low.abs().min(pair.ci_high.abs()) - 0.173_783_948_6).abs() < 1e-8);
+/// ```
 pub fn tukey_hsd(groups: &[&[f64]], conf_level: f64) -> StatsResult<TukeyResult> {
     let pooled = pooled_groups(groups, conf_level)?;
     let se = |a: usize, b: usize| pooled.se(a, b);
