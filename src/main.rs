@@ -503,6 +503,27 @@ struct RealDataArgs {
     /// Intraclass correlations of the one metric: this column names the rater, --subject the rated target.
     #[arg(long, value_name = "RATER_COLUMN")]
     icc: Option<String>,
+    /// Adjust the correlation matrix's p-values over its pairs (R's p.adjust); the heat map's stars use them.
+    #[arg(long, value_enum)]
+    correlation_adjust: Option<CorrelationAdjustArg>,
+}
+
+/// `--correlation-adjust`: the command line's spelling of [`study::stats::pairwise::PAdjust`].
+#[derive(Clone, Copy, ValueEnum)]
+enum CorrelationAdjustArg {
+    /// Holm's step-down adjustment.
+    Holm,
+    /// Bonferroni's adjustment.
+    Bonferroni,
+}
+
+impl From<CorrelationAdjustArg> for study::stats::pairwise::PAdjust {
+    fn from(a: CorrelationAdjustArg) -> Self {
+        match a {
+            CorrelationAdjustArg::Holm => study::stats::pairwise::PAdjust::Holm,
+            CorrelationAdjustArg::Bonferroni => study::stats::pairwise::PAdjust::Bonferroni,
+        }
+    }
 }
 
 /// The plan of an analysis without a factor (`--items`, `--scale`,
@@ -539,6 +560,7 @@ fn unit_plan(
         icc_rater: args.real.icc.clone(),
         conf_level: args.conf_level,
         missing: args.real.missing.into(),
+        correlation_adjust: args.real.correlation_adjust.map(Into::into),
     })
 }
 
@@ -595,6 +617,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         choices: study::analysis::choices::Choices {
             missing: args.real.missing.into(),
             paired_anova: args.real.paired_anova,
+            correlation_adjust: args.real.correlation_adjust.map(Into::into),
         },
     };
     // The study file's checks of `[analysis]`, named by the flag here.

@@ -1,7 +1,9 @@
 //! The choices of an analysis of real data, beside the plan's columns: how
 //! missing values are handled and what a design with two within levels
-//! reports. A study file writes them under `[analysis.choices]`; `study
-//! analyze` takes them from its flags (`--missing`, `--paired-anova`).
+//! reports, and whether a correlation matrix's p-values are adjusted. A
+//! study file writes them under `[analysis.choices]`; `study analyze` takes
+//! them from its flags (`--missing`, `--paired-anova`,
+//! `--correlation-adjust`).
 
 use serde::{Deserialize, Serialize};
 
@@ -18,4 +20,9 @@ pub struct Choices {
     /// the same p) beside the paired t-test.
     #[serde(default)]
     pub paired_anova: bool,
+    /// Adjusts the correlation matrix's p-values for multiplicity over its
+    /// k(k − 1)/2 pairs (R's `p.adjust`: `holm` or `bonferroni`); none by
+    /// default. The stars of the heat map then use the adjusted p.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation_adjust: Option<crate::stats::pairwise::PAdjust>,
 }

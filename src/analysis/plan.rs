@@ -335,7 +335,13 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
         describe_extra_levels(table, plan, &mut out)?;
     }
     if plan.correlation_matrix && plan.design == Design::Within && plan.metrics.len() >= 2 {
-        realdata::correlation_matrix(data, &plan.metrics, plan.choices.missing, &mut out)?;
+        realdata::correlation_matrix(
+            data,
+            &plan.metrics,
+            plan.choices.missing,
+            plan.choices.correlation_adjust,
+            &mut out,
+        )?;
     }
     if !plan.items.is_empty() {
         let items: Vec<&str> = plan.items.iter().map(String::as_str).collect();

@@ -3,6 +3,7 @@
 //! repeated-measures correlation of a within design, and correlation
 //! matrices with pairwise deletion. [`super::plan`] calls them.
 
+use crate::stats::pairwise::PAdjust;
 use std::borrow::Cow;
 
 use super::kinds::paired::PairedResult;
@@ -120,10 +121,25 @@ pub(crate) fn rm_corr(data: &LongData, x: &str, y: &str, conf: f64, out: &mut An
 /// The Pearson correlation matrix of `metrics` over the kept rows: with
 /// [`Missing::Pairwise`] each pair over the rows complete in both (n is
 /// then the smallest pair's), else over the rows complete in every metric.
+/// The symmetric matrix of `p` adjusted by `method` over the family of its
+/// k(k − 1)/2 pairs above the diagonal (R's `p.adjust(p[upper.tri(p)])`);
+/// the diagonal is 0.
+fn adjusted_matrix(p: &[Vec<f64>], method: PAdjust) -> Vec<Vec<f64>> {
+    let k = p.len();
+    let upper: Vec<(usize, usize)> = (0..k).flat_map(|i| (i + 1..k).map(move |j| (i, j))).collect();
+    let adjusted = crate::stats::pairwise::p_adjust(&upper.iter().map(|&(i, j)| p[i][j]).collect::<Vec<_>>(), method);
+    let mut out = vec![vec![0.0; k]; k];
+    for (&(i, j), q) in upper.iter().zip(adjusted) {
+        (out[i][j], out[j][i]) = (q, q);
+    }
+    out
+}
+
 pub(crate) fn correlation_matrix(
     data: &LongData,
     metrics: &[String],
     missing: Missing,
+    adjust: Option<PAdjust>,
     out: &mut AnalysisOutput,
 ) -> AnalysisResult<()> {
     let names: Vec<&str> = metrics.iter().map(String::as_str).collect();
@@ -132,11 +148,14 @@ pub(crate) fn correlation_matrix(
         let vars: Vec<&[f64]> = metrics.iter().map(|m| kept.column(m).unwrap_or(&[])).collect();
         let matrix = stats::correlation::correlation_matrix(&vars, stats::correlation::CorrMethod::Pearson)
             .map_err(|e| AnalysisError::stats("correlation matrix of the metrics", e))?;
+        let p_adjusted = adjust.map(|method| adjusted_matrix(&matrix.p, method));
         out.analyses.push(AnalysisRecord::CorrelationMatrix {
             variables: metrics.to_vec(),
             r: matrix.r,
             p: matrix.p,
             n: matrix.n,
+            adjust,
+            p_adjusted,
         });
         return Ok(());
     }
@@ -161,6 +180,14 @@ pub(crate) fn correlation_matrix(
         "correlation matrix: pairwise deletion, each r over the rows complete in its two metrics (n = {n_min} \
          for the pair with the fewest)"
     ));
-    out.analyses.push(AnalysisRecord::CorrelationMatrix { variables: metrics.to_vec(), r, p, n: n_min });
+    let p_adjusted = adjust.map(|method| adjusted_matrix(&p, method));
+    out.analyses.push(AnalysisRecord::CorrelationMatrix {
+        variables: metrics.to_vec(),
+        r,
+        p,
+        n: n_min,
+        adjust,
+        p_adjusted,
+    });
     Ok(())
 }

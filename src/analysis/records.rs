@@ -100,7 +100,18 @@ pub enum AnalysisRecord {
     /// How often an observable event (interaction pattern) occurred at a level.
     InteractionPattern { level: String, pattern: String, count: usize },
     /// A matrix of pairwise Pearson correlations with their p-values.
-    CorrelationMatrix { variables: Vec<String>, r: Vec<Vec<f64>>, p: Vec<Vec<f64>>, n: usize },
+    CorrelationMatrix {
+        variables: Vec<String>,
+        r: Vec<Vec<f64>>,
+        p: Vec<Vec<f64>>,
+        n: usize,
+        /// The multiplicity adjustment of `p_adjusted`, when one was asked for.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        adjust: Option<crate::stats::pairwise::PAdjust>,
+        /// `p` adjusted over the k(k − 1)/2 pairs (the diagonal stays 0).
+        #[serde(skip_serializing_if = "Option::is_none")]
+        p_adjusted: Option<Vec<Vec<f64>>>,
+    },
     /// One effect of a factorial ANOVA.
     FactorialAnova {
         metric: String,
@@ -205,7 +216,14 @@ mod tests {
     fn every_record_has_a_registered_kind_matching_its_tag() {
         let records = [
             AnalysisRecord::InteractionPattern { level: "x".into(), pattern: "p".into(), count: 1 },
-            AnalysisRecord::CorrelationMatrix { variables: vec![], r: vec![], p: vec![], n: 0 },
+            AnalysisRecord::CorrelationMatrix {
+                variables: vec![],
+                r: vec![],
+                p: vec![],
+                n: 0,
+                adjust: None,
+                p_adjusted: None,
+            },
             AnalysisRecord::Tukey {
                 metric: "m".into(),
                 design: crate::data::Design::Within,

@@ -84,6 +84,8 @@ pub struct UnitPlan {
     pub conf_level: f64,
     /// Missing values.
     pub missing: Missing,
+    /// The multiplicity adjustment of the correlation matrix's p-values.
+    pub correlation_adjust: Option<crate::stats::pairwise::PAdjust>,
 }
 
 /// Each participant's scores on the scales: a column per scale.
@@ -184,7 +186,7 @@ fn matrix(table: &Table, plan: &UnitPlan, out: &mut AnalysisOutput) -> AnalysisR
         columns: plan.metrics.iter().cloned().zip(cols).collect(),
         cells,
     };
-    super::realdata::correlation_matrix(&data, &plan.metrics, plan.missing, out)
+    super::realdata::correlation_matrix(&data, &plan.metrics, plan.missing, plan.correlation_adjust, out)
 }
 
 /// α (with the scale's name and reversed items), ω and the item notes of a

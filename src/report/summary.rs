@@ -77,23 +77,58 @@ fn significant_pairs(output: &AnalysisOutput) -> Vec<String> {
         .collect()
 }
 
+/// The width the summary's free text is wrapped to (its tables are as wide
+/// as their cells).
+const SUMMARY_WIDTH: usize = 100;
+
+/// `items` joined by `sep` and a space after `prefix`, wrapped at `width`
+/// characters with the continuation lines indented under the first item
+/// (by four spaces after a prefix longer than a third of the width); ends
+/// with a newline. An item longer than a line gets a line of its own.
+fn wrap_items(prefix: &str, items: &[String], sep: &str, width: usize) -> String {
+    // under the first item when the prefix is short, else a small hanging indent
+    let lead = prefix.chars().count();
+    let indent = " ".repeat(if lead <= width / 3 { lead } else { 4 });
+    let mut out = String::from(prefix);
+    let mut column = prefix.chars().count();
+    for (k, item) in items.iter().enumerate() {
+        let piece = if k + 1 < items.len() { format!("{item}{sep}") } else { item.clone() };
+        let len = piece.chars().count();
+        if k > 0 {
+            if column + 1 + len > width {
+                out.push('\n');
+                out.push_str(&indent);
+                column = indent.chars().count();
+            } else {
+                out.push(' ');
+                column += 1;
+            }
+        }
+        out.push_str(&piece);
+        column += len;
+    }
+    out.push('\n');
+    out
+}
+
 /// The summary of `output` as text.
 pub fn summary(output: &AnalysisOutput) -> String {
     if !output.factors.is_empty() {
         return super::factorial_summary::summary(output);
     }
     let mut text = String::new();
-    let levels = output.levels.join(", ");
     let paired = super::summary_paired::paired_tests(output);
     match output.design {
         _ if output.factor.is_empty() => text.push_str(&super::summary_paired::unit_head(output)),
         Design::Within if paired.is_some() => text.push_str(paired.as_deref().unwrap_or_default()),
         Design::Within => {
-            text.push_str(&format!(
-                "Repeated-measures ANOVA, n = {} participants, levels: {levels}\n\
-                 df (GG): Greenhouse–Geisser corrected degrees of freedom; p is the corrected p\n\n",
-                output.n_subjects
+            text.push_str(&wrap_items(
+                &format!("Repeated-measures ANOVA, n = {} participants, levels: ", output.n_subjects),
+                &output.levels,
+                ",",
+                SUMMARY_WIDTH,
             ));
+            text.push_str("df (GG): Greenhouse–Geisser corrected degrees of freedom; p is the corrected p\n\n");
             let mut t = TextTable::new(&["Metric", "df (GG)", "MSE", "F", "p", "Sig."]);
             for r in &output.analyses {
                 if let AnalysisRecord::RmAnova { metric, result } = r {
@@ -116,12 +151,15 @@ pub fn summary(output: &AnalysisOutput) -> String {
             }
         }
         Design::Between => {
-            text.push_str(&format!(
-                "Between-subjects comparison, n = {} participants, levels: {levels}\n\n",
-                output.n_subjects
+            text.push_str(&wrap_items(
+                &format!("Between-subjects comparison, n = {} participants, levels: ", output.n_subjects),
+                &output.levels,
+                ",",
+                SUMMARY_WIDTH,
             ));
-            let mut t = TextTable::new(&["Metric", "Test", "Means (SD)", "Result", "Effect"]);
-            let mean_sd = |metric: &str| {
+            text.push('\n');
+            let mut t = TextTable::new(&["Metric", "Test", "Result", "Effect"]);
+            let mean_sd = |metric: &str| -> Vec<String> {
                 output
                     .analyses
                     .iter()
@@ -133,29 +171,32 @@ pub fn summary(output: &AnalysisOutput) -> String {
                         )),
                         _ => None,
                     })
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                    .collect()
             };
+            let mut means = Vec::new();
             for r in &output.analyses {
                 match r {
-                    AnalysisRecord::WelchT { metric, a, b, result } => t.push(vec![
-                        metric.clone(),
-                        format!("Welch t ({a} vs {b})"),
-                        mean_sd(metric),
-                        apa::apa_t(result.t, result.df, result.p),
-                        format!("g = {}", apa::fmt_fixed(result.hedges_g, 2)),
-                    ]),
-                    AnalysisRecord::Anova { metric, result } => t.push(vec![
-                        metric.clone(),
-                        "ANOVA".into(),
-                        mean_sd(metric),
-                        apa::apa_f(result.f, result.df1, result.df2, result.p),
-                        format!("η² = {:.3}", result.eta_sq),
-                    ]),
+                    AnalysisRecord::WelchT { metric, a, b, result } => {
+                        t.push(vec![
+                            metric.clone(),
+                            format!("Welch t ({a} vs {b})"),
+                            apa::apa_t(result.t, result.df, result.p),
+                            format!("g = {}", apa::fmt_fixed(result.hedges_g, 2)),
+                        ]);
+                        means.push(wrap_items(&format!("  {metric}: "), &mean_sd(metric), ";", SUMMARY_WIDTH));
+                    }
+                    AnalysisRecord::Anova { metric, result } => {
+                        t.push(vec![
+                            metric.clone(),
+                            "ANOVA".into(),
+                            apa::apa_f(result.f, result.df1, result.df2, result.p),
+                            format!("η² = {:.3}", result.eta_sq),
+                        ]);
+                        means.push(wrap_items(&format!("  {metric}: "), &mean_sd(metric), ";", SUMMARY_WIDTH));
+                    }
                     AnalysisRecord::WelchAnova { metric, result } => t.push(vec![
                         metric.clone(),
                         "Welch ANOVA".into(),
-                        String::new(),
                         apa::apa_f(result.f, result.df1, result.df2, result.p),
                         String::new(),
                     ]),
@@ -163,6 +204,10 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 }
             }
             text.push_str(&t.render());
+            if !means.is_empty() {
+                text.push_str("\nMeans (SD) per condition:\n");
+                text.push_str(&means.concat());
+            }
             let significant = significant_pairs(output);
             if !significant.is_empty() {
                 text.push_str("\nTukey HSD comparisons with p < .05:\n");
@@ -211,4 +256,24 @@ pub fn summary(output: &AnalysisOutput) -> String {
         }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_items;
+
+    #[test]
+    fn items_wrap_under_the_first() {
+        let items: Vec<String> =
+            ["alpha 1.00 (0.10)", "beta 2.00 (0.20)", "gamma 3.00 (0.30)"].map(String::from).into();
+        assert_eq!(
+            wrap_items("  m: ", &items, ";", 100),
+            "  m: alpha 1.00 (0.10); beta 2.00 (0.20); gamma 3.00 (0.30)\n"
+        );
+        assert_eq!(
+            wrap_items("  m: ", &items, ";", 30),
+            "  m: alpha 1.00 (0.10);\n     beta 2.00 (0.20);\n     gamma 3.00 (0.30)\n"
+        );
+        assert_eq!(wrap_items("  m: ", &[], ";", 30), "  m: \n");
+    }
 }

@@ -190,19 +190,19 @@ fn anova(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 /// Pairwise correlations: the requested pairs (Pearson and Spearman) and the
 /// upper triangle of the metrics' correlation matrix.
 fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
-    let mut rows: Vec<(String, String, String, f64, f64, usize)> = Vec::new();
+    let mut rows: Vec<(String, String, String, f64, f64, usize, Option<f64>)> = Vec::new();
     for r in records {
         match r {
             AnalysisRecord::Pearson { x, y, result } => {
-                rows.push(("pearson".into(), x.clone(), y.clone(), result.r, result.p, result.n))
+                rows.push(("pearson".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
             }
             AnalysisRecord::Spearman { x, y, result } => {
-                rows.push(("spearman".into(), x.clone(), y.clone(), result.rho, result.p, result.n))
+                rows.push(("spearman".into(), x.clone(), y.clone(), result.rho, result.p, result.n, None))
             }
             AnalysisRecord::RmCorr { x, y, result } => {
-                rows.push(("rm_corr".into(), x.clone(), y.clone(), result.r, result.p, result.n))
+                rows.push(("rm_corr".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
             }
-            AnalysisRecord::CorrelationMatrix { variables, r, p, n } => {
+            AnalysisRecord::CorrelationMatrix { variables, r, p, n, p_adjusted, .. } => {
                 for i in 0..variables.len() {
                     for j in i + 1..variables.len() {
                         rows.push((
@@ -212,6 +212,7 @@ fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
                             r[i][j],
                             p[i][j],
                             *n,
+                            p_adjusted.as_ref().map(|q| q[i][j]),
                         ));
                     }
                 }
@@ -227,6 +228,12 @@ fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
         .float("p", rows.iter().map(|r| r.4))
         .int("n", rows.iter().map(|r| r.5 as i64))
         .text("stars", rows.iter().map(|r| apa::stars(r.4)));
+    // the adjusted p of the matrix's pairs, when the analysis adjusted them
+    let b = if rows.iter().any(|r| r.6.is_some()) {
+        b.float("p_adjusted", rows.iter().map(|r| r.6.unwrap_or(f64::NAN)))
+    } else {
+        b
+    };
     build(b, rows.len())
 }
 

@@ -11,6 +11,7 @@ pub use common::*;
 
 pub mod anova;
 pub mod apa;
+pub mod cluster;
 pub mod correlation;
 pub mod descriptive;
 pub mod distributions;

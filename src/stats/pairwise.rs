@@ -6,7 +6,7 @@ use super::{Alternative, StatsError, StatsResult};
 use serde::Serialize;
 
 /// p-value adjustment method (R: `p.adjust(method = ...)`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PAdjust {
     /// Holm's step-down method (Holm 1979).

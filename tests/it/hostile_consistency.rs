@@ -197,6 +197,7 @@ fn a_figure_that_cannot_be_written_gives_its_path_and_the_cause() {
     let fig = BoxPlot {
         labels: Labels::new("t", "x", "y"),
         series: vec![Series::new("a", vec![1.0, 2.0, 3.0]), Series::new("b", vec![2.0, 3.0, 5.0])],
+        profiles: false,
     };
     let e = box_plot(&path, &FigureStyle::new(&["a", "b"]).unwrap(), &fig).unwrap_err().to_string();
     assert_eq!(e.lines().count(), 1, "{e}");

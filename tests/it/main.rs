@@ -41,6 +41,7 @@ mod power;
 mod realdata_inputs;
 mod report_render;
 mod stats_anova;
+mod stats_cluster;
 mod stats_correlation;
 mod stats_distributions;
 mod stats_factorial;

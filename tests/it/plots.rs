@@ -55,6 +55,7 @@ fn box_fig() -> BoxPlot {
     BoxPlot {
         labels: Labels::new("Stability by robot personality", "Robot personality", "Stability (proportion)"),
         series: stability(),
+        profiles: false,
     }
 }
 
@@ -309,6 +310,7 @@ fn colour_follows_the_run_condition_list_not_the_figure() {
     let fig = BoxPlot {
         labels: Labels::new("Leader only", "Robot personality", "Stability (proportion)"),
         series: vec![stability()[2].clone()],
+        profiles: false,
     };
     box_plot(&path, &style(), &fig).unwrap();
     let png = decode(&path);
@@ -476,6 +478,7 @@ fn degenerate_but_valid_input_draws() {
     let f = BoxPlot {
         labels: Labels::new("One value", "", ""),
         series: vec![Series::new("patient", vec![0.5]), Series::new("leader", vec![2.0, 2.0, 2.0])],
+        profiles: false,
     };
     box_plot(&dir.join("box.png"), &s, &f).unwrap();
     let f = EpisodePlot {
@@ -499,4 +502,51 @@ fn degenerate_but_valid_input_draws() {
         assert_eq!((png.width, png.height), (1600, 1000));
         assert!(png.ink_share() > 0.01, "{name} is blank");
     }
+}
+
+#[test]
+fn profile_lines_join_paired_values_only() {
+    let dir = out_dir("box_profiles");
+    let (plain, joined, unequal, unequal_plain) =
+        (dir.join("plain.png"), dir.join("joined.png"), dir.join("unequal.png"), dir.join("unequal_plain.png"));
+    box_plot(&plain, &style(), &box_fig()).unwrap();
+    box_plot(&joined, &style(), &BoxPlot { profiles: true, ..box_fig() }).unwrap();
+    let (a, b) = (decode(&plain), decode(&joined));
+    // the grey of the lines appears only where profiles are drawn
+    let grey = [0xB8, 0xB8, 0xB8];
+    assert!(
+        b.near(grey, 40) > a.near(grey, 40) + 2000,
+        "no profile lines: {} vs {}",
+        b.near(grey, 40),
+        a.near(grey, 40)
+    );
+    // series of different lengths are not one participant's values: no lines
+    let mut series = stability();
+    series[1].values.pop();
+    let fig = BoxPlot { labels: box_fig().labels, series, profiles: true };
+    box_plot(&unequal, &style(), &fig).unwrap();
+    box_plot(&unequal_plain, &style(), &BoxPlot { profiles: false, ..fig }).unwrap();
+    assert_eq!(std::fs::read(unequal).unwrap(), std::fs::read(unequal_plain).unwrap());
+}
+
+#[test]
+fn large_heatmap_drops_cell_text_and_thins_labels() {
+    let n = 90;
+    let r: Vec<Vec<f64>> = (0..n)
+        .map(|i| (0..n).map(|j| if i == j { 1.0 } else { ((i * 7 + j * 3) % 19) as f64 / 19.0 - 0.5 }).collect())
+        .collect();
+    let r: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| if i < j { r[i][j] } else { r[j][i] }).collect()).collect();
+    let fig = CorrelationHeatmap {
+        title: "Ninety metrics".into(),
+        variables: (0..n).map(|i| format!("metric_{i}")).collect(),
+        r,
+        p: None,
+        scale_label: "Pearson r".into(),
+    };
+    let style = style().with_size(FigureStyle::MIN_WIDTH, 1800).unwrap();
+    let path = out_dir("heatmap_large").join("ninety.png");
+    correlation_heatmap(&path, &style, &fig).unwrap();
+    assert_figure(&path, FigureStyle::MIN_WIDTH, 1800);
+    assert_eq!(heatmap::label_step(n), 3);
+    assert_eq!(heatmap::label_step(40), 1);
 }

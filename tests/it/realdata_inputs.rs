@@ -400,3 +400,37 @@ fn errors_name_the_cause() {
     let e = err(&[&items, "--design", "between", "--subject", "q1", "--factor", "Subj", "--metrics", "q2"]);
     assert!(e.contains("every level of 'Subj' has exactly one row") && e.contains("participant column"), "{e}");
 }
+
+/// The correlation matrix of one row per unit with its p-values adjusted over
+/// the pairs, as R's `p.adjust` (tests/reference/correlation_adjust.R on
+/// `mtcars`); without the flag no adjusted p is written.
+#[test]
+fn the_correlation_matrix_is_holm_or_bonferroni_adjustable() {
+    let fx = common::fixture_json("correlation_adjust.json");
+    let columns: Vec<&str> = fx["columns"].as_array().unwrap().iter().map(|c| c.as_str().unwrap()).collect();
+    let metrics = columns.join(",");
+    for method in ["holm", "bonferroni"] {
+        let (o, out, _tmp) =
+            run(&[&data("mtcars.csv"), "--subject", "car", "--metrics", &metrics, "--correlation-adjust", method]);
+        ok(&o);
+        let res = results(&out);
+        let m = record(&res, "correlation_matrix");
+        assert_eq!(m["adjust"], method);
+        let index = |name: &str| columns.iter().position(|c| *c == name).unwrap();
+        for pair in fx["pairs"].as_array().unwrap() {
+            let (i, j) = (index(pair["x"].as_str().unwrap()), index(pair["y"].as_str().unwrap()));
+            let what = format!("{method} {} ~ {}", pair["x"], pair["y"]);
+            close(&m["r"][i][j], pair["r"].as_f64().unwrap(), 1e-10, &what);
+            close(&m["p"][i][j], pair["p"].as_f64().unwrap(), 1e-8, &what);
+            close(&m["p_adjusted"][i][j], pair[method].as_f64().unwrap(), 1e-8, &what);
+            close(&m["p_adjusted"][j][i], pair[method].as_f64().unwrap(), 1e-8, &what);
+        }
+        let csv = std::fs::read_to_string(out.join("tables/correlations.csv")).unwrap();
+        assert!(csv.lines().next().unwrap().ends_with(",p_adjusted"), "{csv}");
+    }
+    let (o, out, _tmp) = run(&[&data("mtcars.csv"), "--subject", "car", "--metrics", &metrics]);
+    ok(&o);
+    let res = results(&out);
+    let m = record(&res, "correlation_matrix");
+    assert!(m.get("adjust").is_none() && m.get("p_adjusted").is_none(), "{m}");
+}

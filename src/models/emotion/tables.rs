@@ -168,18 +168,10 @@ pub fn mean_ci(xs: &[f64]) -> (f64, f64, Option<f64>) {
     (mean, sd, half)
 }
 
-/// Holm's step-down adjustment of `p` (in the input order).
+/// Holm's step-down adjustment of `p` (in the input order), as R's
+/// `p.adjust(p, "holm")` ([`crate::stats::pairwise::p_adjust`]).
 pub fn holm(p: &[f64]) -> Vec<f64> {
-    let m = p.len();
-    let mut order: Vec<usize> = (0..m).collect();
-    order.sort_by(|&i, &j| p[i].total_cmp(&p[j]).then(i.cmp(&j)));
-    let mut out = vec![0.0; m];
-    let mut running: f64 = 0.0;
-    for (rank, &i) in order.iter().enumerate() {
-        running = running.max(((m - rank) as f64 * p[i]).min(1.0));
-        out[i] = running;
-    }
-    out
+    crate::stats::pairwise::p_adjust(p, crate::stats::pairwise::PAdjust::Holm)
 }
 
 /// TOST p-value of a difference `diff` with standard error `se` and `df`

@@ -37,6 +37,12 @@ pub struct BoxPlot {
     pub labels: Labels,
     /// One series per condition; `label` must be in the style's conditions.
     pub series: Vec<Series>,
+    /// Whether value i of every series is the same participant's: each
+    /// participant's points are then joined by a thin line across the
+    /// conditions (a profile, or spaghetti, plot), drawn when the series have
+    /// one length and no box is subsampled.
+    #[serde(default)]
+    pub profiles: bool,
 }
 
 /// Input of [`grouped_box_plot`]: categories on the x axis, one box per
@@ -130,7 +136,12 @@ pub fn box_plot(path: &Path, style: &FigureStyle, fig: &BoxPlot) -> Result<(), P
     }
     let categories: Vec<String> =
         order.iter().map(|&i| format!("{} (n = {})", fig.series[i].label, fig.series[i].values.len())).collect();
-    draw(path, style, &fig.labels, categories, groups, Vec::new())
+    let n = fig.series[0].values.len();
+    let profiles = fig.profiles
+        && fig.series.iter().all(|s| s.values.len() == n)
+        && !sample::is_subsampled(n)
+        && fig.series.len() > 1;
+    draw(path, style, &fig.labels, categories, groups, Vec::new(), profiles)
 }
 
 /// Writes a grouped box plot: categories along the x axis, within each one
@@ -173,7 +184,7 @@ pub fn grouped_box_plot(path: &Path, style: &FigureStyle, fig: &GroupedBoxPlot) 
             });
         }
     }
-    draw(path, style, &fig.labels, fig.categories.clone(), groups, legend)
+    draw(path, style, &fig.labels, fig.categories.clone(), groups, legend, false)
 }
 
 /// One box to draw.
@@ -193,6 +204,7 @@ fn draw(
     categories: Vec<String>,
     groups: Vec<Group>,
     legend: Vec<LegendEntry>,
+    profiles: bool,
 ) -> Result<(), PlotError> {
     let mut stats = Vec::with_capacity(groups.len());
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -227,33 +239,35 @@ fn draw(
     frame.draw_grid(&c)?;
     let s = c.sizes;
     let slot = frame.x_slot();
+    let lw = (s.line * 0.75).max(2.0);
+    // where each observation is drawn: its group's centre plus its jitter
+    let mut drawn_points: Vec<Vec<(f64, f64)>> = Vec::with_capacity(groups.len());
+    let mut late_points = Vec::new();
     for (g, st) in groups.iter().zip(&stats) {
         let group_w = if g.slots > 1 { 0.84 * slot } else { slot };
         let sub = group_w / g.slots as f64;
         let centre = frame.px(g.category as f64) - group_w / 2.0 + (g.slot_pos as f64 + 0.5) * sub;
         let box_w = (0.7 * sub).min(0.55 * slot).min(260.0 * style.scale());
         let half = box_w / 2.0;
-        let lw = (s.line * 0.75).max(2.0);
         let dark = darken(g.colour);
         // observations: on top of the box when there are few; a subsample
         // of many is a cloud of small translucent dots under it, so that
         // the box, whiskers and median stay visible
         let many = sample::is_subsampled(g.values.len());
-        let points = |c: &Canvas| -> Result<(), PlotError> {
-            let (radius, fill, outline) = if many {
-                ((0.14 * s.tick).max(2.0), g.colour.mix(0.3), None)
-            } else {
-                ((0.28 * s.tick).max(4.0), g.colour.mix(0.9), Some((dark.to_rgba(), 1.5 * style.scale())))
-            };
-            let spread = (half * 0.75).max(radius);
-            for i in sample::drawn(g.values.len()) {
-                let x = centre + jitter(g.seed, i) * spread;
-                c.dot(x, frame.py(g.values[i]), radius, fill, outline)?;
-            }
-            Ok(())
+        let (radius, fill, outline) = if many {
+            ((0.14 * s.tick).max(2.0), g.colour.mix(0.3), None)
+        } else {
+            ((0.28 * s.tick).max(4.0), g.colour.mix(0.9), Some((dark.to_rgba(), 1.5 * style.scale())))
         };
+        let spread = (half * 0.75).max(radius);
+        let at: Vec<(f64, f64)> = sample::drawn(g.values.len())
+            .into_iter()
+            .map(|i| (centre + jitter(g.seed, i) * spread, frame.py(g.values[i])))
+            .collect();
         if many {
-            points(&c)?;
+            for &(x, y) in &at {
+                c.dot(x, y, radius, fill, outline)?;
+            }
         }
         // whiskers with caps
         let (ylo, yhi) = (frame.py(st.whisker_low), frame.py(st.whisker_high));
@@ -271,12 +285,32 @@ fn draw(
         let ym = frame.py(st.median);
         c.line(&[(centre - half, ym), (centre + half, ym)], AXIS.to_rgba(), lw * 1.6)?;
         if !many {
-            points(&c)?;
+            late_points.push((drawn_points.len(), radius, fill, outline));
+        }
+        drawn_points.push(at);
+    }
+    // profiles: participant i's points joined in the order of the categories,
+    // over the boxes and under the points
+    if profiles {
+        let mut by_category: Vec<usize> = (0..groups.len()).collect();
+        by_category.sort_by_key(|&k| groups[k].category);
+        let n = drawn_points.first().map_or(0, Vec::len);
+        for i in 0..n {
+            let path: Vec<(f64, f64)> = by_category.iter().map(|&k| drawn_points[k][i]).collect();
+            c.line(&path, PROFILE.mix(0.45), (0.5 * lw).max(1.0))?;
+        }
+    }
+    for (k, radius, fill, outline) in late_points {
+        for &(x, y) in &drawn_points[k] {
+            c.dot(x, y, radius, fill, outline)?;
         }
     }
     frame.draw_axes(&c)?;
     c.finish()
 }
+
+/// The colour of the participants' profile lines (a mid grey).
+const PROFILE: RGBColor = RGBColor(0x60, 0x60, 0x60);
 
 /// A darker shade of `c` for outlines (60 % of each channel).
 pub(crate) fn darken(c: RGBColor) -> RGBColor {

@@ -676,7 +676,11 @@ impl Frame {
                     size = (size - 2.0).max(s.min);
                 }
                 if x_labels_rotated {
-                    size = s.tick.min(0.8 * slot / (ASCENT + DESCENT)).max(s.min * 0.8);
+                    // blank categories leave their room to the labelled ones
+                    let labelled: Vec<usize> =
+                        cats.iter().enumerate().filter(|(_, c)| !c.is_empty()).map(|(i, _)| i).collect();
+                    let spacing = labelled.windows(2).map(|w| w[1] - w[0]).min().unwrap_or(1).max(1) as f64;
+                    size = s.tick.min(0.8 * slot * spacing / (ASCENT + DESCENT)).max(s.min * 0.8);
                     wrapped = cats.iter().map(|cat| vec![cat.clone()]).collect();
                     let mut h: f64 = 0.0;
                     for l in &wrapped {

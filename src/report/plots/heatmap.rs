@@ -1,7 +1,9 @@
 //! Correlation heat map: a square matrix of correlation coefficients, each
 //! cell coloured on a diverging scale from −1 (blue) through 0 (near white)
 //! to +1 (red), with the coefficient and its significance stars written in
-//! the cell and a colour bar at the right.
+//! the cell and a colour bar at the right. Above [`ANNOTATE_MAX`] variables
+//! the cells carry colour only, and above [`LABEL_MAX`] only every k-th
+//! variable is labelled, so the figure stays readable.
 //!
 //! Stands for handover fig. 11 (correlation matrix of the key metrics). The
 //! colour scale is ColorBrewer's RdBu (Brewer, colorbrewer2.org), which is
@@ -31,6 +33,18 @@ pub struct CorrelationHeatmap {
     pub p: Option<Vec<Vec<f64>>>,
     /// Label of the colour bar, e.g. `"Pearson r"`.
     pub scale_label: String,
+}
+
+/// The most variables whose cells are annotated with r and stars.
+pub const ANNOTATE_MAX: usize = 15;
+
+/// The most variables labelled on each axis; above it every k-th variable
+/// is, with k = ⌈n / LABEL_MAX⌉ (the first always).
+pub const LABEL_MAX: usize = 40;
+
+/// The step k of the labelled variables among `n` ([`LABEL_MAX`]).
+pub fn label_step(n: usize) -> usize {
+    n.div_ceil(LABEL_MAX).max(1)
 }
 
 /// ColorBrewer RdBu with 11 classes, from −1 (dark blue) to +1 (dark red).
@@ -95,6 +109,10 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
 
     let c = Canvas::new(path, style)?;
     let s = c.sizes;
+    let step = label_step(n);
+    let names: Vec<String> =
+        fig.variables.iter().enumerate().map(|(i, v)| if i % step == 0 { v.clone() } else { String::new() }).collect();
+    let annotate = n <= ANNOTATE_MAX;
     // colour bar: bar, ticks and tick labels, rotated label
     let bar_w = 1.2 * s.tick;
     let tick_w = c.text_width("\u{2212}0.5", s.tick, false)?.max(c.text_width("\u{2212}1.0", s.tick, false)?);
@@ -107,8 +125,8 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
             title: &fig.title,
             x_title: "",
             y_title: "",
-            x: AxisKind::Categories(fig.variables.clone()),
-            y: AxisKind::Categories(fig.variables.clone()),
+            x: AxisKind::Categories(names.clone()),
+            y: AxisKind::Categories(names),
             legend: Vec::new(),
             right_reserve: reserve,
             x_grid: false,
@@ -119,8 +137,9 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
     let (cw, ch) = (frame.x_slot(), frame.y_slot());
 
     // cell labels: one size for all cells, shrunk until the widest fits
-    let mut texts = vec![vec![(String::new(), String::new()); n]; n];
-    for i in 0..n {
+    let mut texts =
+        vec![vec![(String::new(), String::new()); if annotate { n } else { 0 }]; if annotate { n } else { 0 }];
+    for i in 0..texts.len() {
         for j in 0..n {
             let r = fig.r[i][j];
             let stars = match &fig.p {
@@ -159,8 +178,8 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
     }
 
     let gapw = (0.04 * cw.min(ch)).max(1.0).min(4.0 * style.scale());
-    for (i, (r_row, text_row)) in fig.r.iter().zip(&texts).enumerate() {
-        for (j, (&r, (num, stars))) in r_row.iter().zip(text_row).enumerate() {
+    for (i, r_row) in fig.r.iter().enumerate() {
+        for (j, &r) in r_row.iter().enumerate() {
             let x = frame.px(j as f64);
             let y = frame.py(i as f64);
             let fill = diverging(r);
@@ -171,6 +190,7 @@ pub fn correlation_heatmap(path: &Path, style: &FigureStyle, fig: &CorrelationHe
                 y + ch / 2.0 - gapw / 2.0,
             );
             c.fill_rect(cell, fill.to_rgba())?;
+            let Some((num, stars)) = texts.get(i).and_then(|row| row.get(j)) else { continue };
             let ink = if luminance(fill) < 0.5 { WHITE } else { TEXT };
             let lines = if two_lines && !stars.is_empty() {
                 vec![num.clone(), stars.clone()]

@@ -35,13 +35,13 @@ use super::model::{Expected, ModelReport, ModelReports};
 use super::results::{num, text, Results};
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::box_plot::CategorySeries;
-use crate::report::plots::sample;
 use crate::report::plots::{
     box_plot, correlation_heatmap, episode_plot, grouped_box_plot, mean_bars, pattern_counts, personality_plot,
     scatter_plot, share_bars, BandSample, BoxPlot, CorrelationHeatmap, EpisodePlot, EpisodePoint, EpisodeSeries,
     FigureStyle, GroupedBoxPlot, Labels, MeanBars, MeanCi, MeanCiSeries, PatternCounts, PersonalityPlot,
     PersonalityPoint, PlotError, ScatterPlot, ScatterPoint, Series, ShareBars,
 };
+use crate::report::plots::{heatmap, sample};
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed};
 use crate::stats::{correlation, descriptive, proportion, regression};
 
@@ -100,7 +100,7 @@ pub fn draw_figures(
         out,
         results,
         style,
-        set: FigureSet::default(),
+        pending: Vec::new(),
         model: results.run.model.as_deref().and_then(|name| models.iter().copied().find(|m| m.name == name)),
         factor: labels::prettify(&results.factor),
         used: BTreeSet::new(),
@@ -140,7 +140,23 @@ pub fn draw_figures(
         entropy_qgap(&mut ctx, &tables)?;
         patterns(&mut ctx)?;
     }
-    Ok(ctx.set)
+    ctx.draw_all()
+}
+
+/// A figure's drawing, deferred until every figure of the report is known.
+type DrawJob<'a> = Box<dyn FnOnce(&Path, &FigureStyle) -> Result<(), PlotError> + Send + 'a>;
+
+/// What the report says about one figure, in report order: a figure to
+/// draw, or why one is not drawn.
+enum Pending<'a> {
+    Skip(String),
+    Figure { stem: String, title: String, caption: String, style: FigureStyle, draw: DrawJob<'a> },
+}
+
+/// A queued entry after drawing.
+enum Drawn {
+    Skip(String),
+    Figure(RenderedFigure, Result<(), PlotError>),
 }
 
 /// State shared by the figure functions.
@@ -148,7 +164,7 @@ struct Ctx<'a> {
     out: PathBuf,
     results: &'a Results,
     style: FigureStyle,
-    set: FigureSet,
+    pending: Vec<Pending<'a>>,
     /// What the report knows of the run's model (none for `study analyze`).
     model: Option<&'static ModelReport>,
     /// The factor's display name, e.g. "Personality".
@@ -156,27 +172,28 @@ struct Ctx<'a> {
     used: BTreeSet<String>,
 }
 
-impl Ctx<'_> {
-    /// Draws one figure as `figures/NAME.png` at the default size.
+impl<'a> Ctx<'a> {
+    /// Queues one figure as `figures/NAME.png` at the default size.
     fn emit(
         &mut self,
         name: &str,
         title: &str,
         caption: String,
-        draw: impl FnOnce(&Path, &FigureStyle) -> Result<(), PlotError>,
+        draw: impl FnOnce(&Path, &FigureStyle) -> Result<(), PlotError> + Send + 'a,
     ) -> ReportResult<()> {
         let style = self.style.clone();
         self.emit_with(name, title, caption, &style, draw)
     }
 
-    /// Draws one figure with `style` (e.g. a taller one).
+    /// Queues one figure with `style` (e.g. a taller one). The file name is
+    /// the name's stem, with `_2`, `_3`, … when an earlier figure has it.
     fn emit_with(
         &mut self,
         name: &str,
         title: &str,
         caption: String,
         style: &FigureStyle,
-        draw: impl FnOnce(&Path, &FigureStyle) -> Result<(), PlotError>,
+        draw: impl FnOnce(&Path, &FigureStyle) -> Result<(), PlotError> + Send + 'a,
     ) -> ReportResult<()> {
         let mut stem = file_stem(name);
         if self.used.contains(&stem) {
@@ -186,30 +203,62 @@ impl Ctx<'_> {
             }
             stem = format!("{stem}_{k}");
         }
-        let path = self.out.join(format!("{stem}.png"));
-        match draw(&path, style) {
-            Ok(()) => {
-                self.used.insert(stem.clone());
-                self.set.figures.push(RenderedFigure {
-                    file: format!("{FIGURES_DIR}/{stem}.png"),
-                    title: title.into(),
-                    caption,
-                    width: style.width(),
-                    height: style.height(),
-                });
-                Ok(())
+        self.used.insert(stem.clone());
+        self.pending.push(Pending::Figure {
+            stem,
+            title: title.into(),
+            caption,
+            style: style.clone(),
+            draw: Box::new(draw),
+        });
+        Ok(())
+    }
+
+    /// Draws the queued figures in parallel (each is its own file, so the
+    /// bytes do not depend on the threads) and lists them in report order.
+    /// A figure its data do not allow is removed and said so; any other
+    /// drawing error ends the report with the first one in report order.
+    fn draw_all(self) -> ReportResult<FigureSet> {
+        use rayon::prelude::*;
+        let out = self.out;
+        let drawn: Vec<Drawn> = self
+            .pending
+            .into_par_iter()
+            .map(|pending| match pending {
+                Pending::Skip(line) => Drawn::Skip(line),
+                Pending::Figure { stem, title, caption, style, draw } => {
+                    let result = draw(&out.join(format!("{stem}.png")), &style);
+                    let figure = RenderedFigure {
+                        file: format!("{FIGURES_DIR}/{stem}.png"),
+                        title,
+                        caption,
+                        width: style.width(),
+                        height: style.height(),
+                    };
+                    Drawn::Figure(figure, result)
+                }
+            })
+            .collect();
+        let mut set = FigureSet::default();
+        for drawn in drawn {
+            match drawn {
+                Drawn::Skip(line) => set.skipped.push(line),
+                Drawn::Figure(figure, Ok(())) => set.figures.push(figure),
+                Drawn::Figure(figure, Err(e)) => {
+                    let path = out.join(figure.file.trim_start_matches(&format!("{FIGURES_DIR}/")));
+                    if !is_data_error(&e) {
+                        return Err(ReportError::Output(format!("{}: {e}", path.display())));
+                    }
+                    let _ = std::fs::remove_file(&path);
+                    set.skipped.push(skip_line(&figure.title, format!("the data do not allow it ({e})")));
+                }
             }
-            Err(e) if is_data_error(&e) => {
-                let _ = std::fs::remove_file(&path);
-                self.skip(title, format!("the data do not allow it ({e})"));
-                Ok(())
-            }
-            Err(e) => Err(ReportError::Output(format!("{}: {e}", path.display()))),
         }
+        Ok(set)
     }
 
     fn skip(&mut self, what: &str, why: impl Into<String>) {
-        self.set.skipped.push(format!("{what}: not drawn, {}.", why.into().trim_end_matches('.')));
+        self.pending.push(Pending::Skip(skip_line(what, why.into())));
     }
 
     /// " It stands for fig. N of the paper." when the model's paper has one.
@@ -235,6 +284,11 @@ impl Ctx<'_> {
     fn level_list(&self) -> String {
         self.results.levels.join(", ")
     }
+}
+
+/// "WHAT: not drawn, WHY."
+fn skip_line(what: &str, why: String) -> String {
+    format!("{what}: not drawn, {}.", why.trim_end_matches('.'))
 }
 
 /// Plot errors that come from the data (skip the figure) rather than from
@@ -400,6 +454,25 @@ impl<'t> Rows<'t> {
         Some(self.levels.iter().cloned().zip(groups).filter(|(_, v)| !v.is_empty()).collect())
     }
 
+    /// Whether the values [`Rows::by_level`] gives for `column` are aligned:
+    /// every level with values holds the same participants, once each, in
+    /// the same order, so value i of each level is one participant's.
+    fn aligned(&self, column: &str) -> bool {
+        let Some(values) = self.table.numbers(column) else { return false };
+        let mut order: Vec<Vec<u32>> = vec![Vec::new(); self.levels.len()];
+        for (i, v) in values.iter().enumerate() {
+            if let (Some(k), Some(_), Some(s)) = (self.level_index(i), v, self.subject.codes[i]) {
+                order[k].push(s);
+            }
+        }
+        let mut filled = order.iter().filter(|o| !o.is_empty());
+        let Some(first) = filled.next() else { return false };
+        let mut distinct = first.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        distinct.len() == first.len() && filled.all(|o| o == first)
+    }
+
     /// `(level index, x, y)` of every kept row with both values.
     fn pairs(&self, x: &str, y: &str) -> Option<Vec<(usize, f64, f64)>> {
         let (xs, ys) = (self.table.numbers(x)?, self.table.numbers(y)?);
@@ -562,7 +635,7 @@ fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         annotation,
         fit_label: "Least-squares fit, 95 % CI".into(),
     };
-    ctx.emit(&format!("scatter_{x}_{y}"), &title, caption, |p, s| scatter_plot(p, s, &fig))
+    ctx.emit(&format!("scatter_{x}_{y}"), &title, caption, move |p, s| scatter_plot(p, s, &fig))
 }
 
 /// `s` with its first letter in lower case, unless the word is an
@@ -681,6 +754,16 @@ fn band_for(pairs: &[Pair]) -> (Vec<BandSample>, String) {
     }
 }
 
+/// `holm` → `Holm`.
+fn capitalise(word: &str) -> String {
+    let mut chars = word.chars();
+    chars.next().map(|c| c.to_uppercase().chain(chars).collect()).unwrap_or_default()
+}
+
+/// The most metrics the heat map shows in their own order; above it they are
+/// ordered by clustering.
+const CLUSTER_ABOVE: usize = 30;
+
 /// Heat map of the `correlation_matrix` record.
 fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
     let Some(rec) = ctx.results.records("correlation_matrix").next() else { return Ok(()) };
@@ -692,15 +775,49 @@ fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
     let matrix = |key: &str| -> Option<Vec<Vec<f64>>> {
         rec.get(key)?.as_array()?.iter().map(|row| row.as_array()?.iter().map(Value::as_f64).collect()).collect()
     };
-    let (Some(vars), Some(r)) = (vars, matrix("r")) else {
+    let (Some(mut vars), Some(mut r)) = (vars, matrix("r")) else {
         ctx.skip(title, "the correlation_matrix record lacks its variables or r");
         return Ok(());
     };
+    // the stars use the adjusted p when the analysis adjusted them
+    let adjust = rec.get("adjust").and_then(Value::as_str).map(str::to_string);
+    let mut p = if adjust.is_some() { matrix("p_adjusted") } else { matrix("p") };
+    let count = vars.len();
+    let mut arrangement = String::new();
+    if count > CLUSTER_ABOVE && r.iter().all(|row| row.len() == count && row.iter().all(|v| v.is_finite())) {
+        let distance: Vec<f64> = r.iter().flat_map(|row| row.iter().map(|v| 1.0 - v)).collect();
+        if let Ok(order) = crate::stats::cluster::average_linkage_order(&distance, count) {
+            let permute = |m: &[Vec<f64>]| -> Vec<Vec<f64>> {
+                order.iter().map(|&i| order.iter().map(|&j| m[i][j]).collect()).collect()
+            };
+            r = permute(&r);
+            p = p.filter(|m| m.len() == count && m.iter().all(|row| row.len() == count)).map(|m| permute(&m));
+            vars = order.iter().map(|&i| vars[i].clone()).collect();
+            arrangement = format!(
+                " Above {CLUSTER_ABOVE} metrics the rows and columns are ordered by average-linkage clustering on 1 − r (R's hclust(as.dist(1 − r), \"average\") order), so correlated metrics sit together."
+            );
+        }
+    }
+    if count > heatmap::ANNOTATE_MAX {
+        arrangement.push_str(&format!(" Above {} metrics the cells are not annotated", heatmap::ANNOTATE_MAX));
+        let step = heatmap::label_step(count);
+        arrangement.push_str(&if step > 1 { format!("; one metric in {step} is labelled.") } else { ".".into() });
+    }
     let n = rec.get("n").and_then(Value::as_u64).map(|n| format!(", n = {n}")).unwrap_or_default();
     let full_title = format!("Correlation matrix of the metrics (Pearson r{n})");
     let unit = if ctx.results.is_within() { " over participant × level rows" } else { "" };
+    let stars = if count > heatmap::ANNOTATE_MAX {
+        String::new()
+    } else {
+        match &adjust {
+            Some(method) => {
+                format!("; stars: * p < .05, ** p < .01, *** p < .001 ({}-adjusted over the pairs)", capitalise(method))
+            }
+            None => "; stars: * p < .05, ** p < .01, *** p < .001 (uncorrected)".into(),
+        }
+    };
     let caption = format!(
-        "Pearson correlations of the metrics{unit}{n}; colour from −1 (blue) to +1 (red); stars: * p < .05, ** p < .01, *** p < .001 (uncorrected). Rows and columns: {}.{}",
+        "Pearson correlations of the metrics{unit}{n}; colour from −1 (blue) to +1 (red){stars}. Rows and columns: {}.{arrangement}{}",
         vars.iter().map(|v| labels::measure(v).short).collect::<Vec<_>>().join(", "),
         ctx.paper("heatmap")
     );
@@ -708,13 +825,17 @@ fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
         title: full_title,
         variables: vars.iter().map(|v| labels::measure(v).short).collect(),
         r,
-        p: matrix("p"),
+        p,
         scale_label: "Pearson r".into(),
     };
     // roughly square cells: the rotated column labels take the bottom third
-    let height = (480 + 90 * fig.variables.len()).clamp(FigureStyle::MIN_HEIGHT as usize, 2400) as u32;
+    let height = if fig.variables.len() > heatmap::ANNOTATE_MAX {
+        1800
+    } else {
+        (480 + 90 * fig.variables.len()).clamp(FigureStyle::MIN_HEIGHT as usize, 2400) as u32
+    };
     let style = ctx.style.clone().with_size(FigureStyle::MIN_WIDTH, height)?;
-    ctx.emit_with("correlation_heatmap", title, caption, &style, |p, s| correlation_heatmap(p, s, &fig))
+    ctx.emit_with("correlation_heatmap", title, caption, &style, move |p, s| correlation_heatmap(p, s, &fig))
 }
 
 /// One box plot per metric (yes/no metrics are shown as bars of shares
@@ -734,6 +855,8 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         if !groups.is_empty() && (is_binary(&groups) || (!results.is_within() && distinct_values(&groups) <= 3)) {
             continue;
         }
+        let profiles = results.is_within() && rows.aligned(metric);
+        let joined = if profiles { "; grey lines join each participant's points across the levels" } else { "" };
         let per = if results.is_within() {
             format!("one per participant at each level (n = {})", rows.subjects())
         } else {
@@ -743,7 +866,7 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
             + &qq::rank_caption(results, metric);
         let shown = box_subsample_caption(groups.iter().map(|g| g.1.len()));
         let caption = format!(
-            "{} per {} ({}). Box: first quartile, median, third quartile; whiskers: the most extreme values within 1.5 × IQR of the box; points: {per}, spread sideways so they do not overlap.{shown}{test}{}{}",
+            "{} per {} ({}). Box: first quartile, median, third quartile; whiskers: the most extreme values within 1.5 × IQR of the box; points: {per}, spread sideways so they do not overlap{joined}.{shown}{test}{}{}",
             with_unit(&label),
             ctx.factor.to_lowercase(),
             ctx.level_list(),
@@ -753,8 +876,9 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         let fig = BoxPlot {
             labels: Labels::new(&title, qq::axis_with_rank_test(&ctx.factor, results, metric), label.axis()),
             series: groups.into_iter().map(|(l, v)| Series::new(l, v)).collect(),
+            profiles,
         };
-        ctx.emit(&format!("box_{metric}"), &title, caption, |p, s| box_plot(p, s, &fig))?;
+        ctx.emit(&format!("box_{metric}"), &title, caption, move |p, s| box_plot(p, s, &fig))?;
     }
     Ok(())
 }
@@ -899,7 +1023,7 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> Re
     };
     let name =
         if metrics.len() == 1 { format!("means_{}", metrics[0]) } else { format!("means_{}", metrics.join("_")) };
-    ctx.emit(&name, &title, caption, |p, s| mean_bars(p, s, &fig))
+    ctx.emit(&name, &title, caption, move |p, s| mean_bars(p, s, &fig))
 }
 
 /// A number without trailing zeros ("1", "0.5", "−3").
@@ -991,7 +1115,7 @@ fn answer_figure(ctx: &mut Ctx, rows: &Rows, col: &str) -> ReportResult<()> {
         categories: answers.iter().map(|a| a.1.clone()).collect(),
         series,
     };
-    ctx.emit(&format!("answers_{col}"), &title, caption, |p, s| share_bars(p, s, &fig))
+    ctx.emit(&format!("answers_{col}"), &title, caption, move |p, s| share_bars(p, s, &fig))
 }
 
 // ---------------------------------------------------------------------------
@@ -1042,7 +1166,7 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         y_range: half(yc),
         error_label: "Error bars: ± 1 SE".into(),
     };
-    ctx.emit("perceived_personality", title, caption, |p, s| personality_plot(p, s, &fig))
+    ctx.emit("perceived_personality", title, caption, move |p, s| personality_plot(p, s, &fig))
 }
 
 /// Cumulative reward per run split into the sum of its positive and of its
@@ -1085,7 +1209,7 @@ fn reward_split(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
         categories: vec!["Positive rewards".into(), "Negative rewards".into()],
         series,
     };
-    ctx.emit("cumulative_reward_split", title, caption, |p, s| grouped_box_plot(p, s, &fig))
+    ctx.emit("cumulative_reward_split", title, caption, move |p, s| grouped_box_plot(p, s, &fig))
 }
 
 /// The Wilson 95 % interval of the share `p` of `n` 0/1 values
@@ -1236,7 +1360,7 @@ fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
             ctx.paper(&format!("episodes:{column}"))
         );
         let fig = EpisodePlot { labels: Labels::new(&title, "Episode", label.axis()), series };
-        ctx.emit(&format!("episodes_{column}"), &title, caption, |p, s| episode_plot(p, s, &fig))?;
+        ctx.emit(&format!("episodes_{column}"), &title, caption, move |p, s| episode_plot(p, s, &fig))?;
     }
     Ok(())
 }
@@ -1298,7 +1422,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
         annotation,
         fit_label: "Least-squares fit, 95 % CI".into(),
     };
-    ctx.emit("scatter_entropy_qgap", title, caption, |p, s| scatter_plot(p, s, &fig))
+    ctx.emit("scatter_entropy_qgap", title, caption, move |p, s| scatter_plot(p, s, &fig))
 }
 
 /// Interaction-pattern counts per analysed level, from the
@@ -1354,7 +1478,7 @@ fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
     let rows = codes.len() * results.levels.len();
     let height = (FigureStyle::MIN_HEIGHT as usize).max(260 + rows * 30).min(FigureStyle::MAX_SIDE as usize) as u32;
     let style = ctx.style.clone().with_size(FigureStyle::MIN_WIDTH, height)?;
-    ctx.emit_with("interaction_patterns", &title, caption, &style, |p, s| pattern_counts(p, s, &fig))
+    ctx.emit_with("interaction_patterns", &title, caption, &style, move |p, s| pattern_counts(p, s, &fig))
 }
 
 /// Distribution of the feedback per condition (`data/attempts.csv`,
@@ -1408,7 +1532,7 @@ fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
             categories: values.iter().map(|v| fmt_fixed(*v, 0)).collect(),
             series,
         };
-        ctx.emit("feedback_per_condition", &title, caption, |p, s| share_bars(p, s, &fig))
+        ctx.emit("feedback_per_condition", &title, caption, move |p, s| share_bars(p, s, &fig))
     } else {
         let shown = box_subsample_caption(groups.iter().map(|g| g.1.len()));
         let caption = format!(
@@ -1418,8 +1542,9 @@ fn attempt_rewards(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
         let fig = BoxPlot {
             labels: Labels::new(&title, &ctx.factor, "Feedback per attempt"),
             series: groups.into_iter().map(|(l, v)| Series::new(l, v)).collect(),
+            profiles: false,
         };
-        ctx.emit("feedback_per_condition", &title, caption, |p, s| box_plot(p, s, &fig))
+        ctx.emit("feedback_per_condition", &title, caption, move |p, s| box_plot(p, s, &fig))
     }
 }
 

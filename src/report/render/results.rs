@@ -58,6 +58,31 @@ pub struct Results {
     pub notes: Vec<String>,
     /// The factors of a factorial design (empty for a one-factor design).
     pub factors: Vec<FactorView>,
+    /// Where the records of each test are in `analyses`, and the first
+    /// record of each (test, metric): the figures and sections look records
+    /// up per metric, which for hundreds of metrics must not scan them all.
+    index: RecordIndex,
+}
+
+/// Positions of the records in `analyses` by test and by (test, metric).
+#[derive(Debug, Clone, PartialEq, Default)]
+struct RecordIndex {
+    by_test: std::collections::HashMap<String, Vec<usize>>,
+    first_by_metric: std::collections::HashMap<(String, String), usize>,
+}
+
+impl RecordIndex {
+    fn new(analyses: &[Value]) -> RecordIndex {
+        let mut index = RecordIndex::default();
+        for (i, r) in analyses.iter().enumerate() {
+            let Some(test) = r.get("test").and_then(Value::as_str) else { continue };
+            index.by_test.entry(test.to_string()).or_default().push(i);
+            if let Some(metric) = r.get("metric").and_then(Value::as_str) {
+                index.first_by_metric.entry((test.to_string(), metric.to_string())).or_insert(i);
+            }
+        }
+        index
+    }
 }
 
 /// One factor of a factorial design as `results.json` names it.
@@ -172,6 +197,7 @@ impl Results {
             metrics,
             table,
             n_subjects: obj.get("n_subjects").and_then(Value::as_u64),
+            index: RecordIndex::new(&analyses),
             analyses,
             notes,
             factors,
@@ -190,7 +216,7 @@ impl Results {
 
     /// The records whose `"test"` is `test`, in file order.
     pub fn records<'a>(&'a self, test: &'a str) -> impl Iterator<Item = &'a Value> + 'a {
-        self.analyses.iter().filter(move |r| r.get("test").and_then(Value::as_str) == Some(test))
+        self.index.by_test.get(test).into_iter().flatten().map(move |&i| &self.analyses[i])
     }
 
     /// Every analysis record read back with its kind, in file order (a
@@ -201,6 +227,10 @@ impl Results {
 
     /// The first record of `test` whose field `key` is the string `value`.
     pub fn record_where<'a>(&'a self, test: &'a str, key: &str, value: &str) -> Option<&'a Value> {
+        if key == "metric" {
+            let i = self.index.first_by_metric.get(&(test.to_string(), value.to_string()))?;
+            return self.analyses.get(*i);
+        }
         self.records(test).find(|r| r.get(key).and_then(Value::as_str) == Some(value))
     }
 

@@ -118,7 +118,7 @@ pub(super) fn qq_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
                 values,
                 annotation,
             };
-            ctx.emit(&format!("qq_{metric}_{level}"), &title, caption, |p, s| qq_plot(p, s, &fig))?;
+            ctx.emit(&format!("qq_{metric}_{level}"), &title, caption, move |p, s| qq_plot(p, s, &fig))?;
         }
     }
     Ok(())
