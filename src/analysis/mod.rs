@@ -8,6 +8,7 @@
 pub mod assumptions;
 pub mod checks;
 pub mod choices;
+pub mod design;
 pub mod error;
 pub mod events;
 pub mod factorial;

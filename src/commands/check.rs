@@ -18,6 +18,7 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::analysis::analyse_long;
+use crate::analysis::factorial::analyse_factorial;
 use crate::check::render::{differences_table, seeds_table};
 use crate::check::seeds::{seeds_csv, SeedRow, Summary};
 use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
@@ -26,7 +27,6 @@ use crate::config::StudyFile;
 use crate::data::input_file::{self, InputKind, BASELINE, RESULTS_JSON};
 use crate::data::RowReader;
 use crate::error::{StudyError, StudyResult};
-use crate::models::registry;
 use crate::models::registry::load_study_profile;
 use crate::power::sweep::{replication_seed, sweep_levels};
 use crate::power::PowerCohort;
@@ -318,11 +318,16 @@ pub struct SeedsReport {
 /// `study power` simulates as replication r of the study's n (seed
 /// [`replication_seed`]`(study seed, n, r)`), its analysed rows read by the
 /// sweep's reader, analysed by every test of the plan ([`analyse_long`]).
+/// A plan of several factors analyses the cohort's factorial layout
+/// ([`crate::power::factorial::cohort_data`]) as `study run` does
+/// ([`analyse_factorial`]).
 fn analyse_replication(file: &StudyFile, model: &PowerCohort, reader: &RowReader, r: u64) -> StudyResult<Value> {
     let n = file.study.n;
     let seed = replication_seed(file.study.seed, n, r as usize);
-    let data = model.long_data(seed, n, &mut reader.clone())?;
-    let output = analyse_long(&data, &file.analysis)?;
+    let output = match file.analysis.factorial() {
+        Some(plan) => analyse_factorial(&crate::power::factorial::cohort_data(model, plan, seed, n)?, plan)?,
+        None => analyse_long(&model.long_data(seed, n, &mut reader.clone())?, &file.analysis)?,
+    };
     let analyses = serde_json::to_value(&output.analyses)
         .map_err(|e| StudyError::Internal(format!("serialising results: {e}")))?;
     Ok(serde_json::json!({ "analyses": analyses }))
@@ -376,7 +381,7 @@ pub(crate) fn analyse_seeds(
     threads: Option<usize>,
     mut each: impl FnMut(u64, StudyResult<Value>),
 ) -> StudyResult<()> {
-    let model = registry::power_cohort(file)?;
+    let model = super::power::cohort(file)?;
     let reader = model.reader(&file.analysis, &sweep_levels(file));
     // one cohort in memory per thread at a time
     let concurrent = threads.unwrap_or_else(available_cores).min(seeds.len());

@@ -14,12 +14,17 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::analysis::kinds;
+use crate::analysis::FactorialPlan;
 use crate::config::is_folder_name;
+use crate::config::StudyFile;
+use crate::data::factorial::Role;
+use crate::data::Table;
 use crate::error::{StudyError, StudyResult};
 use crate::models::registry;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
-use crate::power::sweep::{run_sweep, Shard, Sweep, SweepConfig};
+use crate::power::sweep::{run_factorial_sweep, run_sweep, Shard, Sweep, SweepConfig};
+use crate::power::{CohortTable, PowerCohort, PowerError, PowerResult};
 use crate::report::ownership::add_file;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
@@ -136,8 +141,12 @@ pub fn power_with_progress(
     };
     config.check()?;
     let plan = &file.analysis;
-    let levels = crate::power::sweep::sweep_levels(&file);
-    let model = registry::power_cohort(&file)?;
+    let factorial = file.analysis.factorial();
+    let levels = match factorial {
+        Some(_) => Vec::new(),
+        None => crate::power::sweep::sweep_levels(&file),
+    };
+    let model = cohort(&file)?;
     // Each worker holds one cohort of the largest size at a time.
     let largest = config.ns.iter().copied().max().unwrap_or(0);
     let workers = options.threads.unwrap_or_else(crate::shared::pool::available_cores);
@@ -155,6 +164,7 @@ pub fn power_with_progress(
         reps: config.reps,
         alpha: config.alpha,
         profile: file.profile().map(str::to_string),
+        factors: factorial.map(factor_names).unwrap_or_default(),
     };
     let out_dir = options.out.clone().unwrap_or_else(|| match options.shard {
         Some(s) => PathBuf::from("reports").join(format!("{}-power-shard-{}-of-{}", meta.study, s.index, s.count)),
@@ -167,7 +177,11 @@ pub fn power_with_progress(
     };
 
     progress(PowerProgress::Start { total: (shard.len(config.reps) * config.ns.len()) as u64 });
-    let sweep = run_sweep(&model, plan, &levels, &config, &|| progress(PowerProgress::Step))?;
+    let step = || progress(PowerProgress::Step);
+    let sweep = match factorial {
+        Some(factorial) => run_factorial_sweep(&model, factorial, &config, &step)?,
+        None => run_sweep(&model, plan, &levels, &config, &step)?,
+    };
 
     if let Some(shard) = options.shard {
         let name = partial::file_name(shard);
@@ -192,6 +206,49 @@ pub fn power_with_progress(
     let out = staged.commit()?;
     let summary = summary_text(&meta, &rows, &out);
     Ok(PowerReport { out, rows, summary })
+}
+
+/// The study's cohorts for `study power` and `study check --seeds`
+/// ([`registry::power_cohort`]); for a plan of several factors they also
+/// give their analysed table, simulated by the model as `study run` does
+/// ([`crate::power::CohortTable`]).
+pub(crate) fn cohort(file: &StudyFile) -> StudyResult<PowerCohort> {
+    let cohort = registry::power_cohort(file)?;
+    if file.analysis.factorial().is_none() {
+        return Ok(cohort);
+    }
+    let model = registry::find(&file.study.model)
+        .ok_or_else(|| StudyError::Internal(format!("no model \"{}\"", file.study.model)))?;
+    Ok(cohort.with_table(Box::new(SimulatedTable { file: file.clone(), model })))
+}
+
+/// A model's analysed table of a simulated cohort.
+struct SimulatedTable {
+    file: StudyFile,
+    model: &'static dyn crate::models::StudyModel,
+}
+
+impl CohortTable for SimulatedTable {
+    fn table(&self, seed: u64, n: usize) -> PowerResult<Table> {
+        let tables = self.model.simulate(&self.file, seed, n, None).map_err(|e| PowerError::Output(e.to_string()))?;
+        tables.table(tables.analysis_table).ok_or_else(|| {
+            PowerError::Internal(format!("the simulation produced no '{}' table", tables.analysis_table))
+        })
+    }
+}
+
+/// The factors of a factorial plan as [`SweepMeta::factors`] lists them.
+fn factor_names(plan: &FactorialPlan) -> Vec<String> {
+    plan.factors
+        .iter()
+        .map(|f| {
+            let role = match f.role {
+                Role::Within => "within",
+                Role::Between => "between",
+            };
+            format!("{} ({role})", f.name)
+        })
+        .collect()
 }
 
 /// The default folder of a study's power report: `reports/<study>-power`.
@@ -257,6 +314,8 @@ fn curve_label(row: &PowerRow) -> Option<String> {
         Some(row.metric.clone())
     } else if super::power_ranks::is_rank_omnibus(row) {
         Some(format!("{} ({})", row.metric, super::power_ranks::compared_test(row).unwrap_or_default()))
+    } else if kind == &kinds::factorial::FACTORIAL_ANOVA {
+        Some(format!("{}: {}", row.metric, row.a))
     } else if kind == &kinds::correlation::PEARSON {
         Some(format!("{} (Pearson)", row.metric))
     } else if kind == &kinds::correlation::SPEARMAN {
@@ -288,6 +347,7 @@ fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<()> {
         Some("rm_anova") => "repeated-measures ANOVA (GG-corrected p)",
         Some("welch_t") => "Welch t-test",
         Some("anova") => "one-way ANOVA",
+        Some("factorial_anova") => "factorial ANOVA, every effect",
         _ => "omnibus test",
     };
     let correlations = if rows.iter().any(|r| r.analysis == "pearson") { " and the correlations" } else { "" };
@@ -312,28 +372,42 @@ fn join(ns: &[usize]) -> String {
     ns.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")
 }
 
+/// A row's label in the printed summary: test, metric (and the effect of
+/// a factorial ANOVA) and the p-value field.
+fn row_label(r: &PowerRow) -> String {
+    if r.analysis == kinds::factorial::FACTORIAL_ANOVA.name {
+        format!("{} {}: {} ({})", r.analysis, r.metric, r.a, r.field)
+    } else {
+        format!("{} {} ({})", r.analysis, r.metric, r.field)
+    }
+}
+
 /// The printed summary: power of every omnibus test and correlation per n;
 /// pairs are counted, not listed; tests that failed on some cohorts noted.
 fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
     use std::fmt::Write;
     let mut s = String::new();
+    let design = if meta.factors.is_empty() {
+        format!(
+            "{} design, levels: {}",
+            match meta.design {
+                crate::data::Design::Within => "within",
+                crate::data::Design::Between => "between",
+            },
+            meta.levels.join(", ")
+        )
+    } else {
+        format!("factors: {}", meta.factors.join(" × "))
+    };
     let _ = writeln!(
         s,
-        "Power by simulation, {} ({} design, levels: {}): {} cohorts per n, α = {}, seed {}",
-        meta.study,
-        match meta.design {
-            crate::data::Design::Within => "within",
-            crate::data::Design::Between => "between",
-        },
-        meta.levels.join(", "),
-        meta.reps,
-        meta.alpha,
-        meta.seed
+        "Power by simulation, {} ({design}): {} cohorts per n, α = {}, seed {}",
+        meta.study, meta.reps, meta.alpha, meta.seed
     );
     let shown: Vec<&PowerRow> = rows.iter().filter(|r| curve_label(r).is_some()).collect();
     let mut labels: Vec<String> = Vec::new();
     for r in &shown {
-        let label = format!("{} {} ({})", r.analysis, r.metric, r.field);
+        let label = row_label(r);
         if !labels.contains(&label) {
             labels.push(label);
         }
@@ -349,7 +423,7 @@ fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
         for n in &meta.ns {
             let power = shown
                 .iter()
-                .find(|r| r.n == *n && format!("{} {} ({})", r.analysis, r.metric, r.field) == *label)
+                .find(|r| r.n == *n && row_label(r) == *label)
                 .map(|r| format!("{:.3}", r.power))
                 .unwrap_or_default();
             let _ = write!(s, "  {power:>6}");
@@ -363,7 +437,11 @@ fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
     }
     let mut failed: Vec<String> = Vec::new();
     for r in rows.iter().filter(|r| r.failed > 0) {
-        let what = if r.a.is_empty() { r.metric.clone() } else { format!("{} {} − {}", r.metric, r.a, r.b) };
+        let what = match (r.a.is_empty(), r.b.is_empty()) {
+            (true, _) => r.metric.clone(),
+            (false, true) => format!("{} {}", r.metric, r.a),
+            (false, false) => format!("{} {} − {}", r.metric, r.a, r.b),
+        };
         failed.push(format!("{} {what} at n = {}: {} of {}", r.analysis, r.n, r.failed, r.reps));
     }
     if !failed.is_empty() {

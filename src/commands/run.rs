@@ -1,9 +1,11 @@
 //! `study run`: simulate a study's cohort from its study file, analyse it
-//! with the study's plan, and write the report.
+//! with the study's plan, and write the report. A plan of several factors
+//! (`[analysis] within`/`between`) runs the factorial analysis of `study
+//! analyze --within/--between` ([`run_factorial`]) on the analysed table.
 
 use std::path::{Path, PathBuf};
 
-use crate::analysis::{count_events, run_plan, AnalysisOutput};
+use crate::analysis::{count_events, run_factorial, run_plan, AnalysisOutput};
 use crate::config::StudyFile;
 use crate::data::digest::sha256_hex;
 use crate::error::{StudyError, StudyResult};
@@ -143,7 +145,10 @@ pub(crate) fn finish_run(
         StudyError::Internal(format!("the simulation produced no '{}' table", simulated.analysis_table))
     })?;
     progress("analysing");
-    let mut output = run_plan(&analysed, plan)?;
+    let mut output = match file.analysis.factorial() {
+        Some(factorial) => run_factorial(&analysed, factorial)?,
+        None => run_plan(&analysed, plan)?,
+    };
     output.table = Some(format!("data/{}.csv", simulated.analysis_table));
     if plan.event_counts {
         let episodes = simulated.events_table.and_then(|name| simulated.table(name)).ok_or_else(|| {

@@ -31,7 +31,9 @@
 //! The raw text is kept ([`StudyFile::source_text`]) so a report can record a
 //! hash of exactly the bytes that produced it.
 
+mod analysis;
 mod error;
+pub mod factors;
 mod locate;
 pub mod model;
 pub mod profile;
@@ -46,7 +48,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::data::{input_file, suggest};
 
+pub use analysis::{AnalysisSection, FactorialSection};
 pub use error::{ConfigError, Location};
+pub use factors::StudyFactor;
 pub use locate::line_column;
 pub use model::{ModelCatalog, ModelSchema, ModelTable, TableBox};
 
@@ -133,14 +137,20 @@ pub struct StudySection {
     /// the working folder).
     #[serde(default)]
     pub baseline: Option<PathBuf>,
-    /// The conditions and their order.
+    /// The conditions and their order (one factor; or `factors`).
+    #[serde(default)]
     pub conditions: Conditions,
+    /// The manipulated factors of a model that simulates several
+    /// (`[[study.factors]]`, instead of `conditions`; [`factors`]). Read
+    /// either through [`StudySection::factors`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub factors: Vec<StudyFactor>,
 }
 
 pub use crate::data::Design;
 
 /// `[study.conditions]`: the factor, its levels and their order.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Conditions {
     /// Name of the factor (the column of the runs table).
@@ -211,13 +221,6 @@ pub struct Category {
     pub items: Vec<String>,
 }
 
-/// `[analysis]`: what the analysis plan computes over the runs table.
-/// Field names match the analysis module's plan (`design`, `subject`,
-/// `factor`, `levels`, `metrics`, `items`, `correlate`, `conf_level`).
-/// `[analysis]`: the analysis plan, the same type `study analyze` builds from its
-/// command line.
-pub type AnalysisSection = crate::analysis::AnalysisPlan;
-
 /// Reads, parses and validates the study file at `path` against the models
 /// of `catalog`.
 ///
@@ -281,12 +284,15 @@ pub fn parse_study_profile(
     let (mut study, mut questionnaires, mut analysis, mut check) = (None, None, None, None);
     let mut tables = BTreeMap::new();
     for (key, value) in root {
-        let value = ValueDeserializer::from(value);
         let name: &str = key.get_ref();
+        if name == "analysis" {
+            analysis = Some(analysis::parse(value, path, text)?);
+            continue;
+        }
+        let value = ValueDeserializer::from(value);
         match name {
             "study" => study = Some(StudySection::deserialize(value).map_err(toml_err)?),
             "questionnaires" => questionnaires = Some(BTreeMap::deserialize(value).map_err(toml_err)?),
-            "analysis" => analysis = Some(AnalysisSection::deserialize(value).map_err(toml_err)?),
             "check" => check = Option::<tolerance::Tolerance>::deserialize(value).map_err(toml_err)?,
             name => match catalog.schema(name) {
                 Some(schema) => {
@@ -445,6 +451,17 @@ impl StudyFile {
             );
         }
         let c = &s.conditions;
+        let conditions_given =
+            !c.factor.is_empty() || !c.levels.is_empty() || c.baseline.is_some() || c.latin_square.is_some();
+        if !s.factors.is_empty() {
+            return factors::validate(ck, s, conditions_given);
+        }
+        if !conditions_given {
+            return Err(ck.err(
+                "study.conditions",
+                "missing: give [study.conditions] (one factor) or [[study.factors]] (several factors)",
+            ));
+        }
         if c.factor.trim().is_empty() {
             return Err(ck.err("study.conditions.factor", "must not be empty"));
         }
@@ -472,7 +489,7 @@ impl StudyFile {
                 "study.conditions.latin_square",
                 "a within design needs the rows of a balanced Latin square over the levels",
             )),
-            (Design::Within, Some(rows)) => check_latin_square(ck, &c.levels, rows),
+            (Design::Within, Some(rows)) => check_latin_square(ck, "study.conditions.latin_square", &c.levels, rows),
             (Design::Between, Some(_)) => Err(ck.err(
                 "study.conditions.latin_square",
                 "a between design allocates one level per participant; remove the Latin square",
@@ -482,9 +499,31 @@ impl StudyFile {
     }
 
     fn validate_analysis(&self, ck: &Checker<'_>) -> Result<(), ConfigError> {
+        if let Some(section) = self.analysis.factorial_section() {
+            return analysis::validate(self, ck, section);
+        }
         let a = &self.analysis;
-        let c = &self.study.conditions;
-        if a.design != self.study.design {
+        // With [[study.factors]], the one-factor analysis of one of them.
+        let listed;
+        let (design, c) = if self.study.has_factor_list() {
+            let names: Vec<String> = self.study.factors.iter().map(|f| f.name.clone()).collect();
+            let Some(f) = self.study.factor(&a.factor) else {
+                return Err(ck.err(
+                    "analysis.factor",
+                    format!(
+                        "\"{}\" is not one of [[study.factors]]{}; they are: {}",
+                        a.factor,
+                        did_you_mean(&a.factor, names.iter().map(String::as_str)),
+                        names.join(", ")
+                    ),
+                ));
+            };
+            listed = Conditions { factor: f.name, levels: f.levels, baseline: None, latin_square: None };
+            (f.design, &listed)
+        } else {
+            (self.study.design, &self.study.conditions)
+        };
+        if a.design != design {
             return Err(ck.err("analysis.design", "must equal `study.design`"));
         }
         if a.factor != c.factor {
@@ -609,8 +648,12 @@ impl StudyFile {
 /// positions (first-order carry-over balance; Williams, 1949, Aust. J. Sci.
 /// Res. A2, 149–168). For an even number of levels one square of k rows
 /// suffices; for an odd number, 2k rows are needed.
-fn check_latin_square(ck: &Checker<'_>, levels: &[String], rows: &[Vec<String>]) -> Result<(), ConfigError> {
-    let field = "study.conditions.latin_square";
+fn check_latin_square(
+    ck: &Checker<'_>,
+    field: &str,
+    levels: &[String],
+    rows: &[Vec<String>],
+) -> Result<(), ConfigError> {
     let k = levels.len();
     if rows.is_empty() || !rows.len().is_multiple_of(k) {
         return Err(ck.err(

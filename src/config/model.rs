@@ -106,6 +106,14 @@ pub trait ModelSchema: Sync {
     /// may name.
     fn metric_columns(&self) -> &'static [&'static str];
 
+    /// Text columns of the analysed table that can be factors of an
+    /// analysis (`[analysis] within`/`between`) besides the study's own
+    /// manipulated factors (`[study.conditions]`, `[[study.factors]]`): a
+    /// participant attribute such as gender. None by default.
+    fn factor_columns(&self) -> &'static [&'static str] {
+        &[]
+    }
+
     /// The JSON Schema of the model's table, derived from the type
     /// [`ModelSchema::parse_table`] reads (`generator.subschema_for::<T>()`
     /// with `T: schemars::JsonSchema`); `study schema` puts it under the

@@ -13,7 +13,7 @@
 //! sweep runs.
 
 use crate::analysis::AnalysisPlan;
-use crate::data::LongData;
+use crate::data::{LongData, Table};
 use crate::power::error::{PowerError, PowerResult};
 use crate::sim::footprint::Footprint;
 
@@ -32,10 +32,21 @@ pub trait CohortRows: Send + Sync {
     fn long_data(&self, seed: u64, n: usize, reader: &mut RowReader) -> PowerResult<LongData>;
 }
 
+/// The analysed table of a simulated cohort, for a plan of several factors
+/// ([`super::factorial`]): the table `study run` analyses, simulated with
+/// the same seeding, so a cohort gives the same rows here as in `study run`
+/// with the same seed and n.
+pub trait CohortTable: Send + Sync {
+    /// Simulates participants `0..n` with `seed` and returns the analysed
+    /// table; `n` ≥ 1.
+    fn table(&self, seed: u64, n: usize) -> PowerResult<Table>;
+}
+
 /// A study model ready to simulate cohorts for the power sweep.
 pub struct PowerCohort {
     analysis_table: &'static str,
     rows: Box<dyn CohortRows>,
+    table: Option<Box<dyn CohortTable>>,
 }
 
 impl std::fmt::Debug for PowerCohort {
@@ -48,7 +59,26 @@ impl PowerCohort {
     /// The cohorts of `rows`, whose analysed table is called `analysis_table`
     /// (as in `study run`'s `data/` folder).
     pub fn new(analysis_table: &'static str, rows: Box<dyn CohortRows>) -> PowerCohort {
-        PowerCohort { analysis_table, rows }
+        PowerCohort { analysis_table, rows, table: None }
+    }
+
+    /// The same cohorts, also giving their analysed table through `table`
+    /// (what a plan of several factors reads, [`PowerCohort::table`]).
+    pub fn with_table(self, table: Box<dyn CohortTable>) -> PowerCohort {
+        PowerCohort { table: Some(table), ..self }
+    }
+
+    /// Simulates `n` participants with `seed` and returns their analysed
+    /// table ([`CohortTable`]); an error when the cohorts were built
+    /// without one ([`PowerCohort::with_table`]).
+    pub fn table(&self, seed: u64, n: usize) -> PowerResult<Table> {
+        if n == 0 {
+            return Err(PowerError::Invalid("a cohort needs at least 1 participant".into()));
+        }
+        match &self.table {
+            Some(table) => table.table(seed, n),
+            None => Err(PowerError::Internal("the cohorts were built without their analysed table".into())),
+        }
     }
 
     /// The name of the analysed table (as in `study run`'s `data/` folder).

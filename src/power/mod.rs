@@ -10,6 +10,8 @@
 //! - [`cohort`]: one cohort of a study model, with only the analysed table;
 //! - [`fast`]: the plan's tests computed from long-format data with the
 //!   statistics kernels, keeping p, effect size and statistic;
+//! - [`factorial`]: the same for a plan of several factors: every effect of
+//!   every metric, from the factorial layout of a cohort's analysed table;
 //! - [`sweep`]: the replications (seeding, threads, shards) and their tallies;
 //! - [`summary`]: power, Wilson interval and medians; `power.csv`;
 //! - [`partial`]: a shard's raw results as a file, and merging shards.
@@ -24,14 +26,15 @@
 
 pub mod cohort;
 pub mod error;
+pub mod factorial;
 pub mod fast;
 pub mod partial;
 pub mod rows;
 pub mod summary;
 pub mod sweep;
 
-pub use cohort::{CohortRows, PowerCohort};
+pub use cohort::{CohortRows, CohortTable, PowerCohort};
 pub use error::{PowerError, PowerResult};
 pub use fast::{evaluate, evaluate_decisions, tests, Outcome, PowerTest};
 pub use summary::{power_csv, summarise, PowerRow};
-pub use sweep::{replication_seed, run_sweep, Shard, Sweep, SweepConfig, Tally};
+pub use sweep::{replication_seed, run_factorial_sweep, run_sweep, Shard, Sweep, SweepConfig, Tally};

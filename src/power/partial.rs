@@ -58,6 +58,10 @@ pub struct SweepMeta {
     /// The study file's profile applied, if any (absent without one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<String>,
+    /// The factors of a design of several factors, each as `name (within)`
+    /// or `name (between)` (absent for one factor, whose `levels` say it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub factors: Vec<String>,
 }
 
 /// The counts of one cohort size in one shard.
@@ -339,6 +343,7 @@ mod tests {
             reps: 3,
             alpha: 0.05,
             profile: None,
+            factors: Vec::new(),
         }
     }
 

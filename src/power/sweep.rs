@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cohort::PowerCohort;
 use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
-use crate::analysis::AnalysisPlan;
+use crate::analysis::{AnalysisPlan, FactorialPlan};
 use crate::power::error::{PowerError, PowerResult};
 use crate::shared::pool::{check_threads, with_threads};
 use crate::sim::engine::stream_key;
@@ -292,6 +292,55 @@ pub fn run_sweep(
     config.check()?;
     let tests = tests(plan, levels);
     let reader = model.reader(plan, levels);
+    replicate(config, tests, progress, &|| reader.clone(), &|reader, seed, n, outcomes| {
+        let data = model.long_data(seed, n, reader)?;
+        evaluate_decisions(&data, plan, config.alpha, outcomes);
+        Ok(())
+    })
+}
+
+/// [`run_sweep`] for a plan of several factors: each cohort's analysed
+/// table ([`PowerCohort::table`]) laid out by the factorial builder and
+/// evaluated by [`super::factorial::evaluate`]; the same seeding, shards
+/// and tallies. A cohort that cannot be laid out (a between cell without
+/// participants in a small cohort) counts every test as failed, hence not
+/// significant; a column the plan names that the table lacks is an error.
+pub fn run_factorial_sweep(
+    model: &PowerCohort,
+    plan: &FactorialPlan,
+    config: &SweepConfig,
+    progress: &(dyn Fn() + Sync),
+) -> PowerResult<Sweep> {
+    config.check()?;
+    let tests = super::factorial::tests(plan);
+    let count = tests.len();
+    // A column the plan names and the table lacks fails every cohort: an error, found on the first.
+    if let Some(&n) = config.ns.first() {
+        super::factorial::check_columns(&model.table(replication_seed(config.seed, n, 0), n)?, plan)?;
+    }
+    replicate(config, tests, progress, &|| (), &|_, seed, n, outcomes| {
+        let table = model.table(seed, n)?;
+        match super::factorial::layout(&table, plan) {
+            Some(data) => super::factorial::evaluate(&data, plan, outcomes),
+            None => {
+                outcomes.clear();
+                outcomes.resize(count, Outcome::FAILED);
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The replications of `config.shard` for every n, each evaluated by `one`
+/// (with the per-thread state `init` makes) into the outcomes of `tests`,
+/// tallied in replication order.
+fn replicate<S: Send>(
+    config: &SweepConfig,
+    tests: Vec<PowerTest>,
+    progress: &(dyn Fn() + Sync),
+    init: &(dyn Fn() -> S + Sync),
+    one: &(dyn Fn(&mut S, u64, usize, &mut Vec<Outcome>) -> PowerResult<()> + Sync),
+) -> PowerResult<Sweep> {
     let work = || -> PowerResult<Vec<Tally>> {
         let mut tallies = Vec::with_capacity(config.ns.len());
         for &n in &config.ns {
@@ -302,10 +351,9 @@ pub fn run_sweep(
                 let rows: Vec<Vec<Compact>> = block
                     .par_iter()
                     .map_init(
-                        || (reader.clone(), Vec::with_capacity(tests.len())),
-                        |(reader, outcomes), &r| {
-                            let data = model.long_data(replication_seed(config.seed, n, r), n, reader)?;
-                            evaluate_decisions(&data, plan, config.alpha, outcomes);
+                        || (init(), Vec::with_capacity(tests.len())),
+                        |(state, outcomes), &r| {
+                            one(state, replication_seed(config.seed, n, r), n, outcomes)?;
                             progress();
                             Ok(outcomes.iter().map(|o| Compact::new(o, config.alpha)).collect())
                         },

@@ -15,6 +15,7 @@ mod check;
 mod cli_analyze;
 mod cli_cluster;
 mod cli_factorial;
+mod cli_factors;
 mod cli_install;
 mod cli_nonparametric;
 mod cli_profile;

@@ -64,6 +64,10 @@ impl ModelSchema for Transparency {
     fn metric_columns(&self) -> &'static [&'static str] {
         &PARTICIPANT_METRICS
     }
+
+    fn factor_columns(&self) -> &'static [&'static str] {
+        &["gender"]
+    }
 }
 
 impl StudyModel for Transparency {
