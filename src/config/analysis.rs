@@ -312,12 +312,9 @@ pub(super) fn validate(
             }
             if let Some(f) = study_factors.iter().find(|f| f.name == *name) {
                 if f.design != role {
-                    let (how, right) = match f.design {
-                        Design::Within => ("within", "within"),
-                        Design::Between => ("between", "between"),
-                    };
+                    let how = if f.design == Design::Within { "within" } else { "between" };
                     return Err(
-                        ck.err(field, format!("the study varies \"{name}\" {how} participants; list it in `{right}`"))
+                        ck.err(field, format!("the study varies \"{name}\" {how} participants; list it in `{how}`"))
                     );
                 }
             }

@@ -331,6 +331,9 @@ pub fn run_factorial_sweep(
     })
 }
 
+/// One replication: with the thread's state, the seed and n, its outcomes into the vector.
+type Replication<'a, S> = dyn Fn(&mut S, u64, usize, &mut Vec<Outcome>) -> PowerResult<()> + Sync + 'a;
+
 /// The replications of `config.shard` for every n, each evaluated by `one`
 /// (with the per-thread state `init` makes) into the outcomes of `tests`,
 /// tallied in replication order.
@@ -339,7 +342,7 @@ fn replicate<S: Send>(
     tests: Vec<PowerTest>,
     progress: &(dyn Fn() + Sync),
     init: &(dyn Fn() -> S + Sync),
-    one: &(dyn Fn(&mut S, u64, usize, &mut Vec<Outcome>) -> PowerResult<()> + Sync),
+    one: &Replication<'_, S>,
 ) -> PowerResult<Sweep> {
     let work = || -> PowerResult<Vec<Tally>> {
         let mut tallies = Vec::with_capacity(config.ns.len());

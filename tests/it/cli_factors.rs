@@ -192,6 +192,13 @@ fn seeds_and_power_track_every_effect_and_shard() {
     assert_eq!(rows.len(), 2 * 3 * 3, "{power_csv}");
     assert!(power_csv.contains("factorial_anova,mean_reward,condition × gender,,p,6,"), "{power_csv}");
     assert!(power.join("power_curve.png").is_file());
+    // the same bytes on one thread as on all cores
+    let one = d.path().join("one_thread");
+    let one_s = one.display().to_string();
+    let mut single = sweep.to_vec();
+    single.extend(["--out", &one_s, "--threads", "1", "--quiet"]);
+    ok(&study(&single), "study power --threads 1");
+    assert_eq!(std::fs::read_to_string(one.join("power.csv")).unwrap(), power_csv);
     let shards = d.path().join("power_shards");
     let shards_s = shards.display().to_string();
     for i in 0..2 {
@@ -335,4 +342,20 @@ fn study_factors_are_read_through_one_accessor() {
         assert_eq!(e.field(), Some(field), "{e}");
         assert!(e.to_string().contains(wanted) && e.line().is_some(), "{e}");
     }
+}
+
+#[test]
+fn a_sharded_run_merges_to_the_same_factorial_records() {
+    let d = tempfile::tempdir().unwrap();
+    let whole = run(&d.path().join("whole"));
+    let (study_file, shards) = (fixture(), d.path().join("shards").display().to_string());
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        ok(&study(&["run", &study_file, "--out", &shards, "--shard", &shard, "--quiet"]), "run shard");
+    }
+    let merged = d.path().join("merged");
+    ok(&study(&["merge", &shards, "--out", &merged.display().to_string()]), "merge run");
+    let merged = results(&merged);
+    assert!(analyses(&merged).iter().any(|r| r["test"] == "factorial_anova"));
+    assert_eq!(analyses(&merged), analyses(&whole));
 }
