@@ -45,6 +45,7 @@ study_models! {
     handover => handover::model::Handover,
     transparency => transparency::model::Transparency,
     emotion => emotion::model::Emotion,
+    kitchen => kitchen::model::Kitchen,
 }
 
 pub mod registry;

@@ -1,0 +1,171 @@
+//! Tabular Q-learning over the legal state–action pairs of the Kitchen
+//! ("a standard Q-Learning algorithm", the paper's §Learning Algorithms, after
+//! Russell & Norvig; Watkins & Dayan, "Q-learning", Machine Learning 8, 1992):
+//!
+//! Q(s, a) ← Q(s, a) + α (r + γ max_{a′ legal in s′} Q(s′, a′) − Q(s, a)),
+//! with target r on a terminal transition (goal or disaster), and ε-greedy
+//! choice: with probability ε a uniformly random legal action, otherwise a
+//! greedy one, ties broken uniformly at random (both from the seeded stream).
+//! The table is one flat vector over [`World::pairs`]; the shared tabular
+//! learner of `crate::sim::learner` keys actions by a fixed action set per
+//! phase and does not fit a world with 2–7 different legal actions per state.
+
+use rand::Rng;
+
+use super::world::World;
+use crate::sim::random::uniform;
+
+/// A Q-table over the pairs of a [`World`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct QTable {
+    /// Q per pair, indexed like [`World::pairs`].
+    pub q: Vec<f64>,
+}
+
+/// How an action was chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Choice {
+    /// The greedy action.
+    Policy,
+    /// A random action (probability ε).
+    Explore,
+}
+
+impl QTable {
+    /// Every legal pair at `q0`.
+    pub fn new(world: &World, q0: f64) -> QTable {
+        QTable { q: vec![q0; world.pairs.len()] }
+    }
+
+    /// max_a Q(s, a) over the legal actions of `s`.
+    pub fn max(&self, world: &World, s: u32) -> f64 {
+        self.q[world.range(s)].iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// One Q-learning update of pair `p` with reward `r` and learning rate
+    /// `alpha`; `next` is the state entered, `None` for a terminal transition.
+    pub fn update(&mut self, world: &World, p: usize, r: f64, next: Option<u32>, alpha: f64, gamma: f64) {
+        let target = match next {
+            Some(s) => r + gamma * self.max(world, s),
+            None => r,
+        };
+        self.q[p] += alpha * (target - self.q[p]);
+    }
+
+    /// An ε-greedy pair of state `s`, skipping the pairs in `excluded`
+    /// (vetoed announcements); `None` if every pair is excluded.
+    pub fn choose<R: Rng + ?Sized>(
+        &self,
+        world: &World,
+        s: u32,
+        epsilon: f64,
+        excluded: &[usize],
+        rng: &mut R,
+    ) -> Option<(usize, Choice)> {
+        let range = world.range(s);
+        let allowed = range.len() - excluded.len();
+        if allowed == 0 {
+            return None;
+        }
+        let nth = |k: usize| range.clone().filter(|p| !excluded.contains(p)).nth(k);
+        if uniform(rng) < epsilon {
+            let k = ((uniform(rng) * allowed as f64) as usize).min(allowed - 1);
+            return nth(k).map(|p| (p, Choice::Explore));
+        }
+        let mut best = f64::NEG_INFINITY;
+        let mut ties = 0usize;
+        for p in range.clone() {
+            if excluded.contains(&p) {
+                continue;
+            }
+            let v = self.q[p];
+            if v > best {
+                best = v;
+                ties = 1;
+            } else if v == best {
+                ties += 1;
+            }
+        }
+        let pick = if ties > 1 { ((uniform(rng) * ties as f64) as usize).min(ties - 1) } else { 0 };
+        range.filter(|p| !excluded.contains(p) && self.q[*p] == best).nth(pick).map(|p| (p, Choice::Policy))
+    }
+
+    /// The greedy pair of `s` with ties going to the first legal action.
+    pub fn greedy_first(&self, world: &World, s: u32) -> usize {
+        let range = world.range(s);
+        let mut best = range.start;
+        for p in range {
+            if self.q[p] > self.q[best] {
+                best = p;
+            }
+        }
+        best
+    }
+
+    /// The length of the greedy policy's path (ties: the first legal
+    /// action) from S0 to the goal, if it reaches it within `limit` actions
+    /// without a disaster.
+    pub fn greedy_length(&self, world: &World, limit: usize) -> Option<usize> {
+        let mut s = 0u32;
+        for k in 1..=limit {
+            let p = self.greedy_first(world, s);
+            let pair = world.pairs[p];
+            match pair.outcome {
+                super::world::Outcome::Goal => return Some(k),
+                super::world::Outcome::Disaster => return None,
+                super::world::Outcome::Step => s = pair.next,
+            }
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::kitchen::world::{example_path, WorldOptions};
+    use crate::sim::engine::stream_rng;
+
+    #[test]
+    fn greedy_choice_follows_the_values_and_breaks_ties_at_random() {
+        let w = World::new(WorldOptions::default());
+        let mut q = QTable::new(&w, 0.0);
+        let mut rng = stream_rng(1, 0, 0);
+        let picks: std::collections::BTreeSet<usize> =
+            (0..200).filter_map(|_| q.choose(&w, 0, 0.0, &[], &mut rng).map(|c| c.0)).collect();
+        assert_eq!(picks.len(), w.range(0).len(), "ties go to every legal action");
+        let p = w.range(0).start + 2;
+        q.q[p] = 1.0;
+        assert_eq!(q.choose(&w, 0, 0.0, &[], &mut rng).map(|c| c.0), Some(p));
+        assert_ne!(q.choose(&w, 0, 0.0, &[p], &mut rng).map(|c| c.0), Some(p));
+        let all: Vec<usize> = w.range(0).collect();
+        assert_eq!(q.choose(&w, 0, 0.0, &all, &mut rng), None);
+    }
+
+    #[test]
+    fn a_taught_example_path_is_the_greedy_policy() {
+        let w = World::new(WorldOptions::default());
+        let mut q = QTable::new(&w, 0.0);
+        let mut s = 0u32;
+        for a in example_path() {
+            let p = w.find(s, a).expect("legal");
+            q.q[p] = 1.0;
+            s = w.pairs[p].next;
+        }
+        assert_eq!(q.greedy_length(&w, 56), Some(28));
+        assert_eq!(QTable::new(&w, 0.0).greedy_length(&w, 56), None);
+    }
+
+    #[test]
+    fn the_update_is_q_learning() {
+        let w = World::new(WorldOptions::default());
+        let mut q = QTable::new(&w, 0.0);
+        let p = w.range(0).start;
+        let next = w.pairs[p].next;
+        q.q[w.range(next).start] = 2.0;
+        q.update(&w, p, -0.04, Some(next), 0.5, 0.9);
+        assert!((q.q[p] - 0.5 * (-0.04 + 0.9 * 2.0)).abs() < 1e-15);
+        q.update(&w, p, 1.0, None, 0.5, 0.9);
+        assert!((q.q[p] - (0.88 + 0.5 * (1.0 - 0.88))).abs() < 1e-12);
+    }
+}
