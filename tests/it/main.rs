@@ -36,6 +36,8 @@ mod hostile_numerics;
 mod hostile_output;
 mod hostile_ownership;
 mod hostile_study_file;
+mod kitchen_calibration;
+mod kitchen_model;
 mod plots;
 mod power;
 mod realdata_inputs;

@@ -91,6 +91,7 @@ fn habituation(rows: &[MinuteRow], levels: &[String], path: &Path) -> StudyResul
     chart
         .configure_mesh()
         .x_desc("session minute")
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .y_desc("rewards sent per teacher still in session")
         .label_style((FONT_FAMILY, 14))
         .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
@@ -153,11 +154,12 @@ fn timeline(sessions: &Table, rewards: &Table, path: &Path) -> StudyResult<()> {
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(55)
-        .build_cartesian_2d(-1.0..STEPS + 1.0, -1.1..1.1)
+        .build_cartesian_2d(-1.0..STEPS + 1.0, -1.1..1.6)
         .map_err(plot_err)?;
     chart
         .configure_mesh()
         .x_desc("step (action index)")
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .y_desc("reward value")
         .label_style((FONT_FAMILY, 14))
         .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
@@ -237,6 +239,8 @@ fn reference_curve(reference: &Table, path: &Path) -> StudyResult<()> {
         .configure_mesh()
         .x_desc("episode")
         .y_desc("actions in the episode")
+        .y_labels(y_max as usize + 1)
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .y_label_formatter(&|v| format!("{:.0}", 10f64.powf(*v)))
         .label_style((FONT_FAMILY, 14))
         .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
@@ -329,6 +333,7 @@ fn first_goal(sessions: &Table, levels: &[String], path: &Path) -> StudyResult<(
     chart
         .configure_mesh()
         .x_desc("actions into the session")
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .y_desc("share of the cell's teachers")
         .label_style((FONT_FAMILY, 14))
         .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
