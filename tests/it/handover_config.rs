@@ -174,7 +174,7 @@ fn missing_personality_and_unknown_model_are_errors() {
     let err = parse(&text).expect_err("no patient personality");
     assert_eq!(err.field(), Some("handover.personalities"), "{err}");
     assert!(err.to_string().contains("patient"), "{err}");
-    let text = SHIPPED.replacen("model = \"handover\"", "model = \"kitchen\"", 1);
+    let text = SHIPPED.replacen("model = \"handover\"", "model = \"bakery\"", 1);
     let err = parse(&text).expect_err("unknown model");
     assert_eq!(err.field(), Some("study.model"), "{err}");
 }
