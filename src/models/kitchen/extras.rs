@@ -156,9 +156,12 @@ pub fn reference_seeds(table: &Table) -> StudyResult<Vec<ReferenceSeedRow>> {
     Ok(rows)
 }
 
+/// A quantity of a reference seed's row.
+type SeedQuantity = fn(&ReferenceSeedRow) -> Option<f64>;
+
 /// Median and quartiles over the seeds.
 pub fn reference_summary(seeds: &[ReferenceSeedRow]) -> Vec<ReferenceSummaryRow> {
-    let q: [(&'static str, fn(&ReferenceSeedRow) -> Option<f64>); 4] = [
+    let q: [(&'static str, SeedQuantity); 4] = [
         ("first_goal_episode", |r| r.first_goal_episode.map(|e| e as f64)),
         ("first_goal_actions", |r| r.first_goal_actions),
         ("greedy_success_episode", |r| r.greedy_success_episode.map(|e| e as f64)),
@@ -244,8 +247,8 @@ pub fn rewards_per_minute(sessions: &Table, rewards: &Table, levels: &[String]) 
         counts[l][m] += 1;
     }
     let mut rows = Vec::new();
-    for (l, level) in levels.iter().enumerate() {
-        for m in 0..minutes {
+    for (level, per_minute) in levels.iter().zip(&counts) {
+        for (m, &sent) in per_minute.iter().enumerate() {
             let teachers = (0..s_cond.len()).filter(|&i| s_cond[i] == *level && seconds[i] > m as f64 * 60.0).count();
             if teachers == 0 {
                 continue;
@@ -254,7 +257,7 @@ pub fn rewards_per_minute(sessions: &Table, rewards: &Table, levels: &[String]) 
                 condition: level.clone(),
                 minute: m + 1,
                 teachers,
-                rewards_per_teacher: counts[l][m] as f64 / teachers as f64,
+                rewards_per_teacher: sent as f64 / teachers as f64,
             });
         }
     }
