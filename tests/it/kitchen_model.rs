@@ -89,6 +89,22 @@ fn the_allocation_is_balanced_and_the_tables_agree() {
         assert_eq!(steps.len(), r.actions);
         assert_eq!(steps.iter().filter(|w| w.outcome == "goal").count(), r.goals);
         assert_eq!(steps.iter().filter(|w| w.kind == "undo").count(), r.undos);
+        // ρ in every state but the goal; ±1 at the goal and a disaster (which reset to S0)
+        for w in &steps {
+            let expect = match w.outcome {
+                "goal" => 1.0,
+                "disaster" => -1.0,
+                _ => -0.04,
+            };
+            assert_eq!(w.env_reward, expect, "{w:?}");
+        }
+        for pair in steps.windows(2) {
+            if pair[0].outcome != "step" {
+                assert_eq!(pair[1].state, "Shelf|Shelf,Shelf,Shelf,Shelf,Shelf|empty|empty");
+            } else {
+                assert_eq!(pair[1].state, pair[0].next_state);
+            }
+        }
         if r.gaze == "off" {
             assert_eq!(r.anticipatory_share, 0.0);
             assert!(rewards.iter().all(|w| w.kind == "feedback"));

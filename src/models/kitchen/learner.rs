@@ -123,7 +123,7 @@ impl QTable {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::models::kitchen::world::{example_path, WorldOptions};
+    use crate::models::kitchen::world::{example_path, Outcome, WorldOptions};
     use crate::sim::engine::stream_rng;
 
     #[test]
@@ -154,6 +154,39 @@ mod tests {
         }
         assert_eq!(q.greedy_length(&w, 56), Some(28));
         assert_eq!(QTable::new(&w, 0.0).greedy_length(&w, 56), None);
+    }
+
+    /// V*(S0) by value iteration with the environment's rewards (ρ, +1, −1).
+    fn v_start(w: &World, gamma: f64) -> f64 {
+        let mut v = vec![0.0f64; w.n_states()];
+        for _ in 0..600 {
+            let next: Vec<f64> = (0..w.n_states() as u32)
+                .map(|s| {
+                    w.range(s)
+                        .map(|p| match w.pairs[p].outcome {
+                            Outcome::Step => -0.04 + gamma * v[w.pairs[p].next as usize],
+                            Outcome::Goal => 1.0,
+                            Outcome::Disaster => -1.0,
+                        })
+                        .fold(f64::NEG_INFINITY, f64::max)
+                })
+                .collect();
+            v = next;
+        }
+        v[0]
+    }
+
+    #[test]
+    fn the_goal_stays_visible_from_s0_at_the_shipped_gamma() {
+        // the spec's H3: V*(S0) minus the value of never ending, ρ / (1 − γ),
+        // is γ²⁷ (1 − ρ / (1 − γ)) for the 28-action optimum: 0.000, 0.081, 0.451
+        let w = World::new(WorldOptions::default());
+        for (gamma, margin) in [(0.75, 0.000_490), (0.9, 0.081_5), (0.95, 0.450_8)] {
+            let m = v_start(&w, gamma) - (-0.04 / (1.0 - gamma));
+            let closed = gamma.powi(27) * (1.0 + 0.04 / (1.0 - gamma));
+            assert!((m - closed).abs() < 1e-9, "γ = {gamma}: {m} vs {closed}");
+            assert!((m - margin).abs() < 5e-4, "γ = {gamma}: margin {m}");
+        }
     }
 
     #[test]

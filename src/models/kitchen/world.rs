@@ -588,7 +588,7 @@ mod tests {
     }
 
     #[test]
-    fn eggs_in_the_oven_are_a_disaster_and_every_other_step_pays_rho() {
+    fn eggs_in_the_oven_are_a_disaster_that_resets_to_s0() {
         let w = World::new(WorldOptions::default());
         use Action::*;
         let path = [PickUp(EGGS), Left, PutDown(EGGS)];
