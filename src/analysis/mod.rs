@@ -16,7 +16,7 @@ pub mod families;
 pub mod kinds;
 pub mod nonpar_records;
 pub mod nonparametric;
-mod pairs;
+pub(crate) mod pairs;
 pub mod plan;
 mod realdata;
 pub mod records;

@@ -149,6 +149,19 @@ pub(crate) fn finish_run(
         Some(factorial) => run_factorial(&analysed, factorial)?,
         None => run_plan(&analysed, plan)?,
     };
+    if let Some(section) = file.analysis.factorial_section().filter(|s| !s.correlate.is_empty()) {
+        // the correlations of the form of several factors: over the
+        // participants' rows, as `study analyze --correlate` without a factor
+        let pairs = crate::analysis::unitwise::UnitPlan {
+            subject: Some(section.subject.clone()),
+            correlate: section.correlate.clone(),
+            conf_level: section.conf_level,
+            ..Default::default()
+        };
+        let (correlations, _) = crate::analysis::unitwise::run_units(&analysed, &pairs)?;
+        output.analyses.extend(correlations.analyses);
+        output.notes.extend(correlations.notes);
+    }
     output.table = Some(format!("data/{}.csv", simulated.analysis_table));
     if plan.event_counts {
         let episodes = simulated.events_table.and_then(|name| simulated.table(name)).ok_or_else(|| {

@@ -75,6 +75,11 @@ pub struct FactorialSection {
     #[serde(default = "no_aggregate")]
     #[schemars(with = "AggregateName")]
     pub aggregate: Aggregate,
+    /// Pairs of metric columns for Pearson and Spearman correlations over
+    /// the participants' rows (`[[X, Y], …]`); with a within factor the
+    /// repeated-measures correlation as well.
+    #[serde(default, deserialize_with = "crate::analysis::pairs::deserialize")]
+    pub correlate: Vec<(String, String)>,
 }
 
 /// The names of [`PosthocModel`] in a study file (for the schema).
@@ -196,12 +201,11 @@ impl schemars::JsonSchema for AnalysisSection {
 
 /// Keys of the one-factor form that the form of several factors does not
 /// take, with what to do instead.
-const ONE_FACTOR_ONLY: [(&str, &str); 9] = [
+const ONE_FACTOR_ONLY: [(&str, &str); 8] = [
     ("design", "list the factor in `within` or `between` instead"),
     ("factor", "list the factor in `within` or `between` instead"),
     ("describe_levels", "the factorial analysis describes every cell"),
     ("items", "Cronbach's α is computed by the one-factor form only"),
-    ("correlate", "correlations are computed by the one-factor form only"),
     ("correlation_matrix", "the correlation matrix is computed by the one-factor form only"),
     ("event_counts", "event counts are computed by the one-factor form only"),
     ("tests", "the factorial analysis runs the parametric tests only"),
@@ -392,6 +396,19 @@ pub(super) fn validate(
         }
         if s.metrics[..i].contains(m) {
             return Err(ck.err(field, format!("\"{m}\" is listed twice")));
+        }
+    }
+    for (i, (x, y)) in s.correlate.iter().enumerate() {
+        for (j, name) in [x, y].into_iter().enumerate() {
+            if !metrics.contains(&name.as_str()) {
+                return Err(ck.err(
+                    format!("analysis.correlate[{i}][{j}]"),
+                    format!("unknown metric \"{name}\"{}", did_you_mean(name, metrics.iter().copied())),
+                ));
+            }
+        }
+        if x == y {
+            return Err(ck.err(format!("analysis.correlate[{i}]"), format!("\"{x}\" is correlated with itself")));
         }
     }
     if !(s.conf_level > 0.0 && s.conf_level < 1.0) {

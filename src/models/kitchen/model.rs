@@ -62,6 +62,12 @@ impl ModelSchema for Kitchen {
         &SESSION_METRICS
     }
 
+    /// The two mechanisms the four conditions cross: gaze (off/on) × undo
+    /// (off/on), columns of the sessions table, for `[analysis] between`.
+    fn factor_columns(&self) -> &'static [&'static str] {
+        &["gaze", "undo"]
+    }
+
     fn table_schema(&self, generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
         generator.subschema_for::<KitchenModel>()
     }
