@@ -11,6 +11,7 @@ pub use common::*;
 
 pub mod anova;
 pub mod apa;
+pub mod contingency;
 pub mod correlation;
 pub mod descriptive;
 pub mod distributions;
@@ -28,6 +29,7 @@ pub mod reliability;
 pub mod rm_anova;
 pub mod rm_corr;
 pub mod studentized_range;
+pub mod survival;
 pub mod ttest;
 pub mod tukey;
 pub mod variance;

@@ -52,6 +52,7 @@ mod stats_regression;
 mod stats_reliability;
 mod stats_rm_anova;
 mod stats_studentized_range;
+mod stats_survival;
 mod stats_ttest;
 mod stats_tukey;
 mod transparency_calibration;
