@@ -279,6 +279,25 @@ struct AnalyzeArgs {
     families: TestFamilyArgs,
     #[command(flatten)]
     real: RealDataArgs,
+    #[command(flatten)]
+    outcomes: OutcomeArgs,
+}
+
+/// Times to an event and binary outcomes of `study analyze` (between design).
+#[derive(Args)]
+struct OutcomeArgs {
+    /// A time to an event, TIME:EVENT (EVENT 1: it happened at TIME, 0: censored at TIME): Kaplan–Meier curves and the log-rank test over the levels of --factor; repeatable.
+    #[arg(long, value_name = "TIME:EVENT")]
+    survival: Vec<String>,
+    /// Binary (0/1) outcome columns, comma-separated: Fisher's exact test (two levels) and Pearson's χ² over the levels of --factor.
+    #[arg(long, value_delimiter = ',', value_name = "COL,…")]
+    binary: Vec<String>,
+}
+
+impl OutcomeArgs {
+    fn is_empty(&self) -> bool {
+        self.survival.is_empty() && self.binary.is_empty()
+    }
 }
 
 /// Which families of tests `study analyze` runs.
@@ -543,6 +562,12 @@ fn unit_plan(
 }
 
 fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
+    let factorial = args.factorial.posthoc_model.is_some() || args.factorial.adjust.is_some();
+    if !args.outcomes.is_empty() && (args.factor.is_none() || factorial) {
+        return Err(StudyError::Usage(
+            "--survival and --binary compare the groups of one between factor (the one-factor form): give --design between, --subject and --factor".into(),
+        ));
+    }
     if !args.factorial.within.is_empty() || !args.factorial.between.is_empty() {
         return run_factorial_analyze(args, None);
     }
@@ -567,7 +592,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         let lacking: Vec<&str> = [
             ("--design", args.design.is_none()),
             ("--subject", args.subject.is_none()),
-            ("--metrics", args.metrics.is_empty()),
+            ("--metrics", args.metrics.is_empty() && args.outcomes.is_empty()),
         ]
         .into_iter()
         .filter_map(|(flag, absent)| absent.then_some(flag))
@@ -596,7 +621,19 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
             missing: args.real.missing.into(),
             paired_anova: args.real.paired_anova,
         },
+        survival: args
+            .outcomes
+            .survival
+            .iter()
+            .map(|s| study::analysis::survival::SurvivalSpec::parse(s))
+            .collect::<Result<_, _>>()
+            .map_err(|e| StudyError::Usage(format!("--survival: {e}")))?,
+        binary: args.outcomes.binary.clone(),
     };
+    if let Some((field, message)) = study::analysis::survival::fault(&plan) {
+        let flag = field.split('[').next().unwrap_or_default();
+        return Err(StudyError::Usage(format!("--{flag}: {message}")));
+    }
     // The study file's checks of `[analysis]`, named by the flag here.
     if let Some(fault) = plan.fault() {
         return Err(StudyError::Usage(format!("--{}: {}", fault.list().replace('_', "-"), fault.message())));

@@ -19,6 +19,8 @@ mod pairs;
 pub mod plan;
 mod realdata;
 pub mod records;
+pub mod survival;
+pub mod survival_records;
 mod units;
 pub mod unitwise;
 

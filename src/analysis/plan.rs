@@ -61,6 +61,14 @@ pub struct AnalysisPlan {
     /// Missing values and the paired design ([`super::choices::Choices`]).
     #[serde(default)]
     pub choices: super::choices::Choices,
+    /// Times to an event, each `{ time = "COL", event = "COL" }`: Kaplan–Meier
+    /// curves and the log-rank test over the groups ([`super::survival`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub survival: Vec<super::survival::SurvivalSpec>,
+    /// Binary (0/1) outcome columns: Fisher's exact test and χ² over the
+    /// groups ([`super::survival`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub binary: Vec<String>,
 }
 
 /// The most levels a factor may have. Every test is linear in the levels
@@ -244,6 +252,9 @@ pub struct AnalysisOutput {
 /// ([`LongData::from_table`]), analysed by [`analyse_long`], with the
 /// descriptives of `plan.describe_levels` read from the table.
 pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOutput> {
+    if plan.metrics.is_empty() && super::survival::asked(plan) {
+        return super::survival::outcomes_only(table, plan);
+    }
     check_plan(plan)?;
     let (subject, factor, columns) = (&plan.subject, &plan.factor, plan.columns());
     let read = LongData::from_table_with(
@@ -259,6 +270,7 @@ pub fn run_plan(table: &Table, plan: &AnalysisPlan) -> AnalysisResult<AnalysisOu
     if let Some(note) = realdata::skipped_note(&read.skipped_rows) {
         out.notes.insert(0, note);
     }
+    super::survival::run(table, plan, &mut out)?;
     Ok(out)
 }
 

@@ -153,6 +153,15 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: crate::stats::rm_corr::RmCorr,
     },
+    /// The Kaplan–Meier curve of one group.
+    KaplanMeier(super::survival_records::KaplanMeierRecord),
+    /// The log-rank test of the groups of a grouping.
+    #[serde(rename = "logrank")]
+    LogRank(super::survival_records::LogRankRecord),
+    /// Fisher's exact test of a binary metric between two levels.
+    FisherExact(super::survival_records::FisherRecord),
+    /// Pearson's χ² test of a binary metric over the levels.
+    ChiSquare(super::survival_records::ChiSquareRecord),
     /// A rank test or an assumption check (tagged by its own test).
     #[serde(untagged)]
     Nonparametric(super::nonpar_records::NonparRecord),
@@ -183,6 +192,10 @@ impl AnalysisRecord {
             AnalysisRecord::RmCorr { .. } => &super::kinds::rm_corr::RM_CORR,
             AnalysisRecord::McdonaldOmega { .. } => &super::kinds::scales::MCDONALD_OMEGA,
             AnalysisRecord::Icc { .. } => &super::kinds::scales::ICC,
+            AnalysisRecord::KaplanMeier(r) => super::survival_records::OutcomeKind::kind(r),
+            AnalysisRecord::LogRank(r) => super::survival_records::OutcomeKind::kind(r),
+            AnalysisRecord::FisherExact(r) => super::survival_records::OutcomeKind::kind(r),
+            AnalysisRecord::ChiSquare(r) => super::survival_records::OutcomeKind::kind(r),
         }
     }
 

@@ -481,6 +481,29 @@ impl StudyFile {
         }
     }
 
+    /// `[analysis] survival` and `binary` ([`crate::analysis::survival`]):
+    /// a between design, and columns of the model's analysed table.
+    fn validate_outcomes(&self, ck: &Checker<'_>, known: &[&str]) -> Result<(), ConfigError> {
+        let a = &self.analysis;
+        if let Some((field, message)) = crate::analysis::survival::fault(a) {
+            return Err(ck.err(format!("analysis.{field}"), message));
+        }
+        for (field, name) in crate::analysis::survival::named_columns(a) {
+            if !known.contains(&name) {
+                return Err(ck.err(
+                    format!("analysis.{field}"),
+                    format!(
+                        "unknown column \"{name}\"{}; the {} model has: {}",
+                        did_you_mean(name, known.iter().copied()),
+                        self.study.model,
+                        known.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn validate_analysis(&self, ck: &Checker<'_>) -> Result<(), ConfigError> {
         let a = &self.analysis;
         let c = &self.study.conditions;
@@ -538,9 +561,10 @@ impl StudyFile {
             ));
         }
         let known = self.metric_columns();
-        if a.metrics.is_empty() {
+        if a.metrics.is_empty() && !crate::analysis::survival::asked(a) {
             return Err(ck.err("analysis.metrics", "at least one metric is needed"));
         }
+        self.validate_outcomes(ck, &known)?;
         for (i, m) in a.metrics.iter().enumerate() {
             if !known.contains(&m.as_str()) {
                 return Err(ck.err(

@@ -286,6 +286,8 @@ mod tests {
             event_counts: false,
             tests: Default::default(),
             choices: Default::default(),
+            survival: Vec::new(),
+            binary: Vec::new(),
         }
     }
 

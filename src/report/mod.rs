@@ -13,7 +13,9 @@ pub mod render;
 pub mod rows;
 pub mod summary;
 mod summary_paired;
+mod summary_survival;
 pub mod tables;
 mod tables_paired;
+mod tables_survival;
 
 pub use output_dir::StagedDir;

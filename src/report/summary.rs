@@ -162,7 +162,9 @@ pub fn summary(output: &AnalysisOutput) -> String {
                     _ => {}
                 }
             }
-            text.push_str(&t.render());
+            if !output.metrics.is_empty() {
+                text.push_str(&t.render());
+            }
             let significant = significant_pairs(output);
             if !significant.is_empty() {
                 text.push_str("\nTukey HSD comparisons with p < .05:\n");
@@ -173,6 +175,9 @@ pub fn summary(output: &AnalysisOutput) -> String {
     }
     for r in &output.analyses {
         if let Some(line) = super::summary_paired::extra_line(r) {
+            text.push_str(&line);
+        }
+        if let Some(line) = super::summary_survival::line(r) {
             text.push_str(&line);
         }
         match r {

@@ -28,6 +28,7 @@ pub fn write_tables(dir: &Path, output: &AnalysisOutput) -> ReportResult<()> {
             write_csv(&mut frame, &dir.join(name))?;
         }
     }
+    super::tables_survival::write(dir, records)?;
     super::factorial_tables::write(dir, records)
 }
 

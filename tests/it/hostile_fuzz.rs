@@ -425,6 +425,8 @@ fn plan_for(name: &str) -> AnalysisPlan {
         event_counts: false,
         tests: Default::default(),
         choices: Default::default(),
+        survival: Vec::new(),
+        binary: Vec::new(),
     };
     if name.starts_with("between2") {
         plan(Design::Between, "participant", "condition", &["meets", "ec1"], &["ec1", "ec2", "ec3", "ec4", "ec5"])

@@ -90,6 +90,8 @@ fn a_million_rows_stream_through_the_reader_and_the_analysis() {
         event_counts: false,
         tests: Default::default(),
         choices: Default::default(),
+        survival: Vec::new(),
+        binary: Vec::new(),
     };
     let start = Instant::now();
     let output = run_plan(&table, &plan).expect("the analysis runs");

@@ -20,6 +20,7 @@ mod cli_nonparametric;
 mod cli_profile;
 mod cli_run;
 mod cli_schema;
+mod cli_survival;
 mod emotion_calibration;
 mod emotion_model;
 mod handover_calibration;

@@ -18,6 +18,7 @@
 
 pub mod anova;
 pub mod assumptions;
+pub mod contingency;
 pub mod contract;
 pub mod correlation;
 pub mod describe;
@@ -29,6 +30,7 @@ pub mod posthoc;
 pub mod record;
 pub mod rm_corr;
 pub mod scales;
+pub mod survival;
 pub mod table;
 pub mod ttest;
 
@@ -67,6 +69,10 @@ pub static KINDS: &[&Kind] = &[
     &rm_corr::RM_CORR,
     &scales::MCDONALD_OMEGA,
     &scales::ICC,
+    &survival::KAPLAN_MEIER,
+    &survival::LOGRANK,
+    &contingency::FISHER_EXACT,
+    &contingency::CHI_SQUARE,
 ];
 
 /// The report's sections, in report order: each family's tabulation of its
@@ -80,6 +86,8 @@ pub static SECTIONS: &[table::Tabulate] = &[
     posthoc::tabulate,
     assumptions::tabulate,
     nonparametric::tabulate,
+    survival::tabulate,
+    contingency::tabulate,
     rm_corr::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,

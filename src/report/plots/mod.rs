@@ -39,6 +39,7 @@ mod error;
 mod font;
 pub mod heatmap;
 pub mod interaction;
+pub mod km;
 pub mod patterns;
 pub mod personality;
 pub mod power_curve;

@@ -45,6 +45,7 @@ use crate::report::plots::{
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed};
 use crate::stats::{correlation, descriptive, proportion, regression};
 
+mod km;
 mod qq;
 
 /// A figure written to `figures/`.
@@ -128,6 +129,7 @@ pub fn draw_figures(
         attempt_rewards(&mut ctx, &tables)?;
     } else {
         answer_shares(&mut ctx, &tables)?;
+        km::km_figures(&mut ctx)?;
         between_means(&mut ctx, analysed.as_ref())?;
         attempt_rewards(&mut ctx, &tables)?;
         box_plots(&mut ctx, analysed.as_ref())?;

@@ -1,0 +1,125 @@
+//! The records of the time-to-event and binary-outcome tests in
+//! `results.json` (each with its `"test"` key), with the field names that
+//! scripts rely on:
+//!
+//! | `test` | fields |
+//! |---|---|
+//! | `kaplan_meier` | metric (the time column), event (the event column), effect (the grouping: a factor, or `A:B` for the cells of several), level (the group), n, n_events, time, n_risk, events, censored, survival, se, ci_low, ci_high (one entry per distinct time), median, median_ci_low, median_ci_high, conf_level, conf_type |
+//! | `logrank` | metric, event, effect, groups, n, observed, expected (per group), chi2, df, p |
+//! | `fisher_exact` | metric (the binary column), effect, a, b (the two levels), table ([[a: 1, a: 0], [b: 1, b: 0]]), p, p_less, p_greater, odds_ratio, ci_low, ci_high, conf_level, alternative |
+//! | `chi_square` | metric, effect, levels, table (a row per level: [1, 0] counts), expected, chi2, df, p, yates, min_expected, cramers_v, n |
+//!
+//! A `null` is a value R gives as NA (a limit where Ŝ = 0, a median the curve
+//! never reaches) or, for the odds ratio and its upper limit, an infinite
+//! value (a zero cell). What each field means for a reader is said once by
+//! the record's kind ([`super::kinds::survival`], [`super::kinds::contingency`]).
+
+use serde::Serialize;
+
+use super::kinds::{contingency, survival, Kind};
+
+/// The Kaplan–Meier curve of one group.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KaplanMeierRecord {
+    pub metric: String,
+    pub event: String,
+    pub effect: String,
+    pub level: String,
+    pub n: usize,
+    pub n_events: usize,
+    pub time: Vec<f64>,
+    pub n_risk: Vec<usize>,
+    pub events: Vec<usize>,
+    pub censored: Vec<usize>,
+    pub survival: Vec<f64>,
+    pub se: Vec<Option<f64>>,
+    pub ci_low: Vec<Option<f64>>,
+    pub ci_high: Vec<Option<f64>>,
+    pub median: Option<f64>,
+    pub median_ci_low: Option<f64>,
+    pub median_ci_high: Option<f64>,
+    pub conf_level: f64,
+    pub conf_type: &'static str,
+}
+
+/// The log-rank test of the groups of one grouping.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LogRankRecord {
+    pub metric: String,
+    pub event: String,
+    pub effect: String,
+    pub groups: Vec<String>,
+    pub n: Vec<usize>,
+    pub observed: Vec<f64>,
+    pub expected: Vec<f64>,
+    pub chi2: f64,
+    pub df: f64,
+    pub p: f64,
+}
+
+/// Fisher's exact test of a binary metric between two levels.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FisherRecord {
+    pub metric: String,
+    pub effect: String,
+    pub a: String,
+    pub b: String,
+    pub table: [[u64; 2]; 2],
+    pub p: f64,
+    pub p_less: f64,
+    pub p_greater: f64,
+    /// `None` when infinite.
+    pub odds_ratio: Option<f64>,
+    pub ci_low: f64,
+    /// `None` when infinite.
+    pub ci_high: Option<f64>,
+    pub conf_level: f64,
+    pub alternative: &'static str,
+}
+
+/// Pearson's χ² test of a binary metric over the levels.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChiSquareRecord {
+    pub metric: String,
+    pub effect: String,
+    pub levels: Vec<String>,
+    pub table: Vec<[u64; 2]>,
+    pub expected: Vec<[f64; 2]>,
+    pub chi2: f64,
+    pub df: f64,
+    pub p: f64,
+    pub yates: bool,
+    pub min_expected: f64,
+    pub cramers_v: f64,
+    pub n: u64,
+}
+
+/// The kinds of the records of this file.
+pub trait OutcomeKind {
+    /// The record's registered kind.
+    fn kind(&self) -> &'static Kind;
+}
+
+impl OutcomeKind for KaplanMeierRecord {
+    fn kind(&self) -> &'static Kind {
+        &survival::KAPLAN_MEIER
+    }
+}
+
+impl OutcomeKind for LogRankRecord {
+    fn kind(&self) -> &'static Kind {
+        &survival::LOGRANK
+    }
+}
+
+impl OutcomeKind for FisherRecord {
+    fn kind(&self) -> &'static Kind {
+        &contingency::FISHER_EXACT
+    }
+}
+
+impl OutcomeKind for ChiSquareRecord {
+    fn kind(&self) -> &'static Kind {
+        &contingency::CHI_SQUARE
+    }
+}
