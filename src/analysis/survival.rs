@@ -242,7 +242,7 @@ fn read(table: &Table, column: &str, fail: bool, check: Check) -> AnalysisResult
 }
 
 /// The rows of `g` with every one of `columns` present, as (group, values).
-fn complete<'a>(g: &Grouping, columns: &[&'a [Option<f64>]]) -> (Vec<usize>, Vec<Vec<f64>>, usize) {
+fn complete(g: &Grouping, columns: &[&[Option<f64>]]) -> (Vec<usize>, Vec<Vec<f64>>, usize) {
     let mut groups = Vec::new();
     let mut values = vec![Vec::new(); columns.len()];
     let mut missing = 0;

@@ -123,3 +123,92 @@ impl OutcomeKind for ChiSquareRecord {
         &contingency::CHI_SQUARE
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::AnalysisRecord;
+
+    fn records() -> Vec<AnalysisRecord> {
+        let km = |level: &str| KaplanMeierRecord {
+            metric: "t".into(),
+            event: "e".into(),
+            effect: "g".into(),
+            level: level.into(),
+            n: 2,
+            n_events: 1,
+            time: vec![1.0, 2.0],
+            n_risk: vec![2, 1],
+            events: vec![1, 0],
+            censored: vec![0, 1],
+            survival: vec![0.5, 0.5],
+            se: vec![Some(0.35), Some(0.35)],
+            ci_low: vec![Some(0.12), Some(0.12)],
+            ci_high: vec![Some(1.0), Some(1.0)],
+            median: Some(1.5),
+            median_ci_low: Some(1.0),
+            median_ci_high: None,
+            conf_level: 0.95,
+            conf_type: "log",
+        };
+        vec![
+            AnalysisRecord::KaplanMeier(km("a")),
+            AnalysisRecord::KaplanMeier(km("b")),
+            AnalysisRecord::LogRank(LogRankRecord {
+                metric: "t".into(),
+                event: "e".into(),
+                effect: "g".into(),
+                groups: vec!["a".into(), "b".into()],
+                n: vec![2, 2],
+                observed: vec![1.0, 2.0],
+                expected: vec![1.5, 1.5],
+                chi2: 0.4,
+                df: 1.0,
+                p: 0.53,
+            }),
+            AnalysisRecord::FisherExact(FisherRecord {
+                metric: "y".into(),
+                effect: "g".into(),
+                a: "a".into(),
+                b: "b".into(),
+                table: [[3, 0], [0, 4]],
+                p: 0.029,
+                p_less: 1.0,
+                p_greater: 0.029,
+                odds_ratio: None,
+                ci_low: 0.93,
+                ci_high: None,
+                conf_level: 0.95,
+                alternative: "two.sided",
+            }),
+            AnalysisRecord::ChiSquare(ChiSquareRecord {
+                metric: "y".into(),
+                effect: "g".into(),
+                levels: vec!["a".into(), "b".into()],
+                table: vec![[3, 0], [0, 4]],
+                expected: vec![[1.3, 1.7], [1.7, 2.3]],
+                chi2: 3.2,
+                df: 1.0,
+                p: 0.07,
+                yates: true,
+                min_expected: 1.3,
+                cramers_v: 1.0,
+                n: 7,
+            }),
+        ]
+    }
+
+    #[test]
+    fn tags_kinds_and_summaries() {
+        for rec in records() {
+            let json = serde_json::to_value(&rec).unwrap();
+            assert_eq!(json["test"], rec.test_name());
+            let back = crate::analysis::kinds::Record::from_value(&json).unwrap().summary().unwrap();
+            assert_eq!(format!("{:?}", rec.summary()), format!("{back:?}"), "{}", rec.test_name());
+        }
+        let s = records()[2].summary();
+        assert_eq!((s.statistic, s.df(), s.p), (0.4, &[1.0][..], 0.53));
+        let f = records()[3].summary();
+        assert!(f.effect.is_nan() && f.ci[1].is_nan() && f.ci[0] == 0.93);
+    }
+}

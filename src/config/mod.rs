@@ -564,7 +564,7 @@ impl StudyFile {
         if a.metrics.is_empty() && !crate::analysis::survival::asked(a) {
             return Err(ck.err("analysis.metrics", "at least one metric is needed"));
         }
-        self.validate_outcomes(ck, &known)?;
+        self.validate_outcomes(ck, known)?;
         for (i, m) in a.metrics.iter().enumerate() {
             if !known.contains(&m.as_str()) {
                 return Err(ck.err(

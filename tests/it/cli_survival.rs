@@ -276,12 +276,26 @@ fn a_study_file_asks_for_them_and_check_keeps_them() {
     assert_eq!(records(&res, "fisher_exact").len(), 2);
     assert_eq!(records(&res, "chi_square").len(), 2);
     assert!(run.join("figures/km_attempts_to_solve_condition.png").is_file());
+    // every record has its own `study check` key
+    let keys: Vec<String> = res["analyses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| study::check::key::record_key(r.as_object().unwrap(), false))
+        .collect();
+    let mut unique = keys.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), keys.len());
+    assert!(keys.contains(&"kaplan_meier[attempts_to_solve; condition: C1]".to_string()), "{keys:?}");
+    assert!(keys.contains(&"fisher_exact[switched_strategy; condition: C1 − C2]".to_string()), "{keys:?}");
     let baseline = tmp.path().join("b.json");
     ok(&study(&["check", s(&file), "--run", s(&run), "--baseline", s(&baseline), "--update"]), "check --update");
     let check = study(&["check", s(&file), "--run", s(&run), "--baseline", s(&baseline)]);
     ok(&check, "check");
 
-    let bad = transparency_with(tmp.path(), "survival = [{ time = \"attempts\", event = \"switched_strategy\" }]");
+    let bad =
+        transparency_with(tmp.path(), "survival = [{ time = \"attempts_to_solv\", event = \"switched_strategy\" }]");
     let o = study(&["validate", s(&bad)]);
     fails(&o, "unknown time column", "analysis.survival[0].time");
     fails(&o, "did you mean", "did you mean \"attempts_to_solve\"");

@@ -87,7 +87,7 @@ pub(super) fn km_figures(ctx: &mut Ctx) -> ReportResult<()> {
             curves,
             band_label: format!("{level} CI (log)"),
         };
-        let labels_in_style = fig.curves.iter().all(|c| ctx.style.palette().conditions().iter().any(|l| *l == c.label));
+        let labels_in_style = fig.curves.iter().all(|c| ctx.style.palette().conditions().contains(&c.label));
         let style = if labels_in_style {
             ctx.style.clone()
         } else {
