@@ -133,10 +133,11 @@ fn check_times(time: &[f64], event: &[bool], what: &str) -> StatsResult<()> {
     Ok(())
 }
 
-/// The indices of `time` in increasing time order (stable).
+/// The indices of `time` in increasing time order (the order within a tie
+/// does not matter: a time's observations are counted together).
 fn time_order(time: &[f64]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..time.len()).collect();
-    order.sort_by(|&a, &b| time[a].total_cmp(&time[b]));
+    order.sort_unstable_by(|&a, &b| time[a].total_cmp(&time[b]));
     order
 }
 
@@ -357,8 +358,9 @@ pub fn log_rank(time: &[f64], event: &[bool], group: &[usize], k: usize) -> Stat
                 observed[g] += deaths[g] as f64;
                 let share = risk[g] as f64 / nt;
                 expected[g] += df * share;
-                if w != 0.0 {
-                    for h in 0..k {
+                if w != 0.0 && risk[g] > 0 {
+                    // the upper triangle; the matrix is symmetric
+                    for h in g..k {
                         let delta = if g == h { 1.0 } else { 0.0 };
                         variance[g * k + h] += w * share * (delta - risk[h] as f64 / nt);
                     }
@@ -369,6 +371,11 @@ pub fn log_rank(time: &[f64], event: &[bool], group: &[usize], k: usize) -> Stat
             risk[group[j]] -= 1;
         }
         total -= i - start;
+    }
+    for g in 0..k {
+        for h in 0..g {
+            variance[g * k + h] = variance[h * k + g];
+        }
     }
     let used: Vec<usize> = (0..k).filter(|&g| expected[g] > 0.0).collect();
     if used.len() < 2 {
