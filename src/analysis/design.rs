@@ -97,6 +97,8 @@ pub fn common_plan(plan: &FactorialPlan) -> AnalysisPlan {
         event_counts: false,
         tests: Default::default(),
         choices: Default::default(),
+        survival: Vec::new(),
+        binary: Vec::new(),
     }
 }
 

@@ -20,6 +20,8 @@ pub(crate) mod pairs;
 pub mod plan;
 mod realdata;
 pub mod records;
+pub mod survival;
+pub mod survival_records;
 mod units;
 pub mod unitwise;
 

@@ -162,6 +162,27 @@ pub(crate) fn finish_run(
         output.analyses.extend(correlations.analyses);
         output.notes.extend(correlations.notes);
     }
+    if let Some(section) = file.analysis.factorial_section().filter(|s| !s.survival.is_empty() || !s.binary.is_empty())
+    {
+        // times to an event and binary outcomes: per between factor (in its
+        // analysed level order), then over the cells of all of them
+        let mut plan = (*file.analysis).clone();
+        plan.survival = section.survival.clone();
+        plan.binary = section.binary.clone();
+        let mut groupings = Vec::new();
+        for name in &section.between {
+            groupings.push(crate::analysis::survival::grouping(
+                &analysed,
+                &[name.as_str()],
+                section.levels.get(name).map(Vec::as_slice),
+            )?);
+        }
+        if section.between.len() > 1 {
+            let names: Vec<&str> = section.between.iter().map(String::as_str).collect();
+            groupings.push(crate::analysis::survival::grouping(&analysed, &names, None)?);
+        }
+        crate::analysis::survival::run_groupings(&analysed, &plan, &groupings, &mut output)?;
+    }
     output.table = Some(format!("data/{}.csv", simulated.analysis_table));
     if plan.event_counts {
         let episodes = simulated.events_table.and_then(|name| simulated.table(name)).ok_or_else(|| {

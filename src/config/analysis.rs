@@ -80,6 +80,14 @@ pub struct FactorialSection {
     /// repeated-measures correlation as well.
     #[serde(default, deserialize_with = "crate::analysis::pairs::deserialize")]
     pub correlate: Vec<(String, String)>,
+    /// Times to an event, each `{ time = "COL", event = "COL" }`: Kaplan–Meier
+    /// curves and the log-rank test per between factor and over their cells.
+    #[serde(default)]
+    pub survival: Vec<crate::analysis::survival::SurvivalSpec>,
+    /// Binary (0/1) outcome columns: Fisher's exact test (two groups) and χ²
+    /// per between factor and over their cells.
+    #[serde(default)]
+    pub binary: Vec<String>,
 }
 
 /// The names of [`PosthocModel`] in a study file (for the schema).
@@ -397,6 +405,30 @@ pub(super) fn validate(
         if s.metrics[..i].contains(m) {
             return Err(ck.err(field, format!("\"{m}\" is listed twice")));
         }
+    }
+    let outcome_columns = s
+        .survival
+        .iter()
+        .enumerate()
+        .flat_map(|(i, spec)| {
+            [
+                (format!("analysis.survival[{i}].time"), &spec.time),
+                (format!("analysis.survival[{i}].event"), &spec.event),
+            ]
+        })
+        .chain(s.binary.iter().enumerate().map(|(i, c)| (format!("analysis.binary[{i}]"), c)));
+    for (field, name) in outcome_columns {
+        if !metrics.contains(&name.as_str()) {
+            return Err(
+                ck.err(field, format!("unknown column \"{name}\"{}", did_you_mean(name, metrics.iter().copied())))
+            );
+        }
+    }
+    if (!s.survival.is_empty() || !s.binary.is_empty()) && !s.within.is_empty() {
+        return Err(ck.err(
+            if s.survival.is_empty() { "analysis.binary" } else { "analysis.survival" },
+            "times to an event and binary outcomes are compared between participants; the design has a within factor",
+        ));
     }
     for (i, (x, y)) in s.correlate.iter().enumerate() {
         for (j, name) in [x, y].into_iter().enumerate() {

@@ -203,7 +203,9 @@ pub fn summary(output: &AnalysisOutput) -> String {
                     _ => {}
                 }
             }
-            text.push_str(&t.render());
+            if !output.metrics.is_empty() {
+                text.push_str(&t.render());
+            }
             if !means.is_empty() {
                 text.push_str("\nMeans (SD) per condition:\n");
                 text.push_str(&means.concat());
@@ -218,6 +220,9 @@ pub fn summary(output: &AnalysisOutput) -> String {
     }
     for r in &output.analyses {
         if let Some(line) = super::summary_paired::extra_line(r) {
+            text.push_str(&line);
+        }
+        if let Some(line) = super::summary_survival::line(r) {
             text.push_str(&line);
         }
         match r {

@@ -45,6 +45,7 @@ use crate::report::plots::{heatmap, sample};
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed};
 use crate::stats::{correlation, descriptive, proportion, regression};
 
+mod km;
 mod qq;
 
 /// A figure written to `figures/`.
@@ -91,7 +92,28 @@ pub fn draw_figures(
     let out = dir.join(FIGURES_DIR);
     std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
     if results.is_factorial() {
-        return super::factorial_figures::draw(&out, results);
+        let mut set = super::factorial_figures::draw(&out, results)?;
+        if results.records("kaplan_meier").next().is_some() {
+            // the Kaplan–Meier figures name their own groups' colours
+            let mut ctx = Ctx {
+                out: out.clone(),
+                results,
+                style: FigureStyle::new(&["all participants"])?,
+                pending: Vec::new(),
+                model: None,
+                factor: String::new(),
+                used: set
+                    .figures
+                    .iter()
+                    .map(|f| f.file.trim_start_matches("figures/").trim_end_matches(".png").to_string())
+                    .collect(),
+            };
+            km::km_figures(&mut ctx)?;
+            let km = ctx.draw_all()?;
+            set.figures.extend(km.figures);
+            set.skipped.extend(km.skipped);
+        }
+        return Ok(set);
     }
     let mut conditions = results.levels.clone();
     conditions.extend(results.extra_levels());
@@ -128,6 +150,7 @@ pub fn draw_figures(
         attempt_rewards(&mut ctx, &tables)?;
     } else {
         answer_shares(&mut ctx, &tables)?;
+        km::km_figures(&mut ctx)?;
         between_means(&mut ctx, analysed.as_ref())?;
         attempt_rewards(&mut ctx, &tables)?;
         box_plots(&mut ctx, analysed.as_ref())?;
