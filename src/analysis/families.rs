@@ -9,8 +9,8 @@
 //!   [`super::nonparametric`]: Wilcoxon signed-rank (within, two levels),
 //!   Friedman with pairwise Wilcoxon tests (Holm) (within, three or more),
 //!   Mann–Whitney U (between, two), Kruskal–Wallis with Dunn's tests (Holm)
-//!   (between, three or more), and Cochran's Q beside Friedman when a
-//!   metric is binary;
+//!   (between, three or more), and McNemar's test (two levels) or Cochran's
+//!   Q (three or more) when a within metric is binary;
 //! - `assumptions`: the assumption checks beside the parametric tests
 //!   (Shapiro–Wilk, Levene and Brown–Forsythe; Games–Howell beside Welch's
 //!   ANOVA), see [`super::assumptions`].

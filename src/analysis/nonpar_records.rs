@@ -12,6 +12,7 @@
 //! | `dunn` | metric, a, b, z, p, p_adj, adjust |
 //! | `games_howell` | metric, a, b, diff, se, df, t, p_adj, ci_low, ci_high, hedges_g |
 //! | `cochran_q` | metric, Q, df, p, n, k |
+//! | `mcnemar` | metric, a, b, n10 (1 then 0), n01 (0 then 1), chi2 (continuity-corrected, R's default), df, p (exact binomial for n10 + n01 < 25, else of chi2), method (`exact`/`approx`), p_exact, p_chi2, chi2_uncorrected, p_uncorrected, odds_ratio (n10/n01, null when n01 = 0), n |
 //! | `shapiro` | metric, level, of (`residuals`/`differences`), W, p, n |
 //! | `levene` | metric, center (`mean`/`median`), F, df1, df2, p, n, k |
 //!
@@ -132,6 +133,25 @@ pub enum NonparRecord {
         n: usize,
         k: usize,
     },
+    /// McNemar's test of a binary metric at two within levels.
+    #[serde(rename = "mcnemar")]
+    McNemar {
+        metric: String,
+        a: String,
+        b: String,
+        n10: u64,
+        n01: u64,
+        chi2: f64,
+        df: f64,
+        p: f64,
+        method: &'static str,
+        p_exact: f64,
+        p_chi2: f64,
+        chi2_uncorrected: f64,
+        p_uncorrected: f64,
+        odds_ratio: Option<f64>,
+        n: usize,
+    },
     /// A Shapiro–Wilk test of normality.
     Shapiro {
         metric: String,
@@ -167,6 +187,7 @@ impl NonparRecord {
             NonparRecord::Kruskal { .. } => &nonparametric::KRUSKAL,
             NonparRecord::Dunn { .. } => &nonparametric::DUNN,
             NonparRecord::CochranQ { .. } => &nonparametric::COCHRAN_Q,
+            NonparRecord::McNemar { .. } => &nonparametric::MCNEMAR,
             NonparRecord::GamesHowell { .. } => &assumptions::GAMES_HOWELL,
             NonparRecord::Shapiro { .. } => &assumptions::SHAPIRO,
             NonparRecord::Levene { .. } => &assumptions::LEVENE,
@@ -183,6 +204,7 @@ impl NonparRecord {
             | NonparRecord::Dunn { metric, .. }
             | NonparRecord::GamesHowell { metric, .. }
             | NonparRecord::CochranQ { metric, .. }
+            | NonparRecord::McNemar { metric, .. }
             | NonparRecord::Shapiro { metric, .. }
             | NonparRecord::Levene { metric, .. } => metric,
         }

@@ -13,10 +13,18 @@
 //! zeros, else the normal approximation with tie and continuity
 //! correction; zeros dropped as R's `wilcox.test` and SciPy's default
 //! `zero_method = "wilcox"`). The pairs are compared for at most
-//! [`super::plan::MAX_POSTHOC_LEVELS`] levels, as the Tukey pairs. A within
-//! metric whose values are all 0 or 1 also gets Cochran's Q (reported, not
-//! tracked by the power sweep: whether a cohort's metric is binary is known
-//! only from its data).
+//! [`super::plan::MAX_POSTHOC_LEVELS`] levels, as the Tukey pairs.
+//!
+//! A within metric whose values are all 0 or 1 also gets McNemar's test
+//! (two levels: the exact binomial test of the discordant pairs below 25 of
+//! them, else the continuity-corrected χ²) or Cochran's Q (three or more).
+//! These are tracked by the power sweep and `check --seeds` like the rank
+//! tests: the plan tracks one binary test per within metric (it is written
+//! before any data exist), and whether a metric is binary is decided from
+//! the data of each cohort (each simulated replication, or the analysed
+//! table): a cohort whose metric takes another value has no binary test,
+//! which the power sweep counts as a failed replication and `study analyze`
+//! leaves out without a note.
 
 use super::kinds::{nonparametric as np, Kind};
 use super::nonpar_records::{method_name, NonparRecord, SignedRankRecord};
@@ -56,33 +64,37 @@ pub fn track(design: Design, levels: &[String], metric: &str, out: &mut Vec<Plan
     };
     if k == 2 {
         out.push(test(tests.omnibus, &levels[0], &levels[1]));
-        return;
-    }
-    out.push(test(tests.omnibus, "", ""));
-    if let Some(pairs) = tests.pairs {
-        for a in 0..k {
-            for b in a + 1..k {
-                out.push(test(pairs, &levels[a], &levels[b]));
+    } else {
+        out.push(test(tests.omnibus, "", ""));
+        if let Some(pairs) = tests.pairs {
+            for a in 0..k {
+                for b in a + 1..k {
+                    out.push(test(pairs, &levels[a], &levels[b]));
+                }
             }
         }
+    }
+    match (design, k) {
+        (Design::Within, 2) => out.push(test(&np::MCNEMAR, &levels[0], &levels[1])),
+        (Design::Within, _) => out.push(test(&np::COCHRAN_Q, "", "")),
+        (Design::Between, _) => {}
     }
 }
 
 /// The number of tracked rank tests of a metric ([`track`]'s entries).
 pub fn tracked_count(design: Design, levels: usize) -> usize {
     let tests = rank_tests(design, levels);
-    1 + if tests.pairs.is_some() { levels * (levels - 1) / 2 } else { 0 }
+    let binary = usize::from(design == Design::Within);
+    1 + binary + if tests.pairs.is_some() { levels * (levels - 1) / 2 } else { 0 }
 }
 
 /// The rank tests of one metric: the tracked ones in [`track`]'s order
 /// (`None` where a test is undefined on these data, with a note saying
-/// why), then the untracked Cochran's Q of a binary within metric.
+/// why, or where a within metric is not binary, without one).
 #[derive(Debug, Default)]
 pub struct RankResults {
     /// The tracked tests, in [`track`]'s order.
     pub tracked: Vec<Option<NonparRecord>>,
-    /// Reported beside them, not tracked (Cochran's Q).
-    pub extra: Vec<NonparRecord>,
     /// Why a test is missing.
     pub notes: Vec<String>,
 }
@@ -127,9 +139,13 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                     pairwise_wilcoxon(data, metric, &columns, &opts, &mut out);
                 }
             }
-            if is_binary(&matrix) {
+            let binary = if !is_binary(&matrix) {
+                None
+            } else if k == 2 {
+                mcnemar(metric, &level(0), &level(1), &column(0), &column(1), &mut out.notes)
+            } else {
                 match nonpar::cochran::cochran_q(&matrix, n, k) {
-                    Ok(q) => out.extra.push(NonparRecord::CochranQ {
+                    Ok(q) => Some(NonparRecord::CochranQ {
                         metric: metric.to_string(),
                         q: q.statistic,
                         df: q.df,
@@ -137,9 +153,13 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                         n: q.n,
                         k: q.k,
                     }),
-                    Err(e) => out.notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested")),
+                    Err(e) => {
+                        out.notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested"));
+                        None
+                    }
                 }
-            }
+            };
+            out.tracked.push(binary);
         }
         Design::Between => {
             let groups = data.groups(metric);
@@ -217,7 +237,51 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
     out
 }
 
-/// Whether every value is 0 or 1 (a binary metric, for Cochran's Q).
+/// Below this many discordant pairs McNemar's p is the exact binomial one
+/// (the χ² approximation is poor for few pairs; Fagerland, Lydersen & Laake 2013).
+pub const MCNEMAR_EXACT_BELOW: u64 = 25;
+
+/// McNemar's test of the binary a and b of each subject, or `None` with a note.
+fn mcnemar(metric: &str, a: &str, b: &str, xa: &[f64], xb: &[f64], notes: &mut Vec<String>) -> Option<NonparRecord> {
+    let n10 = xa.iter().zip(xb).filter(|(x, y)| **x == 1.0 && **y == 0.0).count() as u64;
+    let n01 = xa.iter().zip(xb).filter(|(x, y)| **x == 0.0 && **y == 1.0).count() as u64;
+    let tests = nonpar::cochran::mcnemar(n10, n01, true).and_then(|corrected| {
+        let plain = nonpar::cochran::mcnemar(n10, n01, false)?;
+        Ok((corrected, plain, nonpar::cochran::mcnemar_exact_p(n10, n01)?))
+    });
+    match tests {
+        Ok((corrected, plain, p_exact)) => {
+            let exact = n10 + n01 < MCNEMAR_EXACT_BELOW;
+            Some(NonparRecord::McNemar {
+                metric: metric.to_string(),
+                a: a.to_string(),
+                b: b.to_string(),
+                n10,
+                n01,
+                chi2: corrected.statistic,
+                df: corrected.df,
+                p: if exact { p_exact } else { corrected.p },
+                method: if exact { "exact" } else { "approx" },
+                p_exact,
+                p_chi2: corrected.p,
+                chi2_uncorrected: plain.statistic,
+                p_uncorrected: plain.p,
+                odds_ratio: Some(corrected.odds_ratio).filter(|x| x.is_finite()),
+                n: xa.len(),
+            })
+        }
+        Err(e) => {
+            notes.push(format!(
+                "{metric}: McNemar's test of {} and {} is undefined ({e}); not tested",
+                quoted(a),
+                quoted(b)
+            ));
+            None
+        }
+    }
+}
+
+/// Whether every value is 0 or 1 (a binary metric, for McNemar's test and Cochran's Q).
 fn is_binary(values: &[f64]) -> bool {
     !values.is_empty() && values.iter().all(|&v| v == 0.0 || v == 1.0)
 }
@@ -295,7 +359,7 @@ fn pairwise_wilcoxon(
 /// The rank tests and assumption checks of `metric` that `plan.tests` asks
 /// for, appended to `out` after the metric's parametric tests: the
 /// assumption checks (with notes where one rejects), then the rank tests,
-/// then Cochran's Q.
+/// then McNemar's test or Cochran's Q of a binary metric.
 pub fn run_metric(data: &LongData, plan: &super::AnalysisPlan, metric: &str, out: &mut super::AnalysisOutput) {
     let ranks = plan.tests.nonparametric.then(|| compute(data, metric, Some(plan.conf_level)));
     if plan.tests.assumptions() {
@@ -305,7 +369,7 @@ pub fn run_metric(data: &LongData, plan: &super::AnalysisPlan, metric: &str, out
         out.notes.extend(checks.notes);
     }
     if let Some(ranks) = ranks {
-        let records = ranks.tracked.into_iter().flatten().chain(ranks.extra);
+        let records = ranks.tracked.into_iter().flatten();
         out.analyses.extend(records.map(super::AnalysisRecord::Nonparametric));
         out.notes.extend(ranks.notes);
     }

@@ -58,8 +58,10 @@ pub fn write(dir: &Path, records: &[AnalysisRecord]) -> ReportResult<()> {
             None
         }
     });
-    let anova_numbers: [Column<FactorialAnovaRow>; 18] = [
-        ("ss_type", |r| f64::from(r.ss_type)),
+    // the type of the sums of squares is a whole number (2 or 3), written as one
+    let anova_text: [TextColumn<FactorialAnovaRow>; 2] =
+        [("effect", |r| r.effect.clone()), ("ss_type", |r| r.ss_type.to_string())];
+    let anova_numbers: [Column<FactorialAnovaRow>; 17] = [
         ("ss", |r| r.ss),
         ("ss_error", |r| r.ss_error),
         ("df1", |r| r.df1),
@@ -78,7 +80,7 @@ pub fn write(dir: &Path, records: &[AnalysisRecord]) -> ReportResult<()> {
         ("p_gg", |r| r.within.as_ref().map_or(f64::NAN, |w| w.p_gg)),
         ("p_hf", |r| r.within.as_ref().map_or(f64::NAN, |w| w.p_hf)),
     ];
-    table(dir, "factorial_anova.csv", &anova, &[("effect", |r| r.effect.clone())], &anova_numbers)?;
+    table(dir, "factorial_anova.csv", &anova, &anova_text, &anova_numbers)?;
     let means =
         rows(
             records,

@@ -16,6 +16,7 @@ mod cli_analyze;
 mod cli_cluster;
 mod cli_factorial;
 mod cli_install;
+mod cli_mcnemar;
 mod cli_nonparametric;
 mod cli_profile;
 mod cli_run;

@@ -60,6 +60,7 @@ pub static KINDS: &[&Kind] = &[
     &nonparametric::KRUSKAL,
     &nonparametric::DUNN,
     &nonparametric::COCHRAN_Q,
+    &nonparametric::MCNEMAR,
     &assumptions::SHAPIRO,
     &assumptions::LEVENE,
     &assumptions::GAMES_HOWELL,

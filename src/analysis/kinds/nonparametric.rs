@@ -18,12 +18,16 @@
 //! - `kruskal`: H with the tie correction, df = k − 1, ε² = H (n + 1)/(n² − 1)
 //!   (R `kruskal.test`); `dunn`: Dunn's z of the mean-rank difference with
 //!   the tie-corrected variance, p Holm-adjusted (Dunn 1964);
-//! - `cochran_q`: Cochran's Q of a binary metric, df = k − 1 (Cochran 1950).
+//! - `cochran_q`: Cochran's Q of a binary metric, df = k − 1 (Cochran 1950);
+//! - `mcnemar`: McNemar's test of a binary metric at two levels: the exact
+//!   binomial test of the discordant pairs when there are fewer than 25 of
+//!   them, else the continuity-corrected χ² (R `binom.test`, `mcnemar.test`);
+//!   the effect is the odds ratio of the discordant pairs.
 
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, df_cell, has, p_cell, stat, Align, KindTable, Section, TableContext};
 use super::Record;
-use crate::stats::apa::{apa_p, fmt_fixed, sig};
+use crate::stats::apa::{apa_f, apa_p, fmt_fixed, sig};
 
 /// A correlation-like effect bounded by 1 in APA style: two decimals, no
 /// leading zero (`.37`, `−.05`).
@@ -44,6 +48,20 @@ pub fn rank_sum(x: f64) -> String {
 /// `χ²(3) = 9.12, p = .028, W = 0.20`.
 fn apa_friedman(s: &Summary) -> String {
     format!("χ²({}) = {}, {}, W = {}", df_cell(s.df[0]), fmt_fixed(s.statistic, 2), apa_p(s.p), fmt_fixed(s.effect, 2))
+}
+
+/// The Iman–Davenport F of a Friedman record, F = (n − 1)χ² / (n(k − 1) − χ²)
+/// on k − 1 and (k − 1)(n − 1) df (Iman & Davenport 1980), in APA layout:
+/// `F(3, 42) = 3.45, p = .024`; `None` for other records or when F is undefined.
+fn iman_davenport(x: &Record) -> Option<String> {
+    if !x.is(&FRIEDMAN) {
+        return None;
+    }
+    let (f, p, n, k) = (x.num("iman_davenport_f"), x.num("iman_davenport_p"), x.num("n"), x.num("k"));
+    if !f.is_finite() {
+        return None;
+    }
+    Some(apa_f(f, k - 1.0, (k - 1.0) * (n - 1.0), p))
 }
 
 /// `V = 61.5, p = .034, r = .37`.
@@ -74,6 +92,12 @@ fn apa_dunn(s: &Summary) -> String {
 /// `Q(2) = 6.20, p = .045`.
 fn apa_cochran(s: &Summary) -> String {
     format!("Q({}) = {}, {}", df_cell(s.df[0]), fmt_fixed(s.statistic, 2), apa_p(s.p))
+}
+
+/// `χ²(1) = 4.17, p = .041, OR = 3.00`.
+fn apa_mcnemar(s: &Summary) -> String {
+    let or = if s.effect.is_finite() { fmt_fixed(s.effect, 2) } else { "∞".into() };
+    format!("χ²({}) = {}, {}, OR = {or}", df_cell(s.df[0]), fmt_fixed(s.statistic, 2), apa_p(s.p))
 }
 
 const HL_CI: Option<[&str; 2]> = Some(["hl_ci_low", "hl_ci_high"]);
@@ -191,6 +215,22 @@ pub static COCHRAN_Q: Kind = Kind {
     omnibus: false,
 };
 
+/// McNemar's test of a binary metric at two within levels.
+pub static MCNEMAR: Kind = Kind {
+    name: "mcnemar",
+    method: "McNemar's test (exact binomial below 25 discordant pairs)",
+    statistic: Some(Named { label: "χ²", field: "chi2" }),
+    df: &["df"],
+    p: Some("p"),
+    effect: Some(Named { label: "OR", field: "odds_ratio" }),
+    ci: None,
+    alternative: Some("two.sided"),
+    alternative_field: None,
+    identity: &["metric", "a", "b"],
+    apa: Some(apa_mcnemar),
+    omnibus: false,
+};
+
 /// An APA cell of a record of a registered kind.
 fn apa_of(x: &Record) -> String {
     x.summary().and_then(|s| s.apa()).unwrap_or_default()
@@ -210,7 +250,7 @@ fn hl(x: &Record) -> String {
 /// Kruskal–Wallis, Cochran's Q), the two-level tests (Wilcoxon,
 /// Mann–Whitney) and the pairwise comparisons (Wilcoxon, Dunn).
 pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
-    let kinds = [&FRIEDMAN, &KRUSKAL, &COCHRAN_Q, &WILCOXON, &MANN_WHITNEY, &PAIRWISE_WILCOXON, &DUNN];
+    let kinds = [&FRIEDMAN, &KRUSKAL, &COCHRAN_Q, &MCNEMAR, &WILCOXON, &MANN_WHITNEY, &PAIRWISE_WILCOXON, &DUNN];
     if !kinds.iter().any(|k| has(records, k)) {
         return None;
     }
@@ -239,7 +279,11 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
                 } else {
                     "—".into()
                 },
-                apa_of(x),
+                iman_davenport(x).unwrap_or_else(|| "—".into()),
+                match iman_davenport(x) {
+                    Some(id) => format!("{}; {id}", apa_of(x)),
+                    None => apa_of(x),
+                },
             ]
         })
         .collect();
@@ -247,12 +291,17 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
         tables.push(KindTable::new(
             &["friedman", "kruskal", "cochran_q"],
             format!("Rank tests of each metric over the levels of {}.", ctx.factor),
-            &["Metric", "Test", "Statistic", "df", "p", "Effect size", "APA"],
-            &[l, l, r, r, r, r, l],
+            &["Metric", "Test", "Statistic", "df", "p", "Effect size", "Iman–Davenport F", "APA"],
+            &[l, l, r, r, r, r, r, l],
             omnibus,
-            "Friedman: χ² with the tie correction, W Kendall's coefficient of concordance; Kruskal–Wallis: H with the \
-             tie correction, ε² = H(n + 1)/(n² − 1); Cochran's Q for a binary (0/1) metric.",
+            "Friedman: χ² with the tie correction, W Kendall's coefficient of concordance, and the Iman–Davenport \
+             F = (n − 1)χ² / (n(k − 1) − χ²) on k − 1 and (k − 1)(n − 1) df (less conservative than χ²); \
+             Kruskal–Wallis: H with the tie correction, ε² = H(n + 1)/(n² − 1); Cochran's Q for a binary (0/1) \
+             metric.",
         ));
+    }
+    if let Some(t) = mcnemar_table(records, ctx) {
+        tables.push(t);
     }
     let two: Vec<Vec<String>> = records
         .iter()
@@ -324,6 +373,44 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
         ));
     }
     Some(Section { heading: "Rank tests (nonparametric)", tables })
+}
+
+/// McNemar's test of each binary metric between the two levels.
+fn mcnemar_table(records: &[Record], ctx: &TableContext) -> Option<KindTable> {
+    let (l, r) = (Align::Left, Align::Right);
+    let rows: Vec<Vec<String>> = records
+        .iter()
+        .filter(|x| x.is(&MCNEMAR))
+        .map(|x| {
+            let s = x.summary().expect("a registered kind");
+            let or = x.num("odds_ratio");
+            vec![
+                (ctx.metric)(x.text("metric")),
+                format!("{} vs {}", x.text("a"), x.text("b")),
+                fmt_fixed(x.num("n10"), 0),
+                fmt_fixed(x.num("n01"), 0),
+                fmt_fixed(s.statistic, 2),
+                p_cell(x.num("p_chi2")),
+                p_cell(x.num("p_exact")),
+                x.text("method").to_string(),
+                if or.is_finite() { fmt_fixed(or, 2) } else { "∞".into() },
+                apa_of(x),
+            ]
+        })
+        .collect();
+    (!rows.is_empty()).then(|| {
+        KindTable::new(
+            &["mcnemar"],
+            format!("McNemar's test of each binary (0/1) metric between the two levels of {}.", ctx.factor),
+            &["Metric", "Comparison", "1→0", "0→1", "χ²", "p (χ²)", "p (exact)", "Method", "OR", "APA"],
+            &[l, l, r, r, r, r, r, l, r, l],
+            rows,
+            "1→0, 0→1: the discordant pairs (1 at the first level and 0 at the second, and the reverse); χ² with the \
+             continuity correction (R's mcnemar.test); exact: the binomial test of the discordant pairs (R's \
+             binom.test), the reported p when there are fewer than 25 of them; OR: the odds ratio of the discordant \
+             pairs (1→0)/(0→1).",
+        )
+    })
 }
 
 #[cfg(test)]

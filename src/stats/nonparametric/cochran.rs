@@ -15,9 +15,15 @@
 //! χ² = (|b − c| − 1)² / (b + c) with the continuity correction (R's
 //! `mcnemar.test` default, which drops it when b = c), (b − c)² / (b + c)
 //! without; df = 1. Effect size: the odds ratio b / c of the discordant pairs.
+//! The exact (conditional) form is the binomial test of b among the b + c
+//! discordant pairs with probability ½ (R `binom.test(b, b + c)`):
+//! p = min(1, 2 P(X ≤ min(b, c))), X ~ Bin(b + c, ½), and 1 when b = c
+//! ([`mcnemar_exact_p`]).
 //!
 //! References: Cochran (1950), Biometrika 37, 256–266; McNemar (1947),
-//! Psychometrika 12, 153–157; R `mcnemar.test`.
+//! Psychometrika 12, 153–157; Fagerland, Lydersen & Laake (2013), BMC Med.
+//! Res. Methodol. 13, 91 (the exact conditional test); R `mcnemar.test`,
+//! `binom.test`.
 
 use super::{check_layout, TestMethod};
 use crate::stats::distributions::chisq_sf;
@@ -127,6 +133,45 @@ pub fn mcnemar(b: u64, c: u64, correct: bool) -> StatsResult<McNemar> {
     })
 }
 
+/// The largest number of discordant pairs whose binomial terms are summed
+/// directly (2^−N stays a normal double); above, the tail is the regularized
+/// incomplete beta I_½(N − k, k + 1) through the F distribution.
+const DIRECT_MAX: u64 = 1000;
+
+/// The exact two-sided p-value of McNemar's test, the binomial test of b
+/// successes in b + c trials with probability ½ (R: `binom.test(b, b + c)$p.value`):
+/// min(1, 2 P(X ≤ min(b, c))), 1 for b = c.
+///
+/// P(X ≤ k) = 2^−N Σ_{i ≤ k} C(N, i), the binomial coefficients by the
+/// recurrence C(N, i + 1) = C(N, i)(N − i)/(i + 1) for N ≤ 1000, and
+/// P(X ≤ k) = I_½(N − k, k + 1) = F_cdf((k + 1)/(N − k); 2(N − k), 2(k + 1)) above.
+///
+/// Errors: `ZeroVariance` when b + c = 0 (no discordant pairs).
+pub fn mcnemar_exact_p(b: u64, c: u64) -> StatsResult<f64> {
+    let n = b.checked_add(c).ok_or_else(|| StatsError::TooLarge { what: "McNemar's test: b + c".into() })?;
+    if n == 0 {
+        return Err(StatsError::ZeroVariance { what: "McNemar's test: no discordant pairs".into() });
+    }
+    if b == c {
+        return Ok(1.0);
+    }
+    let k = b.min(c);
+    let lower = if n <= DIRECT_MAX {
+        let scale = 0.5f64.powi(n as i32);
+        let mut term = 1.0; // C(n, 0)
+        let mut sum = 0.0;
+        for i in 0..=k {
+            sum += term * scale;
+            term *= (n - i) as f64 / (i + 1) as f64;
+        }
+        sum
+    } else {
+        let (nf, kf) = (n as f64, k as f64);
+        crate::stats::distributions::f_cdf((kf + 1.0) / (nf - kf), 2.0 * (nf - kf), 2.0 * (kf + 1.0))?
+    };
+    Ok((2.0 * lower).min(1.0))
+}
+
 #[cfg(test)]
 #[allow(clippy::excessive_precision)] // reference values as R prints them (17 digits)
 mod tests {
@@ -141,6 +186,19 @@ mod tests {
         assert!((r.p - 4.1145622813459436e-05).abs() < 1e-15, "{}", r.p);
         assert!(mcnemar(0, 0, true).is_err());
         assert_eq!(mcnemar(3, 3, true).unwrap().statistic, 0.0);
+    }
+
+    #[test]
+    fn exact_p_as_binom_test() {
+        // R: binom.test(1, 9)$p.value = 0.0390625 (2 · 10/512); binom.test(0, 3) = 0.25
+        assert_eq!(mcnemar_exact_p(1, 8).unwrap(), 0.0390625);
+        assert_eq!(mcnemar_exact_p(3, 0).unwrap(), 0.25);
+        assert_eq!(mcnemar_exact_p(4, 4).unwrap(), 1.0);
+        assert_eq!(mcnemar_exact_p(2, 3).unwrap(), 1.0);
+        assert!(mcnemar_exact_p(0, 0).is_err());
+        // the two forms agree where they meet
+        let (direct, beta) = (mcnemar_exact_p(480, 520).unwrap(), mcnemar_exact_p(481, 520).unwrap());
+        assert!(direct > beta && beta > 0.0);
     }
 
     #[test]

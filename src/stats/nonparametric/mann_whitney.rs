@@ -41,12 +41,12 @@
 
 use super::exact::{ExactDist, RANKSUM_MAX_MN};
 use super::qnorm::qnorm;
-use super::wilcoxon::{continuity, normal_p, selected_limits};
+use super::wilcoxon::{continuity, distinct_sorted, normal_p, selected_limits};
 use super::zeroin::{uniroot_wilcox, zeroin, MAX_ITER, WILCOX_TOL};
-use super::{tie_term, LocationInterval, RankTestOptions, TestMethod};
-use crate::stats::ranks::average_ranks;
+use super::{LocationInterval, RankTestOptions, TestMethod};
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 
 /// Sample sizes below which [`super::MethodChoice::Auto`] takes the exact distribution (R: both < 50).
 pub const AUTO_EXACT_BELOW: usize = 50;
@@ -105,10 +105,9 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
     if pooled.iter().any(|v| !v.is_finite()) {
         return Err(StatsError::TooLarge { what: format!("{what}: x − mu") });
     }
-    let ranks = average_ranks(&pooled)?;
-    let u1 = ranks[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0;
+    let (rank_sum_x, t) = rank_sum_of_first(&pooled, m);
+    let u1 = rank_sum_x - mf * (mf + 1.0) / 2.0;
     let u2 = mf * nf - u1;
-    let t = tie_term(&ranks);
     let ties = t > 0.0;
     let var = (mf * nf / 12.0) * ((mf + nf + 1.0) - t / ((mf + nf) * (mf + nf - 1.0)));
     let method = opts.method.resolve(
@@ -139,7 +138,7 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
         u1
     } else {
         let raw: Vec<f64> = x.iter().chain(y).copied().collect();
-        average_ranks(&raw)?[..m].iter().sum::<f64>() - mf * (mf + 1.0) / 2.0
+        rank_sum_of_first(&raw, m).0 - mf * (mf + 1.0) / 2.0
     };
     let cles = u_raw / (mf * nf);
 
@@ -173,6 +172,34 @@ pub fn mann_whitney(x: &[f64], y: &[f64], opts: &RankTestOptions) -> StatsResult
     })
 }
 
+/// (Σ midranks of pooled[..m], Σ(t³ − t)) of the pooled sample: one sort of
+/// the (value, from the first sample) pairs, each run of equal values given
+/// its midrank. Ranks are halves and the sums exact, so these are the
+/// numbers [`crate::stats::ranks::average_ranks`] and [`super::tie_term`] give (`rank_sum_as_ranking`
+/// in the tests).
+fn rank_sum_of_first(pooled: &[f64], m: usize) -> (f64, f64) {
+    let mut tagged: Vec<(f64, bool)> = pooled.iter().enumerate().map(|(i, &v)| (v, i < m)).collect();
+    tagged.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut sum, mut ties) = (0.0, 0.0);
+    let mut start = 0;
+    while start < tagged.len() {
+        let v = tagged[start].0;
+        let mut end = start + 1;
+        let mut first = usize::from(tagged[start].1);
+        // −0 and +0 tie, as in the ranking
+        while end < tagged.len() && tagged[end].0 == v {
+            first += usize::from(tagged[end].1);
+            end += 1;
+        }
+        let mid = (start + 1 + end) as f64 / 2.0;
+        sum += first as f64 * mid;
+        let tf = (end - start) as f64;
+        ties += tf * tf * tf - tf;
+        start = end;
+    }
+    (sum, ties)
+}
+
 /// R's exact interval from the sorted pairwise differences xᵢ − yⱼ.
 fn exact_interval(
     x: &[f64],
@@ -189,49 +216,64 @@ fn exact_interval(
 }
 
 /// The z statistic of the rank-sum test of (x − d, y), as the function `W`
-/// inside R's `wilcox.test`. Both samples are sorted once; each evaluation
-/// merges the ascending x − d with y in O(m + n), without sorting or
-/// allocating: the midranks, the rank sum of x and the tie term are those of
-/// ranking the pooled values (the same floating-point values compared the
-/// same way; rank sums are exact in halves), so z is the number the ranking
-/// gives (`slow_z_of_shift` in the tests).
+/// inside R's `wilcox.test`. Both samples are sorted once and kept as their
+/// distinct values with counts; each evaluation merges the ascending
+/// distinct x − d with the distinct y in O(distinct values), without sorting
+/// or allocating: the midranks, the rank sum of x and the tie term are those
+/// of ranking the pooled values (the same floating-point values compared the
+/// same way, runs of equal values joined whether they come from equal values
+/// of x or not; rank sums are exact in halves), so z is the number the
+/// ranking gives (`slow_z_of_shift` in the tests).
 struct ShiftedRankSum {
-    x: Vec<f64>,
-    y: Vec<f64>,
+    /// The distinct values of x, ascending, with their counts.
+    x: (Vec<f64>, Vec<usize>),
+    /// (value, count) of the distinct y, ascending, then a +∞ sentinel that ends each run.
+    y: Vec<(f64, usize)>,
+    /// Sizes of the samples.
+    m: usize,
+    n: usize,
+    /// Per evaluation: (x − d, count) of the distinct x followed by +∞.
+    scratch: RefCell<Vec<(f64, usize)>>,
 }
 
 impl ShiftedRankSum {
     fn new(x: &[f64], y: &[f64]) -> ShiftedRankSum {
-        let sorted = |s: &[f64]| {
-            let mut v = s.to_vec();
-            v.sort_by(f64::total_cmp);
-            v
-        };
-        ShiftedRankSum { x: sorted(x), y: sorted(y) }
+        let (yv, yc) = distinct_sorted(y);
+        let mut ys: Vec<(f64, usize)> = yv.into_iter().zip(yc).collect();
+        ys.push((f64::INFINITY, 0));
+        let x = distinct_sorted(x);
+        let scratch = RefCell::new(Vec::with_capacity(x.0.len() + 1));
+        ShiftedRankSum { m: x.1.iter().sum(), x, y: ys, n: y.len(), scratch }
     }
 
     fn z(&self, d: f64, alternative: Alternative, correct: bool) -> f64 {
-        let (x, y) = (&self.x, &self.y);
-        let (mf, nf) = (x.len() as f64, y.len() as f64);
+        let (xv, xc) = (&self.x.0, &self.x.1);
+        let (mf, nf) = (self.m as f64, self.n as f64);
         // an overflowing shift is no rankable value (the ranking fails on it)
-        if [x.first(), x.last()].into_iter().flatten().any(|v| !(v - d).is_finite()) {
+        if [xv.first(), xv.last()].into_iter().flatten().any(|v| !(v - d).is_finite()) {
             return f64::NAN;
         }
+        let mut xd = self.scratch.borrow_mut();
+        xd.clear();
+        xd.extend(xv.iter().zip(xc).map(|(v, c)| (v - d, *c)));
+        xd.push((f64::INFINITY, 0));
+        let y = &self.y;
         let (mut i, mut j, mut placed) = (0usize, 0usize, 0usize);
         let (mut sum_x, mut ties) = (0.0, 0.0);
-        while i < x.len() || j < y.len() {
-            let a = if i < x.len() { x[i] - d } else { f64::INFINITY };
-            let b = if j < y.len() { y[j] } else { f64::INFINITY };
-            let v = a.min(b);
-            let (mut t, mut from_x) = (0usize, 0usize);
-            while i < x.len() && x[i] - d == v {
-                i += 1;
-                t += 1;
-                from_x += 1;
+        loop {
+            let v = xd[i].0.min(y[j].0);
+            if v == f64::INFINITY {
+                break;
             }
-            while j < y.len() && y[j] == v {
+            let (mut t, mut from_x) = (0usize, 0usize);
+            while xd[i].0 == v {
+                t += xd[i].1;
+                from_x += xd[i].1;
+                i += 1;
+            }
+            while y[j].0 == v {
+                t += y[j].1;
                 j += 1;
-                t += 1;
             }
             let mid = (2 * placed + t + 1) as f64 / 2.0;
             sum_x += from_x as f64 * mid;
@@ -246,6 +288,9 @@ impl ShiftedRankSum {
 }
 
 /// [`ShiftedRankSum::z`] by ranking the pooled sample, as R computes it.
+#[cfg(test)]
+use {super::tie_term, crate::stats::ranks::average_ranks};
+
 #[cfg(test)]
 fn slow_z_of_shift(x: &[f64], y: &[f64], d: f64, alternative: Alternative, correct: bool) -> f64 {
     let (mf, nf) = (x.len() as f64, y.len() as f64);
@@ -323,6 +368,17 @@ mod tests {
         let l = r.location.unwrap();
         assert!((l.estimate - 0.305).abs() < 1e-12 && (l.ci_low + 0.08).abs() < 1e-12);
         assert_eq!(l.ci_high, f64::INFINITY);
+    }
+
+    #[test]
+    fn rank_sum_as_ranking() {
+        let pooled = [0.5, 1.0, 1.0, 2.5, -3.0, -0.0, 4.0, 1e-300, 1.0, 1.5, 2.0, 2.0, -1.0, 0.0, 6.5, 4.0];
+        for m in [1, 5, 8, 15] {
+            let ranks = average_ranks(&pooled).unwrap();
+            let (sum, ties) = rank_sum_of_first(&pooled, m);
+            assert_eq!(sum.to_bits(), ranks[..m].iter().sum::<f64>().to_bits());
+            assert_eq!(ties.to_bits(), tie_term(&ranks).to_bits());
+        }
     }
 
     #[test]

@@ -201,11 +201,6 @@ pub fn tie_term(ranks: &[f64]) -> f64 {
     total
 }
 
-/// Whether `ranks` has a tie (a run of equal values).
-pub(crate) fn has_ties(ranks: &[f64]) -> bool {
-    tie_term(ranks) > 0.0
-}
-
 /// The median of the sorted, non-empty slice `sorted` (mean of the two middle
 /// values for an even length, as R's `median`).
 pub(crate) fn median_sorted(sorted: &[f64]) -> f64 {
@@ -283,7 +278,7 @@ mod tests {
         assert_eq!(tie_term(&[1.0, 2.0, 3.0]), 0.0);
         // two runs: a pair (6) and a triple (24)
         assert_eq!(tie_term(&[1.5, 1.5, 4.0, 4.0, 4.0, 6.0]), 30.0);
-        assert!(!has_ties(&[]));
+        assert_eq!(tie_term(&[]), 0.0);
     }
 
     #[test]

@@ -55,11 +55,12 @@
 use super::exact::{order_statistics, ExactDist, SIGNRANK_MAX_N};
 use super::qnorm::qnorm;
 use super::zeroin::{uniroot_wilcox, zeroin, MAX_ITER, WILCOX_TOL};
-use super::{has_ties, median_sorted, signif, tie_term, LocationInterval, RankTestOptions, TestMethod};
+use super::{median_sorted, signif, tie_term, LocationInterval, RankTestOptions, TestMethod};
 use crate::stats::distributions::normal_cdf;
 use crate::stats::ranks::average_ranks;
 use crate::stats::{check_finite, Alternative, StatsError, StatsResult};
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 
 /// Largest n below which [`super::MethodChoice::Auto`] takes the exact distribution (R: n < 50).
 pub const AUTO_EXACT_BELOW: usize = 50;
@@ -162,14 +163,14 @@ fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, 
     let n = d.len();
     let n_zero = d.iter().filter(|&&v| v == 0.0).count();
     let nonzero: Vec<f64> = d.iter().copied().filter(|&v| v != 0.0).collect();
-    let nz_ranks = average_ranks(&nonzero.iter().map(|v| v.abs()).collect::<Vec<_>>())?;
-    let ties = has_ties(&nz_ranks);
+    // W+, W− and the tie term of the non-zero differences ranked among themselves
+    let (nz_plus, nz_minus, nz_ties) = nonzero_rank_sums(&nonzero);
+    let ties = nz_ties > 0.0;
 
     let (w_plus, w_minus, mean, var) = match zero_method {
         ZeroMethod::Wilcox => {
-            let (wp, wm) = signed_sums(&nonzero, &nz_ranks);
             let m = nonzero.len() as f64;
-            (wp, wm, m * (m + 1.0) / 4.0, (m * (m + 1.0) * (2.0 * m + 1.0) - tie_term(&nz_ranks) / 2.0) / 24.0)
+            (nz_plus, nz_minus, m * (m + 1.0) / 4.0, (m * (m + 1.0) * (2.0 * m + 1.0) - nz_ties / 2.0) / 24.0)
         }
         ZeroMethod::Pratt | ZeroMethod::Zsplit => {
             let ranks = average_ranks(&d.iter().map(|v| v.abs()).collect::<Vec<_>>())?;
@@ -219,12 +220,7 @@ fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, 
         }
     };
 
-    let rank_biserial = if nonzero.is_empty() {
-        0.0
-    } else {
-        let (wp, wm) = signed_sums(&nonzero, &nz_ranks);
-        (wp - wm) / (wp + wm)
-    };
+    let rank_biserial = if nonzero.is_empty() { 0.0 } else { (nz_plus - nz_minus) / (nz_plus + nz_minus) };
 
     let location = match opts.conf_level {
         None => None,
@@ -260,6 +256,35 @@ fn signed_rank_core(x: &[f64], zero_method: ZeroMethod, opts: &RankTestOptions, 
         rank_biserial,
         location,
     })
+}
+
+/// (W+, W−, Σ(t³ − t)) of the non-zero values `d` ranked by |d| with midranks:
+/// one sort by |d|, the midrank of each run of equal |d| given to its
+/// positive and negative members. Ranks are halves and the sums exact, so
+/// these are the numbers [`average_ranks`], [`signed_sums`] and [`tie_term`]
+/// give (`rank_sums_as_ranking` in the tests).
+fn nonzero_rank_sums(d: &[f64]) -> (f64, f64, f64) {
+    let mut by_abs: Vec<f64> = d.to_vec();
+    by_abs.sort_unstable_by(|a, b| a.abs().total_cmp(&b.abs()));
+    let (mut plus, mut minus, mut ties) = (0.0, 0.0, 0.0);
+    let mut start = 0;
+    while start < by_abs.len() {
+        let v = by_abs[start].abs();
+        let mut end = start + 1;
+        let mut positives = usize::from(by_abs[start] > 0.0);
+        while end < by_abs.len() && by_abs[end].abs() == v {
+            positives += usize::from(by_abs[end] > 0.0);
+            end += 1;
+        }
+        let t = end - start;
+        let mid = (start + 1 + end) as f64 / 2.0;
+        plus += positives as f64 * mid;
+        minus += (t - positives) as f64 * mid;
+        let tf = t as f64;
+        ties += tf * tf * tf - tf;
+        start = end;
+    }
+    (plus, minus, ties)
 }
 
 /// (Σ ranks of the positive values, Σ ranks of the negative values).
@@ -342,48 +367,80 @@ fn exact_interval(xs: &[f64], dist: &ExactDist, alternative: Alternative, conf_l
 
 /// The z statistic of the signed-rank test of xs − d (zeros dropped), as the
 /// function `W` inside R's `wilcox.test`; NaN when nothing is left to rank.
-/// The values are sorted once; each evaluation merges the ascending
-/// |xs − d| of the values below d (walked down) and above d (walked up) in
-/// O(n), without sorting or allocating. The midranks, W+ and the tie term
+/// The values are sorted once and kept as their distinct values with
+/// counts; each evaluation merges the ascending |v − d| of the distinct
+/// values below d (walked down) and above d (walked up) in O(distinct
+/// values), without sorting or allocating. The midranks, W+ and the tie term
 /// are those of ranking |xs − d| (the same floating-point differences
-/// compared the same way, the rank sums exact in halves), so z is the same
+/// compared the same way, runs of equal differences joined whether they come
+/// from equal values or not, the rank sums exact in halves), so z is the same
 /// number the ranking gives (`slow_z_of_shift` in the tests).
 struct ShiftedSignedRank {
-    sorted: Vec<f64>,
+    /// The distinct values, ascending.
+    values: Vec<f64>,
+    /// How often each occurs.
+    counts: Vec<usize>,
+    /// Per evaluation: (|v − d|, count) of the values below d ascending, a
+    /// +∞ sentinel, those above d ascending, +∞ (the sentinels end each run).
+    scratch: RefCell<Vec<(f64, usize)>>,
+}
+
+/// The distinct values of `xs` sorted ascending, with their counts.
+pub(crate) fn distinct_sorted(xs: &[f64]) -> (Vec<f64>, Vec<usize>) {
+    let mut sorted = xs.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let (mut values, mut counts): (Vec<f64>, Vec<usize>) = (Vec::new(), Vec::new());
+    for v in sorted {
+        // −0 and +0 are one value: they give the same differences
+        if values.last() == Some(&v) {
+            *counts.last_mut().expect("a value") += 1;
+        } else {
+            values.push(v);
+            counts.push(1);
+        }
+    }
+    (values, counts)
 }
 
 impl ShiftedSignedRank {
     fn new(xs: &[f64]) -> ShiftedSignedRank {
-        let mut sorted = xs.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        ShiftedSignedRank { sorted }
+        let (values, counts) = distinct_sorted(xs);
+        let scratch = RefCell::new(Vec::with_capacity(values.len() + 2));
+        ShiftedSignedRank { values, counts, scratch }
     }
 
     fn z(&self, d: f64, alternative: Alternative, correct: bool) -> f64 {
-        let s = &self.sorted;
+        let (u, c) = (&self.values, &self.counts);
         // an overflowing shift is no rankable value (the ranking fails on it)
-        if [s.first(), s.last()].into_iter().flatten().any(|v| !(v - d).is_finite()) {
+        if [u.first(), u.last()].into_iter().flatten().any(|v| !(v - d).is_finite()) {
             return f64::NAN;
         }
-        // s[..lo] − d < 0, s[hi..] − d > 0, the zeros between are dropped
-        let lo = s.partition_point(|&x| x - d < 0.0);
-        let hi = lo + s[lo..].partition_point(|&x| x - d == 0.0);
-        let (mut neg, mut pos) = (lo, hi); // next negative is s[neg − 1], next positive s[pos]
-        let mut placed = 0usize;
+        // u[..lo] − d < 0, u[hi..] − d > 0, the zeros between are dropped
+        let lo = u.partition_point(|&x| x - d < 0.0);
+        let hi = lo + u[lo..].partition_point(|&x| x - d == 0.0);
+        let mut buf = self.scratch.borrow_mut();
+        buf.clear();
+        buf.extend((0..lo).rev().map(|g| (-(u[g] - d), c[g])));
+        buf.push((f64::INFINITY, 0));
+        buf.extend((hi..u.len()).map(|g| (u[g] - d, c[g])));
+        buf.push((f64::INFINITY, 0));
+        let (negs, poss) = buf.split_at(lo + 1);
+        let (mut i, mut j, mut placed) = (0usize, 0usize, 0usize);
         let (mut plus, mut ties) = (0.0, 0.0);
-        while neg > 0 || pos < s.len() {
-            let a_neg = if neg > 0 { -(s[neg - 1] - d) } else { f64::INFINITY };
-            let a_pos = if pos < s.len() { s[pos] - d } else { f64::INFINITY };
-            let v = a_neg.min(a_pos);
-            let (mut t, mut positives) = (0usize, 0usize);
-            while neg > 0 && -(s[neg - 1] - d) == v {
-                neg -= 1;
-                t += 1;
+        loop {
+            let v = negs[i].0.min(poss[j].0);
+            if v == f64::INFINITY {
+                break;
             }
-            while pos < s.len() && s[pos] - d == v {
-                pos += 1;
-                t += 1;
-                positives += 1;
+            let (mut t, mut positives) = (0usize, 0usize);
+            while negs[i].0 == v {
+                t += negs[i].1;
+                i += 1;
+            }
+            while poss[j].0 == v {
+                t += poss[j].1;
+                positives += poss[j].1;
+                j += 1;
             }
             let mid = (2 * placed + t + 1) as f64 / 2.0;
             plus += positives as f64 * mid;
@@ -398,6 +455,27 @@ impl ShiftedSignedRank {
         let zd = plus - nx * (nx + 1.0) / 4.0;
         let sigma = (nx * (nx + 1.0) * (2.0 * nx + 1.0) / 24.0 - ties / 48.0).sqrt();
         (zd - continuity(zd, alternative, correct)) / sigma
+    }
+
+    /// The median of the values.
+    fn median(&self) -> f64 {
+        let n: usize = self.counts.iter().sum();
+        // the value of (0-based) order statistic k
+        let at = |k: usize| {
+            let mut seen = 0;
+            for (v, c) in self.values.iter().zip(&self.counts) {
+                seen += c;
+                if k < seen {
+                    return *v;
+                }
+            }
+            f64::NAN
+        };
+        if n % 2 == 1 {
+            at(n / 2)
+        } else {
+            median_sorted(&[at(n / 2 - 1), at(n / 2)])
+        }
     }
 }
 
@@ -448,9 +526,7 @@ fn asymptotic_interval(
     let upper_q = |a: f64| if a >= 1.0 { f64::NEG_INFINITY } else { qnorm(a, false) };
     let lower_q = |a: f64| if a >= 1.0 { f64::INFINITY } else { qnorm(a, true) };
     let mut alpha = 1.0 - conf_level;
-    let mut sorted = xs.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    let median = median_sorted(&sorted);
+    let median = shifted.median();
     let (ci_low, ci_high) = match alternative {
         Alternative::TwoSided => {
             while w_min - upper_q(alpha / 2.0) < 0.0 || w_max - lower_q(alpha / 2.0) > 0.0 {
@@ -514,6 +590,22 @@ mod tests {
             }
         }
         assert!(ShiftedSignedRank::new(&[2.0, 2.0]).z(2.0, Alternative::TwoSided, true).is_nan());
+    }
+
+    #[test]
+    fn rank_sums_as_ranking() {
+        let cases: [&[f64]; 4] = [
+            &[-1.5, -0.5, 0.5, 0.5, 1.0, -1.0, 2.0, -2.0, 2.0, 3.5, 1e-300, -1e-300, -7.0],
+            &[1.0, 2.0, 3.0],
+            &[-2.0, -2.0, -2.0],
+            &[0.25],
+        ];
+        for d in cases {
+            let ranks = average_ranks(&d.iter().map(|v| v.abs()).collect::<Vec<_>>()).unwrap();
+            let (plus, minus) = signed_sums(d, &ranks);
+            let (p, m, t) = nonzero_rank_sums(d);
+            assert_eq!((p.to_bits(), m.to_bits(), t.to_bits()), (plus.to_bits(), minus.to_bits(), tie_term(&ranks).to_bits()));
+        }
     }
 
     #[test]
