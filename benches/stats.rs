@@ -105,7 +105,7 @@ fn data_column(name: &str, col: usize) -> Vec<f64> {
 /// The nonparametric kernels and assumption checks at the sizes of a typical
 /// HRI study: Friedman on the shared 15 × 4 dataset, Wilcoxon and
 /// Mann–Whitney on 30 values with ties (normal approximation, Hodges–Lehmann
-/// interval by root finding), the exact signed-rank test of 50 distinct
+/// interval by root finding; and the tests alone), the exact signed-rank test of 50 distinct
 /// differences (with the exact interval), Shapiro–Wilk on 60 values.
 fn nonparametric(c: &mut Criterion) {
     let (matrix, n, k) = dataset();
@@ -118,6 +118,14 @@ fn nonparametric(c: &mut Criterion) {
     });
     c.bench_function("mann_whitney_n30_ties", |b| {
         b.iter(|| mann_whitney(black_box(&a), black_box(&bb), &opts).expect("valid data"))
+    });
+    // the tests alone, without the Hodges–Lehmann interval (what pingouin and SciPy compute)
+    let test_only = RankTestOptions { conf_level: None, ..RankTestOptions::default() };
+    c.bench_function("wilcoxon_paired_n30_ties_test", |b| {
+        b.iter(|| wilcoxon_paired(black_box(&a), black_box(&bb), ZeroMethod::Wilcox, &test_only).expect("valid data"))
+    });
+    c.bench_function("mann_whitney_n30_ties_test", |b| {
+        b.iter(|| mann_whitney(black_box(&a), black_box(&bb), &test_only).expect("valid data"))
     });
     let d = data_column("np_exact_n50.csv", 0);
     let exact = RankTestOptions { method: MethodChoice::Exact, ..RankTestOptions::default() };

@@ -340,6 +340,17 @@ struct FactorialArgs {
     /// Adjustment of the post-hoc contrasts within each family (default tukey).
     #[arg(long, value_enum)]
     adjust: Option<AdjustArg>,
+    #[command(flatten)]
+    ancova: AncovaArgs,
+}
+
+/// The ANCOVA of the factorial form.
+#[derive(Args)]
+#[group(skip)]
+struct AncovaArgs {
+    /// Numeric covariate columns of a between-subjects design, comma-separated (an ANCOVA: the covariates enter additively, the marginal means are adjusted to their means).
+    #[arg(long, value_delimiter = ',', value_name = "X", requires = "between")]
+    covariate: Vec<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -437,6 +448,7 @@ fn run_factorial_analyze(args: AnalyzeArgs, one: Option<(String, Design, Vec<Str
             AdjustArg::Bonferroni => Adjust::Bonferroni,
         },
         conf_level: args.conf_level,
+        covariates: f.ancova.covariate,
     };
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
     let report = study::commands::analyze::analyze_factorial(&study::commands::analyze::FactorialOptions {

@@ -50,6 +50,8 @@ sw <- read.csv(file.path(data_dir, "np_shapiro_n60.csv"))$x
 t_friedman <- per_call(function() friedman.test(m))
 t_wilcox <- suppressWarnings(per_call(function() wilcox.test(pairs$a, pairs$b, paired = TRUE, conf.int = TRUE)))
 t_mw <- suppressWarnings(per_call(function() wilcox.test(pairs$a, pairs$b, conf.int = TRUE)))
+t_wilcox_test <- suppressWarnings(per_call(function() wilcox.test(pairs$a, pairs$b, paired = TRUE)))
+t_mw_test <- suppressWarnings(per_call(function() wilcox.test(pairs$a, pairs$b)))
 t_exact <- per_call(function() wilcox.test(ex, exact = TRUE, conf.int = TRUE))
 t_shapiro <- per_call(function() shapiro.test(sw))
 
@@ -63,7 +65,7 @@ cat(sprintf(
   paste0('{"version": "%s", "afex": "%s", "F": %.17g, "p_gg": %.17g, "afex_seconds": %.6g, "aov_seconds": %.6g, ',
          '"friedman_seconds": %.6g, "wilcox_paired_seconds": %.6g, "mann_whitney_seconds": %.6g, ',
          '"wilcox_exact_seconds": %.6g, "shapiro_seconds": %.6g, "afex_within_2x2_seconds": %.6g, ',
-         '"afex_mixed_2x3_seconds": %.6g}\n'),
+         '"afex_mixed_2x3_seconds": %.6g, "wilcox_paired_test_seconds": %.6g, "mann_whitney_test_seconds": %.6g}\n'),
   paste(R.version$major, R.version$minor, sep = "."), as.character(packageVersion("afex")),
-  F, p_gg, t_afex, t_aov, t_friedman, t_wilcox, t_mw, t_exact, t_shapiro, t_w22, t_m23
+  F, p_gg, t_afex, t_aov, t_friedman, t_wilcox, t_mw, t_exact, t_shapiro, t_w22, t_m23, t_wilcox_test, t_mw_test
 ))

@@ -105,6 +105,10 @@ pub struct FactorialPlan {
     /// Confidence level of every interval.
     #[serde(default = "conf95")]
     pub conf_level: f64,
+    /// Numeric covariates of a between-subjects design (an ANCOVA, see
+    /// [`super::ancova`]); empty for none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub covariates: Vec<String>,
 }
 
 fn no_aggregate() -> Aggregate {
@@ -214,6 +218,26 @@ pub struct EmmeanRow {
     pub ci_high: f64,
     /// `multivariate` or `univariate`.
     pub model: &'static str,
+    /// The covariates the mean is adjusted for, at their means (an ANCOVA;
+    /// absent otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adjusted_for: Option<CovariatesAt>,
+}
+
+/// The covariates of an ANCOVA at the values the means are adjusted to,
+/// written as an object `{"covariate": mean, …}` in plan order.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CovariatesAt(pub Vec<(String, f64)>);
+
+impl Serialize for CovariatesAt {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
 }
 
 /// One pairwise contrast (an `emmeans_contrast` record without its metric).
@@ -245,10 +269,13 @@ pub struct EmmContrastRow {
     pub adjust: &'static str,
     /// `multivariate` or `univariate`.
     pub model: &'static str,
+    /// The covariates the means compared are adjusted for (an ANCOVA).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub adjusted_for: Option<CovariatesAt>,
 }
 
 /// Checks of a plan before any data are read.
-fn check_plan(plan: &FactorialPlan) -> AnalysisResult<()> {
+pub(super) fn check_plan(plan: &FactorialPlan) -> AnalysisResult<()> {
     if plan.metrics.is_empty() {
         return Err(AnalysisError::Invalid("the analysis names no metric".into()));
     }
@@ -287,13 +314,17 @@ fn check_plan(plan: &FactorialPlan) -> AnalysisResult<()> {
 /// Runs `plan` on `table` (see the module documentation).
 pub fn run_factorial(table: &Table, plan: &FactorialPlan) -> AnalysisResult<AnalysisOutput> {
     check_plan(plan)?;
-    let data = FactorialData::from_table(table, &plan.subject, &plan.factors, &plan.metrics, plan.aggregate)?;
+    super::ancova::check_covariates(plan)?;
+    // the covariates are read as the metrics are: one value per participant
+    let columns: Vec<String> = plan.metrics.iter().chain(&plan.covariates).cloned().collect();
+    let data = FactorialData::from_table(table, &plan.subject, &plan.factors, &columns, plan.aggregate)?;
     analyse(&data, plan)
 }
 
 /// Runs `plan` on factorial data already laid out (a simulated cohort).
 pub fn analyse_factorial(data: &FactorialData, plan: &FactorialPlan) -> AnalysisResult<AnalysisOutput> {
     check_plan(plan)?;
+    super::ancova::check_covariates(plan)?;
     analyse(data, plan)
 }
 
@@ -380,9 +411,14 @@ fn analyse(data: &FactorialData, plan: &FactorialPlan) -> AnalysisResult<Analysi
                 out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: name.clone(), result });
             }
         }
-        anova(data, plan, metric, values, &mut out)?;
+        let fit = if plan.covariates.is_empty() {
+            anova(data, plan, metric, values, &mut out)?;
+            None
+        } else {
+            Some(super::ancova::anova(data, plan, metric, values, &mut out)?)
+        };
         levene_notes(metric, values, &data.groups, w, g, &within, &between, &mut out)?;
-        posthocs(data, plan, metric, values, &order, &mut out)?;
+        posthocs(data, plan, metric, values, &order, fit.as_ref(), &mut out)?;
     }
     Ok(out)
 }
@@ -514,17 +550,21 @@ fn levene_notes(
 
 /// Marginal means and pairwise contrasts of every factor, averaged over the
 /// others (main effects) and, with several factors, within each combination
-/// of the levels of the others (simple effects).
+/// of the levels of the others (simple effects); of an ANCOVA (`fit`), the
+/// means adjusted to the covariates' means.
 fn posthocs(
     data: &FactorialData,
     plan: &FactorialPlan,
     metric: &str,
     values: &[f64],
     order: &[&FactorLevels],
+    fit: Option<&stats::factorial::Ancova>,
     out: &mut AnalysisOutput,
 ) -> AnalysisResult<()> {
     let design = data.design();
     let model = plan.posthoc_model;
+    let adjusted_for =
+        fit.map(|a| CovariatesAt(a.covariates.iter().cloned().zip(a.covariate_means.iter().copied()).collect()));
     for (i, f) in order.iter().enumerate() {
         let others: Vec<&FactorLevels> = order.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, f)| *f).collect();
         let mut specs = vec![Vec::new()];
@@ -534,9 +574,22 @@ fn posthocs(
         for by in specs {
             let by_names: Vec<&str> = by.iter().map(|b| b.name.as_str()).collect();
             let context = format!("estimated marginal means and contrasts of {metric} by {}", f.name);
-            let (mm, pairs) =
-                means_and_pairs(model, &design, values, &data.groups, &f.name, &by_names, plan.conf_level, plan.adjust)
-                    .map_err(|e| AnalysisError::stats(&context, e))?;
+            let (mm, pairs) = match fit {
+                None => means_and_pairs(
+                    model,
+                    &design,
+                    values,
+                    &data.groups,
+                    &f.name,
+                    &by_names,
+                    plan.conf_level,
+                    plan.adjust,
+                ),
+                Some(a) => stats::factorial::ancova_means(a, &[&f.name], &by_names, plan.conf_level)
+                    .and_then(|mm| Ok((pairwise_contrasts(&mm, plan.adjust.kernel())?, mm)))
+                    .map(|(pairs, mm)| (mm, pairs)),
+            }
+            .map_err(|e| AnalysisError::stats(&context, e))?;
             let by_of = |levels: &[usize]| {
                 By(by.iter().zip(levels).map(|(b, &l)| (b.name.clone(), b.levels[l].clone())).collect())
             };
@@ -555,6 +608,7 @@ fn posthocs(
                             ci_low: m.lower,
                             ci_high: m.upper,
                             model: model.name(),
+                            adjusted_for: adjusted_for.clone(),
                         },
                     });
                 }
@@ -577,6 +631,7 @@ fn posthocs(
                         ci_high: c.upper,
                         adjust: plan.adjust.name(),
                         model: model.name(),
+                        adjusted_for: adjusted_for.clone(),
                     },
                 });
             }

@@ -5,6 +5,7 @@
 //! same plan from the study file's `[analysis]` table, so simulated and real
 //! data go through one code path.
 
+pub mod ancova;
 pub mod assumptions;
 pub mod checks;
 pub mod choices;

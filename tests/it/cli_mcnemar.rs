@@ -79,7 +79,10 @@ fn binary_within_metrics_get_mcnemar_or_cochran_as_r_computes_them() {
     assert_eq!(methods, ["approx", "exact"]);
     assert!(records(&three, "mcnemar").is_empty() && records(&two, "cochran_q").is_empty());
     let md = std::fs::read_to_string(tmp.path().join("two/report.md")).unwrap();
-    assert!(md.contains("McNemar's test of each binary (0/1) metric") && md.contains("χ²(1) = 7.84, p = .005, OR = 0.25"), "{md}");
+    assert!(
+        md.contains("McNemar's test of each binary (0/1) metric") && md.contains("χ²(1) = 7.84, p = .005, OR = 0.25"),
+        "{md}"
+    );
 }
 
 #[test]

@@ -13,8 +13,10 @@ mod common;
 
 mod check;
 mod cli_analyze;
+mod cli_ancova;
 mod cli_cluster;
 mod cli_factorial;
+mod cli_factorial3;
 mod cli_install;
 mod cli_mcnemar;
 mod cli_nonparametric;

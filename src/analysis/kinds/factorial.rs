@@ -101,6 +101,22 @@ fn metrics_of(records: &[Record], kind: &Kind) -> Vec<String> {
     out
 }
 
+/// The covariates (name, value the means are adjusted to) of an ANCOVA of
+/// `metric`, read from its marginal means (`adjusted_for`); empty otherwise.
+fn covariates_of(records: &[Record], metric: &str) -> Vec<(String, f64)> {
+    of(records, &EMMEAN)
+        .find(|x| x.text("metric") == metric)
+        .and_then(|x| x.fields.get("adjusted_for"))
+        .and_then(|v| v.as_object())
+        .map(|o| o.iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap_or(f64::NAN))).collect())
+        .unwrap_or_default()
+}
+
+/// `pre, age` of the covariates.
+fn covariate_names(covariates: &[(String, f64)]) -> String {
+    covariates.iter().map(|(c, _)| c.as_str()).collect::<Vec<_>>().join(", ")
+}
+
 /// The report's factorial section: per metric the ANOVA table in APA layout,
 /// the sphericity tests of the within effects, the marginal means and the
 /// pairwise contrasts.
@@ -133,10 +149,16 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
                 ]
             })
             .collect();
+        let covariates = covariates_of(records, &metric);
+        let (kind, with) = if covariates.is_empty() {
+            ("ANOVA", String::new())
+        } else {
+            ("ANCOVA", format!("; covariates {} entered additively", covariate_names(&covariates)))
+        };
         tables.push(KindTable::new(
             &["factorial_anova"],
             format!(
-                "ANOVA of {} ({} design, type {} sums of squares).",
+                "{kind} of {} ({} design, type {} sums of squares{with}).",
                 (ctx.metric)(&metric),
                 ctx.factor,
                 if ss_type == 2.0 { "II" } else { "III" }
@@ -188,6 +210,13 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
     }
     if has(records, &EMMEAN) {
         let model = of(records, &EMMEAN).next().map(|x| x.text("model").to_string()).unwrap_or_default();
+        let first = of(records, &EMMEAN).next().map(|x| x.text("metric").to_string()).unwrap_or_default();
+        let covariates = covariates_of(records, &first);
+        let adjusted = if covariates.is_empty() {
+            String::new()
+        } else {
+            format!(", adjusted to the covariates' means ({})", covariate_names(&covariates))
+        };
         let rows = of(records, &EMMEAN)
             .map(|x| {
                 let se = x.num("se");
@@ -204,12 +233,23 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
             .collect();
         tables.push(KindTable::new(
             &["emmean"],
-            format!("Estimated marginal means of each factor, averaged over the others ({model} model)."),
+            format!("Estimated marginal means of each factor, averaged over the others{adjusted} ({model} model)."),
             &["Metric", "Factor", "Level", "Mean", "SE", "df", "95 % CI"],
             &[l, l, l, r, r, r, r],
             rows,
-            "Equally weighted means of the cell means (emmeans' default); the cell means are under Descriptive \
-             statistics.",
+            &if covariates.is_empty() {
+                "Equally weighted means of the cell means (emmeans' default); the cell means are under Descriptive \
+                 statistics."
+                    .to_string()
+            } else {
+                let at: Vec<String> = covariates.iter().map(|(c, x)| format!("{c} = {}", stat(*x))).collect();
+                format!(
+                    "Equally weighted means of the adjusted cell means, each cell's mean predicted at {} (the \
+                     covariates' means; emmeans' reference grid); the unadjusted cell means are under Descriptive \
+                     statistics.",
+                    at.join(", ")
+                )
+            },
         ));
     }
     for metric in metrics_of(records, &EMMEANS_CONTRAST) {
@@ -244,9 +284,13 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
         tables.push(KindTable {
             tests: vec!["emmeans_contrast".into()],
             caption: format!(
-                "Pairwise comparisons of {}: main effects (within —) and simple effects within each level of the \
+                "Pairwise comparisons of {}{}: main effects (within —) and simple effects within each level of the \
                  other factors ({adjust}-adjusted within each family).",
-                (ctx.metric)(&metric)
+                (ctx.metric)(&metric),
+                match covariates_of(records, &metric) {
+                    c if c.is_empty() => String::new(),
+                    c => format!(" (means adjusted to the covariates' means: {})", covariate_names(&c)),
+                }
             ),
             header: ["Factor", "Within", "Comparison", "Difference", "SE", "df", "t", "p (adj.)", "CI", "Sig."]
                 .iter()

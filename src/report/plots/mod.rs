@@ -52,7 +52,10 @@ pub use box_plot::{box_plot, box_stats, grouped_box_plot, BoxPlot, BoxStats, Cat
 pub use episodes::{episode_plot, EpisodePlot, EpisodePoint, EpisodeSeries};
 pub use error::PlotError;
 pub use heatmap::{correlation_heatmap, CorrelationHeatmap};
-pub use interaction::{interaction_plot, CellMean, InteractionLine, InteractionPlot};
+pub use interaction::{
+    interaction_panels, interaction_plot, CellMean, InteractionLine, InteractionPanel, InteractionPlot,
+    PanelledInteraction,
+};
 pub use patterns::{pattern_counts, PatternCounts};
 pub use personality::{personality_plot, PersonalityPlot, PersonalityPoint};
 pub use power_curve::{power_curve, PowerCurve, PowerPoint, PowerSeries};

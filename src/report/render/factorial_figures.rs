@@ -1,6 +1,6 @@
-//! The figures of a factorial design: one interaction plot per metric (and
-//! per combination of the levels of a third and further factors, the plot's
-//! panels), drawn from the cell descriptives of `results.json`.
+//! The figures of a factorial design: one interaction plot per metric (with a
+//! third and further factors, one figure with a panel per combination of
+//! their levels), drawn from the cell descriptives of `results.json`.
 //!
 //! The x axis is the first within factor (the first factor when there is
 //! none), the lines are the levels of the next factor; with a single factor
@@ -13,7 +13,8 @@ use super::labels;
 use super::results::{num, text, FactorView, Results};
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::{
-    interaction_plot, CellMean, FigureStyle, InteractionLine, InteractionPlot, Labels, PlotError,
+    interaction_panels, CellMean, FigureStyle, InteractionLine, InteractionPanel, Labels, PanelledInteraction,
+    PlotError,
 };
 
 /// The most panels (combinations of the third and further factors) drawn per metric.
@@ -39,12 +40,28 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
         }
     };
     let panel_count: usize = panels.iter().map(|&i| factors[i].levels.len()).product();
+    let conf = results.records("descriptives").map(|r| num(r, "conf_level")).find(|c| c.is_finite()).unwrap_or(0.95);
+    let by = if panels.is_empty() {
+        String::new()
+    } else {
+        format!(
+            ", one panel per level of {}",
+            panels.iter().map(|&p| factors[p].name.as_str()).collect::<Vec<_>>().join(" × ")
+        )
+    };
     for metric in &results.metrics {
         let label = labels::measure(metric);
+        let title = format!(
+            "{} by {}{}",
+            label.short,
+            factors[x].name,
+            line.map(|l| format!(" and {}", factors[l].name)).unwrap_or_default()
+        );
+        let mut drawn = Vec::new();
+        let mut missing = None;
         for panel in 0..panel_count.min(MAX_PANELS) {
             let panel_levels = decode(panel, &panels, factors);
             let mut lines = Vec::new();
-            let mut missing = None;
             for (li, name) in line_levels.iter().enumerate() {
                 let mut cells = Vec::new();
                 for xi in 0..factors[x].levels.len() {
@@ -76,51 +93,40 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
                 .zip(&panel_levels)
                 .map(|(&p, &v)| format!("{} = {}", factors[p].name, factors[p].levels[v]))
                 .collect();
-            let suffix = if panel_text.is_empty() { String::new() } else { format!(" ({})", panel_text.join(", ")) };
-            let title = format!(
-                "{} by {}{}{suffix}",
-                label.short,
-                factors[x].name,
-                line.map(|l| format!(" and {}", factors[l].name)).unwrap_or_default()
-            );
-            if let Some(cell) = missing {
-                set.skipped.push(format!("{title}: not drawn, results.json has no descriptives of cell {cell}."));
-                continue;
-            }
-            let conf =
-                results.records("descriptives").map(|r| num(r, "conf_level")).find(|c| c.is_finite()).unwrap_or(0.95);
-            let fig = InteractionPlot {
-                labels: Labels::new(title.clone(), labels::prettify(&factors[x].name), label.axis()),
-                x_levels: factors[x].levels.clone(),
-                lines,
-                error_label: format!(
-                    "Error bars: {} % CI of the cell mean",
-                    crate::stats::apa::fmt_fixed(100.0 * conf, 0)
+            drawn.push(InteractionPanel { title: panel_text.join(", "), lines });
+        }
+        if let Some(cell) = missing {
+            set.skipped.push(format!("{title}: not drawn, results.json has no descriptives of cell {cell}."));
+            continue;
+        }
+        let fig = PanelledInteraction {
+            labels: Labels::new(title.clone(), labels::prettify(&factors[x].name), label.axis()),
+            x_levels: factors[x].levels.clone(),
+            panels: drawn,
+            error_label: format!("Error bars: {} % CI of the cell mean", crate::stats::apa::fmt_fixed(100.0 * conf, 0)),
+        };
+        let stem = file_stem(&format!("interaction_{metric}"));
+        let path = out.join(format!("{stem}.png"));
+        match interaction_panels(&path, &style, &fig) {
+            Ok(()) => set.figures.push(RenderedFigure {
+                file: format!("{FIGURES_DIR}/{stem}.png"),
+                title: title.clone(),
+                caption: format!(
+                    "Interaction plot of {}: the mean of each cell with its {} % confidence interval (t, per cell), \
+                     {} on the x axis{}{by}. Parallel lines mean no interaction.",
+                    label.short,
+                    crate::stats::apa::fmt_fixed(100.0 * conf, 0),
+                    factors[x].name,
+                    line.map(|l| format!(", one line per level of {}", factors[l].name)).unwrap_or_default()
                 ),
-            };
-            let stem = file_stem(&format!("interaction_{metric}{}", panel_text.join("_")));
-            let path = out.join(format!("{stem}.png"));
-            match interaction_plot(&path, &style, &fig) {
-                Ok(()) => set.figures.push(RenderedFigure {
-                    file: format!("{FIGURES_DIR}/{stem}.png"),
-                    title: title.clone(),
-                    caption: format!(
-                        "Interaction plot of {}: the mean of each cell with its {} % confidence interval (t, per cell), \
-                         {} on the x axis{}{suffix}. Parallel lines mean no interaction.",
-                        label.short,
-                        crate::stats::apa::fmt_fixed(100.0 * conf, 0),
-                        factors[x].name,
-                        line.map(|l| format!(", one line per level of {}", factors[l].name)).unwrap_or_default()
-                    ),
-                    width: style.width(),
-                    height: style.height(),
-                }),
-                Err(e @ (PlotError::Empty { .. } | PlotError::NonFinite { .. } | PlotError::LengthMismatch { .. })) => {
-                    let _ = std::fs::remove_file(&path);
-                    set.skipped.push(format!("{title}: not drawn, the data do not allow it ({e})."));
-                }
-                Err(e) => return Err(ReportError::Output(format!("{}: {e}", path.display()))),
+                width: style.width(),
+                height: style.height(),
+            }),
+            Err(e @ (PlotError::Empty { .. } | PlotError::NonFinite { .. } | PlotError::LengthMismatch { .. })) => {
+                let _ = std::fs::remove_file(&path);
+                set.skipped.push(format!("{title}: not drawn, the data do not allow it ({e})."));
             }
+            Err(e) => return Err(ReportError::Output(format!("{}: {e}", path.display()))),
         }
         if panel_count > MAX_PANELS {
             set.skipped.push(format!(

@@ -118,7 +118,7 @@ fn find_factor(design: &Design, name: &str, what: &str) -> StatsResult<(Slot, us
 }
 
 /// Level indices of every factor of a kind for each cell number (last factor fastest).
-fn cell_levels(factors: &[Factor], cells: usize) -> Vec<Vec<usize>> {
+pub(super) fn cell_levels(factors: &[Factor], cells: usize) -> Vec<Vec<usize>> {
     (0..cells)
         .map(|mut c| {
             let mut lv = vec![0; factors.len()];
@@ -132,7 +132,7 @@ fn cell_levels(factors: &[Factor], cells: usize) -> Vec<Vec<usize>> {
 }
 
 /// Combination number (first factor fastest) of the levels `lv` of factors with `levels`.
-fn combination(lv: &[usize], levels: &[usize]) -> usize {
+pub(super) fn combination(lv: &[usize], levels: &[usize]) -> usize {
     lv.iter().zip(levels).rev().fold(0, |acc, (&l, &n)| acc * n + l)
 }
 
@@ -345,7 +345,7 @@ impl Grid {
 }
 
 /// Level indices of combination `e` (first factor fastest).
-fn decode(mut e: usize, levels: &[usize]) -> Vec<usize> {
+pub(super) fn decode(mut e: usize, levels: &[usize]) -> Vec<usize> {
     levels
         .iter()
         .map(|&l| {

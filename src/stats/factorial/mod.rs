@@ -8,6 +8,8 @@
 //!   and corrections;
 //! * [`between`]: the between-subjects ANOVA with type II or III sums of squares
 //!   ([`between_anova`]) and Levene's test ([`levene_test`]);
+//! * [`ancova`]: the between-subjects ANOVA with numeric covariates ([`ancova`]) and
+//!   the means adjusted to the covariates' means ([`ancova_means`]);
 //! * [`emmeans`]: estimated marginal means ([`marginal_means`]) and their pairwise
 //!   contrasts ([`pairwise_contrasts`]) with Tukey, Holm or Bonferroni adjustment;
 //! * [`univariate`]: the same under emmeans' univariate model ([`univariate_means`],
@@ -15,6 +17,7 @@
 //! * `sphericity`: Mauchly's test and the ε estimates, shared with the one-way
 //!   kernel [`super::rm_anova`].
 
+pub mod ancova;
 pub mod between;
 mod cells;
 pub mod design;
@@ -24,6 +27,7 @@ pub mod mixed;
 pub(crate) mod sphericity;
 pub mod univariate;
 
+pub use ancova::{ancova, ancova_means, Ancova, AncovaEffect};
 pub use between::{between_anova, levene_test, BetweenAnova, BetweenEffect, Levene, LeveneCenter, SsType};
 pub use design::{Design, Factor};
 pub use emmeans::{

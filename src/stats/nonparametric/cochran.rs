@@ -156,20 +156,26 @@ pub fn mcnemar_exact_p(b: u64, c: u64) -> StatsResult<f64> {
         return Ok(1.0);
     }
     let k = b.min(c);
-    let lower = if n <= DIRECT_MAX {
-        let scale = 0.5f64.powi(n as i32);
-        let mut term = 1.0; // C(n, 0)
-        let mut sum = 0.0;
-        for i in 0..=k {
-            sum += term * scale;
-            term *= (n - i) as f64 / (i + 1) as f64;
-        }
-        sum
-    } else {
-        let (nf, kf) = (n as f64, k as f64);
-        crate::stats::distributions::f_cdf((kf + 1.0) / (nf - kf), 2.0 * (nf - kf), 2.0 * (kf + 1.0))?
-    };
+    let lower = if n <= DIRECT_MAX { half_cdf_direct(n, k) } else { half_cdf_beta(n, k)? };
     Ok((2.0 * lower).min(1.0))
+}
+
+/// P(X ≤ k), X ~ Bin(n, ½), k < n ≤ 1000: 2⁻ⁿ Σ_{i ≤ k} C(n, i).
+fn half_cdf_direct(n: u64, k: u64) -> f64 {
+    let scale = 0.5f64.powi(n as i32);
+    let mut term = 1.0; // C(n, 0)
+    let mut sum = 0.0;
+    for i in 0..=k {
+        sum += term * scale;
+        term *= (n - i) as f64 / (i + 1) as f64;
+    }
+    sum
+}
+
+/// P(X ≤ k), X ~ Bin(n, ½), k < n: I_½(n − k, k + 1) through the F distribution.
+fn half_cdf_beta(n: u64, k: u64) -> StatsResult<f64> {
+    let (nf, kf) = (n as f64, k as f64);
+    crate::stats::distributions::f_cdf((kf + 1.0) / (nf - kf), 2.0 * (nf - kf), 2.0 * (kf + 1.0))
 }
 
 #[cfg(test)]
@@ -197,8 +203,10 @@ mod tests {
         assert_eq!(mcnemar_exact_p(2, 3).unwrap(), 1.0);
         assert!(mcnemar_exact_p(0, 0).is_err());
         // the two forms agree where they meet
-        let (direct, beta) = (mcnemar_exact_p(480, 520).unwrap(), mcnemar_exact_p(481, 520).unwrap());
-        assert!(direct > beta && beta > 0.0);
+        for (n, k) in [(1000, 480), (1000, 300), (600, 299), (40, 3)] {
+            let (direct, beta) = (half_cdf_direct(n, k), half_cdf_beta(n, k).unwrap());
+            assert!((direct - beta).abs() <= 1e-12 * direct, "n = {n}, k = {k}: {direct} vs {beta}");
+        }
     }
 
     #[test]

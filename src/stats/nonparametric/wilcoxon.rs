@@ -604,7 +604,10 @@ mod tests {
             let ranks = average_ranks(&d.iter().map(|v| v.abs()).collect::<Vec<_>>()).unwrap();
             let (plus, minus) = signed_sums(d, &ranks);
             let (p, m, t) = nonzero_rank_sums(d);
-            assert_eq!((p.to_bits(), m.to_bits(), t.to_bits()), (plus.to_bits(), minus.to_bits(), tie_term(&ranks).to_bits()));
+            assert_eq!(
+                (p.to_bits(), m.to_bits(), t.to_bits()),
+                (plus.to_bits(), minus.to_bits(), tie_term(&ranks).to_bits())
+            );
         }
     }
 
