@@ -145,7 +145,7 @@ fn the_report_names_the_covariates_and_says_the_means_are_adjusted() {
     assert!(notes.contains("ANCOVA") && notes.contains("adjusted to pre = ") && notes.contains("age = "), "{notes}");
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("adjusted to the covariates' means (pre, age)"), "{md}");
-    let csv = std::fs::read_to_string(out.join("factorial_anova.csv")).unwrap();
+    let csv = std::fs::read_to_string(out.join("tables/factorial_anova.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = header.iter().position(|h| *h == "ss_type").unwrap();
     assert!(csv.lines().skip(1).all(|l| l.split(',').nth(col) == Some("3")), "ss_type written as 3: {csv}");

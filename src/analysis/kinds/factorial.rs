@@ -103,13 +103,18 @@ fn metrics_of(records: &[Record], kind: &Kind) -> Vec<String> {
 
 /// The covariates (name, value the means are adjusted to) of an ANCOVA of
 /// `metric`, read from its marginal means (`adjusted_for`); empty otherwise.
+/// In the order of their rows in the ANOVA table (the plan's order).
 fn covariates_of(records: &[Record], metric: &str) -> Vec<(String, f64)> {
-    of(records, &EMMEAN)
+    let mut out: Vec<(String, f64)> = of(records, &EMMEAN)
         .find(|x| x.text("metric") == metric)
         .and_then(|x| x.fields.get("adjusted_for"))
         .and_then(|v| v.as_object())
         .map(|o| o.iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap_or(f64::NAN))).collect())
-        .unwrap_or_default()
+        .unwrap_or_default();
+    let row =
+        |name: &str| of(records, &FACTORIAL_ANOVA).position(|x| x.text("metric") == metric && x.text("effect") == name);
+    out.sort_by_key(|(name, _)| row(name));
+    out
 }
 
 /// `pre, age` of the covariates.
