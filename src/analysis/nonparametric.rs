@@ -18,13 +18,14 @@
 //! A within metric whose values are all 0 or 1 also gets McNemar's test
 //! (two levels: the exact binomial test of the discordant pairs below 25 of
 //! them, else the continuity-corrected χ²) or Cochran's Q (three or more).
-//! These are tracked by the power sweep and `check --seeds` like the rank
-//! tests: the plan tracks one binary test per within metric (it is written
-//! before any data exist), and whether a metric is binary is decided from
-//! the data of each cohort (each simulated replication, or the analysed
-//! table): a cohort whose metric takes another value has no binary test,
-//! which the power sweep counts as a failed replication and `study analyze`
-//! leaves out without a note.
+//! Whether a metric is binary is decided from the data of each analysed
+//! table (each `study run` and each seed of `check --seeds`), so these
+//! records are in `results.json` exactly when the metric is 0/1, and `study
+//! check` and `check --seeds` compare and summarise them like every record
+//! with a p-value. The power sweep's tracked tests are fixed by the plan
+//! before any cohort exists and every one of them must be computed on every
+//! cohort, so the binary tests are reported beside the tracked ones, not
+//! tracked by `study power`.
 
 use super::kinds::{nonparametric as np, Kind};
 use super::nonpar_records::{method_name, NonparRecord, SignedRankRecord};
@@ -74,27 +75,23 @@ pub fn track(design: Design, levels: &[String], metric: &str, out: &mut Vec<Plan
             }
         }
     }
-    match (design, k) {
-        (Design::Within, 2) => out.push(test(&np::MCNEMAR, &levels[0], &levels[1])),
-        (Design::Within, _) => out.push(test(&np::COCHRAN_Q, "", "")),
-        (Design::Between, _) => {}
-    }
 }
 
 /// The number of tracked rank tests of a metric ([`track`]'s entries).
 pub fn tracked_count(design: Design, levels: usize) -> usize {
     let tests = rank_tests(design, levels);
-    let binary = usize::from(design == Design::Within);
-    1 + binary + if tests.pairs.is_some() { levels * (levels - 1) / 2 } else { 0 }
+    1 + if tests.pairs.is_some() { levels * (levels - 1) / 2 } else { 0 }
 }
 
 /// The rank tests of one metric: the tracked ones in [`track`]'s order
 /// (`None` where a test is undefined on these data, with a note saying
-/// why, or where a within metric is not binary, without one).
+/// why), then McNemar's test or Cochran's Q of a binary within metric.
 #[derive(Debug, Default)]
 pub struct RankResults {
     /// The tracked tests, in [`track`]'s order.
     pub tracked: Vec<Option<NonparRecord>>,
+    /// Reported beside them, not tracked by the power sweep (the binary tests).
+    pub extra: Vec<NonparRecord>,
     /// Why a test is missing.
     pub notes: Vec<String>,
 }
@@ -159,7 +156,7 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                     }
                 }
             };
-            out.tracked.push(binary);
+            out.extra.extend(binary);
         }
         Design::Between => {
             let groups = data.groups(metric);
@@ -369,8 +366,53 @@ pub fn run_metric(data: &LongData, plan: &super::AnalysisPlan, metric: &str, out
         out.notes.extend(checks.notes);
     }
     if let Some(ranks) = ranks {
-        let records = ranks.tracked.into_iter().flatten();
+        let records = ranks.tracked.into_iter().flatten().chain(ranks.extra);
         out.analyses.extend(records.map(super::AnalysisRecord::Nonparametric));
         out.notes.extend(ranks.notes);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A within design of `n` subjects × `k` levels with one metric `m`.
+    fn within(k: usize, values: impl Fn(usize, usize) -> f64, n: usize) -> LongData {
+        let cells: Vec<(usize, usize)> = (0..n).flat_map(|s| (0..k).map(move |l| (s, l))).collect();
+        LongData {
+            design: Design::Within,
+            levels: (0..k).map(|l| format!("l{l}")).collect(),
+            subjects: (0..n).map(|s| format!("s{s}")).collect(),
+            dropped_subjects: Vec::new(),
+            columns: vec![("m".into(), cells.iter().map(|&(s, l)| values(s, l)).collect())],
+            cells,
+        }
+    }
+
+    #[test]
+    fn binary_within_metrics_get_their_test_beside_the_tracked_ones() {
+        // binary: discordant pairs for two levels (McNemar), Cochran's Q for three
+        let bin = |s: usize, l: usize| f64::from(((s * 7 + l * 3) % 5) < 2);
+        let cont = |s: usize, l: usize| (s * 13 % 7) as f64 + 0.37 * l as f64 + 0.01 * s as f64;
+        for k in [2, 3] {
+            let levels: Vec<String> = (0..k).map(|l| format!("l{l}")).collect();
+            let mut planned = Vec::new();
+            track(Design::Within, &levels, "m", &mut planned);
+            assert_eq!(planned.len(), tracked_count(Design::Within, k));
+            for (f, binary) in [(&bin as &dyn Fn(usize, usize) -> f64, true), (&cont, false)] {
+                let r = compute(&within(k, f, 20), "m", None);
+                assert_eq!(r.tracked.len(), planned.len(), "k = {k}, binary = {binary}");
+                for (t, p) in r.tracked.iter().zip(&planned) {
+                    assert_eq!(t.as_ref().map(|t| t.kind().name), Some(p.analysis.name));
+                }
+                let names: Vec<&str> = r.extra.iter().map(|x| x.kind().name).collect();
+                let want: &[&str] = match (binary, k) {
+                    (false, _) => &[],
+                    (true, 2) => &["mcnemar"],
+                    (true, _) => &["cochran_q"],
+                };
+                assert_eq!(names, want, "k = {k}");
+            }
+        }
     }
 }

@@ -71,8 +71,15 @@ pub fn summary(output: &AnalysisOutput) -> String {
             .iter()
             .find(|r| matches!(r, AnalysisRecord::EmmeansContrast { metric: m, .. } if m == metric))
         {
+            let adjusted = match &result.adjusted_for {
+                Some(at) => format!(
+                    " of the means adjusted to {}",
+                    at.0.iter().map(|(c, x)| format!("{c} = {}", apa::fmt_fixed(*x, 2))).collect::<Vec<_>>().join(", ")
+                ),
+                None => String::new(),
+            };
             text.push_str(&format!(
-                "Pairwise contrasts ({} model, {}-adjusted) with p < .05:{}\n",
+                "Pairwise contrasts{adjusted} ({} model, {}-adjusted) with p < .05:{}\n",
                 result.model,
                 result.adjust,
                 if significant.is_empty() { " none" } else { "" }
