@@ -13,10 +13,19 @@
 //! zeros, else the normal approximation with tie and continuity
 //! correction; zeros dropped as R's `wilcox.test` and SciPy's default
 //! `zero_method = "wilcox"`). The pairs are compared for at most
-//! [`super::plan::MAX_POSTHOC_LEVELS`] levels, as the Tukey pairs. A within
-//! metric whose values are all 0 or 1 also gets Cochran's Q (reported, not
-//! tracked by the power sweep: whether a cohort's metric is binary is known
-//! only from its data).
+//! [`super::plan::MAX_POSTHOC_LEVELS`] levels, as the Tukey pairs.
+//!
+//! A within metric whose values are all 0 or 1 also gets McNemar's test
+//! (two levels: the exact binomial test of the discordant pairs below 25 of
+//! them, else the continuity-corrected χ²) or Cochran's Q (three or more).
+//! Whether a metric is binary is decided from the data of each analysed
+//! table (each `study run` and each seed of `check --seeds`), so these
+//! records are in `results.json` exactly when the metric is 0/1, and `study
+//! check` and `check --seeds` compare and summarise them like every record
+//! with a p-value. The power sweep's tracked tests are fixed by the plan
+//! before any cohort exists and every one of them must be computed on every
+//! cohort, so the binary tests are reported beside the tracked ones, not
+//! tracked by `study power`.
 
 use super::kinds::{nonparametric as np, Kind};
 use super::nonpar_records::{method_name, NonparRecord, SignedRankRecord};
@@ -56,13 +65,13 @@ pub fn track(design: Design, levels: &[String], metric: &str, out: &mut Vec<Plan
     };
     if k == 2 {
         out.push(test(tests.omnibus, &levels[0], &levels[1]));
-        return;
-    }
-    out.push(test(tests.omnibus, "", ""));
-    if let Some(pairs) = tests.pairs {
-        for a in 0..k {
-            for b in a + 1..k {
-                out.push(test(pairs, &levels[a], &levels[b]));
+    } else {
+        out.push(test(tests.omnibus, "", ""));
+        if let Some(pairs) = tests.pairs {
+            for a in 0..k {
+                for b in a + 1..k {
+                    out.push(test(pairs, &levels[a], &levels[b]));
+                }
             }
         }
     }
@@ -76,12 +85,12 @@ pub fn tracked_count(design: Design, levels: usize) -> usize {
 
 /// The rank tests of one metric: the tracked ones in [`track`]'s order
 /// (`None` where a test is undefined on these data, with a note saying
-/// why), then the untracked Cochran's Q of a binary within metric.
+/// why), then McNemar's test or Cochran's Q of a binary within metric.
 #[derive(Debug, Default)]
 pub struct RankResults {
     /// The tracked tests, in [`track`]'s order.
     pub tracked: Vec<Option<NonparRecord>>,
-    /// Reported beside them, not tracked (Cochran's Q).
+    /// Reported beside them, not tracked by the power sweep (the binary tests).
     pub extra: Vec<NonparRecord>,
     /// Why a test is missing.
     pub notes: Vec<String>,
@@ -127,9 +136,13 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                     pairwise_wilcoxon(data, metric, &columns, &opts, &mut out);
                 }
             }
-            if is_binary(&matrix) {
+            let binary = if !is_binary(&matrix) {
+                None
+            } else if k == 2 {
+                mcnemar(metric, &level(0), &level(1), &column(0), &column(1), &mut out.notes)
+            } else {
                 match nonpar::cochran::cochran_q(&matrix, n, k) {
-                    Ok(q) => out.extra.push(NonparRecord::CochranQ {
+                    Ok(q) => Some(NonparRecord::CochranQ {
                         metric: metric.to_string(),
                         q: q.statistic,
                         df: q.df,
@@ -137,9 +150,13 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                         n: q.n,
                         k: q.k,
                     }),
-                    Err(e) => out.notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested")),
+                    Err(e) => {
+                        out.notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested"));
+                        None
+                    }
                 }
-            }
+            };
+            out.extra.extend(binary);
         }
         Design::Between => {
             let groups = data.groups(metric);
@@ -217,7 +234,51 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
     out
 }
 
-/// Whether every value is 0 or 1 (a binary metric, for Cochran's Q).
+/// Below this many discordant pairs McNemar's p is the exact binomial one
+/// (the χ² approximation is poor for few pairs; Fagerland, Lydersen & Laake 2013).
+pub const MCNEMAR_EXACT_BELOW: u64 = 25;
+
+/// McNemar's test of the binary a and b of each subject, or `None` with a note.
+fn mcnemar(metric: &str, a: &str, b: &str, xa: &[f64], xb: &[f64], notes: &mut Vec<String>) -> Option<NonparRecord> {
+    let n10 = xa.iter().zip(xb).filter(|(x, y)| **x == 1.0 && **y == 0.0).count() as u64;
+    let n01 = xa.iter().zip(xb).filter(|(x, y)| **x == 0.0 && **y == 1.0).count() as u64;
+    let tests = nonpar::cochran::mcnemar(n10, n01, true).and_then(|corrected| {
+        let plain = nonpar::cochran::mcnemar(n10, n01, false)?;
+        Ok((corrected, plain, nonpar::cochran::mcnemar_exact_p(n10, n01)?))
+    });
+    match tests {
+        Ok((corrected, plain, p_exact)) => {
+            let exact = n10 + n01 < MCNEMAR_EXACT_BELOW;
+            Some(NonparRecord::McNemar {
+                metric: metric.to_string(),
+                a: a.to_string(),
+                b: b.to_string(),
+                n10,
+                n01,
+                chi2: corrected.statistic,
+                df: corrected.df,
+                p: if exact { p_exact } else { corrected.p },
+                method: if exact { "exact" } else { "approx" },
+                p_exact,
+                p_chi2: corrected.p,
+                chi2_uncorrected: plain.statistic,
+                p_uncorrected: plain.p,
+                odds_ratio: Some(corrected.odds_ratio).filter(|x| x.is_finite()),
+                n: xa.len(),
+            })
+        }
+        Err(e) => {
+            notes.push(format!(
+                "{metric}: McNemar's test of {} and {} is undefined ({e}); not tested",
+                quoted(a),
+                quoted(b)
+            ));
+            None
+        }
+    }
+}
+
+/// Whether every value is 0 or 1 (a binary metric, for McNemar's test and Cochran's Q).
 fn is_binary(values: &[f64]) -> bool {
     !values.is_empty() && values.iter().all(|&v| v == 0.0 || v == 1.0)
 }
@@ -295,7 +356,7 @@ fn pairwise_wilcoxon(
 /// The rank tests and assumption checks of `metric` that `plan.tests` asks
 /// for, appended to `out` after the metric's parametric tests: the
 /// assumption checks (with notes where one rejects), then the rank tests,
-/// then Cochran's Q.
+/// then McNemar's test or Cochran's Q of a binary metric.
 pub fn run_metric(data: &LongData, plan: &super::AnalysisPlan, metric: &str, out: &mut super::AnalysisOutput) {
     let ranks = plan.tests.nonparametric.then(|| compute(data, metric, Some(plan.conf_level)));
     if plan.tests.assumptions() {
@@ -308,5 +369,50 @@ pub fn run_metric(data: &LongData, plan: &super::AnalysisPlan, metric: &str, out
         let records = ranks.tracked.into_iter().flatten().chain(ranks.extra);
         out.analyses.extend(records.map(super::AnalysisRecord::Nonparametric));
         out.notes.extend(ranks.notes);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A within design of `n` subjects × `k` levels with one metric `m`.
+    fn within(k: usize, values: impl Fn(usize, usize) -> f64, n: usize) -> LongData {
+        let cells: Vec<(usize, usize)> = (0..n).flat_map(|s| (0..k).map(move |l| (s, l))).collect();
+        LongData {
+            design: Design::Within,
+            levels: (0..k).map(|l| format!("l{l}")).collect(),
+            subjects: (0..n).map(|s| format!("s{s}")).collect(),
+            dropped_subjects: Vec::new(),
+            columns: vec![("m".into(), cells.iter().map(|&(s, l)| values(s, l)).collect())],
+            cells,
+        }
+    }
+
+    #[test]
+    fn binary_within_metrics_get_their_test_beside_the_tracked_ones() {
+        // binary: discordant pairs for two levels (McNemar), Cochran's Q for three
+        let bin = |s: usize, l: usize| f64::from(((s * 7 + l * 3) % 5) < 2);
+        let cont = |s: usize, l: usize| (s * 13 % 7) as f64 + 0.37 * l as f64 + 0.01 * s as f64;
+        for k in [2, 3] {
+            let levels: Vec<String> = (0..k).map(|l| format!("l{l}")).collect();
+            let mut planned = Vec::new();
+            track(Design::Within, &levels, "m", &mut planned);
+            assert_eq!(planned.len(), tracked_count(Design::Within, k));
+            for (f, binary) in [(&bin as &dyn Fn(usize, usize) -> f64, true), (&cont, false)] {
+                let r = compute(&within(k, f, 20), "m", None);
+                assert_eq!(r.tracked.len(), planned.len(), "k = {k}, binary = {binary}");
+                for (t, p) in r.tracked.iter().zip(&planned) {
+                    assert_eq!(t.as_ref().map(|t| t.kind().name), Some(p.analysis.name));
+                }
+                let names: Vec<&str> = r.extra.iter().map(|x| x.kind().name).collect();
+                let want: &[&str] = match (binary, k) {
+                    (false, _) => &[],
+                    (true, 2) => &["mcnemar"],
+                    (true, _) => &["cochran_q"],
+                };
+                assert_eq!(names, want, "k = {k}");
+            }
+        }
     }
 }

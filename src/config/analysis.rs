@@ -88,6 +88,10 @@ pub struct FactorialSection {
     /// per between factor and over their cells.
     #[serde(default)]
     pub binary: Vec<String>,
+    /// Covariates of an ANCOVA (metric columns entered additively, the
+    /// marginal means adjusted to their means); between designs only.
+    #[serde(default)]
+    pub covariates: Vec<String>,
 }
 
 /// The names of [`PosthocModel`] in a study file (for the schema).
@@ -146,6 +150,7 @@ impl FactorialSection {
             posthoc_model: self.posthoc_model,
             adjust: self.adjust,
             conf_level: self.conf_level,
+            covariates: self.covariates.clone(),
         }
     }
 }
@@ -423,6 +428,23 @@ pub(super) fn validate(
                 ck.err(field, format!("unknown column \"{name}\"{}", did_you_mean(name, metrics.iter().copied())))
             );
         }
+    }
+    for (i, c) in s.covariates.iter().enumerate() {
+        if !metrics.contains(&c.as_str()) {
+            return Err(ck.err(
+                format!("analysis.covariates[{i}]"),
+                format!("unknown column \"{c}\"{}", did_you_mean(c, metrics.iter().copied())),
+            ));
+        }
+        if s.metrics.contains(c) {
+            return Err(ck.err(format!("analysis.covariates[{i}]"), format!("\"{c}\" is also an analysed metric")));
+        }
+    }
+    if !s.covariates.is_empty() && !s.within.is_empty() {
+        return Err(ck.err(
+            "analysis.covariates",
+            "an ANCOVA is computed for between-subjects designs only; the design has a within factor",
+        ));
     }
     if (!s.survival.is_empty() || !s.binary.is_empty()) && !s.within.is_empty() {
         return Err(ck.err(

@@ -142,6 +142,7 @@ mod tests {
             posthoc_model: crate::analysis::factorial::PosthocModel::Multivariate,
             adjust: crate::analysis::factorial::Adjust::Tukey,
             conf_level: 0.95,
+            covariates: Vec::new(),
         }
     }
 
