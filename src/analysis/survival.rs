@@ -76,6 +76,18 @@ pub struct Grouping {
 /// the cells that occur in the order of their combinations). A missing
 /// level leaves the row out.
 pub fn grouping(table: &Table, columns: &[&str], levels: Option<&[String]>) -> AnalysisResult<Grouping> {
+    let orders: Vec<Option<&[String]>> = (0..columns.len()).map(|i| levels.filter(|_| i == 0)).collect();
+    grouping_in_order(table, columns, &orders)
+}
+
+/// [`grouping`] with each column's levels in the order `levels[i]` gives
+/// (only those levels), or in order of first appearance where it is `None`:
+/// the cells of several factors follow their declared level orders.
+pub fn grouping_in_order(
+    table: &Table,
+    columns: &[&str],
+    levels: &[Option<&[String]>],
+) -> AnalysisResult<Grouping> {
     if columns.is_empty() {
         return Err(AnalysisError::Invalid("a grouping needs at least one column".into()));
     }
@@ -83,11 +95,9 @@ pub fn grouping(table: &Table, columns: &[&str], levels: Option<&[String]>) -> A
         columns.iter().map(|c| table.optional_text_column(c)).collect::<Result<_, _>>()?;
     let mut orders: Vec<Vec<String>> = Vec::new();
     for (i, column) in cells.iter().enumerate() {
-        let mut order: Vec<String> = match levels.filter(|_| columns.len() == 1 && i == 0) {
-            Some(l) => l.to_vec(),
-            None => Vec::new(),
-        };
-        if levels.is_none() || columns.len() > 1 {
+        let given = levels.get(i).copied().flatten();
+        let mut order: Vec<String> = given.map(<[String]>::to_vec).unwrap_or_default();
+        if given.is_none() {
             for v in column.iter().flatten() {
                 if !order.contains(v) {
                     order.push(v.clone());

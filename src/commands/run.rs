@@ -179,7 +179,9 @@ pub(crate) fn finish_run(
         }
         if section.between.len() > 1 {
             let names: Vec<&str> = section.between.iter().map(String::as_str).collect();
-            groupings.push(crate::analysis::survival::grouping(&analysed, &names, None)?);
+            let orders: Vec<Option<&[String]>> =
+                section.between.iter().map(|n| section.levels.get(n).map(Vec::as_slice)).collect();
+            groupings.push(crate::analysis::survival::grouping_in_order(&analysed, &names, &orders)?);
         }
         crate::analysis::survival::run_groupings(&analysed, &plan, &groupings, &mut output)?;
     }
