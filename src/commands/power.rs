@@ -214,7 +214,7 @@ pub fn power_with_progress(
 /// ([`crate::power::CohortTable`]).
 pub(crate) fn cohort(file: &StudyFile) -> StudyResult<PowerCohort> {
     let cohort = registry::power_cohort(file)?;
-    if file.analysis.factorial().is_none() {
+    if file.analysis.factorial().is_none() || cohort.has_table() {
         return Ok(cohort);
     }
     let model = registry::find(&file.study.model)

@@ -81,6 +81,11 @@ impl PowerCohort {
         }
     }
 
+    /// Whether the cohorts give their analysed table ([`PowerCohort::with_table`]).
+    pub fn has_table(&self) -> bool {
+        self.table.is_some()
+    }
+
     /// The name of the analysed table (as in `study run`'s `data/` folder).
     pub fn analysis_table(&self) -> &'static str {
         self.analysis_table

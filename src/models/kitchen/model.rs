@@ -138,7 +138,10 @@ impl StudyModel for Kitchen {
         let mut study = KitchenStudy::from_file(file)?;
         study.model.output =
             OutputConfig { steps: false, rewards: false, episodes: false, qtables: QTables::None, reference: false };
-        Ok(PowerCohort::new(ANALYSIS_TABLE, Box::new(Cohort(study))))
+        // the sessions table alone (no reference agent, no other table) for
+        // the sweeps of the form of several factors
+        let sessions = Sessions(study.clone());
+        Ok(PowerCohort::new(ANALYSIS_TABLE, Box::new(Cohort(study))).with_table(Box::new(sessions)))
     }
 
     fn extra_outputs(&self, file: &StudyFile, simulated: &SimulatedTables, dir: &Path) -> StudyResult<()> {
@@ -148,6 +151,20 @@ impl StudyModel for Kitchen {
 
 /// Kitchen cohorts producing only their sessions rows.
 struct Cohort(KitchenStudy);
+
+/// Kitchen cohorts producing only their sessions table, as `study run`
+/// writes it (the teachers are simulated exactly as there).
+struct Sessions(KitchenStudy);
+
+impl crate::power::CohortTable for Sessions {
+    fn table(&self, seed: u64, n: usize) -> PowerResult<crate::data::Table> {
+        let rows: Vec<_> = (0..n).flat_map(|p| simulate_teacher(&self.0, seed, p).sessions).collect();
+        let frame = rows_to_frame(&rows)
+            .map_err(|e| crate::power::PowerError::Output(e.to_string()))?
+            .ok_or_else(|| crate::power::PowerError::Internal("a cohort without sessions".into()))?;
+        Ok(crate::data::Table::from_frame(format!("simulated table '{ANALYSIS_TABLE}'"), frame))
+    }
+}
 
 impl CohortRows for Cohort {
     fn footprint(&self) -> Footprint {
