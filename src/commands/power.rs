@@ -325,6 +325,10 @@ fn curve_label(row: &PowerRow) -> Option<String> {
     }
 }
 
+/// The most curves of a factorial sweep's figure (whole metrics: all the
+/// effects of each shown metric).
+const MAX_FACTORIAL_CURVES: usize = 12;
+
 fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<()> {
     let mut series: Vec<PowerSeries> = Vec::new();
     for row in rows {
@@ -341,6 +345,15 @@ fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<()> {
     if series.is_empty() {
         return Ok(());
     }
+    // a factorial sweep has a curve per effect of every metric: the figure
+    // keeps the metrics whose curves fit its legend, power.csv has them all
+    let mut shown = String::new();
+    if rows.first().is_some_and(|r| r.analysis == "factorial_anova") && series.len() > MAX_FACTORIAL_CURVES {
+        let per_metric = series.len() / rows.iter().map(|r| &r.metric).collect::<std::collections::BTreeSet<_>>().len();
+        let keep = (MAX_FACTORIAL_CURVES / per_metric.max(1)).max(1) * per_metric.max(1);
+        shown = format!("; the first {} of {} curves, all in power.csv", keep.min(series.len()), series.len());
+        series.truncate(keep);
+    }
     let labels: Vec<&str> = series.iter().map(|s| s.label.as_str()).collect();
     let style = FigureStyle::new(&labels)?;
     let omnibus = match rows.first().map(|r| r.analysis.as_str()) {
@@ -354,7 +367,7 @@ fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<()> {
     let fig = PowerCurve {
         labels: Labels::new(
             format!(
-                "Power by simulation, {}: {omnibus} per metric{correlations} (α = {}, {} cohorts per n)",
+                "Power by simulation, {}: {omnibus} per metric{correlations} (α = {}, {} cohorts per n{shown})",
                 meta.study, meta.alpha, meta.reps
             ),
             "Participants (n)",
