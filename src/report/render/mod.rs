@@ -94,14 +94,33 @@ fn render_choosing(
     let html = dir.join(HTML_FILE);
     // the report files are listed too; they exist once this function returns
     let files = folder_files(dir, models);
-    let doc = sections::build(&results, &figures, &files);
+    let mut doc = sections::build(&results, &figures, &files);
     write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
-    // index.html is self-contained: the figures are embedded
-    let read = |file: &str| std::fs::read(dir.join(file)).ok();
-    let text = html::to_html_embedding(&doc, &read);
+    // index.html is self-contained, the figures embedded, unless they are
+    // too large for a browser to open comfortably: then it links them
+    let figure_bytes: u64 =
+        figures.figures.iter().filter_map(|f| std::fs::metadata(dir.join(&f.file)).ok()).map(|m| m.len()).sum();
+    let text = if figure_bytes <= EMBED_LIMIT {
+        let read = |file: &str| std::fs::read(dir.join(file)).ok();
+        html::to_html_embedding(&doc, &read)
+    } else {
+        let note = format!(
+            "The {} figures ({:.0} MB) are linked from {FIGURES_DIR}/, not embedded (above {} MB a page is slow to \
+             open): keep this file in its folder.",
+            figures.figures.len(),
+            figure_bytes as f64 / 1e6,
+            EMBED_LIMIT / 1_000_000
+        );
+        let at = doc.blocks.iter().position(|b| matches!(b, document::Block::Heading { .. })).map_or(0, |i| i + 1);
+        doc.blocks.insert(at, document::Block::Paragraph(note));
+        html::to_html(&doc)
+    };
     write_atomic(&html, text.as_bytes()).map_err(|e| ReportError::io(&html, e))?;
     Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
 }
+
+/// The most bytes of figures `index.html` embeds (as Base64, a third more).
+const EMBED_LIMIT: u64 = 25_000_000;
 
 /// [`render_report`] for the commands that write a report: called on the
 /// staging folder before it is committed, so figures and reports appear
