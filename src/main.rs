@@ -46,7 +46,7 @@ fn run_validate(args: ValidateArgs) -> Result<(), StudyError> {
 #[derive(Subcommand)]
 enum Command {
     /// Analyse a long-format CSV: RM-ANOVA and Tukey (within), t-tests or ANOVA (between), α, correlations.
-    Analyze(AnalyzeArgs),
+    Analyze(Box<AnalyzeArgs>),
     /// Simulate a study's cohort from its study file, analyse it and write the report.
     Run(RunArgs),
     /// Parse and check a study file without running it: prints "ok: NAME (model, design, n = N)" or the error.
@@ -871,7 +871,7 @@ fn write_man(subcommand: Option<String>) -> Result<(), StudyError> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Analyze(args) => run_analyze(args),
+        Command::Analyze(args) => run_analyze(*args),
         Command::Run(args) => run_study(args),
         Command::Report { dir, quiet } => study::commands::report::report(&dir).map(|r| {
             if !quiet {

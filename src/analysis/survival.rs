@@ -83,11 +83,7 @@ pub fn grouping(table: &Table, columns: &[&str], levels: Option<&[String]>) -> A
 /// [`grouping`] with each column's levels in the order `levels[i]` gives
 /// (only those levels), or in order of first appearance where it is `None`:
 /// the cells of several factors follow their declared level orders.
-pub fn grouping_in_order(
-    table: &Table,
-    columns: &[&str],
-    levels: &[Option<&[String]>],
-) -> AnalysisResult<Grouping> {
+pub fn grouping_in_order(table: &Table, columns: &[&str], levels: &[Option<&[String]>]) -> AnalysisResult<Grouping> {
     if columns.is_empty() {
         return Err(AnalysisError::Invalid("a grouping needs at least one column".into()));
     }

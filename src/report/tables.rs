@@ -191,7 +191,9 @@ fn anova(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 /// Pairwise correlations: the requested pairs (Pearson and Spearman) and the
 /// upper triangle of the metrics' correlation matrix.
 fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
-    let mut rows: Vec<(String, String, String, f64, f64, usize, Option<f64>)> = Vec::new();
+    // method, x, y, r, p, n, adjusted p (the matrix's pairs, when adjusted)
+    type Row = (String, String, String, f64, f64, usize, Option<f64>);
+    let mut rows: Vec<Row> = Vec::new();
     for r in records {
         match r {
             AnalysisRecord::Pearson { x, y, result } => {

@@ -295,8 +295,8 @@ fn draw(
         let mut by_category: Vec<usize> = (0..groups.len()).collect();
         by_category.sort_by_key(|&k| groups[k].category);
         let n = drawn_points.first().map_or(0, Vec::len);
-        for i in 0..n {
-            let path: Vec<(f64, f64)> = by_category.iter().map(|&k| drawn_points[k][i]).collect();
+        let paths = (0..n).map(|i| by_category.iter().map(|&k| drawn_points[k][i]).collect::<Vec<(f64, f64)>>());
+        for path in paths {
             c.line(&path, PROFILE.mix(0.45), (0.5 * lw).max(1.0))?;
         }
     }

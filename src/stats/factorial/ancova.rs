@@ -33,7 +33,7 @@
 //! type II `car::Anova(…, type = 2)`.
 
 use super::cells::{group_means, residual_sscp};
-use super::design::{contrast_matrix, effect_name, group_counts, term_df, terms, Design, Factor, Term};
+use super::design::{effect_name, group_counts, term_blocks, term_df, terms, unscaled_ss, Design, Factor, Term};
 use super::emmeans::{combination, decode, MarginalMean, MarginalMeans};
 use super::linalg::{cholesky, forward_solve, householder_qty};
 use super::SsType;
@@ -182,24 +182,11 @@ pub fn ancova(
     }
     let mse_scaled = ss_error_scaled / df_error;
     let inv_y = 1.0 / scale[0];
-    let unscale = |ss: f64, what: &str| -> StatsResult<f64> {
-        let v = ss * inv_y * inv_y;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(StatsError::TooLarge { what: format!("{WHAT} {what}") })
-        }
-    };
+    let unscale = |ss: f64, what: &str| unscaled_ss(ss, inv_y, WHAT, what);
 
     // Sums of squares by QR of the subject-level model matrix.
     let all = terms(factors.len());
-    let blocks: Vec<(usize, Vec<f64>)> = all
-        .iter()
-        .map(|t| {
-            let (d, _, k) = contrast_matrix(factors, t);
-            (d, k)
-        })
-        .collect();
+    let blocks = term_blocks(factors);
     enum Column {
         Term(usize),
         Covariate(usize),

@@ -3,7 +3,7 @@
 //! variances over the cells.
 
 use super::cells::{group_means, residual_sscp};
-use super::design::{contrast_matrix, effect_name, group_counts, term_df, terms, Design, Factor, Term};
+use super::design::{effect_name, group_counts, term_blocks, term_df, terms, unscaled_ss, Design, Factor, Term};
 use super::linalg::householder_qty;
 use crate::stats::anova::{one_way_anova, shifted_mean, ss_is_negligible};
 use crate::stats::descriptive::quantile_type7_unchecked;
@@ -139,22 +139,9 @@ pub fn between_anova(
     }
     let df_error = (n - g) as f64;
     let inv = 1.0 / sc;
-    let unscale = |ss: f64, what: &str| -> StatsResult<f64> {
-        let v = ss * inv * inv;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(StatsError::TooLarge { what: format!("{WHAT} {what}") })
-        }
-    };
+    let unscale = |ss: f64, what: &str| unscaled_ss(ss, inv, WHAT, what);
     let all = terms(factors.len());
-    let blocks: Vec<(usize, Vec<f64>)> = all
-        .iter()
-        .map(|t| {
-            let (d, _, k) = contrast_matrix(factors, t);
-            (d, k)
-        })
-        .collect();
+    let blocks = term_blocks(factors);
     let root: Vec<f64> = counts.iter().map(|&c| (c as f64).sqrt()).collect();
     let mse = ss_error / df_error;
     let mut effects = Vec::with_capacity(all.len() - 1);

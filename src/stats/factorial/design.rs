@@ -225,6 +225,30 @@ pub(crate) fn term_df(factors: &[Factor], term: &[usize]) -> usize {
     term.iter().map(|&i| factors[i].levels - 1).product()
 }
 
+/// Per term of the full model (in [`terms`] order): its df and contrast
+/// matrix ([`contrast_matrix`]), for the between-subjects models.
+pub(crate) fn term_blocks(factors: &[Factor]) -> Vec<(usize, Vec<f64>)> {
+    terms(factors.len())
+        .iter()
+        .map(|t| {
+            let (d, _, k) = contrast_matrix(factors, t);
+            (d, k)
+        })
+        .collect()
+}
+
+/// A sum of squares computed on data scaled by `1 / inv`, back in the data's
+/// units (`ss · inv²`); an error naming `what` of `kernel` when that is not
+/// representable.
+pub(crate) fn unscaled_ss(ss: f64, inv: f64, kernel: &str, what: &str) -> crate::stats::StatsResult<f64> {
+    let v = ss * inv * inv;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(crate::stats::StatsError::TooLarge { what: format!("{kernel} {what}") })
+    }
+}
+
 /// The orthonormal contrast matrix of `term` over the cells of `factors`
 /// (row-major, term_df × cells): the Kronecker product, in factor order, of the
 /// normalised Helmert contrasts ((l−1) × l) of the factors in the term and the
