@@ -28,8 +28,9 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
     let x = factors.iter().position(|f| f.within).unwrap_or(0);
     let line = (0..factors.len()).find(|&i| i != x);
     let panels: Vec<usize> = (0..factors.len()).filter(|&i| i != x && Some(i) != line).collect();
+    // the legend names the lines' factor with each level: "undo = on"
     let line_levels: Vec<String> = match line {
-        Some(i) => factors[i].levels.clone(),
+        Some(i) => factors[i].levels.iter().map(|l| format!("{} = {l}", factors[i].name)).collect(),
         None => vec!["all participants".to_string()],
     };
     let style = match FigureStyle::new(&line_levels) {
