@@ -149,6 +149,11 @@ impl StudyModel for Kitchen {
     }
 }
 
+/// The sessions rows of teachers `0..n` of the cohort seeded with `seed`.
+fn sessions(study: &KitchenStudy, seed: u64, n: usize) -> Vec<super::rows::SessionRow> {
+    (0..n).flat_map(|p| simulate_teacher(study, seed, p).sessions).collect()
+}
+
 /// Kitchen cohorts producing only their sessions rows.
 struct Cohort(KitchenStudy);
 
@@ -158,7 +163,7 @@ struct Sessions(KitchenStudy);
 
 impl crate::power::CohortTable for Sessions {
     fn table(&self, seed: u64, n: usize) -> PowerResult<crate::data::Table> {
-        let rows: Vec<_> = (0..n).flat_map(|p| simulate_teacher(&self.0, seed, p).sessions).collect();
+        let rows = sessions(&self.0, seed, n);
         let frame = rows_to_frame(&rows)
             .map_err(|e| crate::power::PowerError::Output(e.to_string()))?
             .ok_or_else(|| crate::power::PowerError::Internal("a cohort without sessions".into()))?;
@@ -172,7 +177,7 @@ impl CohortRows for Cohort {
     }
 
     fn long_data(&self, seed: u64, n: usize, reader: &mut RowReader) -> PowerResult<LongData> {
-        let rows: Vec<_> = (0..n).flat_map(|p| simulate_teacher(&self.0, seed, p).sessions).collect();
+        let rows = sessions(&self.0, seed, n);
         reader.long_data(&rows)
     }
 }
