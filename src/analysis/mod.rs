@@ -7,6 +7,7 @@
 
 pub mod ancova;
 pub mod assumptions;
+pub mod binary_within;
 pub mod checks;
 pub mod choices;
 pub mod design;

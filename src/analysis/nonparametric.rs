@@ -24,8 +24,9 @@
 //! check` and `check --seeds` compare and summarise them like every record
 //! with a p-value. The power sweep's tracked tests are fixed by the plan
 //! before any cohort exists and every one of them must be computed on every
-//! cohort, so the binary tests are reported beside the tracked ones, not
-//! tracked by `study power`.
+//! cohort, so these binary tests are reported beside the tracked ones; a
+//! column declared binary (`[analysis] binary`, `--binary`) gets the same
+//! test from [`super::binary_within`], which `study power` tracks.
 
 use super::kinds::{nonparametric as np, Kind};
 use super::nonpar_records::{method_name, NonparRecord, SignedRankRecord};
@@ -136,27 +137,9 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                     pairwise_wilcoxon(data, metric, &columns, &opts, &mut out);
                 }
             }
-            let binary = if !is_binary(&matrix) {
-                None
-            } else if k == 2 {
-                mcnemar(metric, &level(0), &level(1), &column(0), &column(1), &mut out.notes)
-            } else {
-                match nonpar::cochran::cochran_q(&matrix, n, k) {
-                    Ok(q) => Some(NonparRecord::CochranQ {
-                        metric: metric.to_string(),
-                        q: q.statistic,
-                        df: q.df,
-                        p: q.p,
-                        n: q.n,
-                        k: q.k,
-                    }),
-                    Err(e) => {
-                        out.notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested"));
-                        None
-                    }
-                }
-            };
-            out.extra.extend(binary);
+            if is_binary(&matrix) {
+                out.extra.extend(paired_binary(data, metric, &matrix, &mut out.notes));
+            }
         }
         Design::Between => {
             let groups = data.groups(metric);
@@ -232,6 +215,32 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
         }
     }
     out
+}
+
+/// McNemar's test (two levels) or Cochran's Q (three or more) of the 0/1
+/// values of `metric` on `data` (a within design), `matrix` its subject ×
+/// level matrix ([`LongData::within_matrix`]); `None` with a note where the
+/// test is undefined (say no discordant pair).
+pub fn paired_binary(data: &LongData, metric: &str, matrix: &[f64], notes: &mut Vec<String>) -> Option<NonparRecord> {
+    let (n, k) = (data.subjects.len(), data.levels.len());
+    let column = |l: usize| -> Vec<f64> { (0..n).map(|s| matrix[s * k + l]).collect() };
+    if k == 2 {
+        return mcnemar(metric, &data.levels[0], &data.levels[1], &column(0), &column(1), notes);
+    }
+    match nonpar::cochran::cochran_q(matrix, n, k) {
+        Ok(q) => Some(NonparRecord::CochranQ {
+            metric: metric.to_string(),
+            q: q.statistic,
+            df: q.df,
+            p: q.p,
+            n: q.n,
+            k: q.k,
+        }),
+        Err(e) => {
+            notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested"));
+            None
+        }
+    }
 }
 
 /// Below this many discordant pairs McNemar's p is the exact binomial one

@@ -196,7 +196,8 @@ impl AnalysisPlan {
     /// and the `correlate` variables not among them.
     pub fn columns(&self) -> Vec<String> {
         let mut columns: Vec<String> = self.metrics.clone();
-        for name in self.items.iter().chain(self.correlate.iter().flat_map(|(x, y)| [x, y])) {
+        let paired_binary = super::binary_within::columns(self);
+        for name in self.items.iter().chain(self.correlate.iter().flat_map(|(x, y)| [x, y])).chain(paired_binary) {
             if !columns.contains(name) {
                 columns.push(name.clone());
             }
@@ -367,6 +368,7 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
         }
         correlate(&kept, x, y, plan.conf_level, &mut out)?;
     }
+    super::binary_within::run(data, plan, &mut out)?;
     Ok(out)
 }
 

@@ -18,9 +18,10 @@
 //! column 0 or 1; anything else is an error naming the row, its line and the
 //! column. A row with a missing cell in the columns of a test is left out of
 //! that test (and a note says how many), or, with `missing = "fail"`, is an
-//! error. These tests read the table itself, so `study run` and `study
-//! analyze` run them; the power sweep and `check --seeds` (which analyse
-//! long-format cohorts) do not.
+//! error. These tests read the table itself: `study run` and `study
+//! analyze` run them here, and the power sweep and `check --seeds` on each
+//! simulated cohort's table (`crate::power::outcomes`). A within design's
+//! `binary` columns are compared on the pairs ([`super::binary_within`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -131,6 +132,24 @@ pub fn grouping_in_order(table: &Table, columns: &[&str], levels: &[Option<&[Str
     Ok(Grouping { name: columns.join(":"), labels, group })
 }
 
+/// The groupings of a design of several between factors: each factor in
+/// the order given, its levels in the declared order (`None`: order of
+/// first appearance, [`grouping_in_order`]), then, for two or more
+/// factors, their cells (`A:B`). What `study run`, `study power` and
+/// `study check --seeds` compare times to an event and binary outcomes over.
+pub fn factor_groupings(table: &Table, factors: &[(&str, Option<&[String]>)]) -> AnalysisResult<Vec<Grouping>> {
+    let mut groupings = Vec::with_capacity(factors.len() + 1);
+    for (name, levels) in factors {
+        groupings.push(grouping_in_order(table, &[name], &[*levels])?);
+    }
+    if factors.len() > 1 {
+        let names: Vec<&str> = factors.iter().map(|(name, _)| *name).collect();
+        let orders: Vec<Option<&[String]>> = factors.iter().map(|(_, levels)| *levels).collect();
+        groupings.push(grouping_in_order(table, &names, &orders)?);
+    }
+    Ok(groupings)
+}
+
 /// Whether the plan asks for any of these tests.
 pub fn asked(plan: &AnalysisPlan) -> bool {
     !plan.survival.is_empty() || !plan.binary.is_empty()
@@ -140,11 +159,18 @@ pub fn asked(plan: &AnalysisPlan) -> bool {
 /// (field, message): a within design, a column listed twice, the same
 /// column as time and event.
 pub fn fault(plan: &AnalysisPlan) -> Option<(String, String)> {
-    if asked(plan) && plan.design == Design::Within {
-        let field = if plan.survival.is_empty() { "binary" } else { "survival" };
+    if !plan.survival.is_empty() && plan.design == Design::Within {
         return Some((
-            field.into(),
-            "times to an event and binary outcomes are compared between groups: they need the between design".into(),
+            "survival".into(),
+            "times to an event are compared between groups: they need the between design (a within design's \
+             binary outcomes get McNemar's test or Cochran's Q)"
+                .into(),
+        ));
+    }
+    if !plan.binary.is_empty() && plan.design == Design::Within && plan.metrics.is_empty() {
+        return Some((
+            "binary".into(),
+            "a within design's binary outcomes are analysed beside its metrics: name at least one metric".into(),
         ));
     }
     for (i, s) in plan.survival.iter().enumerate() {
@@ -174,13 +200,18 @@ pub fn named_columns(plan: &AnalysisPlan) -> Vec<(String, &str)> {
 }
 
 /// Runs the plan's survival and binary tests on `table`, grouped by the
-/// plan's factor, appending records and notes to `out`.
+/// plan's factor, appending records and notes to `out`. A within design's
+/// binary outcomes are compared on the pairs instead
+/// ([`super::binary_within`], run with the metrics).
 pub fn run(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisOutput) -> AnalysisResult<()> {
     if !asked(plan) {
         return Ok(());
     }
     if let Some((field, message)) = fault(plan) {
         return Err(AnalysisError::Invalid(format!("the analysis `{field}`: {message}")));
+    }
+    if plan.design == Design::Within {
+        return Ok(());
     }
     let g = grouping(table, &[plan.factor.as_str()], plan.levels.as_deref())?;
     run_groupings(table, plan, &[g], out)

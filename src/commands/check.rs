@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde_json::Value;
 
-use crate::analysis::analyse_long;
 use crate::analysis::factorial::analyse_factorial;
+use crate::analysis::{analyse_long, run_plan};
 use crate::check::render::{differences_table, seeds_table};
 use crate::check::seeds::{seeds_csv, SeedRow, Summary};
 use crate::check::{baseline_document, baseline_text, compare, validate_baseline, Comparison};
@@ -319,14 +319,23 @@ pub struct SeedsReport {
 /// [`replication_seed`]`(study seed, n, r)`), its analysed rows read by the
 /// sweep's reader, analysed by every test of the plan ([`analyse_long`]).
 /// A plan of several factors analyses the cohort's factorial layout
-/// ([`crate::power::factorial::cohort_data`]) as `study run` does
-/// ([`analyse_factorial`]).
+/// ([`crate::power::factorial::cohort`]) as `study run` does
+/// ([`analyse_factorial`], then the correlations and outcome tests of
+/// [`crate::config::FactorialSection::run_extras`]); a one-factor plan with
+/// times to an event or binary outcomes analyses the cohort's table as
+/// `study run` does ([`run_plan`]).
 fn analyse_replication(file: &StudyFile, model: &PowerCohort, reader: &RowReader, r: u64) -> StudyResult<Value> {
     let n = file.study.n;
     let seed = replication_seed(file.study.seed, n, r as usize);
-    let output = match file.analysis.factorial() {
-        Some(plan) => analyse_factorial(&crate::power::factorial::cohort_data(model, plan, seed, n)?, plan)?,
-        None => analyse_long(&model.long_data(seed, n, &mut reader.clone())?, &file.analysis)?,
+    let output = match (file.analysis.factorial(), file.analysis.factorial_section()) {
+        (Some(plan), Some(section)) => {
+            let (table, data) = crate::power::factorial::cohort(model, plan, seed, n)?;
+            let mut output = analyse_factorial(&data, plan)?;
+            section.run_extras(&table, &file.analysis, &mut output)?;
+            output
+        }
+        _ if crate::analysis::survival::asked(&file.analysis) => run_plan(&model.table(seed, n)?, &file.analysis)?,
+        _ => analyse_long(&model.long_data(seed, n, &mut reader.clone())?, &file.analysis)?,
     };
     let analyses = serde_json::to_value(&output.analyses)
         .map_err(|e| StudyError::Internal(format!("serialising results: {e}")))?;

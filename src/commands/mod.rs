@@ -7,6 +7,7 @@ pub mod init;
 pub mod list;
 pub mod merge;
 pub mod power;
+pub mod power_outcomes;
 pub mod power_ranks;
 pub mod report;
 pub mod run;

@@ -6,7 +6,8 @@
 //! `power.json` (the sweep: study file hash, seed, sizes, replications, α,
 //! and every row with its count of failed tests) and `power_curve.png`
 //! (power against n of every omnibus test and correlation, with the 80 %
-//! line). A shard's folder holds its partial file only
+//! line); with rank tests `power_rank_tests.png`, with times to an event
+//! or binary outcomes `power_outcomes.png` ([`super::power_outcomes`]). A shard's folder holds its partial file only
 //! ([`crate::power::partial`]).
 
 use std::path::{Path, PathBuf};
@@ -21,6 +22,7 @@ use crate::data::factorial::Role;
 use crate::data::Table;
 use crate::error::{StudyError, StudyResult};
 use crate::models::registry;
+use crate::power::outcomes::OutcomeTests;
 use crate::power::partial::{self, SweepMeta};
 use crate::power::summary::{power_csv, summarise, PowerRow};
 use crate::power::sweep::{run_factorial_sweep, run_sweep, Shard, Sweep, SweepConfig};
@@ -178,9 +180,10 @@ pub fn power_with_progress(
 
     progress(PowerProgress::Start { total: (shard.len(config.reps) * config.ns.len()) as u64 });
     let step = || progress(PowerProgress::Step);
+    let outcomes = OutcomeTests::of_file(&file);
     let sweep = match factorial {
-        Some(factorial) => run_factorial_sweep(&model, factorial, &config, &step)?,
-        None => run_sweep(&model, plan, &levels, &config, &step)?,
+        Some(factorial) => run_factorial_sweep(&model, factorial, outcomes.as_ref(), &config, &step)?,
+        None => run_sweep(&model, plan, &levels, outcomes.as_ref(), &config, &step)?,
     };
 
     if let Some(shard) = options.shard {
@@ -209,12 +212,14 @@ pub fn power_with_progress(
 }
 
 /// The study's cohorts for `study power` and `study check --seeds`
-/// ([`registry::power_cohort`]); for a plan of several factors they also
-/// give their analysed table, simulated by the model as `study run` does
+/// ([`registry::power_cohort`]); for a plan of several factors, or one
+/// with times to an event or binary outcomes, they also give their
+/// analysed table, simulated by the model as `study run` does
 /// ([`crate::power::CohortTable`]).
-pub(crate) fn cohort(file: &StudyFile) -> StudyResult<PowerCohort> {
+pub fn cohort(file: &StudyFile) -> StudyResult<PowerCohort> {
     let cohort = registry::power_cohort(file)?;
-    if file.analysis.factorial().is_none() || cohort.has_table() {
+    let needs_table = file.analysis.factorial().is_some() || OutcomeTests::of_file(file).is_some();
+    if !needs_table || cohort.has_table() {
         return Ok(cohort);
     }
     let model = registry::find(&file.study.model)
@@ -304,6 +309,7 @@ fn write_report(dir: &Path, meta: &SweepMeta, sweep: &Sweep) -> StudyResult<Vec<
     std::fs::write(&path, text + "\n").map_err(|e| StudyError::io(&path, e))?;
     figure(&dir.join("power_curve.png"), meta, &rows)?;
     super::power_ranks::figure(&dir.join("power_rank_tests.png"), meta, &rows)?;
+    super::power_outcomes::figure(&dir.join("power_outcomes.png"), meta, &rows)?;
     Ok(rows)
 }
 
@@ -388,7 +394,9 @@ fn join(ns: &[usize]) -> String {
 /// A row's label in the printed summary: test, metric (and the effect of
 /// a factorial ANOVA) and the p-value field.
 fn row_label(r: &PowerRow) -> String {
-    if r.analysis == kinds::factorial::FACTORIAL_ANOVA.name {
+    if super::power_outcomes::label(r).is_some() {
+        format!("{} {}: {} ({})", r.analysis, r.metric, r.a, r.field)
+    } else if r.analysis == kinds::factorial::FACTORIAL_ANOVA.name {
         format!("{} {}: {} ({})", r.analysis, r.metric, r.a, r.field)
     } else {
         format!("{} {} ({})", r.analysis, r.metric, r.field)
@@ -417,7 +425,8 @@ fn summary_text(meta: &SweepMeta, rows: &[PowerRow], out: &Path) -> String {
         "Power by simulation, {} ({design}): {} cohorts per n, α = {}, seed {}",
         meta.study, meta.reps, meta.alpha, meta.seed
     );
-    let shown: Vec<&PowerRow> = rows.iter().filter(|r| curve_label(r).is_some()).collect();
+    let shown: Vec<&PowerRow> =
+        rows.iter().filter(|r| curve_label(r).is_some() || super::power_outcomes::label(r).is_some()).collect();
     let mut labels: Vec<String> = Vec::new();
     for r in &shown {
         let label = row_label(r);

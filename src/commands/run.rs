@@ -150,7 +150,8 @@ pub(crate) fn finish_run(
         None => run_plan(&analysed, plan)?,
     };
     if let Some(section) = file.analysis.factorial_section() {
-        factorial_extras(&analysed, section, plan, &mut output)?;
+        // the correlations, times to an event and binary outcomes ([`crate::config::FactorialSection::run_extras`])
+        section.run_extras(&analysed, plan, &mut output)?;
     }
     output.table = Some(format!("data/{}.csv", simulated.analysis_table));
     if plan.event_counts {
@@ -188,45 +189,4 @@ pub(crate) fn finish_run(
     let out = staged.commit()?;
     let summary = summary(&output);
     Ok(RunReport { out, output, summary })
-}
-
-/// What the form of several factors runs beside the factorial ANOVA: the
-/// correlations over the participants' rows (as `study analyze --correlate`
-/// without a factor), and the times to an event and binary outcomes per
-/// between factor (in its analysed level order), then over their cells.
-fn factorial_extras(
-    analysed: &crate::data::Table,
-    section: &crate::config::FactorialSection,
-    common: &crate::analysis::AnalysisPlan,
-    output: &mut AnalysisOutput,
-) -> StudyResult<()> {
-    if !section.correlate.is_empty() {
-        let pairs = crate::analysis::unitwise::UnitPlan {
-            subject: Some(section.subject.clone()),
-            correlate: section.correlate.clone(),
-            conf_level: section.conf_level,
-            ..Default::default()
-        };
-        let (correlations, _) = crate::analysis::unitwise::run_units(analysed, &pairs)?;
-        output.analyses.extend(correlations.analyses);
-        output.notes.extend(correlations.notes);
-    }
-    if section.survival.is_empty() && section.binary.is_empty() {
-        return Ok(());
-    }
-    let mut plan = common.clone();
-    plan.survival = section.survival.clone();
-    plan.binary = section.binary.clone();
-    let levels = |name: &String| section.levels.get(name).map(Vec::as_slice);
-    let mut groupings = Vec::new();
-    for name in &section.between {
-        groupings.push(crate::analysis::survival::grouping_in_order(analysed, &[name.as_str()], &[levels(name)])?);
-    }
-    if section.between.len() > 1 {
-        let names: Vec<&str> = section.between.iter().map(String::as_str).collect();
-        let orders: Vec<Option<&[String]>> = section.between.iter().map(levels).collect();
-        groupings.push(crate::analysis::survival::grouping_in_order(analysed, &names, &orders)?);
-    }
-    crate::analysis::survival::run_groupings(analysed, &plan, &groupings, output)?;
-    Ok(())
 }

@@ -33,6 +33,7 @@
 
 mod analysis;
 mod error;
+mod extras;
 pub mod factors;
 mod locate;
 pub mod model;

@@ -31,8 +31,15 @@ pub fn tests(plan: &FactorialPlan) -> Vec<PowerTest> {
 /// The analysed rows of the cohort of `n` participants simulated with
 /// `seed`, laid out for `plan` ([`FactorialData::from_table`]).
 pub fn cohort_data(model: &PowerCohort, plan: &FactorialPlan, seed: u64, n: usize) -> PowerResult<FactorialData> {
+    Ok(cohort(model, plan, seed, n)?.1)
+}
+
+/// The analysed table of the cohort of `n` participants simulated with
+/// `seed`, and its rows laid out for `plan` ([`cohort_data`]).
+pub fn cohort(model: &PowerCohort, plan: &FactorialPlan, seed: u64, n: usize) -> PowerResult<(Table, FactorialData)> {
     let table = model.table(seed, n)?;
-    Ok(FactorialData::from_table(&table, &plan.subject, &plan.factors, &plan.metrics, plan.aggregate)?)
+    let data = FactorialData::from_table(&table, &plan.subject, &plan.factors, &plan.metrics, plan.aggregate)?;
+    Ok((table, data))
 }
 
 /// The factorial layout of a cohort's analysed table, or `None` when this

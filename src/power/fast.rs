@@ -15,7 +15,10 @@
 //! | between, ≥ 3 levels | every Tukey HSD pair | `tukey` | `p_adj` | difference of means a − b | q |
 //!
 //! and per `correlate` pair its Pearson (`r`, t) and Spearman (`ρ`, t)
-//! correlation. The companions (Student's t, Welch's ANOVA) test the same
+//! correlation; then, in a within design, per `binary` column McNemar's
+//! test (two levels, `mcnemar`: `p`, odds ratio, χ²) or Cochran's Q (three
+//! or more, `cochran_q`: `p`, —, Q), as [`crate::analysis::binary_within`]
+//! computes them for the run. The companions (Student's t, Welch's ANOVA) test the same
 //! hypotheses and are not tracked; nor is the exploratory correlation
 //! matrix of all metrics (one p-value per pair of metrics, no hypothesis).
 
@@ -64,8 +67,13 @@ impl Outcome {
 
 /// The tests `plan` runs on data with `levels` (in analysis order), in the
 /// order [`evaluate`] fills their outcomes: [`AnalysisPlan::tracked_tests`].
+///
+/// After them, per binary column of a within design, McNemar's test or
+/// Cochran's Q ([`crate::analysis::binary_within::track`]).
 pub fn tests(plan: &AnalysisPlan, levels: &[String]) -> Vec<PowerTest> {
-    plan.tracked_tests(levels)
+    let mut tests = plan.tracked_tests(levels);
+    crate::analysis::binary_within::track(plan, levels, &mut tests);
+    tests
 }
 
 /// The numeric columns a cohort's rows are read for: those of the whole
@@ -134,6 +142,13 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
             (&crate::analysis::kinds::correlation::PEARSON, &crate::analysis::kinds::correlation::SPEARMAN);
         out.push(Outcome::of_result(pearson, stats::correlation::pearson(xs, ys, plan.conf_level)));
         out.push(Outcome::of_result(spearman, stats::correlation::spearman(xs, ys)));
+    }
+    for column in crate::analysis::binary_within::columns(plan) {
+        let mut notes = Vec::new();
+        out.push(match crate::analysis::binary_within::compute(data, column, &mut notes) {
+            Ok(Some(record)) => Outcome::of(record.kind().summary_of(&record)),
+            _ => Outcome::FAILED,
+        });
     }
 }
 

@@ -13,6 +13,8 @@
 //! - [`factorial`]: the same for a plan of several factors: every effect of
 //!   every metric, from the factorial layout of a cohort's analysed table;
 //! - [`sweep`]: the replications (seeding, threads, shards) and their tallies;
+//! - [`outcomes`]: the log-rank, Fisher and χ² tests of the times to an
+//!   event and binary outcomes, by the run's own code on a cohort's table;
 //! - [`summary`]: power, Wilson interval and medians; `power.csv`;
 //! - [`partial`]: a shard's raw results as a file, and merging shards.
 //!
@@ -28,6 +30,7 @@ pub mod cohort;
 pub mod error;
 pub mod factorial;
 pub mod fast;
+pub mod outcomes;
 pub mod partial;
 pub mod rows;
 pub mod summary;

@@ -19,7 +19,9 @@ use serde::{Deserialize, Serialize};
 
 use super::cohort::PowerCohort;
 use super::fast::{evaluate_decisions, tests, Outcome, PowerTest};
+use super::outcomes::OutcomeTests;
 use crate::analysis::{AnalysisPlan, FactorialPlan};
+use crate::data::LongData;
 use crate::power::error::{PowerError, PowerResult};
 use crate::shared::pool::{check_threads, with_threads};
 use crate::sim::engine::stream_key;
@@ -282,21 +284,53 @@ pub struct Sweep {
 /// Errors: an invalid `config`, a thread pool that cannot be built, a
 /// simulated table that does not fit the plan. A test that fails on a cohort is not an error: it is
 /// counted in [`Tally::failed`] and as not significant.
+///
+/// With `outcomes` (a plan with `survival` or `binary` entries) each cohort
+/// is simulated as its analysed table ([`PowerCohort::table`]), read into
+/// long format as `study run` reads it ([`LongData::from_table_with`], at
+/// `levels`) for the tests above, and its outcome tests appended
+/// ([`OutcomeTests`]; the tests after the plan's, in their order).
 pub fn run_sweep(
     model: &PowerCohort,
     plan: &AnalysisPlan,
     levels: &[String],
+    outcomes: Option<&OutcomeTests>,
     config: &SweepConfig,
     progress: &(dyn Fn() + Sync),
 ) -> PowerResult<Sweep> {
     config.check()?;
-    let tests = tests(plan, levels);
-    let reader = model.reader(plan, levels);
-    replicate(config, tests, progress, &|| reader.clone(), &|reader, seed, n, outcomes| {
-        let data = model.long_data(seed, n, reader)?;
-        evaluate_decisions(&data, plan, config.alpha, outcomes);
+    let mut tests = tests(plan, levels);
+    let Some(outcomes) = outcomes else {
+        let reader = model.reader(plan, levels);
+        return replicate(config, tests, progress, &|| reader.clone(), &|reader, seed, n, outcomes| {
+            let data = model.long_data(seed, n, reader)?;
+            evaluate_decisions(&data, plan, config.alpha, outcomes);
+            Ok(())
+        });
+    };
+    let fast = tests.len();
+    let extra = outcomes.tests(&first_table(model, config)?)?;
+    tests.extend(extra.iter().cloned());
+    let columns = super::fast::columns(plan);
+    replicate(config, tests, progress, &|| (), &|_, seed, n, out| {
+        let table = model.table(seed, n)?;
+        out.clear();
+        if fast > 0 {
+            let (design, subject, factor, missing) = (plan.design, &plan.subject, &plan.factor, plan.choices.missing);
+            let read = LongData::from_table_with(&table, design, subject, factor, &columns, Some(levels), missing)?;
+            evaluate_decisions(&read.data, plan, config.alpha, out);
+        }
+        outcomes.evaluate(&table, &extra, out);
         Ok(())
     })
+}
+
+/// The analysed table of the sweep's first cohort: replication 0 of its
+/// first size (the same in every shard).
+fn first_table(model: &PowerCohort, config: &SweepConfig) -> PowerResult<crate::data::Table> {
+    let n =
+        config.ns.first().copied().ok_or_else(|| PowerError::Invalid("--n needs at least one cohort size".into()))?;
+    model.table(replication_seed(config.seed, n, 0), n)
 }
 
 /// [`run_sweep`] for a plan of several factors: each cohort's analysed
@@ -305,27 +339,39 @@ pub fn run_sweep(
 /// and tallies. A cohort that cannot be laid out (a between cell without
 /// participants in a small cohort) counts every test as failed, hence not
 /// significant; a column the plan names that the table lacks is an error.
+///
+/// With `outcomes` the outcome tests of each cohort's table follow the
+/// effects ([`OutcomeTests`]).
 pub fn run_factorial_sweep(
     model: &PowerCohort,
     plan: &FactorialPlan,
+    outcomes: Option<&OutcomeTests>,
     config: &SweepConfig,
     progress: &(dyn Fn() + Sync),
 ) -> PowerResult<Sweep> {
     config.check()?;
-    let tests = super::factorial::tests(plan);
+    let mut tests = super::factorial::tests(plan);
     let count = tests.len();
     // A column the plan names and the table lacks fails every cohort: an error, found on the first.
-    if let Some(&n) = config.ns.first() {
-        super::factorial::check_columns(&model.table(replication_seed(config.seed, n, 0), n)?, plan)?;
-    }
-    replicate(config, tests, progress, &|| (), &|_, seed, n, outcomes| {
+    let first = first_table(model, config)?;
+    super::factorial::check_columns(&first, plan)?;
+    let extra = match outcomes {
+        Some(outcomes) => outcomes.tests(&first)?,
+        None => Vec::new(),
+    };
+    drop(first);
+    tests.extend(extra.iter().cloned());
+    replicate(config, tests, progress, &|| (), &|_, seed, n, out| {
         let table = model.table(seed, n)?;
         match super::factorial::layout(&table, plan) {
-            Some(data) => super::factorial::evaluate(&data, plan, outcomes),
+            Some(data) => super::factorial::evaluate(&data, plan, out),
             None => {
-                outcomes.clear();
-                outcomes.resize(count, Outcome::FAILED);
+                out.clear();
+                out.resize(count, Outcome::FAILED);
             }
+        }
+        if let Some(outcomes) = outcomes {
+            outcomes.evaluate(&table, &extra, out);
         }
         Ok(())
     })

@@ -240,7 +240,7 @@ fn bad_input_is_a_clear_error() {
     fails(
         &run(&data(), &["--design", "within", "--survival", "time:status"]),
         "within",
-        "--survival: times to an event and binary outcomes are compared between groups",
+        "--survival: times to an event are compared between groups",
     );
     fails(
         &study(&["analyze", s(&data()), "--survival", "time:status"]),

@@ -45,6 +45,8 @@ mod kitchen_calibration;
 mod kitchen_model;
 mod plots;
 mod power;
+mod power_binary_within;
+mod power_outcomes;
 mod realdata_inputs;
 mod report_render;
 mod stats_anova;

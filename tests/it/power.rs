@@ -337,7 +337,7 @@ fn the_sweep_tallies_what_the_exact_p_values_decide() {
         registry::find(&file.study.model).expect("a registered model").power_cohort(&file).expect("model resolves");
     let levels = plan.levels.clone().expect("the shipped plan lists its levels");
     let config = SweepConfig { ns: vec![6, 9], reps: 60, alpha: 0.05, seed: 17, shard: Shard::WHOLE, threads: Some(2) };
-    let sweep = run_sweep(&model, plan, &levels, &config, &|| {}).expect("sweep runs");
+    let sweep = run_sweep(&model, plan, &levels, None, &config, &|| {}).expect("sweep runs");
     let mut reader = model.reader(plan, &levels);
     let mut outcomes = Vec::new();
     for (tally, &n) in sweep.tallies.iter().zip(&config.ns) {
