@@ -334,7 +334,9 @@ fn analyse_replication(file: &StudyFile, model: &PowerCohort, reader: &RowReader
             section.run_extras(&table, &file.analysis, &mut output)?;
             output
         }
-        _ if crate::analysis::survival::asked(&file.analysis) => run_plan(&model.table(seed, n)?, &file.analysis)?,
+        _ if crate::power::outcomes::OutcomeTests::of_file(file).is_some() => {
+            run_plan(&model.table(seed, n)?, &file.analysis)?
+        }
         _ => analyse_long(&model.long_data(seed, n, &mut reader.clone())?, &file.analysis)?,
     };
     let analyses = serde_json::to_value(&output.analyses)

@@ -51,7 +51,8 @@ pub struct OutcomeTests {
 
 impl OutcomeTests {
     /// The outcome tests of the study in `file`, `None` when its plan asks
-    /// for none.
+    /// for none (or is a one-factor within plan, whose binary columns the
+    /// fast path tracks).
     pub fn of_file(file: &StudyFile) -> Option<OutcomeTests> {
         let common = &file.analysis;
         match file.analysis.factorial_section() {
@@ -64,10 +65,13 @@ impl OutcomeTests {
                     .collect();
                 Some(OutcomeTests { plan, factors })
             }
-            None if crate::analysis::survival::asked(common) => Some(OutcomeTests {
-                plan: (**common).clone(),
-                factors: vec![(common.factor.clone(), common.levels.clone())],
-            }),
+            // a within design's binary columns are compared on the pairs (`crate::analysis::binary_within`)
+            None if crate::analysis::survival::asked(common) && common.design == crate::data::Design::Between => {
+                Some(OutcomeTests {
+                    plan: (**common).clone(),
+                    factors: vec![(common.factor.clone(), common.levels.clone())],
+                })
+            }
             None => None,
         }
     }

@@ -302,6 +302,7 @@ pub fn run_sweep(
     let mut tests = tests(plan, levels);
     let Some(outcomes) = outcomes else {
         let reader = model.reader(plan, levels);
+        check_paired_binary(model, plan, config, &mut reader.clone())?;
         return replicate(config, tests, progress, &|| reader.clone(), &|reader, seed, n, outcomes| {
             let data = model.long_data(seed, n, reader)?;
             evaluate_decisions(&data, plan, config.alpha, outcomes);
@@ -323,6 +324,24 @@ pub fn run_sweep(
         outcomes.evaluate(&table, &extra, out);
         Ok(())
     })
+}
+
+/// Checks the binary columns of a within plan on the sweep's first cohort
+/// (replication 0 of its first size): a value that is not 0/1 is an error
+/// there, as in `study run`, not a test failed on every cohort.
+fn check_paired_binary(
+    model: &PowerCohort,
+    plan: &AnalysisPlan,
+    config: &SweepConfig,
+    reader: &mut super::rows::RowReader,
+) -> PowerResult<()> {
+    let columns = crate::analysis::binary_within::columns(plan);
+    let Some(&n) = config.ns.first().filter(|_| !columns.is_empty()) else { return Ok(()) };
+    let data = model.long_data(replication_seed(config.seed, n, 0), n, reader)?;
+    for column in columns {
+        crate::analysis::binary_within::compute(&data, column, &mut Vec::new())?;
+    }
+    Ok(())
 }
 
 /// The analysed table of the sweep's first cohort: replication 0 of its

@@ -174,3 +174,34 @@ fn the_sweep_tracks_cochrans_q_with_the_p_values_of_the_analysis() {
     let t = study::power::tests(&two, &["a".to_string(), "b".to_string()]);
     assert_eq!(t.last().map(|t| (t.analysis.name, t.a.as_str(), t.b.as_str())), Some(("mcnemar", "a", "b")));
 }
+
+/// A shipped within study with a continuous metric declared binary: the
+/// study file is valid (the column exists), and `study run`, `study power`
+/// and `check --seeds` each stop with the same clear error.
+#[test]
+fn every_command_refuses_a_declared_binary_within_metric_that_is_not_binary() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/handover.toml")).unwrap();
+    let from = "conf_level = 0.95\n";
+    assert_eq!(text.matches(from).count(), 1);
+    let file = tmp.path().join("handover.toml");
+    std::fs::write(&file, text.replacen(from, &format!("{from}binary = [\"performance_rate\"]\n"), 1)).unwrap();
+    let f = file.to_str().unwrap();
+    let o = study(&["validate", f]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = tmp.path().join("out");
+    let o_s = out.to_str().unwrap();
+    for args in [
+        vec!["run", f, "--n", "4", "--quiet", "--out", o_s],
+        vec!["power", f, "--n", "4", "--reps", "2", "--quiet", "--out", o_s],
+        vec!["check", f, "--seeds", "0..2"],
+    ] {
+        let o = study(&args);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(
+            stderr.contains("binary column 'performance_rate'") && stderr.contains("must be 0 or 1"),
+            "{args:?}: {stderr}"
+        );
+    }
+}
