@@ -104,6 +104,6 @@ mod tests {
         assert_eq!(compute(&three, "y", &mut notes).unwrap().unwrap().kind(), &COCHRAN_Q);
         let bad = data(2, &[1.0, 0.5, 0.0, 1.0]);
         let e = compute(&bad, "y", &mut notes).unwrap_err().to_string();
-        assert!(e.contains("\"s0\"") && e.contains("\"l1\"") && e.contains("0.5"), "{e}");
+        assert!(e.contains("'s0'") && e.contains("'l1'") && e.contains("0.5"), "{e}");
     }
 }

@@ -392,11 +392,9 @@ fn join(ns: &[usize]) -> String {
 }
 
 /// A row's label in the printed summary: test, metric (and the effect of
-/// a factorial ANOVA) and the p-value field.
+/// a factorial ANOVA, the grouping of an outcome test) and the p-value field.
 fn row_label(r: &PowerRow) -> String {
-    if super::power_outcomes::label(r).is_some() {
-        format!("{} {}: {} ({})", r.analysis, r.metric, r.a, r.field)
-    } else if r.analysis == kinds::factorial::FACTORIAL_ANOVA.name {
+    if r.analysis == kinds::factorial::FACTORIAL_ANOVA.name || super::power_outcomes::label(r).is_some() {
         format!("{} {}: {} ({})", r.analysis, r.metric, r.a, r.field)
     } else {
         format!("{} {} ({})", r.analysis, r.metric, r.field)
