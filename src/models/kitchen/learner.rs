@@ -16,7 +16,7 @@ use super::world::World;
 use crate::sim::random::uniform;
 
 /// A Q-table over the pairs of a [`World`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct QTable {
     /// Q per pair, indexed like [`World::pairs`].
     pub q: Vec<f64>,
@@ -53,7 +53,9 @@ impl QTable {
     }
 
     /// An ε-greedy pair of state `s`, skipping the pairs in `excluded`
-    /// (vetoed announcements); `None` if every pair is excluded.
+    /// (vetoed announcements); `None` if every pair is excluded. The draws:
+    /// one uniform for ε; then one for the explored action, or one for the
+    /// greedy tie when several pairs share the best value.
     pub fn choose<R: Rng + ?Sized>(
         &self,
         world: &World,
@@ -63,6 +65,9 @@ impl QTable {
         rng: &mut R,
     ) -> Option<(usize, Choice)> {
         let range = world.range(s);
+        if excluded.is_empty() {
+            return self.choose_among(range, epsilon, rng);
+        }
         let allowed = range.len() - excluded.len();
         if allowed == 0 {
             return None;
@@ -88,6 +93,37 @@ impl QTable {
         }
         let pick = if ties > 1 { ((uniform(rng) * ties as f64) as usize).min(ties - 1) } else { 0 };
         range.filter(|p| !excluded.contains(p) && self.q[*p] == best).nth(pick).map(|p| (p, Choice::Policy))
+    }
+
+    /// [`QTable::choose`] with nothing excluded: the same draws and the
+    /// same pair, over the slice of the state's values.
+    fn choose_among<R: Rng + ?Sized>(
+        &self,
+        range: std::ops::Range<usize>,
+        epsilon: f64,
+        rng: &mut R,
+    ) -> Option<(usize, Choice)> {
+        let n = range.len();
+        if n == 0 {
+            return None;
+        }
+        if uniform(rng) < epsilon {
+            let k = ((uniform(rng) * n as f64) as usize).min(n - 1);
+            return Some((range.start + k, Choice::Explore));
+        }
+        let qs = &self.q[range.clone()];
+        let mut best = f64::NEG_INFINITY;
+        let mut ties = 0usize;
+        for &v in qs {
+            if v > best {
+                best = v;
+                ties = 1;
+            } else if v == best {
+                ties += 1;
+            }
+        }
+        let pick = if ties > 1 { ((uniform(rng) * ties as f64) as usize).min(ties - 1) } else { 0 };
+        qs.iter().enumerate().filter(|(_, &v)| v == best).nth(pick).map(|(i, _)| (range.start + i, Choice::Policy))
     }
 
     /// The greedy pair of `s` with ties going to the first legal action.

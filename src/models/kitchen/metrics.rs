@@ -68,7 +68,7 @@ pub fn rows(
         r.steps.iter().filter(|s| world.pairs[s.pair as usize].outcome == super::world::Outcome::Disaster).count();
     let open = r.steps.last().is_some_and(|s| !world.pairs[s.pair as usize].outcome.terminal());
     let limit = 2 * world.shortest_from_start() as usize;
-    let greedy = r.q.greedy_length(world, limit);
+    let greedy = r.greedy;
     let sent = r.rewards.len();
     let misattributed = |e: &super::session::RewardEvent| e.credited_slot != Some(e.meant_slot);
     let third = n / 3;
@@ -201,16 +201,16 @@ pub fn rows(
             })
             .collect();
     }
-    if o.qtables == QTables::Final {
+    if let (QTables::Final, Some(q)) = (o.qtables, &r.q) {
         let q0 = study.model.agent.q_init;
         for s in 0..world.n_states() as u32 {
             for pi in world.range(s) {
-                if r.q.q[pi] != q0 {
+                if q.q[pi] != q0 {
                     out.qtables.push(QRow {
                         participant: p,
                         state: world.states[s as usize].to_string(),
                         action: world.pairs[pi].action.to_string(),
-                        q: r.q.q[pi],
+                        q: q.q[pi],
                     });
                 }
             }

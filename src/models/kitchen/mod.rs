@@ -34,6 +34,7 @@ pub mod rows;
 pub mod session;
 pub mod shipped;
 pub mod teacher;
+pub mod workspace;
 pub mod world;
 
 use config::{ConditionConfig, GazeMode, KitchenModel};

@@ -34,6 +34,7 @@ use rand::Rng;
 
 use super::config::{Credit, Integration, Pace, Silence};
 use super::learner::{Choice, QTable};
+use super::workspace::{with_workspace, Marks, QWork, Workspace};
 use super::teacher::{appraise, Appraisal, Style, Traits};
 use super::world::{Action, Outcome, World};
 use super::KitchenStudy;
@@ -119,8 +120,11 @@ pub struct SessionResult {
     pub rewards: Vec<RewardEvent>,
     /// The step number of each announcement (vetoed ones share their step's).
     pub slot_step: Vec<u32>,
-    /// The final Q-table.
-    pub q: QTable,
+    /// The length of the final greedy policy's path to the goal (ties: the
+    /// first legal action), if it reaches it within 2 × d(S0) actions.
+    pub greedy: Option<usize>,
+    /// The final Q-table (only when the output asks for it).
+    pub q: Option<QTable>,
     /// Announcements vetoed.
     pub vetoes: u32,
     /// Requests for encouragement.
@@ -161,34 +165,33 @@ struct Announcement {
 }
 
 /// The teacher's running state.
-struct Teacher {
+struct Teacher<'a> {
     goals_seen: f64,
     motivation: f64,
     bias: f64,
     /// The last time motivation and bias were brought up to date.
     clock: f64,
     /// Punished pairs of the current episode.
-    marked: Vec<bool>,
-    marked_list: Vec<u32>,
+    marks: &'a mut Marks,
+    /// The competence terms (good, other) of the habituation, for `competence_for` goals seen.
+    competence: [f64; 2],
+    competence_for: f64,
 }
 
-impl Teacher {
-    fn mark(&mut self, p: usize) {
-        if !self.marked[p] {
-            self.marked[p] = true;
-            self.marked_list.push(p as u32);
-        }
-    }
-
-    fn new_episode(&mut self) {
-        for &p in &self.marked_list {
-            self.marked[p as usize] = false;
-        }
-        self.marked_list.clear();
-    }
-
+impl Teacher<'_> {
     fn gain(&mut self, g: f64) {
         self.motivation = (self.motivation + g).min(1.0);
+    }
+
+    /// The habituation factor of [`super::teacher::Population::habituation`],
+    /// with the competence terms kept until the goals seen change.
+    fn habituation(&mut self, pop: &super::teacher::Population, class: Appraisal, t: f64) -> f64 {
+        if self.competence_for.to_bits() != self.goals_seen.to_bits() {
+            self.competence =
+                [pop.competence(Appraisal::Good, self.goals_seen), pop.competence(Appraisal::Bad, self.goals_seen)];
+            self.competence_for = self.goals_seen;
+        }
+        self.competence[usize::from(class != Appraisal::Good)] * pop.fatigue(t)
     }
 }
 
@@ -218,8 +221,20 @@ impl Pending {
 }
 
 /// Runs one session of a teacher with `traits` in a condition with or
-/// without gaze and undo, drawing from `rng` (the teacher's stream 0).
+/// without gaze and undo, drawing from `rng` (the teacher's stream 0), in
+/// this thread's [`Workspace`].
 pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, undo: bool, rng: &mut R) -> SessionResult {
+    with_workspace(study.world.pairs.len(), study.model.agent.q_init, |ws| run_in(study, traits, gaze, undo, rng, ws))
+}
+
+fn run_in<R: Rng>(
+    study: &KitchenStudy,
+    traits: &Traits,
+    gaze: bool,
+    undo: bool,
+    rng: &mut R,
+    ws: &mut Workspace,
+) -> SessionResult {
     let world = &study.world;
     let m = &study.model;
     let (agent, timing, reward) = (&m.agent, &m.timing, &m.reward);
@@ -229,7 +244,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
     let gaze_credit = gaze && agent.credit == Credit::GazeAware;
     let end_limit = timing.session_s;
 
-    let mut q = QTable::new(world, agent.q_init);
+    let Workspace { q, marks } = ws;
     let mut steps: Vec<StepRecord> = Vec::with_capacity((end_limit / timing.step_s) as usize + 1);
     let mut rewards: Vec<RewardEvent> = Vec::new();
     let mut slot_step: Vec<u32> = Vec::new();
@@ -239,8 +254,9 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
         motivation: 1.0,
         bias: pop.config.positivity,
         clock: 0.0,
-        marked: vec![false; world.pairs.len()],
-        marked_list: Vec::new(),
+        marks,
+        competence: [0.0; 2],
+        competence_for: f64::NAN,
     };
     let mut visits: Vec<u32> = if timing.pace == Pace::Adaptive { vec![0; world.n_states()] } else { Vec::new() };
     let (mut vetoes, mut asks, mut quit) = (0u32, 0u32, false);
@@ -269,7 +285,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
         let p = world.pairs[pair];
         let truth = appraise(world, s, &p);
         let class = pop.judge(truth, rng);
-        let marked = teacher.marked[pair];
+        let marked = teacher.marks.get(pair);
         let advance = match p.outcome {
             Outcome::Goal => true,
             Outcome::Disaster => false,
@@ -278,7 +294,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
                 seen.0 & (1 << n.bowl) == 0 || seen.1 & (1 << n.tray) == 0
             }
         };
-        let hab = pop.habituation(class, teacher.goals_seen, onset);
+        let hab = teacher.habituation(pop, class, onset);
         let prob = if marked {
             rep.answer
         } else {
@@ -296,7 +312,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
                 let value = pop.value(class, scale, teacher.bias, reward.human_range, rng);
                 let latency = pop.latency(traits.latency_median, rng);
                 if value < 0.0 {
-                    teacher.mark(pair);
+                    teacher.marks.mark(pair);
                 }
                 pending.push(
                     rewards,
@@ -328,7 +344,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
     };
 
     // The Q-update of the last executed step (its credit window has closed).
-    let close = |q: &mut QTable, steps: &[StepRecord], first_goal_before: bool| {
+    let close = |q: &mut QWork, steps: &[StepRecord], first_goal_before: bool| {
         let Some(st) = steps.last() else { return };
         let p = world.pairs[st.pair as usize];
         let terminal = p.outcome.terminal();
@@ -396,7 +412,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
         };
         let (pair, kind) = match undo_pair {
             Some(p) => (p, StepKind::Undo),
-            None => match q.choose(world, s, agent.epsilon, &[], rng) {
+            None => match q.table.choose(world, s, agent.epsilon, &[], rng) {
                 Some((p, Choice::Policy)) => (p, StepKind::Policy),
                 Some((p, Choice::Explore)) => (p, StepKind::Explore),
                 None => break,
@@ -435,12 +451,12 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
             let remaining = world.range(s).len() - excluded.len();
             if agent.veto && r.value < 0.0 && remaining > 1 {
                 let target_r = ann_sum.clamp(reward.human_range[0], reward.human_range[1]);
-                q.q[ann.pair] += agent.alpha * (target_r - q.q[ann.pair]);
+                q.move_toward(ann.pair, target_r, agent.alpha);
                 vetoes += 1;
                 excluded.push(ann.pair);
                 ann_sum = 0.0;
                 ann_n = 0;
-                let Some((p, _)) = q.choose(world, s, agent.epsilon, &excluded, rng) else { break 'session };
+                let Some((p, _)) = q.table.choose(world, s, agent.epsilon, &excluded, rng) else { break 'session };
                 ann = announce(
                     &mut teacher,
                     rng,
@@ -461,9 +477,9 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
             break;
         }
         // The execution: the window of the previous step closes.
-        close(&mut q, &steps, first_goal_at_last);
+        close(q, &steps, first_goal_at_last);
         let pair = world.pairs[ann.pair];
-        if teacher.marked[ann.pair] {
+        if teacher.marks.get(ann.pair) {
             teacher.gain(rep.motivation);
         }
         let env_reward = match pair.outcome {
@@ -488,7 +504,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
             let value = pop.value(plan.class, plan.scale, teacher.bias, reward.human_range, rng);
             let latency = pop.latency(traits.latency_median, rng);
             if value < 0.0 {
-                teacher.mark(ann.pair);
+                teacher.marks.mark(ann.pair);
             }
             pending.push(
                 &mut rewards,
@@ -520,7 +536,7 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
                     teacher.gain(pop.config.motivation.goal);
                 }
                 episode += 1;
-                teacher.new_episode();
+                teacher.marks.clear();
                 seen = (1u8 << world.states[0].bowl, 1u8 << world.states[0].tray);
             }
         }
@@ -531,6 +547,8 @@ pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, un
     while let Some(i) = pending.pop_before(&rewards, end, true) {
         credit_latest(&mut steps, &mut rewards, i);
     }
-    close(&mut q, &steps, first_goal_at_last);
-    SessionResult { steps, rewards, slot_step, q, vetoes, asks, quit, seconds: end }
+    close(q, &steps, first_goal_at_last);
+    let greedy = q.table.greedy_length(world, 2 * world.shortest_from_start() as usize);
+    let q = (m.output.qtables == super::config::QTables::Final).then(|| q.table.clone());
+    SessionResult { steps, rewards, slot_step, greedy, q, vetoes, asks, quit, seconds: end }
 }

@@ -152,13 +152,31 @@ impl Population {
     }
 
     /// The habituation factor [f + (1 − f) e^(−G/κ)] · e^(−t/attention_s)
-    /// for an action judged `class`, after `goals_seen` goals, at time `t`.
+    /// for an action judged `class`, after `goals_seen` goals, at time `t`:
+    /// [`Population::competence`] × [`Population::fatigue`].
     pub fn habituation(&self, class: Appraisal, goals_seen: f64, t: f64) -> f64 {
+        self.competence(class, goals_seen) * self.fatigue(t)
+    }
+
+    /// The competence term f + (1 − f) e^(−G/κ) (1 with κ = 0), floor f of `class`.
+    pub fn competence(&self, class: Appraisal, goals_seen: f64) -> f64 {
         let h = &self.config.habituation;
         let floor = if class == Appraisal::Good { h.floor_good } else { h.floor_bad };
-        let competence = if h.goals > 0.0 { floor + (1.0 - floor) * (-goals_seen / h.goals).exp() } else { 1.0 };
-        let fatigue = if h.attention_s > 0.0 { (-t / h.attention_s).exp() } else { 1.0 };
-        competence * fatigue
+        if h.goals > 0.0 {
+            floor + (1.0 - floor) * (-goals_seen / h.goals).exp()
+        } else {
+            1.0
+        }
+    }
+
+    /// The attention term e^(−t/attention_s) (1 with attention_s = 0).
+    pub fn fatigue(&self, t: f64) -> f64 {
+        let h = &self.config.habituation;
+        if h.attention_s > 0.0 {
+            (-t / h.attention_s).exp()
+        } else {
+            1.0
+        }
     }
 
     /// The value of a reward for `class` with magnitude factor `scale`,
