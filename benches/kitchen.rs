@@ -39,6 +39,7 @@ fn session(c: &mut Criterion) {
 fn cohort(c: &mut Criterion) {
     let (file, mut study) = study();
     study.model.output.reference = false;
+    study.model.latency_sweep = None;
     let mut group = c.benchmark_group("kitchen_cohort_80_with_analysis");
     group.sample_size(10);
     group.bench_function("one_thread", |b| {

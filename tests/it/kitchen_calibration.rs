@@ -7,7 +7,8 @@
 //!   in `plain` fewer than half of the agents learn the task;
 //! - human reward makes learning within a session feasible (first goals in
 //!   `plain` and `undo`, none for the reference within 600 actions);
-//! - misattribution rises with the teachers' latency and slows learning;
+//! - misattribution rises with the teachers' latency and slows learning (the
+//!   shipped file's latency sweep);
 //! - anticipatory rewards appear only with gaze;
 //! - under `credit = "latest"` gaze raises misattribution and slows
 //!   learning; under `"gaze_aware"` with veto gaze helps (both regimes);
@@ -20,6 +21,7 @@ use std::path::Path;
 use study::models::kitchen::config::{Credit, KitchenModel};
 use study::models::kitchen::reference::run_reference;
 use study::models::kitchen::rows::SessionRow;
+use study::models::kitchen::sweep::{run_sweep, summarise, SweepRow};
 use study::models::kitchen::{simulate, KitchenStudy};
 use study::models::parse_study;
 
@@ -39,6 +41,7 @@ fn with(edit: impl FnOnce(&mut KitchenModel)) -> KitchenStudy {
     model.timing.reference_seeds = 0;
     model.output.rewards = true;
     model.output.episodes = false;
+    model.latency_sweep = None;
     edit(&mut model);
     KitchenStudy::new(model, s.levels).expect("rebuilds")
 }
@@ -185,24 +188,40 @@ fn gaze_aware_credit_with_veto_lets_gaze_help() {
 
 #[test]
 fn misattribution_rises_with_latency_and_slows_learning() {
-    let mut shares = Vec::new();
-    let (mut mis, mut slow) = (Vec::new(), Vec::new());
-    for latency in [0.6, 1.2, 2.4] {
-        let s = with(|m| {
-            m.population.latency.median = latency;
-            m.population.motivation.quitting = false;
-        });
-        let rows = sessions(&s);
-        let plain: Vec<&SessionRow> = rows.iter().filter(|r| r.gaze == "off").collect();
-        shares.push(mean(&plain, |r| r.misattributed_share));
-        for r in plain {
-            mis.push(r.misattributed_share);
-            slow.push(r.actions_to_first_goal as f64);
-        }
-    }
-    eprintln!("misattributed share by latency 0.6/1.2/2.4 s: {shares:?}; ρ = {}", spearman(&mis, &slow));
+    // the shipped file's latency sweep, at the spec's three values, over SEEDS
+    let s = shipped();
+    let file = parse_study(SHIPPED, Path::new("studies/kitchen.toml")).expect("parses");
+    let shipped_sweep = KitchenStudy::from_file(&file).expect("resolves").model.latency_sweep;
+    let mut sweep = shipped_sweep.expect("the shipped study sweeps the latency");
+    assert_eq!(sweep.quitting, Some(false));
+    sweep.medians = vec![0.6, 1.2, 2.4];
+    let rows: Vec<SweepRow> =
+        SEEDS.iter().flat_map(|&seed| run_sweep(&s, &sweep, seed, None).expect("sweeps")).collect();
+    let plain: Vec<&SweepRow> = rows.iter().filter(|r| r.gaze == "off").collect();
+    let shares: Vec<f64> = sweep
+        .medians
+        .iter()
+        .map(|&v| {
+            let at: Vec<f64> = plain.iter().filter(|r| r.latency == v).map(|r| r.misattributed_share).collect();
+            at.iter().sum::<f64>() / at.len().max(1) as f64
+        })
+        .collect();
+    let mis: Vec<f64> = plain.iter().map(|r| r.misattributed_share).collect();
+    let slow: Vec<f64> = plain.iter().map(|r| r.actions_to_first_goal as f64).collect();
+    eprintln!("misattributed share without gaze by latency 0.6/1.2/2.4 s: {shares:?}; ρ = {}", spearman(&mis, &slow));
     assert!(shares[0] < shares[1] && shares[1] < shares[2], "misattributed share by latency: {shares:?}");
     assert!(spearman(&mis, &slow) > 0.0, "ρ(misattributed, actions to first goal) = {}", spearman(&mis, &slow));
+    // the summary the run writes says the same per cell
+    let levels = s.levels.clone();
+    let summary = summarise(&rows, &levels, 0.95).expect("summarises");
+    for cell in ["plain", "undo"] {
+        let m: Vec<f64> = summary
+            .iter()
+            .filter(|r| r.condition == cell && r.metric == "misattributed_share")
+            .map(|r| r.mean)
+            .collect();
+        assert!(m.len() == 3 && m[0] < m[2], "{cell}: {m:?}");
+    }
 }
 
 #[test]

@@ -43,6 +43,7 @@ mod hostile_ownership;
 mod hostile_study_file;
 mod kitchen_calibration;
 mod kitchen_model;
+mod kitchen_sweep;
 mod plots;
 mod power;
 mod realdata_inputs;

@@ -12,6 +12,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::sweep::{LatencySweepConfig, MAX_SWEEP_TEACHERS, MAX_SWEEP_VALUES};
 use super::world::{Topology, UseLocation, WorldOptions, OBJECTS, TRAY};
 use crate::config::{Checker, ConfigError, Design, ModelTable, StudyFile};
 
@@ -72,6 +73,9 @@ pub struct KitchenModel {
     /// Which tables are written.
     #[serde(default)]
     pub output: OutputConfig,
+    /// The dose–response of misattribution over the teachers' latency (none: not run).
+    #[serde(default)]
+    pub latency_sweep: Option<LatencySweepConfig>,
 }
 
 /// `[kitchen.allocation]`.
@@ -525,7 +529,8 @@ impl ModelTable for KitchenModel {
         self.validate_world(ck)?;
         self.validate_agent(ck)?;
         self.validate_timing(ck)?;
-        self.validate_population(ck)
+        self.validate_population(ck)?;
+        self.validate_sweep(ck)
     }
 }
 
@@ -607,6 +612,32 @@ impl KitchenModel {
         }
         if t.reference_episode_cap == 0 || t.reference_episode_cap > MAX_EPISODE_ACTIONS {
             return Err(ck.err("kitchen.timing.reference_episode_cap", format!("must be in [1, {MAX_EPISODE_ACTIONS}]")));
+        }
+        Ok(())
+    }
+
+    fn validate_sweep(&self, ck: &Checker<'_>) -> Result<(), ConfigError> {
+        let Some(sw) = &self.latency_sweep else { return Ok(()) };
+        if sw.medians.is_empty() || sw.medians.len() > MAX_SWEEP_VALUES {
+            return Err(ck.err(
+                "kitchen.latency_sweep.medians",
+                format!("needs 1 to {MAX_SWEEP_VALUES} latencies (s), got {}", sw.medians.len()),
+            ));
+        }
+        for (i, &v) in sw.medians.iter().enumerate() {
+            ck.closed(&format!("kitchen.latency_sweep.medians[{i}]"), v, 1e-3, 600.0)?;
+            if i > 0 && v <= sw.medians[i - 1] {
+                return Err(ck.err(
+                    format!("kitchen.latency_sweep.medians[{i}]"),
+                    format!("the latencies must increase, got {} after {}", v, sw.medians[i - 1]),
+                ));
+            }
+        }
+        if sw.teachers < 2 || sw.teachers > MAX_SWEEP_TEACHERS {
+            return Err(ck.err(
+                "kitchen.latency_sweep.teachers",
+                format!("must be in [2, {MAX_SWEEP_TEACHERS}] (teachers per latency), got {}", sw.teachers),
+            ));
         }
         Ok(())
     }

@@ -10,7 +10,9 @@
 //! - `condition_summary.csv`: per cell, the teachers, first goals, learned
 //!   and quit counts and the means of the mechanism measures;
 //! - `rewards_per_minute.csv`: per cell and session minute, the rewards sent
-//!   per teacher still in session (the habituation curve).
+//!   per teacher still in session (the habituation curve);
+//! - `latency_sweep.csv`: the latency sweep's summary per latency × cell ×
+//!   metric with its confidence interval ([`super::sweep`]).
 
 use std::path::Path;
 
@@ -296,7 +298,17 @@ pub fn write_extras(file: &StudyFile, simulated: &SimulatedTables, dir: &Path) -
         plots.conditions = summary;
         plots.sessions = Some(sessions);
     }
-    super::figures::draw(&plots, levels, &figures)
+    super::figures::draw(&plots, levels, &figures)?;
+    if let Some(table) = simulated.table("latency_sweep_teachers") {
+        let rows = super::sweep::rows_from_table(&table)?;
+        if !rows.is_empty() {
+            let conf = file.analysis.conf_level;
+            let summary = super::sweep::summarise(&rows, levels, conf)?;
+            write(&summary, &tables.join("latency_sweep.csv"))?;
+            super::sweep_figure::draw(&summary, levels, conf, &figures.join("latency_sweep.png"))?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -26,6 +26,7 @@
 pub mod config;
 pub mod extras;
 pub mod figures;
+pub mod labels;
 pub mod learner;
 pub mod metrics;
 pub mod model;
@@ -33,6 +34,8 @@ pub mod reference;
 pub mod rows;
 pub mod session;
 pub mod shipped;
+pub mod sweep;
+pub mod sweep_figure;
 pub mod teacher;
 pub mod workspace;
 pub mod world;
@@ -132,6 +135,10 @@ impl KitchenStudy {
         if o.qtables == config::QTables::Final {
             fixed += self.world.pairs.len() as u64 * 4;
         }
+        if let Some(sw) = &self.model.latency_sweep {
+            // the sweep's rows go with the first teacher's slice: 14 cells a teacher
+            fixed += (sw.medians.len() * sw.teachers) as u64 * 14;
+        }
         Footprint { fixed_cells: fixed, cells_per_episode: 0, episodes: 1, per_episode_note: "" }
     }
 }
@@ -165,7 +172,8 @@ pub fn simulate_teacher(study: &KitchenStudy, seed: u64, p: usize) -> KitchenOut
 }
 
 /// Simulates `n` teachers of `study` seeded with `seed` on `threads`
-/// threads (the output does not depend on them), with the reference runs.
+/// threads (the output does not depend on them), with the reference runs
+/// and the latency sweep.
 pub fn simulate(study: &KitchenStudy, seed: u64, n: usize, threads: Option<usize>) -> Result<KitchenOutput, SimError> {
     if n == 0 {
         return Err(SimError::InvalidArgument("n must be at least 1".into()));
@@ -174,15 +182,17 @@ pub fn simulate(study: &KitchenStudy, seed: u64, n: usize, threads: Option<usize
 }
 
 /// Simulates the teachers `range` of the cohort seeded with `seed`: their
-/// rows exactly as in the whole cohort; the reference runs go with the
-/// slice that starts at teacher 0 (so stacked slices are the whole tables).
+/// rows exactly as in the whole cohort; the reference runs and the latency
+/// sweep go with the slice that starts at teacher 0 (so stacked slices are
+/// the whole tables).
 pub fn simulate_range(
     study: &KitchenStudy,
     seed: u64,
     range: std::ops::Range<usize>,
     threads: Option<usize>,
 ) -> Result<KitchenOutput, SimError> {
-    let with_reference = range.start == 0 && study.model.output.reference;
+    let first = range.start == 0;
+    let with_reference = first && study.model.output.reference;
     let parts = engine::simulate_cohort_range(study, seed, range, threads)?;
     let mut out = KitchenOutput::default();
     for p in parts {
@@ -198,6 +208,9 @@ pub fn simulate_range(
         let seeds = study.model.timing.reference_seeds;
         let runs = engine::run_cohort(seeds, threads, |r| Ok(reference::run_reference(study, seed, r)))?;
         out.reference = runs.into_iter().flatten().collect();
+    }
+    if let (true, Some(sweep)) = (first, &study.model.latency_sweep) {
+        out.sweep = sweep::run_sweep(study, sweep, seed, threads)?;
     }
     Ok(out)
 }

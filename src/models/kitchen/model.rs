@@ -9,6 +9,7 @@ use serde::Deserialize;
 
 use super::config::{KitchenModel, OutputConfig, QTables, SESSION_METRICS};
 use super::rows::{KitchenOutput, ReferenceRow};
+use super::sweep::SweepRow;
 use super::{simulate, simulate_teacher, KitchenStudy, NAME};
 use crate::config::{ModelSchema, StudyFile, TableBox};
 use crate::data::LongData;
@@ -42,6 +43,7 @@ static REPORT: ModelReport = ModelReport {
         ("steps.csv", "one row per action (optional): state, action, gaze target, outcome"),
         ("qtables.csv", "the final Q-values of every teacher's agent (optional, changed pairs only)"),
         ("reference_runs.csv", "one row per episode of the environment-reward-only reference agent"),
+        ("latency_sweep_teachers.csv", "one row per teacher of the latency sweep: the population's median latency, the session's misattribution and learning"),
     ],
 };
 
@@ -83,6 +85,31 @@ fn reference_frame(rows: &[ReferenceRow]) -> StudyResult<Option<DataFrame>> {
     Ok(rows_to_frame(&[probe])?.map(|f| f.head(Some(0))))
 }
 
+/// The latency sweep's table of a slice: its rows, or an empty frame of the
+/// same columns for a slice without them.
+fn sweep_frame(rows: &[SweepRow]) -> StudyResult<Option<DataFrame>> {
+    if !rows.is_empty() {
+        return Ok(rows_to_frame(rows)?);
+    }
+    let probe = SweepRow {
+        latency: 0.0,
+        participant: 0,
+        condition: String::new(),
+        gaze: "off",
+        undo: "off",
+        latency_median: 0.0,
+        actions: 0,
+        rewards_given: 0,
+        misattributed_share: 0.0,
+        first_goal_reached: 0,
+        actions_to_first_goal: 0,
+        goals: 0,
+        learned: 0,
+        quit: 0,
+    };
+    Ok(rows_to_frame(&[probe])?.map(|f| f.head(Some(0))))
+}
+
 /// The tables of a simulated cohort (or slice), in the order they are written.
 fn tables(study: &KitchenStudy, out: KitchenOutput) -> StudyResult<SimulatedTables> {
     let o = &study.model.output;
@@ -91,6 +118,7 @@ fn tables(study: &KitchenStudy, out: KitchenOutput) -> StudyResult<SimulatedTabl
     } else {
         None
     };
+    let sweep = if study.model.latency_sweep.is_some() { sweep_frame(&out.sweep)? } else { None };
     let tables = present([
         (ANALYSIS_TABLE, rows_to_frame(&out.sessions)?),
         ("participants", rows_to_frame(&out.participants)?),
@@ -99,6 +127,7 @@ fn tables(study: &KitchenStudy, out: KitchenOutput) -> StudyResult<SimulatedTabl
         ("steps", if o.steps { rows_to_frame(&out.steps)? } else { None }),
         ("qtables", if o.qtables == QTables::Final { rows_to_frame(&out.qtables)? } else { None }),
         ("reference_runs", reference),
+        ("latency_sweep_teachers", sweep),
     ]);
     Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
 }
@@ -138,6 +167,7 @@ impl StudyModel for Kitchen {
         let mut study = KitchenStudy::from_file(file)?;
         study.model.output =
             OutputConfig { steps: false, rewards: false, episodes: false, qtables: QTables::None, reference: false };
+        study.model.latency_sweep = None;
         // the sessions table alone (no reference agent, no other table) for
         // the sweeps of the form of several factors
         let sessions = Sessions(study.clone());

@@ -230,4 +230,6 @@ pub struct KitchenOutput {
     pub qtables: Vec<QRow>,
     /// One per reference episode.
     pub reference: Vec<ReferenceRow>,
+    /// One per teacher of the latency sweep.
+    pub sweep: Vec<super::sweep::SweepRow>,
 }
