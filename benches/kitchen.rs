@@ -1,8 +1,9 @@
 //! The cost of the kitchen study's simulation: one teacher's session of the
 //! shipped study (up to 600 actions on the real-time clock, the Q-learner,
 //! the teacher, the credit rules and the rows of every table), a cohort of
-//! 80 teachers with the analysis of its sessions table (no figures, no
-//! reference runs), and the environment-only reference agent's 5 000
+//! 80 teachers with the analysis of its sessions table (the two-way
+//! analysis of the shipped file; no figures, no reference runs, no latency
+//! sweep), and the environment-only reference agent's 5 000
 //! episodes × 20 seeds, all on the benchmark's thread(s).
 //!
 //! Run with `cargo bench --bench kitchen`.
@@ -11,7 +12,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use study::analysis::run_plan;
+use study::analysis::{run_factorial, run_plan};
 use study::data::Table;
 use study::models::kitchen::reference::run_reference;
 use study::models::kitchen::{simulate, simulate_teacher, KitchenStudy};
@@ -47,7 +48,12 @@ fn cohort(c: &mut Criterion) {
             let out = simulate(&study, 20050709, 80, Some(1)).expect("simulates");
             let frame = rows_to_frame(&out.sessions).expect("frame").expect("rows");
             let table = Table::from_frame("sessions", frame);
-            black_box(run_plan(&table, &file.analysis).expect("analyses"))
+            // the analysis `study run` makes of this file: the factorial form when it has one
+            let analysed = match file.analysis.factorial() {
+                Some(plan) => run_factorial(&table, plan),
+                None => run_plan(&table, &file.analysis),
+            };
+            black_box(analysed.expect("analyses"))
         })
     });
     group.finish();

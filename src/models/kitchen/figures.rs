@@ -21,7 +21,8 @@ use crate::error::{StudyError, StudyResult};
 use crate::report::plots::style::{condition_colour, ensure_fonts, FONT_FAMILY};
 use crate::report::plots::PlotError;
 
-fn plot_err<E: std::fmt::Display>(e: E) -> StudyError {
+/// A drawing error as the program's error.
+pub(super) fn plot_err<E: std::fmt::Display>(e: E) -> StudyError {
     StudyError::from(PlotError::Drawing(e.to_string()))
 }
 
@@ -66,12 +67,23 @@ fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(chart: &mut ChartCont
 where
     DB::ErrorType: 'static,
 {
+    legend_at(chart, SeriesLabelPosition::UpperRight)
+}
+
+/// The legend of the kitchen's figures, at `position`.
+pub(super) fn legend_at<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> StudyResult<()>
+where
+    DB::ErrorType: 'static,
+{
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(0xBB, 0xBB, 0xBB))
         .label_font((FONT_FAMILY, 15))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .draw()
         .map_err(plot_err)
 }
@@ -360,13 +372,6 @@ fn first_goal(sessions: &Table, levels: &[String], path: &Path) -> StudyResult<(
             .label(level.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(0xBB, 0xBB, 0xBB))
-        .label_font((FONT_FAMILY, 15))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(plot_err)?;
+    legend_at(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present().map_err(plot_err)
 }

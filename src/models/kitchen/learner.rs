@@ -31,6 +31,21 @@ pub enum Choice {
     Explore,
 }
 
+/// The largest of `values` (−∞ for none) and how many are equal to it.
+fn best_and_ties(values: impl Iterator<Item = f64>) -> (f64, usize) {
+    let mut best = f64::NEG_INFINITY;
+    let mut ties = 0usize;
+    for v in values {
+        if v > best {
+            best = v;
+            ties = 1;
+        } else if v == best {
+            ties += 1;
+        }
+    }
+    (best, ties)
+}
+
 impl QTable {
     /// Every legal pair at `q0`.
     pub fn new(world: &World, q0: f64) -> QTable {
@@ -77,20 +92,7 @@ impl QTable {
             let k = ((uniform(rng) * allowed as f64) as usize).min(allowed - 1);
             return nth(k).map(|p| (p, Choice::Explore));
         }
-        let mut best = f64::NEG_INFINITY;
-        let mut ties = 0usize;
-        for p in range.clone() {
-            if excluded.contains(&p) {
-                continue;
-            }
-            let v = self.q[p];
-            if v > best {
-                best = v;
-                ties = 1;
-            } else if v == best {
-                ties += 1;
-            }
-        }
+        let (best, ties) = best_and_ties(range.clone().filter(|p| !excluded.contains(p)).map(|p| self.q[p]));
         let pick = if ties > 1 { ((uniform(rng) * ties as f64) as usize).min(ties - 1) } else { 0 };
         range.filter(|p| !excluded.contains(p) && self.q[*p] == best).nth(pick).map(|p| (p, Choice::Policy))
     }
@@ -112,16 +114,7 @@ impl QTable {
             return Some((range.start + k, Choice::Explore));
         }
         let qs = &self.q[range.clone()];
-        let mut best = f64::NEG_INFINITY;
-        let mut ties = 0usize;
-        for &v in qs {
-            if v > best {
-                best = v;
-                ties = 1;
-            } else if v == best {
-                ties += 1;
-            }
-        }
+        let (best, ties) = best_and_ties(qs.iter().copied());
         let pick = if ties > 1 { ((uniform(rng) * ties as f64) as usize).min(ties - 1) } else { 0 };
         qs.iter().enumerate().filter(|(_, &v)| v == best).nth(pick).map(|(i, _)| (range.start + i, Choice::Policy))
     }

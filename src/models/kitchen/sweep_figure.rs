@@ -8,14 +8,10 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::figures::plot_err;
 use super::sweep::SweepSummaryRow;
 use crate::error::{StudyError, StudyResult};
 use crate::report::plots::style::{condition_colour, ensure_fonts, FONT_FAMILY};
-use crate::report::plots::PlotError;
-
-fn plot_err<E: std::fmt::Display>(e: E) -> StudyError {
-    StudyError::from(PlotError::Drawing(e.to_string()))
-}
 
 /// One panel: `metric` of `rows` per cell against the latency.
 fn panel<DB: DrawingBackend>(
@@ -74,14 +70,7 @@ where
             .label(level.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(0xBB, 0xBB, 0xBB))
-        .label_font((FONT_FAMILY, 15))
-        .position(legend)
-        .draw()
-        .map_err(plot_err)
+    super::figures::legend_at(&mut chart, legend)
 }
 
 /// Draws the figure of the sweep's summary `rows` (intervals at confidence
