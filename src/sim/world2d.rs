@@ -67,11 +67,13 @@ fn sub(a: Vec2, b: Vec2) -> Vec2 {
     [a[0] - b[0], a[1] - b[1]]
 }
 
-fn dot(a: Vec2, b: Vec2) -> f64 {
+/// The dot product.
+pub fn dot(a: Vec2, b: Vec2) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
 
-fn cross(a: Vec2, b: Vec2) -> f64 {
+/// The z component of the cross product.
+pub fn cross(a: Vec2, b: Vec2) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
 
@@ -128,7 +130,8 @@ impl Obstacles {
     pub fn near(&self, p: Vec2, reach: f64, near: &mut Vec<usize>) {
         near.clear();
         for (i, w) in self.walls.iter().enumerate() {
-            if distance(closest_on_segment(w, p), p) <= reach {
+            let d = sub(closest_on_segment(w, p), p);
+            if dot(d, d) <= reach * reach {
                 near.push(i);
             }
         }
@@ -233,6 +236,16 @@ impl Pose {
 /// `a` wrapped into (−π, π].
 pub fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    // the usual case (a heading plus a small turn) without a division
+    if a > -PI && a <= PI {
+        return a;
+    }
+    if a > PI && a - TAU > -PI && a - TAU <= PI {
+        return a - TAU;
+    }
+    if a <= -PI && a + TAU > -PI && a + TAU <= PI {
+        return a + TAU;
+    }
     let mut a = a % TAU;
     if a <= -PI {
         a += TAU;

@@ -97,9 +97,17 @@ fn every_shipped_study_matches_its_committed_baseline() {
     for path in studies {
         let name = path.file_stem().unwrap().to_str().unwrap().to_string();
         let relative = format!("studies/{name}.toml");
-        let baseline = root().join("tests/baselines").join(format!("{name}.json"));
+        // A study too long to run in the suite at full size (emotion: 360 M
+        // simulated steps) is checked at its quick profile, against
+        // NAME-quick.json (the name `study check --profile quick` looks for).
+        let quick = root().join("tests/baselines").join(format!("{name}-quick.json"));
+        let (baseline, args) = if quick.is_file() {
+            (quick, vec!["check", &relative, "--profile", "quick"])
+        } else {
+            (root().join("tests/baselines").join(format!("{name}.json")), vec!["check", &relative])
+        };
         assert!(baseline.is_file(), "{name} has a committed baseline at {}", baseline.display());
-        let o = study(&["check", &relative]);
+        let o = study(&args);
         expect_code(&o, 0, &format!("study check {relative}"));
         assert!(stdout(&o).contains("within tolerance"), "{}", stdout(&o));
         // The baseline holds results of the default seed and n, and every one of them.

@@ -1,54 +1,75 @@
-//! Calibration of the emotion study over seeded replications of the quick
-//! configuration (`tests/fixtures/emotion_quick.toml`: 60 000 steps per
-//! trial, periods of 10 000, summary periods 4–6, 4 trials per controller).
+//! Calibration of the emotion study over seeded replications of the main
+//! experiment's quick profile (`studies/emotion.toml --profile quick`: 3
+//! trials per controller) at 120 000 steps per trial (60 periods of 2 000,
+//! table 1 over periods 31–60 as in the paper).
 //!
-//! It asserts the criteria (A) of the spec's section 6 that the quick
-//! configuration shows: those that follow from the triggering mechanisms
-//! (random triggers at every step, so its event reinforcement equals its
-//! reinforcement; interval-triggered every 35 steps). The others (random
-//! worst on reinforcement and energy, hand-crafted best and triggering more
-//! than event-triggered, event ≈ interval, event colliding less and
-//! triggering far less than interval) and the absolute bands (C)
-//! are printed, not asserted: the quick trials are a fiftieth of the paper's
-//! and its learners do not learn in them (see the README). Run with
-//! `--nocapture` to see every value.
+//! The open environment and behaviour values were tuned on the random and
+//! hand-crafted controllers only (see the study file), so the learners'
+//! values are predictions. Asserted here, in every replication, is what
+//! reproduces (criteria A and B of the spec's section 6 that this length
+//! shows): the triggering mechanisms (random every step, its event
+//! reinforcement equal to its reinforcement; interval every 35 steps; the
+//! hand-crafted detector, ξ = 1.5, triggering more than the event one,
+//! ξ = 2); random reinforcement < −0.2 and energy < 0.1; the hand-crafted
+//! controller ahead of both learners by ≥ 0.05 on reinforcement and ≥ 0.1 on
+//! energy; and its event reinforcement below its reinforcement (its triggers
+//! fire "when something goes wrong"). What does not reproduce (the learners
+//! colliding less than the hand-crafted controller, event colliding less and
+//! triggering far less than interval) is printed with the absolute bands (C),
+//! not asserted; the README gives the cause. Run with `--nocapture` to see
+//! every value.
 
 use std::path::Path;
 
 use study::models::emotion::rows::TrialRow;
 use study::models::emotion::{simulate, EmotionStudy};
-use study::models::parse_study;
+use study::models::registry::load_study_profile;
 
-const QUICK: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/emotion_quick.toml"));
-const SEEDS: [u64; 3] = [11, 12, 13];
-
-const TRIALS: usize = 16;
+const SEEDS: [u64; 3] = [1, 2, 3];
 
 fn mean_of(rows: &[TrialRow], controller: &str, f: impl Fn(&TrialRow) -> f64) -> f64 {
     let v: Vec<f64> = rows.iter().filter(|r| r.controller == controller).map(f).collect();
     v.iter().sum::<f64>() / v.len() as f64
 }
 
+/// Table 1 of the paper (Results): reinforcement, event reinforcement,
+/// energy, collisions %, events %.
+const PAPER: [(&str, [f64; 5]); 4] = [
+    ("hand_crafted", [0.34, -0.03, 0.83, 3.0, 6.1]),
+    ("event_triggered", [0.24, 0.04, 0.63, 0.6, 0.5]),
+    ("interval_triggered", [0.21, 0.20, 0.62, 1.7, 2.7]),
+    ("random", [-0.38, -0.38, 0.02, 5.6, 100.0]),
+];
+
 #[test]
-fn the_triggering_criteria_hold_in_every_quick_replication() {
-    let file = parse_study(QUICK, Path::new("tests/fixtures/emotion_quick.toml")).expect("parses");
+fn what_reproduces_holds_in_every_seeded_quick_replication() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/emotion.toml");
+    let file = load_study_profile(&path, Some("quick")).expect("the quick profile loads");
     let mut study = EmotionStudy::from_file(&file).expect("resolves");
+    study.model.protocol.steps = 120_000;
+    study.model.protocol.period = 2_000;
     study.model.output.triggers_per_trial = 0;
     study.model.output.trace_every = 0;
     study.model.output.periods = false;
-    let controllers = ["hand_crafted", "event_triggered", "interval_triggered", "random"];
+    let n = file.study.n;
     for seed in SEEDS {
-        let out = simulate(&study, seed, TRIALS, None).expect("simulates");
+        let out = simulate(&study, seed, n, None).expect("simulates");
         let rows = &out.trials;
-        println!("seed {seed}: controller, reinforcement, event reinforcement, energy, collisions %, events %");
-        for c in controllers {
+        let m = |c: &str, f: fn(&TrialRow) -> f64| mean_of(rows, c, f);
+        println!("seed {seed}: controller, reinforcement, event reinforcement, energy, collisions %, events % (paper)");
+        for (c, paper) in PAPER {
             println!(
-                "  {c:<20} {:>7.3} {:>7.3} {:>6.3} {:>6.2} {:>7.3}",
-                mean_of(rows, c, |r| r.reinforcement),
-                mean_of(rows, c, |r| r.event_reinforcement.unwrap_or(f64::NAN)),
-                mean_of(rows, c, |r| r.energy),
-                mean_of(rows, c, |r| r.collisions_pct),
-                mean_of(rows, c, |r| r.events_pct),
+                "  {c:<20} {:>7.3} {:>7.3} {:>6.3} {:>6.2} {:>7.3}   ({:.2} {:.2} {:.2} {:.1} {:.1})",
+                m(c, |r| r.reinforcement),
+                m(c, |r| r.event_reinforcement.unwrap_or(f64::NAN)),
+                m(c, |r| r.energy),
+                m(c, |r| r.collisions_pct),
+                m(c, |r| r.events_pct),
+                paper[0],
+                paper[1],
+                paper[2],
+                paper[3],
+                paper[4],
             );
         }
         // Events %: random = 100 % and interval = 100/35 % in every trial
@@ -59,20 +80,34 @@ fn the_triggering_criteria_hold_in_every_quick_replication() {
                 _ => {}
             }
         }
-        // printed, not asserted: whether the event-triggered controller triggers
-        // far less than the interval one (≤ 0.35×) depends on what it has learnt
-        let event = mean_of(rows, "event_triggered", |r| r.events_pct);
-        let interval = mean_of(rows, "interval_triggered", |r| r.events_pct);
-        // printed, not asserted: the hand-crafted controller's more sensitive
-        // detector should trigger more often, but a hand-crafted robot caught in
-        // the avoid-obstacles deadlock (every move undone, pain and fear
-        // constant) stops triggering (seed 13: 2.2 % against 3.2 %)
-        let hand = mean_of(rows, "hand_crafted", |r| r.events_pct);
-        println!("  events: hand-crafted {hand:.2} %, event {event:.2} %, interval {interval:.2} %");
         // random: every step re-decides, so its reinforcement is its event reinforcement
         for r in rows.iter().filter(|r| r.controller == "random") {
             let er = r.event_reinforcement.expect("random triggers every step");
             assert!((r.reinforcement - er).abs() < 1e-3, "{r:?}");
         }
+        let (hand, event, interval) = ("hand_crafted", "event_triggered", "interval_triggered");
+        // A: random worst on reinforcement and energy
+        assert!(m("random", |r| r.reinforcement) < -0.2, "seed {seed}: random reinforcement");
+        assert!(m("random", |r| r.energy) < 0.1, "seed {seed}: random energy");
+        // A: the hand-crafted controller best on reinforcement and energy
+        for learner in [event, interval] {
+            let dr = m(hand, |r| r.reinforcement) - m(learner, |r| r.reinforcement);
+            let de = m(hand, |r| r.energy) - m(learner, |r| r.energy);
+            assert!(dr >= 0.05 && de >= 0.1, "seed {seed}: hand-crafted − {learner}: {dr:.3}, {de:.3}");
+        }
+        // A: the more sensitive detector (ξ = 1.5) triggers more
+        assert!(m(hand, |r| r.events_pct) > m(event, |r| r.events_pct), "seed {seed}: events %");
+        // B: the hand-crafted controller's triggers come when things go wrong
+        let hand_er = m(hand, |r| r.event_reinforcement.unwrap_or(f64::NAN));
+        assert!(hand_er < m(hand, |r| r.reinforcement), "seed {seed}: hand-crafted event reinforcement");
+        // printed, not asserted: what does not reproduce at this length
+        let ratio = m(event, |r| r.collisions_pct) / m(interval, |r| r.collisions_pct);
+        let events = m(event, |r| r.events_pct) / m(interval, |r| r.events_pct);
+        let d_r = m(event, |r| r.reinforcement) - m(interval, |r| r.reinforcement);
+        let d_e = m(event, |r| r.energy) - m(interval, |r| r.energy);
+        println!(
+            "  event / interval: collisions ×{ratio:.2} (paper 0.35), events ×{events:.2} (paper ≤ 0.35), \
+             Δ reinforcement {d_r:+.3}, Δ energy {d_e:+.3} (paper: both within ±0.05)"
+        );
     }
 }

@@ -9,7 +9,7 @@ use study::models::emotion::{simulate, EmotionStudy};
 use study::models::parse_study;
 
 const QUICK: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/emotion_quick.toml"));
-const MAIN: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion/emotion.toml"));
+const MAIN: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion.toml"));
 
 fn quick() -> EmotionStudy {
     let file = parse_study(QUICK, Path::new("tests/fixtures/emotion_quick.toml")).expect("quick study parses");
@@ -25,7 +25,7 @@ fn edited(from: &str, to: &str) -> Result<study::config::StudyFile, String> {
 #[test]
 fn the_shipped_studies_parse_and_resolve() {
     for (name, text) in [
-        ("studies/emotion/emotion.toml", MAIN),
+        ("studies/emotion.toml", MAIN),
         (
             "studies/emotion/emotion_events.toml",
             include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/studies/emotion/emotion_events.toml")),

@@ -27,6 +27,7 @@ mod cli_schema;
 mod cli_survival;
 mod emotion_calibration;
 mod emotion_model;
+mod emotion_shard;
 mod handover_calibration;
 mod handover_config;
 mod handover_determinism;

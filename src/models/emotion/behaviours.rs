@@ -6,11 +6,19 @@
 //! Wheel commands are shares of full speed in [−1, 1]; a sensor's bearing is
 //! its facing angle (0 ahead, positive to the left).
 //!
-//! - **Avoid-obstacles**: the sensor with the highest distance reading is the
-//!   nearest obstacle. Ahead (|bearing| < 90°): rotate on the spot away from
-//!   it; beside or behind: drive forward at full speed; nothing above the
-//!   obstacle threshold: stop ("if the sensors cannot detect any obstacle
-//!   nearby, then remain still").
+//! - **Avoid-obstacles**: the obstacle's bearing β is that of the sum of
+//!   the sensors' facing vectors weighted by their distance readings (those
+//!   above the obstacle threshold), the escape bearing ε = β + π. With
+//!   |ε| ≤ the escape cone: drive away at full speed, steering to ε as
+//!   seek-light does; otherwise rotate on the spot towards ε. A robot
+//!   touching an obstacle beside it (tangential contact) therefore turns its
+//!   back to it before it moves, so no move of it is undone. Obstacles on
+//!   both sides (a resultant below 0.35 of the readings' sum) with nothing
+//!   ahead: drive on between them (a corridor would otherwise hold the robot
+//!   turning on the spot for ever). Nothing above
+//!   the threshold: stop ("turn away from the nearest obstacle and move away
+//!   from it. If the sensors cannot detect any obstacle nearby, then remain
+//!   still").
 //! - **Seek-light**: steer to the light-weighted mean bearing β of the
 //!   sensors with `v = (1 − kβ, 1 + kβ)` scaled into [−1, 1]; rotate on the
 //!   spot when |β| > 90°; no light seen: stop.
@@ -62,22 +70,45 @@ pub fn motors(b: usize, body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64,
 }
 
 fn avoid(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
-    let i = nearest(r);
-    if r.ir[i] < c.obstacle_ir {
+    let (mut ox, mut oy, mut total) = (0.0, 0.0, 0.0);
+    for i in 0..8 {
+        if r.ir[i] >= c.obstacle_ir {
+            ox += r.ir[i] * body.facing_cos[i];
+            oy += r.ir[i] * body.facing_sin[i];
+            total += r.ir[i];
+        }
+    }
+    if total == 0.0 {
         return (0.0, 0.0);
     }
-    if body.facing[i].abs() < FRAC_PI_2 {
-        let left = side_max(body, r, true) + if body.position[i] > 0.0 { r.ir[i] } else { 0.0 };
-        let right = side_max(body, r, false) + if body.position[i] < 0.0 { r.ir[i] } else { 0.0 };
-        let t = c.avoid_turn;
-        if left >= right {
-            (t, -t)
-        } else {
-            (-t, t)
-        }
-    } else {
-        (1.0, 1.0)
+    // the escape bearing ε = β + π, in (−π, π]
+    let escape = (-oy).atan2(-ox);
+    if escape.abs() <= c.avoid_escape_deg.to_radians() {
+        return steer(c.seek_gain, escape);
     }
+    // obstacles on both sides (their pulls cancel) and nothing ahead: move
+    // on between them rather than turn on the spot for ever
+    let ahead = (0..8).filter(|&i| body.facing_cos[i] > 0.85).map(|i| r.ir[i]).fold(0.0, f64::max);
+    if (ox * ox + oy * oy).sqrt() < BALANCED * total && ahead < c.obstacle_ir {
+        return (1.0, 1.0);
+    }
+    let t = c.avoid_turn;
+    if escape >= 0.0 {
+        (-t, t)
+    } else {
+        (t, -t)
+    }
+}
+
+/// Avoid-obstacles takes the obstacles for being on both sides when their
+/// resultant is below this share of the sum of their readings.
+const BALANCED: f64 = 0.35;
+
+/// Full speed steering to `bearing`: `v = (1 − kβ, 1 + kβ)` scaled into [−1, 1].
+fn steer(k: f64, bearing: f64) -> (f64, f64) {
+    let (l, rr) = (1.0 - k * bearing, 1.0 + k * bearing);
+    let m = l.abs().max(rr.abs()).max(1.0);
+    (l / m, rr / m)
 }
 
 fn seek(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
@@ -85,8 +116,8 @@ fn seek(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
     for i in 0..8 {
         let w = r.light_level(i);
         best = best.max(w);
-        sx += w * body.facing[i].cos();
-        sy += w * body.facing[i].sin();
+        sx += w * body.facing_cos[i];
+        sy += w * body.facing_sin[i];
     }
     if best < c.light_seen {
         return (0.0, 0.0);
@@ -96,9 +127,7 @@ fn seek(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
         let t = c.avoid_turn;
         return if bearing > 0.0 { (-t, t) } else { (t, -t) };
     }
-    let (l, rr) = (1.0 - c.seek_gain * bearing, 1.0 + c.seek_gain * bearing);
-    let m = l.abs().max(rr.abs()).max(1.0);
-    (l / m, rr / m)
+    steer(c.seek_gain, bearing)
 }
 
 fn wall(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
@@ -170,6 +199,7 @@ pub(crate) mod tests {
             wall_gain: 0.002,
             wall_speed: 0.8,
             avoid_turn: 0.5,
+            avoid_escape_deg: 30.0,
         }
     }
 
@@ -178,7 +208,7 @@ pub(crate) mod tests {
     }
 
     #[test]
-    fn avoid_turns_from_obstacles_ahead_drives_off_from_behind_and_stops_in_the_clear() {
+    fn avoid_turns_its_back_to_the_obstacle_then_drives_off_and_stops_in_the_clear() {
         let body = Body::new(&robot_config());
         let c = behaviour_config();
         assert_eq!(motors(AVOID, &body, &c, &quiet()), (0.0, 0.0));
@@ -190,10 +220,59 @@ pub(crate) mod tests {
         assert_eq!(motors(AVOID, &body, &c, &r), (-0.5, 0.5));
         let mut r = quiet();
         r.ir[6] = 600.0;
+        r.ir[7] = 600.0;
         assert_eq!(motors(AVOID, &body, &c, &r), (1.0, 1.0), "obstacle behind: drive off");
-        r.ir[6] = 0.0;
-        r.ir[0] = 300.0;
-        assert_eq!(motors(AVOID, &body, &c, &r), (1.0, 1.0), "obstacle beside: drive off");
+        // tangential contact on the left: turn (right) until it is behind, not forward
+        let mut r = quiet();
+        r.ir[0] = 1000.0;
+        assert_eq!(motors(AVOID, &body, &c, &r), (0.5, -0.5), "obstacle beside: turn away first");
+        let mut r = quiet();
+        r.ir[5] = 1000.0;
+        assert_eq!(motors(AVOID, &body, &c, &r), (-0.5, 0.5));
+        // behind and a little to the left: drive off steering right
+        let mut r = quiet();
+        r.ir[6] = 600.0;
+        r.ir[0] = 100.0;
+        let (l, rr) = motors(AVOID, &body, &c, &r);
+        assert!(l == 1.0 && rr < 1.0 && rr > 0.0, "{l}, {rr}");
+        // between two obstacles, nothing ahead: on along the corridor
+        let mut r = quiet();
+        r.ir[0] = 500.0;
+        r.ir[5] = 450.0;
+        assert_eq!(motors(AVOID, &body, &c, &r), (1.0, 1.0));
+        r.ir[2] = 300.0;
+        assert_ne!(motors(AVOID, &body, &c, &r), (1.0, 1.0), "but not into one ahead");
+    }
+
+    /// Drives the robot with avoid-obstacles from tangential contact with a
+    /// wall: it must leave the wall's IR range and stop, and no move may be
+    /// undone on the way.
+    #[test]
+    fn avoid_leaves_a_tangential_contact_without_a_bump_and_stops() {
+        use crate::models::emotion::robot::{tests::arena_config, Arena};
+        use crate::sim::engine::stream_rng;
+        use crate::sim::world2d::Pose;
+        let body = Body::new(&robot_config());
+        let arena = Arena::new(&arena_config());
+        let c = behaviour_config();
+        let mut rng = stream_rng(5, 0, 0);
+        let mut near = Vec::new();
+        // parallel to the inner wall x = 500, its left side touching it
+        let mut pose = Pose { x: 500.0 - 27.5 - 0.01, y: 200.0, heading: -std::f64::consts::FRAC_PI_2 };
+        let mut stopped = false;
+        for _ in 0..200 {
+            body.near(&arena, &pose, &mut near);
+            let r = body.sense(&arena, &pose, &[true], &near, &mut rng);
+            let (l, rr) = motors(AVOID, &body, &c, &r);
+            if (l, rr) == (0.0, 0.0) {
+                stopped = true;
+                break;
+            }
+            let (next, contact) = body.drive(&arena, &pose, l, rr, &near, &mut rng);
+            assert!(contact.is_none(), "no move is undone: {pose:?}");
+            pose = next;
+        }
+        assert!(stopped && pose.x < 500.0 - 27.5 - 40.0, "{pose:?}");
     }
 
     #[test]

@@ -165,6 +165,9 @@ pub struct RobotConfig {
     pub rear_sensors: [usize; 2],
     /// Infrared range (mm).
     pub ir_range_mm: f64,
+    /// The apex of a sensor's fan lies this far behind it along its facing
+    /// (0: at the sensor).
+    pub ir_apex_mm: f64,
     /// Angles of the three rays of an infrared sensor (degrees off its facing).
     pub ir_rays_deg: [f64; 3],
     /// Readings below this are replaced by uniform noise in [0, floor).
@@ -217,6 +220,10 @@ pub struct EnergyConfig {
     pub window_steps: u32,
     /// Most energy gained per step with both rear sensors at full light.
     pub gain_max: f64,
+    /// Eating starts above this rear light level: a step gains
+    /// `gain_max · Th[0,1]((level − eat_from)/(1 − eat_from))` (the spec's
+    /// proposal is 0.5).
+    pub eat_from: f64,
     /// Energy a full source holds.
     pub source_capacity: f64,
     /// Steps an empty source needs to refill (linearly).
@@ -306,6 +313,9 @@ pub struct BehaviourConfig {
     pub wall_speed: f64,
     /// Avoid-obstacles: turning speed share.
     pub avoid_turn: f64,
+    /// Avoid-obstacles drives off once the escape bearing (away from the
+    /// obstacle) is within ± this many degrees of ahead; otherwise it turns.
+    pub avoid_escape_deg: f64,
 }
 
 /// `[emotion.learner]` (*The Adaptive Controller*; Lin 1992).
@@ -559,6 +569,7 @@ impl EmotionModel {
             }
         }
         ck.closed("emotion.robot.ir_range_mm", r.ir_range_mm, 1.0, 1e3)?;
+        ck.closed("emotion.robot.ir_apex_mm", r.ir_apex_mm, 0.0, 1e3)?;
         for (i, v) in r.ir_rays_deg.iter().enumerate() {
             ck.closed(&format!("emotion.robot.ir_rays_deg[{i}]"), *v, -90.0, 90.0)?;
         }
@@ -608,6 +619,7 @@ impl EmotionModel {
             return Err(ck.err("emotion.energy.window_steps", "must be at least 1"));
         }
         ck.closed("emotion.energy.gain_max", e.gain_max, 0.0, 1.0)?;
+        ck.closed("emotion.energy.eat_from", e.eat_from, 0.0, 0.99)?;
         ck.closed("emotion.energy.source_capacity", e.source_capacity, 0.0, 1e3)?;
         if e.source_recovery_steps == 0 {
             return Err(ck.err("emotion.energy.source_recovery_steps", "must be at least 1"));
@@ -650,6 +662,7 @@ impl EmotionModel {
         ck.closed("emotion.behaviours.wall_gain", b.wall_gain, 0.0, 1.0)?;
         ck.probability("emotion.behaviours.wall_speed", b.wall_speed)?;
         ck.probability("emotion.behaviours.avoid_turn", b.avoid_turn)?;
+        ck.closed("emotion.behaviours.avoid_escape_deg", b.avoid_escape_deg, 0.0, 180.0)?;
         let l = &self.learner;
         ck.half_open("emotion.learner.gamma", l.gamma, 0.0, 1.0)?;
         if l.hidden == 0 || l.hidden > 1000 {

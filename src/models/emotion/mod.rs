@@ -136,7 +136,20 @@ pub fn simulate(study: &EmotionStudy, seed: u64, n: usize, threads: Option<usize
     if n == 0 {
         return Err(SimError::InvalidArgument("n must be at least 1".into()));
     }
-    let parts = engine::simulate_cohort(study, seed, n, threads)?;
+    simulate_range(study, seed, 0..n, threads)
+}
+
+/// Simulates the trials `range` of the cohort seeded with `seed`: their rows
+/// exactly as in the whole cohort (a trial draws only from its own streams;
+/// the trace is trial 0's, so it goes with the slice that holds trial 0),
+/// so stacked consecutive slices are the whole tables (`study run --shard`).
+pub fn simulate_range(
+    study: &EmotionStudy,
+    seed: u64,
+    range: std::ops::Range<usize>,
+    threads: Option<usize>,
+) -> Result<EmotionOutput, SimError> {
+    let parts = engine::simulate_cohort_range(study, seed, range, threads)?;
     let mut out = EmotionOutput::default();
     for p in parts {
         out.trials.push(p.trial);

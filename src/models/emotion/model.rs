@@ -8,6 +8,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::config::{EmotionModel, OutputConfig, TRIAL_METRICS};
+use super::rows::EmotionOutput;
 use super::{simulate, trial::run_trial, EmotionStudy, NAME};
 use crate::config::{ModelSchema, StudyFile, TableBox};
 use crate::data::LongData;
@@ -84,14 +85,18 @@ impl StudyModel for Emotion {
 
     fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables> {
         let study = EmotionStudy::from_file(file)?;
-        let out = simulate(&study, seed, n, threads)?;
-        let tables = present([
-            (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
-            ("periods", rows_to_frame(&out.periods)?),
-            ("triggers", rows_to_frame(&out.triggers)?),
-            ("trace", rows_to_frame(&out.trace)?),
-        ]);
-        Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
+        tables(simulate(&study, seed, n, threads)?)
+    }
+
+    fn simulate_range(
+        &self,
+        file: &StudyFile,
+        seed: u64,
+        range: std::ops::Range<usize>,
+        threads: Option<usize>,
+    ) -> StudyResult<Option<SimulatedTables>> {
+        let study = EmotionStudy::from_file(file)?;
+        tables(super::simulate_range(&study, seed, range, threads)?).map(Some)
     }
 
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
@@ -104,6 +109,17 @@ impl StudyModel for Emotion {
     fn extra_outputs(&self, file: &StudyFile, simulated: &SimulatedTables, dir: &Path) -> StudyResult<()> {
         super::tables::write_extras(file, simulated, dir)
     }
+}
+
+/// The simulated tables of `out`.
+fn tables(out: EmotionOutput) -> StudyResult<SimulatedTables> {
+    let tables = present([
+        (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
+        ("periods", rows_to_frame(&out.periods)?),
+        ("triggers", rows_to_frame(&out.triggers)?),
+        ("trace", rows_to_frame(&out.trace)?),
+    ]);
+    Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
 }
 
 /// Emotion cohorts producing only their trials rows.

@@ -6,8 +6,11 @@
 //! - Distance reading of a sensor: three rays at its facing ± the ray
 //!   offsets; a ray meeting an obstacle at distance d < range reads
 //!   `1023 · (1 − d / range)`, the sensor the largest of its rays and of the
-//!   closest point of every obstacle that lies within the rays' fan (so a
-//!   wall's end between two rays is seen, as a bitmap sensor sees it); a reading
+//!   closest point of every obstacle that lies within the rays' fan seen
+//!   from an apex `ir_apex_mm` behind the sensor (so a wall's end between
+//!   two rays is seen, as a bitmap sensor sees it, and with the apex at the
+//!   robot's centre an obstacle touching the rim is seen by the sensor
+//!   whose sector it lies in: a robot cannot push blindly into it); a reading
 //!   below the floor is replaced by uniform noise in [0, floor), any other
 //!   gets multiplicative noise × (1 + U(−a, a)), clamped to [0, 1023].
 //! - Light reading: 500 (dark) minus, for every lit lamp within range and
@@ -20,7 +23,15 @@ use rand::Rng;
 
 use super::config::{ArenaConfig, RobotConfig};
 use crate::sim::random::uniform;
-use crate::sim::world2d::{boundary, distance, wrap_angle, Contact, Disc, Obstacles, Pose, Segment, Vec2};
+use std::f64::consts::FRAC_PI_2;
+
+use crate::sim::world2d::{boundary, cross, distance, dot, wrap_angle, Contact, Disc, Obstacles, Pose, Segment, Vec2};
+
+/// The sensors' origins and facing unit vectors at one pose.
+struct Frame {
+    origin: [Vec2; 8],
+    facing: [Vec2; 8],
+}
 
 /// Darkest light reading.
 pub const DARK: f64 = 500.0;
@@ -85,14 +96,27 @@ pub struct Body {
     pub position: [f64; 8],
     /// Sensor facing angles (rad).
     pub facing: [f64; 8],
+    /// Their cosines.
+    pub facing_cos: [f64; 8],
+    /// Their sines.
+    pub facing_sin: [f64; 8],
     /// Rear light sensors.
     pub rear: [usize; 2],
+    position_cos: [f64; 8],
+    position_sin: [f64; 8],
     ir_range: f64,
-    ir_rays: [f64; 3],
+    ir_apex: f64,
+    ray_cos: [f64; 3],
+    ray_sin: [f64; 3],
+    /// The rays' fan [lo, hi] (rad) and, when it lies within ±90°, the
+    /// tangents of its ends.
+    fan: [f64; 2],
+    fan_tan: Option<(f64, f64)>,
     ir_floor: f64,
     ir_noise: f64,
     light_range: f64,
-    light_half_angle: f64,
+    light_cos_half: f64,
+    cone_k: f64,
     light_noise: f64,
     /// The largest distance at which an obstacle can matter for sensing or
     /// collision this step (radius + IR range + a step).
@@ -125,6 +149,8 @@ impl Body {
             position[i] = rad(s[0]);
             facing[i] = rad(s[1]);
         }
+        let rays = c.ir_rays_deg.map(rad);
+        let fan = rays.iter().fold([0.0f64, 0.0f64], |[lo, hi], &r| [lo.min(r), hi.max(r)]);
         Body {
             radius: c.radius_mm,
             wheel_base: c.wheel_base_mm,
@@ -132,22 +158,39 @@ impl Body {
             motion_noise: c.motion_noise,
             position,
             facing,
+            facing_cos: facing.map(f64::cos),
+            facing_sin: facing.map(f64::sin),
             rear: c.rear_sensors,
+            position_cos: position.map(f64::cos),
+            position_sin: position.map(f64::sin),
             ir_range: c.ir_range_mm,
-            ir_rays: c.ir_rays_deg.map(rad),
+            ir_apex: c.ir_apex_mm,
+            ray_cos: rays.map(f64::cos),
+            ray_sin: rays.map(f64::sin),
+            fan,
+            fan_tan: (fan[0] > -FRAC_PI_2 && fan[1] < FRAC_PI_2).then(|| (fan[0].tan(), fan[1].tan())),
             ir_floor: c.ir_floor,
             ir_noise: c.ir_noise,
             light_range: c.light_range_mm,
-            light_half_angle: rad(c.light_half_angle_deg),
+            light_cos_half: rad(c.light_half_angle_deg).cos(),
+            cone_k: 1.5 * 60.0 / c.light_half_angle_deg,
             light_noise: c.light_noise,
             reach: c.radius_mm + c.ir_range_mm + 2.0 * c.speed_mm_per_step,
         }
     }
 
-    /// Where sensor `i` sits at `pose`.
-    fn sensor_origin(&self, pose: &Pose, i: usize) -> Vec2 {
-        let a = pose.heading + self.position[i];
-        [pose.x + self.radius * a.cos(), pose.y + self.radius * a.sin()]
+    /// Where the sensors sit at `pose` and where they face (unit vectors):
+    /// one `sin_cos` of the heading turns the body-frame directions.
+    fn frame(&self, pose: &Pose) -> Frame {
+        let (s, c) = pose.heading.sin_cos();
+        let rot = |x: f64, y: f64| [c * x - s * y, s * x + c * y];
+        let mut f = Frame { origin: [[0.0; 2]; 8], facing: [[0.0; 2]; 8] };
+        for i in 0..8 {
+            let p = rot(self.position_cos[i], self.position_sin[i]);
+            f.origin[i] = [pose.x + self.radius * p[0], pose.y + self.radius * p[1]];
+            f.facing[i] = rot(self.facing_cos[i], self.facing_sin[i]);
+        }
+        f
     }
 
     /// The obstacles that matter around `pose`, into `near`.
@@ -157,54 +200,98 @@ impl Body {
 
     /// The noise-free distance reading of sensor `i` at `pose`.
     pub fn ir_exact(&self, arena: &Arena, pose: &Pose, i: usize, near: &[usize]) -> f64 {
+        self.ir_at(arena, &self.frame(pose), i, near)
+    }
+
+    fn ir_at(&self, arena: &Arena, frame: &Frame, i: usize, near: &[usize]) -> f64 {
         if near.is_empty() {
             return 0.0;
         }
-        let o = self.sensor_origin(pose, i);
-        let facing = pose.heading + self.facing[i];
+        let o = frame.origin[i];
+        let f = frame.facing[i];
         let mut best: f64 = 0.0;
-        for off in self.ir_rays {
-            let a = facing + off;
-            let d = arena.obstacles.ray(o, [a.cos(), a.sin()], self.ir_range, near);
+        for (rc, rs) in self.ray_cos.iter().zip(&self.ray_sin) {
+            let dir = [f[0] * rc - f[1] * rs, f[1] * rc + f[0] * rs];
+            let d = arena.obstacles.ray(o, dir, self.ir_range, near);
             if d < self.ir_range {
                 best = best.max(IR_MAX * (1.0 - d / self.ir_range));
             }
         }
-        let (lo, hi) = self.ir_rays.iter().fold((0.0f64, 0.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
         for &k in near {
             let q = arena.obstacles.closest(k, o);
-            let d = distance(o, q);
-            if d < self.ir_range {
-                let bearing = wrap_angle((q[1] - o[1]).atan2(q[0] - o[0]) - facing);
-                if (lo..=hi).contains(&bearing) {
-                    best = best.max(IR_MAX * (1.0 - d / self.ir_range));
-                }
+            let w = [q[0] - o[0], q[1] - o[1]];
+            let d = (w[0] * w[0] + w[1] * w[1]).sqrt();
+            // the fan's apex sits `ir_apex` behind the sensor
+            let a = [w[0] + self.ir_apex * f[0], w[1] + self.ir_apex * f[1]];
+            if d < self.ir_range && self.in_fan(dot(f, a), cross(f, a)) {
+                best = best.max(IR_MAX * (1.0 - d / self.ir_range));
             }
         }
         best
     }
 
+    /// Whether the direction with components `x` ahead and `y` to the left
+    /// of a sensor lies within its rays' fan [lo, hi] (by tangents when the
+    /// fan lies within ±90°, as the default ±15° does).
+    fn in_fan(&self, x: f64, y: f64) -> bool {
+        match self.fan_tan {
+            Some((lo, hi)) => x > 0.0 && y >= x * lo && y <= x * hi,
+            None => (self.fan[0]..=self.fan[1]).contains(&y.atan2(x)),
+        }
+    }
+
     /// The noise-free light reading of sensor `i` at `pose` with the lamps
     /// `lit`.
     pub fn light_exact(&self, arena: &Arena, pose: &Pose, i: usize, lit: &[bool]) -> f64 {
-        let o = self.sensor_origin(pose, i);
-        let facing = pose.heading + self.facing[i];
+        self.light_at(arena, &self.frame(pose), i, lit)
+    }
+
+    fn light_at(&self, arena: &Arena, frame: &Frame, i: usize, lit: &[bool]) -> f64 {
+        let o = frame.origin[i];
+        let f = frame.facing[i];
         let mut drop = 0.0;
         for (lamp, &on) in arena.lamps.iter().zip(lit) {
             if !on {
                 continue;
             }
-            let d = distance(o, *lamp);
-            if d >= self.light_range {
+            let v = [lamp[0] - o[0], lamp[1] - o[1]];
+            let d2 = v[0] * v[0] + v[1] * v[1];
+            if d2 >= self.light_range * self.light_range {
                 continue;
             }
-            let angle = wrap_angle((lamp[1] - o[1]).atan2(lamp[0] - o[0]) - facing);
-            if angle.abs() < self.light_half_angle {
-                let cone = (1.5 * angle * std::f64::consts::FRAC_PI_3 / self.light_half_angle).cos();
-                drop += cone.max(0.0) * (self.light_range - d) / self.light_range * (DARK - BRIGHT);
+            let d = d2.sqrt();
+            // cos of the angle between the facing and the lamp
+            let c = if d > 0.0 { (dot(f, v) / d).clamp(-1.0, 1.0) } else { 1.0 };
+            if c > self.light_cos_half {
+                drop += self.cone(c) * (self.light_range - d) / self.light_range * (DARK - BRIGHT);
             }
         }
         (DARK - drop).max(BRIGHT)
+    }
+
+    /// `cos(k·a)` for the angle a with cos a = `c` (a in [0, π]) and
+    /// k = 1.5 · 60° / half-angle, floored at 0; for k = 1.5 by
+    /// `cos 1.5a = cos a · cos(a/2) − sin a · sin(a/2)` with the half-angle
+    /// formulas, without inverse trigonometry.
+    fn cone(&self, c: f64) -> f64 {
+        let v = if self.cone_k == 1.5 {
+            let half_c = (0.5 * (1.0 + c)).sqrt();
+            let half_s = (0.5 * (1.0 - c)).max(0.0).sqrt();
+            let s = (1.0 - c * c).max(0.0).sqrt();
+            c * half_c - s * half_s
+        } else {
+            (self.cone_k * c.acos()).cos()
+        };
+        v.max(0.0)
+    }
+
+    /// Whether some lamp is within light range of some sensor at `pose`.
+    fn any_lamp_near(&self, arena: &Arena, pose: &Pose) -> bool {
+        let reach = self.light_range + self.radius;
+        arena.lamps.iter().any(|l| {
+            let (dx, dy) = (l[0] - pose.x, l[1] - pose.y);
+            dx * dx + dy * dy < reach * reach
+        })
     }
 
     /// All readings at `pose`, with noise from `rng`.
@@ -217,14 +304,16 @@ impl Body {
         rng: &mut R,
     ) -> Readings {
         let mut r = Readings::default();
+        let frame = self.frame(pose);
+        let lamps = self.any_lamp_near(arena, pose);
         for i in 0..8 {
-            let d = self.ir_exact(arena, pose, i, near);
+            let d = self.ir_at(arena, &frame, i, near);
             r.ir[i] = if d < self.ir_floor {
                 self.ir_floor * uniform(rng)
             } else {
                 (d * (1.0 + self.ir_noise * (2.0 * uniform(rng) - 1.0))).clamp(0.0, IR_MAX)
             };
-            let l = self.light_exact(arena, pose, i, lit);
+            let l = if lamps { self.light_at(arena, &frame, i, lit) } else { DARK };
             r.light[i] = (l * (1.0 + self.light_noise * (2.0 * uniform(rng) - 1.0))).clamp(BRIGHT, DARK);
         }
         r
@@ -291,7 +380,8 @@ pub(crate) mod tests {
             ],
             rear_sensors: [6, 7],
             ir_range_mm: 58.0,
-            ir_rays_deg: [-15.0, 0.0, 15.0],
+            ir_apex_mm: 27.5,
+            ir_rays_deg: [-22.5, 0.0, 22.5],
             ir_floor: 7.0,
             ir_noise: 0.1,
             light_range_mm: 250.0,
@@ -321,7 +411,7 @@ pub(crate) mod tests {
         body.near(&arena, &pose, &mut near);
         let front = body.ir_exact(&arena, &pose, 2, &near);
         // the sensor sits at 10° on the rim: slightly behind the front point
-        let o = body.sensor_origin(&pose, 2);
+        let o = body.frame(&pose).origin[2];
         let d = 500.0 - o[0];
         assert!((front - IR_MAX * (1.0 - d / 58.0)).abs() < 1e-9, "{front}");
         assert_eq!(body.ir_exact(&arena, &pose, 6, &near), 0.0, "the rear sensor sees nothing");

@@ -5,7 +5,7 @@ use crate::config::shipped::Shipped;
 
 /// The model's shipped studies, found by name from any folder.
 pub static SHIPPED: &[Shipped] = &[
-    Shipped { name: super::NAME, text: include_str!("../../../studies/emotion/emotion.toml") },
+    Shipped { name: super::NAME, text: include_str!("../../../studies/emotion.toml") },
     Shipped { name: "emotion_events", text: include_str!("../../../studies/emotion/emotion_events.toml") },
     Shipped { name: "emotion_demanding", text: include_str!("../../../studies/emotion/emotion_demanding.toml") },
 ];

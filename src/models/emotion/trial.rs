@@ -16,7 +16,7 @@
 //!    brick ring within reach of its lamp opens that source's window when it
 //!    has energy;
 //! 6. with a window open, eating: `gain_max · rear` with rear the brighter
-//!    rear sensor's light level minus 0.5, in [0, 0.5], scaled to [0, 1],
+//!    rear sensor's light level above `eat_from`, scaled to [0, 1],
 //!    taken from the source; sources refill linearly; an empty source's light
 //!    goes off and comes back on at `light_on_at` of its capacity.
 //!
@@ -233,7 +233,7 @@ pub fn run_trial(study: &EmotionStudy, seed: u64, index: usize, level: usize) ->
             }
         }
         let rear = body.rear.iter().map(|&i| readings.light_level(i)).fold(0.0, f64::max);
-        let rear = 2.0 * (rear - 0.5).clamp(0.0, 0.5);
+        let rear = ((rear - e.eat_from) / (1.0 - e.eat_from)).clamp(0.0, 1.0);
         let mut gained = 0.0;
         if let Some(s) = sources.iter().position(|s| s.window > 0) {
             let g = (e.gain_max * rear).min(sources[s].level).min(1.0 - energy).max(0.0);
