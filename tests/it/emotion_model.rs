@@ -135,7 +135,7 @@ fn bad_study_files_are_clear_errors() {
         ("summary_periods = [4, 6]", "summary_periods = [4, 9]", "emotion.protocol.summary_periods"),
         ("interval = 35,", "interval = 0,", "emotion.controllers.interval_triggered.interval"),
         ("levels = [\"hand_crafted\",", "levels = [\"hand_made\",", "no controller \"hand_made\""),
-        ("lamps = [[160.0, 200.0],", "lamps = [[1600.0, 200.0],", "emotion.arena.lamps[0]"),
+        ("lamps = [[90.0, 90.0],", "lamps = [[1600.0, 90.0],", "emotion.arena.lamps[0]"),
         ("gamma = 0.9 ", "gamma = 1.0 ", "emotion.learner.gamma"),
         ("a = \"event_triggered\"", "a = \"events\"", "emotion.contrast.a"),
         ("sensors_deg = [[90, 90], ", "sensors_deg = [", "emotion.robot.sensors_deg"),

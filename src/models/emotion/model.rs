@@ -5,6 +5,7 @@
 
 use std::path::Path;
 
+use polars::prelude::DataFrame;
 use serde::Deserialize;
 
 use super::config::{EmotionModel, OutputConfig, TRIAL_METRICS};
@@ -85,7 +86,8 @@ impl StudyModel for Emotion {
 
     fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables> {
         let study = EmotionStudy::from_file(file)?;
-        tables(simulate(&study, seed, n, threads)?)
+        let out = simulate(&study, seed, n, threads)?;
+        tables(&study, out)
     }
 
     fn simulate_range(
@@ -96,7 +98,8 @@ impl StudyModel for Emotion {
         threads: Option<usize>,
     ) -> StudyResult<Option<SimulatedTables>> {
         let study = EmotionStudy::from_file(file)?;
-        tables(super::simulate_range(&study, seed, range, threads)?).map(Some)
+        let out = super::simulate_range(&study, seed, range, threads)?;
+        tables(&study, out).map(Some)
     }
 
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
@@ -111,13 +114,28 @@ impl StudyModel for Emotion {
     }
 }
 
-/// The simulated tables of `out`.
-fn tables(out: EmotionOutput) -> StudyResult<SimulatedTables> {
+/// `rows` as a frame, or (`asked` and no rows) an empty frame of the same
+/// columns, so every shard of a sharded run has the same tables (the trace
+/// is trial 0's and goes with one shard only).
+fn frame_of<T: serde::Serialize + Default>(rows: &[T], asked: bool) -> StudyResult<Option<DataFrame>> {
+    if !rows.is_empty() {
+        return Ok(rows_to_frame(rows)?);
+    }
+    if !asked {
+        return Ok(None);
+    }
+    Ok(rows_to_frame(&[T::default()])?.map(|f| f.head(Some(0))))
+}
+
+/// The simulated tables of a cohort (or slice) `out`, in the order they are
+/// written.
+fn tables(study: &EmotionStudy, out: EmotionOutput) -> StudyResult<SimulatedTables> {
+    let o = &study.model.output;
     let tables = present([
         (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
         ("periods", rows_to_frame(&out.periods)?),
-        ("triggers", rows_to_frame(&out.triggers)?),
-        ("trace", rows_to_frame(&out.trace)?),
+        ("triggers", frame_of(&out.triggers, o.triggers_per_trial > 0)?),
+        ("trace", frame_of(&out.trace, o.trace_every > 0 && o.trace_rows > 0)?),
     ]);
     Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
 }

@@ -103,7 +103,7 @@ pub struct PeriodRow {
 }
 
 /// One trigger.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct TriggerRow {
     /// The controller.
     pub controller: String,
@@ -136,7 +136,7 @@ pub struct TriggerRow {
 }
 
 /// One traced step.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct TraceRow {
     /// The controller.
     pub controller: String,
