@@ -5,9 +5,11 @@
 
 use std::path::Path;
 
+use polars::prelude::DataFrame;
 use serde::Deserialize;
 
 use super::config::{EmotionModel, OutputConfig, TRIAL_METRICS};
+use super::rows::EmotionOutput;
 use super::{simulate, trial::run_trial, EmotionStudy, NAME};
 use crate::config::{ModelSchema, StudyFile, TableBox};
 use crate::data::LongData;
@@ -85,13 +87,19 @@ impl StudyModel for Emotion {
     fn simulate(&self, file: &StudyFile, seed: u64, n: usize, threads: Option<usize>) -> StudyResult<SimulatedTables> {
         let study = EmotionStudy::from_file(file)?;
         let out = simulate(&study, seed, n, threads)?;
-        let tables = present([
-            (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
-            ("periods", rows_to_frame(&out.periods)?),
-            ("triggers", rows_to_frame(&out.triggers)?),
-            ("trace", rows_to_frame(&out.trace)?),
-        ]);
-        Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
+        tables(&study, out)
+    }
+
+    fn simulate_range(
+        &self,
+        file: &StudyFile,
+        seed: u64,
+        range: std::ops::Range<usize>,
+        threads: Option<usize>,
+    ) -> StudyResult<Option<SimulatedTables>> {
+        let study = EmotionStudy::from_file(file)?;
+        let out = super::simulate_range(&study, seed, range, threads)?;
+        tables(&study, out).map(Some)
     }
 
     fn power_cohort(&self, file: &StudyFile) -> PowerResult<PowerCohort> {
@@ -104,6 +112,32 @@ impl StudyModel for Emotion {
     fn extra_outputs(&self, file: &StudyFile, simulated: &SimulatedTables, dir: &Path) -> StudyResult<()> {
         super::tables::write_extras(file, simulated, dir)
     }
+}
+
+/// `rows` as a frame, or (`asked` and no rows) an empty frame of the same
+/// columns, so every shard of a sharded run has the same tables (the trace
+/// is trial 0's and goes with one shard only).
+fn frame_of<T: serde::Serialize + Default>(rows: &[T], asked: bool) -> StudyResult<Option<DataFrame>> {
+    if !rows.is_empty() {
+        return Ok(rows_to_frame(rows)?);
+    }
+    if !asked {
+        return Ok(None);
+    }
+    Ok(rows_to_frame(&[T::default()])?.map(|f| f.head(Some(0))))
+}
+
+/// The simulated tables of a cohort (or slice) `out`, in the order they are
+/// written.
+fn tables(study: &EmotionStudy, out: EmotionOutput) -> StudyResult<SimulatedTables> {
+    let o = &study.model.output;
+    let tables = present([
+        (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
+        ("periods", rows_to_frame(&out.periods)?),
+        ("triggers", frame_of(&out.triggers, o.triggers_per_trial > 0)?),
+        ("trace", frame_of(&out.trace, o.trace_every > 0 && o.trace_rows > 0)?),
+    ]);
+    Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
 }
 
 /// Emotion cohorts producing only their trials rows.
