@@ -266,39 +266,48 @@ pub fn chisq_sf(x: f64, df: f64) -> StatsResult<f64> {
 // Standard normal
 // ---------------------------------------------------------------------------
 
-/// Φ(x), the standard normal CDF (R's `pnorm`); NaN for NaN.
+/// Φ(x), the standard normal CDF (R's `pnorm`); NaN for NaN. The one Φ of
+/// the crate.
 ///
-/// |x| ≤ 1: Φ(x) = 1/2 + φ(x) Σ x^(2k+1) / (1·3·…·(2k+1)) (A&S 26.2.10);
-/// otherwise Φ(-|x|) = Q(1/2, x²/2) / 2 by the continued fraction of Q.
+/// Φ(x) = erfc(y*) / 2 with y* = −x/√2, by [`erfc`]. y* is not a double: y =
+/// fl(−x/√2) is off by e = y* − y (computed exactly by Dekker's product and
+/// the rounding error of the constant 1/√2), and erfc(y + e) = erfc(y) −
+/// e (2/√π) e^(−y²) to first order restores the relative accuracy the
+/// rounding of y would cost in the tails (a relative error of 2y·e, ~1e-13 at
+/// x = −36). Relative error below 1e-15 for |x| ≤ 38 against mpmath
+/// (`tests/reference/normal_mpmath.py`), down to Φ(−38) ≈ 2.9e-316.
+///
+/// ```
+/// use study::stats::distributions::normal_cdf;
+/// assert!((normal_cdf(1.959963984540054) - 0.975).abs() < 1e-15);
+/// assert_eq!(normal_cdf(0.0), 0.5);
+/// ```
 pub fn normal_cdf(x: f64) -> f64 {
     if x.is_nan() {
         return f64::NAN;
     }
-    let z = x.abs();
-    if z <= 1.0 {
-        let z2 = z * z;
-        let mut term = z;
-        let mut sum = z;
-        let mut k = 1.0;
-        while term > sum * EPS * 0.25 {
-            term *= z2 / (2.0 * k + 1.0);
-            sum += term;
-            k += 1.0;
-        }
-        let half_width = normal_pdf_abs(z) * sum;
-        return if x >= 0.0 { 0.5 + half_width } else { 0.5 - half_width };
+    if x.abs() > 40.0 {
+        // Φ(−40) ≈ 3.7e-350 is below the least subnormal
+        return if x > 0.0 { 1.0 } else { 0.0 };
     }
-    let tail = if z > 40.0 {
-        0.0
-    } else {
-        // Q(1/2, w) = w^(1/2) e^-w / Γ(1/2) · h  with w = z²/2, so Φ(-z) = φ(z) z h / 2.
-        0.5 * z * normal_pdf_abs(z) * gamma_cf(0.5, 0.5 * z * z)
-    };
-    if x > 0.0 {
-        1.0 - tail
-    } else {
-        tail
-    }
+    // 1/√2 − fl(1/√2)
+    const FRAC_1_SQRT_2_LO: f64 = -4.833_646_656_726_457e-17;
+    let c = std::f64::consts::FRAC_1_SQRT_2;
+    let y = -x * c;
+    let e = product_error(-x, c, y) + (-x) * FRAC_1_SQRT_2_LO;
+    let (r, gauss) = cody_erfc(y);
+    0.5 * (r - e * std::f64::consts::FRAC_2_SQRT_PI * gauss)
+}
+
+/// a·b − p exactly, for p = fl(a·b) (Dekker's product with Veltkamp's
+/// splitting, 1971; no overflow for the |a·b| < 1e300 used here).
+#[inline]
+fn product_error(a: f64, b: f64, p: f64) -> f64 {
+    const SPLIT: f64 = 134_217_729.0; // 2^27 + 1
+    let (ca, cb) = (SPLIT * a, SPLIT * b);
+    let (ah, bh) = (ca - (ca - a), cb - (cb - b));
+    let (al, bl) = (a - ah, b - bh);
+    ((ah * bh - p) + ah * bl + al * bh) + al * bl
 }
 
 /// erfc(x) by W. J. Cody's rational Chebyshev approximations ("Rational
@@ -307,8 +316,20 @@ pub fn normal_cdf(x: f64) -> f64 {
 /// erf(x) = x P(x²)/Q(x²) for |x| ≤ 0.46875, erfc(y) = e^(−y²) P(y)/Q(y) for
 /// y ≤ 4, and erfc(y) = e^(−y²)/y (1/√π − R(1/y²)) beyond. Relative error
 /// ~1e-16 (statrs 0.19's erfc is off by up to ~5e-11, too much here).
-#[allow(clippy::excessive_precision)] // the published coefficients, as published
+///
+/// ```
+/// use study::stats::distributions::erfc;
+/// assert!((erfc(1.0) - 0.157_299_207_050_285_13).abs() < 1e-16);
+/// ```
 pub fn erfc(x: f64) -> f64 {
+    cody_erfc(x).0
+}
+
+/// (erfc(x), e^(−x²)) by [`erfc`]'s approximations: the Gaussian factor each
+/// range computes anyway, which [`normal_cdf`]'s correction needs.
+#[allow(clippy::excessive_precision)] // the published coefficients, as published
+#[inline]
+fn cody_erfc(x: f64) -> (f64, f64) {
     const A: [f64; 5] = [
         3.161_123_743_870_565_6,
         113.864_154_151_050_156,
@@ -364,17 +385,18 @@ pub fn erfc(x: f64) -> f64 {
             num = (num + A[i]) * ysq;
             den = (den + B[i]) * ysq;
         }
-        return 1.0 - x * (num + A[3]) / (den + B[3]);
+        return (1.0 - x * (num + A[3]) / (den + B[3]), (-ysq).exp());
     }
-    let r = if y <= 4.0 {
+    let (r, gauss) = if y <= 4.0 {
         let mut num = C[8] * y;
         let mut den = y;
         for i in 0..7 {
             num = (num + C[i]) * y;
             den = (den + D[i]) * y;
         }
-        (num + C[7]) / (den + D[7]) * (-y * y).exp()
-    } else if y < 26.6 {
+        let gauss = (-y * y).exp();
+        ((num + C[7]) / (den + D[7]) * gauss, gauss)
+    } else if y < 27.5 {
         let ysq = 1.0 / (y * y);
         let mut num = P[5] * ysq;
         let mut den = ysq;
@@ -384,15 +406,17 @@ pub fn erfc(x: f64) -> f64 {
         }
         let r = ysq * (num + P[4]) / (den + Q[4]);
         // e^(−y²) split as e^(−t²) e^(−(y−t)(y+t)) with t = y rounded to 1/16, for relative accuracy
+        // (erfc underflows to 0 beyond y ≈ 27.3; Cody stops at 26.543, before the subnormals)
         let t = (y * 16.0).trunc() / 16.0;
-        (FRAC_1_SQRT_PI - r) / y * (-t * t).exp() * (-(y - t) * (y + t)).exp()
+        let gauss = (-t * t).exp() * (-(y - t) * (y + t)).exp();
+        ((FRAC_1_SQRT_PI - r) / y * gauss, gauss)
     } else {
-        0.0
+        (0.0, 0.0)
     };
     if x < 0.0 {
-        2.0 - r
+        (2.0 - r, gauss)
     } else {
-        r
+        (r, gauss)
     }
 }
 

@@ -71,7 +71,7 @@
 
 use std::cell::RefCell;
 
-use super::distributions::{erfc, ln_gamma, stirling_delta, t_quantile};
+use super::distributions::{ln_gamma, normal_cdf, stirling_delta, t_quantile};
 use super::{StatsError, StatsResult};
 
 const LN_2PI: f64 = 1.837_877_066_409_345_5;
@@ -339,14 +339,6 @@ enum Tail {
     Lower,
     /// P(Q > q)
     Upper,
-}
-
-/// Φ(x) = erfc(−x/√2) / 2, by [`erfc`]: the grids of this module want its
-/// speed (a rational function, no iteration); [`super::distributions::normal_cdf`]
-/// is more accurate far in the lower tail.
-#[inline]
-fn norm_cdf(x: f64) -> f64 {
-    0.5 * erfc(-x * std::f64::consts::FRAC_1_SQRT_2)
 }
 
 #[inline]
@@ -617,8 +609,8 @@ fn infinite_df(q: f64, k: usize, tail: Tail) -> f64 {
     // The upper tail is 1 − W while W ≤ 1/2 (no loss of relative accuracy).
     let inner = if tail == Tail::Upper && q >= range_median(k) { Inner::V } else { Inner::W };
     let (lo, hi) = InnerGrid::window(k, h, zlo, zhi, inner, q);
-    let grid = InnerGrid::new(k, h, zlo, hi, |i| norm_cdf(zlo + i as f64 * h));
-    let b: Vec<f64> = (lo..hi).map(|i| norm_cdf(zlo + i as f64 * h - q)).collect();
+    let grid = InnerGrid::new(k, h, zlo, hi, |i| normal_cdf(zlo + i as f64 * h));
+    let b: Vec<f64> = (lo..hi).map(|i| normal_cdf(zlo + i as f64 * h - q)).collect();
     let val = grid.integrate(inner, lo, &b);
     match (tail, inner) {
         (Tail::Upper, Inner::W) => 1.0 - val,
@@ -862,11 +854,11 @@ fn finite_df(q: f64, k: usize, nu: f64, tail: Tail) -> f64 {
         let lattice_evals = (l_max - l_min + 1).max(0) as usize + if rz == 1 { 0 } else { n_grid };
         let use_lattice = lattice_evals < direct_evals;
         let lattice: Vec<f64> =
-            if use_lattice { (l_min..=l_max).map(|l| norm_cdf(zlo + l as f64 * d)).collect() } else { Vec::new() };
+            if use_lattice { (l_min..=l_max).map(|l| normal_cdf(zlo + l as f64 * d)).collect() } else { Vec::new() };
         let grid = if use_lattice && rz == 1 {
             InnerGrid::new(k, hz, zlo, n_grid, |i| lattice[(i as i64 - l_min) as usize])
         } else {
-            InnerGrid::new(k, hz, zlo, n_grid, |i| norm_cdf(zlo + i as f64 * hz))
+            InnerGrid::new(k, hz, zlo, n_grid, |i| normal_cdf(zlo + i as f64 * hz))
         };
         let mut buf: Vec<f64> = Vec::with_capacity(n_grid);
         let mut next = 0;
@@ -893,7 +885,7 @@ fn finite_df(q: f64, k: usize, nu: f64, tail: Tail) -> f64 {
             } else {
                 let w = j as f64 * hs * q;
                 buf.clear();
-                buf.extend((lo..hi).map(|i| norm_cdf(zlo + i as f64 * hz - w)));
+                buf.extend((lo..hi).map(|i| normal_cdf(zlo + i as f64 * hz - w)));
                 grid.integrate(inner, lo, &buf)
             };
             let val = if tail == Tail::Upper && inner == Inner::W { 1.0 - val } else { val };

@@ -54,6 +54,7 @@ mod stats_distributions;
 mod stats_factorial;
 mod stats_nist_anova;
 mod stats_nonparametric;
+mod stats_normal;
 mod stats_paper_values;
 mod stats_realdata;
 mod stats_regression;
