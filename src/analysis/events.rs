@@ -31,11 +31,11 @@ pub fn count_events(
     let mut records = Vec::with_capacity(levels.len() * patterns.len());
     for (l, level) in levels.iter().enumerate() {
         for pattern in &patterns {
-            records.push(AnalysisRecord::InteractionPattern {
+            records.push(AnalysisRecord::from(crate::analysis::kinds::describe::PatternRecord {
                 level: level.clone(),
                 pattern: pattern.clone(),
                 count: counts[l].get(pattern).copied().unwrap_or(0),
-            });
+            }));
         }
     }
     Ok(records)

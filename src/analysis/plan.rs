@@ -555,7 +555,7 @@ fn push_tukey(
     out: &mut AnalysisOutput,
 ) {
     for pair in tukey.pairs {
-        out.analyses.push(AnalysisRecord::Tukey {
+        out.analyses.push(AnalysisRecord::from(posthoc::TukeyRecord {
             metric: metric.to_string(),
             design,
             a: levels[pair.a].clone(),
@@ -567,7 +567,7 @@ fn push_tukey(
             p_adj: pair.p_adj,
             ci_low: pair.ci_low,
             ci_high: pair.ci_high,
-        });
+        }));
     }
 }
 

@@ -6,6 +6,7 @@
 use crate::stats::pairwise::PAdjust;
 use std::borrow::Cow;
 
+use super::kinds::correlation::MatrixRecord;
 use super::kinds::paired::PairedResult;
 use super::units::representable;
 use super::{AnalysisOutput, AnalysisRecord};
@@ -149,14 +150,14 @@ pub(crate) fn correlation_matrix(
         let matrix = stats::correlation::correlation_matrix(&vars, stats::correlation::CorrMethod::Pearson)
             .map_err(|e| AnalysisError::stats("correlation matrix of the metrics", e))?;
         let p_adjusted = adjust.map(|method| adjusted_matrix(&matrix.p, method));
-        out.analyses.push(AnalysisRecord::CorrelationMatrix {
+        out.analyses.push(AnalysisRecord::from(MatrixRecord {
             variables: metrics.to_vec(),
             r: matrix.r,
             p: matrix.p,
             n: matrix.n,
             adjust,
             p_adjusted,
-        });
+        }));
         return Ok(());
     }
     let k = metrics.len();
@@ -181,13 +182,13 @@ pub(crate) fn correlation_matrix(
          for the pair with the fewest)"
     ));
     let p_adjusted = adjust.map(|method| adjusted_matrix(&p, method));
-    out.analyses.push(AnalysisRecord::CorrelationMatrix {
+    out.analyses.push(AnalysisRecord::from(MatrixRecord {
         variables: metrics.to_vec(),
         r,
         p,
         n: n_min,
         adjust,
         p_adjusted,
-    });
+    }));
     Ok(())
 }

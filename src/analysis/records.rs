@@ -3,10 +3,16 @@
 //! kind's name) and the field names below, which scripts and baselines rely
 //! on. What the fields mean (statistic, df, p, effect, CI) is said once, by
 //! the record's [`Kind`]; read back, a record is a [`super::kinds::Record`].
+//!
+//! A kind's record is either a variant here (the older kinds) or, for a kind
+//! whose record type implements [`KindRecord`], the generic
+//! [`AnalysisRecord::Typed`] made by `AnalysisRecord::from(record)`: such a
+//! kind needs no edit in this file (see [`super::kinds::typed`]).
 
 use serde::Serialize;
 
-use super::kinds::{anova, correlation, describe, factorial, posthoc, ttest, Kind, Summary};
+use super::kinds::typed::{KindRecord, Typed};
+use super::kinds::{anova, correlation, describe, factorial, ttest, Kind, Summary};
 use crate::stats::correlation::{Pearson, Spearman};
 use crate::stats::descriptive::Descriptives;
 use crate::stats::reliability::CronbachAlpha;
@@ -28,20 +34,6 @@ pub enum AnalysisRecord {
         metric: String,
         #[serde(flatten)]
         result: crate::stats::rm_anova::RmAnova,
-    },
-    /// One Tukey-adjusted pairwise comparison (within or between).
-    Tukey {
-        metric: String,
-        design: crate::data::Design,
-        a: String,
-        b: String,
-        diff: f64,
-        se: f64,
-        df: f64,
-        q: f64,
-        p_adj: f64,
-        ci_low: f64,
-        ci_high: f64,
     },
     /// Welch's two-sample t-test.
     WelchT {
@@ -97,21 +89,6 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: Spearman,
     },
-    /// How often an observable event (interaction pattern) occurred at a level.
-    InteractionPattern { level: String, pattern: String, count: usize },
-    /// A matrix of pairwise Pearson correlations with their p-values.
-    CorrelationMatrix {
-        variables: Vec<String>,
-        r: Vec<Vec<f64>>,
-        p: Vec<Vec<f64>>,
-        n: usize,
-        /// The multiplicity adjustment of `p_adjusted`, when one was asked for.
-        #[serde(skip_serializing_if = "Option::is_none")]
-        adjust: Option<crate::stats::pairwise::PAdjust>,
-        /// `p` adjusted over the k(k − 1)/2 pairs (the diagonal stays 0).
-        #[serde(skip_serializing_if = "Option::is_none")]
-        p_adjusted: Option<Vec<Vec<f64>>>,
-    },
     /// One effect of a factorial ANOVA.
     FactorialAnova {
         metric: String,
@@ -138,25 +115,6 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: super::kinds::paired::PairedResult,
     },
-    /// McDonald's ω total of a scale.
-    McdonaldOmega { scale: String, items: Vec<String>, omega_total: f64, omega_h: f64, k: usize, n: usize },
-    /// One of the six intraclass correlations of a metric.
-    Icc {
-        metric: String,
-        #[serde(rename = "type")]
-        form: crate::stats::icc::IccKind,
-        icc: Option<f64>,
-        #[serde(rename = "F")]
-        f: f64,
-        df1: f64,
-        df2: f64,
-        p: f64,
-        ci_low: Option<f64>,
-        ci_high: Option<f64>,
-        n_targets: usize,
-        k_raters: usize,
-        conf_level: f64,
-    },
     /// The repeated-measures correlation of two metrics.
     RmCorr {
         x: String,
@@ -164,18 +122,19 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: crate::stats::rm_corr::RmCorr,
     },
-    /// The Kaplan–Meier curve of one group.
-    KaplanMeier(super::survival_records::KaplanMeierRecord),
-    /// The log-rank test of the groups of a grouping.
-    #[serde(rename = "logrank")]
-    LogRank(super::survival_records::LogRankRecord),
-    /// Fisher's exact test of a binary metric between two levels.
-    FisherExact(super::survival_records::FisherRecord),
-    /// Pearson's χ² test of a binary metric over the levels.
-    ChiSquare(super::survival_records::ChiSquareRecord),
     /// A rank test or an assumption check (tagged by its own test).
     #[serde(untagged)]
     Nonparametric(super::nonpar_records::NonparRecord),
+    /// The record of any kind whose record type is its own
+    /// ([`KindRecord`]), written with its kind's `"test"` first.
+    #[serde(untagged)]
+    Typed(Typed),
+}
+
+impl<T: KindRecord> From<T> for AnalysisRecord {
+    fn from(record: T) -> AnalysisRecord {
+        AnalysisRecord::Typed(Typed::new(record))
+    }
 }
 
 impl AnalysisRecord {
@@ -185,7 +144,6 @@ impl AnalysisRecord {
         match self {
             AnalysisRecord::Descriptives { .. } => &describe::DESCRIPTIVES,
             AnalysisRecord::RmAnova { .. } => &anova::RM_ANOVA,
-            AnalysisRecord::Tukey { .. } => &posthoc::TUKEY,
             AnalysisRecord::WelchT { .. } => &ttest::WELCH_T,
             AnalysisRecord::StudentT { .. } => &ttest::STUDENT_T,
             AnalysisRecord::Anova { .. } => &anova::ANOVA,
@@ -193,20 +151,13 @@ impl AnalysisRecord {
             AnalysisRecord::CronbachAlpha { .. } => &describe::CRONBACH_ALPHA,
             AnalysisRecord::Pearson { .. } => &correlation::PEARSON,
             AnalysisRecord::Spearman { .. } => &correlation::SPEARMAN,
-            AnalysisRecord::CorrelationMatrix { .. } => &correlation::CORRELATION_MATRIX,
-            AnalysisRecord::InteractionPattern { .. } => &describe::INTERACTION_PATTERN,
             AnalysisRecord::FactorialAnova { .. } => &factorial::FACTORIAL_ANOVA,
             AnalysisRecord::Emmean { .. } => &factorial::EMMEAN,
             AnalysisRecord::EmmeansContrast { .. } => &factorial::EMMEANS_CONTRAST,
             AnalysisRecord::Nonparametric(r) => r.kind(),
             AnalysisRecord::PairedT { .. } => &super::kinds::paired::PAIRED_T,
             AnalysisRecord::RmCorr { .. } => &super::kinds::rm_corr::RM_CORR,
-            AnalysisRecord::McdonaldOmega { .. } => &super::kinds::scales::MCDONALD_OMEGA,
-            AnalysisRecord::Icc { .. } => &super::kinds::scales::ICC,
-            AnalysisRecord::KaplanMeier(r) => super::survival_records::OutcomeKind::kind(r),
-            AnalysisRecord::LogRank(r) => super::survival_records::OutcomeKind::kind(r),
-            AnalysisRecord::FisherExact(r) => super::survival_records::OutcomeKind::kind(r),
-            AnalysisRecord::ChiSquare(r) => super::survival_records::OutcomeKind::kind(r),
+            AnalysisRecord::Typed(r) => r.kind(),
         }
     }
 
@@ -217,27 +168,39 @@ impl AnalysisRecord {
 
     /// The record read through its kind's contract.
     pub fn summary(&self) -> Summary {
-        self.kind().summary_of(self)
+        match self {
+            AnalysisRecord::Typed(r) => r.summary(),
+            _ => self.kind().summary_of(self),
+        }
+    }
+
+    /// The record as a `T`, if it is one (a record of the generic form).
+    pub fn get<T: KindRecord>(&self) -> Option<&T> {
+        match self {
+            AnalysisRecord::Typed(r) => r.get(),
+            _ => None,
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::kinds::posthoc;
 
     #[test]
     fn every_record_has_a_registered_kind_matching_its_tag() {
         let records = [
-            AnalysisRecord::InteractionPattern { level: "x".into(), pattern: "p".into(), count: 1 },
-            AnalysisRecord::CorrelationMatrix {
-                variables: vec![],
-                r: vec![],
-                p: vec![],
-                n: 0,
+            AnalysisRecord::from(describe::PatternRecord { level: "x".into(), pattern: "p".into(), count: 1 }),
+            AnalysisRecord::from(correlation::MatrixRecord {
+                variables: vec!["a".into(), "b".into()],
+                r: vec![vec![1.0, f64::NAN], vec![f64::NAN, 1.0]],
+                p: vec![vec![0.0, 0.5], vec![0.5, 0.0]],
+                n: 3,
                 adjust: None,
                 p_adjusted: None,
-            },
-            AnalysisRecord::Tukey {
+            }),
+            AnalysisRecord::from(posthoc::TukeyRecord {
                 metric: "m".into(),
                 design: crate::data::Design::Within,
                 a: "a".into(),
@@ -249,16 +212,23 @@ mod tests {
                 p_adj: 0.001,
                 ci_low: -0.8,
                 ci_high: -0.2,
-            },
+            }),
         ];
         for rec in &records {
             let json = serde_json::to_value(rec).expect("a record serialises");
             assert_eq!(json["test"], rec.test_name());
             assert!(crate::analysis::kinds::kind(rec.test_name()).is_some());
             // the typed summary and the summary read back agree
-            let back = crate::analysis::kinds::Record::from_value(&json).unwrap().summary().unwrap();
+            let read = crate::analysis::kinds::Record::from_value(&json).unwrap();
+            let back = read.summary().unwrap();
             let typed = rec.summary();
             assert_eq!(format!("{typed:?}"), format!("{back:?}"));
+            // a record of the generic form reads back into its own type, which
+            // writes the same bytes (NaN as null and back)
+            if let AnalysisRecord::Typed(t) = rec {
+                let again = read.typed.as_ref().expect("read back typed");
+                assert_eq!(serde_json::to_string(again).unwrap(), serde_json::to_string(t).unwrap());
+            }
         }
         let s = records[2].summary();
         assert_eq!((s.statistic, s.p, s.effect, s.df(), s.ci), (7.07, 0.001, -0.5, &[28.0][..], [-0.8, -0.2]));

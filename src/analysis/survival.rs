@@ -296,7 +296,7 @@ fn survival_tests(
         let context = format!("Kaplan–Meier estimate of {what} at {}", quoted(label));
         let km = kaplan_meier(&t, &e, conf, ConfType::Log).map_err(|e| AnalysisError::stats(&context, e))?;
         let col = |f: fn(&crate::stats::survival::KmStep) -> f64| km.steps.iter().map(f).collect::<Vec<f64>>();
-        out.analyses.push(AnalysisRecord::KaplanMeier(KaplanMeierRecord {
+        out.analyses.push(AnalysisRecord::from(KaplanMeierRecord {
             metric: spec.time.clone(),
             event: spec.event.clone(),
             effect: g.name.clone(),
@@ -315,11 +315,11 @@ fn survival_tests(
             median_ci_low: km.median_ci_low,
             median_ci_high: km.median_ci_high,
             conf_level: km.conf_level,
-            conf_type: km.conf_type.name(),
+            conf_type: km.conf_type.name().into(),
         }));
     }
     match log_rank(&values[0], &events, &groups, k) {
-        Ok(r) => out.analyses.push(AnalysisRecord::LogRank(LogRankRecord {
+        Ok(r) => out.analyses.push(AnalysisRecord::from(LogRankRecord {
             metric: spec.time.clone(),
             event: spec.event.clone(),
             effect: g.name.clone(),
@@ -373,7 +373,7 @@ fn binary_tests(
         let f = fisher_exact([table[0], table[1]], Alternative::TwoSided, conf)
             .map_err(|e| AnalysisError::stats(format!("Fisher's exact test of {what}"), e))?;
         let finite = |x: f64| x.is_finite().then_some(x);
-        out.analyses.push(AnalysisRecord::FisherExact(FisherRecord {
+        out.analyses.push(AnalysisRecord::from(FisherRecord {
             metric: column.to_string(),
             effect: g.name.clone(),
             a: levels[0].clone(),
@@ -386,7 +386,7 @@ fn binary_tests(
             ci_low: f.ci_low,
             ci_high: finite(f.ci_high),
             conf_level: conf,
-            alternative: "two.sided",
+            alternative: "two.sided".into(),
         }));
     }
     if let Some(c) = chi {
@@ -403,7 +403,7 @@ fn binary_tests(
                 )
             });
         }
-        out.analyses.push(AnalysisRecord::ChiSquare(ChiSquareRecord {
+        out.analyses.push(AnalysisRecord::from(ChiSquareRecord {
             metric: column.to_string(),
             effect: g.name.clone(),
             levels,

@@ -13,13 +13,18 @@
 //! never reaches) or, for the odds ratio and its upper limit, an infinite
 //! value (a zero cell). What each field means for a reader is said once by
 //! the record's kind ([`super::kinds::survival`], [`super::kinds::contingency`]).
+//!
+//! Each record type is its kind's own ([`KindRecord`]): it is written as the
+//! generic [`crate::analysis::AnalysisRecord::Typed`] and read back into
+//! its type ([`crate::analysis::kinds::Record::get`]).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::kinds::typed::KindRecord;
 use super::kinds::{contingency, survival, Kind};
 
 /// The Kaplan–Meier curve of one group.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct KaplanMeierRecord {
     pub metric: String,
     pub event: String,
@@ -39,11 +44,11 @@ pub struct KaplanMeierRecord {
     pub median_ci_low: Option<f64>,
     pub median_ci_high: Option<f64>,
     pub conf_level: f64,
-    pub conf_type: &'static str,
+    pub conf_type: String,
 }
 
 /// The log-rank test of the groups of one grouping.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LogRankRecord {
     pub metric: String,
     pub event: String,
@@ -58,7 +63,7 @@ pub struct LogRankRecord {
 }
 
 /// Fisher's exact test of a binary metric between two levels.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FisherRecord {
     pub metric: String,
     pub effect: String,
@@ -74,11 +79,11 @@ pub struct FisherRecord {
     /// `None` when infinite.
     pub ci_high: Option<f64>,
     pub conf_level: f64,
-    pub alternative: &'static str,
+    pub alternative: String,
 }
 
 /// Pearson's χ² test of a binary metric over the levels.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChiSquareRecord {
     pub metric: String,
     pub effect: String,
@@ -94,34 +99,20 @@ pub struct ChiSquareRecord {
     pub n: u64,
 }
 
-/// The kinds of the records of this file.
-pub trait OutcomeKind {
-    /// The record's registered kind.
-    fn kind(&self) -> &'static Kind;
+impl KindRecord for KaplanMeierRecord {
+    const KIND: &'static Kind = &survival::KAPLAN_MEIER;
 }
 
-impl OutcomeKind for KaplanMeierRecord {
-    fn kind(&self) -> &'static Kind {
-        &survival::KAPLAN_MEIER
-    }
+impl KindRecord for LogRankRecord {
+    const KIND: &'static Kind = &survival::LOGRANK;
 }
 
-impl OutcomeKind for LogRankRecord {
-    fn kind(&self) -> &'static Kind {
-        &survival::LOGRANK
-    }
+impl KindRecord for FisherRecord {
+    const KIND: &'static Kind = &contingency::FISHER_EXACT;
 }
 
-impl OutcomeKind for FisherRecord {
-    fn kind(&self) -> &'static Kind {
-        &contingency::FISHER_EXACT
-    }
-}
-
-impl OutcomeKind for ChiSquareRecord {
-    fn kind(&self) -> &'static Kind {
-        &contingency::CHI_SQUARE
-    }
+impl KindRecord for ChiSquareRecord {
+    const KIND: &'static Kind = &contingency::CHI_SQUARE;
 }
 
 #[cfg(test)]
@@ -149,12 +140,12 @@ mod tests {
             median_ci_low: Some(1.0),
             median_ci_high: None,
             conf_level: 0.95,
-            conf_type: "log",
+            conf_type: "log".into(),
         };
         vec![
-            AnalysisRecord::KaplanMeier(km("a")),
-            AnalysisRecord::KaplanMeier(km("b")),
-            AnalysisRecord::LogRank(LogRankRecord {
+            AnalysisRecord::from(km("a")),
+            AnalysisRecord::from(km("b")),
+            AnalysisRecord::from(LogRankRecord {
                 metric: "t".into(),
                 event: "e".into(),
                 effect: "g".into(),
@@ -166,7 +157,7 @@ mod tests {
                 df: 1.0,
                 p: 0.53,
             }),
-            AnalysisRecord::FisherExact(FisherRecord {
+            AnalysisRecord::from(FisherRecord {
                 metric: "y".into(),
                 effect: "g".into(),
                 a: "a".into(),
@@ -179,9 +170,9 @@ mod tests {
                 ci_low: 0.93,
                 ci_high: None,
                 conf_level: 0.95,
-                alternative: "two.sided",
+                alternative: "two.sided".into(),
             }),
-            AnalysisRecord::ChiSquare(ChiSquareRecord {
+            AnalysisRecord::from(ChiSquareRecord {
                 metric: "y".into(),
                 effect: "g".into(),
                 levels: vec!["a".into(), "b".into()],
@@ -203,8 +194,11 @@ mod tests {
         for rec in records() {
             let json = serde_json::to_value(&rec).unwrap();
             assert_eq!(json["test"], rec.test_name());
-            let back = crate::analysis::kinds::Record::from_value(&json).unwrap().summary().unwrap();
+            let read = crate::analysis::kinds::Record::from_value(&json).unwrap();
+            let back = read.summary().unwrap();
             assert_eq!(format!("{:?}", rec.summary()), format!("{back:?}"), "{}", rec.test_name());
+            // read back into its own type, equal to the record written
+            assert_eq!(read.typed.as_ref().map(|t| AnalysisRecord::Typed(t.clone())), Some(rec.clone()));
         }
         let s = records()[2].summary();
         assert_eq!((s.statistic, s.df(), s.p), (0.4, &[1.0][..], 0.53));

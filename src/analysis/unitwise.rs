@@ -239,14 +239,14 @@ fn scale_analysis(
     let reversed = scale.items.iter().filter(|(_, r)| *r).map(|(i, _)| i.clone()).collect();
     if complete_slices.len() >= 3 {
         match stats::omega::omega_total(&complete_slices) {
-            Ok(w) => out.analyses.push(AnalysisRecord::McdonaldOmega {
+            Ok(w) => out.analyses.push(AnalysisRecord::from(crate::analysis::kinds::scales::OmegaRecord {
                 scale: name.clone().unwrap_or_else(|| items.join(", ")),
                 items: items.clone(),
                 omega_total: w.omega_total,
                 omega_h: w.omega_h,
                 k: w.k,
                 n: w.n,
-            }),
+            })),
             Err(e) => out.notes.push(format!("{label}: McDonald's ω is not computed: {e}")),
         }
     }
@@ -313,7 +313,7 @@ fn icc(table: &Table, rater: &str, plan: &UnitPlan, out: &mut AnalysisOutput) ->
     out.levels = data.levels.clone();
     out.n_subjects = n;
     for form in &result.forms {
-        out.analyses.push(AnalysisRecord::Icc {
+        out.analyses.push(AnalysisRecord::from(crate::analysis::kinds::scales::IccRecord {
             metric: metric.clone(),
             form: form.kind,
             icc: form.icc,
@@ -326,7 +326,7 @@ fn icc(table: &Table, rater: &str, plan: &UnitPlan, out: &mut AnalysisOutput) ->
             n_targets: result.n_targets,
             k_raters: result.k_raters,
             conf_level: result.conf_level,
-        });
+        }));
     }
     Ok(())
 }

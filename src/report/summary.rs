@@ -1,5 +1,6 @@
 //! The readable summary a command prints: paper-style tables as plain text.
 
+use crate::analysis::kinds::posthoc::TukeyRecord;
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::data::Design;
 use crate::stats::apa;
@@ -66,13 +67,14 @@ fn significant_pairs(output: &AnalysisOutput) -> Vec<String> {
     output
         .analyses
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::Tukey { metric, a, b, diff, p_adj, .. } if *p_adj < 0.05 => Some(format!(
+        .filter_map(AnalysisRecord::get::<TukeyRecord>)
+        .filter(|t| t.p_adj < 0.05)
+        .map(|TukeyRecord { metric, a, b, diff, p_adj, .. }| {
+            format!(
                 "  {metric}: {a} − {b} = {}, {}",
                 apa::fmt_fixed(*diff, 3),
                 apa::apa_p(*p_adj).replacen('p', "p(Tukey)", 1)
-            )),
-            _ => None,
+            )
         })
         .collect()
 }

@@ -3,6 +3,7 @@
 //! correlations ([`super::summary`] calls these).
 
 use super::summary::TextTable;
+use crate::analysis::kinds::scales::{IccRecord, OmegaRecord};
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::stats::apa;
 
@@ -69,25 +70,23 @@ pub(crate) fn unit_head(output: &AnalysisOutput) -> String {
 
 /// The line of a repeated-measures correlation, an ω or an ICC.
 pub(crate) fn extra_line(record: &AnalysisRecord) -> Option<String> {
-    match record {
-        AnalysisRecord::McdonaldOmega { scale, omega_total, k, n, .. } => {
-            return Some(format!(
-                "McDonald's ω total of {scale} ({k} items, n = {n}): ω = {}\n",
-                apa::fmt_fixed(*omega_total, 3)
-            ))
-        }
-        AnalysisRecord::Icc { metric, form, icc, f, df1, df2, p, ci_low, ci_high, .. } => {
-            let value = |x: &Option<f64>| x.map_or_else(|| "NA".to_string(), |v| apa::fmt_fixed(v, 3));
-            return Some(format!(
-                "{metric}: {} = {} [{}, {}], {}\n",
-                serde_json::to_value(form).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default(),
-                value(icc),
-                value(ci_low),
-                value(ci_high),
-                apa::apa_f(*f, *df1, *df2, *p)
-            ));
-        }
-        _ => {}
+    if let Some(OmegaRecord { scale, omega_total, k, n, .. }) = record.get() {
+        return Some(format!(
+            "McDonald's ω total of {scale} ({k} items, n = {n}): ω = {}\n",
+            apa::fmt_fixed(*omega_total, 3)
+        ));
+    }
+    if let Some(r) = record.get::<IccRecord>() {
+        let IccRecord { metric, icc, f, df1, df2, p, ci_low, ci_high, .. } = r;
+        let value = |x: &Option<f64>| x.map_or_else(|| "NA".to_string(), |v| apa::fmt_fixed(v, 3));
+        return Some(format!(
+            "{metric}: {} = {} [{}, {}], {}\n",
+            r.form_name(),
+            value(icc),
+            value(ci_low),
+            value(ci_high),
+            apa::apa_f(*f, *df1, *df2, *p)
+        ));
     }
     let AnalysisRecord::RmCorr { x, y, result } = record else { return None };
     Some(format!(

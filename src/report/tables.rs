@@ -2,6 +2,9 @@
 
 use std::path::Path;
 
+use crate::analysis::kinds::correlation::MatrixRecord;
+use crate::analysis::kinds::describe::PatternRecord;
+use crate::analysis::kinds::posthoc::TukeyRecord;
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::frame::{write_csv, FrameBuilder};
@@ -118,11 +121,9 @@ fn rm_anova(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 fn tukey(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::Tukey { metric, a, b, diff, se, df, q, p_adj, ci_low, ci_high, .. } => {
-                Some((metric, a, b, [*diff, *se, *df, *q, *p_adj, *ci_low, *ci_high]))
-            }
-            _ => None,
+        .filter_map(AnalysisRecord::get::<TukeyRecord>)
+        .map(|TukeyRecord { metric, a, b, diff, se, df, q, p_adj, ci_low, ci_high, .. }| {
+            (metric, a, b, [*diff, *se, *df, *q, *p_adj, *ci_low, *ci_high])
         })
         .collect();
     let mut b = FrameBuilder::new()
@@ -205,7 +206,8 @@ fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
             AnalysisRecord::RmCorr { x, y, result } => {
                 rows.push(("rm_corr".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
             }
-            AnalysisRecord::CorrelationMatrix { variables, r, p, n, p_adjusted, .. } => {
+            AnalysisRecord::Typed(t) => {
+                let Some(MatrixRecord { variables, r, p, n, p_adjusted, .. }) = t.get() else { continue };
                 for i in 0..variables.len() {
                     for j in i + 1..variables.len() {
                         rows.push((
@@ -263,10 +265,8 @@ fn reliability(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 fn interaction_patterns(records: &[AnalysisRecord], factor: &str) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::InteractionPattern { level, pattern, count } => Some((level, pattern, *count)),
-            _ => None,
-        })
+        .filter_map(AnalysisRecord::get::<PatternRecord>)
+        .map(|r| (&r.level, &r.pattern, r.count))
         .collect();
     let b = FrameBuilder::new()
         .text(factor, rows.iter().map(|r| r.0))

@@ -16,20 +16,8 @@ use crate::stats::apa;
 
 /// Writes the tables `records` have rows for into `dir`.
 pub(super) fn write(dir: &Path, records: &[AnalysisRecord]) -> ReportResult<()> {
-    let km: Vec<&KaplanMeierRecord> = records
-        .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::KaplanMeier(k) => Some(k),
-            _ => None,
-        })
-        .collect();
-    let lr: Vec<&LogRankRecord> = records
-        .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::LogRank(k) => Some(k),
-            _ => None,
-        })
-        .collect();
+    let km: Vec<&KaplanMeierRecord> = records.iter().filter_map(AnalysisRecord::get).collect();
+    let lr: Vec<&LogRankRecord> = records.iter().filter_map(AnalysisRecord::get).collect();
     let tables = [
         ("kaplan_meier.csv", curves(&km)?),
         ("km_medians.csv", medians(&km)?),
@@ -155,14 +143,8 @@ fn chi_row(c: &ChiSquareRecord) -> BinaryRow {
 }
 
 fn binary(records: &[AnalysisRecord]) -> ReportResult<Frame> {
-    let rows: Vec<BinaryRow> = records
-        .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::FisherExact(f) => Some(fisher_row(f)),
-            AnalysisRecord::ChiSquare(c) => Some(chi_row(c)),
-            _ => None,
-        })
-        .collect();
+    let rows: Vec<BinaryRow> =
+        records.iter().filter_map(|r| r.get().map(fisher_row).or_else(|| r.get().map(chi_row))).collect();
     let b = FrameBuilder::new()
         .text("metric", rows.iter().map(|r| &r.metric))
         .text("grouping", rows.iter().map(|r| &r.grouping))

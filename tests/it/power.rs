@@ -254,11 +254,10 @@ fn record_values(records: &[AnalysisRecord], test: &study::power::PowerTest) -> 
             ("anova", AnalysisRecord::Anova { metric, result }) if *metric == test.metric => {
                 Some((result.p, result.eta_sq, result.f))
             }
-            ("tukey", AnalysisRecord::Tukey { metric, a, b, p_adj, diff, q, .. })
-                if *metric == test.metric && *a == test.a && *b == test.b =>
-            {
-                Some((*p_adj, *diff, *q))
-            }
+            ("tukey", r) => r
+                .get::<study::analysis::kinds::posthoc::TukeyRecord>()
+                .filter(|t| t.metric == test.metric && t.a == test.a && t.b == test.b)
+                .map(|t| (t.p_adj, t.diff, t.q)),
             ("welch_t", AnalysisRecord::WelchT { metric, a, b, result })
                 if *metric == test.metric && *a == test.a && *b == test.b =>
             {

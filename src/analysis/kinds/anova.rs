@@ -33,6 +33,7 @@ pub static RM_ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa),
     omnibus: true,
+    read: None,
 };
 
 /// Classical (Fisher) one-way between-subjects ANOVA.
@@ -49,6 +50,7 @@ pub static ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa),
     omnibus: true,
+    read: None,
 };
 
 /// Welch's one-way ANOVA for unequal variances.
@@ -65,6 +67,7 @@ pub static WELCH_ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa),
     omnibus: false,
+    read: None,
 };
 
 /// The report's repeated-measures ANOVA tables (the layout of the handover

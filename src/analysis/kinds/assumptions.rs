@@ -48,6 +48,7 @@ pub static SHAPIRO: Kind = Kind {
     identity: &["metric", "level"],
     apa: Some(apa_shapiro),
     omnibus: false,
+    read: None,
 };
 
 /// Levene's and the Brown–Forsythe test of equal variances.
@@ -64,6 +65,7 @@ pub static LEVENE: Kind = Kind {
     identity: &["metric", "center"],
     apa: Some(apa_levene),
     omnibus: false,
+    read: None,
 };
 
 /// One Games–Howell pairwise comparison.
@@ -80,6 +82,7 @@ pub static GAMES_HOWELL: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_games_howell),
     omnibus: false,
+    read: None,
 };
 
 /// The report's tables of the assumption checks and the Games–Howell comparisons.

@@ -61,6 +61,11 @@ pub struct Kind {
     /// Whether the kind is a metric's omnibus test (the one a report's
     /// summary paragraph names).
     pub omnibus: bool,
+    /// How a record of the kind is read back into its own type
+    /// (`Some(typed::read::<TheRecord>)`, see [`super::typed`]); `None`
+    /// for a kind whose record is still a variant of
+    /// [`crate::analysis::AnalysisRecord`], read back by its fields only.
+    pub read: Option<super::typed::Reader>,
 }
 
 /// One result read through its kind's contract. Missing values are NaN.
@@ -197,6 +202,7 @@ mod tests {
         identity: &["metric"],
         apa: None,
         omnibus: true,
+        read: None,
     };
 
     #[derive(Serialize)]

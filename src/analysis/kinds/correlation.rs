@@ -29,6 +29,7 @@ pub static PEARSON: Kind = Kind {
     identity: &["x", "y"],
     apa: Some(apa),
     omnibus: false,
+    read: None,
 };
 
 /// Spearman's rank correlation of a `correlate` pair.
@@ -45,6 +46,7 @@ pub static SPEARMAN: Kind = Kind {
     identity: &["x", "y"],
     apa: Some(apa),
     omnibus: false,
+    read: None,
 };
 
 /// The Pearson correlation matrix of the metrics; its pairs are read with
@@ -62,7 +64,37 @@ pub static CORRELATION_MATRIX: Kind = Kind {
     identity: &["variables"],
     apa: None,
     omnibus: false,
+    read: Some(super::typed::read::<MatrixRecord>),
 };
+
+/// A matrix of pairwise Pearson correlations with their p-values:
+/// `{"test": "correlation_matrix", "variables", "r", "p", "n", "adjust"?,
+/// "p_adjusted"?}` (`null` for an r that is not defined).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MatrixRecord {
+    pub variables: Vec<String>,
+    pub r: Vec<Vec<f64>>,
+    pub p: Vec<Vec<f64>>,
+    /// The rows used (the pair with the fewest under pairwise deletion).
+    pub n: usize,
+    /// The multiplicity adjustment of `p_adjusted`, when one was asked for.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adjust: Option<crate::stats::pairwise::PAdjust>,
+    /// `p` adjusted over the k(k − 1)/2 pairs (the diagonal stays 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p_adjusted: Option<Vec<Vec<f64>>>,
+}
+
+impl super::typed::KindRecord for MatrixRecord {
+    const KIND: &'static Kind = &CORRELATION_MATRIX;
+}
+
+impl MatrixRecord {
+    /// Entry (i, j) of `m`, NaN outside it.
+    pub fn cell(m: &[Vec<f64>], i: usize, j: usize) -> f64 {
+        m.get(i).and_then(|row| row.get(j)).copied().unwrap_or(f64::NAN)
+    }
+}
 
 /// One pair `i < j` of a correlation matrix record.
 #[derive(Debug, Clone, PartialEq)]
@@ -172,14 +204,9 @@ pub fn tabulate_matrix(records: &[Record], ctx: &TableContext) -> Option<Section
     }
     let (l, r) = (Align::Left, Align::Right);
     let mut tables = Vec::new();
-    for x in of(records, &CORRELATION_MATRIX) {
-        let vars: Vec<String> = x
-            .fields
-            .get("variables")
-            .and_then(serde_json::Value::as_array)
-            .map(|v| v.iter().filter_map(|s| s.as_str().map(str::to_string)).collect())
-            .unwrap_or_default();
-        let cell = |key: &str, i: usize, j: usize| matrix_cell(&x.fields, key, i, j);
+    for x in records.iter().filter_map(Record::get::<MatrixRecord>) {
+        let vars = &x.variables;
+        let cell = |key: &str, i: usize, j: usize| MatrixRecord::cell(if key == "r" { &x.r } else { &x.p }, i, j);
         let mut header: Vec<String> = vec!["Metric".into()];
         header.extend((1..=vars.len()).map(|k| k.to_string()));
         let rows = (0..vars.len())
@@ -202,7 +229,7 @@ pub fn tabulate_matrix(records: &[Record], ctx: &TableContext) -> Option<Section
         align.extend(std::iter::repeat_n(r, vars.len()));
         tables.push(KindTable::new(
             &["correlation_matrix"],
-            format!("Pearson correlation matrix of the metrics (n = {}), lower triangle.", count(x.num("n"))),
+            format!("Pearson correlation matrix of the metrics (n = {}), lower triangle.", count(x.n as f64)),
             &header_refs,
             &align,
             rows,

@@ -26,6 +26,7 @@ pub static DESCRIPTIVES: Kind = Kind {
     identity: &["metric", "level"],
     apa: None,
     omnibus: false,
+    read: None,
 };
 
 /// Cronbach's α over a set of items.
@@ -42,6 +43,7 @@ pub static CRONBACH_ALPHA: Kind = Kind {
     identity: &["items"],
     apa: None,
     omnibus: false,
+    read: None,
 };
 
 /// How often an observable event (interaction pattern) occurred at a level.
@@ -58,7 +60,22 @@ pub static INTERACTION_PATTERN: Kind = Kind {
     identity: &["level", "pattern"],
     apa: None,
     omnibus: false,
+    read: Some(super::typed::read::<PatternRecord>),
 };
+
+/// How often an interaction pattern occurred at a level: `{"test":
+/// "interaction_pattern", "level", "pattern", "count"}`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PatternRecord {
+    pub level: String,
+    /// The pattern's code (labels in [`TableContext::pattern`]).
+    pub pattern: String,
+    pub count: usize,
+}
+
+impl super::typed::KindRecord for PatternRecord {
+    const KIND: &'static Kind = &INTERACTION_PATTERN;
+}
 
 /// The strings of the list field `key` of a record (empty when absent).
 fn strings(x: &Record, key: &str) -> Vec<String> {
@@ -140,14 +157,14 @@ pub fn tabulate_patterns(records: &[Record], ctx: &TableContext) -> Option<Secti
         return None;
     }
     let (l, r) = (Align::Left, Align::Right);
-    let recs: Vec<&Record> = of(records, &INTERACTION_PATTERN).collect();
+    let recs: Vec<&PatternRecord> = records.iter().filter_map(Record::get).collect();
     let mut levels: Vec<String> = ctx.levels.to_vec();
     let mut known: HashSet<String> = levels.iter().cloned().collect();
     let mut codes: Vec<&str> = Vec::new();
     let mut seen_codes: HashSet<&str> = HashSet::new();
     let mut counts: HashMap<(&str, &str), f64> = HashMap::new();
     for x in &recs {
-        let (lv, code) = (x.text("level"), x.text("pattern"));
+        let (lv, code) = (x.level.as_str(), x.pattern.as_str());
         if known.insert(lv.to_string()) {
             levels.push(lv.to_string());
         }
@@ -155,10 +172,7 @@ pub fn tabulate_patterns(records: &[Record], ctx: &TableContext) -> Option<Secti
             codes.push(code);
         }
         let count = counts.entry((code, lv)).or_insert(0.0);
-        let n = x.num("count");
-        if n.is_finite() {
-            *count += n;
-        }
+        *count += x.count as f64;
     }
     let rows = codes
         .iter()

@@ -41,6 +41,7 @@ pub static FACTORIAL_ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa_anova),
     omnibus: false,
+    read: None,
 };
 
 /// One estimated marginal mean.
@@ -57,6 +58,7 @@ pub static EMMEAN: Kind = Kind {
     identity: &["metric", "effect", "by", "level"],
     apa: None,
     omnibus: false,
+    read: None,
 };
 
 /// One pairwise contrast of estimated marginal means.
@@ -73,6 +75,7 @@ pub static EMMEANS_CONTRAST: Kind = Kind {
     identity: &["metric", "effect", "by", "a", "b"],
     apa: Some(apa_contrast),
     omnibus: false,
+    read: None,
 };
 
 /// `factor = level, …` of a record's `by` object (empty for a main effect).

@@ -11,10 +11,35 @@
 //! sweep's outcomes.
 //!
 //! - [`contract`]: the [`Kind`] and the [`Summary`] read through it;
-//! - [`anova`], [`ttest`], [`posthoc`], [`correlation`], [`describe`]: the
-//!   kinds, one file per family;
+//! - [`anova`], [`ttest`], [`posthoc`], [`correlation`], [`describe`], …:
+//!   the kinds, one file per family;
+//! - [`typed`]: the generic form of a record ([`typed::KindRecord`]), so a
+//!   kind's record needs no variant of its own;
 //! - [`record`]: a record of `results.json` read back with its kind;
 //! - [`table`]: how a family's records become report tables ([`SECTIONS`]).
+//!
+//! # Adding a test kind
+//!
+//! The files a new kind touches are its own and one registry line:
+//!
+//! 1. its file here (or its family's): the record struct (derive
+//!    `Serialize, Deserialize, Clone, PartialEq, Debug`; the field names
+//!    are what `results.json` and scripts see), `impl KindRecord for it {
+//!    const KIND = &THE_KIND; }`, the `static THE_KIND: Kind` naming its
+//!    contract's fields with `read: Some(typed::read::<TheRecord>)`, and its
+//!    tabulation (a [`table::Tabulate`]) reading [`Record::get`];
+//! 2. one line in [`KINDS`] (and, for a family with tables of its own, one
+//!    in [`SECTIONS`]; a `pub mod` line for a new file);
+//! 3. the code that runs it pushes `AnalysisRecord::from(record)`; which
+//!    tests run for a design is decided in [`crate::analysis::plan`].
+//!
+//! No match arm, enum variant or string key elsewhere: `study check` keys
+//! and compares the record through its kind, the power sweep and `check
+//! --seeds` read its [`Summary`], and a `results.json` record of a kind
+//! this version does not know still renders and compares by its fields.
+//! (The older kinds' records are still variants of
+//! [`crate::analysis::AnalysisRecord`] with `read: None`, read back by
+//! their fields; they move to the generic form one family at a time.)
 
 pub mod anova;
 pub mod assumptions;
@@ -33,6 +58,7 @@ pub mod scales;
 pub mod survival;
 pub mod table;
 pub mod ttest;
+pub mod typed;
 
 pub use contract::{Kind, Named, Summary};
 pub use record::Record;

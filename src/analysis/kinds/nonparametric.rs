@@ -117,6 +117,7 @@ pub static FRIEDMAN: Kind = Kind {
     identity: &["metric"],
     apa: Some(apa_friedman),
     omnibus: false,
+    read: None,
 };
 
 /// Wilcoxon's signed-rank test of two within levels.
@@ -133,6 +134,7 @@ pub static WILCOXON: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_wilcoxon),
     omnibus: false,
+    read: None,
 };
 
 /// One pairwise signed-rank test after Friedman's, Holm-adjusted.
@@ -149,6 +151,7 @@ pub static PAIRWISE_WILCOXON: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_pairwise_wilcoxon),
     omnibus: false,
+    read: None,
 };
 
 /// The Mann–Whitney U test of two between levels.
@@ -165,6 +168,7 @@ pub static MANN_WHITNEY: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_mann_whitney),
     omnibus: false,
+    read: None,
 };
 
 /// The Kruskal–Wallis H test of a between factor.
@@ -181,6 +185,7 @@ pub static KRUSKAL: Kind = Kind {
     identity: &["metric"],
     apa: Some(apa_kruskal),
     omnibus: false,
+    read: None,
 };
 
 /// One of Dunn's pairwise comparisons after Kruskal–Wallis, Holm-adjusted.
@@ -197,6 +202,7 @@ pub static DUNN: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_dunn),
     omnibus: false,
+    read: None,
 };
 
 /// Cochran's Q test of a binary metric over within levels.
@@ -213,6 +219,7 @@ pub static COCHRAN_Q: Kind = Kind {
     identity: &["metric"],
     apa: Some(apa_cochran),
     omnibus: false,
+    read: None,
 };
 
 /// McNemar's test of a binary metric at two within levels.
@@ -229,6 +236,7 @@ pub static MCNEMAR: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_mcnemar),
     omnibus: false,
+    read: None,
 };
 
 /// An APA cell of a record of a registered kind.

@@ -34,6 +34,7 @@ pub static PAIRED_T: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa),
     omnibus: true,
+    read: None,
 };
 
 /// The fields of a `paired_t` record after `metric`, `a` and `b`.

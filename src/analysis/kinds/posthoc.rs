@@ -5,10 +5,38 @@
 //! q = |ȳ_a − ȳ_b| / SE · √2 with p_adj = P(Q(k, df) > q); the effect is the
 //! difference of means a − b with its simultaneous interval.
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named, Summary};
-use super::table::{at, df_cell, has, of, p_cell, Align, KindTable, Section, TableContext};
+use super::table::{at, df_cell, has, p_cell, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
+use crate::data::Design;
 use crate::stats::apa::{apa_p, fmt_fixed, sig};
+
+/// One Tukey-adjusted comparison of levels `a` and `b` of a metric:
+/// `{"test": "tukey", "metric", "design", "a", "b", "diff" (a − b), "se",
+/// "df", "q", "p_adj", "ci_low", "ci_high"}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TukeyRecord {
+    pub metric: String,
+    /// Whether the levels are within (the repeated-measures error term) or
+    /// between participants (Tukey HSD).
+    pub design: Design,
+    pub a: String,
+    pub b: String,
+    pub diff: f64,
+    pub se: f64,
+    pub df: f64,
+    pub q: f64,
+    pub p_adj: f64,
+    pub ci_low: f64,
+    pub ci_high: f64,
+}
+
+impl KindRecord for TukeyRecord {
+    const KIND: &'static Kind = &TUKEY;
+}
 
 /// `q(df) = q, p(Tukey) = …`.
 fn apa(s: &Summary) -> String {
@@ -31,6 +59,7 @@ pub static TUKEY: Kind = Kind {
     identity: &["metric", "effect", "a", "b", "by"],
     apa: Some(apa),
     omnibus: false,
+    read: Some(typed::read::<TukeyRecord>),
 };
 
 /// The report's table of the Tukey-adjusted comparisons.
@@ -39,19 +68,21 @@ pub fn tabulate(records: &[Record], ctx: &TableContext) -> Option<Section> {
         return None;
     }
     let (l, r) = (Align::Left, Align::Right);
-    let rows = of(records, &TUKEY)
+    let rows = records
+        .iter()
+        .filter_map(Record::get::<TukeyRecord>)
         .map(|x| {
-            let se = x.num("se");
+            let se = x.se;
             vec![
-                (ctx.metric)(x.text("metric")),
-                format!("{} − {}", x.text("a"), x.text("b")),
-                at(x.num("diff"), se),
+                (ctx.metric)(&x.metric),
+                format!("{} − {}", x.a, x.b),
+                at(x.diff, se),
                 at(se, se),
-                df_cell(x.num("df")),
-                fmt_fixed(x.num("q"), 2),
-                p_cell(x.num("p_adj")),
-                format!("[{}, {}]", at(x.num("ci_low"), se), at(x.num("ci_high"), se)),
-                sig(x.num("p_adj")).into(),
+                df_cell(x.df),
+                fmt_fixed(x.q, 2),
+                p_cell(x.p_adj),
+                format!("[{}, {}]", at(x.ci_low, se), at(x.ci_high, se)),
+                sig(x.p_adj).into(),
             ]
         })
         .collect();

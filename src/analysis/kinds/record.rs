@@ -1,10 +1,14 @@
 //! A record of `results.json` read back with its kind: the registered
-//! [`Kind`] of its `"test"` and its fields as they were written. A record of
-//! a kind this version does not know keeps its raw object (`kind` is
-//! `None`), so it is still shown and compared field by field.
+//! [`Kind`] of its `"test"`, its fields as they were written and, for a kind
+//! with a record type of its own ([`super::typed::KindRecord`]), the record
+//! in that type ([`Record::get`]). A record of a kind this version does not
+//! know keeps its raw object (`kind` is `None`), so it is still shown and
+//! compared field by field; so does a record of a known kind that does not
+//! parse as its type (`typed` is `None`).
 
 use serde_json::{Map, Value};
 
+use super::typed::{KindRecord, Typed};
 use super::{kind, Kind, Summary};
 
 /// One analysis record read from `results.json`.
@@ -16,6 +20,9 @@ pub struct Record {
     pub test: String,
     /// The whole record, `"test"` included.
     pub fields: Map<String, Value>,
+    /// The record in its kind's own type, when the kind has one and the
+    /// fields parse as it.
+    pub typed: Option<Typed>,
 }
 
 impl Record {
@@ -23,7 +30,9 @@ impl Record {
     pub fn from_value(value: &Value) -> Option<Record> {
         let fields = value.as_object()?;
         let test = fields.get("test")?.as_str()?.to_string();
-        Some(Record { kind: kind(&test), test, fields: fields.clone() })
+        let kind = kind(&test);
+        let typed = kind.and_then(|k| k.read).and_then(|read| read(fields).ok());
+        Some(Record { kind, test, fields: fields.clone(), typed })
     }
 
     /// The records of a document `{"analyses": [ … ]}` (entries that are not
@@ -38,6 +47,11 @@ impl Record {
     /// The summary through its kind's contract (`None` for an unknown kind).
     pub fn summary(&self) -> Option<Summary> {
         self.kind.map(|k| k.summary_from(&self.fields))
+    }
+
+    /// The record as a `T`, when it was read back as one.
+    pub fn get<T: KindRecord>(&self) -> Option<&T> {
+        self.typed.as_ref().and_then(Typed::get)
     }
 
     /// Whether the record is of the kind `kind`.

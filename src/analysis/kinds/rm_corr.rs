@@ -30,6 +30,7 @@ pub static RM_CORR: Kind = Kind {
     identity: &["x", "y"],
     apa: Some(apa),
     omnibus: false,
+    read: None,
 };
 
 /// The report's table of repeated-measures correlations.

@@ -28,6 +28,7 @@ pub static WELCH_T: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa),
     omnibus: true,
+    read: None,
 };
 
 /// Student's (pooled-variance) two-sample t-test.
@@ -44,6 +45,7 @@ pub static STUDENT_T: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa),
     omnibus: false,
+    read: None,
 };
 
 /// The report's t-test table: Welch's and Student's test of each metric.

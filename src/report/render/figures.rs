@@ -33,6 +33,10 @@ use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel};
 use super::model::{Expected, ModelReport, ModelReports};
 use super::results::{num, text, Results};
+use crate::analysis::kinds::correlation::MatrixRecord;
+use crate::analysis::kinds::describe::PatternRecord;
+use crate::analysis::kinds::posthoc::TukeyRecord;
+use crate::analysis::kinds::Record;
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::box_plot::CategorySeries;
 use crate::report::plots::{
@@ -574,18 +578,12 @@ fn omnibus(results: &Results, metric: &str) -> Option<String> {
 
 /// "Tukey-adjusted pairs with p < .05: a − b (p = …), …" or "".
 fn tukey_summary(results: &Results, metric: &str) -> String {
-    let pairs: Vec<String> = results
-        .records("tukey")
-        .filter(|r| text(r, "metric") == metric && num(r, "p_adj") < 0.05)
-        .map(|r| {
-            format!(
-                "{} − {} = {} ({})",
-                text(r, "a"),
-                text(r, "b"),
-                fmt_fixed(num(r, "diff"), decimals_for(num(r, "diff"))),
-                apa_p(num(r, "p_adj"))
-            )
-        })
+    let read: Vec<Record> = results.records("tukey").filter_map(Record::from_value).collect();
+    let pairs: Vec<String> = read
+        .iter()
+        .filter_map(Record::get::<TukeyRecord>)
+        .filter(|r| r.metric == metric && r.p_adj < 0.05)
+        .map(|r| format!("{} − {} = {} ({})", r.a, r.b, fmt_fixed(r.diff, decimals_for(r.diff)), apa_p(r.p_adj)))
         .collect();
     if pairs.is_empty() {
         String::new()
@@ -789,22 +787,22 @@ const CLUSTER_ABOVE: usize = 30;
 
 /// Heat map of the `correlation_matrix` record.
 fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
-    let Some(rec) = ctx.results.records("correlation_matrix").next() else { return Ok(()) };
-    let title = "Correlation matrix of the metrics";
-    let vars: Option<Vec<String>> = rec
-        .get("variables")
-        .and_then(Value::as_array)
-        .map(|v| v.iter().filter_map(|s| s.as_str().map(str::to_string)).collect());
-    let matrix = |key: &str| -> Option<Vec<Vec<f64>>> {
-        rec.get(key)?.as_array()?.iter().map(|row| row.as_array()?.iter().map(Value::as_f64).collect()).collect()
+    let Some(read) = ctx.results.records("correlation_matrix").next().and_then(Record::from_value) else {
+        return Ok(());
     };
-    let (Some(mut vars), Some(mut r)) = (vars, matrix("r")) else {
+    let title = "Correlation matrix of the metrics";
+    // a matrix with an undefined r (null) is not drawn; one with an undefined p has no stars
+    let defined = |m: &Vec<Vec<f64>>| m.iter().flatten().all(|v| !v.is_nan()).then(|| m.clone());
+    let Some((rec, mut r)) = read.get::<MatrixRecord>().and_then(|rec| Some((rec, defined(&rec.r)?))) else {
         ctx.skip(title, "the correlation_matrix record lacks its variables or r");
         return Ok(());
     };
+    let mut vars = rec.variables.clone();
     // the stars use the adjusted p when the analysis adjusted them
-    let adjust = rec.get("adjust").and_then(Value::as_str).map(str::to_string);
-    let mut p = if adjust.is_some() { matrix("p_adjusted") } else { matrix("p") };
+    let adjust = rec
+        .adjust
+        .map(|a| serde_json::to_value(a).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default());
+    let mut p = if adjust.is_some() { rec.p_adjusted.as_ref().and_then(defined) } else { defined(&rec.p) };
     let count = vars.len();
     let mut arrangement = String::new();
     if count > CLUSTER_ABOVE && r.iter().all(|row| row.len() == count && row.iter().all(|v| v.is_finite())) {
@@ -826,7 +824,7 @@ fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
         let step = heatmap::label_step(count);
         arrangement.push_str(&if step > 1 { format!("; one metric in {step} is labelled.") } else { ".".into() });
     }
-    let n = rec.get("n").and_then(Value::as_u64).map(|n| format!(", n = {n}")).unwrap_or_default();
+    let n = format!(", n = {}", rec.n);
     let full_title = format!("Correlation matrix of the metrics (Pearson r{n})");
     let unit = if ctx.results.is_within() { " over participant × level rows" } else { "" };
     let stars = if count > heatmap::ANNOTATE_MAX {
@@ -1453,7 +1451,8 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
 fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
     let results = ctx.results;
     let title = format!("Interaction patterns per {}", ctx.factor.to_lowercase());
-    let records: Vec<&Value> = results.records("interaction_pattern").collect();
+    let read: Vec<Record> = results.records("interaction_pattern").filter_map(Record::from_value).collect();
+    let records: Vec<&PatternRecord> = read.iter().filter_map(Record::get).collect();
     if records.is_empty() {
         if ctx.expects(Expected::Patterns) {
             ctx.skip(&title, "results.json has no interaction_pattern records");
@@ -1465,15 +1464,11 @@ fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
     let mut seen: std::collections::HashSet<&str> = std::collections::HashSet::new();
     let mut sums: std::collections::HashMap<(&str, &str), f64> = std::collections::HashMap::new();
     for r in &records {
-        let c = text(r, "pattern");
+        let c = r.pattern.as_str();
         if seen.insert(c) {
             codes.push(c.to_string());
         }
-        let sum = sums.entry((text(r, "level"), c)).or_insert(0.0);
-        let n = num(r, "count");
-        if n.is_finite() {
-            *sum += n;
-        }
+        *sums.entry((r.level.as_str(), c)).or_insert(0.0) += r.count as f64;
     }
     let mut series = Vec::new();
     for level in &results.levels {

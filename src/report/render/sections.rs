@@ -142,7 +142,8 @@ fn metric_name(m: &str) -> String {
 
 /// The results: the summary paragraph, then each family's section
 /// ([`kinds::SECTIONS`], tables numbered in order), then records of kinds
-/// this version does not know as generic tables.
+/// this version does not know (or cannot read in their type) as generic
+/// tables.
 fn results_section(b: &mut Builder, results: &Results) {
     b.doc.heading(2, "Results");
     summary(b, results);
@@ -163,7 +164,13 @@ fn results_section(b: &mut Builder, results: &Results) {
         }
     }
 
-    let others: Vec<String> = results.tests_present().into_iter().filter(|t| kinds::kind(t).is_none()).collect();
+    // records of kinds this version does not know, and of kinds with a record
+    // type of their own that do not parse as it (another version's), which
+    // their family's tables, reading the typed record, leave out
+    let unread =
+        |t: &str| records.iter().any(|r| r.test == t && r.kind.is_some_and(|k| k.read.is_some()) && r.typed.is_none());
+    let others: Vec<String> =
+        results.tests_present().into_iter().filter(|t| kinds::kind(t).is_none() || unread(t)).collect();
     if !others.is_empty() {
         b.doc.heading(3, "Other results");
         for kind in others {

@@ -3,74 +3,63 @@
 //! `results.json` (the curves, limits and censoring counts), with the
 //! log-rank test of the grouping in the caption.
 
-use serde_json::Value;
-
 use super::Ctx;
 use crate::analysis::kinds::Record;
+use crate::analysis::survival_records::{KaplanMeierRecord, LogRankRecord};
 use crate::report::error::ReportResult;
 use crate::report::plots::km::{km_plot, KmCurve, KmPlot};
 use crate::report::plots::{FigureStyle, Labels};
 use crate::report::render::labels;
-use crate::report::render::results::{num, text};
 
-/// The numbers of an array field (`None` for null).
-fn optional(record: &Value, key: &str) -> Vec<Option<f64>> {
-    record.get(key).and_then(Value::as_array).map_or_else(Vec::new, |v| v.iter().map(Value::as_f64).collect())
+/// A limit as the plot takes it: NaN (null in `results.json`) is no limit.
+fn limits(xs: &[Option<f64>]) -> Vec<Option<f64>> {
+    xs.iter().map(|x| x.filter(|x| !x.is_nan())).collect()
 }
 
-fn numbers(record: &Value, key: &str) -> Vec<f64> {
-    optional(record, key).into_iter().map(|x| x.unwrap_or(f64::NAN)).collect()
-}
-
-fn counts(record: &Value, key: &str) -> Vec<usize> {
-    record
-        .get(key)
-        .and_then(Value::as_array)
-        .map_or_else(Vec::new, |v| v.iter().map(|x| x.as_u64().unwrap_or(0) as usize).collect())
-}
-
-/// One Kaplan–Meier figure per (time column, grouping) of the records.
+/// One Kaplan–Meier figure per (time column, grouping) of the records, read
+/// back in their own types (a record that does not parse is not drawn).
 pub(super) fn km_figures(ctx: &mut Ctx) -> ReportResult<()> {
     let results = ctx.results;
-    let records: Vec<&Value> = results.records("kaplan_meier").collect();
-    let mut seen: Vec<(String, String)> = Vec::new();
+    let read: Vec<Record> = results.records("kaplan_meier").filter_map(Record::from_value).collect();
+    let records: Vec<&KaplanMeierRecord> = read.iter().filter_map(Record::get).collect();
+    let tests: Vec<Record> = results.records("logrank").filter_map(Record::from_value).collect();
+    let mut seen: Vec<(&str, &str)> = Vec::new();
     for r in &records {
-        let key = (text(r, "metric").to_string(), text(r, "effect").to_string());
+        let key = (r.metric.as_str(), r.effect.as_str());
         if !seen.contains(&key) {
             seen.push(key);
         }
     }
     for (metric, effect) in seen {
-        let group: Vec<&Value> =
-            records.iter().copied().filter(|r| text(r, "metric") == metric && text(r, "effect") == effect).collect();
+        let group: Vec<&KaplanMeierRecord> =
+            records.iter().copied().filter(|r| r.metric == metric && r.effect == effect).collect();
         let curves: Vec<KmCurve> = group
             .iter()
             .map(|r| KmCurve {
-                label: text(r, "level").to_string(),
-                time: numbers(r, "time"),
-                n_risk: counts(r, "n_risk"),
-                censored: counts(r, "censored"),
-                survival: numbers(r, "survival"),
-                lower: optional(r, "ci_low"),
-                upper: optional(r, "ci_high"),
+                label: r.level.clone(),
+                time: r.time.clone(),
+                n_risk: r.n_risk.clone(),
+                censored: r.censored.clone(),
+                survival: r.survival.clone(),
+                lower: limits(&r.ci_low),
+                upper: limits(&r.ci_high),
             })
             .collect();
-        let label = labels::measure(&metric);
+        let label = labels::measure(metric);
         let x = if label.unit.is_empty() { label.short.clone() } else { format!("{} ({})", label.short, label.unit) };
-        let event = text(group[0], "event");
-        let grouping = labels::prettify(&effect);
-        let test = results
-            .records("logrank")
-            .find(|t| text(t, "metric") == metric && text(t, "effect") == effect)
-            .and_then(Record::from_value)
+        let event = group[0].event.as_str();
+        let grouping = labels::prettify(effect);
+        let test = tests
+            .iter()
+            .find(|t| t.get::<LogRankRecord>().is_some_and(|t| t.metric == metric && t.effect == effect))
             .and_then(|t| t.summary()?.apa());
         let title = format!("Kaplan–Meier: {} by {grouping}", label.short);
-        let level = fmt_level(num(group[0], "conf_level"));
+        let level = fmt_level(group[0].conf_level);
         let medians: Vec<String> = group
             .iter()
             .map(|r| {
-                let m = num(r, "median");
-                format!("{} {}", text(r, "level"), if m.is_finite() { format!("{m}") } else { "not reached".into() })
+                let m = r.median.filter(|m| m.is_finite());
+                format!("{} {}", r.level, m.map_or_else(|| "not reached".into(), |m| format!("{m}")))
             })
             .collect();
         let caption = format!(
