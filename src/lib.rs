@@ -14,6 +14,32 @@
 //! - [`report`]: results.json, CSV tables, summaries;
 //! - [`models`]: the study models, one folder each, and their registry;
 //! - [`commands`]: the subcommands the binary exposes.
+//!
+//! # The public surface
+//!
+//! What is meant to be used from outside the crate (the binary, the
+//! integration tests, the benches and the doctests use nothing else):
+//!
+//! - the numeric kernels of [`stats`], each a pure function over slices with
+//!   its formula and reference in its doc comment (`stats::ttest::welch_t`,
+//!   `stats::rm_anova::rm_anova`, `stats::tukey`, `stats::nonparametric`,
+//!   `stats::distributions::{normal_cdf, t_sf, f_sf, …}`, …);
+//! - reading data: [`data::Table`], [`data::LongData`], [`data::Design`];
+//! - the analysis of a table: [`analysis::AnalysisPlan`],
+//!   [`analysis::run_plan`], its [`analysis::AnalysisOutput`] of
+//!   [`analysis::AnalysisRecord`]s, and the test kinds' contract
+//!   ([`analysis::kinds`]: [`analysis::kinds::Kind`],
+//!   [`analysis::kinds::Summary`], [`analysis::kinds::Record`], how to add
+//!   a kind);
+//! - study files and models: [`config`], [`models::load_study`],
+//!   [`models::parse_study`] and the models' registry ([`models::registry`]);
+//! - running: [`commands`] (one module per subcommand), [`power`],
+//!   [`check`], and the writers of [`report`] (`results.json`, the CSV
+//!   tables, the plots of [`report::plots`]).
+//!
+//! The report's renderer (`report::render`'s reading of `results.json`, its
+//! figures, sections and writers) is internal: `study report DIR`
+//! ([`commands::report`]) is its interface.
 
 pub mod analysis;
 pub mod check;

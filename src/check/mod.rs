@@ -13,12 +13,12 @@
 //! "analyses": [ … ]}`: the `analyses` of `results.json` and, for
 //! information, what produced them.
 
-pub mod diff;
+pub(crate) mod diff;
 pub mod key;
-pub mod render;
+pub(crate) mod render;
 pub mod seeds;
 pub mod seeds_partial;
-pub mod tolerance;
+pub(crate) mod tolerance;
 
 pub use diff::{compare, Comparison, Difference, DifferenceKind};
 pub use tolerance::{FieldTolerance, Rule, Tolerance};

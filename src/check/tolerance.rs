@@ -34,7 +34,7 @@
 
 use serde_json::Value;
 
-pub use crate::config::tolerance::{FieldTolerance, Tolerance, DEFAULT_P_ABS, DEFAULT_REL};
+pub use crate::config::tolerance::{FieldTolerance, Tolerance};
 
 /// The tests a result record can carry in its `"test"` key (the names
 /// `[check.tests.TEST]` may use): the registered kinds.
@@ -229,6 +229,7 @@ impl Tolerance {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::tolerance::{DEFAULT_P_ABS, DEFAULT_REL};
     use serde_json::json;
 
     #[test]

@@ -77,19 +77,6 @@ impl Document {
     pub fn table(&mut self, table: TableBlock) {
         self.blocks.push(Block::Table(table));
     }
-
-    /// Relative paths of every file the document links to or shows.
-    pub fn referenced_files(&self) -> Vec<String> {
-        let mut files = Vec::new();
-        for b in &self.blocks {
-            match b {
-                Block::Figure { file, .. } => files.push(file.clone()),
-                Block::Files(list) => files.extend(list.iter().map(|f| f.0.clone())),
-                _ => {}
-            }
-        }
-        files
-    }
 }
 
 /// An anchor name for `text`: lowercase ASCII letters and digits, other runs

@@ -19,16 +19,16 @@
 //! - [`sections`]: the report's content as a [`document::Document`];
 //! - [`markdown`], [`html`]: the document written as Markdown and as HTML.
 
-pub mod data;
-pub mod document;
+pub(crate) mod data;
+pub(crate) mod document;
 mod factorial_figures;
-pub mod figures;
-pub mod html;
-pub mod labels;
-pub mod markdown;
-pub mod model;
-pub mod results;
-pub mod sections;
+pub(crate) mod figures;
+pub(crate) mod html;
+pub(crate) mod labels;
+pub(crate) mod markdown;
+pub(crate) mod model;
+pub(crate) mod results;
+pub(crate) mod sections;
 
 use std::path::{Path, PathBuf};
 
