@@ -235,7 +235,7 @@ impl From<DesignArg> for Design {
 
 #[derive(Args)]
 struct AnalyzeArgs {
-    /// Long-format CSV: one row per participant × level (within) or per participant (between).
+    /// Long-format CSV (or TSV, ';'-separated, or a workbook: .xlsx, .xlsm, .xlsb, .xls, .ods): one row per participant × level (within) or per participant (between).
     data: PathBuf,
     /// Whether the factor varies within or between participants (one-factor form, with --factor; see --within/--between).
     #[arg(long, value_enum, requires = "factor", conflicts_with_all = ["within", "between"])]
@@ -281,6 +281,19 @@ struct AnalyzeArgs {
     real: RealDataArgs,
     #[command(flatten)]
     outcomes: OutcomeArgs,
+    #[command(flatten)]
+    workbook: WorkbookArgs,
+}
+
+/// Workbook input and per-level correlations of `study analyze`.
+#[derive(Args)]
+struct WorkbookArgs {
+    /// The sheet of a workbook data file (.xlsx, .xlsm, .xlsb, .xls, .ods) to analyse (default: the first).
+    #[arg(long, value_name = "NAME")]
+    sheet: Option<String>,
+    /// With --correlate in a within design, also Pearson's r within each level (one row per participant), adjusted over the levels by --correlation-adjust.
+    #[arg(long, requires = "correlate")]
+    per_level: bool,
 }
 
 /// Times to an event and binary outcomes of `study analyze` (between design).
@@ -479,6 +492,7 @@ fn run_factorial_analyze(args: AnalyzeArgs, one: Option<(String, Design, Vec<Str
         input: study::commands::analyze::InputOptions {
             delimiter: args.real.delimiter,
             no_figures: args.real.no_figures,
+            sheet: args.workbook.sheet,
             ..Default::default()
         },
     })?;
@@ -638,6 +652,12 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
             return Err(StudyError::Usage("--scale and --icc analyse one row per unit: leave out --factor".into()));
         }
     }
+    if args.workbook.per_level && (units.is_some() || !matches!(args.design, Some(DesignArg::Within))) {
+        return Err(StudyError::Usage(
+            "--per-level correlates the --correlate pair within each level of a within factor: give --design within and --factor"
+                .into(),
+        ));
+    }
     let plan = AnalysisPlan {
         design: args.design.map_or(Design::Between, Design::from),
         subject: args.subject.clone().unwrap_or_default(),
@@ -655,6 +675,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
             missing: args.real.missing.into(),
             paired_anova: args.real.paired_anova,
             correlation_adjust: args.real.correlation_adjust.map(Into::into),
+            per_level_correlations: args.workbook.per_level,
         },
         survival: args
             .outcomes
@@ -675,7 +696,13 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
     }
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
     let input =
-        InputOptions { delimiter: args.real.delimiter, wide: args.real.wide, no_figures: args.real.no_figures, units };
+        InputOptions {
+        delimiter: args.real.delimiter,
+        wide: args.real.wide,
+        no_figures: args.real.no_figures,
+        units,
+        sheet: args.workbook.sheet,
+    };
     let report = analyze(&AnalyzeOptions {
         data: args.data,
         plan,

@@ -3,7 +3,7 @@
 //! reports, and whether a correlation matrix's p-values are adjusted. A
 //! study file writes them under `[analysis.choices]`; `study analyze` takes
 //! them from its flags (`--missing`, `--paired-anova`,
-//! `--correlation-adjust`).
+//! `--correlation-adjust`, `--per-level`).
 
 use serde::{Deserialize, Serialize};
 
@@ -25,4 +25,9 @@ pub struct Choices {
     /// default. The stars of the heat map then use the adjusted p.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation_adjust: Option<crate::stats::pairwise::PAdjust>,
+    /// In a within design, also Pearson's r of each `correlate` pair within
+    /// every level (one row per participant; [`super::level_correlations`]),
+    /// adjusted over the levels by `correlation_adjust` when it is given.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub per_level_correlations: bool,
 }

@@ -15,6 +15,7 @@ pub mod events;
 pub mod factorial;
 pub mod families;
 pub mod kinds;
+pub mod level_correlations;
 pub mod nonpar_records;
 pub mod nonparametric;
 pub(crate) mod pairs;

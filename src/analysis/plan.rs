@@ -364,6 +364,10 @@ fn analyse(data: &LongData, plan: &AnalysisPlan, table: Option<&Table>) -> Analy
         let kept = realdata::complete(data, &[x, y], &format!("{x} vs {y}"), &mut out.notes)?;
         if plan.design == Design::Within {
             realdata::rm_corr(&kept, x, y, plan.conf_level, &mut out);
+            if plan.choices.per_level_correlations {
+                let adjust = plan.choices.correlation_adjust;
+                super::level_correlations::per_level(&kept, x, y, plan.conf_level, adjust, &mut out);
+            }
         }
         correlate(&kept, x, y, plan.conf_level, &mut out)?;
     }

@@ -164,6 +164,8 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: crate::stats::rm_corr::RmCorr,
     },
+    /// Pearson's r of two metrics within one level of the within factor.
+    PearsonLevel(super::level_correlations::PearsonLevelRecord),
     /// The Kaplan–Meier curve of one group.
     KaplanMeier(super::survival_records::KaplanMeierRecord),
     /// The log-rank test of the groups of a grouping.
@@ -201,6 +203,7 @@ impl AnalysisRecord {
             AnalysisRecord::Nonparametric(r) => r.kind(),
             AnalysisRecord::PairedT { .. } => &super::kinds::paired::PAIRED_T,
             AnalysisRecord::RmCorr { .. } => &super::kinds::rm_corr::RM_CORR,
+            AnalysisRecord::PearsonLevel(_) => &super::kinds::level_correlation::PEARSON_LEVEL,
             AnalysisRecord::McdonaldOmega { .. } => &super::kinds::scales::MCDONALD_OMEGA,
             AnalysisRecord::Icc { .. } => &super::kinds::scales::ICC,
             AnalysisRecord::KaplanMeier(r) => super::survival_records::OutcomeKind::kind(r),

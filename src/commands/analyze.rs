@@ -47,6 +47,9 @@ pub struct InputOptions {
     /// Analyse without a factor (one row per unit): this plan instead of
     /// [`AnalyzeOptions::plan`].
     pub units: Option<UnitPlan>,
+    /// The sheet of a workbook data file (`.xlsx`, `.ods`, …); `None`: the
+    /// first.
+    pub sheet: Option<String>,
 }
 
 /// What `study analyze` produced.
@@ -131,11 +134,14 @@ fn analyze_with(
 ) -> StudyResult<AnalyzeReport> {
     let staged = StagedDir::with_inputs(options.out, options.force, &[options.data.to_path_buf()])?;
     let format = CsvFormat { decimal_comma: options.decimal_comma, delimiter: input.delimiter };
-    let table = Table::read_csv_with(options.data, format)?;
+    let table = Table::read_input(options.data, format, input.sheet.as_deref())?;
     // The copy of the data in the report is the file itself when it is a
     // long comma- (or, with decimal commas, semicolon-) separated file;
-    // otherwise the table as read, written as CSV.
-    let verbatim = input.wide.is_empty() && (options.decimal_comma || table.separator() == b',');
+    // otherwise (a workbook's sheet, a melted wide file, another separator)
+    // the table as read, written as CSV.
+    let verbatim = input.wide.is_empty()
+        && table.sheet().is_none()
+        && (options.decimal_comma || table.separator() == b',');
     let (table, mut output, scores) = analyse(table)?;
     output.table = Some(INPUT_COPY.into());
     let info = RunInfo {

@@ -166,13 +166,13 @@ impl Sniffed {
         match self {
             Sniffed::Gzip => "a gzip-compressed file; decompress it first (gunzip)",
             Sniffed::Zip => {
-                "a zip archive (an .xlsx or .ods workbook is one); unpack it, or export the sheet as CSV UTF-8"
+                "a zip archive (an .xlsx or .ods workbook is one: name it .xlsx or .ods to read its sheet); unpack it, or export the sheet as CSV UTF-8"
             }
             Sniffed::Bzip2 => "a bzip2-compressed file; decompress it first (bunzip2)",
             Sniffed::Xz => "an xz-compressed file; decompress it first (unxz)",
             Sniffed::Zstd => "a zstd-compressed file; decompress it first (unzstd)",
             Sniffed::SevenZip => "a 7-Zip archive; unpack it first",
-            Sniffed::OleDocument => "an old Office document (an .xls workbook?); export the sheet as CSV UTF-8",
+            Sniffed::OleDocument => "an old Office document (an .xls workbook? name it .xls to read its sheet); or export the sheet as CSV UTF-8",
             Sniffed::Pdf => "a PDF document, not text",
             Sniffed::Png => "a PNG image, not text",
             Sniffed::Jpeg => "a JPEG image, not text",

@@ -20,6 +20,7 @@ pub mod shown;
 pub mod suggest;
 pub mod table;
 pub mod wide;
+pub mod workbook;
 
 pub use long::{Design, LongData, RowReader, RowSpec};
 pub use missing::Missing;

@@ -61,6 +61,9 @@ pub struct Table {
     /// The file line of every row of a frame built from a file's rows (a
     /// melted wide file); overrides `layout`.
     lines: Option<Vec<usize>>,
+    /// The workbook sheet the rows come from ([`super::workbook`]); its
+    /// rows' "lines" are the spreadsheet's row numbers.
+    sheet: Option<String>,
 }
 
 impl Table {
@@ -121,21 +124,73 @@ impl Table {
                 frame.width()
             )));
         }
-        let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout), lines: None };
+        let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout), lines: None, sheet: None };
         table.use_scanned_names();
         Ok(table)
     }
 
     /// Wraps a frame built in memory; `source` names it in error messages.
     pub fn from_frame(source: impl Into<PathBuf>, frame: DataFrame) -> Table {
-        Table { source: source.into(), frame, format: CsvFormat::default(), layout: None, lines: None }
+        Table { source: source.into(), frame, format: CsvFormat::default(), layout: None, lines: None, sheet: None }
     }
 
     /// Wraps a frame made from the rows of the file `source`, row `i`
     /// coming from line `lines[i]` (errors name that line).
     /// `format` is how its cells are written (decimal commas).
     pub fn with_lines(source: impl Into<PathBuf>, frame: DataFrame, format: CsvFormat, lines: Vec<usize>) -> Table {
-        Table { source: source.into(), frame, format, layout: None, lines: Some(lines) }
+        Table { source: source.into(), frame, format, layout: None, lines: Some(lines), sheet: None }
+    }
+
+    /// Wraps a frame read from sheet `sheet` of the workbook `source`, row
+    /// `i` being the spreadsheet's row `rows[i]` (errors name the sheet and
+    /// that row).
+    pub fn from_sheet(source: impl Into<PathBuf>, frame: DataFrame, sheet: String, rows: Vec<usize>) -> Table {
+        let format = CsvFormat::default();
+        Table { source: source.into(), frame, format, layout: None, lines: Some(rows), sheet: Some(sheet) }
+    }
+
+    /// A frame made from this table's rows, row `i` coming from line (or
+    /// spreadsheet row) `lines[i]`: the same source, format and sheet.
+    pub fn relined(&self, frame: DataFrame, lines: Vec<usize>) -> Table {
+        Table { lines: Some(lines), layout: None, frame, ..self.same_origin() }
+    }
+
+    /// An empty table of the same origin (source, format, sheet).
+    fn same_origin(&self) -> Table {
+        Table {
+            source: self.source.clone(),
+            frame: DataFrame::empty(),
+            format: self.format,
+            layout: None,
+            lines: None,
+            sheet: self.sheet.clone(),
+        }
+    }
+
+    /// Reads the data file at `path`: a workbook's sheet when its name ends
+    /// in a workbook extension ([`super::workbook::WorkbookFormat::of`];
+    /// `sheet` names the sheet, default the first), else delimited text
+    /// written in `format` ([`Table::read_csv_with`]). A sheet named for a
+    /// text file, and decimal commas or a delimiter for a workbook, are
+    /// errors naming the flag.
+    pub fn read_input(path: &Path, format: CsvFormat, sheet: Option<&str>) -> DataResult<Table> {
+        match super::workbook::WorkbookFormat::of(path) {
+            Some(book) => {
+                super::workbook::check_text_options(format).map_err(|m| DataError::data(path, m))?;
+                super::workbook::read(path, book, sheet)
+            }
+            None if sheet.is_some() => Err(DataError::data(
+                path,
+                "--sheet picks a sheet of a workbook (.xlsx, .xlsm, .xlsb, .xls, .ods); this file is read as delimited text",
+            )),
+            None => Table::read_csv_with(path, format),
+        }
+    }
+
+    /// The workbook sheet the table was read from (`None` for a text file
+    /// or a frame built in memory).
+    pub fn sheet(&self) -> Option<&str> {
+        self.sheet.as_deref()
     }
 
     /// How the cells were written.
@@ -377,7 +432,11 @@ impl Table {
     }
 
     fn cell_error(&self, row: usize, column: &str, what: &str) -> DataError {
-        DataError::data(&self.source, format!("row {} (line {}), column '{column}': {what}", row + 1, self.line(row)))
+        let at = match &self.sheet {
+            Some(sheet) => format!("sheet {}, row {}", quoted(sheet), self.line(row)),
+            None => format!("line {}", self.line(row)),
+        };
+        DataError::data(&self.source, format!("row {} ({at}), column '{column}': {what}", row + 1))
     }
 
     /// Names the columns as the structural check read the header: RFC 4180
@@ -455,6 +514,9 @@ fn not_a_number_message(text: &str, parsed: &str) -> String {
     if parsed.parse::<f64>().is_ok_and(|x| x.is_infinite()) {
         return format!("{shown} is not a finite number");
     }
+    if is_iso_date(text) {
+        return format!("{shown} is a date, not a number (a date is read as a label)");
+    }
     let mut parts = text.splitn(2, ',');
     let (Some(whole), Some(fraction)) = (parts.next(), parts.next()) else {
         return format!("{shown} is not a number");
@@ -481,6 +543,17 @@ fn not_a_number_message(text: &str, parsed: &str) -> String {
     }
 }
 
+/// Whether `text` starts with an ISO 8601 date, `YYYY-MM-DD` (as a
+/// workbook's date cells are read).
+fn is_iso_date(text: &str) -> bool {
+    let b = text.as_bytes();
+    b.len() >= 10
+        && b[4] == b'-'
+        && b[7] == b'-'
+        && [0, 1, 2, 3, 5, 6, 8, 9].iter().all(|&i| b[i].is_ascii_digit())
+        && (b.len() == 10 || b[10] == b'T')
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -498,6 +571,9 @@ mod tests {
         assert!(not_a_number_message("3,5", "3,5").contains("write 3.5"));
         assert!(!not_a_number_message("a,b", "a,b").contains("write"));
         assert!(not_a_number_message("1e999", "1e999").contains("not a finite number"));
+        assert_eq!(not_a_number_message("2024-03-05", "2024-03-05"), "'2024-03-05' is a date, not a number (a date is read as a label)");
+        assert!(not_a_number_message("2024-03-05T10:00:00", "2024-03-05T10:00:00").contains("is a date"));
+        assert!(!not_a_number_message("2024-03-055", "2024-03-055").contains("date"));
         let thousands = not_a_number_message("1,005", "1,005");
         assert!(
             thousands.contains("thousands separator (write 1005)") && thousands.contains("write 1.005"),

@@ -80,5 +80,5 @@ pub fn melt(table: &Table, wide: &Wide) -> DataResult<Table> {
     ];
     let frame =
         DataFrame::new(n * k, columns).map_err(|e| DataError::data(path, format!("melting the wide file: {e}")))?;
-    Ok(Table::with_lines(path, frame, table.format(), lines))
+    Ok(table.relined(frame, lines))
 }

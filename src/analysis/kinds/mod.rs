@@ -22,6 +22,7 @@ pub mod contingency;
 pub mod contract;
 pub mod correlation;
 pub mod describe;
+pub mod level_correlation;
 pub mod factorial;
 mod fields;
 pub mod nonparametric;
@@ -68,6 +69,7 @@ pub static KINDS: &[&Kind] = &[
     &assumptions::GAMES_HOWELL,
     &paired::PAIRED_T,
     &rm_corr::RM_CORR,
+    &level_correlation::PEARSON_LEVEL,
     &scales::MCDONALD_OMEGA,
     &scales::ICC,
     &survival::KAPLAN_MEIER,
@@ -90,6 +92,7 @@ pub static SECTIONS: &[table::Tabulate] = &[
     survival::tabulate,
     contingency::tabulate,
     rm_corr::tabulate,
+    level_correlation::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,
     describe::tabulate_reliability,
