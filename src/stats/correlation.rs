@@ -118,9 +118,44 @@ fn check_pair(x: &[f64], y: &[f64], what: &str) -> StatsResult<()> {
     Ok(())
 }
 
+/// One variable's scaled deviations from its mean and their sum of squares,
+/// as [`centred_sums`] computes them (the same operations in the same
+/// order), for a matrix that pairs every variable with every other.
+struct Centred {
+    dev: Vec<f64>,
+    ss: f64,
+}
+
+impl Centred {
+    fn new(x: &[f64]) -> Centred {
+        let s = unit_scale(x);
+        let m = scaled_mean(x, s);
+        let dev: Vec<f64> = x.iter().map(|a| a * s - m).collect();
+        let mut ss = 0.0;
+        for d in &dev {
+            ss += d * d;
+        }
+        Centred { dev, ss }
+    }
+
+    /// (Sxx, Syy, Sxy) of the pair, equal bit for bit to
+    /// [`centred_sums`] of the two variables.
+    fn sums(&self, other: &Centred) -> (f64, f64, f64) {
+        let mut sxy = 0.0;
+        for (dx, dy) in self.dev.iter().zip(&other.dev) {
+            sxy += dx * dy;
+        }
+        (self.ss, other.ss, sxy)
+    }
+}
+
 /// r, t and two-sided p for two validated, non-constant samples of length n ≥ 3.
 fn r_t_p(x: &[f64], y: &[f64], what: &str) -> StatsResult<(f64, f64, f64)> {
-    let (sxx, syy, sxy) = centred_sums(x, y);
+    r_t_p_of(centred_sums(x, y), x.len(), what)
+}
+
+/// r, t and two-sided p from the centred sums of a pair of n values.
+fn r_t_p_of((sxx, syy, sxy): (f64, f64, f64), n: usize, what: &str) -> StatsResult<(f64, f64, f64)> {
     if sxx == 0.0 || syy == 0.0 {
         // Non-constant data whose deviations all underflow: nothing meaningful to report.
         return Err(StatsError::ZeroVariance { what: what.to_string() });
@@ -130,7 +165,7 @@ fn r_t_p(x: &[f64], y: &[f64], what: &str) -> StatsResult<(f64, f64, f64)> {
     let prod = sxx * syy;
     let denom = if prod.is_finite() && prod > 0.0 { prod.sqrt() } else { sxx.sqrt() * syy.sqrt() };
     let r = (sxy / denom).clamp(-1.0, 1.0);
-    let df = (x.len() - 2) as f64;
+    let df = (n - 2) as f64;
     let one_minus_r2 = (1.0 - r) * (1.0 + r);
     if one_minus_r2 == 0.0 {
         return Ok((r, r.signum() * f64::INFINITY, 0.0));
@@ -235,11 +270,13 @@ pub fn correlation_matrix(vars: &[&[f64]], method: CorrMethod) -> StatsResult<Co
         CorrMethod::Spearman => vars.iter().map(|v| average_ranks(v)).collect::<StatsResult<_>>()?,
     };
     let k = vars.len();
+    // each variable centred once: the pairs' sums are those of `r_t_p`
+    let centred: Vec<Centred> = data.iter().map(|v| Centred::new(v)).collect();
     let mut r = vec![vec![1.0; k]; k];
     let mut p = vec![vec![0.0; k]; k];
     for i in 0..k {
         for j in (i + 1)..k {
-            let (rij, _, pij) = r_t_p(&data[i], &data[j], what)?;
+            let (rij, _, pij) = r_t_p_of(centred[i].sums(&centred[j]), n, what)?;
             r[i][j] = rij;
             r[j][i] = rij;
             p[i][j] = pij;
@@ -252,6 +289,25 @@ pub fn correlation_matrix(vars: &[&[f64]], method: CorrMethod) -> StatsResult<Co
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_matrix_gives_every_pair_bit_for_bit() {
+        // units far apart, negative values, a near-constant variable
+        let vars: Vec<Vec<f64>> = vec![
+            vec![1e-300, 3e-300, 2e-300, 7e-300, 5e-300, 4e-300],
+            vec![1.0e12, 1.0e12 + 3.0, 1.0e12 - 2.0, 1.0e12 + 7.5, 1.0e12 + 0.25, 1.0e12 - 1.0],
+            vec![-0.3, 0.1, 0.7, -1.9, 0.2, 0.4],
+            vec![0.1 + 0.2, 0.3, 0.3, 0.30000000000000004, 0.3, 0.2999999999999999],
+        ];
+        let refs: Vec<&[f64]> = vars.iter().map(Vec::as_slice).collect();
+        let m = correlation_matrix(&refs, CorrMethod::Pearson).unwrap();
+        for i in 0..vars.len() {
+            for j in i + 1..vars.len() {
+                let (r, _, p) = r_t_p(&vars[i], &vars[j], "pair").unwrap();
+                assert_eq!((m.r[i][j].to_bits(), m.p[i][j].to_bits()), (r.to_bits(), p.to_bits()), "{i},{j}");
+            }
+        }
+    }
 
     #[test]
     fn n3_has_no_interval() {

@@ -16,6 +16,7 @@ use plotters::style::FontTransform;
 
 use super::error::PlotError;
 use super::font::bearings;
+use super::glyphs;
 use super::style::{ensure_fonts, FigureStyle, TypeSizes, FONT_FAMILY};
 
 /// Ascender height as a fraction of the font scale (DejaVu Sans: 1901 of
@@ -118,15 +119,15 @@ impl<'a> Canvas<'a> {
         }
         ensure_fonts()?;
         let (w, h) = (style.width(), style.height());
+        // white from the start: the pixels filling the area with WHITE gives
         let canvas = Self {
             path,
-            pixels: std::cell::RefCell::new(vec![0; 3 * w as usize * h as usize]),
+            pixels: std::cell::RefCell::new(vec![0xFF; 3 * w as usize * h as usize]),
             pixel_size: (w, h),
             sizes: style.type_sizes(),
             width: w as f64,
             height: h as f64,
         };
-        canvas.with_area(|a| a.fill(&WHITE))?;
         Ok(canvas)
     }
 
@@ -168,8 +169,12 @@ impl<'a> Canvas<'a> {
         FontDesc::new(FontFamily::Name(FONT_FAMILY), size, style)
     }
 
-    /// Advance width of a single line of text in pixels.
+    /// Advance width of a single line of text in pixels (as plotters
+    /// measures it: [`glyphs::width`]).
     pub fn text_width(&self, text: &str, size: f64, bold: bool) -> Result<f64, PlotError> {
+        if let Some(w) = glyphs::width(text, size, bold) {
+            return Ok(w);
+        }
         let style = TextStyle::from(Self::font(size, bold));
         let (w, _) = self.with_area(|a| a.estimate_text_size(text, &style))?;
         Ok(w as f64)
@@ -177,9 +182,21 @@ impl<'a> Canvas<'a> {
 
     /// Pen offset (with kerning), left side bearing and text of each visible
     /// glyph of `line`. Drawing glyph by glyph at pen + bearing corrects the
-    /// backend, which draws every glyph's ink box at the pen position.
+    /// backend, which draws every glyph's ink box at the pen position. The
+    /// pen offset is the width of the line up to and including the glyph
+    /// minus the glyph's own width ([`glyphs::pens`], one pass).
     fn glyph_positions<'t>(&self, line: &'t str, size: f64, bold: bool) -> Result<Vec<(f64, f64, &'t str)>, PlotError> {
         let bearings = bearings(bold);
+        let bearing = |glyph: &str| {
+            let ch = glyph.chars().next().unwrap_or(' ');
+            bearings.map(|b| b.lsb_px(ch, size).floor()).unwrap_or(0.0)
+        };
+        if let Some(pens) = glyphs::pens(line, size, bold) {
+            return Ok(pens
+                .into_iter()
+                .filter_map(|(start, end, pen)| line.get(start..end).map(|g| (pen, bearing(g), g)))
+                .collect());
+        }
         let mut out = Vec::with_capacity(line.len());
         for (i, ch) in line.char_indices() {
             if ch.is_whitespace() {
@@ -190,10 +207,47 @@ impl<'a> Canvas<'a> {
                 continue;
             };
             let pen = self.text_width(upto, size, bold)? - self.text_width(glyph, size, bold)?;
-            let bearing = bearings.map(|b| b.lsb_px(ch, size).floor()).unwrap_or(0.0);
-            out.push((pen, bearing, glyph));
+            out.push((pen, bearing(glyph), glyph));
         }
         Ok(out)
+    }
+
+    /// Draws the glyphs `(anchor, text)` of one line in `colour`, rotated
+    /// to read upwards when `up`: each glyph's cached coverage
+    /// ([`glyphs::Glyphs`]) blended pixel by pixel as plotters' text path
+    /// blends it (the same pixels); through plotters' text path when the
+    /// font cannot be read from its bytes.
+    fn paint_glyphs(
+        &self,
+        placed: &[((i32, i32), &str)],
+        size: f64,
+        bold: bool,
+        colour: &RGBColor,
+        up: bool,
+    ) -> Result<(), PlotError> {
+        let (w, h) = (self.pixel_size.0 as i32, self.pixel_size.1 as i32);
+        let RGBColor(r, g, b) = *colour;
+        self.with_area(|a| -> Result<(), PlotError> {
+            for &((x0, y0), text) in placed {
+                let ch = text.chars().next().unwrap_or(' ');
+                let Some(cells) = glyphs::Glyphs::coverage(ch, size, bold) else {
+                    let transform = if up { FontTransform::Rotate270 } else { FontTransform::None };
+                    let style = TextStyle::from(Self::font(size, bold))
+                        .color(colour)
+                        .pos(Pos::new(HPos::Left, VPos::Top))
+                        .transform(transform);
+                    a.draw_text(text, &style, (x0, y0))?;
+                    continue;
+                };
+                for &(dx, dy, c) in cells.iter() {
+                    let (x, y) = if up { (x0 + dy, y0 - dx) } else { (x0 + dx, y0 + dy) };
+                    if x >= 0 && x < w && y >= 0 && y < h {
+                        a.draw_pixel((x, y), &RGBAColor(r, g, b, 1.0 * c as f64))?;
+                    }
+                }
+            }
+            Ok(())
+        })
     }
 
     /// Width of the widest line.
@@ -263,7 +317,6 @@ impl<'a> Canvas<'a> {
             }
             VAlign::Bottom => y - block,
         };
-        let style = TextStyle::from(Self::font(size, bold)).color(colour).pos(Pos::new(HPos::Left, VPos::Top));
         for (i, line) in lines.iter().enumerate() {
             if line.is_empty() {
                 continue;
@@ -276,9 +329,12 @@ impl<'a> Canvas<'a> {
             };
             let baseline = top + ASCENT * size + i as f64 * LINE * size;
             // the backend puts the baseline half a font scale below the anchor
-            for (pen, bearing, ch) in self.glyph_positions(line, size, bold)? {
-                self.with_area(|a| a.draw_text(ch, &style, ipt(x0 + pen + bearing, baseline - size / 2.0)))?;
-            }
+            let placed: Vec<((i32, i32), &str)> = self
+                .glyph_positions(line, size, bold)?
+                .into_iter()
+                .map(|(pen, bearing, ch)| (ipt(x0 + pen + bearing, baseline - size / 2.0), ch))
+                .collect();
+            self.paint_glyphs(&placed, size, bold, colour, false)?;
         }
         Ok(())
     }
@@ -321,16 +377,14 @@ impl<'a> Canvas<'a> {
             HAlign::Right => y + w,
         };
         let baseline_x = left_edge + ASCENT * size;
-        let style = TextStyle::from(Self::font(size, bold))
-            .color(colour)
-            .pos(Pos::new(HPos::Left, VPos::Top))
-            .transform(FontTransform::Rotate270);
         // Rotate270 maps the unrotated offset (u, v) to (v, -u); the baseline
         // lies at v = size / 2.
-        for (pen, bearing, ch) in self.glyph_positions(line, size, bold)? {
-            self.with_area(|a| a.draw_text(ch, &style, ipt(baseline_x - size / 2.0, start_y - pen - bearing)))?;
-        }
-        Ok(())
+        let placed: Vec<((i32, i32), &str)> = self
+            .glyph_positions(line, size, bold)?
+            .into_iter()
+            .map(|(pen, bearing, ch)| (ipt(baseline_x - size / 2.0, start_y - pen - bearing), ch))
+            .collect();
+        self.paint_glyphs(&placed, size, bold, colour, true)
     }
 
     /// Filled rectangle.
@@ -346,10 +400,16 @@ impl<'a> Canvas<'a> {
         Ok(())
     }
 
-    /// Polyline.
+    /// Polyline. A wide horizontal or vertical segment (grid lines, ticks,
+    /// whiskers) is drawn as its sweep lines ([`super::strokes`]), the
+    /// pixels plotters' polygon fill gives it, without the general fill.
     pub fn line(&self, pts: &[(f64, f64)], colour: RGBAColor, width: f64) -> Result<(), PlotError> {
         let style = ShapeStyle { color: colour, filled: false, stroke_width: width.round().max(1.0) as u32 };
         let pts: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| ipt(x, y)).collect();
+        if let Some(sweeps) = super::strokes::AxisStroke::new(&pts, &style) {
+            self.with_area(|a| a.draw(&sweeps))?;
+            return Ok(());
+        }
         self.with_area(|a| a.draw(&PathElement::new(pts, style)))?;
         Ok(())
     }

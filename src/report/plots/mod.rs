@@ -37,6 +37,7 @@ mod canvas;
 pub mod episodes;
 mod error;
 mod font;
+mod glyphs;
 pub mod heatmap;
 pub mod interaction;
 pub mod km;
@@ -46,6 +47,7 @@ pub mod power_curve;
 pub mod qq;
 pub mod sample;
 pub mod scatter;
+mod strokes;
 pub mod style;
 
 pub use bars::{mean_bars, share_bars, MeanBars, MeanCi, MeanCiSeries, ShareBars};
