@@ -695,8 +695,7 @@ fn run_analyze(args: AnalyzeArgs) -> Result<(), StudyError> {
         return Err(StudyError::Usage(format!("--{}: {}", fault.list().replace('_', "-"), fault.message())));
     }
     let out = args.out.unwrap_or_else(|| default_out(&args.data));
-    let input =
-        InputOptions {
+    let input = InputOptions {
         delimiter: args.real.delimiter,
         wide: args.real.wide,
         no_figures: args.real.no_figures,

@@ -139,9 +139,8 @@ fn analyze_with(
     // long comma- (or, with decimal commas, semicolon-) separated file;
     // otherwise (a workbook's sheet, a melted wide file, another separator)
     // the table as read, written as CSV.
-    let verbatim = input.wide.is_empty()
-        && table.sheet().is_none()
-        && (options.decimal_comma || table.separator() == b',');
+    let verbatim =
+        input.wide.is_empty() && table.sheet().is_none() && (options.decimal_comma || table.separator() == b',');
     let (table, mut output, scores) = analyse(table)?;
     output.table = Some(INPUT_COPY.into());
     let info = RunInfo {

@@ -124,7 +124,8 @@ impl Table {
                 frame.width()
             )));
         }
-        let mut table = Table { source: path.to_path_buf(), frame, format, layout: Some(layout), lines: None, sheet: None };
+        let mut table =
+            Table { source: path.to_path_buf(), frame, format, layout: Some(layout), lines: None, sheet: None };
         table.use_scanned_names();
         Ok(table)
     }
@@ -571,7 +572,10 @@ mod tests {
         assert!(not_a_number_message("3,5", "3,5").contains("write 3.5"));
         assert!(!not_a_number_message("a,b", "a,b").contains("write"));
         assert!(not_a_number_message("1e999", "1e999").contains("not a finite number"));
-        assert_eq!(not_a_number_message("2024-03-05", "2024-03-05"), "'2024-03-05' is a date, not a number (a date is read as a label)");
+        assert_eq!(
+            not_a_number_message("2024-03-05", "2024-03-05"),
+            "'2024-03-05' is a date, not a number (a date is read as a label)"
+        );
         assert!(not_a_number_message("2024-03-05T10:00:00", "2024-03-05T10:00:00").contains("is a date"));
         assert!(!not_a_number_message("2024-03-055", "2024-03-055").contains("date"));
         let thousands = not_a_number_message("1,005", "1,005");

@@ -202,10 +202,8 @@ impl Sheet {
             .iter()
             .zip(&names)
             .map(|(&j, title)| {
-                let cells: Vec<Option<String>> = body
-                    .iter()
-                    .map(|(_, row)| row.get(j).filter(|c| !is_blank(c)).map(cell_text))
-                    .collect();
+                let cells: Vec<Option<String>> =
+                    body.iter().map(|(_, row)| row.get(j).filter(|c| !is_blank(c)).map(cell_text)).collect();
                 Column::new(title.as_str().into(), cells)
             })
             .collect::<Vec<_>>();
@@ -277,10 +275,15 @@ fn column_letters(j: usize) -> String {
 /// character. An error names the flag.
 pub fn check_text_options(format: CsvFormat) -> Result<(), String> {
     if format.decimal_comma {
-        return Err("--decimal-comma describes a text file; a workbook stores its numbers as numbers (leave it out)".into());
+        return Err(
+            "--decimal-comma describes a text file; a workbook stores its numbers as numbers (leave it out)".into()
+        );
     }
     if format.delimiter.is_some() {
-        return Err("--delimiter describes a text file; a workbook's cells are not separated by a character (leave it out)".into());
+        return Err(
+            "--delimiter describes a text file; a workbook's cells are not separated by a character (leave it out)"
+                .into(),
+        );
     }
     Ok(())
 }

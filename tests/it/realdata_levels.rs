@@ -107,7 +107,8 @@ fn per_level_correlations_are_asked_for_and_need_a_within_factor() {
         &out,
     ]);
     assert!(!between.status.success());
-    assert!(String::from_utf8_lossy(&between.stderr).contains("--per-level correlates the --correlate pair within each level of a within factor"));
+    assert!(String::from_utf8_lossy(&between.stderr)
+        .contains("--per-level correlates the --correlate pair within each level of a within factor"));
     let alone = study(&["analyze", &data, "--correlate", "rt,acc", "--per-level", "--out", &out]);
     assert!(!alone.status.success());
     assert!(String::from_utf8_lossy(&alone.stderr).contains("--per-level"));

@@ -400,16 +400,10 @@ impl<'a> Canvas<'a> {
         Ok(())
     }
 
-    /// Polyline. A wide horizontal or vertical segment (grid lines, ticks,
-    /// whiskers) is drawn as its sweep lines ([`super::strokes`]), the
-    /// pixels plotters' polygon fill gives it, without the general fill.
+    /// Polyline.
     pub fn line(&self, pts: &[(f64, f64)], colour: RGBAColor, width: f64) -> Result<(), PlotError> {
         let style = ShapeStyle { color: colour, filled: false, stroke_width: width.round().max(1.0) as u32 };
         let pts: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| ipt(x, y)).collect();
-        if let Some(sweeps) = super::strokes::AxisStroke::new(&pts, &style) {
-            self.with_area(|a| a.draw(&sweeps))?;
-            return Ok(());
-        }
         self.with_area(|a| a.draw(&PathElement::new(pts, style)))?;
         Ok(())
     }

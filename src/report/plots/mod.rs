@@ -47,7 +47,6 @@ pub mod power_curve;
 pub mod qq;
 pub mod sample;
 pub mod scatter;
-mod strokes;
 pub mod style;
 
 pub use bars::{mean_bars, share_bars, MeanBars, MeanCi, MeanCiSeries, ShareBars};
