@@ -358,8 +358,11 @@ fn hash_containers_in_src_are_only_used_for_lookups() {
         "src/data/long.rs",
         "src/data/scan.rs",
         "src/data/table.rs",
-        // Glyph side bearings looked up by character.
+        // A workbook header's names seen so far (a name twice is an error).
+        "src/data/workbook.rs",
+        // Glyph side bearings and rasterised glyphs looked up by character.
         "src/report/plots/font.rs",
+        "src/report/plots/glyphs.rs",
         // Positions of results, levels, patterns and conditions looked up by
         // name, and seen-sets of names; the output follows Vecs in order.
         "src/analysis/kinds/describe.rs",
