@@ -122,6 +122,8 @@ pub enum AnalysisRecord {
         #[serde(flatten)]
         result: crate::stats::rm_corr::RmCorr,
     },
+    /// Pearson's r of two metrics within one level of the within factor.
+    PearsonLevel(super::level_correlations::PearsonLevelRecord),
     /// A rank test or an assumption check (tagged by its own test).
     #[serde(untagged)]
     Nonparametric(super::nonpar_records::NonparRecord),
@@ -157,6 +159,7 @@ impl AnalysisRecord {
             AnalysisRecord::Nonparametric(r) => r.kind(),
             AnalysisRecord::PairedT { .. } => &super::kinds::paired::PAIRED_T,
             AnalysisRecord::RmCorr { .. } => &super::kinds::rm_corr::RM_CORR,
+            AnalysisRecord::PearsonLevel(_) => &super::kinds::level_correlation::PEARSON_LEVEL,
             AnalysisRecord::Typed(r) => r.kind(),
         }
     }

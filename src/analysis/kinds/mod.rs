@@ -49,6 +49,7 @@ pub mod correlation;
 pub mod describe;
 pub mod factorial;
 mod fields;
+pub mod level_correlation;
 pub mod nonparametric;
 pub mod paired;
 pub mod posthoc;
@@ -94,6 +95,7 @@ pub static KINDS: &[&Kind] = &[
     &assumptions::GAMES_HOWELL,
     &paired::PAIRED_T,
     &rm_corr::RM_CORR,
+    &level_correlation::PEARSON_LEVEL,
     &scales::MCDONALD_OMEGA,
     &scales::ICC,
     &survival::KAPLAN_MEIER,
@@ -116,6 +118,7 @@ pub static SECTIONS: &[table::Tabulate] = &[
     survival::tabulate,
     contingency::tabulate,
     rm_corr::tabulate,
+    level_correlation::tabulate,
     correlation::tabulate_pairs,
     correlation::tabulate_matrix,
     describe::tabulate_reliability,

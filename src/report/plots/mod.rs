@@ -37,6 +37,7 @@ mod canvas;
 pub mod episodes;
 mod error;
 mod font;
+mod glyphs;
 pub mod heatmap;
 pub mod interaction;
 pub mod km;
