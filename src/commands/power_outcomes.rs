@@ -12,8 +12,8 @@ use crate::power::partial::SweepMeta;
 use crate::power::summary::PowerRow;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 
-/// The most curves drawn.
-pub const MAX_CURVES: usize = 12;
+/// The most curves drawn: their two-line legend entries fill the panel.
+pub const MAX_CURVES: usize = 9;
 
 /// The short name of an outcome test's row, else `None`.
 fn test_name(row: &PowerRow) -> Option<&'static str> {
@@ -39,15 +39,15 @@ pub fn label(row: &PowerRow) -> Option<String> {
 /// whether it was drawn.
 pub fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<bool> {
     let mut series: Vec<PowerSeries> = Vec::new();
-    let mut all = 0usize;
+    let mut all = std::collections::BTreeSet::new();
     for row in rows {
         let Some(label) = label(row) else { continue };
+        all.insert(label.clone());
         let point = PowerPoint { n: row.n as f64, power: row.power, ci_low: row.ci_low, ci_high: row.ci_high };
         match series.iter_mut().find(|s| s.label == label) {
             Some(s) if row.power.is_finite() => s.points.push(point),
             Some(_) => {}
             None => {
-                all += 1;
                 if series.len() < MAX_CURVES && row.power.is_finite() {
                     series.push(PowerSeries { label, points: vec![point] });
                 }
@@ -57,8 +57,8 @@ pub fn figure(path: &Path, meta: &SweepMeta, rows: &[PowerRow]) -> StudyResult<b
     if series.is_empty() {
         return Ok(false);
     }
-    let shown = if all > series.len() {
-        format!("; the first {} of {all} tests, all in power.csv", series.len())
+    let shown = if all.len() > series.len() {
+        format!("; the first {} of {} tests, all in power.csv", series.len(), all.len())
     } else {
         String::new()
     };
