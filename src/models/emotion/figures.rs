@@ -28,6 +28,18 @@ fn label(metric: &str) -> &'static str {
     }
 }
 
+/// The range a statistic can take, where it is bounded: energy is a level
+/// in [0, 1] and collisions and events are shares of steps in per cent. A
+/// t interval over a few trials can reach past it; the ribbons are clipped
+/// to it (tables/learning_curves.csv keeps the interval as computed).
+fn bounds(metric: &str) -> Option<(f64, f64)> {
+    match metric {
+        "energy" => Some((0.0, 1.0)),
+        "collisions_pct" | "events_pct" => Some((0.0, 100.0)),
+        _ => None,
+    }
+}
+
 /// Draws the figures into `dir` (created).
 pub fn draw(
     model: &EmotionModel,
@@ -53,8 +65,9 @@ fn learning_curves(levels: &[String], curves: &[CurveRow], path: &Path) -> Study
             continue;
         }
         let x_max = rows.iter().map(|r| r.x).max().unwrap_or(1) as f64;
-        let lo = rows.iter().map(|r| r.ci_low).fold(f64::INFINITY, f64::min);
-        let hi = rows.iter().map(|r| r.ci_high).fold(f64::NEG_INFINITY, f64::max);
+        let clip = |v: f64| bounds(metric).map_or(v, |(lo, hi)| v.clamp(lo, hi));
+        let lo = rows.iter().map(|r| clip(r.ci_low)).fold(f64::INFINITY, f64::min);
+        let hi = rows.iter().map(|r| clip(r.ci_high)).fold(f64::NEG_INFINITY, f64::max);
         let pad = ((hi - lo) * 0.05).max(1e-3);
         let mut chart = ChartBuilder::on(panel)
             .caption(label(metric), (FONT_FAMILY, 22))
@@ -76,8 +89,8 @@ fn learning_curves(levels: &[String], curves: &[CurveRow], path: &Path) -> Study
                 continue;
             }
             let colour = condition_colour(i);
-            let mut ribbon: Vec<(f64, f64)> = pts.iter().map(|r| (r.x as f64, r.ci_high)).collect();
-            ribbon.extend(pts.iter().rev().map(|r| (r.x as f64, r.ci_low)));
+            let mut ribbon: Vec<(f64, f64)> = pts.iter().map(|r| (r.x as f64, clip(r.ci_high))).collect();
+            ribbon.extend(pts.iter().rev().map(|r| (r.x as f64, clip(r.ci_low))));
             chart.draw_series(std::iter::once(Polygon::new(ribbon, colour.mix(0.2).filled()))).map_err(plot_err)?;
             chart
                 .draw_series(LineSeries::new(pts.iter().map(|r| (r.x as f64, r.mean)), colour.stroke_width(2)))
