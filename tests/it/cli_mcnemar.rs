@@ -49,9 +49,7 @@ fn analyze(data: &str, levels: &str, metrics: &str, out: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("results.json")).unwrap()).unwrap()
 }
 
-fn records<'a>(res: &'a Value, test: &str) -> Vec<&'a Value> {
-    res["analyses"].as_array().unwrap().iter().filter(|r| r["test"] == test).collect()
-}
+use crate::common::records_of as records;
 
 #[test]
 fn binary_within_metrics_get_mcnemar_or_cochran_as_r_computes_them() {

@@ -36,9 +36,7 @@ fn results(dir: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("results.json")).unwrap()).unwrap()
 }
 
-fn records<'a>(res: &'a Value, test: &str) -> Vec<&'a Value> {
-    res["analyses"].as_array().unwrap().iter().filter(|r| r["test"] == test).collect()
-}
+use crate::common::records_of as records;
 
 /// `got` against R's `want`: relative 1e-10 (1e-8 for a p-value), nulls alike.
 #[track_caller]

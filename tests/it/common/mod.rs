@@ -17,6 +17,16 @@ pub fn fixture_json(name: &str) -> Value {
 }
 
 /// A JSON array of numbers.
+/// The records of `results.json` whose `"test"` is `test`, in file order.
+pub fn records_of<'a>(results: &'a Value, test: &str) -> Vec<&'a Value> {
+    results["analyses"]
+        .as_array()
+        .expect("results.json has an analyses list")
+        .iter()
+        .filter(|r| r["test"] == test)
+        .collect()
+}
+
 pub fn vec_f64(v: &Value) -> Vec<f64> {
     v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
 }
