@@ -6,10 +6,15 @@
 //! behaviour models `util(x, a) = R + γ·eval(y)` on the 8 feelings; at each
 //! trigger the network of the behaviour selected at the previous trigger, in
 //! the state x it was selected in, is trained towards
-//! `u = (1 − γ)·R + γ·max_k util(y, k)` (the targets scaled by 1 − γ so they
-//! stay in about [−1, 1]; the ordering of the utilities is unchanged), then a
-//! behaviour is drawn with the Boltzmann probabilities of `util(y, ·)` at
-//! temperature T.
+//! `u' = (1 − γ)·R + γ·max_k util'(y, k)`: the paper's target
+//! `u = R + γ·max_k util(y, k)` scaled by 1 − γ (`util' = (1 − γ)·util`), so
+//! the network's targets stay in about [−1, 1]. Then a behaviour is drawn with
+//! the paper's Boltzmann probabilities of the utilities themselves,
+//! `P(a) = exp(util(y, a)/T) / Σ_k exp(util(y, k)/T)` with
+//! `util = util' / (1 − γ)` (*The Adaptive Controller*): the scaling keeps
+//! the order of the utilities but not their differences, and a temperature
+//! applied to the scaled outputs would be one of T/(1 − γ) = 10·T on the
+//! paper's utilities, a selection close to uniform.
 
 use rand::Rng;
 
@@ -75,7 +80,7 @@ impl Learner {
         Learner { nets, gamma: c.gamma, rate: c.learning_rate, temperature: c.temperature, last: None }
     }
 
-    /// The utilities of the behaviours in state `x`.
+    /// The networks' outputs in state `x`: the utilities scaled by 1 − γ.
     pub fn utilities(&self, x: &[f64; 8]) -> [f64; 3] {
         [self.nets[0].predict(x), self.nets[1].predict(x), self.nets[2].predict(x)]
     }
@@ -92,7 +97,7 @@ impl Learner {
             td = -self.nets[a].train(&x, target, self.rate);
             util[a] = self.nets[a].predict(y);
         }
-        let b = boltzmann(&util, self.temperature, rng);
+        let b = boltzmann(&util, self.temperature * (1.0 - self.gamma), rng);
         self.last = Some((b, *y));
         (b, util, td)
     }
@@ -184,10 +189,45 @@ mod tests {
                 late[b] += 1;
             }
         }
-        // Q(2) → 1 and Q(0), Q(1) → 0.8: at T = 0.1 behaviour 2 has P ≈ e²/(e² + 2) ≈ 0.79
-        assert!(late[2] > 650, "{late:?}");
+        // Q'(2) → 1 and Q'(0), Q'(1) → 0.8: the utilities 10 and 8, so at T = 0.1
+        // behaviour 2 has P ≈ 1/(1 + 2e^−20)
+        assert!(late[2] > 990, "{late:?}");
         let u = l.utilities(&x);
         assert!(u[2] > u[0] && u[2] > u[1], "{u:?}");
+    }
+
+    /// A fixed reward table over two states the next state of which is drawn
+    /// independently of the behaviour: in state A avoid earns +0.2 and the
+    /// others −0.2, in state B wall-follow does. The utilities then differ by
+    /// (1 − γ)·0.4 = 0.04 on the scaled outputs and by 0.4 on the paper's
+    /// utilities, so at T = 0.1 the better behaviour has P = e⁴/(e⁴ + 2) ≈ 0.96
+    /// in its state (with T applied to the scaled outputs it would be
+    /// e^0.4/(e^0.4 + 2) ≈ 0.43).
+    #[test]
+    fn a_learner_on_a_fixed_reward_table_prefers_the_better_behaviour_in_each_state() {
+        let mut rng = stream_rng(11, 0, 0);
+        let mut l = Learner::new(&learner_config(), &mut rng);
+        let states = [[0.9, 0.0, 0.1, 0.2, 0.0, 0.0, 0.8, 0.6], [0.1, 0.0, 0.5, 0.7, 0.0, 0.0, 0.1, 0.0]];
+        let best = [0usize, 2];
+        let mut s = 0usize;
+        let mut b = l.decide(0.0, &states[s], &mut rng).0;
+        let mut chosen = [[0usize; 3]; 2];
+        for t in 0..40_000 {
+            let r = if b == best[s] { 0.2 } else { -0.2 };
+            s = usize::from(uniform(&mut rng) < 0.5);
+            b = l.decide(r, &states[s], &mut rng).0;
+            if t >= 30_000 {
+                chosen[s][b] += 1;
+            }
+        }
+        for k in 0..2 {
+            let n: usize = chosen[k].iter().sum();
+            let share = chosen[k][best[k]] as f64 / n as f64;
+            assert!(share > 0.85, "state {k}: {:?}", chosen[k]);
+            let u = l.utilities(&states[k]);
+            let other = (0..3).filter(|&a| a != best[k]).map(|a| u[a]).fold(f64::NEG_INFINITY, f64::max);
+            assert!(u[best[k]] > other, "state {k}: {u:?}");
+        }
     }
 
     #[test]
