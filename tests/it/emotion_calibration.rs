@@ -6,18 +6,21 @@
 //! The open environment and behaviour values were tuned on the random and
 //! hand-crafted controllers only (see the study file), so the learners'
 //! values are predictions. Asserted here, in every replication, is what
-//! reproduces (criteria A and B of the spec's section 6 that this length
-//! shows): the triggering mechanisms (random every step, its event
+//! reproduces of criteria (A) and (B) of the spec's section 6 at this
+//! length: the triggering mechanisms (random every step, its event
 //! reinforcement equal to its reinforcement; interval every 35 steps; the
 //! hand-crafted detector, ξ = 1.5, triggering more than the event one,
-//! ξ = 2); random reinforcement < −0.2 and energy < 0.1; the hand-crafted
-//! controller ahead of both learners by ≥ 0.05 on reinforcement and ≥ 0.1 on
-//! energy; and its event reinforcement below its reinforcement (its triggers
-//! fire "when something goes wrong"). What does not reproduce (the learners
-//! colliding less than the hand-crafted controller, event colliding less and
-//! triggering far less than interval) is printed with the absolute bands (C),
-//! not asserted; the README gives the cause. Run with `--nocapture` to see
-//! every value.
+//! ξ = 2); random reinforcement < −0.2 and energy < 0.1; random's energy
+//! below, and its collisions above, every other controller's; the
+//! hand-crafted controller ahead of the event-triggered learner by ≥ 0.05 on
+//! reinforcement and ≥ 0.1 on energy, and its event reinforcement below its
+//! reinforcement (its triggers fire "when something goes wrong"); and the
+//! interval-triggered learner above random on reinforcement and energy (it
+//! learns). What does not reproduce (the event-triggered learner above random,
+//! the learners colliding less than the hand-crafted controller, event
+//! colliding less, triggering far less than, and performing as well as
+//! interval) is printed with the absolute bands (C), not asserted; the README
+//! gives the cause. Run with `--nocapture` to see every value.
 
 use std::path::Path;
 
@@ -39,6 +42,14 @@ const PAPER: [(&str, [f64; 5]); 4] = [
     ("event_triggered", [0.24, 0.04, 0.63, 0.6, 0.5]),
     ("interval_triggered", [0.21, 0.20, 0.62, 1.7, 2.7]),
     ("random", [-0.38, -0.38, 0.02, 5.6, 100.0]),
+];
+
+/// Their printed ± (reinforcement, event reinforcement, energy, collisions, events).
+const PAPER_HALF: [[f64; 5]; 4] = [
+    [0.01, 0.02, 0.01, 0.8, 1.6],
+    [0.01, 0.02, 0.01, 0.3, 0.0],
+    [0.03, 0.03, 0.04, 0.1, 0.0],
+    [0.01, 0.01, 0.01, 1.2, 0.0],
 ];
 
 #[test]
@@ -89,12 +100,24 @@ fn what_reproduces_holds_in_every_seeded_quick_replication() {
         // A: random worst on reinforcement and energy
         assert!(m("random", |r| r.reinforcement) < -0.2, "seed {seed}: random reinforcement");
         assert!(m("random", |r| r.energy) < 0.1, "seed {seed}: random energy");
-        // A: the hand-crafted controller best on reinforcement and energy
-        for learner in [event, interval] {
-            let dr = m(hand, |r| r.reinforcement) - m(learner, |r| r.reinforcement);
-            let de = m(hand, |r| r.energy) - m(learner, |r| r.energy);
-            assert!(dr >= 0.05 && de >= 0.1, "seed {seed}: hand-crafted − {learner}: {dr:.3}, {de:.3}");
+        // A: random worst on energy and collisions
+        for c in [hand, event, interval] {
+            assert!(m("random", |r| r.energy) < m(c, |r| r.energy), "seed {seed}: random energy vs {c}");
+            assert!(
+                m("random", |r| r.collisions_pct) > m(c, |r| r.collisions_pct),
+                "seed {seed}: random collisions vs {c}"
+            );
         }
+        // A: the hand-crafted controller ahead of the event-triggered learner
+        let dr = m(hand, |r| r.reinforcement) - m(event, |r| r.reinforcement);
+        let de = m(hand, |r| r.energy) - m(event, |r| r.energy);
+        assert!(dr >= 0.05 && de >= 0.1, "seed {seed}: hand-crafted − {event}: {dr:.3}, {de:.3}");
+        // B: the interval-triggered learner learns: above random on reinforcement and energy
+        assert!(
+            m(interval, |r| r.reinforcement) > m("random", |r| r.reinforcement) + 0.1
+                && m(interval, |r| r.energy) > m("random", |r| r.energy) + 0.1,
+            "seed {seed}: interval vs random"
+        );
         // A: the more sensitive detector (ξ = 1.5) triggers more
         assert!(m(hand, |r| r.events_pct) > m(event, |r| r.events_pct), "seed {seed}: events %");
         // B: the hand-crafted controller's triggers come when things go wrong
@@ -109,5 +132,23 @@ fn what_reproduces_holds_in_every_seeded_quick_replication() {
             "  event / interval: collisions ×{ratio:.2} (paper 0.35), events ×{events:.2} (paper ≤ 0.35), \
              Δ reinforcement {d_r:+.3}, Δ energy {d_e:+.3} (paper: both within ±0.05)"
         );
+        // C: absolute calibration bands (± max(2 × the paper's ±, 0.03) for
+        // reinforcement and energy, ±50 % relative for collisions), printed
+        for ((c, paper), half) in PAPER.iter().zip(PAPER_HALF) {
+            let band = |k: usize| (2.0 * half[k]).max(0.03);
+            let cells = [
+                (m(c, |r| r.reinforcement), paper[0], band(0), "reinforcement"),
+                (m(c, |r| r.energy), paper[2], band(2), "energy"),
+                (m(c, |r| r.collisions_pct), paper[3], 0.5 * paper[3], "collisions %"),
+            ];
+            let verdicts: Vec<String> = cells
+                .iter()
+                .map(|(v, p, b, name)| {
+                    let inside = (v - p).abs() <= *b;
+                    format!("{name} {v:.3} in {:.3}..{:.3}: {}", p - b, p + b, if inside { "yes" } else { "no" })
+                })
+                .collect();
+            println!("  C {c:<20} {}", verdicts.join("; "));
+        }
     }
 }
