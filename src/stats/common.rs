@@ -45,6 +45,16 @@ pub enum Alternative {
     Greater,
 }
 
+/// Reads an optional number written by serde_json, where `None` and NaN
+/// both are `null`, as `None` for `null` and NaN
+/// (`#[serde(default, deserialize_with = "…::nan_as_none")]` on an
+/// `Option<f64>` field of a result a record flattens: read back through a
+/// buffer, its `null` arrives as NaN).
+pub fn nan_as_none<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<Option<f64>, D::Error> {
+    let x: Option<f64> = serde::Deserialize::deserialize(deserializer)?;
+    Ok(x.filter(|x| !x.is_nan()))
+}
+
 /// Checks that every value of `xs` is finite; `what` names the input in the error.
 pub fn check_finite(xs: &[f64], what: &str) -> StatsResult<()> {
     match xs.iter().position(|x| !x.is_finite()) {

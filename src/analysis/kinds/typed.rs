@@ -5,7 +5,7 @@
 //! A kind's record is a plain struct in the kind's own file that derives
 //! `Serialize`, `Deserialize`, `Clone`, `PartialEq` and `Debug` and says
 //! which [`Kind`] it is ([`KindRecord::KIND`]); its kind points back at it
-//! (`read: Some(typed::read::<TheRecord>)`). Then:
+//! (`read: typed::read::<TheRecord>`). Then:
 //!
 //! - a record is made with `AnalysisRecord::from(the_record)`, and written
 //!   to `results.json` as `{"test": KIND.name, …its fields, in order…}`,
@@ -15,6 +15,15 @@
 //!   is NaN (serde_json writes NaN as `null`); a record that does not parse
 //!   (written by another version) keeps only its raw fields, as a record of
 //!   an unknown kind does, and still renders through them.
+//!
+//! A record that writes a kernel's result after its identity fields
+//! (`#[serde(flatten)] result: TheKernelResult`) reads back too: serde
+//! buffers a flattened part before it knows the field types, and that
+//! buffer holds a `null` as NaN, so an `f64` of the part reads NaN, as the
+//! unflattened fields do. An `Option<f64>` of a flattened part that may be
+//! `None` takes `#[serde(default, deserialize_with =
+//! "crate::stats::nan_as_none")]`, so that its `null` reads back
+//! `None` rather than `Some(NaN)` (both write `null`).
 //!
 //! Holding the record behind a trait object needs its serialisation erased:
 //! [`Tree`] is the serde data model of one value (what `Serialize` called,
@@ -44,9 +53,14 @@ pub type Reader = fn(&Map<String, Value>) -> Result<Typed, String>;
 /// Reads a `T` from a record's fields (the `"test"` key is ignored), `null`
 /// read as NaN where `T` has an `f64`.
 pub fn read<T: KindRecord>(fields: &Map<String, Value>) -> Result<Typed, String> {
-    let value: T = de::Deserialize::deserialize(NullAsNan(&Value::Object(fields.clone())))
-        .map_err(|e: serde_json::Error| format!("{} record: {e}", T::KIND.name))?;
-    Ok(Typed::new(value))
+    parse::<T>(&Value::Object(fields.clone())).map(Typed::new)
+}
+
+/// Reads a `T` from a record of `results.json` (an object; the `"test"`
+/// key is ignored), `null` read as NaN where `T` has an `f64`.
+pub fn parse<T: KindRecord>(record: &Value) -> Result<T, String> {
+    de::Deserialize::deserialize(NullAsNan(record))
+        .map_err(|e: serde_json::Error| format!("{} record: {e}", T::KIND.name))
 }
 
 /// The object-safe face of a [`KindRecord`].
@@ -434,7 +448,9 @@ impl<'de, 'a> de::Deserializer<'de> for NullAsNan<'a> {
         match self.0 {
             Value::Array(items) => visitor.visit_seq(Items(items.iter())),
             Value::Object(map) => visitor.visit_map(Entries { iter: map.iter(), value: None }),
-            Value::Null => visitor.visit_unit(),
+            // reached for a value serde buffers (a flattened part): NaN, so
+            // that the part's `f64` fields read `null` as the others do
+            Value::Null => visitor.visit_f64(f64::NAN),
             Value::Bool(b) => visitor.visit_bool(*b),
             Value::String(s) => visitor.visit_str(s),
             Value::Number(n) => {
@@ -546,7 +562,7 @@ mod tests {
         identity: &["metric"],
         apa: None,
         omnibus: false,
-        read: Some(read::<Probe>),
+        read: read::<Probe>,
     };
 
     #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -554,6 +570,12 @@ mod tests {
         z: f64,
         #[serde(rename = "P")]
         p_upper: f64,
+        /// NaN, written `null`, in a flattened part
+        w: f64,
+        #[serde(default, deserialize_with = "crate::stats::nan_as_none")]
+        hi: Option<f64>,
+        #[serde(default, deserialize_with = "crate::stats::nan_as_none")]
+        mid: Option<f64>,
     }
 
     #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -586,7 +608,7 @@ mod tests {
             grid: vec![[0.5, f64::NAN], [1e-300, 2.0]],
             adjust: crate::stats::pairwise::PAdjust::Holm,
             label: None,
-            inner: Inner { z: 1.25, p_upper: 0.1 },
+            inner: Inner { z: 1.25, p_upper: 0.1, w: f64::NAN, hi: None, mid: Some(0.5) },
         }
     }
 
@@ -617,7 +639,9 @@ mod tests {
         let got = back.get::<Probe>().unwrap();
         assert!(got.p.is_nan() && got.grid[0][1].is_nan());
         assert_eq!((got.n, got.shift, got.lo, got.grid[1], got.adjust), (12, -3, None, [1e-300, 2.0], p.adjust));
-        assert_eq!(got.inner, p.inner);
+        assert_eq!((got.inner.z, got.inner.p_upper, got.inner.hi, got.inner.mid), (1.25, 0.1, None, Some(0.5)));
+        assert!(got.inner.w.is_nan(), "a flattened part reads null as NaN");
+        assert_eq!(serde_json::to_value(&back).unwrap(), value, "and writes the same");
         assert_eq!(back.kind().name, "typed_probe");
         // the contract reads the same values from the typed record and the fields
         let (a, b) = (back.summary(), K.summary_from(value.as_object().unwrap()));
