@@ -16,6 +16,7 @@
 
 use super::error::{AnalysisError, AnalysisResult};
 use super::factorial::{FactorialAnovaRow, FactorialPlan};
+use super::kinds;
 use super::units::representable;
 use super::{AnalysisOutput, AnalysisRecord};
 use crate::data::factorial::{FactorialData, Role};
@@ -73,7 +74,7 @@ pub fn anova(
         .map_err(|e| AnalysisError::stats(&context, e))?;
     for e in &fit.effects {
         representable(&context, metric, &[e.ss, fit.mse])?;
-        out.analyses.push(AnalysisRecord::FactorialAnova {
+        out.analyses.push(AnalysisRecord::from(kinds::factorial::FactorialAnovaRecord {
             metric: metric.to_string(),
             result: FactorialAnovaRow {
                 effect: e.effect.clone(),
@@ -90,7 +91,7 @@ pub fn anova(
                 ss_type: plan.ss_type,
                 within: None,
             },
-        });
+        }));
     }
     let at: Vec<String> = fit
         .covariates

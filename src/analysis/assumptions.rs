@@ -17,7 +17,8 @@
 //! result (when it ran) beside the parametric one; nothing is swapped.
 
 use super::kinds::Kind;
-use super::nonpar_records::NonparRecord;
+use super::nonpar_records::{GamesHowellRecord, LeveneRecord, ShapiroRecord};
+use super::AnalysisRecord;
 use super::plan::compares_pairs;
 use crate::data::shown::quoted;
 use crate::data::{Design, LongData};
@@ -32,7 +33,7 @@ const ALPHA: f64 = 0.05;
 #[derive(Debug, Default)]
 pub struct Checks {
     /// Shapiro–Wilk, Levene / Brown–Forsythe and Games–Howell records.
-    pub records: Vec<NonparRecord>,
+    pub records: Vec<AnalysisRecord>,
     /// Rejections (naming the alternative) and checks that could not be made.
     pub notes: Vec<String>,
 }
@@ -40,7 +41,7 @@ pub struct Checks {
 /// The checks of `metric`; `alternative` is the rank-based omnibus (or
 /// two-level) result of the metric when it ran, `conf` the level of the
 /// Games–Howell intervals.
-pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&NonparRecord>) -> Checks {
+pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&AnalysisRecord>) -> Checks {
     let mut out = Checks::default();
     let k = data.levels.len();
     let mut rejected = Vec::new();
@@ -58,14 +59,14 @@ pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&Nonp
                 if w.p < ALPHA {
                     rejected.push(format!("{} (W = {:.2}, {})", quoted(&level), w.statistic, apa_p(w.p)));
                 }
-                out.records.push(NonparRecord::Shapiro {
+                out.records.push(AnalysisRecord::from(ShapiroRecord {
                     metric: metric.to_string(),
                     level,
-                    of,
+                    of: of.into(),
                     w: w.statistic,
                     p: w.p,
                     n: w.n,
-                });
+                }));
             }
             Err(e) => out.notes.push(format!("{metric}: no Shapiro–Wilk test of the {of} at {} ({e})", quoted(&level))),
         }
@@ -96,16 +97,16 @@ pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&Nonp
                             alternative_text(data.design, k, alternative)
                         ));
                     }
-                    out.records.push(NonparRecord::Levene {
+                    out.records.push(AnalysisRecord::from(LeveneRecord {
                         metric: metric.to_string(),
-                        center: name,
+                        center: name.into(),
                         f: l.statistic,
                         df1: l.df1,
                         df2: l.df2,
                         p: l.p,
                         n: l.n,
                         k: l.k,
-                    });
+                    }));
                 }
                 Err(e) => out.notes.push(format!(
                     "{metric}: no {} test of equal variances ({e})",
@@ -115,7 +116,7 @@ pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&Nonp
         }
         if k > 2 && compares_pairs(k) {
             match crate::stats::games_howell::games_howell(&slices, conf) {
-                Ok(gh) => out.records.extend(gh.pairs.into_iter().map(|p| NonparRecord::GamesHowell {
+                Ok(gh) => out.records.extend(gh.pairs.into_iter().map(|p| AnalysisRecord::from(GamesHowellRecord {
                     metric: metric.to_string(),
                     a: data.levels[p.a].clone(),
                     b: data.levels[p.b].clone(),
@@ -127,7 +128,7 @@ pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&Nonp
                     ci_low: p.ci_low,
                     ci_high: p.ci_high,
                     hedges_g: p.hedges_g,
-                })),
+                }))),
                 Err(e) => out.notes.push(format!("{metric}: no Games–Howell comparisons ({e})")),
             }
         }
@@ -169,13 +170,13 @@ pub fn normality_samples(data: &LongData, metric: &str) -> Vec<(String, &'static
 }
 
 /// "the rank test: Friedman χ²(2) = …, reported beside …" or where it was not asked for.
-fn alternative_text(design: Design, k: usize, alternative: Option<&NonparRecord>) -> String {
+fn alternative_text(design: Design, k: usize, alternative: Option<&AnalysisRecord>) -> String {
     let kind: &Kind = super::nonparametric::rank_tests(design, k).omnibus;
     let name = kind.method;
     match alternative {
         Some(r) => format!(
             "the rank-based alternative ({name}) gives {}, reported beside the parametric test",
-            r.kind().summary_of(r).apa().unwrap_or_default()
+            r.summary().apa().unwrap_or_default()
         ),
         None => format!(
             "its rank-based alternative ({name}) was not run: ask for it with tests = [\"parametric\", \"nonparametric\"] \

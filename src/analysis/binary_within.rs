@@ -17,7 +17,6 @@
 
 use super::error::{AnalysisError, AnalysisResult};
 use super::kinds::nonparametric::{COCHRAN_Q, MCNEMAR};
-use super::nonpar_records::NonparRecord;
 use super::plan::{AnalysisOutput, AnalysisPlan, PlannedTest};
 use super::AnalysisRecord;
 use crate::data::shown::quoted;
@@ -48,7 +47,7 @@ pub fn track(plan: &AnalysisPlan, levels: &[String], out: &mut Vec<PlannedTest>)
 /// The test of the binary `column` on `data`: an error naming the
 /// participant and level of a value that is not 0 or 1; `Ok(None)` with a
 /// note where the test is undefined.
-pub fn compute(data: &LongData, column: &str, notes: &mut Vec<String>) -> AnalysisResult<Option<NonparRecord>> {
+pub fn compute(data: &LongData, column: &str, notes: &mut Vec<String>) -> AnalysisResult<Option<AnalysisRecord>> {
     let matrix = data.within_matrix(column);
     let k = data.levels.len();
     if let Some(i) = matrix.iter().position(|&v| v != 0.0 && v != 1.0) {
@@ -73,7 +72,7 @@ pub fn run(data: &LongData, plan: &AnalysisPlan, out: &mut AnalysisOutput) -> An
         if plan.tests.nonparametric && plan.metrics.contains(column) {
             continue;
         }
-        out.analyses.extend(record.map(AnalysisRecord::Nonparametric));
+        out.analyses.extend(record);
     }
     Ok(())
 }

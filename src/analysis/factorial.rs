@@ -10,9 +10,10 @@
 //! [`crate::data::factorial::FactorialData`]. Records: `factorial_anova`,
 //! `emmean`, `emmeans_contrast` ([`super::kinds::factorial`]).
 
-use serde::{Deserialize, Serialize, Serializer};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::error::{AnalysisError, AnalysisResult};
+use super::kinds::{self, describe};
 use super::units::representable;
 use super::{AnalysisOutput, AnalysisRecord};
 use crate::data::factorial::{Aggregate, FactorLevels, FactorSpec, FactorialData, Role};
@@ -144,17 +145,52 @@ impl Serialize for By {
     }
 }
 
+/// An object of `(key, value)` entries in the order they are read (a
+/// [`By`] or [`CovariatesAt`] read back from `results.json`).
+fn entries<'de, D: Deserializer<'de>, V: Deserialize<'de>>(deserializer: D) -> Result<Vec<(String, V)>, D::Error> {
+    struct Entries<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Entries<V> {
+        type Value = Vec<(String, V)>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("an object")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = Vec::new();
+            while let Some(entry) = map.next_entry()? {
+                out.push(entry);
+            }
+            Ok(out)
+        }
+    }
+    deserializer.deserialize_map(Entries(std::marker::PhantomData))
+}
+
+impl<'de> Deserialize<'de> for By {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<By, D::Error> {
+        entries(deserializer).map(By)
+    }
+}
+
+impl<'de> Deserialize<'de> for CovariatesAt {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<CovariatesAt, D::Error> {
+        entries(deserializer).map(CovariatesAt)
+    }
+}
+
 /// The sphericity test and corrections of an effect with a within part.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct WithinCorrections {
     /// Mauchly's W of the effect's within stratum (null with one df).
+    #[serde(default, deserialize_with = "crate::stats::nan_as_none")]
     pub mauchly_w: Option<f64>,
     /// Its p-value (null with one df, or when the test is undefined).
+    #[serde(default, deserialize_with = "crate::stats::nan_as_none")]
     pub mauchly_p: Option<f64>,
     /// Greenhouse–Geisser ε (1 with one df).
     pub eps_gg: f64,
     /// Huynh–Feldt ε as car computes it, uncapped (null when unbounded); the
     /// HF df and p use it capped at 1.
+    #[serde(default, deserialize_with = "crate::stats::nan_as_none")]
     pub eps_hf: Option<f64>,
     /// ε_GG · df1.
     pub df1_gg: f64,
@@ -167,7 +203,7 @@ pub struct WithinCorrections {
 }
 
 /// One effect of a factorial ANOVA (a `factorial_anova` record without its metric).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct FactorialAnovaRow {
     /// The factor names joined by `:` (between factors first).
     pub effect: String,
@@ -198,7 +234,7 @@ pub struct FactorialAnovaRow {
 }
 
 /// One estimated marginal mean (an `emmean` record without its metric).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct EmmeanRow {
     /// The factors whose levels the mean is of, joined by `:`.
     pub effect: String,
@@ -217,7 +253,7 @@ pub struct EmmeanRow {
     /// Upper confidence limit.
     pub ci_high: f64,
     /// `multivariate` or `univariate`.
-    pub model: &'static str,
+    pub model: String,
     /// The covariates the mean is adjusted for, at their means (an ANCOVA;
     /// absent otherwise).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -241,7 +277,7 @@ impl Serialize for CovariatesAt {
 }
 
 /// One pairwise contrast (an `emmeans_contrast` record without its metric).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct EmmContrastRow {
     /// The factor whose levels are compared.
     pub effect: String,
@@ -266,9 +302,9 @@ pub struct EmmContrastRow {
     /// Upper confidence limit.
     pub ci_high: f64,
     /// `tukey`, `holm` or `bonferroni`.
-    pub adjust: &'static str,
+    pub adjust: String,
     /// `multivariate` or `univariate`.
-    pub model: &'static str,
+    pub model: String,
     /// The covariates the means compared are adjusted for (an ANCOVA).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub adjusted_for: Option<CovariatesAt>,
@@ -408,7 +444,7 @@ fn analyse(data: &FactorialData, plan: &FactorialPlan) -> AnalysisResult<Analysi
                 let result = stats::descriptive::describe(&xs, plan.conf_level)
                     .map_err(|e| AnalysisError::stats(&context, e))?;
                 representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
-                out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: name.clone(), result });
+                out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.clone(), level: name.clone(), result }));
             }
         }
         let fit = if plan.covariates.is_empty() {
@@ -452,7 +488,7 @@ fn anova(
                 ss_type: 2,
                 within: None,
             };
-            out.analyses.push(AnalysisRecord::FactorialAnova { metric: metric.to_string(), result: row });
+            out.analyses.push(AnalysisRecord::from(kinds::factorial::FactorialAnovaRecord { metric: metric.to_string(), result: row }));
         }
         return Ok(());
     }
@@ -476,7 +512,7 @@ fn anova(
                 p_hf: e.p_hf,
             }
         });
-        out.analyses.push(AnalysisRecord::FactorialAnova {
+        out.analyses.push(AnalysisRecord::from(kinds::factorial::FactorialAnovaRecord {
             metric: metric.to_string(),
             result: FactorialAnovaRow {
                 effect: e.effect.clone(),
@@ -492,7 +528,7 @@ fn anova(
                 ss_type: 3,
                 within,
             },
-        });
+        }));
     }
     for t in &result.sphericity {
         if let Some(p) = t.mauchly_p.filter(|p| *p < 0.05) {
@@ -596,7 +632,7 @@ fn posthocs(
             if by.is_empty() {
                 for m in &mm.means {
                     representable(&context, metric, &[m.emmean, m.se, m.lower, m.upper])?;
-                    out.analyses.push(AnalysisRecord::Emmean {
+                    out.analyses.push(AnalysisRecord::from(kinds::factorial::EmmeanRecord {
                         metric: metric.to_string(),
                         result: EmmeanRow {
                             effect: f.name.clone(),
@@ -607,15 +643,15 @@ fn posthocs(
                             df: m.df,
                             ci_low: m.lower,
                             ci_high: m.upper,
-                            model: model.name(),
+                            model: model.name().into(),
                             adjusted_for: adjusted_for.clone(),
                         },
-                    });
+                    }));
                 }
             }
             for c in pairs.contrasts {
                 representable(&context, metric, &[c.estimate, c.se, c.lower, c.upper])?;
-                out.analyses.push(AnalysisRecord::EmmeansContrast {
+                out.analyses.push(AnalysisRecord::from(kinds::factorial::EmmeansContrastRecord {
                     metric: metric.to_string(),
                     result: EmmContrastRow {
                         effect: f.name.clone(),
@@ -629,11 +665,11 @@ fn posthocs(
                         p_adj: c.p,
                         ci_low: c.lower,
                         ci_high: c.upper,
-                        adjust: plan.adjust.name(),
-                        model: model.name(),
+                        adjust: plan.adjust.name().into(),
+                        model: model.name().into(),
                         adjusted_for: adjusted_for.clone(),
                     },
-                });
+                }));
             }
         }
     }

@@ -14,36 +14,11 @@
 //! `[analysis.choices] per_level_correlations = true`, `study analyze` with
 //! `--per-level`.
 
-use serde::Serialize;
-
+use super::kinds::level_correlation::PearsonLevelRecord;
 use super::{AnalysisOutput, AnalysisRecord};
 use crate::data::shown::quoted;
 use crate::data::LongData;
-use crate::stats::correlation::Pearson;
 use crate::stats::pairwise::{p_adjust, PAdjust};
-
-/// The `pearson_level` record: Pearson's r of `x` and `y` at one `level`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PearsonLevelRecord {
-    /// The first variable.
-    pub x: String,
-    /// The second variable.
-    pub y: String,
-    /// The level of the within factor the rows are from.
-    pub level: String,
-    /// r, t, df, p, the interval and n (participants).
-    #[serde(flatten)]
-    pub result: Pearson,
-    /// Confidence level of the interval.
-    pub conf_level: f64,
-    /// How `p_adj` adjusts p over the pair's levels; absent when not asked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub adjust: Option<PAdjust>,
-    /// p adjusted over the levels of the pair (the family is the pair's
-    /// levels with a defined r); absent when not asked.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub p_adj: Option<f64>,
-}
 
 /// Pushes the per-level Pearson correlations of `x` and `y` over the rows
 /// of `data` (complete in both), one record per level in level order; a
@@ -91,5 +66,5 @@ pub(crate) fn per_level(
             record.p_adj = Some(q);
         }
     }
-    out.analyses.extend(records.into_iter().map(AnalysisRecord::PearsonLevel));
+    out.analyses.extend(records.into_iter().map(AnalysisRecord::from));
 }

@@ -18,12 +18,15 @@
 //!
 //! What each field means for a reader (statistic, df, p, effect, CI) is said
 //! once by the record's kind ([`super::kinds::nonparametric`],
-//! [`super::kinds::assumptions`]).
+//! [`super::kinds::assumptions`]); each record type here is its kind's own
+//! ([`KindRecord`]), carried as `AnalysisRecord::from(record)`.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::kinds::typed::KindRecord;
 use super::kinds::{assumptions, nonparametric, Kind};
 use crate::stats::nonparametric::TestMethod;
+use crate::stats::nan_as_none;
 
 /// How a rank test's p-value was computed, as the contract writes it.
 pub fn method_name(method: TestMethod) -> &'static str {
@@ -33,180 +36,204 @@ pub fn method_name(method: TestMethod) -> &'static str {
     }
 }
 
-/// A signed-rank test of the differences a − b of one metric.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A signed-rank test of the differences a − b of one metric (the
+/// `wilcoxon` record).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SignedRankRecord {
     pub metric: String,
     pub a: String,
     pub b: String,
     pub w_plus: f64,
     pub w_min: f64,
+    #[serde(default, deserialize_with = "nan_as_none")]
     pub z: Option<f64>,
     pub p: f64,
-    pub method: &'static str,
+    pub method: String,
     pub rbc: f64,
+    #[serde(default, deserialize_with = "nan_as_none")]
     pub hl_estimate: Option<f64>,
+    #[serde(default, deserialize_with = "nan_as_none")]
     pub hl_ci_low: Option<f64>,
+    #[serde(default, deserialize_with = "nan_as_none")]
     pub hl_ci_high: Option<f64>,
+    #[serde(default, deserialize_with = "nan_as_none")]
     pub conf_level: Option<f64>,
     pub n: usize,
     pub n_zero: usize,
 }
 
-/// A rank test or an assumption check, tagged by its test.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "test", rename_all = "snake_case")]
-pub enum NonparRecord {
-    /// Friedman's rank test of a within factor.
-    Friedman {
-        metric: String,
-        chi2: f64,
-        df: f64,
-        p: f64,
-        kendall_w: f64,
-        iman_davenport_f: f64,
-        iman_davenport_p: f64,
-        n: usize,
-        k: usize,
-    },
-    /// Wilcoxon's signed-rank test of two within levels.
-    Wilcoxon(SignedRankRecord),
-    /// One pairwise Wilcoxon signed-rank test after Friedman's, adjusted over the pairs.
-    PairwiseWilcoxon {
-        #[serde(flatten)]
-        pair: SignedRankRecord,
-        p_adj: f64,
-        adjust: &'static str,
-    },
-    /// The Mann–Whitney U test of two between levels.
-    MannWhitney {
-        metric: String,
-        a: String,
-        b: String,
-        u: f64,
-        z: Option<f64>,
-        p: f64,
-        method: &'static str,
-        rbc: f64,
-        cles: f64,
-        hl_estimate: Option<f64>,
-        hl_ci_low: Option<f64>,
-        hl_ci_high: Option<f64>,
-        conf_level: Option<f64>,
-        n_a: usize,
-        n_b: usize,
-    },
-    /// The Kruskal–Wallis H test of a between factor.
-    Kruskal {
-        metric: String,
-        #[serde(rename = "H")]
-        h: f64,
-        df: f64,
-        p: f64,
-        eps_sq: f64,
-        n: usize,
-        k: usize,
-    },
-    /// One of Dunn's pairwise comparisons after Kruskal–Wallis.
-    Dunn { metric: String, a: String, b: String, z: f64, p: f64, p_adj: f64, adjust: &'static str },
-    /// One Games–Howell pairwise comparison (unequal variances).
-    GamesHowell {
-        metric: String,
-        a: String,
-        b: String,
-        diff: f64,
-        se: f64,
-        df: f64,
-        t: f64,
-        p_adj: f64,
-        ci_low: f64,
-        ci_high: f64,
-        hedges_g: f64,
-    },
-    /// Cochran's Q test of a binary metric over within levels.
-    CochranQ {
-        metric: String,
-        #[serde(rename = "Q")]
-        q: f64,
-        df: f64,
-        p: f64,
-        n: usize,
-        k: usize,
-    },
-    /// McNemar's test of a binary metric at two within levels.
-    #[serde(rename = "mcnemar")]
-    McNemar {
-        metric: String,
-        a: String,
-        b: String,
-        n10: u64,
-        n01: u64,
-        chi2: f64,
-        df: f64,
-        p: f64,
-        method: &'static str,
-        p_exact: f64,
-        p_chi2: f64,
-        chi2_uncorrected: f64,
-        p_uncorrected: f64,
-        odds_ratio: Option<f64>,
-        n: usize,
-    },
-    /// A Shapiro–Wilk test of normality.
-    Shapiro {
-        metric: String,
-        level: String,
-        of: &'static str,
-        #[serde(rename = "W")]
-        w: f64,
-        p: f64,
-        n: usize,
-    },
-    /// Levene's (center mean) or the Brown–Forsythe (center median) test of equal variances.
-    Levene {
-        metric: String,
-        center: &'static str,
-        #[serde(rename = "F")]
-        f: f64,
-        df1: f64,
-        df2: f64,
-        p: f64,
-        n: usize,
-        k: usize,
-    },
+/// Friedman's rank test of a within factor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FriedmanRecord {
+    pub metric: String,
+    pub chi2: f64,
+    pub df: f64,
+    pub p: f64,
+    pub kendall_w: f64,
+    pub iman_davenport_f: f64,
+    pub iman_davenport_p: f64,
+    pub n: usize,
+    pub k: usize,
 }
 
-impl NonparRecord {
-    /// The record's registered kind.
-    pub fn kind(&self) -> &'static Kind {
-        match self {
-            NonparRecord::Friedman { .. } => &nonparametric::FRIEDMAN,
-            NonparRecord::Wilcoxon(_) => &nonparametric::WILCOXON,
-            NonparRecord::PairwiseWilcoxon { .. } => &nonparametric::PAIRWISE_WILCOXON,
-            NonparRecord::MannWhitney { .. } => &nonparametric::MANN_WHITNEY,
-            NonparRecord::Kruskal { .. } => &nonparametric::KRUSKAL,
-            NonparRecord::Dunn { .. } => &nonparametric::DUNN,
-            NonparRecord::CochranQ { .. } => &nonparametric::COCHRAN_Q,
-            NonparRecord::McNemar { .. } => &nonparametric::MCNEMAR,
-            NonparRecord::GamesHowell { .. } => &assumptions::GAMES_HOWELL,
-            NonparRecord::Shapiro { .. } => &assumptions::SHAPIRO,
-            NonparRecord::Levene { .. } => &assumptions::LEVENE,
-        }
-    }
+/// One pairwise Wilcoxon signed-rank test after Friedman's, adjusted over the pairs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairwiseWilcoxonRecord {
+    #[serde(flatten)]
+    pub pair: SignedRankRecord,
+    pub p_adj: f64,
+    pub adjust: String,
+}
 
-    /// The metric the record is of.
-    pub fn metric(&self) -> &str {
-        match self {
-            NonparRecord::Wilcoxon(t) | NonparRecord::PairwiseWilcoxon { pair: t, .. } => &t.metric,
-            NonparRecord::Friedman { metric, .. }
-            | NonparRecord::MannWhitney { metric, .. }
-            | NonparRecord::Kruskal { metric, .. }
-            | NonparRecord::Dunn { metric, .. }
-            | NonparRecord::GamesHowell { metric, .. }
-            | NonparRecord::CochranQ { metric, .. }
-            | NonparRecord::McNemar { metric, .. }
-            | NonparRecord::Shapiro { metric, .. }
-            | NonparRecord::Levene { metric, .. } => metric,
-        }
-    }
+/// The Mann–Whitney U test of two between levels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MannWhitneyRecord {
+    pub metric: String,
+    pub a: String,
+    pub b: String,
+    pub u: f64,
+    pub z: Option<f64>,
+    pub p: f64,
+    pub method: String,
+    pub rbc: f64,
+    pub cles: f64,
+    pub hl_estimate: Option<f64>,
+    pub hl_ci_low: Option<f64>,
+    pub hl_ci_high: Option<f64>,
+    pub conf_level: Option<f64>,
+    pub n_a: usize,
+    pub n_b: usize,
+}
+
+/// The Kruskal–Wallis H test of a between factor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KruskalRecord {
+    pub metric: String,
+    #[serde(rename = "H")]
+    pub h: f64,
+    pub df: f64,
+    pub p: f64,
+    pub eps_sq: f64,
+    pub n: usize,
+    pub k: usize,
+}
+
+/// One of Dunn's pairwise comparisons after Kruskal–Wallis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DunnRecord {
+    pub metric: String,
+    pub a: String,
+    pub b: String,
+    pub z: f64,
+    pub p: f64,
+    pub p_adj: f64,
+    pub adjust: String,
+}
+
+/// One Games–Howell pairwise comparison (unequal variances).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GamesHowellRecord {
+    pub metric: String,
+    pub a: String,
+    pub b: String,
+    pub diff: f64,
+    pub se: f64,
+    pub df: f64,
+    pub t: f64,
+    pub p_adj: f64,
+    pub ci_low: f64,
+    pub ci_high: f64,
+    pub hedges_g: f64,
+}
+
+/// Cochran's Q test of a binary metric over within levels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CochranQRecord {
+    pub metric: String,
+    #[serde(rename = "Q")]
+    pub q: f64,
+    pub df: f64,
+    pub p: f64,
+    pub n: usize,
+    pub k: usize,
+}
+
+/// McNemar's test of a binary metric at two within levels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McNemarRecord {
+    pub metric: String,
+    pub a: String,
+    pub b: String,
+    pub n10: u64,
+    pub n01: u64,
+    pub chi2: f64,
+    pub df: f64,
+    pub p: f64,
+    pub method: String,
+    pub p_exact: f64,
+    pub p_chi2: f64,
+    pub chi2_uncorrected: f64,
+    pub p_uncorrected: f64,
+    pub odds_ratio: Option<f64>,
+    pub n: usize,
+}
+
+/// A Shapiro–Wilk test of normality.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShapiroRecord {
+    pub metric: String,
+    pub level: String,
+    pub of: String,
+    #[serde(rename = "W")]
+    pub w: f64,
+    pub p: f64,
+    pub n: usize,
+}
+
+/// Levene's (center mean) or the Brown–Forsythe (center median) test of equal variances.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LeveneRecord {
+    pub metric: String,
+    pub center: String,
+    #[serde(rename = "F")]
+    pub f: f64,
+    pub df1: f64,
+    pub df2: f64,
+    pub p: f64,
+    pub n: usize,
+    pub k: usize,
+}
+
+impl KindRecord for FriedmanRecord {
+    const KIND: &'static Kind = &nonparametric::FRIEDMAN;
+}
+impl KindRecord for SignedRankRecord {
+    const KIND: &'static Kind = &nonparametric::WILCOXON;
+}
+impl KindRecord for PairwiseWilcoxonRecord {
+    const KIND: &'static Kind = &nonparametric::PAIRWISE_WILCOXON;
+}
+impl KindRecord for MannWhitneyRecord {
+    const KIND: &'static Kind = &nonparametric::MANN_WHITNEY;
+}
+impl KindRecord for KruskalRecord {
+    const KIND: &'static Kind = &nonparametric::KRUSKAL;
+}
+impl KindRecord for DunnRecord {
+    const KIND: &'static Kind = &nonparametric::DUNN;
+}
+impl KindRecord for CochranQRecord {
+    const KIND: &'static Kind = &nonparametric::COCHRAN_Q;
+}
+impl KindRecord for McNemarRecord {
+    const KIND: &'static Kind = &nonparametric::MCNEMAR;
+}
+impl KindRecord for GamesHowellRecord {
+    const KIND: &'static Kind = &assumptions::GAMES_HOWELL;
+}
+impl KindRecord for ShapiroRecord {
+    const KIND: &'static Kind = &assumptions::SHAPIRO;
+}
+impl KindRecord for LeveneRecord {
+    const KIND: &'static Kind = &assumptions::LEVENE;
 }

@@ -29,7 +29,11 @@
 //! test from [`super::binary_within`], which `study power` tracks.
 
 use super::kinds::{nonparametric as np, Kind};
-use super::nonpar_records::{method_name, NonparRecord, SignedRankRecord};
+use super::nonpar_records::{
+    method_name, CochranQRecord, DunnRecord, FriedmanRecord, KruskalRecord, MannWhitneyRecord, McNemarRecord,
+    PairwiseWilcoxonRecord, SignedRankRecord,
+};
+use super::AnalysisRecord;
 use super::plan::{compares_pairs, MetricTests, PlannedTest};
 use crate::data::shown::quoted;
 use crate::data::{Design, LongData};
@@ -90,9 +94,9 @@ pub fn tracked_count(design: Design, levels: usize) -> usize {
 #[derive(Debug, Default)]
 pub struct RankResults {
     /// The tracked tests, in [`track`]'s order.
-    pub tracked: Vec<Option<NonparRecord>>,
+    pub tracked: Vec<Option<AnalysisRecord>>,
     /// Reported beside them, not tracked by the power sweep (the binary tests).
-    pub extra: Vec<NonparRecord>,
+    pub extra: Vec<AnalysisRecord>,
     /// Why a test is missing.
     pub notes: Vec<String>,
 }
@@ -113,10 +117,10 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
             let column = |l: usize| -> Vec<f64> { (0..n).map(|s| matrix[s * k + l]).collect() };
             if k == 2 {
                 let r = signed_rank(metric, &level(0), &level(1), &column(0), &column(1), &opts, &mut out.notes);
-                out.tracked.push(r.map(NonparRecord::Wilcoxon));
+                out.tracked.push(r.map(AnalysisRecord::from));
             } else {
                 match nonpar::friedman::friedman(&matrix, n, k) {
-                    Ok(f) => out.tracked.push(Some(NonparRecord::Friedman {
+                    Ok(f) => out.tracked.push(Some(AnalysisRecord::from(FriedmanRecord {
                         metric: metric.to_string(),
                         chi2: f.statistic,
                         df: f.df,
@@ -126,7 +130,7 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                         iman_davenport_p: f.iman_davenport_p,
                         n: f.n,
                         k: f.k,
-                    })),
+                    }))),
                     Err(e) => {
                         out.notes.push(format!("{metric}: Friedman's test is undefined ({e}); not tested"));
                         out.tracked.push(None);
@@ -148,14 +152,14 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                 match nonpar::mann_whitney::mann_whitney(slices[0], slices[1], &opts) {
                     Ok(m) => {
                         let hl = m.location.as_ref();
-                        out.tracked.push(Some(NonparRecord::MannWhitney {
+                        out.tracked.push(Some(AnalysisRecord::from(MannWhitneyRecord {
                             metric: metric.to_string(),
                             a: level(0),
                             b: level(1),
                             u: m.statistic,
                             z: m.z,
                             p: m.p,
-                            method: method_name(m.method),
+                            method: method_name(m.method).into(),
                             rbc: m.rank_biserial,
                             cles: m.cles,
                             hl_estimate: hl.map(|h| h.estimate),
@@ -164,7 +168,7 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                             conf_level: hl.map(|h| h.conf_level),
                             n_a: m.n_x,
                             n_b: m.n_y,
-                        }))
+                        })))
                     }
                     Err(e) => {
                         out.notes.push(format!(
@@ -178,7 +182,7 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                 return out;
             }
             match nonpar::kruskal::kruskal_wallis(&slices) {
-                Ok(h) => out.tracked.push(Some(NonparRecord::Kruskal {
+                Ok(h) => out.tracked.push(Some(AnalysisRecord::from(KruskalRecord {
                     metric: metric.to_string(),
                     h: h.statistic,
                     df: h.df,
@@ -186,7 +190,7 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
                     eps_sq: h.epsilon_sq,
                     n: h.n,
                     k: h.k,
-                })),
+                }))),
                 Err(e) => {
                     out.notes.push(format!("{metric}: the Kruskal–Wallis test is undefined ({e}); not tested"));
                     out.tracked.push(None);
@@ -197,15 +201,15 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
             }
             match nonpar::kruskal::dunn(&slices, PAdjust::Holm) {
                 Ok(pairs) => out.tracked.extend(pairs.into_iter().map(|p| {
-                    Some(NonparRecord::Dunn {
+                    Some(AnalysisRecord::from(DunnRecord {
                         metric: metric.to_string(),
                         a: level(p.a),
                         b: level(p.b),
                         z: p.statistic,
                         p: p.p,
                         p_adj: p.p_adj,
-                        adjust: "holm",
-                    })
+                        adjust: "holm".into(),
+                    }))
                 })),
                 Err(e) => {
                     out.notes.push(format!("{metric}: Dunn's comparisons are undefined ({e}); not tested"));
@@ -221,21 +225,21 @@ pub fn compute(data: &LongData, metric: &str, conf: Option<f64>) -> RankResults 
 /// values of `metric` on `data` (a within design), `matrix` its subject ×
 /// level matrix ([`LongData::within_matrix`]); `None` with a note where the
 /// test is undefined (say no discordant pair).
-pub fn paired_binary(data: &LongData, metric: &str, matrix: &[f64], notes: &mut Vec<String>) -> Option<NonparRecord> {
+pub fn paired_binary(data: &LongData, metric: &str, matrix: &[f64], notes: &mut Vec<String>) -> Option<AnalysisRecord> {
     let (n, k) = (data.subjects.len(), data.levels.len());
     let column = |l: usize| -> Vec<f64> { (0..n).map(|s| matrix[s * k + l]).collect() };
     if k == 2 {
         return mcnemar(metric, &data.levels[0], &data.levels[1], &column(0), &column(1), notes);
     }
     match nonpar::cochran::cochran_q(matrix, n, k) {
-        Ok(q) => Some(NonparRecord::CochranQ {
+        Ok(q) => Some(AnalysisRecord::from(CochranQRecord {
             metric: metric.to_string(),
             q: q.statistic,
             df: q.df,
             p: q.p,
             n: q.n,
             k: q.k,
-        }),
+        })),
         Err(e) => {
             notes.push(format!("{metric}: Cochran's Q is undefined ({e}); not tested"));
             None
@@ -248,7 +252,7 @@ pub fn paired_binary(data: &LongData, metric: &str, matrix: &[f64], notes: &mut 
 pub const MCNEMAR_EXACT_BELOW: u64 = 25;
 
 /// McNemar's test of the binary a and b of each subject, or `None` with a note.
-fn mcnemar(metric: &str, a: &str, b: &str, xa: &[f64], xb: &[f64], notes: &mut Vec<String>) -> Option<NonparRecord> {
+fn mcnemar(metric: &str, a: &str, b: &str, xa: &[f64], xb: &[f64], notes: &mut Vec<String>) -> Option<AnalysisRecord> {
     let n10 = xa.iter().zip(xb).filter(|(x, y)| **x == 1.0 && **y == 0.0).count() as u64;
     let n01 = xa.iter().zip(xb).filter(|(x, y)| **x == 0.0 && **y == 1.0).count() as u64;
     let tests = nonpar::cochran::mcnemar(n10, n01, true).and_then(|corrected| {
@@ -258,7 +262,7 @@ fn mcnemar(metric: &str, a: &str, b: &str, xa: &[f64], xb: &[f64], notes: &mut V
     match tests {
         Ok((corrected, plain, p_exact)) => {
             let exact = n10 + n01 < MCNEMAR_EXACT_BELOW;
-            Some(NonparRecord::McNemar {
+            Some(AnalysisRecord::from(McNemarRecord {
                 metric: metric.to_string(),
                 a: a.to_string(),
                 b: b.to_string(),
@@ -267,14 +271,14 @@ fn mcnemar(metric: &str, a: &str, b: &str, xa: &[f64], xb: &[f64], notes: &mut V
                 chi2: corrected.statistic,
                 df: corrected.df,
                 p: if exact { p_exact } else { corrected.p },
-                method: if exact { "exact" } else { "approx" },
+                method: if exact { "exact" } else { "approx" }.into(),
                 p_exact,
                 p_chi2: corrected.p,
                 chi2_uncorrected: plain.statistic,
                 p_uncorrected: plain.p,
                 odds_ratio: Some(corrected.odds_ratio).filter(|x| x.is_finite()),
                 n: xa.len(),
-            })
+            }))
         }
         Err(e) => {
             notes.push(format!(
@@ -313,7 +317,7 @@ fn signed_rank(
                 w_min: w.w_min,
                 z: w.z,
                 p: w.p,
-                method: method_name(w.method),
+                method: method_name(w.method).into(),
                 rbc: w.rank_biserial,
                 hl_estimate: hl.map(|h| h.estimate),
                 hl_ci_low: hl.map(|h| h.ci_low).filter(|x| x.is_finite()),
@@ -358,7 +362,7 @@ fn pairwise_wilcoxon(
         tests
             .into_iter()
             .zip(adjusted)
-            .map(|(t, p_adj)| t.map(|pair| NonparRecord::PairwiseWilcoxon { pair, p_adj, adjust: "holm" })),
+            .map(|(t, p_adj)| t.map(|pair| AnalysisRecord::from(PairwiseWilcoxonRecord { pair, p_adj, adjust: "holm".into() }))),
     );
 }
 
@@ -371,12 +375,12 @@ pub fn run_metric(data: &LongData, plan: &super::AnalysisPlan, metric: &str, out
     if plan.tests.assumptions() {
         let alternative = ranks.as_ref().and_then(|r| r.tracked.first()).and_then(Option::as_ref);
         let checks = super::assumptions::check(data, metric, plan.conf_level, alternative);
-        out.analyses.extend(checks.records.into_iter().map(super::AnalysisRecord::Nonparametric));
+        out.analyses.extend(checks.records);
         out.notes.extend(checks.notes);
     }
     if let Some(ranks) = ranks {
         let records = ranks.tracked.into_iter().flatten().chain(ranks.extra);
-        out.analyses.extend(records.map(super::AnalysisRecord::Nonparametric));
+        out.analyses.extend(records);
         out.notes.extend(ranks.notes);
     }
 }

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::families::Tests;
-use super::kinds::{anova, correlation, posthoc, ttest, Kind};
+use super::kinds::{anova, correlation, describe, posthoc, ttest, Kind};
 use super::realdata;
 use super::units::representable;
 use super::AnalysisRecord;
@@ -382,7 +382,7 @@ fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisO
         let result = stats::descriptive::describe(&values, conf).map_err(|e| AnalysisError::stats(&context, e))?;
         let r = &result;
         representable(&context, metric, &[r.mean, r.sd, r.ci_low, r.ci_high])?;
-        out.analyses.push(AnalysisRecord::Descriptives { metric: metric.to_string(), level: level.clone(), result });
+        out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.to_string(), level: level.clone(), result }));
     }
     Ok(())
 }
@@ -407,7 +407,7 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
             let result = stats::descriptive::describe(&values, plan.conf_level)
                 .map_err(|e| AnalysisError::stats(&context, e))?;
             representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
-            out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: level.clone(), result });
+            out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.clone(), level: level.clone(), result }));
         }
     }
     Ok(())
@@ -434,7 +434,7 @@ fn within_metric(
         ));
     }
     if !pairs {
-        out.analyses.push(AnalysisRecord::RmAnova { metric: metric.to_string(), result: anova });
+        out.analyses.push(AnalysisRecord::from(anova::RmAnovaRecord { metric: metric.to_string(), result: anova }));
         return Ok(());
     }
     // The comparisons take level means and the error mean square, not the data: they
@@ -450,7 +450,7 @@ fn within_metric(
         .rescaled(1.0 / sc);
     let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();
     representable(&context, metric, &ends)?;
-    out.analyses.push(AnalysisRecord::RmAnova { metric: metric.to_string(), result: anova });
+    out.analyses.push(AnalysisRecord::from(anova::RmAnovaRecord { metric: metric.to_string(), result: anova }));
     push_tukey(metric, Design::Within, &data.levels, tukey, out);
     Ok(())
 }
@@ -488,13 +488,13 @@ fn between_metric(
         let student = stats::ttest::student_t(slices[0], slices[1], Alternative::TwoSided, conf)
             .map_err(|e| AnalysisError::stats(&context, e))?;
         representable(&context, metric, &[student.diff, student.ci_low, student.ci_high])?;
-        out.analyses.push(AnalysisRecord::WelchT {
+        out.analyses.push(AnalysisRecord::from(ttest::WelchTRecord {
             metric: metric.to_string(),
             a: a.clone(),
             b: b.clone(),
             result: welch,
-        });
-        out.analyses.push(AnalysisRecord::StudentT { metric: metric.to_string(), a, b, result: student });
+        }));
+        out.analyses.push(AnalysisRecord::from(ttest::StudentTRecord { metric: metric.to_string(), a, b, result: student }));
         return Ok(());
     }
     let context = format!("ANOVA of {metric}");
@@ -502,9 +502,9 @@ fn between_metric(
     representable(&context, metric, &[anova.ss_between, anova.ss_within, anova.ss_total])?;
     let welch = welch_anova(data, metric, &slices, out)?;
     if !pairs {
-        out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
+        out.analyses.push(AnalysisRecord::from(anova::AnovaRecord { metric: metric.to_string(), result: anova }));
         if let Some(welch) = welch {
-            out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+            out.analyses.push(AnalysisRecord::from(anova::WelchAnovaRecord { metric: metric.to_string(), result: welch }));
         }
         return Ok(());
     }
@@ -512,9 +512,9 @@ fn between_metric(
     let tukey = stats::tukey::tukey_hsd(&slices, conf).map_err(|e| AnalysisError::stats(&context, e))?;
     let ends: Vec<f64> = tukey.pairs.iter().flat_map(|p| [p.diff, p.ci_low, p.ci_high]).collect();
     representable(&context, metric, &ends)?;
-    out.analyses.push(AnalysisRecord::Anova { metric: metric.to_string(), result: anova });
+    out.analyses.push(AnalysisRecord::from(anova::AnovaRecord { metric: metric.to_string(), result: anova }));
     if let Some(welch) = welch {
-        out.analyses.push(AnalysisRecord::WelchAnova { metric: metric.to_string(), result: welch });
+        out.analyses.push(AnalysisRecord::from(anova::WelchAnovaRecord { metric: metric.to_string(), result: welch }));
     }
     push_tukey(metric, Design::Between, &data.levels, tukey, out);
     Ok(())
@@ -581,12 +581,12 @@ fn reliability(data: &LongData, items: &[String], conf: f64, out: &mut AnalysisO
     let slices: Vec<&[f64]> = items.iter().map(|c| data.column(c).unwrap_or(&[])).collect();
     let result = stats::reliability::cronbach_alpha(&slices, conf)
         .map_err(|e| AnalysisError::stats(format!("Cronbach's alpha of {}", items.join(", ")), e))?;
-    out.analyses.push(AnalysisRecord::CronbachAlpha {
+    out.analyses.push(AnalysisRecord::from(describe::CronbachAlphaRecord {
         scale: None,
         items: items.to_vec(),
         reversed: Vec::new(),
         result,
-    });
+    }));
     Ok(())
 }
 
@@ -597,7 +597,7 @@ fn correlate(data: &LongData, x: &str, y: &str, conf: f64, out: &mut AnalysisOut
         .map_err(|e| AnalysisError::stats(format!("Pearson correlation of {x} and {y}"), e))?;
     let spearman = stats::correlation::spearman(xs, ys)
         .map_err(|e| AnalysisError::stats(format!("Spearman correlation of {x} and {y}"), e))?;
-    out.analyses.push(AnalysisRecord::Pearson { x: x.to_string(), y: y.to_string(), result: pearson });
-    out.analyses.push(AnalysisRecord::Spearman { x: x.to_string(), y: y.to_string(), result: spearman });
+    out.analyses.push(AnalysisRecord::from(correlation::PearsonRecord { x: x.to_string(), y: y.to_string(), result: pearson }));
+    out.analyses.push(AnalysisRecord::from(correlation::SpearmanRecord { x: x.to_string(), y: y.to_string(), result: spearman }));
     Ok(())
 }

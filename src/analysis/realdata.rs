@@ -8,6 +8,7 @@ use std::borrow::Cow;
 
 use super::kinds::correlation::MatrixRecord;
 use super::kinds::paired::PairedResult;
+use super::kinds;
 use super::units::representable;
 use super::{AnalysisOutput, AnalysisRecord};
 use crate::analysis::error::{AnalysisError, AnalysisResult};
@@ -96,12 +97,12 @@ pub(crate) fn paired_metric(data: &LongData, metric: &str, conf: f64, out: &mut 
         mean(&a).map_err(|e| AnalysisError::stats(&context, e))?,
         mean(&b).map_err(|e| AnalysisError::stats(&context, e))?,
     );
-    out.analyses.push(AnalysisRecord::PairedT {
+    out.analyses.push(AnalysisRecord::from(kinds::paired::PairedTRecord {
         metric: metric.to_string(),
         a: data.levels[0].clone(),
         b: data.levels[1].clone(),
         result: PairedResult::new(&test, &effect, mean_a, mean_b),
-    });
+    }));
     Ok(())
 }
 
@@ -113,7 +114,7 @@ pub(crate) fn rm_corr(data: &LongData, x: &str, y: &str, conf: f64, out: &mut An
     let (xs, ys) = (data.column(x).unwrap_or(&[]), data.column(y).unwrap_or(&[]));
     match stats::rm_corr::rm_corr(&subjects, xs, ys, conf) {
         Ok(result) => {
-            out.analyses.push(AnalysisRecord::RmCorr { x: x.to_string(), y: y.to_string(), result });
+            out.analyses.push(AnalysisRecord::from(kinds::rm_corr::RmCorrRecord { x: x.to_string(), y: y.to_string(), result }));
         }
         Err(e) => out.notes.push(format!("{x} vs {y}: the repeated-measures correlation is not computed: {e}")),
     }

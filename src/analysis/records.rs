@@ -1,141 +1,36 @@
 //! One serialisable record per reported result. `results.json` is
 //! `{"analyses": [record, …]}`; each record carries a `"test"` key (its
-//! kind's name) and the field names below, which scripts and baselines rely
-//! on. What the fields mean (statistic, df, p, effect, CI) is said once, by
-//! the record's [`Kind`]; read back, a record is a [`super::kinds::Record`].
+//! kind's name) and its fields, which scripts and baselines rely on. What
+//! the fields mean (statistic, df, p, effect, CI) is said once, by the
+//! record's [`Kind`]; read back, a record is a [`super::kinds::Record`].
 //!
-//! A kind's record is either a variant here (the older kinds) or, for a kind
-//! whose record type implements [`KindRecord`], the generic
-//! [`AnalysisRecord::Typed`] made by `AnalysisRecord::from(record)`: such a
-//! kind needs no edit in this file (see [`super::kinds::typed`]).
+//! Every kind's record is a type of its own that implements [`KindRecord`]
+//! (in the kind's file under [`super::kinds`], or beside the analysis that
+//! makes it: [`super::nonpar_records`], [`super::survival_records`]); an
+//! [`AnalysisRecord`] holds any of them, made by `AnalysisRecord::from(record)`
+//! and read with [`AnalysisRecord::get`], so a new kind needs no edit here
+//! (see [`super::kinds::typed`]).
 
 use serde::Serialize;
 
 use super::kinds::typed::{KindRecord, Typed};
-use super::kinds::{anova, correlation, describe, factorial, ttest, Kind, Summary};
-use crate::stats::correlation::{Pearson, Spearman};
-use crate::stats::descriptive::Descriptives;
-use crate::stats::reliability::CronbachAlpha;
-use crate::stats::ttest::TwoSampleT;
+use super::kinds::{Kind, Summary};
 
-/// A reported result, tagged by its test.
+/// A reported result: a record of any registered kind, written to
+/// `results.json` as `{"test": its kind's name, …its fields…}`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "test", rename_all = "snake_case")]
-pub enum AnalysisRecord {
-    /// Descriptive statistics of one metric at one level.
-    Descriptives {
-        metric: String,
-        level: String,
-        #[serde(flatten)]
-        result: Descriptives,
-    },
-    /// One-way repeated-measures ANOVA with sphericity corrections.
-    RmAnova {
-        metric: String,
-        #[serde(flatten)]
-        result: crate::stats::rm_anova::RmAnova,
-    },
-    /// Welch's two-sample t-test.
-    WelchT {
-        metric: String,
-        a: String,
-        b: String,
-        #[serde(flatten)]
-        result: TwoSampleT,
-    },
-    /// Student's (pooled-variance) two-sample t-test.
-    StudentT {
-        metric: String,
-        a: String,
-        b: String,
-        #[serde(flatten)]
-        result: TwoSampleT,
-    },
-    /// One-way between-subjects ANOVA.
-    Anova {
-        metric: String,
-        #[serde(flatten)]
-        result: crate::stats::anova::OneWayAnova,
-    },
-    /// Welch's one-way ANOVA for unequal variances.
-    WelchAnova {
-        metric: String,
-        #[serde(flatten)]
-        result: crate::stats::anova::WelchAnova,
-    },
-    /// Cronbach's α over a set of items.
-    CronbachAlpha {
-        /// The scale's name (`--scale NAME=…`), absent for `--items`.
-        #[serde(skip_serializing_if = "Option::is_none")]
-        scale: Option<String>,
-        items: Vec<String>,
-        /// The reverse-keyed items, absent when none is.
-        #[serde(skip_serializing_if = "Vec::is_empty")]
-        reversed: Vec<String>,
-        #[serde(flatten)]
-        result: CronbachAlpha,
-    },
-    /// Pearson's product-moment correlation.
-    Pearson {
-        x: String,
-        y: String,
-        #[serde(flatten)]
-        result: Pearson,
-    },
-    /// Spearman's rank correlation.
-    Spearman {
-        x: String,
-        y: String,
-        #[serde(flatten)]
-        result: Spearman,
-    },
-    /// One effect of a factorial ANOVA.
-    FactorialAnova {
-        metric: String,
-        #[serde(flatten)]
-        result: super::factorial::FactorialAnovaRow,
-    },
-    /// One estimated marginal mean of a factorial design.
-    Emmean {
-        metric: String,
-        #[serde(flatten)]
-        result: super::factorial::EmmeanRow,
-    },
-    /// One pairwise contrast of estimated marginal means.
-    EmmeansContrast {
-        metric: String,
-        #[serde(flatten)]
-        result: super::factorial::EmmContrastRow,
-    },
-    /// The paired t-test of two within levels.
-    PairedT {
-        metric: String,
-        a: String,
-        b: String,
-        #[serde(flatten)]
-        result: super::kinds::paired::PairedResult,
-    },
-    /// The repeated-measures correlation of two metrics.
-    RmCorr {
-        x: String,
-        y: String,
-        #[serde(flatten)]
-        result: crate::stats::rm_corr::RmCorr,
-    },
-    /// Pearson's r of two metrics within one level of the within factor.
-    PearsonLevel(super::level_correlations::PearsonLevelRecord),
-    /// A rank test or an assumption check (tagged by its own test).
-    #[serde(untagged)]
-    Nonparametric(super::nonpar_records::NonparRecord),
-    /// The record of any kind whose record type is its own
-    /// ([`KindRecord`]), written with its kind's `"test"` first.
-    #[serde(untagged)]
-    Typed(Typed),
-}
+#[serde(transparent)]
+pub struct AnalysisRecord(Typed);
 
 impl<T: KindRecord> From<T> for AnalysisRecord {
     fn from(record: T) -> AnalysisRecord {
-        AnalysisRecord::Typed(Typed::new(record))
+        AnalysisRecord(Typed::new(record))
+    }
+}
+
+impl From<Typed> for AnalysisRecord {
+    fn from(record: Typed) -> AnalysisRecord {
+        AnalysisRecord(record)
     }
 }
 
@@ -143,25 +38,7 @@ impl AnalysisRecord {
     /// The record's registered kind: its result contract (see
     /// [`crate::analysis::kinds`]).
     pub fn kind(&self) -> &'static Kind {
-        match self {
-            AnalysisRecord::Descriptives { .. } => &describe::DESCRIPTIVES,
-            AnalysisRecord::RmAnova { .. } => &anova::RM_ANOVA,
-            AnalysisRecord::WelchT { .. } => &ttest::WELCH_T,
-            AnalysisRecord::StudentT { .. } => &ttest::STUDENT_T,
-            AnalysisRecord::Anova { .. } => &anova::ANOVA,
-            AnalysisRecord::WelchAnova { .. } => &anova::WELCH_ANOVA,
-            AnalysisRecord::CronbachAlpha { .. } => &describe::CRONBACH_ALPHA,
-            AnalysisRecord::Pearson { .. } => &correlation::PEARSON,
-            AnalysisRecord::Spearman { .. } => &correlation::SPEARMAN,
-            AnalysisRecord::FactorialAnova { .. } => &factorial::FACTORIAL_ANOVA,
-            AnalysisRecord::Emmean { .. } => &factorial::EMMEAN,
-            AnalysisRecord::EmmeansContrast { .. } => &factorial::EMMEANS_CONTRAST,
-            AnalysisRecord::Nonparametric(r) => r.kind(),
-            AnalysisRecord::PairedT { .. } => &super::kinds::paired::PAIRED_T,
-            AnalysisRecord::RmCorr { .. } => &super::kinds::rm_corr::RM_CORR,
-            AnalysisRecord::PearsonLevel(_) => &super::kinds::level_correlation::PEARSON_LEVEL,
-            AnalysisRecord::Typed(r) => r.kind(),
-        }
+        self.0.kind()
     }
 
     /// The record's test name as written in the `"test"` key.
@@ -171,25 +48,19 @@ impl AnalysisRecord {
 
     /// The record read through its kind's contract.
     pub fn summary(&self) -> Summary {
-        match self {
-            AnalysisRecord::Typed(r) => r.summary(),
-            _ => self.kind().summary_of(self),
-        }
+        self.0.summary()
     }
 
-    /// The record as a `T`, if it is one (a record of the generic form).
+    /// The record as a `T`, if it is one.
     pub fn get<T: KindRecord>(&self) -> Option<&T> {
-        match self {
-            AnalysisRecord::Typed(r) => r.get(),
-            _ => None,
-        }
+        self.0.get()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::analysis::kinds::posthoc;
+    use crate::analysis::kinds::{correlation, describe, posthoc};
 
     #[test]
     fn every_record_has_a_registered_kind_matching_its_tag() {
@@ -216,6 +87,41 @@ mod tests {
                 ci_low: -0.8,
                 ci_high: -0.2,
             }),
+            // flattened kernel results, with NaN (written null) and None
+            AnalysisRecord::from(describe::DescriptivesRecord {
+                metric: "m".into(),
+                level: "x".into(),
+                result: crate::stats::descriptive::Descriptives {
+                    sd: f64::NAN,
+                    ..crate::stats::descriptive::describe(&[2.0, 3.0], 0.95).unwrap()
+                },
+            }),
+            AnalysisRecord::from(correlation::PearsonRecord {
+                x: "a".into(),
+                y: "b".into(),
+                result: crate::stats::correlation::pearson(&[1.0, 2.0, 4.0], &[1.0, 3.0, 2.0], 0.95).unwrap(),
+            }),
+            AnalysisRecord::from(crate::analysis::nonpar_records::PairwiseWilcoxonRecord {
+                pair: crate::analysis::nonpar_records::SignedRankRecord {
+                    metric: "m".into(),
+                    a: "a".into(),
+                    b: "b".into(),
+                    w_plus: 3.0,
+                    w_min: 3.0,
+                    z: None,
+                    p: f64::NAN,
+                    method: "exact".into(),
+                    rbc: 0.0,
+                    hl_estimate: Some(0.25),
+                    hl_ci_low: None,
+                    hl_ci_high: Some(f64::NAN),
+                    conf_level: None,
+                    n: 3,
+                    n_zero: 0,
+                },
+                p_adj: 1.0,
+                adjust: "holm".into(),
+            }),
         ];
         for rec in &records {
             let json = serde_json::to_value(rec).expect("a record serialises");
@@ -228,11 +134,20 @@ mod tests {
             assert_eq!(format!("{typed:?}"), format!("{back:?}"));
             // a record of the generic form reads back into its own type, which
             // writes the same bytes (NaN as null and back)
-            if let AnalysisRecord::Typed(t) = rec {
-                let again = read.typed.as_ref().expect("read back typed");
-                assert_eq!(serde_json::to_string(again).unwrap(), serde_json::to_string(t).unwrap());
-            }
+            let again = read.typed.as_ref().expect("read back typed");
+            assert_eq!(serde_json::to_string(again).unwrap(), serde_json::to_string(rec).unwrap());
         }
+        let d = records[3].get::<describe::DescriptivesRecord>().unwrap();
+        assert!(d.result.sd.is_nan());
+        let back = crate::analysis::kinds::Record::from_value(&serde_json::to_value(&records[3]).unwrap()).unwrap();
+        assert!(back.get::<describe::DescriptivesRecord>().unwrap().result.sd.is_nan(), "null reads back NaN");
+        let back = crate::analysis::kinds::Record::from_value(&serde_json::to_value(&records[4]).unwrap()).unwrap();
+        let pearson = &back.get::<correlation::PearsonRecord>().unwrap().result;
+        assert_eq!((pearson.ci_low, pearson.n), (None, 3), "n = 3 has no interval, read back None");
+        let back = crate::analysis::kinds::Record::from_value(&serde_json::to_value(&records[5]).unwrap()).unwrap();
+        let pair = &back.get::<crate::analysis::nonpar_records::PairwiseWilcoxonRecord>().unwrap().pair;
+        assert_eq!((pair.z, pair.hl_estimate, pair.hl_ci_low, pair.hl_ci_high), (None, Some(0.25), None, None));
+        assert!(pair.p.is_nan());
         let s = records[2].summary();
         assert_eq!((s.statistic, s.p, s.effect, s.df(), s.ci), (7.07, 0.001, -0.5, &[28.0][..], [-0.8, -0.2]));
     }
@@ -240,7 +155,7 @@ mod tests {
     #[test]
     fn flattened_results_are_read_through_the_contract() {
         let result = crate::stats::correlation::Spearman { rho: 0.4, p: 0.02, n: 30, t: 2.3, df: 28.0 };
-        let rec = AnalysisRecord::Spearman { x: "a".into(), y: "b".into(), result };
+        let rec = AnalysisRecord::from(correlation::SpearmanRecord { x: "a".into(), y: "b".into(), result });
         let s = rec.summary();
         assert_eq!((s.statistic, s.p, s.effect, s.df()), (2.3, 0.02, 0.4, &[28.0][..]));
     }

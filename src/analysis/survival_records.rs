@@ -15,7 +15,7 @@
 //! the record's kind ([`super::kinds::survival`], [`super::kinds::contingency`]).
 //!
 //! Each record type is its kind's own ([`KindRecord`]): it is written as the
-//! generic [`crate::analysis::AnalysisRecord::Typed`] and read back into
+//! generic [`crate::analysis::AnalysisRecord`] and read back into
 //! its type ([`crate::analysis::kinds::Record::get`]).
 
 use serde::{Deserialize, Serialize};
@@ -198,7 +198,7 @@ mod tests {
             let back = read.summary().unwrap();
             assert_eq!(format!("{:?}", rec.summary()), format!("{back:?}"), "{}", rec.test_name());
             // read back into its own type, equal to the record written
-            assert_eq!(read.typed.as_ref().map(|t| AnalysisRecord::Typed(t.clone())), Some(rec.clone()));
+            assert_eq!(read.typed.as_ref().map(|t| AnalysisRecord::from(t.clone())), Some(rec.clone()));
         }
         let s = records()[2].summary();
         assert_eq!((s.statistic, s.df(), s.p), (0.4, &[1.0][..], 0.53));

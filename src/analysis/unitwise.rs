@@ -19,6 +19,7 @@
 //! negative (psych: "some items … probably should be reversed").
 
 use super::{AnalysisOutput, AnalysisRecord};
+use super::kinds::{self, correlation, describe};
 use crate::analysis::error::{AnalysisError, AnalysisResult};
 use crate::data::shown::quoted;
 use crate::data::{Design, Missing, Table};
@@ -138,7 +139,7 @@ pub fn run_units(table: &Table, plan: &UnitPlan) -> AnalysisResult<(AnalysisOutp
         let kept: Vec<f64> = v.iter().copied().filter(|x| !x.is_nan()).collect();
         drop_note(&mut out, metric, v.len() - kept.len());
         let result = stats::descriptive::describe(&kept, conf).map_err(|e| AnalysisError::stats(metric.clone(), e))?;
-        out.analyses.push(AnalysisRecord::Descriptives { metric: metric.clone(), level: "all".into(), result });
+        out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.clone(), level: "all".into(), result }));
     }
     if plan.metrics.len() >= 2 && plan.icc_rater.is_none() {
         matrix(table, plan, &mut out)?;
@@ -250,7 +251,7 @@ fn scale_analysis(
             Err(e) => out.notes.push(format!("{label}: McDonald's ω is not computed: {e}")),
         }
     }
-    out.analyses.push(AnalysisRecord::CronbachAlpha { scale: name, items, reversed, result });
+    out.analyses.push(AnalysisRecord::from(describe::CronbachAlphaRecord { scale: name, items, reversed, result }));
     let k = keyed.len() as f64;
     Ok((0..units.len()).map(|i| keyed.iter().map(|v| v[i]).sum::<f64>() / k).collect())
 }
@@ -272,7 +273,7 @@ fn correlate(
     let who: Vec<&String> = rows.iter().map(|&i| &units[i]).collect();
     if plan.subject.is_some() && distinct(&who.iter().map(|s| s.to_string()).collect::<Vec<_>>()) < who.len() {
         match stats::rm_corr::rm_corr(&who, &a, &b, plan.conf_level) {
-            Ok(result) => out.analyses.push(AnalysisRecord::RmCorr { x: x.into(), y: y.into(), result }),
+            Ok(result) => out.analyses.push(AnalysisRecord::from(kinds::rm_corr::RmCorrRecord { x: x.into(), y: y.into(), result })),
             Err(e) => out.notes.push(format!("{x} vs {y}: the repeated-measures correlation is not computed: {e}")),
         }
         out.notes.push(format!(
@@ -284,8 +285,8 @@ fn correlate(
         .map_err(|e| AnalysisError::stats(format!("Pearson correlation of {x} and {y}"), e))?;
     let spearman = stats::correlation::spearman(&a, &b)
         .map_err(|e| AnalysisError::stats(format!("Spearman correlation of {x} and {y}"), e))?;
-    out.analyses.push(AnalysisRecord::Pearson { x: x.into(), y: y.into(), result: pearson });
-    out.analyses.push(AnalysisRecord::Spearman { x: x.into(), y: y.into(), result: spearman });
+    out.analyses.push(AnalysisRecord::from(correlation::PearsonRecord { x: x.into(), y: y.into(), result: pearson }));
+    out.analyses.push(AnalysisRecord::from(correlation::SpearmanRecord { x: x.into(), y: y.into(), result: spearman }));
     Ok(())
 }
 

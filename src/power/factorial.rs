@@ -166,10 +166,8 @@ mod tests {
         let records: Vec<_> = output
             .analyses
             .iter()
-            .filter_map(|r| match r {
-                AnalysisRecord::FactorialAnova { metric, result } => Some((metric.clone(), result.clone())),
-                _ => None,
-            })
+            .filter_map(AnalysisRecord::get::<crate::analysis::kinds::factorial::FactorialAnovaRecord>)
+            .map(|r| (r.metric.clone(), r.result.clone()))
             .collect();
         let data =
             FactorialData::from_table(&table, &plan.subject, &plan.factors, &plan.metrics, plan.aggregate).unwrap();

@@ -146,7 +146,7 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
     for column in crate::analysis::binary_within::columns(plan) {
         let mut notes = Vec::new();
         out.push(match crate::analysis::binary_within::compute(data, column, &mut notes) {
-            Ok(Some(record)) => Outcome::of(record.kind().summary_of(&record)),
+            Ok(Some(record)) => Outcome::of(record.summary()),
             _ => Outcome::FAILED,
         });
     }
@@ -159,7 +159,7 @@ fn evaluate_with(data: &LongData, plan: &AnalysisPlan, tukey: TukeyP, out: &mut 
 fn rank_tests(data: &LongData, metric: &str, out: &mut Vec<Outcome>) {
     let results = crate::analysis::nonparametric::compute(data, metric, None);
     out.extend(results.tracked.iter().map(|r| match r {
-        Some(r) => Outcome::of(r.kind().summary_of(r)),
+        Some(r) => Outcome::of(r.summary()),
         None => Outcome::FAILED,
     }));
 }

@@ -3,6 +3,7 @@
 //! the post-hoc contrasts with p < .05 and the notes.
 
 use super::summary::{p_short, TextTable};
+use crate::analysis::kinds::factorial::{EmmeansContrastRecord, FactorialAnovaRecord};
 use crate::analysis::kinds::table::df_cell;
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::data::factorial::Role;
@@ -28,7 +29,7 @@ pub fn summary(output: &AnalysisOutput) -> String {
         text.push_str(&format!("\n{metric}\n"));
         let mut t = TextTable::new(&["Effect", "df", "MSE", "F", "η²G", "p", "Sig."]);
         for r in &output.analyses {
-            let AnalysisRecord::FactorialAnova { metric: m, result } = r else { continue };
+            let Some(FactorialAnovaRecord { metric: m, result }) = r.get() else { continue };
             if m != metric {
                 continue;
             }
@@ -50,26 +51,27 @@ pub fn summary(output: &AnalysisOutput) -> String {
         let significant: Vec<String> = output
             .analyses
             .iter()
-            .filter_map(|r| match r {
-                AnalysisRecord::EmmeansContrast { metric: m, result: c } if m == metric && c.p_adj < 0.05 => {
+            .filter_map(AnalysisRecord::get::<EmmeansContrastRecord>)
+            .filter_map(|EmmeansContrastRecord { metric: m, result: c }| {
+                (m == metric && c.p_adj < 0.05).then(|| {
                     let by: Vec<String> = c.by.0.iter().map(|(k, v)| format!("{k} = {v}")).collect();
                     let within = if by.is_empty() { String::new() } else { format!(" at {}", by.join(", ")) };
-                    Some(format!(
+                    format!(
                         "  {}: {} − {}{within} = {}, {}",
                         c.effect,
                         c.a,
                         c.b,
                         apa::fmt_fixed(c.estimate, 3),
                         apa::apa_t(c.t, c.df, c.p_adj).replacen("p ", &format!("p({}) ", c.adjust), 1)
-                    ))
-                }
-                _ => None,
+                    )
+                })
             })
             .collect();
-        if let Some(AnalysisRecord::EmmeansContrast { result, .. }) = output
+        if let Some(EmmeansContrastRecord { result, .. }) = output
             .analyses
             .iter()
-            .find(|r| matches!(r, AnalysisRecord::EmmeansContrast { metric: m, .. } if m == metric))
+            .filter_map(AnalysisRecord::get::<EmmeansContrastRecord>)
+            .find(|c| c.metric == *metric)
         {
             let adjusted = match &result.adjusted_for {
                 Some(at) => format!(

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use crate::analysis::factorial::{By, EmmContrastRow, EmmeanRow, FactorialAnovaRow};
+use crate::analysis::kinds::factorial::{EmmeanRecord, EmmeansContrastRecord, FactorialAnovaRecord};
 use crate::analysis::AnalysisRecord;
 use crate::report::error::ReportResult;
 use crate::report::frame::{write_csv, FrameBuilder};
@@ -51,13 +52,7 @@ fn rows<'a, T>(
 
 /// Writes the factorial tables that `records` have rows for into `dir`.
 pub fn write(dir: &Path, records: &[AnalysisRecord]) -> ReportResult<()> {
-    let anova = rows(records, |r| {
-        if let AnalysisRecord::FactorialAnova { metric, result } = r {
-            Some((metric, result))
-        } else {
-            None
-        }
-    });
+    let anova = rows(records, |r| r.get::<FactorialAnovaRecord>().map(|x| (&x.metric, &x.result)));
     // the type of the sums of squares is a whole number (2 or 3), written as one
     let anova_text: [TextColumn<FactorialAnovaRow>; 2] =
         [("effect", |r| r.effect.clone()), ("ss_type", |r| r.ss_type.to_string())];
@@ -81,11 +76,7 @@ pub fn write(dir: &Path, records: &[AnalysisRecord]) -> ReportResult<()> {
         ("p_hf", |r| r.within.as_ref().map_or(f64::NAN, |w| w.p_hf)),
     ];
     table(dir, "factorial_anova.csv", &anova, &anova_text, &anova_numbers)?;
-    let means =
-        rows(
-            records,
-            |r| if let AnalysisRecord::Emmean { metric, result } = r { Some((metric, result)) } else { None },
-        );
+    let means = rows(records, |r| r.get::<EmmeanRecord>().map(|x| (&x.metric, &x.result)));
     let mean_text: [TextColumn<EmmeanRow>; 4] = [
         ("effect", |r| r.effect.clone()),
         ("by", |r| by_cell(&r.by)),
@@ -100,13 +91,7 @@ pub fn write(dir: &Path, records: &[AnalysisRecord]) -> ReportResult<()> {
         ("ci_high", |r| r.ci_high),
     ];
     table(dir, "emmeans.csv", &means, &mean_text, &mean_numbers)?;
-    let pairs = rows(records, |r| {
-        if let AnalysisRecord::EmmeansContrast { metric, result } = r {
-            Some((metric, result))
-        } else {
-            None
-        }
-    });
+    let pairs = rows(records, |r| r.get::<EmmeansContrastRecord>().map(|x| (&x.metric, &x.result)));
     let pair_text: [TextColumn<EmmContrastRow>; 6] = [
         ("effect", |r| r.effect.clone()),
         ("by", |r| by_cell(&r.by)),

@@ -1,6 +1,10 @@
 //! The readable summary a command prints: paper-style tables as plain text.
 
+use crate::analysis::kinds::anova::{AnovaRecord, RmAnovaRecord, WelchAnovaRecord};
+use crate::analysis::kinds::correlation::{PearsonRecord, SpearmanRecord};
+use crate::analysis::kinds::describe::{CronbachAlphaRecord, DescriptivesRecord};
 use crate::analysis::kinds::posthoc::TukeyRecord;
+use crate::analysis::kinds::ttest::WelchTRecord;
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::data::Design;
 use crate::stats::apa;
@@ -133,7 +137,7 @@ pub fn summary(output: &AnalysisOutput) -> String {
             text.push_str("df (GG): Greenhouse–Geisser corrected degrees of freedom; p is the corrected p\n\n");
             let mut t = TextTable::new(&["Metric", "df (GG)", "MSE", "F", "p", "Sig."]);
             for r in &output.analyses {
-                if let AnalysisRecord::RmAnova { metric, result } = r {
+                if let Some(RmAnovaRecord { metric, result }) = r.get() {
                     t.push(vec![
                         metric.clone(),
                         format!("({:.2}, {:.2})", result.df1_gg, result.df2_gg),
@@ -165,44 +169,38 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 output
                     .analyses
                     .iter()
-                    .filter_map(|r| match r {
-                        AnalysisRecord::Descriptives { metric: m, level, result } if m == metric => Some(format!(
-                            "{level} {} ({})",
-                            apa::fmt_fixed(result.mean, 2),
-                            apa::fmt_fixed(result.sd, 2)
-                        )),
-                        _ => None,
+                    .filter_map(|r| r.get::<DescriptivesRecord>())
+                    .filter(|d| d.metric == metric)
+                    .map(|DescriptivesRecord { level, result, .. }| {
+                        format!("{level} {} ({})", apa::fmt_fixed(result.mean, 2), apa::fmt_fixed(result.sd, 2))
                     })
                     .collect()
             };
             let mut means = Vec::new();
             for r in &output.analyses {
-                match r {
-                    AnalysisRecord::WelchT { metric, a, b, result } => {
-                        t.push(vec![
-                            metric.clone(),
-                            format!("Welch t ({a} vs {b})"),
-                            apa::apa_t(result.t, result.df, result.p),
-                            format!("g = {}", apa::fmt_fixed(result.hedges_g, 2)),
-                        ]);
-                        means.push(wrap_items(&format!("  {metric}: "), &mean_sd(metric), ";", SUMMARY_WIDTH));
-                    }
-                    AnalysisRecord::Anova { metric, result } => {
-                        t.push(vec![
-                            metric.clone(),
-                            "ANOVA".into(),
-                            apa::apa_f(result.f, result.df1, result.df2, result.p),
-                            format!("η² = {:.3}", result.eta_sq),
-                        ]);
-                        means.push(wrap_items(&format!("  {metric}: "), &mean_sd(metric), ";", SUMMARY_WIDTH));
-                    }
-                    AnalysisRecord::WelchAnova { metric, result } => t.push(vec![
+                if let Some(WelchTRecord { metric, a, b, result }) = r.get() {
+                    t.push(vec![
+                        metric.clone(),
+                        format!("Welch t ({a} vs {b})"),
+                        apa::apa_t(result.t, result.df, result.p),
+                        format!("g = {}", apa::fmt_fixed(result.hedges_g, 2)),
+                    ]);
+                    means.push(wrap_items(&format!("  {metric}: "), &mean_sd(metric), ";", SUMMARY_WIDTH));
+                } else if let Some(AnovaRecord { metric, result }) = r.get() {
+                    t.push(vec![
+                        metric.clone(),
+                        "ANOVA".into(),
+                        apa::apa_f(result.f, result.df1, result.df2, result.p),
+                        format!("η² = {:.3}", result.eta_sq),
+                    ]);
+                    means.push(wrap_items(&format!("  {metric}: "), &mean_sd(metric), ";", SUMMARY_WIDTH));
+                } else if let Some(WelchAnovaRecord { metric, result }) = r.get() {
+                    t.push(vec![
                         metric.clone(),
                         "Welch ANOVA".into(),
                         apa::apa_f(result.f, result.df1, result.df2, result.p),
                         String::new(),
-                    ]),
-                    _ => {}
+                    ])
                 }
             }
             if !output.metrics.is_empty() {
@@ -227,8 +225,8 @@ pub fn summary(output: &AnalysisOutput) -> String {
         if let Some(line) = super::summary_survival::line(r) {
             text.push_str(&line);
         }
-        match r {
-            AnalysisRecord::CronbachAlpha { items, result, scale, .. } => text.push_str(&format!(
+        if let Some(CronbachAlphaRecord { items, result, scale, .. }) = r.get() {
+            text.push_str(&format!(
                 "\nCronbach's α{} over {} items (n = {}): α = {:.3} [{:.3}, {:.3}], standardised {:.3}\n",
                 scale.as_ref().map(|s| format!(" of {s}")).unwrap_or_default(),
                 items.len(),
@@ -237,23 +235,20 @@ pub fn summary(output: &AnalysisOutput) -> String {
                 result.ci_low,
                 result.ci_high,
                 result.alpha_std
-            )),
-            AnalysisRecord::Pearson { x, y, result } => {
-                let ci = match (result.ci_low, result.ci_high) {
-                    (Some(lo), Some(hi)) => format!(" [{lo:.3}, {hi:.3}]"),
-                    _ => String::new(),
-                };
-                text.push_str(&format!(
-                    "\n{x} vs {y}: Pearson r = {:.3}{ci}, {}, n = {}\n",
-                    result.r,
-                    apa::apa_p(result.p),
-                    result.n
-                ))
-            }
-            AnalysisRecord::Spearman { x, y, result } => {
-                text.push_str(&format!("{x} vs {y}: Spearman ρ = {:.3}, {}\n", result.rho, apa::apa_p(result.p)))
-            }
-            _ => {}
+            ))
+        } else if let Some(PearsonRecord { x, y, result }) = r.get() {
+            let ci = match (result.ci_low, result.ci_high) {
+                (Some(lo), Some(hi)) => format!(" [{lo:.3}, {hi:.3}]"),
+                _ => String::new(),
+            };
+            text.push_str(&format!(
+                "\n{x} vs {y}: Pearson r = {:.3}{ci}, {}, n = {}\n",
+                result.r,
+                apa::apa_p(result.p),
+                result.n
+            ))
+        } else if let Some(SpearmanRecord { x, y, result }) = r.get() {
+            text.push_str(&format!("{x} vs {y}: Spearman ρ = {:.3}, {}\n", result.rho, apa::apa_p(result.p)))
         }
     }
     if !output.notes.is_empty() {

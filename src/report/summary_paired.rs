@@ -3,6 +3,9 @@
 //! correlations ([`super::summary`] calls these).
 
 use super::summary::TextTable;
+use crate::analysis::kinds::describe::DescriptivesRecord;
+use crate::analysis::kinds::paired::PairedTRecord;
+use crate::analysis::kinds::rm_corr::RmCorrRecord;
 use crate::analysis::kinds::scales::{IccRecord, OmegaRecord};
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::stats::apa;
@@ -13,8 +16,9 @@ pub(crate) fn paired_tests(output: &AnalysisOutput) -> Option<String> {
     let rows: Vec<Vec<String>> = output
         .analyses
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::PairedT { metric, result: x, .. } => Some(vec![
+        .filter_map(AnalysisRecord::get::<PairedTRecord>)
+        .map(|PairedTRecord { metric, result: x, .. }| {
+            vec![
                 metric.clone(),
                 x.n.to_string(),
                 apa::fmt_fixed(x.mean_diff, 3),
@@ -26,8 +30,7 @@ pub(crate) fn paired_tests(output: &AnalysisOutput) -> Option<String> {
                     apa::fmt_fixed(x.dz_ci_high, 2)
                 ),
                 apa::fmt_fixed(x.g_av, 2),
-            ]),
-            _ => None,
+            ]
         })
         .collect();
     if rows.is_empty() {
@@ -51,14 +54,14 @@ pub(crate) fn unit_head(output: &AnalysisOutput) -> String {
     let described: Vec<String> = output
         .analyses
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::Descriptives { metric, result, .. } => Some(format!(
+        .filter_map(AnalysisRecord::get::<DescriptivesRecord>)
+        .map(|DescriptivesRecord { metric, result, .. }| {
+            format!(
                 "  {metric}: M = {}, SD = {}, n = {}",
                 apa::fmt_fixed(result.mean, 2),
                 apa::fmt_fixed(result.sd, 2),
                 result.n
-            )),
-            _ => None,
+            )
         })
         .collect();
     if !described.is_empty() {
@@ -88,7 +91,7 @@ pub(crate) fn extra_line(record: &AnalysisRecord) -> Option<String> {
             apa::apa_f(*f, *df1, *df2, *p)
         ));
     }
-    let AnalysisRecord::RmCorr { x, y, result } = record else { return None };
+    let RmCorrRecord { x, y, result } = record.get()?;
     Some(format!(
         "\n{x} vs {y}: repeated-measures r_rm({}) = {} [{}, {}], {}, {} participants\n",
         apa::fmt_fixed(result.df, 0),

@@ -2,9 +2,13 @@
 
 use std::path::Path;
 
-use crate::analysis::kinds::correlation::MatrixRecord;
-use crate::analysis::kinds::describe::PatternRecord;
+use crate::analysis::kinds::anova::{AnovaRecord, RmAnovaRecord, WelchAnovaRecord, ANOVA, WELCH_ANOVA};
+use crate::analysis::kinds::correlation::{MatrixRecord, PearsonRecord, SpearmanRecord};
+use crate::analysis::kinds::describe::{CronbachAlphaRecord, DescriptivesRecord, PatternRecord};
 use crate::analysis::kinds::posthoc::TukeyRecord;
+use crate::analysis::kinds::rm_corr::RmCorrRecord;
+use crate::analysis::kinds::ttest::{StudentTRecord, WelchTRecord};
+use crate::analysis::kinds::typed::KindRecord;
 use crate::analysis::{AnalysisOutput, AnalysisRecord};
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::frame::{write_csv, FrameBuilder};
@@ -48,10 +52,8 @@ pub(super) fn build(b: FrameBuilder, rows: usize) -> ReportResult<Frame> {
 fn descriptives(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::Descriptives { metric, level, result } => Some((metric, level, result)),
-            _ => None,
-        })
+        .filter_map(AnalysisRecord::get::<DescriptivesRecord>)
+        .map(|DescriptivesRecord { metric, level, result }| (metric, level, result))
         .collect();
     let b = FrameBuilder::new()
         .text("metric", rows.iter().map(|r| r.0))
@@ -73,10 +75,8 @@ fn descriptives(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 fn rm_rows(records: &[AnalysisRecord]) -> Vec<(&String, &crate::stats::rm_anova::RmAnova)> {
     records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::RmAnova { metric, result } => Some((metric, result)),
-            _ => None,
-        })
+        .filter_map(AnalysisRecord::get::<RmAnovaRecord>)
+        .map(|RmAnovaRecord { metric, result }| (metric, result))
         .collect()
 }
 
@@ -140,11 +140,11 @@ fn tukey(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 fn ttests(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::WelchT { metric, a, b, result } => Some(("welch_t", metric, a, b, result)),
-            AnalysisRecord::StudentT { metric, a, b, result } => Some(("student_t", metric, a, b, result)),
-            _ => None,
+        .filter_map(|r| {
+            let welch = r.get::<WelchTRecord>().map(|t| (WelchTRecord::KIND.name, t.fields()));
+            welch.or_else(|| r.get::<StudentTRecord>().map(|t| (StudentTRecord::KIND.name, t.fields())))
         })
+        .map(|(test, (metric, a, b, result))| (test, metric, a, b, result))
         .collect();
     let b = FrameBuilder::new()
         .text("test", rows.iter().map(|r| r.0))
@@ -168,14 +168,14 @@ fn ttests(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 fn anova(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::Anova { metric, result } => {
-                Some(("anova", metric, [result.f, result.df1, result.df2, result.p]))
+        .filter_map(|r| {
+            if let Some(AnovaRecord { metric, result }) = r.get() {
+                Some((ANOVA.name, metric, [result.f, result.df1, result.df2, result.p]))
+            } else if let Some(WelchAnovaRecord { metric, result }) = r.get() {
+                Some((WELCH_ANOVA.name, metric, [result.f, result.df1, result.df2, result.p]))
+            } else {
+                None
             }
-            AnalysisRecord::WelchAnova { metric, result } => {
-                Some(("welch_anova", metric, [result.f, result.df1, result.df2, result.p]))
-            }
-            _ => None,
         })
         .collect();
     let b = FrameBuilder::new()
@@ -196,33 +196,26 @@ fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     type Row = (String, String, String, f64, f64, usize, Option<f64>);
     let mut rows: Vec<Row> = Vec::new();
     for r in records {
-        match r {
-            AnalysisRecord::Pearson { x, y, result } => {
-                rows.push(("pearson".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
-            }
-            AnalysisRecord::Spearman { x, y, result } => {
-                rows.push(("spearman".into(), x.clone(), y.clone(), result.rho, result.p, result.n, None))
-            }
-            AnalysisRecord::RmCorr { x, y, result } => {
-                rows.push(("rm_corr".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
-            }
-            AnalysisRecord::Typed(t) => {
-                let Some(MatrixRecord { variables, r, p, n, p_adjusted, .. }) = t.get() else { continue };
-                for i in 0..variables.len() {
-                    for j in i + 1..variables.len() {
-                        rows.push((
-                            "pearson_matrix".into(),
-                            variables[i].clone(),
-                            variables[j].clone(),
-                            r[i][j],
-                            p[i][j],
-                            *n,
-                            p_adjusted.as_ref().map(|q| q[i][j]),
-                        ));
-                    }
+        if let Some(PearsonRecord { x, y, result }) = r.get() {
+            rows.push(("pearson".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
+        } else if let Some(SpearmanRecord { x, y, result }) = r.get() {
+            rows.push(("spearman".into(), x.clone(), y.clone(), result.rho, result.p, result.n, None))
+        } else if let Some(RmCorrRecord { x, y, result }) = r.get() {
+            rows.push(("rm_corr".into(), x.clone(), y.clone(), result.r, result.p, result.n, None))
+        } else if let Some(MatrixRecord { variables, r, p, n, p_adjusted, .. }) = r.get() {
+            for i in 0..variables.len() {
+                for j in i + 1..variables.len() {
+                    rows.push((
+                        "pearson_matrix".into(),
+                        variables[i].clone(),
+                        variables[j].clone(),
+                        r[i][j],
+                        p[i][j],
+                        *n,
+                        p_adjusted.as_ref().map(|q| q[i][j]),
+                    ));
                 }
             }
-            _ => {}
         }
     }
     let b = FrameBuilder::new()
@@ -245,10 +238,8 @@ fn correlations(records: &[AnalysisRecord]) -> ReportResult<Frame> {
 fn reliability(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::CronbachAlpha { items, result, .. } => Some((items.join(";"), result)),
-            _ => None,
-        })
+        .filter_map(AnalysisRecord::get::<CronbachAlphaRecord>)
+        .map(|CronbachAlphaRecord { items, result, .. }| (items.join(";"), result))
         .collect();
     let b = FrameBuilder::new()
         .text("items", rows.iter().map(|r| &r.0))

@@ -2,6 +2,7 @@
 //! row per metric.
 
 use super::tables::{build, Frame};
+use crate::analysis::kinds::paired::PairedTRecord;
 use crate::analysis::AnalysisRecord;
 use crate::report::error::ReportResult;
 use crate::report::frame::FrameBuilder;
@@ -11,10 +12,8 @@ use crate::stats::apa;
 pub(super) fn paired_ttests(records: &[AnalysisRecord]) -> ReportResult<Frame> {
     let rows: Vec<_> = records
         .iter()
-        .filter_map(|r| match r {
-            AnalysisRecord::PairedT { metric, a, b, result } => Some((metric, a, b, result)),
-            _ => None,
-        })
+        .filter_map(AnalysisRecord::get::<PairedTRecord>)
+        .map(|PairedTRecord { metric, a, b, result }| (metric, a, b, result))
         .collect();
     let b = FrameBuilder::new()
         .text("metric", rows.iter().map(|r| r.0))

@@ -14,7 +14,7 @@ use super::{check_finite, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Result of the classical one-way ANOVA ([`one_way_anova`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct OneWayAnova {
     /// F = MS_between / MS_within.
     #[serde(rename = "F")]
@@ -47,7 +47,7 @@ pub struct OneWayAnova {
 }
 
 /// Result of Welch's one-way ANOVA ([`welch_anova`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct WelchAnova {
     /// Welch's F statistic.
     #[serde(rename = "F")]

@@ -15,15 +15,17 @@ use super::{check_finite, check_len, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Pearson's product-moment correlation with its test and confidence interval.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Pearson {
     /// r = Sxy / √(Sxx·Syy), with S the centred sums of squares and cross-products.
     pub r: f64,
     /// Two-sided p of H0: ρ = 0, from `t` on `df` degrees of freedom (0 when |r| = 1).
     pub p: f64,
     /// Lower Fisher-z confidence limit; `None` when n = 3 (the interval needs n ≥ 4).
+    #[serde(default, deserialize_with = "super::nan_as_none")]
     pub ci_low: Option<f64>,
     /// Upper Fisher-z confidence limit; `None` when n = 3.
+    #[serde(default, deserialize_with = "super::nan_as_none")]
     pub ci_high: Option<f64>,
     /// Number of (x, y) pairs.
     pub n: usize,
@@ -34,7 +36,7 @@ pub struct Pearson {
 }
 
 /// Spearman's rank correlation with its large-sample t test.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Spearman {
     /// ρ: Pearson's r of the average ranks of x and of y.
     pub rho: f64,

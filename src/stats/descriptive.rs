@@ -11,7 +11,7 @@ use serde::Serialize;
 
 /// Summary of one sample (R: `mean`, `sd`, `median`, `quantile(type = 7)`,
 /// `range`, and the interval of `t.test(x, conf.level = conf_level)`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Descriptives {
     /// Number of observations.
     pub n: usize,
@@ -45,6 +45,16 @@ pub struct Descriptives {
 /// `TooFewObservations` otherwise; `NonFinite` for NaN/∞ values;
 /// `InvalidArgument` unless 0 < `conf_level` < 1. A constant sample is
 /// described (sd = se = 0, CI of zero width).
+///
+/// ```
+/// use study::stats::descriptive::describe;
+/// // R: x <- c(4.17, 5.58, …); mean(x); sd(x); t.test(x)$conf.int; quantile(x, type = 7)
+/// let x = [4.17, 5.58, 5.18, 6.11, 4.50, 4.61, 5.17, 4.53, 5.33, 5.14];
+/// let d = describe(&x, 0.95).unwrap();
+/// assert!((d.mean - 5.032).abs() < 1e-12 && (d.sd - 0.583_091_378_392_406).abs() < 1e-12);
+/// assert!((d.ci_low - 4.614_881_555_655_039).abs() < 1e-10 && (d.ci_high - 5.449_118_444_344_961).abs() < 1e-10);
+/// assert!((d.q1 - 4.55).abs() < 1e-12 && (d.median - 5.155).abs() < 1e-12 && (d.q3 - 5.2925).abs() < 1e-12);
+/// ```
 pub fn describe(xs: &[f64], conf_level: f64) -> StatsResult<Descriptives> {
     check_len(xs, 2, "describe")?;
     check_finite(xs, "describe")?;

@@ -11,7 +11,7 @@ use super::{check_finite, scaled, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Cronbach's α of a set of items; see [`cronbach_alpha`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct CronbachAlpha {
     /// Raw α = k/(k − 1)·(1 − Σ s²ᵢ / s²_total) from the item covariance matrix
     /// (R `psych::alpha` `raw_alpha`, pingouin `cronbach_alpha`).
@@ -89,6 +89,17 @@ fn alpha_of(c: &[Vec<f64>], keep: &[usize]) -> f64 {
 /// (n < 2), `ZeroVariance` when an item is constant (its correlations are undefined)
 /// or the sum of all items, or of all items but one, is constant;
 /// `InvalidArgument` (conf_level outside (0, 1)).
+///
+/// ```
+/// use study::stats::reliability::cronbach_alpha;
+/// // R: k / (k − 1) · (1 − Σ var(item) / var(Σ items)) = 0.897435897435897
+/// let a = [3.0, 4.0, 3.0, 5.0, 2.0, 4.0, 3.0];
+/// let b = [2.0, 4.0, 4.0, 5.0, 1.0, 4.0, 3.0];
+/// let c = [3.0, 5.0, 3.0, 4.0, 2.0, 5.0, 2.0];
+/// let r = cronbach_alpha(&[&a, &b, &c], 0.95).unwrap();
+/// assert!((r.alpha - 0.897_435_897_435_897).abs() < 1e-12);
+/// assert!(r.ci_low < r.alpha && r.alpha < r.ci_high);
+/// ```
 pub fn cronbach_alpha(items: &[&[f64]], conf_level: f64) -> StatsResult<CronbachAlpha> {
     let what = "cronbach_alpha";
     let k = items.len();

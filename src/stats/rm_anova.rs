@@ -14,7 +14,7 @@ use super::{check_finite, unit_scale, StatsError, StatsResult};
 use serde::Serialize;
 
 /// Result of [`rm_anova`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct RmAnova {
     /// F = MS_effect / MS_error.
     #[serde(rename = "F")]

@@ -29,7 +29,7 @@ use super::{check_finite, check_len, scaled, unit_scale, Alternative, StatsError
 use serde::Serialize;
 
 /// Result of a two-sample t-test ([`welch_t`], [`student_t`]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct TwoSampleT {
     /// t = diff / se.
     pub t: f64,

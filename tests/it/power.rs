@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use study::analysis::{run_plan, AnalysisRecord};
+use study::analysis::{kinds, run_plan, AnalysisRecord};
 use study::commands::run::simulate_tables;
 use study::models::{load_study, registry};
 use study::power::sweep::Compact;
@@ -247,28 +247,31 @@ fn bad_arguments_exit_2_with_a_clear_message() {
 fn record_values(records: &[AnalysisRecord], test: &study::power::PowerTest) -> (f64, f64, f64) {
     let found: Vec<(f64, f64, f64)> = records
         .iter()
-        .filter_map(|r| match (test.analysis.name, r) {
-            ("rm_anova", AnalysisRecord::RmAnova { metric, result }) if *metric == test.metric => {
-                Some((result.p_gg, result.partial_eta_sq, result.f))
-            }
-            ("anova", AnalysisRecord::Anova { metric, result }) if *metric == test.metric => {
-                Some((result.p, result.eta_sq, result.f))
-            }
-            ("tukey", r) => r
-                .get::<study::analysis::kinds::posthoc::TukeyRecord>()
+        .filter_map(|r| match test.analysis.name {
+            "rm_anova" => r
+                .get::<kinds::anova::RmAnovaRecord>()
+                .filter(|x| x.metric == test.metric)
+                .map(|x| (x.result.p_gg, x.result.partial_eta_sq, x.result.f)),
+            "anova" => r
+                .get::<kinds::anova::AnovaRecord>()
+                .filter(|x| x.metric == test.metric)
+                .map(|x| (x.result.p, x.result.eta_sq, x.result.f)),
+            "tukey" => r
+                .get::<kinds::posthoc::TukeyRecord>()
                 .filter(|t| t.metric == test.metric && t.a == test.a && t.b == test.b)
                 .map(|t| (t.p_adj, t.diff, t.q)),
-            ("welch_t", AnalysisRecord::WelchT { metric, a, b, result })
-                if *metric == test.metric && *a == test.a && *b == test.b =>
-            {
-                Some((result.p, result.hedges_g, result.t))
-            }
-            ("pearson", AnalysisRecord::Pearson { x, y, result }) if *x == test.a && *y == test.b => {
-                Some((result.p, result.r, result.t))
-            }
-            ("spearman", AnalysisRecord::Spearman { x, y, result }) if *x == test.a && *y == test.b => {
-                Some((result.p, result.rho, result.t))
-            }
+            "welch_t" => r
+                .get::<kinds::ttest::WelchTRecord>()
+                .filter(|x| x.metric == test.metric && x.a == test.a && x.b == test.b)
+                .map(|x| (x.result.p, x.result.hedges_g, x.result.t)),
+            "pearson" => r
+                .get::<kinds::correlation::PearsonRecord>()
+                .filter(|x| x.x == test.a && x.y == test.b)
+                .map(|x| (x.result.p, x.result.r, x.result.t)),
+            "spearman" => r
+                .get::<kinds::correlation::SpearmanRecord>()
+                .filter(|x| x.x == test.a && x.y == test.b)
+                .map(|x| (x.result.p, x.result.rho, x.result.t)),
             _ => None,
         })
         .collect();

@@ -7,10 +7,54 @@
 //! as `afex::aov_car(…)$anova_table`; Welch (1951) for unequal variances as
 //! R's `oneway.test(var.equal = FALSE)`.
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named, Summary};
 use super::table::{df_cell, has, of, p_cell, stat, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
+use crate::stats::anova::{OneWayAnova, WelchAnova};
 use crate::stats::apa::{apa_f, fmt_fixed, sig};
+use crate::stats::rm_anova::RmAnova;
+
+/// The repeated-measures ANOVA of one metric: `{"test": "rm_anova",
+/// "metric", …the fields of [`RmAnova`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RmAnovaRecord {
+    pub metric: String,
+    #[serde(flatten)]
+    pub result: RmAnova,
+}
+
+impl KindRecord for RmAnovaRecord {
+    const KIND: &'static Kind = &RM_ANOVA;
+}
+
+/// The one-way ANOVA of one metric: `{"test": "anova", "metric", …the
+/// fields of [`OneWayAnova`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AnovaRecord {
+    pub metric: String,
+    #[serde(flatten)]
+    pub result: OneWayAnova,
+}
+
+impl KindRecord for AnovaRecord {
+    const KIND: &'static Kind = &ANOVA;
+}
+
+/// Welch's one-way ANOVA of one metric: `{"test": "welch_anova", "metric",
+/// "F", "df1", "df2", "p"}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WelchAnovaRecord {
+    pub metric: String,
+    #[serde(flatten)]
+    pub result: WelchAnova,
+}
+
+impl KindRecord for WelchAnovaRecord {
+    const KIND: &'static Kind = &WELCH_ANOVA;
+}
 
 /// `F(df1, df2) = F, p = …` of a summary with two df.
 fn apa(s: &Summary) -> String {
@@ -33,7 +77,7 @@ pub static RM_ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa),
     omnibus: true,
-    read: None,
+    read: typed::read::<RmAnovaRecord>,
 };
 
 /// Classical (Fisher) one-way between-subjects ANOVA.
@@ -50,7 +94,7 @@ pub static ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa),
     omnibus: true,
-    read: None,
+    read: typed::read::<AnovaRecord>,
 };
 
 /// Welch's one-way ANOVA for unequal variances.
@@ -67,7 +111,7 @@ pub static WELCH_ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa),
     omnibus: false,
-    read: None,
+    read: typed::read::<WelchAnovaRecord>,
 };
 
 /// The report's repeated-measures ANOVA tables (the layout of the handover

@@ -16,6 +16,8 @@
 
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, df_cell, has, of, p_cell, stat, Align, KindTable, Section, TableContext};
+use super::typed;
+use crate::analysis::nonpar_records::{GamesHowellRecord, LeveneRecord, ShapiroRecord};
 use super::Record;
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed, sig};
 
@@ -48,7 +50,7 @@ pub static SHAPIRO: Kind = Kind {
     identity: &["metric", "level"],
     apa: Some(apa_shapiro),
     omnibus: false,
-    read: None,
+    read: typed::read::<ShapiroRecord>,
 };
 
 /// Levene's and the Brown–Forsythe test of equal variances.
@@ -65,7 +67,7 @@ pub static LEVENE: Kind = Kind {
     identity: &["metric", "center"],
     apa: Some(apa_levene),
     omnibus: false,
-    read: None,
+    read: typed::read::<LeveneRecord>,
 };
 
 /// One Games–Howell pairwise comparison.
@@ -82,7 +84,7 @@ pub static GAMES_HOWELL: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_games_howell),
     omnibus: false,
-    read: None,
+    read: typed::read::<GamesHowellRecord>,
 };
 
 /// The report's tables of the assumption checks and the Games–Howell comparisons.

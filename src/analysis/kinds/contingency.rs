@@ -50,7 +50,7 @@ pub static FISHER_EXACT: Kind = Kind {
     identity: &["metric", "effect", "a", "b"],
     apa: Some(apa_fisher),
     omnibus: false,
-    read: Some(super::typed::read::<crate::analysis::survival_records::FisherRecord>),
+    read: super::typed::read::<crate::analysis::survival_records::FisherRecord>,
 };
 
 /// Pearson's χ² test of a binary metric over the levels.
@@ -67,7 +67,7 @@ pub static CHI_SQUARE: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa_chi_square),
     omnibus: false,
-    read: Some(super::typed::read::<crate::analysis::survival_records::ChiSquareRecord>),
+    read: super::typed::read::<crate::analysis::survival_records::ChiSquareRecord>,
 };
 
 /// "a: 12/20 (60 %)" per level of a table field of [1, 0] rows.

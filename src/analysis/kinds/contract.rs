@@ -62,10 +62,8 @@ pub struct Kind {
     /// summary paragraph names).
     pub omnibus: bool,
     /// How a record of the kind is read back into its own type
-    /// (`Some(typed::read::<TheRecord>)`, see [`super::typed`]); `None`
-    /// for a kind whose record is still a variant of
-    /// [`crate::analysis::AnalysisRecord`], read back by its fields only.
-    pub read: Option<super::typed::Reader>,
+    /// (`typed::read::<TheRecord>`, see [`super::typed`]).
+    pub read: super::typed::Reader,
 }
 
 /// One result read through its kind's contract. Missing values are NaN.
@@ -202,12 +200,12 @@ mod tests {
         identity: &["metric"],
         apa: None,
         omnibus: true,
-        read: None,
+        read: super::super::typed::read::<R>,
     };
 
-    #[derive(Serialize)]
+    #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
     struct R {
-        metric: &'static str,
+        metric: String,
         #[serde(rename = "F")]
         f: f64,
         df1: usize,
@@ -218,9 +216,13 @@ mod tests {
         hi: Option<f64>,
     }
 
+    impl super::super::typed::KindRecord for R {
+        const KIND: &'static Kind = &K;
+    }
+
     #[test]
     fn typed_and_read_back_summaries_agree() {
-        let r = R { metric: "m", f: 3.5, df1: 2, df2: 30.5, p: 0.04, eta: 0.2, lo: Some(0.1), hi: None };
+        let r = R { metric: "m".into(), f: 3.5, df1: 2, df2: 30.5, p: 0.04, eta: 0.2, lo: Some(0.1), hi: None };
         let typed = K.summary_of(&r);
         assert_eq!((typed.statistic, typed.p, typed.effect), (3.5, 0.04, 0.2));
         assert_eq!(typed.df(), [2.0, 30.5]);

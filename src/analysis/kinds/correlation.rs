@@ -4,10 +4,42 @@
 //! exploratory Pearson matrix of all metrics (one p per pair, no single
 //! statistic: it is tabulated, not summarised).
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named, Summary};
 use super::table::{ci, count, has, of, p_cell, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
 use crate::stats::apa::{apa_p, fmt_fixed, stars};
+use crate::stats::correlation::{Pearson, Spearman};
+
+/// Pearson's r of a `correlate` pair: `{"test": "pearson", "x", "y", …the
+/// fields of [`Pearson`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PearsonRecord {
+    pub x: String,
+    pub y: String,
+    #[serde(flatten)]
+    pub result: Pearson,
+}
+
+impl KindRecord for PearsonRecord {
+    const KIND: &'static Kind = &PEARSON;
+}
+
+/// Spearman's ρ of a `correlate` pair: `{"test": "spearman", "x", "y",
+/// "rho", "p", "n", "t", "df"}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpearmanRecord {
+    pub x: String,
+    pub y: String,
+    #[serde(flatten)]
+    pub result: Spearman,
+}
+
+impl KindRecord for SpearmanRecord {
+    const KIND: &'static Kind = &SPEARMAN;
+}
 
 /// `r(df) = r, p = …` with the symbol of the kind's effect.
 fn apa(s: &Summary) -> String {
@@ -29,7 +61,7 @@ pub static PEARSON: Kind = Kind {
     identity: &["x", "y"],
     apa: Some(apa),
     omnibus: false,
-    read: None,
+    read: typed::read::<PearsonRecord>,
 };
 
 /// Spearman's rank correlation of a `correlate` pair.
@@ -46,7 +78,7 @@ pub static SPEARMAN: Kind = Kind {
     identity: &["x", "y"],
     apa: Some(apa),
     omnibus: false,
-    read: None,
+    read: typed::read::<SpearmanRecord>,
 };
 
 /// The Pearson correlation matrix of the metrics; its pairs are read with
@@ -64,7 +96,7 @@ pub static CORRELATION_MATRIX: Kind = Kind {
     identity: &["variables"],
     apa: None,
     omnibus: false,
-    read: Some(super::typed::read::<MatrixRecord>),
+    read: typed::read::<MatrixRecord>,
 };
 
 /// A matrix of pairwise Pearson correlations with their p-values:

@@ -7,10 +7,49 @@ use std::collections::{HashMap, HashSet};
 
 use serde_json::Value;
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named};
 use super::table::{at, ci, conf, count, has, of, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
 use crate::stats::apa::fmt_fixed;
+use crate::stats::descriptive::Descriptives;
+use crate::stats::reliability::CronbachAlpha;
+
+/// Descriptive statistics of one metric at one level: `{"test":
+/// "descriptives", "metric", "level", …the fields of [`Descriptives`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DescriptivesRecord {
+    pub metric: String,
+    pub level: String,
+    #[serde(flatten)]
+    pub result: Descriptives,
+}
+
+impl KindRecord for DescriptivesRecord {
+    const KIND: &'static Kind = &DESCRIPTIVES;
+}
+
+/// Cronbach's α over a set of items: `{"test": "cronbach_alpha", "scale"
+/// (when named), "items", "reversed" (when any), …the fields of
+/// [`CronbachAlpha`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CronbachAlphaRecord {
+    /// The scale's name (`--scale NAME=…`), absent for `--items`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<String>,
+    pub items: Vec<String>,
+    /// The reverse-keyed items, absent when none is.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reversed: Vec<String>,
+    #[serde(flatten)]
+    pub result: CronbachAlpha,
+}
+
+impl KindRecord for CronbachAlphaRecord {
+    const KIND: &'static Kind = &CRONBACH_ALPHA;
+}
 
 /// Descriptive statistics of one metric at one level (t-based CI of the mean).
 pub static DESCRIPTIVES: Kind = Kind {
@@ -26,7 +65,7 @@ pub static DESCRIPTIVES: Kind = Kind {
     identity: &["metric", "level"],
     apa: None,
     omnibus: false,
-    read: None,
+    read: typed::read::<DescriptivesRecord>,
 };
 
 /// Cronbach's α over a set of items.
@@ -43,7 +82,7 @@ pub static CRONBACH_ALPHA: Kind = Kind {
     identity: &["items"],
     apa: None,
     omnibus: false,
-    read: None,
+    read: typed::read::<CronbachAlphaRecord>,
 };
 
 /// How often an observable event (interaction pattern) occurred at a level.
@@ -60,12 +99,12 @@ pub static INTERACTION_PATTERN: Kind = Kind {
     identity: &["level", "pattern"],
     apa: None,
     omnibus: false,
-    read: Some(super::typed::read::<PatternRecord>),
+    read: typed::read::<PatternRecord>,
 };
 
 /// How often an interaction pattern occurred at a level: `{"test":
 /// "interaction_pattern", "level", "pattern", "count"}`.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PatternRecord {
     pub level: String,
     /// The pattern's code (labels in [`TableContext::pattern`]).
@@ -73,7 +112,7 @@ pub struct PatternRecord {
     pub count: usize,
 }
 
-impl super::typed::KindRecord for PatternRecord {
+impl KindRecord for PatternRecord {
     const KIND: &'static Kind = &INTERACTION_PATTERN;
 }
 

@@ -11,12 +11,54 @@
 //! (every effect has one); the report's ANOVA table prints the
 //! Greenhouse–Geisser df and p of effects with a within part beside it.
 
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, df_cell, has, of, p_cell, stat, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
+use crate::analysis::factorial::{EmmContrastRow, EmmeanRow, FactorialAnovaRow};
 use crate::stats::apa::{apa_f, apa_p, fmt_fixed, sig};
+
+/// One effect of a factorial ANOVA of a metric: `{"test":
+/// "factorial_anova", "metric", …the fields of [`FactorialAnovaRow`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FactorialAnovaRecord {
+    pub metric: String,
+    #[serde(flatten)]
+    pub result: FactorialAnovaRow,
+}
+
+impl KindRecord for FactorialAnovaRecord {
+    const KIND: &'static Kind = &FACTORIAL_ANOVA;
+}
+
+/// One estimated marginal mean of a metric: `{"test": "emmean", "metric",
+/// …the fields of [`EmmeanRow`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EmmeanRecord {
+    pub metric: String,
+    #[serde(flatten)]
+    pub result: EmmeanRow,
+}
+
+impl KindRecord for EmmeanRecord {
+    const KIND: &'static Kind = &EMMEAN;
+}
+
+/// One pairwise contrast of marginal means of a metric: `{"test":
+/// "emmeans_contrast", "metric", …the fields of [`EmmContrastRow`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EmmeansContrastRecord {
+    pub metric: String,
+    #[serde(flatten)]
+    pub result: EmmContrastRow,
+}
+
+impl KindRecord for EmmeansContrastRecord {
+    const KIND: &'static Kind = &EMMEANS_CONTRAST;
+}
 
 fn apa_anova(s: &Summary) -> String {
     apa_f(s.statistic, s.df[0], s.df[1], s.p)
@@ -41,7 +83,7 @@ pub static FACTORIAL_ANOVA: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa_anova),
     omnibus: false,
-    read: None,
+    read: typed::read::<FactorialAnovaRecord>,
 };
 
 /// One estimated marginal mean.
@@ -58,7 +100,7 @@ pub static EMMEAN: Kind = Kind {
     identity: &["metric", "effect", "by", "level"],
     apa: None,
     omnibus: false,
-    read: None,
+    read: typed::read::<EmmeanRecord>,
 };
 
 /// One pairwise contrast of estimated marginal means.
@@ -75,7 +117,7 @@ pub static EMMEANS_CONTRAST: Kind = Kind {
     identity: &["metric", "effect", "by", "a", "b"],
     apa: Some(apa_contrast),
     omnibus: false,
-    read: None,
+    read: typed::read::<EmmeansContrastRecord>,
 };
 
 /// `factor = level, …` of a record's `by` object (empty for a main effect).

@@ -4,10 +4,42 @@
 //! the t test on n − 2 df and the Fisher-z interval (R's `cor.test` on the
 //! level's rows), and p adjusted over the pair's levels when asked.
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named, Summary};
 use super::table::{ci, conf, count, has, of, p_cell, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
 use crate::stats::apa::{apa_p, fmt_fixed};
+use crate::stats::correlation::Pearson;
+use crate::stats::pairwise::PAdjust;
+
+/// The `pearson_level` record: Pearson's r of `x` and `y` at one `level`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PearsonLevelRecord {
+    /// The first variable.
+    pub x: String,
+    /// The second variable.
+    pub y: String,
+    /// The level of the within factor the rows are from.
+    pub level: String,
+    /// r, t, df, p, the interval and n (participants).
+    #[serde(flatten)]
+    pub result: Pearson,
+    /// Confidence level of the interval.
+    pub conf_level: f64,
+    /// How `p_adj` adjusts p over the pair's levels; absent when not asked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adjust: Option<PAdjust>,
+    /// p adjusted over the levels of the pair (the family is the pair's
+    /// levels with a defined r); absent when not asked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p_adj: Option<f64>,
+}
+
+impl KindRecord for PearsonLevelRecord {
+    const KIND: &'static Kind = &PEARSON_LEVEL;
+}
 
 /// `r(df) = r, p = …` of one level.
 fn apa(s: &Summary) -> String {
@@ -28,7 +60,7 @@ pub static PEARSON_LEVEL: Kind = Kind {
     identity: &["x", "y", "level"],
     apa: Some(apa),
     omnibus: false,
-    read: None,
+    read: typed::read::<PearsonLevelRecord>,
 };
 
 /// The report's table of per-level correlations.

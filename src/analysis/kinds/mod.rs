@@ -26,7 +26,7 @@
 //!    `Serialize, Deserialize, Clone, PartialEq, Debug`; the field names
 //!    are what `results.json` and scripts see), `impl KindRecord for it {
 //!    const KIND = &THE_KIND; }`, the `static THE_KIND: Kind` naming its
-//!    contract's fields with `read: Some(typed::read::<TheRecord>)`, and its
+//!    contract's fields with `read: typed::read::<TheRecord>`, and its
 //!    tabulation (a [`table::Tabulate`]) reading [`Record::get`];
 //! 2. one line in [`KINDS`] (and, for a family with tables of its own, one
 //!    in [`SECTIONS`]; a `pub mod` line for a new file);
@@ -37,9 +37,8 @@
 //! and compares the record through its kind, the power sweep and `check
 //! --seeds` read its [`Summary`], and a `results.json` record of a kind
 //! this version does not know still renders and compares by its fields.
-//! (The older kinds' records are still variants of
-//! [`crate::analysis::AnalysisRecord`] with `read: None`, read back by
-//! their fields; they move to the generic form one family at a time.)
+//! Every registered kind has its record type: [`crate::analysis::AnalysisRecord`]
+//! holds any of them, with no variant per kind.
 
 pub mod anova;
 pub mod assumptions;

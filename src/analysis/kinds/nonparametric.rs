@@ -26,6 +26,11 @@
 
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, df_cell, has, p_cell, stat, Align, KindTable, Section, TableContext};
+use super::typed;
+use crate::analysis::nonpar_records::{
+    CochranQRecord, DunnRecord, FriedmanRecord, KruskalRecord, MannWhitneyRecord, McNemarRecord,
+    PairwiseWilcoxonRecord, SignedRankRecord,
+};
 use super::Record;
 use crate::stats::apa::{apa_f, apa_p, fmt_fixed, sig};
 
@@ -117,7 +122,7 @@ pub static FRIEDMAN: Kind = Kind {
     identity: &["metric"],
     apa: Some(apa_friedman),
     omnibus: false,
-    read: None,
+    read: typed::read::<FriedmanRecord>,
 };
 
 /// Wilcoxon's signed-rank test of two within levels.
@@ -134,7 +139,7 @@ pub static WILCOXON: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_wilcoxon),
     omnibus: false,
-    read: None,
+    read: typed::read::<SignedRankRecord>,
 };
 
 /// One pairwise signed-rank test after Friedman's, Holm-adjusted.
@@ -151,7 +156,7 @@ pub static PAIRWISE_WILCOXON: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_pairwise_wilcoxon),
     omnibus: false,
-    read: None,
+    read: typed::read::<PairwiseWilcoxonRecord>,
 };
 
 /// The Mann–Whitney U test of two between levels.
@@ -168,7 +173,7 @@ pub static MANN_WHITNEY: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_mann_whitney),
     omnibus: false,
-    read: None,
+    read: typed::read::<MannWhitneyRecord>,
 };
 
 /// The Kruskal–Wallis H test of a between factor.
@@ -185,7 +190,7 @@ pub static KRUSKAL: Kind = Kind {
     identity: &["metric"],
     apa: Some(apa_kruskal),
     omnibus: false,
-    read: None,
+    read: typed::read::<KruskalRecord>,
 };
 
 /// One of Dunn's pairwise comparisons after Kruskal–Wallis, Holm-adjusted.
@@ -202,7 +207,7 @@ pub static DUNN: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_dunn),
     omnibus: false,
-    read: None,
+    read: typed::read::<DunnRecord>,
 };
 
 /// Cochran's Q test of a binary metric over within levels.
@@ -219,7 +224,7 @@ pub static COCHRAN_Q: Kind = Kind {
     identity: &["metric"],
     apa: Some(apa_cochran),
     omnibus: false,
-    read: None,
+    read: typed::read::<CochranQRecord>,
 };
 
 /// McNemar's test of a binary metric at two within levels.
@@ -236,7 +241,7 @@ pub static MCNEMAR: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa_mcnemar),
     omnibus: false,
-    read: None,
+    read: typed::read::<McNemarRecord>,
 };
 
 /// An APA cell of a record of a registered kind.

@@ -7,10 +7,11 @@
 //! With two levels the repeated-measures ANOVA's F is t² and its p the
 //! same; it is reported only where asked for.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, conf, count, df_cell, has, of, p_cell, stat, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
 use crate::stats::apa::{apa_t, fmt_fixed};
 use crate::stats::ttest::{PairedEffectSizes, PairedT};
@@ -34,11 +35,26 @@ pub static PAIRED_T: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa),
     omnibus: true,
-    read: None,
+    read: typed::read::<PairedTRecord>,
 };
 
+/// The paired t-test of levels `a` and `b` of a metric: `{"test":
+/// "paired_t", "metric", "a", "b", …the fields of [`PairedResult`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairedTRecord {
+    pub metric: String,
+    pub a: String,
+    pub b: String,
+    #[serde(flatten)]
+    pub result: PairedResult,
+}
+
+impl KindRecord for PairedTRecord {
+    const KIND: &'static Kind = &PAIRED_T;
+}
+
 /// The fields of a `paired_t` record after `metric`, `a` and `b`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PairedResult {
     /// t = d̄ / (s_d / √n).
     pub t: f64,

@@ -59,7 +59,7 @@ pub static TUKEY: Kind = Kind {
     identity: &["metric", "effect", "a", "b", "by"],
     apa: Some(apa),
     omnibus: false,
-    read: Some(typed::read::<TukeyRecord>),
+    read: typed::read::<TukeyRecord>,
 };
 
 /// The report's table of the Tukey-adjusted comparisons.

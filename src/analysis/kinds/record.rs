@@ -1,7 +1,6 @@
 //! A record of `results.json` read back with its kind: the registered
-//! [`Kind`] of its `"test"`, its fields as they were written and, for a kind
-//! with a record type of its own ([`super::typed::KindRecord`]), the record
-//! in that type ([`Record::get`]). A record of a kind this version does not
+//! [`Kind`] of its `"test"`, its fields as they were written and the record
+//! in its kind's own type ([`super::typed::KindRecord`], [`Record::get`]). A record of a kind this version does not
 //! know keeps its raw object (`kind` is `None`), so it is still shown and
 //! compared field by field; so does a record of a known kind that does not
 //! parse as its type (`typed` is `None`).
@@ -20,8 +19,7 @@ pub struct Record {
     pub test: String,
     /// The whole record, `"test"` included.
     pub fields: Map<String, Value>,
-    /// The record in its kind's own type, when the kind has one and the
-    /// fields parse as it.
+    /// The record in its kind's own type, when the fields parse as it.
     pub typed: Option<Typed>,
 }
 
@@ -31,7 +29,7 @@ impl Record {
         let fields = value.as_object()?;
         let test = fields.get("test")?.as_str()?.to_string();
         let kind = kind(&test);
-        let typed = kind.and_then(|k| k.read).and_then(|read| read(fields).ok());
+        let typed = kind.and_then(|k| (k.read)(fields).ok());
         Some(Record { kind, test, fields: fields.clone(), typed })
     }
 

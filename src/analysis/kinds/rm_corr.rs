@@ -6,10 +6,28 @@
 //! between metrics that respects the repeated measures; Pearson's r over
 //! participant × level rows treats them as independent.
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named, Summary};
 use super::table::{ci, conf, count, has, of, p_cell, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
 use crate::stats::apa::{apa_p, fmt_fixed};
+use crate::stats::rm_corr::RmCorr;
+
+/// The repeated-measures correlation of `x` and `y`: `{"test": "rm_corr",
+/// "x", "y", …the fields of [`RmCorr`]…}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RmCorrRecord {
+    pub x: String,
+    pub y: String,
+    #[serde(flatten)]
+    pub result: RmCorr,
+}
+
+impl KindRecord for RmCorrRecord {
+    const KIND: &'static Kind = &RM_CORR;
+}
 
 /// `r_rm(df) = r, p = …`.
 fn apa(s: &Summary) -> String {
@@ -30,7 +48,7 @@ pub static RM_CORR: Kind = Kind {
     identity: &["x", "y"],
     apa: Some(apa),
     omnibus: false,
-    read: None,
+    read: typed::read::<RmCorrRecord>,
 };
 
 /// The report's table of repeated-measures correlations.

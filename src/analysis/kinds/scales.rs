@@ -78,7 +78,7 @@ pub static MCDONALD_OMEGA: Kind = Kind {
     identity: &["scale"],
     apa: None,
     omnibus: false,
-    read: Some(typed::read::<OmegaRecord>),
+    read: typed::read::<OmegaRecord>,
 };
 
 /// `F(df1, df2) = F, p = …`.
@@ -100,7 +100,7 @@ pub static ICC: Kind = Kind {
     identity: &["metric", "type"],
     apa: Some(apa),
     omnibus: false,
-    read: Some(typed::read::<IccRecord>),
+    read: typed::read::<IccRecord>,
 };
 
 /// The report's tables of ω and of the intraclass correlations.

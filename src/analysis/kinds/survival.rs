@@ -35,7 +35,7 @@ pub static KAPLAN_MEIER: Kind = Kind {
     identity: &["metric", "effect", "level"],
     apa: None,
     omnibus: false,
-    read: Some(super::typed::read::<crate::analysis::survival_records::KaplanMeierRecord>),
+    read: super::typed::read::<crate::analysis::survival_records::KaplanMeierRecord>,
 };
 
 /// The log-rank test of the groups of a grouping.
@@ -52,7 +52,7 @@ pub static LOGRANK: Kind = Kind {
     identity: &["metric", "effect"],
     apa: Some(apa_logrank),
     omnibus: false,
-    read: Some(super::typed::read::<crate::analysis::survival_records::LogRankRecord>),
+    read: super::typed::read::<crate::analysis::survival_records::LogRankRecord>,
 };
 
 /// Why the time to an event is analysed by Kaplan–Meier curves and the

@@ -4,10 +4,47 @@
 //! d with the small-sample correction J = 1 − 3 / (4 df − 1); Hedges 1981),
 //! the interval that of the difference of means.
 
+use serde::{Deserialize, Serialize};
+
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, conf, df_cell, has, p_cell, stat, Align, KindTable, Section, TableContext};
+use super::typed::{self, KindRecord};
 use super::Record;
 use crate::stats::apa::{apa_t, fmt_fixed};
+use crate::stats::ttest::TwoSampleT;
+
+/// A two-sample t-test of levels `a` and `b` of a metric: `{"test":
+/// "welch_t" or "student_t", "metric", "a", "b", …the fields of
+/// [`TwoSampleT`]…}`; `POOLED` says which (Student's pooled variance, or
+/// Welch's).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TTestRecord<const POOLED: bool> {
+    pub metric: String,
+    pub a: String,
+    pub b: String,
+    #[serde(flatten)]
+    pub result: TwoSampleT,
+}
+
+/// Welch's t-test record.
+pub type WelchTRecord = TTestRecord<false>;
+/// Student's t-test record.
+pub type StudentTRecord = TTestRecord<true>;
+
+impl<const POOLED: bool> TTestRecord<POOLED> {
+    /// The record's metric, levels and result.
+    pub fn fields(&self) -> (&String, &String, &String, &TwoSampleT) {
+        (&self.metric, &self.a, &self.b, &self.result)
+    }
+}
+
+impl KindRecord for WelchTRecord {
+    const KIND: &'static Kind = &WELCH_T;
+}
+
+impl KindRecord for StudentTRecord {
+    const KIND: &'static Kind = &STUDENT_T;
+}
 
 /// `t(df) = t, p = …`.
 fn apa(s: &Summary) -> String {
@@ -28,7 +65,7 @@ pub static WELCH_T: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa),
     omnibus: true,
-    read: None,
+    read: typed::read::<WelchTRecord>,
 };
 
 /// Student's (pooled-variance) two-sample t-test.
@@ -45,7 +82,7 @@ pub static STUDENT_T: Kind = Kind {
     identity: &["metric", "a", "b"],
     apa: Some(apa),
     omnibus: false,
-    read: None,
+    read: typed::read::<StudentTRecord>,
 };
 
 /// The report's t-test table: Welch's and Student's test of each metric.

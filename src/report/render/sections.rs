@@ -164,11 +164,10 @@ fn results_section(b: &mut Builder, results: &Results) {
         }
     }
 
-    // records of kinds this version does not know, and of kinds with a record
-    // type of their own that do not parse as it (another version's), which
+    // records of kinds this version does not know, and records of a known
+    // kind that do not parse as its record type (another version's), which
     // their family's tables, reading the typed record, leave out
-    let unread =
-        |t: &str| records.iter().any(|r| r.test == t && r.kind.is_some_and(|k| k.read.is_some()) && r.typed.is_none());
+    let unread = |t: &str| records.iter().any(|r| r.test == t && r.kind.is_some() && r.typed.is_none());
     let others: Vec<String> =
         results.tests_present().into_iter().filter(|t| kinds::kind(t).is_none() || unread(t)).collect();
     if !others.is_empty() {
