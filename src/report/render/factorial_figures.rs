@@ -10,7 +10,8 @@ use std::path::Path;
 
 use super::figures::{file_stem, FigureSet, RenderedFigure, FIGURES_DIR};
 use super::labels;
-use super::results::{num, text, FactorView, Results};
+use super::results::{FactorView, Results};
+use crate::analysis::kinds::describe::DescriptivesRecord;
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::{
     interaction_panels, CellMean, FigureStyle, InteractionLine, InteractionPanel, Labels, PanelledInteraction,
@@ -41,7 +42,11 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
         }
     };
     let panel_count: usize = panels.iter().map(|&i| factors[i].levels.len()).product();
-    let conf = results.records("descriptives").map(|r| num(r, "conf_level")).find(|c| c.is_finite()).unwrap_or(0.95);
+    let conf = results
+        .read::<DescriptivesRecord>()
+        .map(|r| r.result.conf_level)
+        .find(|c| c.is_finite())
+        .unwrap_or(0.95);
     let by = if panels.is_empty() {
         String::new()
     } else {
@@ -75,15 +80,10 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
                         levels[p] = v;
                     }
                     let cell = cell_name(factors, &levels);
-                    match results
-                        .records("descriptives")
-                        .find(|r| text(r, "metric") == metric && text(r, "level") == cell)
-                    {
-                        Some(r) => cells.push(CellMean {
-                            mean: num(r, "mean"),
-                            lower: num(r, "ci_low"),
-                            upper: num(r, "ci_high"),
-                        }),
+                    match results.find::<DescriptivesRecord>(&[("metric", metric), ("level", &cell)]) {
+                        Some(DescriptivesRecord { result: r, .. }) => {
+                            cells.push(CellMean { mean: r.mean, lower: r.ci_low, upper: r.ci_high })
+                        }
                         None => missing = Some(cell),
                     }
                 }

@@ -27,16 +27,18 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use serde_json::Value;
 
 use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel};
 use super::model::{Expected, ModelReport, ModelReports};
-use super::results::{num, text, Results};
-use crate::analysis::kinds::correlation::MatrixRecord;
-use crate::analysis::kinds::describe::PatternRecord;
+use super::results::Results;
+use crate::analysis::kinds::anova::{AnovaRecord, RmAnovaRecord};
+use crate::analysis::kinds::correlation::{MatrixRecord, PearsonRecord, SpearmanRecord};
+use crate::analysis::kinds::describe::{DescriptivesRecord, PatternRecord};
 use crate::analysis::kinds::posthoc::TukeyRecord;
-use crate::analysis::kinds::Record;
+use crate::analysis::kinds::ttest::WelchTRecord;
+use crate::analysis::kinds::typed::KindRecord;
+use crate::analysis::kinds::survival::KAPLAN_MEIER;
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::box_plot::CategorySeries;
 use crate::report::plots::{
@@ -46,7 +48,7 @@ use crate::report::plots::{
     PersonalityPoint, PlotError, ScatterPlot, ScatterPoint, Series, ShareBars,
 };
 use crate::report::plots::{heatmap, sample};
-use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed};
+use crate::stats::apa::{apa_p, fmt_fixed};
 use crate::stats::{correlation, descriptive, proportion, regression};
 
 mod km;
@@ -97,7 +99,7 @@ pub fn draw_figures(
     std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
     if results.is_factorial() {
         let mut set = super::factorial_figures::draw(&out, results)?;
-        if results.records("kaplan_meier").next().is_some() {
+        if results.records(KAPLAN_MEIER.name).next().is_some() {
             // the Kaplan–Meier figures name their own groups' colours
             let mut ctx = Ctx {
                 out: out.clone(),
@@ -555,33 +557,27 @@ fn is_binary(groups: &[(String, Vec<f64>)]) -> bool {
 /// The omnibus test of `metric` as an APA string, e.g. "repeated-measures
 /// ANOVA, F(2.52, 35.29) = 8.74, p < .001 (Greenhouse–Geisser corrected)".
 fn omnibus(results: &Results, metric: &str) -> Option<String> {
-    if let Some(r) = results.record_where("rm_anova", "metric", metric) {
-        let (df1, df2, p) = (num(r, "df1_gg"), num(r, "df2_gg"), num(r, "p_gg"));
-        return Some(format!(
-            "repeated-measures ANOVA, {} (Greenhouse–Geisser corrected)",
-            apa_f(num(r, "F"), df1, df2, p)
-        ));
+    if let Some(r) = results.read_metric::<RmAnovaRecord>(metric) {
+        return Some(format!("repeated-measures ANOVA, {} (Greenhouse–Geisser corrected)", apa_of(&r)));
     }
-    if let Some(r) = results.record_where("welch_t", "metric", metric) {
-        return Some(format!(
-            "Welch's t-test {} vs {}, {}",
-            text(r, "a"),
-            text(r, "b"),
-            apa_t(num(r, "t"), num(r, "df"), num(r, "p"))
-        ));
+    if let Some(r) = results.read_metric::<WelchTRecord>(metric) {
+        return Some(format!("Welch's t-test {} vs {}, {}", r.a, r.b, apa_of(&r)));
     }
-    if let Some(r) = results.record_where("anova", "metric", metric) {
-        return Some(format!("one-way ANOVA, {}", apa_f(num(r, "F"), num(r, "df1"), num(r, "df2"), num(r, "p"))));
+    if let Some(r) = results.read_metric::<AnovaRecord>(metric) {
+        return Some(format!("one-way ANOVA, {}", apa_of(&r)));
     }
     None
 }
 
+/// A record's result as its kind's APA string.
+fn apa_of<T: KindRecord>(record: &T) -> String {
+    T::KIND.summary_of(record).apa().unwrap_or_default()
+}
+
 /// "Tukey-adjusted pairs with p < .05: a − b (p = …), …" or "".
 fn tukey_summary(results: &Results, metric: &str) -> String {
-    let read: Vec<Record> = results.records("tukey").filter_map(Record::from_value).collect();
-    let pairs: Vec<String> = read
-        .iter()
-        .filter_map(Record::get::<TukeyRecord>)
+    let pairs: Vec<String> = results
+        .read::<TukeyRecord>()
         .filter(|r| r.metric == metric && r.p_adj < 0.05)
         .map(|r| format!("{} − {} = {} ({})", r.a, r.b, fmt_fixed(r.diff, decimals_for(r.diff)), apa_p(r.p_adj)))
         .collect();
@@ -603,12 +599,12 @@ fn decimals_for(x: f64) -> usize {
 }
 
 /// "Pearson r = 0.38 [0.14, 0.58], p = .003" from a record.
-fn pearson_text(r: &Value) -> String {
-    let ci = match (r.get("ci_low").and_then(Value::as_f64), r.get("ci_high").and_then(Value::as_f64)) {
+fn pearson_text(r: &PearsonRecord) -> String {
+    let ci = match (r.result.ci_low, r.result.ci_high) {
         (Some(lo), Some(hi)) => format!(" [{}, {}]", fmt_fixed(lo, 2), fmt_fixed(hi, 2)),
         _ => String::new(),
     };
-    format!("Pearson r = {}{ci}, {}", fmt_fixed(num(r, "r"), 2), apa_p(num(r, "p")))
+    format!("Pearson r = {}{ci}, {}", fmt_fixed(r.result.r, 2), apa_p(r.result.p))
 }
 
 // ---------------------------------------------------------------------------
@@ -618,8 +614,8 @@ fn pearson_text(r: &Value) -> String {
 /// level, with the least-squares line and its 95 % confidence band.
 fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
-    let Some(pearson) = results.records("pearson").next() else { return Ok(()) };
-    let (x, y) = (text(pearson, "x").to_string(), text(pearson, "y").to_string());
+    let Some(pearson) = results.read::<PearsonRecord>().next() else { return Ok(()) };
+    let (x, y) = (pearson.x.clone(), pearson.y.clone());
     let title = format!("{} vs {}", labels::measure(&y).short, decap(&labels::measure(&x).short));
     let Some(rows) = rows else {
         ctx.skip(&title, "the analysed table is not available");
@@ -629,10 +625,10 @@ fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         ctx.skip(&title, format!("{} lacks column '{x}' or '{y}'", rows.table.file));
         return Ok(());
     };
-    let spearman = results.records("spearman").find(|r| text(r, "x") == x && text(r, "y") == y);
-    let mut annotation = pearson_text(pearson);
+    let spearman = results.find::<SpearmanRecord>(&[("x", &x), ("y", &y)]);
+    let mut annotation = pearson_text(&pearson);
     if let Some(s) = spearman {
-        annotation.push_str(&format!("\nSpearman ρ = {}, {}", fmt_fixed(num(s, "rho"), 2), apa_p(num(s, "p"))));
+        annotation.push_str(&format!("\nSpearman ρ = {}, {}", fmt_fixed(s.result.rho, 2), apa_p(s.result.p)));
     }
     annotation.push_str(&format!("\nn = {}", pairs.len()));
     let (band, fit_note) = band_for(&pairs);
@@ -787,13 +783,14 @@ const CLUSTER_ABOVE: usize = 30;
 
 /// Heat map of the `correlation_matrix` record.
 fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
-    let Some(read) = ctx.results.records("correlation_matrix").next().and_then(Record::from_value) else {
+    if ctx.results.records(MatrixRecord::KIND.name).next().is_none() {
         return Ok(());
-    };
+    }
     let title = "Correlation matrix of the metrics";
     // a matrix with an undefined r (null) is not drawn; one with an undefined p has no stars
     let defined = |m: &Vec<Vec<f64>>| m.iter().flatten().all(|v| !v.is_nan()).then(|| m.clone());
-    let Some((rec, mut r)) = read.get::<MatrixRecord>().and_then(|rec| Some((rec, defined(&rec.r)?))) else {
+    let first = ctx.results.read::<MatrixRecord>().next();
+    let Some((rec, mut r)) = first.as_ref().and_then(|rec| Some((rec, defined(&rec.r)?))) else {
         ctx.skip(title, "the correlation_matrix record lacks its variables or r");
         return Ok(());
     };
@@ -915,9 +912,8 @@ fn with_unit(label: &MeasureLabel) -> String {
 /// Mean and CI of `metric` at `level`: the descriptives record, else
 /// computed from `values`.
 fn mean_ci(results: &Results, metric: &str, level: &str, values: Option<&[f64]>) -> Option<MeanCi> {
-    let rec = results.records("descriptives").find(|r| text(r, "metric") == metric && text(r, "level") == level);
-    if let Some(r) = rec {
-        let m = MeanCi { mean: num(r, "mean"), ci_low: num(r, "ci_low"), ci_high: num(r, "ci_high") };
+    if let Some(DescriptivesRecord { result: d, .. }) = results.find(&[("metric", metric), ("level", level)]) {
+        let m = MeanCi { mean: d.mean, ci_low: d.ci_low, ci_high: d.ci_high };
         if m.mean.is_finite() && m.ci_low.is_finite() && m.ci_high.is_finite() {
             return Some(m);
         }
@@ -1451,8 +1447,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
 fn patterns(ctx: &mut Ctx) -> ReportResult<()> {
     let results = ctx.results;
     let title = format!("Interaction patterns per {}", ctx.factor.to_lowercase());
-    let read: Vec<Record> = results.records("interaction_pattern").filter_map(Record::from_value).collect();
-    let records: Vec<&PatternRecord> = read.iter().filter_map(Record::get).collect();
+    let records: Vec<PatternRecord> = results.read().collect();
     if records.is_empty() {
         if ctx.expects(Expected::Patterns) {
             ctx.skip(&title, "results.json has no interaction_pattern records");

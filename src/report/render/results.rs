@@ -1,12 +1,15 @@
 //! `results.json` as the renderer reads it: the run information, the design
 //! and the analysis records, checked for the fields every report needs.
 //! Records stay [`serde_json::Value`]s, so a record kind this version does
-//! not know is still shown (as a generic table) instead of being lost.
+//! not know is still shown (as a generic table) instead of being lost; the
+//! figures read a kind's records in its own type ([`Results::read`],
+//! [`Results::find`]).
 
 use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use crate::analysis::kinds::typed::{self, KindRecord};
 use crate::analysis::kinds::Record;
 use crate::data::input_file::{self, RESULTS_JSON};
 use crate::report::error::{ReportError, ReportResult};
@@ -219,6 +222,27 @@ impl Results {
         self.index.by_test.get(test).into_iter().flatten().map(move |&i| &self.analyses[i])
     }
 
+    /// The records of `T`'s kind read back as `T`, in file order; a record
+    /// that does not parse as `T` (another version's) is left out, and
+    /// shown with the records of unknown kinds.
+    pub fn read<'a, T: KindRecord>(&'a self) -> impl Iterator<Item = T> + 'a {
+        self.records(T::KIND.name).filter_map(|r| typed::parse::<T>(r).ok())
+    }
+
+    /// The first record of `T`'s kind of `metric`, read back as `T`.
+    pub fn read_metric<T: KindRecord>(&self, metric: &str) -> Option<T> {
+        typed::parse::<T>(self.record_where(T::KIND.name, "metric", metric)?).ok()
+    }
+
+    /// The first record of `T`'s kind whose identity fields (the contract's
+    /// [`crate::analysis::kinds::Kind::identity`]) have the values `identity`,
+    /// read back as `T`.
+    pub fn find<T: KindRecord>(&self, identity: &[(&str, &str)]) -> Option<T> {
+        debug_assert!(identity.iter().all(|(k, _)| T::KIND.identity.contains(k)), "{identity:?}");
+        let matches = |r: &&Value| identity.iter().all(|(k, v)| r.get(*k).and_then(Value::as_str) == Some(*v));
+        self.records(T::KIND.name).filter(matches).find_map(|r| typed::parse::<T>(r).ok())
+    }
+
     /// Every analysis record read back with its kind, in file order (a
     /// record of an unknown kind keeps its raw object).
     pub fn typed_records(&self) -> Vec<Record> {
@@ -295,17 +319,6 @@ fn factor_views(value: Option<&Value>) -> Result<Vec<FactorView>, String> {
             Ok(FactorView { name: name.to_string(), within, levels })
         })
         .collect()
-}
-
-/// Field `key` of `record` as a number (NaN when absent or not a number, so
-/// that it prints as "NA").
-pub fn num(record: &Value, key: &str) -> f64 {
-    record.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN)
-}
-
-/// Field `key` of `record` as text (empty when absent).
-pub fn text<'a>(record: &'a Value, key: &str) -> &'a str {
-    record.get(key).and_then(Value::as_str).unwrap_or("")
 }
 
 #[cfg(test)]

@@ -12,7 +12,8 @@ use crate::report::error::ReportResult;
 use crate::report::plots::qq::{qq_plot, QqPlot};
 use crate::report::plots::Labels;
 use crate::report::render::labels;
-use crate::report::render::results::{num, text, Results};
+use crate::analysis::nonpar_records::{MannWhitneyRecord, ShapiroRecord, SignedRankRecord};
+use crate::report::render::results::Results;
 use crate::stats::apa::apa_p;
 
 /// The rank tests whose result a box plot's caption names, in order.
@@ -27,8 +28,9 @@ pub(super) fn rank_caption(results: &Results, metric: &str) -> String {
         .filter_map(Record::from_value)
         .filter_map(|r| {
             let s = r.summary()?;
-            let pair =
-                if r.text("a").is_empty() { String::new() } else { format!(" {} vs {}", r.text("a"), r.text("b")) };
+            let levels = r.get::<SignedRankRecord>().map(|w| (&w.a, &w.b));
+            let levels = levels.or_else(|| r.get::<MannWhitneyRecord>().map(|u| (&u.a, &u.b)));
+            let pair = levels.map(|(a, b)| format!(" {a} vs {b}")).unwrap_or_default();
             Some(format!("{}{pair}, {}", s.kind.method, s.apa()?))
         })
         .collect();
@@ -83,12 +85,13 @@ fn long_data(rows: &Rows, results: &Results, metric: &str) -> Option<LongData> {
 /// One Q–Q plot per Shapiro–Wilk record (metric and level).
 pub(super) fn qq_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
-    if results.records("shapiro").next().is_none() {
+    let shapiro: Vec<ShapiroRecord> = results.read().collect();
+    if shapiro.is_empty() {
         return Ok(());
     }
     let Some(rows) = rows else { return Ok(()) };
     for metric in &results.metrics {
-        let tested: Vec<_> = results.records("shapiro").filter(|r| text(r, "metric") == metric).collect();
+        let tested: Vec<&ShapiroRecord> = shapiro.iter().filter(|r| r.metric == *metric).collect();
         if tested.is_empty() {
             continue;
         }
@@ -98,18 +101,17 @@ pub(super) fn qq_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
             continue;
         };
         for (level, of, values) in normality_samples(&data, metric) {
-            let Some(r) = tested.iter().find(|r| text(r, "level") == level) else { continue };
+            let Some(r) = tested.iter().find(|r| r.level == level) else { continue };
             let title = format!("Normal Q–Q plot: {} at {level}", label.short);
-            let annotation =
-                format!("Shapiro–Wilk W = {:.3}, {}\nn = {}", num(r, "W"), apa_p(num(r, "p")), values.len());
+            let annotation = format!("Shapiro–Wilk W = {:.3}, {}\nn = {}", r.w, apa_p(r.p), values.len());
             let condition = results.levels.iter().find(|l| **l == level).unwrap_or(&results.levels[0]).clone();
             let caption = format!(
                 "Normal Q–Q plot of the {of} of {} at {level}: standardized sample quantiles against the normal \
                  quantiles at R's plotting positions (ppoints), with the identity line and its pointwise 95 % \
                  envelope. Shapiro–Wilk W = {:.3}, {} (n = {}).",
                 label.short,
-                num(r, "W"),
-                apa_p(num(r, "p")),
+                r.w,
+                apa_p(r.p),
                 values.len()
             );
             let fig = QqPlot {
