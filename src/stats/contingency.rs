@@ -244,6 +244,15 @@ fn check_table(table: [[u64; 2]; 2]) -> StatsResult<()> {
 /// alternative, conf.level)`; see the module documentation).
 ///
 /// Errors: an empty table, a confidence level outside (0, 1).
+///
+/// ```
+/// use study::stats::contingency::fisher_exact;
+/// use study::stats::Alternative;
+/// // R: fisher.test(matrix(c(8, 1, 2, 5), 2)): p = 0.034965034965035, odds ratio 15.469687462886906
+/// let f = fisher_exact([[8, 2], [1, 5]], Alternative::TwoSided, 0.95).unwrap();
+/// assert!((f.p - 0.034_965_034_965_035).abs() < 1e-12);
+/// assert!((f.odds_ratio - 15.469_687_462_886_906).abs() < 1e-6);
+/// ```
 pub fn fisher_exact(table: [[u64; 2]; 2], alternative: Alternative, conf_level: f64) -> StatsResult<FisherExact> {
     check_table(table)?;
     check_conf(conf_level, "Fisher's exact test")?;

@@ -309,6 +309,16 @@ fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> Option<()> {
 /// index ≥ k, fewer than two groups, no events, fewer than two groups at
 /// risk at an event time, or a singular covariance matrix (the test is then
 /// undefined).
+///
+/// ```
+/// use study::stats::survival::log_rank;
+/// // R: survdiff(Surv(t, e) ~ g): chisq = 3.8144659048199006, p = 0.0508118022770074
+/// let t = [6.0, 7.0, 10.0, 15.0, 19.0, 25.0, 3.0, 4.0, 5.0, 8.0, 9.0, 12.0];
+/// let e = [true, false, true, true, false, true, true, true, true, true, false, true];
+/// let g = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1];
+/// let lr = log_rank(&t, &e, &g, 2).unwrap();
+/// assert!((lr.chi2 - 3.814_465_904_819_9).abs() < 1e-10 && (lr.p - 0.050_811_802_277_007).abs() < 1e-10);
+/// ```
 pub fn log_rank(time: &[f64], event: &[bool], group: &[usize], k: usize) -> StatsResult<LogRank> {
     let what = "log-rank test";
     check_times(time, event, what)?;
