@@ -659,6 +659,7 @@ mod tests {
         let mut q = probe();
         q.p = 0.5;
         q.grid[0][1] = 3.0; // NaN is equal to nothing, so neither would a record holding one be
+        q.inner.w = 0.0;
         let (b, c) = (Typed::new(q.clone()), Typed::new(q));
         assert_eq!(b, c.clone());
         assert_ne!(a, b, "p differs");
