@@ -37,9 +37,32 @@
 //!   [`check`], and the writers of [`report`] (`results.json`, the CSV
 //!   tables, the plots of [`report::plots`]).
 //!
-//! The report's renderer (`report::render`'s reading of `results.json`, its
-//! figures, sections and writers) is internal: `study report DIR`
-//! ([`commands::report`]) is its interface.
+//! - reading results back: a record of `results.json` is an
+//!   [`analysis::kinds::Record`]; each kind's record type
+//!   (`analysis::kinds::anova::RmAnovaRecord`, `…::posthoc::TukeyRecord`,
+//!   [`analysis::nonpar_records`], [`analysis::survival_records`], …) is
+//!   public so that `AnalysisRecord::get::<T>()` and `Record::get::<T>()`
+//!   can name it.
+//!
+//! Internal (`pub(crate)`), because each is reached through one of the
+//! above and its shape is free to change:
+//!
+//! - the report's renderer (`report::render`: its reading of
+//!   `results.json`, figures, sections and writers) and the ownership
+//!   checks of output folders (`report::ownership`): `study report DIR`
+//!   ([`commands::report`]) and [`report::output_dir`] are their interface;
+//! - the helpers of the analysis plan that [`analysis::run_plan`] calls
+//!   (`analysis::{ancova, assumptions, binary_within, events,
+//!   level_correlations}`), of the power sweep (`power::fast`, reached
+//!   through [`power::evaluate`] and [`power::tests`]) and of the
+//!   subcommands (`commands::{power_outcomes, power_ranks, run_shard,
+//!   seeds_shard}`, `check::seeds_partial`);
+//! - file reading below [`data::Table`] (`data::{csv_text, digest,
+//!   frame_codec, input_file, suggest, workbook}`), the rank helper
+//!   `stats::ranks`, atomic file writes (`shared::atomic_file`), the
+//!   `[check]` table's parser (`config::tolerance`, used through
+//!   [`check`]) and the simulation's building blocks
+//!   (`sim::{likert, questionnaire, world2d}`, used by the models).
 
 pub mod analysis;
 pub mod check;

@@ -5,18 +5,18 @@
 //! same plan from the study file's `[analysis]` table, so simulated and real
 //! data go through one code path.
 
-pub mod ancova;
-pub mod assumptions;
-pub mod binary_within;
+pub(crate) mod ancova;
+pub(crate) mod assumptions;
+pub(crate) mod binary_within;
 pub mod checks;
 pub mod choices;
 pub mod design;
 pub mod error;
-pub mod events;
+pub(crate) mod events;
 pub mod factorial;
 pub mod families;
 pub mod kinds;
-pub mod level_correlations;
+pub(crate) mod level_correlations;
 pub mod nonpar_records;
 pub mod nonparametric;
 pub(crate) mod pairs;

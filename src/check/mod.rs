@@ -17,7 +17,7 @@ pub(crate) mod diff;
 pub mod key;
 pub(crate) mod render;
 pub mod seeds;
-pub mod seeds_partial;
+pub(crate) mod seeds_partial;
 pub(crate) mod tolerance;
 
 pub use diff::{compare, Comparison, Difference, DifferenceKind};

@@ -40,7 +40,7 @@ pub mod model;
 pub mod profile;
 pub mod schema;
 pub mod shipped;
-pub mod tolerance;
+pub(crate) mod tolerance;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

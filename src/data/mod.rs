@@ -4,23 +4,23 @@
 //! the exact row, line and column of the offending cell. Simulators' row
 //! structs are read field by field through [`flat_rows`].
 
-pub mod csv_text;
+pub(crate) mod csv_text;
 pub mod delimiter;
-pub mod digest;
+pub(crate) mod digest;
 pub mod error;
 pub mod factorial;
 pub(crate) mod flat_rows;
-pub mod frame_codec;
+pub(crate) mod frame_codec;
 mod hints;
-pub mod input_file;
+pub(crate) mod input_file;
 pub mod long;
 pub mod missing;
 mod scan;
 pub mod shown;
-pub mod suggest;
+pub(crate) mod suggest;
 pub mod table;
 pub mod wide;
-pub mod workbook;
+pub(crate) mod workbook;
 
 pub use long::{Design, LongData, RowReader, RowSpec};
 pub use missing::Missing;

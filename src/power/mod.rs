@@ -29,7 +29,7 @@
 pub mod cohort;
 pub mod error;
 pub mod factorial;
-pub mod fast;
+pub(crate) mod fast;
 pub mod outcomes;
 pub mod partial;
 pub mod rows;

@@ -2,6 +2,6 @@
 //! pool of worker threads ([`pool`]) and files written whole or not at all
 //! ([`atomic_file`]), Base64 text ([`base64`]). The lowest layer: it imports nothing from the crate.
 
-pub mod atomic_file;
+pub(crate) mod atomic_file;
 pub mod base64;
 pub mod pool;

@@ -26,12 +26,12 @@ pub mod emotions;
 pub mod engine;
 pub mod footprint;
 pub mod learner;
-pub mod likert;
+pub(crate) mod likert;
 pub mod policy_metrics;
 pub mod qnet;
-pub mod questionnaire;
+pub(crate) mod questionnaire;
 pub mod random;
-pub mod world2d;
+pub(crate) mod world2d;
 
 /// `e` with a [`SimError::Parameter`] turned into the study file's error about that
 /// field, at its line (other errors unchanged).

@@ -24,7 +24,7 @@ pub mod normality;
 pub mod omega;
 pub mod pairwise;
 pub mod proportion;
-pub mod ranks;
+pub(crate) mod ranks;
 pub mod regression;
 pub mod reliability;
 pub mod rm_anova;

@@ -34,7 +34,7 @@ use std::path::{Path, PathBuf};
 
 use crate::report::error::{ReportError, ReportResult};
 use crate::shared::atomic_file::write_atomic;
-pub use file::{copy_own_file, open_own_file, read_own_file};
+pub use file::{copy_own_file, read_own_file};
 pub use lock::FolderLock;
 pub use manifest::{Manifest, MARKER};
 

@@ -81,6 +81,7 @@ impl DataTable {
 
     /// Builds a table in memory from named columns of equal length (cells
     /// as text, `None` for a gap).
+    #[cfg(test)]
     pub fn from_columns(file: &str, columns: Vec<(String, Vec<Option<String>>)>) -> Result<DataTable, String> {
         let height = columns.first().map(|c| c.1.len()).unwrap_or(0);
         if let Some(c) = columns.iter().find(|c| c.1.len() != height) {
