@@ -18,8 +18,8 @@
 
 use super::kinds::Kind;
 use super::nonpar_records::{GamesHowellRecord, LeveneRecord, ShapiroRecord};
-use super::AnalysisRecord;
 use super::plan::compares_pairs;
+use super::AnalysisRecord;
 use crate::data::shown::quoted;
 use crate::data::{Design, LongData};
 use crate::stats::apa::apa_p;
@@ -116,19 +116,21 @@ pub fn check(data: &LongData, metric: &str, conf: f64, alternative: Option<&Anal
         }
         if k > 2 && compares_pairs(k) {
             match crate::stats::games_howell::games_howell(&slices, conf) {
-                Ok(gh) => out.records.extend(gh.pairs.into_iter().map(|p| AnalysisRecord::from(GamesHowellRecord {
-                    metric: metric.to_string(),
-                    a: data.levels[p.a].clone(),
-                    b: data.levels[p.b].clone(),
-                    diff: p.diff,
-                    se: p.se,
-                    df: p.df,
-                    t: p.statistic,
-                    p_adj: p.p_adj,
-                    ci_low: p.ci_low,
-                    ci_high: p.ci_high,
-                    hedges_g: p.hedges_g,
-                }))),
+                Ok(gh) => out.records.extend(gh.pairs.into_iter().map(|p| {
+                    AnalysisRecord::from(GamesHowellRecord {
+                        metric: metric.to_string(),
+                        a: data.levels[p.a].clone(),
+                        b: data.levels[p.b].clone(),
+                        diff: p.diff,
+                        se: p.se,
+                        df: p.df,
+                        t: p.statistic,
+                        p_adj: p.p_adj,
+                        ci_low: p.ci_low,
+                        ci_high: p.ci_high,
+                        hedges_g: p.hedges_g,
+                    })
+                })),
                 Err(e) => out.notes.push(format!("{metric}: no Games–Howell comparisons ({e})")),
             }
         }

@@ -444,7 +444,11 @@ fn analyse(data: &FactorialData, plan: &FactorialPlan) -> AnalysisResult<Analysi
                 let result = stats::descriptive::describe(&xs, plan.conf_level)
                     .map_err(|e| AnalysisError::stats(&context, e))?;
                 representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
-                out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.clone(), level: name.clone(), result }));
+                out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord {
+                    metric: metric.clone(),
+                    level: name.clone(),
+                    result,
+                }));
             }
         }
         let fit = if plan.covariates.is_empty() {
@@ -488,7 +492,10 @@ fn anova(
                 ss_type: 2,
                 within: None,
             };
-            out.analyses.push(AnalysisRecord::from(kinds::factorial::FactorialAnovaRecord { metric: metric.to_string(), result: row }));
+            out.analyses.push(AnalysisRecord::from(kinds::factorial::FactorialAnovaRecord {
+                metric: metric.to_string(),
+                result: row,
+            }));
         }
         return Ok(());
     }

@@ -25,8 +25,8 @@ use serde::{Deserialize, Serialize};
 
 use super::kinds::typed::KindRecord;
 use super::kinds::{assumptions, nonparametric, Kind};
-use crate::stats::nonparametric::TestMethod;
 use crate::stats::nan_as_none;
+use crate::stats::nonparametric::TestMethod;
 
 /// How a rank test's p-value was computed, as the contract writes it.
 pub fn method_name(method: TestMethod) -> &'static str {

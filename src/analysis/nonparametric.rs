@@ -33,8 +33,8 @@ use super::nonpar_records::{
     method_name, CochranQRecord, DunnRecord, FriedmanRecord, KruskalRecord, MannWhitneyRecord, McNemarRecord,
     PairwiseWilcoxonRecord, SignedRankRecord,
 };
-use super::AnalysisRecord;
 use super::plan::{compares_pairs, MetricTests, PlannedTest};
+use super::AnalysisRecord;
 use crate::data::shown::quoted;
 use crate::data::{Design, LongData};
 use crate::stats::nonparametric::{self as nonpar, wilcoxon::ZeroMethod, RankTestOptions};
@@ -358,12 +358,9 @@ fn pairwise_wilcoxon(
     }
     let p: Vec<f64> = tests.iter().map(|t| t.as_ref().map_or(f64::NAN, |t| t.p)).collect();
     let adjusted = p_adjust(&p, PAdjust::Holm);
-    out.tracked.extend(
-        tests
-            .into_iter()
-            .zip(adjusted)
-            .map(|(t, p_adj)| t.map(|pair| AnalysisRecord::from(PairwiseWilcoxonRecord { pair, p_adj, adjust: "holm".into() }))),
-    );
+    out.tracked.extend(tests.into_iter().zip(adjusted).map(|(t, p_adj)| {
+        t.map(|pair| AnalysisRecord::from(PairwiseWilcoxonRecord { pair, p_adj, adjust: "holm".into() }))
+    }));
 }
 
 /// The rank tests and assumption checks of `metric` that `plan.tests` asks

@@ -382,7 +382,11 @@ fn describe_levels(data: &LongData, metric: &str, conf: f64, out: &mut AnalysisO
         let result = stats::descriptive::describe(&values, conf).map_err(|e| AnalysisError::stats(&context, e))?;
         let r = &result;
         representable(&context, metric, &[r.mean, r.sd, r.ci_low, r.ci_high])?;
-        out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.to_string(), level: level.clone(), result }));
+        out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord {
+            metric: metric.to_string(),
+            level: level.clone(),
+            result,
+        }));
     }
     Ok(())
 }
@@ -407,7 +411,11 @@ fn describe_extra_levels(table: &Table, plan: &AnalysisPlan, out: &mut AnalysisO
             let result = stats::descriptive::describe(&values, plan.conf_level)
                 .map_err(|e| AnalysisError::stats(&context, e))?;
             representable(&context, metric, &[result.mean, result.sd, result.ci_low, result.ci_high])?;
-            out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.clone(), level: level.clone(), result }));
+            out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord {
+                metric: metric.clone(),
+                level: level.clone(),
+                result,
+            }));
         }
     }
     Ok(())
@@ -494,7 +502,12 @@ fn between_metric(
             b: b.clone(),
             result: welch,
         }));
-        out.analyses.push(AnalysisRecord::from(ttest::StudentTRecord { metric: metric.to_string(), a, b, result: student }));
+        out.analyses.push(AnalysisRecord::from(ttest::StudentTRecord {
+            metric: metric.to_string(),
+            a,
+            b,
+            result: student,
+        }));
         return Ok(());
     }
     let context = format!("ANOVA of {metric}");
@@ -504,7 +517,8 @@ fn between_metric(
     if !pairs {
         out.analyses.push(AnalysisRecord::from(anova::AnovaRecord { metric: metric.to_string(), result: anova }));
         if let Some(welch) = welch {
-            out.analyses.push(AnalysisRecord::from(anova::WelchAnovaRecord { metric: metric.to_string(), result: welch }));
+            out.analyses
+                .push(AnalysisRecord::from(anova::WelchAnovaRecord { metric: metric.to_string(), result: welch }));
         }
         return Ok(());
     }
@@ -597,7 +611,15 @@ fn correlate(data: &LongData, x: &str, y: &str, conf: f64, out: &mut AnalysisOut
         .map_err(|e| AnalysisError::stats(format!("Pearson correlation of {x} and {y}"), e))?;
     let spearman = stats::correlation::spearman(xs, ys)
         .map_err(|e| AnalysisError::stats(format!("Spearman correlation of {x} and {y}"), e))?;
-    out.analyses.push(AnalysisRecord::from(correlation::PearsonRecord { x: x.to_string(), y: y.to_string(), result: pearson }));
-    out.analyses.push(AnalysisRecord::from(correlation::SpearmanRecord { x: x.to_string(), y: y.to_string(), result: spearman }));
+    out.analyses.push(AnalysisRecord::from(correlation::PearsonRecord {
+        x: x.to_string(),
+        y: y.to_string(),
+        result: pearson,
+    }));
+    out.analyses.push(AnalysisRecord::from(correlation::SpearmanRecord {
+        x: x.to_string(),
+        y: y.to_string(),
+        result: spearman,
+    }));
     Ok(())
 }

@@ -6,9 +6,9 @@
 use crate::stats::pairwise::PAdjust;
 use std::borrow::Cow;
 
+use super::kinds;
 use super::kinds::correlation::MatrixRecord;
 use super::kinds::paired::PairedResult;
-use super::kinds;
 use super::units::representable;
 use super::{AnalysisOutput, AnalysisRecord};
 use crate::analysis::error::{AnalysisError, AnalysisResult};
@@ -114,7 +114,11 @@ pub(crate) fn rm_corr(data: &LongData, x: &str, y: &str, conf: f64, out: &mut An
     let (xs, ys) = (data.column(x).unwrap_or(&[]), data.column(y).unwrap_or(&[]));
     match stats::rm_corr::rm_corr(&subjects, xs, ys, conf) {
         Ok(result) => {
-            out.analyses.push(AnalysisRecord::from(kinds::rm_corr::RmCorrRecord { x: x.to_string(), y: y.to_string(), result }));
+            out.analyses.push(AnalysisRecord::from(kinds::rm_corr::RmCorrRecord {
+                x: x.to_string(),
+                y: y.to_string(),
+                result,
+            }));
         }
         Err(e) => out.notes.push(format!("{x} vs {y}: the repeated-measures correlation is not computed: {e}")),
     }

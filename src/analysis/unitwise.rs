@@ -18,8 +18,8 @@
 //! A note follows every item whose corrected item–total correlation is
 //! negative (psych: "some items … probably should be reversed").
 
-use super::{AnalysisOutput, AnalysisRecord};
 use super::kinds::{self, correlation, describe};
+use super::{AnalysisOutput, AnalysisRecord};
 use crate::analysis::error::{AnalysisError, AnalysisResult};
 use crate::data::shown::quoted;
 use crate::data::{Design, Missing, Table};
@@ -139,7 +139,11 @@ pub fn run_units(table: &Table, plan: &UnitPlan) -> AnalysisResult<(AnalysisOutp
         let kept: Vec<f64> = v.iter().copied().filter(|x| !x.is_nan()).collect();
         drop_note(&mut out, metric, v.len() - kept.len());
         let result = stats::descriptive::describe(&kept, conf).map_err(|e| AnalysisError::stats(metric.clone(), e))?;
-        out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord { metric: metric.clone(), level: "all".into(), result }));
+        out.analyses.push(AnalysisRecord::from(describe::DescriptivesRecord {
+            metric: metric.clone(),
+            level: "all".into(),
+            result,
+        }));
     }
     if plan.metrics.len() >= 2 && plan.icc_rater.is_none() {
         matrix(table, plan, &mut out)?;
@@ -273,7 +277,11 @@ fn correlate(
     let who: Vec<&String> = rows.iter().map(|&i| &units[i]).collect();
     if plan.subject.is_some() && distinct(&who.iter().map(|s| s.to_string()).collect::<Vec<_>>()) < who.len() {
         match stats::rm_corr::rm_corr(&who, &a, &b, plan.conf_level) {
-            Ok(result) => out.analyses.push(AnalysisRecord::from(kinds::rm_corr::RmCorrRecord { x: x.into(), y: y.into(), result })),
+            Ok(result) => out.analyses.push(AnalysisRecord::from(kinds::rm_corr::RmCorrRecord {
+                x: x.into(),
+                y: y.into(),
+                result,
+            })),
             Err(e) => out.notes.push(format!("{x} vs {y}: the repeated-measures correlation is not computed: {e}")),
         }
         out.notes.push(format!(

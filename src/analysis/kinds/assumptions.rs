@@ -17,8 +17,8 @@
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, df_cell, has, of, p_cell, stat, Align, KindTable, Section, TableContext};
 use super::typed;
-use crate::analysis::nonpar_records::{GamesHowellRecord, LeveneRecord, ShapiroRecord};
 use super::Record;
+use crate::analysis::nonpar_records::{GamesHowellRecord, LeveneRecord, ShapiroRecord};
 use crate::stats::apa::{apa_f, apa_p, apa_t, fmt_fixed, sig};
 
 /// `W = 0.93, p = .210`.

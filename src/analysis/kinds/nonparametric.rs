@@ -27,11 +27,11 @@
 use super::contract::{Kind, Named, Summary};
 use super::table::{at, df_cell, has, p_cell, stat, Align, KindTable, Section, TableContext};
 use super::typed;
+use super::Record;
 use crate::analysis::nonpar_records::{
     CochranQRecord, DunnRecord, FriedmanRecord, KruskalRecord, MannWhitneyRecord, McNemarRecord,
     PairwiseWilcoxonRecord, SignedRankRecord,
 };
-use super::Record;
 use crate::stats::apa::{apa_f, apa_p, fmt_fixed, sig};
 
 /// A correlation-like effect bounded by 1 in APA style: two decimals, no

@@ -42,11 +42,8 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
         }
     };
     let panel_count: usize = panels.iter().map(|&i| factors[i].levels.len()).product();
-    let conf = results
-        .read::<DescriptivesRecord>()
-        .map(|r| r.result.conf_level)
-        .find(|c| c.is_finite())
-        .unwrap_or(0.95);
+    let conf =
+        results.read::<DescriptivesRecord>().map(|r| r.result.conf_level).find(|c| c.is_finite()).unwrap_or(0.95);
     let by = if panels.is_empty() {
         String::new()
     } else {

@@ -27,7 +27,6 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-
 use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel};
 use super::model::{Expected, ModelReport, ModelReports};
@@ -36,9 +35,9 @@ use crate::analysis::kinds::anova::{AnovaRecord, RmAnovaRecord};
 use crate::analysis::kinds::correlation::{MatrixRecord, PearsonRecord, SpearmanRecord};
 use crate::analysis::kinds::describe::{DescriptivesRecord, PatternRecord};
 use crate::analysis::kinds::posthoc::TukeyRecord;
+use crate::analysis::kinds::survival::KAPLAN_MEIER;
 use crate::analysis::kinds::ttest::WelchTRecord;
 use crate::analysis::kinds::typed::KindRecord;
-use crate::analysis::kinds::survival::KAPLAN_MEIER;
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::box_plot::CategorySeries;
 use crate::report::plots::{

@@ -7,12 +7,12 @@
 use super::{Ctx, Rows};
 use crate::analysis::assumptions::normality_samples;
 use crate::analysis::kinds::Record;
+use crate::analysis::nonpar_records::{MannWhitneyRecord, ShapiroRecord, SignedRankRecord};
 use crate::data::{Design, LongData};
 use crate::report::error::ReportResult;
 use crate::report::plots::qq::{qq_plot, QqPlot};
 use crate::report::plots::Labels;
 use crate::report::render::labels;
-use crate::analysis::nonpar_records::{MannWhitneyRecord, ShapiroRecord, SignedRankRecord};
 use crate::report::render::results::Results;
 use crate::stats::apa::apa_p;
 
