@@ -152,6 +152,29 @@ mod tests {
         assert_eq!((s.statistic, s.p, s.effect, s.df(), s.ci), (7.07, 0.001, -0.5, &[28.0][..], [-0.8, -0.2]));
     }
 
+    /// Every record of the committed baselines reads back as its kind's type
+    /// and writes the same object again.
+    #[test]
+    fn baseline_records_read_back_as_their_types() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/baselines");
+        let mut read = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+            for (i, value) in doc["analyses"].as_array().unwrap().iter().enumerate() {
+                let record = crate::analysis::kinds::Record::from_value(value).unwrap();
+                assert!(record.kind.is_some(), "{}: record {i} ({}) of an unknown kind", path.display(), record.test);
+                let typed = record.typed.as_ref().unwrap_or_else(|| {
+                    let read = (record.kind.unwrap().read)(&record.fields).unwrap_err();
+                    panic!("{}: record {i} does not read back: {read}", path.display())
+                });
+                assert_eq!(&serde_json::to_value(typed).unwrap(), value, "{}: record {i}", path.display());
+                read += 1;
+            }
+        }
+        assert!(read > 100, "{read} records");
+    }
+
     #[test]
     fn flattened_results_are_read_through_the_contract() {
         let result = crate::stats::correlation::Spearman { rho: 0.4, p: 0.02, n: 30, t: 2.3, df: 28.0 };
