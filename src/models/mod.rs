@@ -5,7 +5,7 @@
 //! validation), the simulation of its virtual participants, the tables it
 //! writes and the one the analysis plan runs on, and what the report knows of
 //! it (which figures its runs should have, their figure numbers in the paper,
-//! the descriptions of its data files). The [`StudyModel`] trait says all of
+//! the descriptions of its data files, the labels and units of its measures). The [`StudyModel`] trait says all of
 //! that; [`registry`] lists the models, and nothing outside a model's folder
 //! and the registry names a model.
 //!
@@ -18,7 +18,9 @@
 //! - the simulation: [`crate::sim::engine`] runs any model's participants
 //!   through the seeded streams; the shared parts (Q-learning, Likert
 //!   responders, questionnaires, policy metrics) are in [`crate::sim`];
-//! - the report: [`ModelReport`], plain data the renderer reads;
+//! - the report: [`ModelReport`], plain data the renderer reads, with the
+//!   model's [`crate::report::render::Measure`]s (declared in its folder's
+//!   `labels.rs`), by which the report labels the run's metrics;
 //! - the power sweep: [`crate::power::PowerCohort`], built from the model's
 //!   [`crate::power::CohortRows`].
 //!
@@ -65,7 +67,7 @@ pub use registry::{load_study, parse_study};
 /// study-file table ([`ModelSchema`]).
 pub trait StudyModel: ModelSchema {
     /// The report's knowledge of the model (its figures, their paper
-    /// references, its data files).
+    /// references, its data files, the labels of its measures).
     fn report(&self) -> &'static ModelReport;
 
     /// The study files shipped with the model (`studies/NAME.toml`),

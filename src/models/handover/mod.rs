@@ -7,7 +7,7 @@
 //! - [`interaction`]: one episode, its outcome and observable events;
 //! - [`questionnaire`]: fluency and perceived-personality answers;
 //! - [`metrics`]: the run metrics of section IV-C;
-//! - [`rows`]: the output tables;
+//! - [`rows`]: the output tables; [`labels`]: their measures' labels and units;
 //! - [`config`]: the `[handover]` table of the study file;
 //! - [`shipped`]: the shipped study file `studies/handover.toml`;
 //! - [`model`]: the model as the rest of the program sees it
@@ -21,6 +21,7 @@
 
 pub mod config;
 pub mod interaction;
+pub mod labels;
 pub mod metrics;
 pub mod model;
 pub mod participant;

@@ -63,6 +63,7 @@ static REPORT: ModelReport = ModelReport {
         ("participants.csv", "one row per participant"),
         ("qtables.csv", "Q-table entries"),
     ],
+    measures: super::labels::MEASURES,
 };
 
 impl ModelSchema for Handover {

@@ -278,6 +278,11 @@ fn reference_curve(reference: &Table, path: &Path) -> StudyResult<()> {
     root.present().map_err(plot_err)
 }
 
+/// The short label of kitchen column `name` ([`super::labels`]).
+fn short(name: &str) -> String {
+    super::labels::label(name).map_or_else(|| name.to_string(), |l| l.short)
+}
+
 fn shares(rows: &[ConditionRow], path: &Path) -> StudyResult<()> {
     let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(plot_err)?;
@@ -303,7 +308,7 @@ fn shares(rows: &[ConditionRow], path: &Path) -> StudyResult<()> {
                 String::new()
             }
         })
-        .y_desc("mean share over teachers")
+        .y_desc("mean over the cell's teachers (share, 0–1)")
         .label_style((FONT_FAMILY, 14))
         .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
         .draw()
@@ -314,14 +319,14 @@ fn shares(rows: &[ConditionRow], path: &Path) -> StudyResult<()> {
             Rectangle::new([(i as f64 + 0.12, 0.0), (i as f64 + 0.48, r.misattributed_share)], a.filled())
         }))
         .map_err(plot_err)?
-        .label("misattributed")
+        .label(short("misattributed_share"))
         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], a.filled()));
     chart
         .draw_series(rows.iter().enumerate().map(|(i, r)| {
             Rectangle::new([(i as f64 + 0.52, 0.0), (i as f64 + 0.88, r.anticipatory_share)], b.filled())
         }))
         .map_err(plot_err)?
-        .label("anticipatory")
+        .label(short("anticipatory_share"))
         .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], b.filled()));
     legend(&mut chart)?;
     root.present().map_err(plot_err)

@@ -1,59 +1,82 @@
-//! Readable names and units of the kitchen study's metrics (the columns of
-//! `data/sessions.csv`, section 4 of the study's spec), in the form of the
-//! report's measure labels (`crate::report::render::labels::MeasureLabel`):
-//! a short name, its unit or scale, the scale's range when bounded, and what
-//! its values mean. The kitchen's figures take their titles and axes from here.
+//! The labels and units of the kitchen study's measures (the columns of
+//! `data/sessions.csv`, section 4 of the study's spec, and the latency of
+//! the sweep), declared once: the report labels the kitchen's metrics from
+//! [`MEASURES`] (through the model's [`crate::models::ModelReport`]), and the
+//! kitchen's own figures take their titles and axes from the same list.
 
-use crate::report::render::labels::MeasureLabel;
-
-/// `(column, short name, unit, bounded range, anchors)`.
-type Entry = (&'static str, &'static str, &'static str, Option<(f64, f64)>, &'static str);
+use crate::report::render::labels::find;
+use crate::report::render::{Measure, MeasureLabel};
 
 /// Every metric of [`super::config::SESSION_METRICS`] and the sweep's latency.
-pub const LABELS: &[Entry] = &[
-    ("actions", "Actions executed", "count", None, "at most 600 in a 30-minute session"),
-    ("episodes", "Episodes begun", "count", None, ""),
-    ("goals", "Goals reached", "count", None, ""),
-    ("disasters", "Disasters", "count", None, "an object other than the Tray put down in the Oven"),
-    ("first_goal_reached", "Reached a first goal", "share, 0–1", Some((0.0, 1.0)), "1 = the agent reached the goal in the session"),
-    (
+pub static MEASURES: &[Measure] = &[
+    Measure::new("actions", "Actions executed", "count", None, "at most 600 in a 30-minute session"),
+    Measure::new("episodes", "Episodes begun", "count", None, ""),
+    Measure::new("goals", "Goals reached", "count", None, ""),
+    Measure::new("disasters", "Disasters", "count", None, "an object other than the Tray put down in the Oven"),
+    Measure::new(
+        "first_goal_reached",
+        "Reached a first goal",
+        "share, 0–1",
+        Some((0.0, 1.0)),
+        "1 = the agent reached the goal in the session",
+    ),
+    Measure::new(
         "actions_to_first_goal",
         "Actions to the first goal",
         "actions",
         None,
         "censored: actions + 1 when no goal was reached",
     ),
-    ("learned", "Learned the task", "share, 0–1", Some((0.0, 1.0)), "1 = the final greedy policy reaches the goal within 56 actions"),
-    ("greedy_length", "Greedy path length", "actions", None, "57 = the greedy policy does not reach the goal"),
-    ("rewards_given", "Rewards sent", "count", None, ""),
-    ("feedback_rate", "Feedback rate", "rewards per action", None, ""),
-    ("habituation", "Habituation", "rewards per action", None, "feedback rate of the last third minus the first; < 0 = falls"),
-    ("mean_reward", "Mean human reward", "−1 … 1", Some((-1.0, 1.0)), "the slider's range"),
-    ("positive_share", "Positive rewards", "share, 0–1", Some((0.0, 1.0)), ""),
-    ("anticipatory_share", "Anticipatory rewards", "share, 0–1", Some((0.0, 1.0)), "sent on the gaze, before the action"),
-    (
+    Measure::new(
+        "learned",
+        "Learned the task",
+        "share, 0–1",
+        Some((0.0, 1.0)),
+        "1 = the final greedy policy reaches the goal within 56 actions",
+    ),
+    Measure::new("greedy_length", "Greedy path length", "actions", None, "57 = the greedy policy does not reach the goal"),
+    Measure::new("rewards_given", "Rewards sent", "count", None, ""),
+    Measure::new("feedback_rate", "Feedback rate", "rewards per action", None, ""),
+    Measure::new(
+        "habituation",
+        "Habituation",
+        "rewards per action",
+        None,
+        "feedback rate of the last third minus the first; < 0 = falls",
+    ),
+    Measure::new("mean_reward", "Mean human reward", "−1 … 1", Some((-1.0, 1.0)), "the slider's range"),
+    Measure::new("positive_share", "Positive rewards", "share, 0–1", Some((0.0, 1.0)), ""),
+    Measure::new(
+        "anticipatory_share",
+        "Anticipatory rewards",
+        "share, 0–1",
+        Some((0.0, 1.0)),
+        "sent on the gaze, before the action",
+    ),
+    Measure::new(
         "misattributed_share",
         "Misattributed rewards",
         "share, 0–1",
         Some((0.0, 1.0)),
         "credited to another action than the one judged",
     ),
-    ("undos", "Undos", "count", None, ""),
-    ("vetoes", "Vetoed actions", "count", None, ""),
-    ("asks", "Requests for encouragement", "count", None, ""),
-    ("quit", "Teacher quit", "share, 0–1", Some((0.0, 1.0)), "1 = the teacher gave up before the session's end"),
-    ("session_seconds", "Session length", "s", None, ""),
-    ("latency", "Median teacher latency", "s", None, "from the action (or the gaze) to the reward's arrival"),
+    Measure::new("undos", "Undos", "count", None, ""),
+    Measure::new("vetoes", "Vetoed actions", "count", None, ""),
+    Measure::new("asks", "Requests for encouragement", "count", None, ""),
+    Measure::new(
+        "quit",
+        "Teacher quit",
+        "share, 0–1",
+        Some((0.0, 1.0)),
+        "1 = the teacher gave up before the session's end",
+    ),
+    Measure::new("session_seconds", "Session length", "s", None, ""),
+    Measure::new("latency", "Median teacher latency", "s", None, "from the action (or the gaze) to the reward's arrival"),
 ];
 
 /// The label of kitchen column `name`; `None` for a column it does not know.
 pub fn label(name: &str) -> Option<MeasureLabel> {
-    LABELS.iter().find(|e| e.0 == name).map(|&(_, short, unit, scale, anchors)| MeasureLabel {
-        short: short.into(),
-        unit: unit.into(),
-        scale,
-        anchors: anchors.into(),
-    })
+    find(MEASURES, name).map(|m| m.label())
 }
 
 /// The axis text of kitchen column `name` ("Misattributed rewards (share,
@@ -72,6 +95,7 @@ mod tests {
             let l = label(m).unwrap_or_else(|| panic!("{m} has no label"));
             assert!(!l.short.is_empty() && !l.unit.is_empty(), "{m}");
             assert_ne!(l.short, m, "{m} is labelled by its column name");
+            assert_eq!(MEASURES.iter().filter(|d| d.name == m).count(), 1, "{m} is declared once");
         }
         assert_eq!(axis("misattributed_share"), "Misattributed rewards (share, 0–1)");
         assert_eq!(axis("no_such_column"), "no_such_column");

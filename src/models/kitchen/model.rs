@@ -44,7 +44,7 @@ static REPORT: ModelReport = ModelReport {
         ("qtables.csv", "the final Q-values of every teacher's agent (optional, changed pairs only)"),
         ("reference_runs.csv", "one row per episode of the environment-reward-only reference agent"),
         ("latency_sweep_teachers.csv", "one row per teacher of the latency sweep: the population's median latency, the session's misattribution and learning"),
-    ],
+    ],    measures: super::labels::MEASURES,
 };
 
 impl ModelSchema for Kitchen {

@@ -10,7 +10,7 @@
 //! - [`participant`]: traits, the empathy-biased feedback, strategy switching;
 //! - [`session`]: one teaching session, attempt by attempt;
 //! - [`questionnaire`]: EC, fear of machines and the post-questionnaire;
-//! - [`rows`]: the output tables;
+//! - [`rows`]: the output tables; [`labels`]: their measures' labels and units;
 //! - [`config`]: the `[transparency]` table of the study file;
 //! - [`model`]: the model as the rest of the program sees it
 //!   ([`crate::models::StudyModel`]: tables, report figures, power cohorts).
@@ -25,6 +25,7 @@
 
 pub mod config;
 pub mod decoder;
+pub mod labels;
 pub mod model;
 pub mod participant;
 pub mod questionnaire;

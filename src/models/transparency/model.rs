@@ -42,6 +42,7 @@ static REPORT: ModelReport = ModelReport {
         ("attempts.csv", "one row per attempt of the robot with its feedback"),
         ("items.csv", "one row per questionnaire answer"),
     ],
+    measures: super::labels::MEASURES,
 };
 
 impl ModelSchema for Transparency {

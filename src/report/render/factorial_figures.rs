@@ -9,7 +9,7 @@
 use std::path::Path;
 
 use super::figures::{file_stem, FigureSet, RenderedFigure, FIGURES_DIR};
-use super::labels;
+use super::labels::{self, Measures};
 use super::results::{num, text, FactorView, Results};
 use crate::report::error::{ReportError, ReportResult};
 use crate::report::plots::{
@@ -20,8 +20,9 @@ use crate::report::plots::{
 /// The most panels (combinations of the third and further factors) drawn per metric.
 const MAX_PANELS: usize = 12;
 
-/// Draws the interaction plots into `out` (the figures folder).
-pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
+/// Draws the interaction plots into `out` (the figures folder), the metrics
+/// labelled by `measures`.
+pub(super) fn draw(out: &Path, results: &Results, measures: &Measures) -> ReportResult<FigureSet> {
     let mut set = FigureSet::default();
     let factors = &results.factors;
     // Cell names in results.json order: levels joined by " × ", the last factor fastest.
@@ -51,7 +52,7 @@ pub(super) fn draw(out: &Path, results: &Results) -> ReportResult<FigureSet> {
         )
     };
     for metric in &results.metrics {
-        let label = labels::measure(metric);
+        let label = measures.measure(metric);
         let title = format!(
             "{} by {}{}",
             label.short,

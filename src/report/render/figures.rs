@@ -30,8 +30,8 @@ use std::path::{Path, PathBuf};
 use serde_json::Value;
 
 use super::data::{Coded, DataTable, InMemory};
-use super::labels::{self, MeasureLabel};
-use super::model::{Expected, ModelReport, ModelReports};
+use super::labels::{self, MeasureLabel, Measures};
+use super::model::{run_model, Expected, ModelReport, ModelReports};
 use super::results::{num, text, Results};
 use crate::analysis::kinds::correlation::MatrixRecord;
 use crate::analysis::kinds::describe::PatternRecord;
@@ -95,8 +95,10 @@ pub fn draw_figures(
 ) -> ReportResult<FigureSet> {
     let out = dir.join(FIGURES_DIR);
     std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
+    let model = run_model(results, models);
+    let measures = Measures::of(model);
     if results.is_factorial() {
-        let mut set = super::factorial_figures::draw(&out, results)?;
+        let mut set = super::factorial_figures::draw(&out, results, &measures)?;
         if results.records("kaplan_meier").next().is_some() {
             // the Kaplan–Meier figures name their own groups' colours
             let mut ctx = Ctx {
@@ -104,7 +106,8 @@ pub fn draw_figures(
                 results,
                 style: FigureStyle::new(&["all participants"])?,
                 pending: Vec::new(),
-                model: None,
+                model,
+                measures,
                 factor: String::new(),
                 used: set
                     .figures
@@ -127,7 +130,8 @@ pub fn draw_figures(
         results,
         style,
         pending: Vec::new(),
-        model: results.run.model.as_deref().and_then(|name| models.iter().copied().find(|m| m.name == name)),
+        model,
+        measures,
         factor: labels::prettify(&results.factor),
         used: BTreeSet::new(),
     };
@@ -194,6 +198,8 @@ struct Ctx<'a> {
     pending: Vec<Pending<'a>>,
     /// What the report knows of the run's model (none for `study analyze`).
     model: Option<&'static ModelReport>,
+    /// The labels of the measures (the run's model's declarations).
+    measures: Measures,
     /// The factor's display name, e.g. "Personality".
     factor: String,
     used: BTreeSet<String>,
@@ -620,7 +626,7 @@ fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
     let Some(pearson) = results.records("pearson").next() else { return Ok(()) };
     let (x, y) = (text(pearson, "x").to_string(), text(pearson, "y").to_string());
-    let title = format!("{} vs {}", labels::measure(&y).short, decap(&labels::measure(&x).short));
+    let title = format!("{} vs {}", ctx.measures.measure(&y).short, decap(&ctx.measures.measure(&x).short));
     let Some(rows) = rows else {
         ctx.skip(&title, "the analysed table is not available");
         return Ok(());
@@ -641,8 +647,8 @@ fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let unit = if results.is_within() { "participant × level" } else { "participant" };
     let caption = format!(
         "{} against {}, one point per {unit} (n = {}), coloured by {}.{shown}{jitter_note} Dashed line: least-squares fit; shaded: its 95 % confidence band. {}.{}{}",
-        labels::measure(&y).short,
-        decap(&labels::measure(&x).short),
+        ctx.measures.measure(&y).short,
+        decap(&ctx.measures.measure(&x).short),
         pairs.len(),
         ctx.factor.to_lowercase(),
         annotation.replace('\n', "; "),
@@ -650,7 +656,7 @@ fn scatter_first_pair(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         ctx.paper("scatter")
     );
     let fig = ScatterPlot {
-        labels: Labels::new(&title, labels::measure(&x).axis(), labels::measure(&y).axis()),
+        labels: Labels::new(&title, ctx.measures.measure(&x).axis(), ctx.measures.measure(&y).axis()),
         points,
         band,
         annotation,
@@ -839,12 +845,12 @@ fn heatmap(ctx: &mut Ctx) -> ReportResult<()> {
     };
     let caption = format!(
         "Pearson correlations of the metrics{unit}{n}; colour from −1 (blue) to +1 (red){stars}. Rows and columns: {}.{arrangement}{}",
-        vars.iter().map(|v| labels::measure(v).short).collect::<Vec<_>>().join(", "),
+        vars.iter().map(|v| ctx.measures.measure(v).short).collect::<Vec<_>>().join(", "),
         ctx.paper("heatmap")
     );
     let fig = CorrelationHeatmap {
         title: full_title,
-        variables: vars.iter().map(|v| labels::measure(v).short).collect(),
+        variables: vars.iter().map(|v| ctx.measures.measure(v).short).collect(),
         r,
         p,
         scale_label: "Pearson r".into(),
@@ -865,7 +871,7 @@ fn box_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     let results = ctx.results;
     let Some(rows) = rows else { return Ok(()) };
     for metric in &results.metrics {
-        let label = labels::measure(metric);
+        let label = ctx.measures.measure(metric);
         let title = format!("{} by {}", label.short, ctx.factor.to_lowercase());
         let Some(groups) = rows.by_level(metric) else {
             ctx.skip(&title, format!("{} has no column '{metric}'", rows.table.file));
@@ -941,7 +947,7 @@ fn between_means(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
     // group the metrics by scale, in plan order
     let mut groups: Vec<(String, Vec<String>)> = Vec::new();
     for m in &results.metrics {
-        let key = match labels::measure(m).scale {
+        let key = match ctx.measures.measure(m).scale {
             Some((lo, hi)) => format!("{lo}_{hi}"),
             None => format!("metric_{m}"),
         };
@@ -974,7 +980,7 @@ fn binary_means(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
 /// condition.
 fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> ReportResult<()> {
     let results = ctx.results;
-    let first = labels::measure(&metrics[0]);
+    let first = ctx.measures.measure(&metrics[0]);
     let (title, y_label) = if metrics.len() == 1 {
         (format!("{}: mean per {}", first.short, ctx.factor.to_lowercase()), first.axis())
     } else {
@@ -998,7 +1004,7 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> Re
                     let (lo, hi) = wilson(p, v.len());
                     Some(MeanCi { mean: p, ci_low: lo, ci_high: hi })
                 }
-                _ => mean_ci(results, m, level, vals).map(|e| match labels::measure(m).scale {
+                _ => mean_ci(results, m, level, vals).map(|e| match ctx.measures.measure(m).scale {
                     Some((lo, hi)) => MeanCi { ci_low: e.ci_low.max(lo), ci_high: e.ci_high.min(hi), ..e },
                     None => e,
                 }),
@@ -1015,14 +1021,14 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> Re
     }
     let tests: Vec<String> = metrics
         .iter()
-        .filter_map(|m| omnibus(results, m).map(|t| format!("{}: {t}", labels::measure(m).short)))
+        .filter_map(|m| omnibus(results, m).map(|t| format!("{}: {t}", ctx.measures.measure(m).short)))
         .collect();
-    let scales: Vec<String> = metrics.iter().map(|m| with_unit(&labels::measure(m))).collect();
+    let scales: Vec<String> = metrics.iter().map(|m| with_unit(&ctx.measures.measure(m))).collect();
     let interval = match (binary.iter().all(|b| *b), binary.iter().any(|b| *b)) {
         (true, _) => "share of 1s with its 95 % Wilson score interval".to_string(),
         (false, true) => format!(
             "mean with its 95 % interval (Wilson score interval for the 0/1 measures {}, t-interval otherwise, clipped to the scale)",
-            metrics.iter().zip(&binary).filter(|(_, b)| **b).map(|(m, _)| labels::measure(m).short).collect::<Vec<_>>().join(", ")
+            metrics.iter().zip(&binary).filter(|(_, b)| **b).map(|(m, _)| ctx.measures.measure(m).short).collect::<Vec<_>>().join(", ")
         ),
         (false, false) => "mean with its 95 % t-confidence interval (clipped to the scale's range where it has one)".to_string(),
     };
@@ -1037,7 +1043,7 @@ fn mean_bar_figure(ctx: &mut Ctx, rows: Option<&Rows>, metrics: &[String]) -> Re
     );
     let fig = MeanBars {
         labels: Labels::new(&title, "", y_label),
-        categories: metrics.iter().map(|m| labels::measure(m).short).collect(),
+        categories: metrics.iter().map(|m| ctx.measures.measure(m).short).collect(),
         series,
         error_label: "Error bars: 95 % CI".into(),
         baseline: baseline(&first),
@@ -1154,7 +1160,8 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         }
         return Ok(());
     };
-    let centre = |name: &str| labels::measure(name).scale.map(|(lo, hi)| (lo + hi) / 2.0).unwrap_or(0.0);
+    let measures = ctx.measures;
+    let centre = |name: &str| measures.measure(name).scale.map(|(lo, hi)| (lo + hi) / 2.0).unwrap_or(0.0);
     let (cx, cy) = (centre(xc), centre(yc));
     let mut points = Vec::new();
     for ((level, x), (_, y)) in xs.iter().zip(&ys) {
@@ -1167,7 +1174,7 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
             y_half_width: dy.se,
         });
     }
-    let half = |name: &str| labels::measure(name).scale.map(|(lo, hi)| ((lo - hi) / 2.0, (hi - lo) / 2.0));
+    let half = |name: &str| measures.measure(name).scale.map(|(lo, hi)| ((lo - hi) / 2.0, (hi - lo) / 2.0));
     let caption = format!(
         "Mean perceived personality per level of {} with ± 1 standard error on both axes (n = {} participants). The 1–7 ratings are centred at the neutral 4: x from −3 (very patient) to +3 (very impatient), y from −3 (strong follower) to +3 (strong leader); dashed lines mark the neutral point. Tests: patient–impatient {}; leader–follower {}.{}",
         ctx.factor.to_lowercase(),
@@ -1315,7 +1322,7 @@ fn episode_figures(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
             let skip = [results.subject.as_str(), results.factor.as_str(), "episode", "order"];
             for c in t.columns() {
                 if !skip.contains(&c.as_str()) && t.is_numeric(c) {
-                    specs.push((t, c.clone(), labels::measure(c), 1.0));
+                    specs.push((t, c.clone(), ctx.measures.measure(c), 1.0));
                 }
             }
         }
@@ -1437,7 +1444,7 @@ fn entropy_qgap(ctx: &mut Ctx, tables: &Tables) -> ReportResult<()> {
         ctx.paper("entropy_qgap")
     );
     let fig = ScatterPlot {
-        labels: Labels::new(title, labels::measure("avg_qgap").axis(), labels::measure("avg_entropy").axis()),
+        labels: Labels::new(title, ctx.measures.measure("avg_qgap").axis(), ctx.measures.measure("avg_entropy").axis()),
         points: pairs.iter().map(|&(k, x, y)| ScatterPoint { condition: rows.levels[k].clone(), x, y }).collect(),
         band,
         annotation,

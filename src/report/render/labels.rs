@@ -1,13 +1,18 @@
 //! Human-readable names for columns, levels and interaction patterns, with
-//! the unit or scale of each known measure, so that every figure axis and
-//! table row of a report says what it shows and in which unit.
+//! the unit or scale of each measure a model declares, so that every figure
+//! axis and table row of a report says what it shows and in which unit.
 //!
-//! Known names (the measures of the shipped studies) get a fixed label; any
-//! other measure keeps the name its data give it (`rt` stays `rt`: a
-//! researcher's column names are often abbreviations that recasing would
-//! garble), with no unit, since none can be inferred. Pattern codes and
-//! questionnaire stems are prettified (`avg_reaction_time` → "Mean reaction
-//! time").
+//! The measures are the models' own: each model declares its columns'
+//! labels ([`Measure`]) in its folder and hands them to the report through
+//! its [`super::ModelReport`]; a report looks a metric up in the
+//! declarations of the model of its run ([`Measures`]), and any other name
+//! (every name of a `study analyze` run, which has no model) keeps the name
+//! its data give it (`rt` stays `rt`: a researcher's column names are often
+//! abbreviations that recasing would garble), with no unit, since none can
+//! be inferred. Pattern codes and questionnaire stems are prettified
+//! (`avg_reaction_time` → "Mean reaction time").
+
+use super::model::ModelReport;
 
 /// How a measure is labelled.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,6 +29,12 @@ pub struct MeasureLabel {
 }
 
 impl MeasureLabel {
+    /// The label of a name nobody declared: the name as written (trimmed),
+    /// no unit, no scale.
+    pub fn as_written(name: &str) -> MeasureLabel {
+        MeasureLabel { short: name.trim().to_string(), unit: String::new(), scale: None, anchors: String::new() }
+    }
+
     /// The unit with its anchors, for tables and captions, e.g. "1–7; 1 =
     /// very patient, 7 = very impatient".
     pub fn unit_long(&self) -> String {
@@ -46,78 +57,74 @@ impl MeasureLabel {
     }
 }
 
-/// `(name, short label, unit, scale, anchors)` of the measures the shipped
-/// studies produce.
-type Known = (&'static str, &'static str, &'static str, Option<(f64, f64)>, &'static str);
+/// A measure as a model declares it: its column and how it is labelled
+/// (the static form of [`MeasureLabel`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measure {
+    /// The column name, e.g. `performance_rate`.
+    pub name: &'static str,
+    /// Short name for titles and table rows.
+    pub short: &'static str,
+    /// Unit or scale, e.g. "%", "1–7", "count".
+    pub unit: &'static str,
+    /// The range of the scale when it is bounded.
+    pub scale: Option<(f64, f64)>,
+    /// What the ends or codes of the scale mean; empty when nothing to add.
+    pub anchors: &'static str,
+}
 
-const KNOWN: &[Known] = &[
-    // handover: per run (data/runs.csv)
-    ("performance_rate", "Performance rate", "%", Some((0.0, 100.0)), ""),
-    ("cumulative_reward", "Cumulative reward", "points", None, ""),
-    ("total_strategy_changes", "Strategy changes", "count", None, ""),
-    ("stability", "Stability", "0–1", Some((0.0, 1.0)), ""),
-    (
-        "fluency_score",
-        "Fluency score",
-        "1–7",
-        Some((1.0, 7.0)),
-        "mean of 15 agreement items, 1 = strongly disagree, 7 = strongly agree",
-    ),
-    (
-        "patient_impatient_score",
-        "Patient–impatient score",
-        "1–7",
-        Some((1.0, 7.0)),
-        "1 = very patient, 7 = very impatient",
-    ),
-    (
-        "leader_follower_score",
-        "Leader–follower score",
-        "1–7",
-        Some((1.0, 7.0)),
-        "1 = strong follower, 7 = strong leader",
-    ),
-    ("avg_entropy", "Mean policy entropy", "nats", None, ""),
-    ("avg_qgap", "Mean Q-gap", "Q-value units", None, ""),
-    ("avg_convergence", "Mean Q-table change", "L1 distance", None, ""),
-    ("avg_action_consistency", "Mean action consistency", "0–1", Some((0.0, 1.0)), ""),
-    // handover: per episode (data/episode_metrics.csv)
-    ("entropy", "Policy entropy", "nats", None, ""),
-    ("qgap", "Q-gap", "Q-value units", None, ""),
-    ("convergence", "Q-table change", "L1 distance", None, "between the Q-tables before and after the episode"),
-    ("action_consistency", "Action consistency", "0–1", Some((0.0, 1.0)), ""),
-    // transparency: per participant (data/participants.csv)
-    ("believed_learned", "Believed it learned", "0–1", Some((0.0, 1.0)), "yes = 1, unsure = 0.5, no = 0"),
-    (
-        "understood_next_move",
-        "Understood next move",
-        "share, 0–1",
-        Some((0.0, 1.0)),
-        "1 = expected the robot to have understood its next move",
-    ),
-    ("meets_expectations", "Meets expectations", "1–5", Some((1.0, 5.0)), ""),
-    ("mean_reward", "Mean feedback", "−3 … 3", Some((-3.0, 3.0)), ""),
-    (
-        "switched_strategy",
-        "Switched feedback strategy",
-        "share, 0–1",
-        Some((0.0, 1.0)),
-        "1 = switched from high to smaller feedback",
-    ),
-    ("empathic_concern", "Empathic concern", "1–5", Some((1.0, 5.0)), ""),
-    ("attempts_to_solve", "Attempts to find the code", "count", None, ""),
-    ("fear_of_machines", "Fear of machines", "1–5", Some((1.0, 5.0)), ""),
-];
+impl Measure {
+    /// The measure `name` labelled `short`, in `unit`, on `scale`, with `anchors`.
+    pub const fn new(
+        name: &'static str,
+        short: &'static str,
+        unit: &'static str,
+        scale: Option<(f64, f64)>,
+        anchors: &'static str,
+    ) -> Measure {
+        Measure { name, short, unit, scale, anchors }
+    }
 
-/// The label of measure `name` (see the module documentation).
-pub fn measure(name: &str) -> MeasureLabel {
-    match KNOWN.iter().find(|k| k.0 == name) {
-        Some(&(_, short, unit, scale, anchors)) => {
-            MeasureLabel { short: short.into(), unit: unit.into(), scale, anchors: anchors.into() }
+    /// The measure's label.
+    pub fn label(&self) -> MeasureLabel {
+        MeasureLabel {
+            short: self.short.into(),
+            unit: self.unit.into(),
+            scale: self.scale,
+            anchors: self.anchors.into(),
         }
-        None => {
-            MeasureLabel { short: name.trim().to_string(), unit: String::new(), scale: None, anchors: String::new() }
-        }
+    }
+}
+
+/// The declared measure called `name` in `declared`, if any.
+pub fn find(declared: &[Measure], name: &str) -> Option<Measure> {
+    declared.iter().find(|m| m.name == name).copied()
+}
+
+/// The labels of a report's measures: the declarations of the run's model,
+/// then the name as written ([`MeasureLabel::as_written`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Measures {
+    declared: &'static [Measure],
+}
+
+impl Measures {
+    /// No declarations: every name as written (`study analyze`).
+    pub const AS_WRITTEN: Measures = Measures { declared: &[] };
+
+    /// The labels `declared` gives.
+    pub const fn new(declared: &'static [Measure]) -> Measures {
+        Measures { declared }
+    }
+
+    /// The labels of the run's `model` (none: every name as written).
+    pub fn of(model: Option<&ModelReport>) -> Measures {
+        model.map_or(Measures::AS_WRITTEN, |m| Measures::new(m.measures))
+    }
+
+    /// The label of measure `name`.
+    pub fn measure(&self, name: &str) -> MeasureLabel {
+        find(self.declared, name).map_or_else(|| MeasureLabel::as_written(name), |m| m.label())
     }
 }
 
@@ -200,16 +207,27 @@ pub fn answer(name: &str) -> AnswerLabel {
 mod tests {
     use super::*;
 
+    const DECLARED: &[Measure] = &[
+        Measure::new("performance_rate", "Performance rate", "%", Some((0.0, 100.0)), ""),
+        Measure::new("fluency_score", "Fluency score", "1–7", Some((1.0, 7.0)), "1 = strongly disagree"),
+    ];
+
     #[test]
-    fn known_measures_carry_units() {
-        assert_eq!(measure("performance_rate").axis(), "Performance rate (%)");
-        assert_eq!(measure("fluency_score").scale, Some((1.0, 7.0)));
+    fn declared_measures_carry_units() {
+        let m = Measures::new(DECLARED);
+        assert_eq!(m.measure("performance_rate").axis(), "Performance rate (%)");
+        assert_eq!(m.measure("fluency_score").scale, Some((1.0, 7.0)));
+        assert_eq!(m.measure("fluency_score").unit_long(), "1–7; 1 = strongly disagree");
     }
 
     #[test]
-    fn unknown_names_are_kept_as_written() {
-        assert_eq!(measure("reaction_time").axis(), "reaction_time");
-        assert_eq!(measure("rt").axis(), "rt");
+    fn undeclared_names_are_kept_as_written() {
+        let m = Measures::new(DECLARED);
+        assert_eq!(m.measure("reaction_time").axis(), "reaction_time");
+        assert_eq!(m.measure(" rt ").axis(), "rt");
+        // without a model nothing is declared, not even another model's measure
+        assert_eq!(Measures::AS_WRITTEN.measure("performance_rate").axis(), "performance_rate");
+        assert_eq!(Measures::of(None), Measures::AS_WRITTEN);
         assert_eq!(prettify("avg_reaction_time"), "Mean reaction time");
         assert_eq!(pattern("robot_waves"), "Robot waves");
         assert_eq!(prettify(""), "");

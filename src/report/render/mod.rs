@@ -12,7 +12,8 @@
 //!
 //! - [`results`]: reading and checking `results.json`;
 //! - [`data`]: the CSV tables, read tolerantly;
-//! - [`labels`]: names and units of measures, levels and patterns;
+//! - [`labels`]: names and units of measures (as the run's model declares
+//!   them), levels and patterns;
 //! - [`model`]: what a study model tells the report (plain data: the figures
 //!   its runs should have, its paper's figure numbers, its data files);
 //! - [`figures`]: which figures a run gets, drawn with [`crate::report::plots`];
@@ -36,6 +37,7 @@ use crate::report::error::{ReportError, ReportResult};
 use crate::shared::atomic_file::write_atomic;
 pub use data::InMemory;
 pub use figures::{RenderedFigure, FIGURES_DIR};
+pub use labels::{Measure, MeasureLabel, Measures};
 pub use model::{Expected, ModelReport, ModelReports};
 
 /// File name of the Markdown report inside a report folder.
@@ -94,7 +96,8 @@ fn render_choosing(
     let html = dir.join(HTML_FILE);
     // the report files are listed too; they exist once this function returns
     let files = folder_files(dir, models);
-    let mut doc = sections::build(&results, &figures, &files);
+    let measures = Measures::of(model::run_model(&results, models));
+    let mut doc = sections::build(&results, &figures, &files, measures);
     write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
     // index.html is self-contained, the figures embedded, unless they are
     // too large for a browser to open comfortably: then it links them

@@ -4,7 +4,9 @@
 //! Every figure is drawn when its data are in the folder, whatever the model;
 //! a model says which figures its runs should have, so the report can say why
 //! one is missing, the figure or table of its paper each report figure stands
-//! for, and what its data files hold.
+//! for, what its data files hold, and the labels and units of its measures.
+
+use super::labels::Measure;
 
 /// A figure a model's runs should have: when it cannot be drawn, the report
 /// says why.
@@ -46,6 +48,10 @@ pub struct ModelReport {
     /// `(file, description)` of the data files the model writes, e.g.
     /// `("runs.csv", "one row per participant × run: …")`.
     pub data_files: &'static [(&'static str, &'static str)],
+    /// The labels of the model's measures (its metric columns and any other
+    /// column its figures show): short name, unit, scale and anchors. A
+    /// name not declared here keeps its column name in the report.
+    pub measures: &'static [Measure],
 }
 
 impl ModelReport {
@@ -63,6 +69,13 @@ impl ModelReport {
     pub fn data_file(&self, file: &str) -> Option<&'static str> {
         self.data_files.iter().find(|t| t.0 == file).map(|t| t.1)
     }
+}
+
+/// The model of the run in `results` among `models` (none for `study
+/// analyze`, or a model this version does not know).
+pub fn run_model(results: &super::results::Results, models: ModelReports<'_>) -> Option<&'static ModelReport> {
+    let name = results.run.model.as_deref()?;
+    models.iter().copied().find(|m| m.name == name)
 }
 
 /// The models a renderer knows (`crate::models::registry::reports`).

@@ -8,16 +8,17 @@ use serde_json::Value;
 
 use super::document::{Align, Block, Document};
 use super::figures::FigureSet;
-use super::labels;
+use super::labels::{self, Measures};
 use super::results::Results;
 use crate::analysis::kinds;
 use crate::analysis::kinds::table::{stat, KindTable, TableContext};
 
 /// Builds the report of `results` with its `figures` and the folder's
-/// `files` (`(relative path, description)`).
-pub fn build(results: &Results, figures: &FigureSet, files: &[(String, String)]) -> Document {
+/// `files` (`(relative path, description)`), the metrics labelled by
+/// `measures` (the run's model's).
+pub fn build(results: &Results, figures: &FigureSet, files: &[(String, String)], measures: Measures) -> Document {
     let mut doc = Document { title: title(results), blocks: Vec::new() };
-    let mut b = Builder { doc: &mut doc, tables: 0 };
+    let mut b = Builder { doc: &mut doc, tables: 0, measures };
     b.doc.heading(1, b.doc.title.clone());
     run_section(&mut b, results);
     notes_section(&mut b, results);
@@ -34,6 +35,7 @@ pub fn build(results: &Results, figures: &FigureSet, files: &[(String, String)])
 struct Builder<'d> {
     doc: &'d mut Document,
     tables: usize,
+    measures: Measures,
 }
 
 impl Builder<'_> {
@@ -109,11 +111,12 @@ fn run_section(b: &mut Builder, results: &Results) {
     }
     b.table(KindTable::new(&[], "Run information.", &["Item", "Value"], &[Align::Left, Align::Left], rows, ""));
     if !results.metrics.is_empty() {
+        let measures = b.measures;
         let rows = results
             .metrics
             .iter()
             .map(|m| {
-                let l = labels::measure(m);
+                let l = measures.measure(m);
                 let unit = l.unit_long();
                 vec![l.short.clone(), m.clone(), if unit.is_empty() { "—".into() } else { unit }]
             })
@@ -132,11 +135,6 @@ fn notes_section(b: &mut Builder, results: &Results) {
     }
 }
 
-/// The label of a metric for table rows.
-fn metric_name(m: &str) -> String {
-    labels::measure(m).short
-}
-
 // ---------------------------------------------------------------------------
 // Result tables
 
@@ -149,6 +147,8 @@ fn results_section(b: &mut Builder, results: &Results) {
     summary(b, results);
     let records = results.typed_records();
     let pattern = |c: &str| labels::pattern(c);
+    let measures = b.measures;
+    let metric_name = move |m: &str| measures.measure(m).short;
     let ctx = TableContext {
         factor: &results.factor,
         within: results.is_within(),
@@ -188,7 +188,8 @@ fn summary(b: &mut Builder, results: &Results) {
         let Some(s) = record.summary().filter(|s| s.kind.omnibus) else { continue };
         tested += 1;
         if s.p < 0.05 {
-            significant.push(format!("{} ({})", metric_name(record.text("metric")), s.apa().unwrap_or_default()));
+            let name = b.measures.measure(record.text("metric")).short;
+            significant.push(format!("{name} ({})", s.apa().unwrap_or_default()));
         }
     }
     if tested == 0 {

@@ -45,7 +45,7 @@ pub(super) fn km_figures(ctx: &mut Ctx) -> ReportResult<()> {
                 upper: limits(&r.ci_high),
             })
             .collect();
-        let label = labels::measure(metric);
+        let label = ctx.measures.measure(metric);
         let x = if label.unit.is_empty() { label.short.clone() } else { format!("{} ({})", label.short, label.unit) };
         let event = group[0].event.as_str();
         let grouping = labels::prettify(effect);

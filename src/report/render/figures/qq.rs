@@ -11,7 +11,6 @@ use crate::data::{Design, LongData};
 use crate::report::error::ReportResult;
 use crate::report::plots::qq::{qq_plot, QqPlot};
 use crate::report::plots::Labels;
-use crate::report::render::labels;
 use crate::report::render::results::{num, text, Results};
 use crate::stats::apa::apa_p;
 
@@ -92,7 +91,7 @@ pub(super) fn qq_plots(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         if tested.is_empty() {
             continue;
         }
-        let label = labels::measure(metric);
+        let label = ctx.measures.measure(metric);
         let Some(data) = long_data(rows, results, metric) else {
             ctx.skip(&format!("Q–Q plots of {}", label.short), format!("the table has no column '{metric}'"));
             continue;
