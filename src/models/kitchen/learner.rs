@@ -31,6 +31,20 @@ pub enum Choice {
     Explore,
 }
 
+/// The largest of `values` (−∞ for none). A plain comparison: the values
+/// are finite Q-values (rewards are clamped, α and γ finite), for which it
+/// is `f64::max`'s fold up to the sign of a zero maximum, and a zero of
+/// either sign adds nothing to the target and compares equal.
+fn max_of(values: &[f64]) -> f64 {
+    let mut best = f64::NEG_INFINITY;
+    for &v in values {
+        if v > best {
+            best = v;
+        }
+    }
+    best
+}
+
 /// The largest of `values` (−∞ for none) and how many are equal to it.
 fn best_and_ties(values: impl Iterator<Item = f64>) -> (f64, usize) {
     let mut best = f64::NEG_INFINITY;
@@ -54,7 +68,7 @@ impl QTable {
 
     /// max_a Q(s, a) over the legal actions of `s`.
     pub fn max(&self, world: &World, s: u32) -> f64 {
-        self.q[world.range(s)].iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        max_of(&self.q[world.range(s)])
     }
 
     /// One Q-learning update of pair `p` with reward `r` and learning rate
@@ -115,8 +129,21 @@ impl QTable {
         }
         let qs = &self.q[range.clone()];
         let (best, ties) = best_and_ties(qs.iter().copied());
-        let pick = if ties > 1 { ((uniform(rng) * ties as f64) as usize).min(ties - 1) } else { 0 };
-        qs.iter().enumerate().filter(|(_, &v)| v == best).nth(pick).map(|(i, _)| (range.start + i, Choice::Policy))
+        if ties <= 1 {
+            // a single best pair (or none): no draw
+            let i = qs.iter().position(|&v| v == best)?;
+            return Some((range.start + i, Choice::Policy));
+        }
+        let mut pick = ((uniform(rng) * ties as f64) as usize).min(ties - 1);
+        for (i, &v) in qs.iter().enumerate() {
+            if v == best {
+                if pick == 0 {
+                    return Some((range.start + i, Choice::Policy));
+                }
+                pick -= 1;
+            }
+        }
+        None
     }
 
     /// The greedy pair of `s` with ties going to the first legal action.

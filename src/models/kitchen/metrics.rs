@@ -48,6 +48,63 @@ fn share(x: usize, n: usize) -> f64 {
     }
 }
 
+/// What a session's steps count: the index of the first goal, the goals,
+/// the disasters and the undos.
+struct StepCounts {
+    first_goal: Option<usize>,
+    goals: usize,
+    disasters: usize,
+    undos: usize,
+}
+
+/// The [`StepCounts`] of session `r`, in one pass over its steps.
+fn step_counts(study: &KitchenStudy, r: &SessionResult) -> StepCounts {
+    use super::world::Outcome;
+    let mut c = StepCounts { first_goal: None, goals: 0, disasters: 0, undos: 0 };
+    for (i, s) in r.steps.iter().enumerate() {
+        match study.world.pairs[s.pair as usize].outcome {
+            Outcome::Goal => {
+                c.first_goal.get_or_insert(i);
+                c.goals += 1;
+            }
+            Outcome::Disaster => c.disasters += 1,
+            Outcome::Step => {}
+        }
+        c.undos += usize::from(s.kind == StepKind::Undo);
+    }
+    c
+}
+
+/// What a session's rewards count: the sum of their values (in sending
+/// order), the positive, anticipatory and misattributed ones, and those
+/// meant for a step of the first and of the last third of the steps
+/// (⌊actions / 3⌋ each).
+struct RewardCounts {
+    sum: f64,
+    positive: usize,
+    anticipatory: usize,
+    misattributed: usize,
+    first_third: usize,
+    last_third: usize,
+}
+
+/// The [`RewardCounts`] of session `r`, in one pass over its rewards.
+fn reward_counts(r: &SessionResult) -> RewardCounts {
+    let n = r.steps.len();
+    let third = n / 3;
+    let mut c = RewardCounts { sum: 0.0, positive: 0, anticipatory: 0, misattributed: 0, first_third: 0, last_third: 0 };
+    for e in &r.rewards {
+        c.sum += e.value;
+        c.positive += usize::from(e.value > 0.0);
+        c.anticipatory += usize::from(e.anticipatory);
+        c.misattributed += usize::from(e.credited_slot != Some(e.meant_slot));
+        let meant = r.slot_step[e.meant_slot as usize] as usize;
+        c.first_third += usize::from(meant < third);
+        c.last_third += usize::from(meant >= n - third);
+    }
+    c
+}
+
 /// Teacher `p`'s rows of every table the output settings ask for.
 pub fn rows(
     study: &KitchenStudy,
@@ -62,25 +119,18 @@ pub fn rows(
     let o = &study.model.output;
     let (g, u) = (on(gaze), on(undo));
     let n = r.steps.len();
-    let first_goal = r.steps.iter().position(|s| world.pairs[s.pair as usize].outcome == super::world::Outcome::Goal);
-    let goals = r.steps.iter().filter(|s| world.pairs[s.pair as usize].outcome == super::world::Outcome::Goal).count();
-    let disasters =
-        r.steps.iter().filter(|s| world.pairs[s.pair as usize].outcome == super::world::Outcome::Disaster).count();
+    let steps = step_counts(study, r);
+    let (first_goal, goals, disasters) = (steps.first_goal, steps.goals, steps.disasters);
     let open = r.steps.last().is_some_and(|s| !world.pairs[s.pair as usize].outcome.terminal());
     let limit = 2 * world.shortest_from_start() as usize;
     let greedy = r.greedy;
     let sent = r.rewards.len();
     let misattributed = |e: &super::session::RewardEvent| e.credited_slot != Some(e.meant_slot);
+    let counts = reward_counts(r);
     let third = n / 3;
-    let habituation = if third == 0 {
-        0.0
-    } else {
-        let meant = |e: &&super::session::RewardEvent| r.slot_step[e.meant_slot as usize] as usize;
-        let first = r.rewards.iter().filter(|e| meant(e) < third).count();
-        let last = r.rewards.iter().filter(|e| meant(e) >= n - third).count();
-        (last as f64 - first as f64) / third as f64
-    };
-    let mean_reward = if sent == 0 { 0.0 } else { r.rewards.iter().map(|e| e.value).sum::<f64>() / sent as f64 };
+    let habituation =
+        if third == 0 { 0.0 } else { (counts.last_third as f64 - counts.first_third as f64) / third as f64 };
+    let mean_reward = if sent == 0 { 0.0 } else { counts.sum / sent as f64 };
     let session = SessionRow {
         participant: p,
         condition: level.to_string(),
@@ -99,10 +149,10 @@ pub fn rows(
         feedback_rate: share(sent, n),
         habituation,
         mean_reward,
-        positive_share: share(r.rewards.iter().filter(|e| e.value > 0.0).count(), sent),
-        anticipatory_share: share(r.rewards.iter().filter(|e| e.anticipatory).count(), sent),
-        misattributed_share: share(r.rewards.iter().filter(|e| misattributed(e)).count(), sent),
-        undos: r.steps.iter().filter(|s| s.kind == StepKind::Undo).count(),
+        positive_share: share(counts.positive, sent),
+        anticipatory_share: share(counts.anticipatory, sent),
+        misattributed_share: share(counts.misattributed, sent),
+        undos: steps.undos,
         vetoes: r.vetoes,
         asks: r.asks,
         quit: u8::from(r.quit),

@@ -245,9 +245,12 @@ fn run_in<R: Rng>(
     let end_limit = timing.session_s;
 
     let Workspace { q, marks } = ws;
-    let mut steps: Vec<StepRecord> = Vec::with_capacity((end_limit / timing.step_s) as usize + 1);
-    let mut rewards: Vec<RewardEvent> = Vec::new();
-    let mut slot_step: Vec<u32> = Vec::new();
+    let capacity = (end_limit / timing.step_s) as usize + 1;
+    let mut steps: Vec<StepRecord> = Vec::with_capacity(capacity);
+    // at most one reward per announcement, and about one announcement per
+    // step: sized once instead of grown by copying
+    let mut rewards: Vec<RewardEvent> = Vec::with_capacity(capacity);
+    let mut slot_step: Vec<u32> = Vec::with_capacity(capacity);
     let mut pending = Pending { queue: Vec::new() };
     let mut teacher = Teacher {
         goals_seen: 0.0,
@@ -294,10 +297,10 @@ fn run_in<R: Rng>(
                 seen.0 & (1 << n.bowl) == 0 || seen.1 & (1 << n.tray) == 0
             }
         };
-        let hab = teacher.habituation(pop, class, onset);
         let prob = if marked {
             rep.answer
         } else {
+            let hab = teacher.habituation(pop, class, onset);
             match traits.style {
                 Style::Action => {
                     traits.p0 * hab * if class == Appraisal::Useless { pop.config.useless_rate } else { 1.0 }
