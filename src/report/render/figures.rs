@@ -1148,6 +1148,10 @@ fn answer_figure(ctx: &mut Ctx, rows: &Rows, col: &str) -> ReportResult<()> {
 // ---------------------------------------------------------------------------
 // Model figures
 
+/// The scale of the two perceived-personality ratings when the run's model
+/// declares none.
+const RATING_SCALE: (f64, f64) = (1.0, 7.0);
+
 /// Perceived-personality map: per level the mean ± SE of the two perceived
 /// personality ratings, centred at the scale's neutral point.
 fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
@@ -1160,8 +1164,14 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
         }
         return Ok(());
     };
+    // the ratings' scale as the run's model declares it, else the 1–7 scale
+    // the caption describes (a `study analyze` run declares none)
     let measures = ctx.measures;
-    let centre = |name: &str| measures.measure(name).scale.map(|(lo, hi)| (lo + hi) / 2.0).unwrap_or(0.0);
+    let scale = |name: &str| measures.measure(name).scale.unwrap_or(RATING_SCALE);
+    let centre = |name: &str| {
+        let (lo, hi) = scale(name);
+        (lo + hi) / 2.0
+    };
     let (cx, cy) = (centre(xc), centre(yc));
     let mut points = Vec::new();
     for ((level, x), (_, y)) in xs.iter().zip(&ys) {
@@ -1174,7 +1184,10 @@ fn personality(ctx: &mut Ctx, rows: Option<&Rows>) -> ReportResult<()> {
             y_half_width: dy.se,
         });
     }
-    let half = |name: &str| measures.measure(name).scale.map(|(lo, hi)| ((lo - hi) / 2.0, (hi - lo) / 2.0));
+    let half = |name: &str| {
+        let (lo, hi) = scale(name);
+        Some(((lo - hi) / 2.0, (hi - lo) / 2.0))
+    };
     let caption = format!(
         "Mean perceived personality per level of {} with ± 1 standard error on both axes (n = {} participants). The 1–7 ratings are centred at the neutral 4: x from −3 (very patient) to +3 (very impatient), y from −3 (strong follower) to +3 (strong leader); dashed lines mark the neutral point. Tests: patient–impatient {}; leader–follower {}.{}",
         ctx.factor.to_lowercase(),
