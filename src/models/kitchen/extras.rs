@@ -24,6 +24,7 @@ use crate::error::StudyResult;
 use crate::models::SimulatedTables;
 use crate::report::frame::write_csv;
 use crate::report::rows::rows_to_frame;
+use crate::stats::descriptive::{mean_unchecked, quantile_type7_unchecked};
 
 /// One reference seed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -105,16 +106,10 @@ pub struct MinuteRow {
     pub rewards_per_teacher: f64,
 }
 
-/// The type-7 quantile `p` of sorted `xs` (Hyndman & Fan 1996):
-/// h = (n − 1) p, x₍⌊h⌋₎ + (h − ⌊h⌋)(x₍⌊h⌋+1₎ − x₍⌊h⌋₎).
+/// The type-7 quantile `p` of sorted `xs` (R's default; the crate's one
+/// implementation, [`quantile_type7_unchecked`]); `None` when `xs` is empty.
 pub fn quantile7(xs: &[f64], p: f64) -> Option<f64> {
-    if xs.is_empty() {
-        return None;
-    }
-    let h = (xs.len() - 1) as f64 * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(xs.len() - 1);
-    Some(xs[lo] + (h - lo as f64) * (xs[hi] - xs[lo]))
+    (!xs.is_empty()).then(|| quantile_type7_unchecked(xs, p))
 }
 
 /// The per-seed summary of the reference runs.
@@ -185,11 +180,13 @@ pub fn reference_summary(seeds: &[ReferenceSeedRow]) -> Vec<ReferenceSummaryRow>
         .collect()
 }
 
+/// The mean of a cell's values (the crate's one mean); NaN for a cell
+/// without teachers.
 fn mean(xs: &[f64]) -> f64 {
     if xs.is_empty() {
-        0.0
+        f64::NAN
     } else {
-        xs.iter().sum::<f64>() / xs.len() as f64
+        mean_unchecked(xs)
     }
 }
 
