@@ -17,6 +17,7 @@ use plotters::style::FontTransform;
 use super::error::PlotError;
 use super::font::bearings;
 use super::glyphs;
+use super::raster::{self, Pixels};
 use super::style::{ensure_fonts, FigureStyle, TypeSizes, FONT_FAMILY};
 
 /// Ascender height as a fraction of the font scale (DejaVu Sans: 1901 of
@@ -122,7 +123,7 @@ impl<'a> Canvas<'a> {
         // white from the start: the pixels filling the area with WHITE gives
         let canvas = Self {
             path,
-            pixels: std::cell::RefCell::new(vec![0xFF; 3 * w as usize * h as usize]),
+            pixels: std::cell::RefCell::new(white_buffer(3 * w as usize * h as usize)),
             pixel_size: (w, h),
             sizes: style.type_sizes(),
             width: w as f64,
@@ -136,6 +137,16 @@ impl<'a> Canvas<'a> {
         let mut pixels = self.pixels.borrow_mut();
         let area = BitMapBackend::with_buffer(&mut pixels, self.pixel_size).into_drawing_area();
         draw(&area)
+    }
+
+    /// Runs `draw` on the pixel buffer as [`raster::Pixels`] (the strokes
+    /// and glyphs written directly, as the bitmap backend writes them).
+    fn with_pixels(&self, draw: impl FnOnce(&mut Pixels<'_>)) -> Result<(), PlotError> {
+        let mut pixels = self.pixels.borrow_mut();
+        let mut px = Pixels::new(&mut pixels, self.pixel_size)
+            .ok_or_else(|| PlotError::Drawing("invalid pixel buffer".into()))?;
+        draw(&mut px);
+        Ok(())
     }
 
     /// Encodes and writes the PNG.
@@ -159,6 +170,7 @@ impl<'a> Canvas<'a> {
             let mut writer = encoder.write_header().map_err(|e| PlotError::Drawing(format!("PNG encoding: {e}")))?;
             writer.write_image_data(&pixels).map_err(|e| PlotError::Drawing(format!("PNG encoding: {e}")))?;
         }
+        SPARE.with(|spare| *spare.borrow_mut() = pixels);
         crate::shared::atomic_file::write_atomic(self.path, &bytes)
             .map_err(|e| PlotError::Io(std::io::Error::new(e.kind(), format!("{}: {e}", self.path.display()))))?;
         Ok(())
@@ -225,29 +237,26 @@ impl<'a> Canvas<'a> {
         colour: &RGBColor,
         up: bool,
     ) -> Result<(), PlotError> {
-        let (w, h) = (self.pixel_size.0 as i32, self.pixel_size.1 as i32);
         let RGBColor(r, g, b) = *colour;
-        self.with_area(|a| -> Result<(), PlotError> {
-            for &((x0, y0), text) in placed {
-                let ch = text.chars().next().unwrap_or(' ');
-                let Some(cells) = glyphs::Glyphs::coverage(ch, size, bold) else {
-                    let transform = if up { FontTransform::Rotate270 } else { FontTransform::None };
-                    let style = TextStyle::from(Self::font(size, bold))
-                        .color(colour)
-                        .pos(Pos::new(HPos::Left, VPos::Top))
-                        .transform(transform);
-                    a.draw_text(text, &style, (x0, y0))?;
-                    continue;
-                };
+        for &((x0, y0), text) in placed {
+            let ch = text.chars().next().unwrap_or(' ');
+            let Some(cells) = glyphs::Glyphs::coverage(ch, size, bold) else {
+                let transform = if up { FontTransform::Rotate270 } else { FontTransform::None };
+                let style = TextStyle::from(Self::font(size, bold))
+                    .color(colour)
+                    .pos(Pos::new(HPos::Left, VPos::Top))
+                    .transform(transform);
+                self.with_area(|a| a.draw_text(text, &style, (x0, y0)))?;
+                continue;
+            };
+            self.with_pixels(|px| {
                 for &(dx, dy, c) in cells.iter() {
                     let (x, y) = if up { (x0 + dy, y0 - dx) } else { (x0 + dx, y0 + dy) };
-                    if x >= 0 && x < w && y >= 0 && y < h {
-                        a.draw_pixel((x, y), &RGBAColor(r, g, b, 1.0 * c as f64))?;
-                    }
+                    px.draw_pixel((x, y), RGBAColor(r, g, b, 1.0 * c as f64).to_backend_color());
                 }
-            }
-            Ok(())
-        })
+            })?;
+        }
+        Ok(())
     }
 
     /// Width of the widest line.
@@ -393,17 +402,22 @@ impl<'a> Canvas<'a> {
         Ok(())
     }
 
-    /// Rectangle outline.
+    /// Rectangle outline (the pixels of plotters' `Rectangle`, drawn by
+    /// [`raster::stroke_rect`]).
     pub fn stroke_rect(&self, r: Rect, colour: RGBAColor, width: f64) -> Result<(), PlotError> {
-        let style = ShapeStyle { color: colour, filled: false, stroke_width: width.round().max(1.0) as u32 };
-        self.with_area(|a| a.draw(&Rectangle::new([ipt(r.l, r.t), ipt(r.r, r.b)], style)))?;
-        Ok(())
+        let width = width.round().max(1.0) as u32;
+        self.with_pixels(|p| raster::stroke_rect(p, ipt(r.l, r.t), ipt(r.r, r.b), colour.to_backend_color(), width))
     }
 
-    /// Polyline.
+    /// Polyline: plotters' `PathElement` one pixel wide, its pixels drawn by
+    /// [`raster::wide_path`] when wider.
     pub fn line(&self, pts: &[(f64, f64)], colour: RGBAColor, width: f64) -> Result<(), PlotError> {
-        let style = ShapeStyle { color: colour, filled: false, stroke_width: width.round().max(1.0) as u32 };
+        let width = width.round().max(1.0) as u32;
         let pts: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| ipt(x, y)).collect();
+        if width > 1 {
+            return self.with_pixels(|p| raster::wide_path(p, &pts, colour.to_backend_color(), width));
+        }
+        let style = ShapeStyle { color: colour, filled: false, stroke_width: width };
         self.with_area(|a| a.draw(&PathElement::new(pts, style)))?;
         Ok(())
     }
@@ -425,11 +439,11 @@ impl<'a> Canvas<'a> {
         Ok(())
     }
 
-    /// Filled polygon.
+    /// Filled polygon (the pixels of plotters' `Polygon`, drawn by
+    /// [`raster::fill_polygon`]).
     pub fn polygon(&self, pts: &[(f64, f64)], colour: RGBAColor) -> Result<(), PlotError> {
         let pts: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| ipt(x, y)).collect();
-        self.with_area(|a| a.draw(&Polygon::new(pts, colour.filled())))?;
-        Ok(())
+        self.with_pixels(|p| raster::fill_polygon(p, &pts, colour.to_backend_color()))
     }
 
     /// Filled circle with an optional outline.
@@ -449,6 +463,22 @@ impl<'a> Canvas<'a> {
         }
         Ok(())
     }
+}
+
+thread_local! {
+    /// The pixel buffer of this thread's last finished figure, reused by
+    /// its next: a report of many figures then asks the system for fresh
+    /// (page-faulted, zeroed) memory once per thread instead of once per
+    /// figure.
+    static SPARE: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// A buffer of `len` bytes 0xFF (white pixels), reusing this thread's spare.
+fn white_buffer(len: usize) -> Vec<u8> {
+    let mut buf = SPARE.with(|spare| std::mem::take(&mut *spare.borrow_mut()));
+    buf.clear();
+    buf.resize(len, 0xFF);
+    buf
 }
 
 /// Splits a label into wrap units: words keep their leading space; long

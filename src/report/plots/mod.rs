@@ -45,6 +45,7 @@ pub mod patterns;
 pub mod personality;
 pub mod power_curve;
 pub mod qq;
+mod raster;
 pub mod sample;
 pub mod scatter;
 pub mod style;
