@@ -440,10 +440,10 @@ impl<'a> Canvas<'a> {
     }
 
     /// Filled polygon (the pixels of plotters' `Polygon`, drawn by
-    /// [`raster::fill_polygon`]).
+    /// [`raster::polygon`]).
     pub fn polygon(&self, pts: &[(f64, f64)], colour: RGBAColor) -> Result<(), PlotError> {
         let pts: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| ipt(x, y)).collect();
-        self.with_pixels(|p| raster::fill_polygon(p, &pts, colour.to_backend_color()))
+        self.with_pixels(|p| raster::polygon(p, &pts, colour.to_backend_color()))
     }
 
     /// Filled circle with an optional outline.

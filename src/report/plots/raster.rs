@@ -21,13 +21,15 @@ use plotters_backend::{BackendColor, BackendCoord};
 
 /// One polygon edge as plotters' sweep tracks it: `epoch` steps along the
 /// sweep axis from the edge's start, and the crossing on the other axis is
-/// `slave_begin + (slave_end − slave_begin) · epoch / total_epoch`.
+/// `slave_begin + (slave_end − slave_begin) · epoch / total_epoch`, kept in
+/// `pos` (computed once per step, as plotters computes it at every use).
 #[derive(Debug, Clone, Copy)]
 struct Edge {
     epoch: u32,
     total_epoch: u32,
     slave_begin: i32,
     slave_end: i32,
+    pos: f64,
 }
 
 impl Edge {
@@ -40,7 +42,10 @@ impl Edge {
         if from.0 > to.0 {
             std::mem::swap(&mut from, &mut to);
         }
-        Some(Edge { epoch: 0, total_epoch: (to.0 - from.0) as u32, slave_begin: from.1, slave_end: to.1 })
+        let mut edge =
+            Edge { epoch: 0, total_epoch: (to.0 - from.0) as u32, slave_begin: from.1, slave_end: to.1, pos: 0.0 };
+        edge.pos = edge.crossing();
+        Some(edge)
     }
 
     fn vertical_sweep(from: BackendCoord, to: BackendCoord) -> Option<Edge> {
@@ -52,11 +57,21 @@ impl Edge {
         (self.total_epoch - self.epoch) as i32
     }
 
+    /// Moves the edge to the next sweep position.
+    fn advance(&mut self) {
+        self.epoch += 1;
+        self.pos = self.crossing();
+    }
+
     /// Where the edge crosses the current sweep position.
-    fn slave_pos(&self) -> f64 {
+    fn crossing(&self) -> f64 {
         f64::from(self.slave_begin)
             + (i64::from(self.slave_end - self.slave_begin) * i64::from(self.epoch)) as f64
                 / f64::from(self.total_epoch)
+    }
+
+    fn slave_pos(&self) -> f64 {
+        self.pos
     }
 }
 
@@ -90,6 +105,12 @@ impl<'a> Pixels<'a> {
         (buf.len() == 3 * w as usize * h as usize).then_some(Self { buf, w: w as i32, h: h as i32 })
     }
 
+    /// `p` moved into `[0, w] × [0, h]`, as a plotters drawing area
+    /// truncates the points of an element before its backend draws it.
+    fn truncate(&self, p: BackendCoord) -> BackendCoord {
+        (p.0.min(self.w).max(0), p.1.min(self.h).max(0))
+    }
+
     fn at(&self, x: i32, y: i32) -> usize {
         3 * (y as usize * self.w as usize + x as usize)
     }
@@ -107,7 +128,7 @@ impl<'a> Pixels<'a> {
         if color.alpha >= 1.0 - 1.0 / 256.0 {
             px.copy_from_slice(&[r, g, b]);
         } else if color.alpha > 0.0 {
-            let a = (color.alpha * 256.0).floor() as u64;
+            let a = floor(color.alpha * 256.0) as u64;
             blend(&mut px[0], r, a);
             blend(&mut px[1], g, a);
             blend(&mut px[2], b, a);
@@ -176,7 +197,7 @@ impl<'a> Pixels<'a> {
         let Some((x0, y0, x1, y1)) = self.clip(a, b) else {
             return;
         };
-        let a = (256.0 * alpha).floor() as u64;
+        let a = floor(256.0 * alpha) as u64;
         let count = (x1 - x0) as usize;
         let wide = (count - 1) / 8 * 8;
         let new = [rgb.0, rgb.1, rgb.2];
@@ -205,10 +226,18 @@ fn blend(prev: &mut u8, new: u8, a: u64) {
     }
 }
 
+/// The polygon `vertices` filled in `color` as plotters' `Polygon` element
+/// is drawn on a drawing area over the whole bitmap: the vertices truncated
+/// to the area, then [`fill_polygon`].
+pub(crate) fn polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color: BackendColor) {
+    let vertices: Vec<BackendCoord> = vertices.iter().map(|&p| px.truncate(p)).collect();
+    fill_polygon(px, &vertices, color)
+}
+
 /// Fills the polygon `vertices` in `color` exactly as
 /// `plotters_backend::rasterizer::fill_polygon` fills it on a
 /// `BitMapBackend`.
-pub(crate) fn fill_polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color: BackendColor) {
+fn fill_polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color: BackendColor) {
     let Some(&(x0, y0)) = vertices.first() else {
         return;
     };
@@ -241,7 +270,7 @@ pub(crate) fn fill_polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color
         active.retain_mut(|e| {
             let alive = e.master_pos() > 0;
             if alive {
-                e.epoch += 1;
+                e.advance();
             }
             alive
         });
@@ -301,7 +330,7 @@ pub(crate) fn fill_polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color
     }
 }
 
-/// `x.floor()` for the crossings of pixel coordinates (|x| < 2³¹), without
+/// `x.floor()` for pixel coordinates and blend weights (|x| < 2³¹), without
 /// the library call `f64::floor` compiles to on baseline x86-64. It may give
 /// 0 where `floor` gives −0, which no caller tells apart (a weight of ±0 paints
 /// nothing, and both convert to the pixel 0).
@@ -373,13 +402,15 @@ fn fill_rectangle(
     }
 }
 
-/// A path of stroke width `width > 1` as plotters' `draw_path` draws it: the
-/// filled outline `polygonize` gives.
+/// A path of stroke width `width > 1` as plotters' `PathElement` is drawn on
+/// a drawing area over the whole bitmap: the points truncated to the area,
+/// then (the backend's `draw_path`) the filled outline `polygonize` gives.
 pub(crate) fn wide_path(px: &mut Pixels<'_>, points: &[BackendCoord], color: BackendColor, width: u32) {
     if color.alpha == 0.0 {
         return;
     }
-    let outline = plotters_backend::rasterizer::polygonize(points, width);
+    let points: Vec<BackendCoord> = points.iter().map(|&p| px.truncate(p)).collect();
+    let outline = plotters_backend::rasterizer::polygonize(&points, width);
     fill_polygon(px, &outline, color)
 }
 
@@ -407,9 +438,10 @@ fn wide_segment(px: &mut Pixels<'_>, from: BackendCoord, to: BackendCoord, color
     fill_polygon(px, &vertices, color)
 }
 
-/// A rectangle outline of stroke width `width` as plotters'
-/// `rasterizer::draw_rect` draws it on a `BitMapBackend`: its four sides,
-/// each an axis-aligned line.
+/// A rectangle outline of stroke width `width` as plotters' `Rectangle`
+/// element is drawn on a drawing area over the whole bitmap: the corners
+/// truncated to the area, then (`rasterizer::draw_rect` on a
+/// `BitMapBackend`) its four sides, each an axis-aligned line.
 pub(crate) fn stroke_rect(
     px: &mut Pixels<'_>,
     upper_left: BackendCoord,
@@ -420,6 +452,7 @@ pub(crate) fn stroke_rect(
     if color.alpha == 0.0 {
         return;
     }
+    let (upper_left, bottom_right) = (px.truncate(upper_left), px.truncate(bottom_right));
     let (ul, br) = (
         (upper_left.0.min(bottom_right.0), upper_left.1.min(bottom_right.1)),
         (upper_left.0.max(bottom_right.0), upper_left.1.max(bottom_right.1)),
@@ -568,7 +601,7 @@ mod tests {
             }
             let c = colour(&mut s);
             let want = with_plotters(|a| a.draw(&Polygon::new(pts.clone(), c.filled())).unwrap());
-            let got = with_raster(|p| fill_polygon(p, &pts, c.to_backend_color()));
+            let got = with_raster(|p| polygon(p, &pts, c.to_backend_color()));
             assert!(want == got, "case {case}: polygon {pts:?}, colour {c:?}");
         }
     }
