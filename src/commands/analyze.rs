@@ -8,7 +8,7 @@ use crate::data::wide::{self, Wide};
 use crate::data::{input_file, CsvFormat, Table};
 use crate::error::{StudyError, StudyResult};
 use crate::report::json::{write_results, RunInfo};
-use crate::report::render::{load_results, render_into_loaded, InMemory};
+use crate::report::render::{render_into, render_into_without_figures, InMemory};
 use crate::report::summary::summary;
 use crate::report::tables::write_tables;
 use crate::report::StagedDir;
@@ -169,25 +169,18 @@ fn analyze_with(
             let mut frame = table.frame().clone();
             crate::report::frame::write_csv(&mut frame, &copy)?;
         }
-        // results.json (then read back for the report) and the tables are
-        // independent files: written side by side
-        let (results, tables) = rayon::join(
-            || write_results(dir, &info, &output).and_then(|()| load_results(dir)),
-            || write_tables(&dir.join("tables"), &output),
-        );
-        let results = results?;
-        tables?;
+        write_results(dir, &info, &output)?;
+        write_tables(&dir.join("tables"), &output)?;
         if let Some(scores) = &scores {
             write_scale_scores(&dir.join("tables/scale_scores.csv"), scores)?;
         }
-        let models = crate::models::registry::reports();
         if input.no_figures || input.units.is_some() {
-            return Ok(render_into_loaded(dir, results, &InMemory::new(), &models, false)?);
+            return Ok(render_into_without_figures(dir, &crate::models::registry::reports())?);
         }
         // the figures are drawn from the table read above, not from the copy
         let mut memory = InMemory::new();
         memory.add(dir, INPUT_COPY, table.frame(), options.decimal_comma);
-        Ok(render_into_loaded(dir, results, &memory, &models, true)?)
+        Ok(render_into(dir, &memory, &crate::models::registry::reports())?)
     })?;
     let out = staged.commit()?;
     let summary = summary(&output);

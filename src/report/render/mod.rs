@@ -83,18 +83,7 @@ fn render_choosing(
     models: ModelReports<'_>,
     draw: bool,
 ) -> ReportResult<RenderedReport> {
-    render_loaded(dir, results::Results::load(dir)?, memory, models, draw)
-}
-
-/// [`render_choosing`] with `dir/results.json` already read (by
-/// [`load_results`]).
-fn render_loaded(
-    dir: &Path,
-    results: results::Results,
-    memory: &InMemory,
-    models: ModelReports<'_>,
-    draw: bool,
-) -> ReportResult<RenderedReport> {
+    let results = results::Results::load(dir)?;
     let figures = if draw {
         figures::draw_figures(dir, &results, memory, models)?
     } else {
@@ -105,36 +94,29 @@ fn render_loaded(
     let html = dir.join(HTML_FILE);
     // the report files are listed too; they exist once this function returns
     let files = folder_files(dir, models);
-    let doc = sections::build(&results, &figures, &files);
-    // the two renderings of one document are independent: written side by side
-    let (markdown_text, html_text) =
-        rayon::join(|| markdown::to_markdown(&doc), || html_text(dir, &doc, &figures.figures));
-    write_atomic(&markdown, markdown_text.as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
-    write_atomic(&html, html_text.as_bytes()).map_err(|e| ReportError::io(&html, e))?;
-    Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
-}
-
-/// The text of `index.html`: self-contained, the figures embedded, unless
-/// they are too large for a browser to open comfortably: then it links them
-/// and says so.
-fn html_text(dir: &Path, doc: &document::Document, figures: &[RenderedFigure]) -> String {
+    let mut doc = sections::build(&results, &figures, &files);
+    write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
+    // index.html is self-contained, the figures embedded, unless they are
+    // too large for a browser to open comfortably: then it links them
     let figure_bytes: u64 =
-        figures.iter().filter_map(|f| std::fs::metadata(dir.join(&f.file)).ok()).map(|m| m.len()).sum();
-    if figure_bytes <= EMBED_LIMIT {
+        figures.figures.iter().filter_map(|f| std::fs::metadata(dir.join(&f.file)).ok()).map(|m| m.len()).sum();
+    let text = if figure_bytes <= EMBED_LIMIT {
         let read = |file: &str| std::fs::read(dir.join(file)).ok();
-        return html::to_html_embedding(doc, &read);
-    }
-    let note = format!(
-        "The {} figures ({:.0} MB) are linked from {FIGURES_DIR}/, not embedded (above {} MB a page is slow to \
-         open): keep this file in its folder.",
-        figures.len(),
-        figure_bytes as f64 / 1e6,
-        EMBED_LIMIT / 1_000_000
-    );
-    let mut doc = doc.clone();
-    let at = doc.blocks.iter().position(|b| matches!(b, document::Block::Heading { .. })).map_or(0, |i| i + 1);
-    doc.blocks.insert(at, document::Block::Paragraph(note));
-    html::to_html(&doc)
+        html::to_html_embedding(&doc, &read)
+    } else {
+        let note = format!(
+            "The {} figures ({:.0} MB) are linked from {FIGURES_DIR}/, not embedded (above {} MB a page is slow to \
+             open): keep this file in its folder.",
+            figures.figures.len(),
+            figure_bytes as f64 / 1e6,
+            EMBED_LIMIT / 1_000_000
+        );
+        let at = doc.blocks.iter().position(|b| matches!(b, document::Block::Heading { .. })).map_or(0, |i| i + 1);
+        doc.blocks.insert(at, document::Block::Paragraph(note));
+        html::to_html(&doc)
+    };
+    write_atomic(&html, text.as_bytes()).map_err(|e| ReportError::io(&html, e))?;
+    Ok(RenderedReport { figures: figures.figures, skipped: figures.skipped, markdown, html })
 }
 
 /// The most bytes of figures `index.html` embeds (as Base64, a third more).
@@ -151,25 +133,6 @@ pub fn render_into(dir: &Path, memory: &InMemory, models: ModelReports<'_>) -> R
 /// [`render_into`] without figures: `report.md` and `index.html` only.
 pub fn render_into_without_figures(dir: &Path, models: ModelReports<'_>) -> ReportResult<()> {
     render_choosing(dir, &InMemory::new(), models, false).map(|_| ())
-}
-
-/// `dir/results.json` read as the renderer reads it, for a command that
-/// reads it back while it writes the folder's other files.
-pub fn load_results(dir: &Path) -> ReportResult<results::Results> {
-    results::Results::load(dir)
-}
-
-/// [`render_into`] (with figures when `draw` is set, else as
-/// [`render_into_without_figures`]) from the `results` [`load_results`]
-/// read from `dir`.
-pub fn render_into_loaded(
-    dir: &Path,
-    results: results::Results,
-    memory: &InMemory,
-    models: ModelReports<'_>,
-    draw: bool,
-) -> ReportResult<()> {
-    render_loaded(dir, results, memory, models, draw).map(|_| ())
 }
 
 /// Removes PNG files in `dir/figures/` that this rendering did not write.
