@@ -19,16 +19,16 @@
 
 use plotters_backend::{BackendColor, BackendCoord};
 
-/// One polygon edge as plotters' sweep tracks it: `epoch` steps along the
+/// One polygon edge as plotters' sweep tracks it: `step` steps along the
 /// sweep axis from the edge's start, and the crossing on the other axis is
-/// `slave_begin + (slave_end − slave_begin) · epoch / total_epoch`, kept in
+/// `cross_from + (cross_to − cross_from) · step / steps`, kept in
 /// `pos` (computed once per step, as plotters computes it at every use).
 #[derive(Debug, Clone, Copy)]
 struct Edge {
-    epoch: u32,
-    total_epoch: u32,
-    slave_begin: i32,
-    slave_end: i32,
+    step: u32,
+    steps: u32,
+    cross_from: i32,
+    cross_to: i32,
     pos: f64,
 }
 
@@ -42,8 +42,7 @@ impl Edge {
         if from.0 > to.0 {
             std::mem::swap(&mut from, &mut to);
         }
-        let mut edge =
-            Edge { epoch: 0, total_epoch: (to.0 - from.0) as u32, slave_begin: from.1, slave_end: to.1, pos: 0.0 };
+        let mut edge = Edge { step: 0, steps: (to.0 - from.0) as u32, cross_from: from.1, cross_to: to.1, pos: 0.0 };
         edge.pos = edge.crossing();
         Some(edge)
     }
@@ -53,24 +52,23 @@ impl Edge {
     }
 
     /// Sweep positions left before the edge ends.
-    fn master_pos(&self) -> i32 {
-        (self.total_epoch - self.epoch) as i32
+    fn steps_left(&self) -> i32 {
+        (self.steps - self.step) as i32
     }
 
     /// Moves the edge to the next sweep position.
     fn advance(&mut self) {
-        self.epoch += 1;
+        self.step += 1;
         self.pos = self.crossing();
     }
 
     /// Where the edge crosses the current sweep position.
     fn crossing(&self) -> f64 {
-        f64::from(self.slave_begin)
-            + (i64::from(self.slave_end - self.slave_begin) * i64::from(self.epoch)) as f64
-                / f64::from(self.total_epoch)
+        f64::from(self.cross_from)
+            + (i64::from(self.cross_to - self.cross_from) * i64::from(self.step)) as f64 / f64::from(self.steps)
     }
 
-    fn slave_pos(&self) -> f64 {
+    fn cross_at(&self) -> f64 {
         self.pos
     }
 }
@@ -81,7 +79,7 @@ impl Edge {
 fn sort_by_crossing(edges: &mut [Edge]) {
     for i in 1..edges.len() {
         let mut j = i;
-        while j > 0 && edges[j - 1].slave_pos() > edges[j].slave_pos() {
+        while j > 0 && edges[j - 1].cross_at() > edges[j].cross_at() {
             edges.swap(j - 1, j);
             j -= 1;
         }
@@ -268,7 +266,7 @@ fn fill_polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color: BackendCo
     let mut active: Vec<Edge> = Vec::with_capacity(8);
     for sweep_line in low..=high {
         active.retain_mut(|e| {
-            let alive = e.master_pos() > 0;
+            let alive = e.steps_left() > 0;
             if alive {
                 e.advance();
             }
@@ -299,18 +297,18 @@ fn fill_polygon(px: &mut Pixels<'_>, vertices: &[BackendCoord], color: BackendCo
             let (Some(a), Some(b)) = (first, second) else {
                 continue;
             };
-            if a.master_pos() == 0 && b.master_pos() != 0 {
+            if a.steps_left() == 0 && b.steps_left() != 0 {
                 first = Some(b);
                 second = None;
                 continue;
             }
-            if a.master_pos() != 0 && b.master_pos() == 0 {
+            if a.steps_left() != 0 && b.steps_left() == 0 {
                 second = None;
                 continue;
             }
-            let from = a.slave_pos();
-            let to = b.slave_pos();
-            if a.master_pos() == 0 && b.master_pos() == 0 && to - from > 1.0 {
+            let from = a.cross_at();
+            let to = b.cross_at();
+            if a.steps_left() == 0 && b.steps_left() == 0 && to - from > 1.0 {
                 first = None;
                 second = None;
                 continue;
