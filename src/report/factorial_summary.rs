@@ -52,19 +52,18 @@ pub fn summary(output: &AnalysisOutput) -> String {
             .analyses
             .iter()
             .filter_map(AnalysisRecord::get::<EmmeansContrastRecord>)
-            .filter_map(|EmmeansContrastRecord { metric: m, result: c }| {
-                (m == metric && c.p_adj < 0.05).then(|| {
-                    let by: Vec<String> = c.by.0.iter().map(|(k, v)| format!("{k} = {v}")).collect();
-                    let within = if by.is_empty() { String::new() } else { format!(" at {}", by.join(", ")) };
-                    format!(
-                        "  {}: {} − {}{within} = {}, {}",
-                        c.effect,
-                        c.a,
-                        c.b,
-                        apa::fmt_fixed(c.estimate, 3),
-                        apa::apa_t(c.t, c.df, c.p_adj).replacen("p ", &format!("p({}) ", c.adjust), 1)
-                    )
-                })
+            .filter(|EmmeansContrastRecord { metric: m, result: c }| m == metric && c.p_adj < 0.05)
+            .map(|EmmeansContrastRecord { result: c, .. }| {
+                let by: Vec<String> = c.by.0.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+                let within = if by.is_empty() { String::new() } else { format!(" at {}", by.join(", ")) };
+                format!(
+                    "  {}: {} − {}{within} = {}, {}",
+                    c.effect,
+                    c.a,
+                    c.b,
+                    apa::fmt_fixed(c.estimate, 3),
+                    apa::apa_t(c.t, c.df, c.p_adj).replacen("p ", &format!("p({}) ", c.adjust), 1)
+                )
             })
             .collect();
         if let Some(EmmeansContrastRecord { result, .. }) = output
