@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 
 use super::data::{Coded, DataTable, InMemory};
 use super::labels::{self, MeasureLabel, Measures};
-use super::model::{run_model, Expected, ModelReport, ModelReports};
+use super::model::{Expected, ModelReport};
 use super::results::Results;
 use crate::analysis::kinds::anova::{AnovaRecord, RmAnovaRecord};
 use crate::analysis::kinds::correlation::{MatrixRecord, PearsonRecord, SpearmanRecord};
@@ -82,8 +82,9 @@ pub const FIGURES_DIR: &str = "figures";
 
 /// Draws every figure of the report in `dir` into `dir/figures/` (created),
 /// taking the tables held in `memory` from there and reading the others.
-/// `models` are the models a run may name: the one of the run says which
-/// figures it should have and their references in its paper.
+/// `model` is the run's model (none for `study analyze`): it says which
+/// figures the run should have, their references in its paper and the
+/// labels of its measures.
 ///
 /// A figure whose data are missing or unfit (no rows, a missing column,
 /// non-finite values) is skipped with a note in [`FigureSet::skipped`]; a
@@ -92,11 +93,10 @@ pub fn draw_figures(
     dir: &Path,
     results: &Results,
     memory: &InMemory,
-    models: ModelReports<'_>,
+    model: Option<&'static ModelReport>,
 ) -> ReportResult<FigureSet> {
     let out = dir.join(FIGURES_DIR);
     std::fs::create_dir_all(&out).map_err(|e| ReportError::io(&out, e))?;
-    let model = run_model(results, models);
     let measures = Measures::of(model);
     if results.is_factorial() {
         let mut set = super::factorial_figures::draw(&out, results, &measures)?;

@@ -86,8 +86,9 @@ fn render_choosing(
     draw: bool,
 ) -> ReportResult<RenderedReport> {
     let results = results::Results::load(dir)?;
+    let model = model::run_model(&results, models);
     let figures = if draw {
-        figures::draw_figures(dir, &results, memory, models)?
+        figures::draw_figures(dir, &results, memory, model)?
     } else {
         figures::FigureSet { figures: Vec::new(), skipped: vec!["Figures: not drawn (--no-figures).".into()] }
     };
@@ -96,7 +97,7 @@ fn render_choosing(
     let html = dir.join(HTML_FILE);
     // the report files are listed too; they exist once this function returns
     let files = folder_files(dir, models);
-    let measures = Measures::of(model::run_model(&results, models));
+    let measures = Measures::of(model);
     let mut doc = sections::build(&results, &figures, &files, measures);
     write_atomic(&markdown, markdown::to_markdown(&doc).as_bytes()).map_err(|e| ReportError::io(&markdown, e))?;
     // index.html is self-contained, the figures embedded, unless they are
