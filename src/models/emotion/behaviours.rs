@@ -18,7 +18,12 @@
 //!   turning on the spot for ever). Nothing above
 //!   the threshold: stop ("turn away from the nearest obstacle and move away
 //!   from it. If the sensors cannot detect any obstacle nearby, then remain
-//!   still").
+//!   still"). After a step whose move was undone (a bump) it turns on the
+//!   spot towards ε whatever the cone: a disc turning on the spot cannot
+//!   collide, whereas an arc that starts along the current heading can run
+//!   again into an obstacle it touches beside it (wedged between a wall and a
+//!   brick ring, with ε inside the cone, the robot drove into the wall at
+//!   every step for the rest of a trial).
 //! - **Seek-light**: steer to the light-weighted mean bearing β of the
 //!   sensors with `v = (1 − kβ, 1 + kβ)` scaled into [−1, 1]; rotate on the
 //!   spot when |β| > 90°; no light seen: stop.
@@ -28,6 +33,8 @@
 //!   P-controller.
 
 use super::affect::{ANGER, EATING, FEAR, HUNGER, PROXIMITY, SMELL, WARMTH};
+#[cfg(test)]
+use super::affect::SADNESS;
 use super::config::{BehaviourConfig, HandCraftedConfig};
 use super::robot::{Body, Readings};
 
@@ -60,16 +67,17 @@ fn nearest(r: &Readings) -> usize {
     best
 }
 
-/// The motor commands of behaviour `b` for readings `r`.
-pub fn motors(b: usize, body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
+/// The motor commands of behaviour `b` for readings `r`; `bumped`: the
+/// last step's move was undone.
+pub fn motors(b: usize, body: &Body, c: &BehaviourConfig, r: &Readings, bumped: bool) -> (f64, f64) {
     match b {
-        AVOID => avoid(body, c, r),
+        AVOID => avoid(body, c, r, bumped),
         SEEK => seek(body, c, r),
         _ => wall(body, c, r),
     }
 }
 
-fn avoid(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
+fn avoid(body: &Body, c: &BehaviourConfig, r: &Readings, bumped: bool) -> (f64, f64) {
     let (mut ox, mut oy, mut total) = (0.0, 0.0, 0.0);
     for i in 0..8 {
         if r.ir[i] >= c.obstacle_ir {
@@ -83,6 +91,9 @@ fn avoid(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
     }
     // the escape bearing ε = β + π, in (−π, π]
     let escape = (-oy).atan2(-ox);
+    if bumped {
+        return turn(c.avoid_turn, escape);
+    }
     if escape.abs() <= c.avoid_escape_deg.to_radians() {
         return steer(c.seek_gain, escape);
     }
@@ -92,8 +103,12 @@ fn avoid(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
     if (ox * ox + oy * oy).sqrt() < BALANCED * total && ahead < c.obstacle_ir {
         return (1.0, 1.0);
     }
-    let t = c.avoid_turn;
-    if escape >= 0.0 {
+    turn(c.avoid_turn, escape)
+}
+
+/// On the spot at speed share `t` towards `bearing` (left when it is ≥ 0).
+fn turn(t: f64, bearing: f64) -> (f64, f64) {
+    if bearing >= 0.0 {
         (-t, t)
     } else {
         (t, -t)
@@ -152,13 +167,21 @@ fn wall(body: &Body, c: &BehaviourConfig, r: &Readings) -> (f64, f64) {
     }
 }
 
-/// The hand-crafted rules (in priority order): fear dominant or proximity
-/// above its threshold → avoid; smell or eating above theirs (feelings carry
-/// hormones, so a happy robot always feels a little smell) → avoid (with no obstacle
-/// avoid stops, back to the lamp, and the robot eats); hunger above its
-/// threshold with a light seen → seek; anger dominant → one of the other
-/// behaviours at random (`coin` ∈ [0, 1) picks it; the paper's "random number
-/// generator"); otherwise wall-follow.
+/// The hand-crafted rules (in priority order): fear dominant → avoid; smell
+/// or eating above their thresholds (feelings carry hormones, so a happy
+/// robot always feels a little smell) → avoid (with no obstacle avoid stops,
+/// back to the lamp, and the robot eats); hunger above its threshold with a
+/// light seen → seek; proximity above its threshold → avoid; anger dominant
+/// → one of the other behaviours at random (`coin` ∈ [0, 1) picks it; the
+/// paper's "random number generator"); otherwise wall-follow.
+///
+/// A hungry robot seeks a light it sees even close to an obstacle: the food
+/// is behind a ring of bricks, and a bump on it is how a source opens. With
+/// the proximity rule first (the spec's order) a sad robot never reached the
+/// ring: approaching the light lowers its sadness, the ξ = 1.5 detector fires
+/// on that drift, and at every event within IR range of the bricks the rule
+/// sent it back to avoid-obstacles, which drove it off; once its energy was
+/// gone it circled the lamp for the rest of the trial.
 pub fn hand_crafted(
     c: &HandCraftedConfig,
     light_seen: f64,
@@ -167,14 +190,14 @@ pub fn hand_crafted(
     current: usize,
     coin: f64,
 ) -> usize {
-    if dominant == Some(FEAR) || feelings[PROXIMITY] > c.proximity {
-        return AVOID;
-    }
-    if feelings[SMELL] > c.smell || feelings[EATING] > c.eating {
+    if dominant == Some(FEAR) || feelings[SMELL] > c.smell || feelings[EATING] > c.eating {
         return AVOID;
     }
     if feelings[HUNGER] > c.hunger && feelings[WARMTH] > light_seen {
         return SEEK;
+    }
+    if feelings[PROXIMITY] > c.proximity {
+        return AVOID;
     }
     if dominant == Some(ANGER) {
         let others: Vec<usize> = (0..3).filter(|&b| b != current).collect();
@@ -211,37 +234,37 @@ pub(crate) mod tests {
     fn avoid_turns_its_back_to_the_obstacle_then_drives_off_and_stops_in_the_clear() {
         let body = Body::new(&robot_config());
         let c = behaviour_config();
-        assert_eq!(motors(AVOID, &body, &c, &quiet()), (0.0, 0.0));
+        assert_eq!(motors(AVOID, &body, &c, &quiet(), false), (0.0, 0.0));
         let mut r = quiet();
         r.ir[1] = 600.0; // front-left
-        assert_eq!(motors(AVOID, &body, &c, &r), (0.5, -0.5), "turns right, away from the left");
+        assert_eq!(motors(AVOID, &body, &c, &r, false), (0.5, -0.5), "turns right, away from the left");
         let mut r = quiet();
         r.ir[4] = 600.0;
-        assert_eq!(motors(AVOID, &body, &c, &r), (-0.5, 0.5));
+        assert_eq!(motors(AVOID, &body, &c, &r, false), (-0.5, 0.5));
         let mut r = quiet();
         r.ir[6] = 600.0;
         r.ir[7] = 600.0;
-        assert_eq!(motors(AVOID, &body, &c, &r), (1.0, 1.0), "obstacle behind: drive off");
+        assert_eq!(motors(AVOID, &body, &c, &r, false), (1.0, 1.0), "obstacle behind: drive off");
         // tangential contact on the left: turn (right) until it is behind, not forward
         let mut r = quiet();
         r.ir[0] = 1000.0;
-        assert_eq!(motors(AVOID, &body, &c, &r), (0.5, -0.5), "obstacle beside: turn away first");
+        assert_eq!(motors(AVOID, &body, &c, &r, false), (0.5, -0.5), "obstacle beside: turn away first");
         let mut r = quiet();
         r.ir[5] = 1000.0;
-        assert_eq!(motors(AVOID, &body, &c, &r), (-0.5, 0.5));
+        assert_eq!(motors(AVOID, &body, &c, &r, false), (-0.5, 0.5));
         // behind and a little to the left: drive off steering right
         let mut r = quiet();
         r.ir[6] = 600.0;
         r.ir[0] = 100.0;
-        let (l, rr) = motors(AVOID, &body, &c, &r);
+        let (l, rr) = motors(AVOID, &body, &c, &r, false);
         assert!(l == 1.0 && rr < 1.0 && rr > 0.0, "{l}, {rr}");
         // between two obstacles, nothing ahead: on along the corridor
         let mut r = quiet();
         r.ir[0] = 500.0;
         r.ir[5] = 450.0;
-        assert_eq!(motors(AVOID, &body, &c, &r), (1.0, 1.0));
+        assert_eq!(motors(AVOID, &body, &c, &r, false), (1.0, 1.0));
         r.ir[2] = 300.0;
-        assert_ne!(motors(AVOID, &body, &c, &r), (1.0, 1.0), "but not into one ahead");
+        assert_ne!(motors(AVOID, &body, &c, &r, false), (1.0, 1.0), "but not into one ahead");
     }
 
     /// Drives the robot with avoid-obstacles from tangential contact with a
@@ -263,7 +286,7 @@ pub(crate) mod tests {
         for _ in 0..200 {
             body.near(&arena, &pose, &mut near);
             let r = body.sense(&arena, &pose, &[true], &near, &mut rng);
-            let (l, rr) = motors(AVOID, &body, &c, &r);
+            let (l, rr) = motors(AVOID, &body, &c, &r, false);
             if (l, rr) == (0.0, 0.0) {
                 stopped = true;
                 break;
@@ -275,40 +298,85 @@ pub(crate) mod tests {
         assert!(stopped && pose.x < 500.0 - 27.5 - 40.0, "{pose:?}");
     }
 
+    /// Wedged between the outer wall (touching it on its left) and a brick
+    /// ring behind it on the right, as a hand-crafted robot was found after
+    /// 1.67 M steps: the escape bearing lies inside the cone, so avoid drives
+    /// an arc that starts along its heading, 0.02 rad towards the wall, and
+    /// every move is undone. Turning on the spot after an undone move frees
+    /// it; ignoring the bump it stays stuck.
+    #[test]
+    fn avoid_turns_on_the_spot_after_a_bump_and_so_leaves_a_wedge() {
+        use crate::models::emotion::config::ArenaConfig;
+        use crate::models::emotion::robot::Arena;
+        use crate::sim::engine::stream_rng;
+        use crate::sim::world2d::Pose;
+        let body = Body::new(&robot_config());
+        let arena = Arena::new(&ArenaConfig {
+            size_mm: [1000.0, 1000.0],
+            walls: vec![],
+            lamps: vec![[500.0, 910.0]],
+            ring_radius_mm: 60.0,
+            food_bump_mm: 95.0,
+        });
+        let c = behaviour_config();
+        let wedge = Pose { x: 563.54, y: 972.49, heading: 0.02 };
+        let run = |aware: bool| {
+            let mut rng = stream_rng(9, 0, 0);
+            let mut near = Vec::new();
+            let (mut pose, mut bumped, mut bumps) = (wedge, false, 0);
+            for _ in 0..300 {
+                body.near(&arena, &pose, &mut near);
+                let r = body.sense(&arena, &pose, &[true], &near, &mut rng);
+                let (l, rr) = motors(AVOID, &body, &c, &r, aware && bumped);
+                let (next, contact) = body.drive(&arena, &pose, l, rr, &near, &mut rng);
+                bumped = contact.is_some();
+                bumps += usize::from(bumped);
+                pose = next;
+            }
+            (pose, bumps)
+        };
+        let (stuck, bumps) = run(false);
+        assert!(bumps > 250, "the defect this pins: {bumps} bumps, at {stuck:?}");
+        let (free, bumps) = run(true);
+        assert!(bumps <= 5, "{bumps} bumps, at {free:?}");
+        let moved = ((free.x - wedge.x).powi(2) + (free.y - wedge.y).powi(2)).sqrt();
+        assert!(moved > 30.0, "{free:?}");
+    }
+
     #[test]
     fn seek_steers_towards_the_light_and_stops_in_the_dark() {
         let body = Body::new(&robot_config());
         let c = behaviour_config();
-        assert_eq!(motors(SEEK, &body, &c, &quiet()), (0.0, 0.0));
+        assert_eq!(motors(SEEK, &body, &c, &quiet(), false), (0.0, 0.0));
         let mut r = quiet();
         r.light[1] = 200.0; // front-left bright
-        let (l, rr) = motors(SEEK, &body, &c, &r);
+        let (l, rr) = motors(SEEK, &body, &c, &r, false);
         assert!(rr > l && rr <= 1.0, "turns left: {l}, {rr}");
         let mut r = quiet();
         r.light[6] = 100.0;
         r.light[7] = 100.0;
-        let (l, rr) = motors(SEEK, &body, &c, &r);
+        let (l, rr) = motors(SEEK, &body, &c, &r, false);
         assert!(l == -rr, "light behind: rotate on the spot");
         let mut r = quiet();
         r.light[2] = 100.0;
         r.light[3] = 100.0;
-        assert_eq!(motors(SEEK, &body, &c, &r), (1.0, 1.0));
+        assert_eq!(motors(SEEK, &body, &c, &r, false), (1.0, 1.0));
     }
 
     #[test]
     fn wall_follow_runs_free_keeps_its_distance_and_turns_at_a_front_wall() {
         let body = Body::new(&robot_config());
         let c = behaviour_config();
-        assert_eq!(motors(WALL, &body, &c, &quiet()), (1.0, 1.0));
+        assert_eq!(motors(WALL, &body, &c, &quiet(), false), (1.0, 1.0));
         let mut r = quiet();
         r.ir[0] = 600.0; // too close on the left
-        let (l, rr) = motors(WALL, &body, &c, &r);
+        let (l, rr) = motors(WALL, &body, &c, &r, false);
         assert!(l > rr, "turns right, away from the wall");
         r.ir[0] = 200.0; // too far
-        let (l, rr) = motors(WALL, &body, &c, &r);
+        let (l, rr) = motors(WALL, &body, &c, &r, false);
         assert!(l < rr, "turns left, towards the wall");
         r.ir[2] = 800.0;
-        let (l, rr) = motors(WALL, &body, &c, &r);
+        let (l, rr) = motors(WALL, &body, &c, &r, false);
         assert_eq!((l, rr), (0.5, -0.5));
     }
 
@@ -323,6 +391,15 @@ pub(crate) mod tests {
         f[SMELL] = 1.0;
         assert_eq!(hand_crafted(&c, 0.05, &f, Some(0), SEEK, 0.0), AVOID);
         assert_eq!(hand_crafted(&c, 0.05, &[0.0; 8], Some(FEAR), WALL, 0.0), AVOID);
+        // a hungry robot that sees a light seeks it even beside an obstacle (the
+        // brick ring it must bump); a sated one beside an obstacle avoids it
+        let mut f = [0.0; 8];
+        f[HUNGER] = 0.5;
+        f[WARMTH] = 0.2;
+        f[PROXIMITY] = 0.6;
+        assert_eq!(hand_crafted(&c, 0.05, &f, Some(SADNESS), AVOID, 0.0), SEEK);
+        f[HUNGER] = 0.1;
+        assert_eq!(hand_crafted(&c, 0.05, &f, Some(0), WALL, 0.0), AVOID);
         let angry = hand_crafted(&c, 0.05, &[0.0; 8], Some(ANGER), WALL, 0.99);
         assert_eq!(angry, SEEK);
         assert_eq!(hand_crafted(&c, 0.05, &[0.0; 8], Some(ANGER), WALL, 0.0), AVOID);

@@ -216,7 +216,7 @@ pub fn run_trial(study: &EmotionStudy, seed: u64, index: usize, level: usize) ->
         }
         period.behaviour[current] += 1;
 
-        let (left, right) = motors(current, body, &m.behaviours, &readings);
+        let (left, right) = motors(current, body, &m.behaviours, &readings, state.bump);
         let demanded = 0.5 * (left.abs() + right.abs());
         let cost = if e.motor_dependent { e.idle + e.motor * demanded } else { e.constant };
         let mut energy = (state.energy - cost).max(0.0);
