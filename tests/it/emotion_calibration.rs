@@ -1,26 +1,33 @@
 //! Calibration of the emotion study over seeded replications of the main
-//! experiment's quick profile (`studies/emotion.toml --profile quick`: 3
-//! trials per controller) at 120 000 steps per trial (60 periods of 2 000,
-//! table 1 over periods 31–60 as in the paper).
+//! experiment (`studies/emotion.toml` with the quick profile's 3 trials per
+//! controller) at 1 200 000 steps per trial (60 periods of 20 000, table 1
+//! over periods 31–60 as in the paper). The learners need about
+//! 250 000–1 000 000 steps before their reinforcement rises (the curves of
+//! the full-length run), so the quick profile's 300 000 steps are too short
+//! for anything that needs learning; 1 200 000 steps is the shortest length
+//! at which both learners have learned in every replication (3 × 12 trials,
+//! about 43 M simulated steps, some 45 s of CPU).
 //!
 //! The open environment and behaviour values were tuned on the random and
 //! hand-crafted controllers only (see the study file), so the learners'
 //! values are predictions. Asserted here, in every replication, is what
-//! reproduces of criteria (A) and (B) of the spec's section 6 at this
-//! length: the triggering mechanisms (random every step, its event
-//! reinforcement equal to its reinforcement; interval every 35 steps; the
-//! hand-crafted detector, ξ = 1.5, triggering more than the event one,
-//! ξ = 2); random reinforcement < −0.2 and energy < 0.1; random's energy
-//! below, and its collisions above, every other controller's; the
-//! hand-crafted controller ahead of the event-triggered learner by ≥ 0.05 on
-//! reinforcement and ≥ 0.1 on energy, and its event reinforcement below its
-//! reinforcement (its triggers fire "when something goes wrong"); and the
-//! interval-triggered learner above random on reinforcement and energy (it
-//! learns). What does not reproduce (the event-triggered learner above random,
-//! the learners colliding less than the hand-crafted controller, event
-//! colliding less, triggering far less than, and performing as well as
-//! interval) is printed with the absolute bands (C), not asserted; the README
-//! gives the cause. Run with `--nocapture` to see every value.
+//! reproduces of criteria (A) and (B) of the spec's section 6: the
+//! triggering mechanisms (random every step, its event reinforcement equal
+//! to its reinforcement; interval every 35 steps; the hand-crafted detector,
+//! ξ = 1.5, triggering more than the event one, ξ = 2); random worst on
+//! reinforcement (< −0.2) and energy (< 0.1, below every other controller);
+//! the hand-crafted controller best on reinforcement (ahead of both learners
+//! by ≥ 0.05) and its event reinforcement below its reinforcement (its
+//! triggers fire "when something goes wrong"), as the event-triggered
+//! learner's is; both learners learn (reinforcement ≥ random's + 0.4); the
+//! event-triggered robot collides less than the interval-triggered one
+//! (ratio ≤ 0.7); and event ≈ interval on reinforcement and energy (within
+//! ±0.1 here with 3 trials each; the spec's ±0.05 is for 30). What does not
+//! reproduce (the hand-crafted controller best on energy and colliding more
+//! than the learners, random colliding most, the event-triggered controller
+//! triggering far less than the interval one) is printed with the absolute
+//! bands (C), not asserted; the README gives the causes. Run with
+//! `--nocapture` to see every value.
 
 use std::path::Path;
 
@@ -53,12 +60,12 @@ const PAPER_HALF: [[f64; 5]; 4] = [
 ];
 
 #[test]
-fn what_reproduces_holds_in_every_seeded_quick_replication() {
+fn what_reproduces_holds_in_every_seeded_replication() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/emotion.toml");
     let file = load_study_profile(&path, Some("quick")).expect("the quick profile loads");
     let mut study = EmotionStudy::from_file(&file).expect("resolves");
-    study.model.protocol.steps = 120_000;
-    study.model.protocol.period = 2_000;
+    study.model.protocol.steps = 1_200_000;
+    study.model.protocol.period = 20_000;
     study.model.output.triggers_per_trial = 0;
     study.model.output.trace_every = 0;
     study.model.output.periods = false;
@@ -97,40 +104,59 @@ fn what_reproduces_holds_in_every_seeded_quick_replication() {
             assert!((r.reinforcement - er).abs() < 1e-3, "{r:?}");
         }
         let (hand, event, interval) = ("hand_crafted", "event_triggered", "interval_triggered");
+        let reinf = |c: &str| m(c, |r| r.reinforcement);
+        let energy = |c: &str| m(c, |r| r.energy);
+        let collisions = |c: &str| m(c, |r| r.collisions_pct);
+        let event_reinf = |c: &str| m(c, |r| r.event_reinforcement.unwrap_or(f64::NAN));
         // A: random worst on reinforcement and energy
-        assert!(m("random", |r| r.reinforcement) < -0.2, "seed {seed}: random reinforcement");
-        assert!(m("random", |r| r.energy) < 0.1, "seed {seed}: random energy");
-        // A: random worst on energy and collisions
+        assert!(reinf("random") < -0.2, "seed {seed}: random reinforcement");
+        assert!(energy("random") < 0.1, "seed {seed}: random energy");
         for c in [hand, event, interval] {
-            assert!(m("random", |r| r.energy) < m(c, |r| r.energy), "seed {seed}: random energy vs {c}");
-            assert!(
-                m("random", |r| r.collisions_pct) > m(c, |r| r.collisions_pct),
-                "seed {seed}: random collisions vs {c}"
-            );
+            assert!(energy("random") < energy(c), "seed {seed}: random energy vs {c}");
+            assert!(reinf("random") < reinf(c), "seed {seed}: random reinforcement vs {c}");
         }
-        // A: the hand-crafted controller ahead of the event-triggered learner
-        let dr = m(hand, |r| r.reinforcement) - m(event, |r| r.reinforcement);
-        let de = m(hand, |r| r.energy) - m(event, |r| r.energy);
-        assert!(dr >= 0.05 && de >= 0.1, "seed {seed}: hand-crafted − {event}: {dr:.3}, {de:.3}");
-        // B: the interval-triggered learner learns: above random on reinforcement and energy
-        assert!(
-            m(interval, |r| r.reinforcement) > m("random", |r| r.reinforcement) + 0.1
-                && m(interval, |r| r.energy) > m("random", |r| r.energy) + 0.1,
-            "seed {seed}: interval vs random"
-        );
+        // A: the hand-crafted controller best on reinforcement
+        for c in [event, interval] {
+            let d = reinf(hand) - reinf(c);
+            assert!(d >= 0.05, "seed {seed}: hand-crafted − {c} reinforcement {d:.3}");
+        }
+        // B: both learners learn
+        for c in [event, interval] {
+            let d = reinf(c) - reinf("random");
+            assert!(d >= 0.4, "seed {seed}: {c} − random reinforcement {d:.3}");
+        }
+        // A: the event-triggered robot collides less than the interval-triggered one
+        let ratio = collisions(event) / collisions(interval);
+        assert!(ratio <= 0.7, "seed {seed}: collisions event / interval {ratio:.2}");
+        // A: event ≈ interval on reinforcement and energy
+        let d_r = reinf(event) - reinf(interval);
+        let d_e = energy(event) - energy(interval);
+        assert!(d_r.abs() <= 0.1 && d_e.abs() <= 0.1, "seed {seed}: event − interval {d_r:+.3}, {d_e:+.3}");
         // A: the more sensitive detector (ξ = 1.5) triggers more
         assert!(m(hand, |r| r.events_pct) > m(event, |r| r.events_pct), "seed {seed}: events %");
-        // B: the hand-crafted controller's triggers come when things go wrong
-        let hand_er = m(hand, |r| r.event_reinforcement.unwrap_or(f64::NAN));
-        assert!(hand_er < m(hand, |r| r.reinforcement), "seed {seed}: hand-crafted event reinforcement");
-        // printed, not asserted: what does not reproduce at this length
-        let ratio = m(event, |r| r.collisions_pct) / m(interval, |r| r.collisions_pct);
+        // B: emotion triggers come when things go wrong
+        for c in [hand, event] {
+            assert!(event_reinf(c) < reinf(c) - 0.05, "seed {seed}: {c} event reinforcement");
+        }
+        // printed, not asserted: what does not reproduce
         let events = m(event, |r| r.events_pct) / m(interval, |r| r.events_pct);
-        let d_r = m(event, |r| r.reinforcement) - m(interval, |r| r.reinforcement);
-        let d_e = m(event, |r| r.energy) - m(interval, |r| r.energy);
         println!(
             "  event / interval: collisions ×{ratio:.2} (paper 0.35), events ×{events:.2} (paper ≤ 0.35), \
              Δ reinforcement {d_r:+.3}, Δ energy {d_e:+.3} (paper: both within ±0.05)"
+        );
+        println!(
+            "  hand-crafted − best learner: energy {:+.3} (paper ≥ +0.1); collisions hand-crafted {:.2} %, \
+             event {:.2} %, interval {:.2} %, random {:.2} % (paper 3.0, 0.6, 1.7, 5.6)",
+            energy(hand) - energy(event).max(energy(interval)),
+            collisions(hand),
+            collisions(event),
+            collisions(interval),
+            collisions("random"),
+        );
+        println!(
+            "  event reinforcement − reinforcement: event {:+.3} (paper −0.20), interval {:+.3} (paper −0.01)",
+            event_reinf(event) - reinf(event),
+            event_reinf(interval) - reinf(interval),
         );
         // C: absolute calibration bands (± max(2 × the paper's ±, 0.03) for
         // reinforcement and energy, ±50 % relative for collisions), printed
