@@ -21,13 +21,15 @@
 //! triggers fire "when something goes wrong"), as the event-triggered
 //! learner's is; both learners learn (reinforcement ≥ random's + 0.4); the
 //! event-triggered robot collides less than the interval-triggered one
-//! (ratio ≤ 0.7); and event ≈ interval on reinforcement and energy (within
-//! ±0.1 here with 3 trials each; the spec's ±0.05 is for 30). What does not
-//! reproduce (the hand-crafted controller best on energy and colliding more
-//! than the learners, random colliding most, the event-triggered controller
-//! triggering far less than the interval one) is printed with the absolute
-//! bands (C), not asserted; the README gives the causes. Run with
-//! `--nocapture` to see every value.
+//! (ratio ≤ 0.7). What does not reproduce (the hand-crafted controller best
+//! on energy and colliding more than the learners, random colliding most,
+//! the event-triggered controller triggering far less than the interval
+//! one, and event ≈ interval on reinforcement and energy: it holds at this
+//! length, within ±0.1, but not at full length, where most interval robots
+//! have come to roam between the lamps, 2.5 sources per period against 1.6
+//! here, at a lower energy) is printed with
+//! the absolute bands (C), not asserted; the README gives the causes. Run
+//! with `--nocapture` to see every value.
 
 use std::path::Path;
 
@@ -128,10 +130,8 @@ fn what_reproduces_holds_in_every_seeded_replication() {
         // A: the event-triggered robot collides less than the interval-triggered one
         let ratio = collisions(event) / collisions(interval);
         assert!(ratio <= 0.7, "seed {seed}: collisions event / interval {ratio:.2}");
-        // A: event ≈ interval on reinforcement and energy
         let d_r = reinf(event) - reinf(interval);
         let d_e = energy(event) - energy(interval);
-        assert!(d_r.abs() <= 0.1 && d_e.abs() <= 0.1, "seed {seed}: event − interval {d_r:+.3}, {d_e:+.3}");
         // A: the more sensitive detector (ξ = 1.5) triggers more
         assert!(m(hand, |r| r.events_pct) > m(event, |r| r.events_pct), "seed {seed}: events %");
         // B: emotion triggers come when things go wrong
