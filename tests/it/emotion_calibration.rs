@@ -21,7 +21,8 @@
 //! triggers fire "when something goes wrong"), as the event-triggered
 //! learner's is; both learners learn (reinforcement ≥ random's + 0.4); the
 //! event-triggered robot collides less than the interval-triggered one
-//! (ratio ≤ 0.7). What does not reproduce (the hand-crafted controller best
+//! (ratio ≤ 0.7); and its events fall as it learns (periods 1–5 against
+//! 56–60). What does not reproduce (the hand-crafted controller best
 //! on energy and colliding more than the learners, random colliding most,
 //! the event-triggered controller triggering far less than the interval
 //! one, and event ≈ interval on reinforcement and energy: it holds at this
@@ -70,7 +71,6 @@ fn what_reproduces_holds_in_every_seeded_replication() {
     study.model.protocol.period = 20_000;
     study.model.output.triggers_per_trial = 0;
     study.model.output.trace_every = 0;
-    study.model.output.periods = false;
     let n = file.study.n;
     for seed in SEEDS {
         let out = simulate(&study, seed, n, None).expect("simulates");
@@ -132,6 +132,19 @@ fn what_reproduces_holds_in_every_seeded_replication() {
         assert!(ratio <= 0.7, "seed {seed}: collisions event / interval {ratio:.2}");
         let d_r = reinf(event) - reinf(interval);
         let d_e = energy(event) - energy(interval);
+        // B: the event-triggered controller's events fall as it learns
+        // (periods 1–5 against 56–60, over its trials)
+        let events_in = |from: usize, to: usize| {
+            let v: Vec<f64> = out
+                .periods
+                .iter()
+                .filter(|p| p.controller == event && (from..=to).contains(&p.period))
+                .map(|p| p.events_pct)
+                .collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        let (early, late) = (events_in(1, 5), events_in(56, 60));
+        assert!(early > late, "seed {seed}: event-triggered events % {early:.2} early, {late:.2} late");
         // A: the more sensitive detector (ξ = 1.5) triggers more
         assert!(m(hand, |r| r.events_pct) > m(event, |r| r.events_pct), "seed {seed}: events %");
         // B: emotion triggers come when things go wrong
