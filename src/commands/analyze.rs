@@ -150,6 +150,7 @@ fn analyze_with(
         version: env!("CARGO_PKG_VERSION").into(),
         model: None,
         study_sha256: None,
+        extends: Vec::new(),
         seed: None,
         n: None,
     };

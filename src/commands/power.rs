@@ -31,7 +31,6 @@ use crate::report::ownership::add_file;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
 
-use crate::data::digest::sha256_hex;
 
 /// The cohort sizes swept when none are given.
 pub const DEFAULT_NS: [usize; 6] = [10, 15, 20, 30, 45, 60];
@@ -158,7 +157,7 @@ pub fn power_with_progress(
     let meta = SweepMeta {
         study: file.study.name.clone(),
         model: file.study.model.clone(),
-        study_sha256: sha256_hex(file.source_text().as_bytes()),
+        study_sha256: file.sha256(),
         design: plan.design,
         levels: levels.clone(),
         seed: config.seed,

@@ -7,7 +7,6 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::{count_events, run_factorial, run_plan, AnalysisOutput};
 use crate::config::StudyFile;
-use crate::data::digest::sha256_hex;
 use crate::error::{StudyError, StudyResult};
 use crate::models::registry::{self, load_study_profile};
 use crate::report::frame::write_csv;
@@ -109,7 +108,10 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
         return super::run_shard::run_shard(options, &file, seed, n, shard);
     }
     let out_dir = options.out.clone().unwrap_or_else(|| default_out(&file));
-    let staged = StagedDir::with_inputs(&out_dir, options.force, std::slice::from_ref(&options.study))?;
+    // The study file and the files it extends are inputs the report may not replace.
+    let mut inputs = vec![options.study.clone()];
+    inputs.extend(file.bases().iter().map(|b| b.path.clone()));
+    let staged = StagedDir::with_inputs(&out_dir, options.force, &inputs)?;
 
     progress(&format!("simulating {n} participants"));
     let simulated = simulate_tables(&file, seed, n, options.threads)?;
@@ -169,7 +171,8 @@ pub(crate) fn finish_run(
         input: options.study.display().to_string(),
         version: env!("CARGO_PKG_VERSION").into(),
         model: Some(file.study.model.clone()),
-        study_sha256: Some(sha256_hex(file.source_text().as_bytes())),
+        study_sha256: Some(file.sha256()),
+        extends: file.bases().iter().map(|b| b.path.display().to_string()).collect(),
         seed: Some(seed),
         n: Some(n),
     };

@@ -25,8 +25,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::run::{finish_run, RunOptions, RunReport, SimulatedTables};
-use crate::config::StudyFile;
-use crate::data::digest::sha256_hex;
+use crate::config::{StudyFile, StudySource};
 use crate::data::frame_codec::{encode_frame, stack, FrameReader};
 use crate::data::input_file;
 use crate::error::{StudyError, StudyResult};
@@ -57,8 +56,13 @@ pub struct RunPartialHeader {
     pub input: String,
     /// The study file's exact text.
     pub study_text: String,
-    /// SHA-256 of the text.
+    /// SHA-256 of the study's texts ([`StudyFile::sha256`]).
     pub study_sha256: String,
+    /// The files the study file extends, nearest first, with their texts
+    /// (none without `extends`): the merge parses the study from these and
+    /// `study_text`, not from the files as they are by then.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub study_bases: Vec<StudySource>,
     /// The profile applied, if any.
     pub profile: Option<String>,
     /// The seed of the cohort.
@@ -123,7 +127,8 @@ pub(crate) fn run_shard(
         study: file.study.name.clone(),
         input: options.study.display().to_string(),
         study_text: file.source_text().to_string(),
-        study_sha256: sha256_hex(file.source_text().as_bytes()),
+        study_sha256: file.sha256(),
+        study_bases: file.bases().to_vec(),
         profile: file.profile().map(str::to_string),
         seed,
         n,
@@ -235,7 +240,9 @@ pub fn merge_run(files: &[PathBuf], out: Option<&Path>, force: bool) -> StudyRes
         return Err(StudyError::Usage(format!("shards missing from the merge: {}", missing.join(", "))));
     }
     parts.sort_by_key(|(_, h, _)| h.index);
-    let file = registry::parse_study_profile(&first.study_text, Path::new(&first.input), first.profile.as_deref())?;
+    let mut sources = vec![StudySource { path: PathBuf::from(&first.input), text: first.study_text.clone() }];
+    sources.extend(first.study_bases.iter().cloned());
+    let file = registry::parse_study_sources(sources, first.profile.as_deref())?;
     // One list of frames per table, in shard order.
     let mut columns: Vec<Vec<_>> = vec![Vec::with_capacity(parts.len()); first.tables.len()];
     for (path, _, body) in &parts {

@@ -9,7 +9,6 @@ use super::check::{analyse_seeds, seeds_report, SeedsOptions, SeedsReport, Seeds
 use crate::check::seeds::{observations, Summary};
 use crate::check::seeds_partial::{self, SeedOutcome, SeedsMeta, SeedsPartial};
 use crate::config::StudyFile;
-use crate::data::digest::sha256_hex;
 use crate::data::input_file;
 use crate::error::{StudyError, StudyResult};
 use crate::power::Shard;
@@ -41,7 +40,7 @@ pub(crate) fn run_shard(options: &SeedsOptions, file: &StudyFile, shard: Shard) 
     let meta = SeedsMeta {
         study: file.study.name.clone(),
         model: file.study.model.clone(),
-        study_sha256: sha256_hex(file.source_text().as_bytes()),
+        study_sha256: file.sha256(),
         profile: file.profile().map(str::to_string),
         n: file.study.n,
         seeds: options.seeds.clone(),

@@ -10,7 +10,7 @@ use std::path::Path;
 use crate::config::StudyFile;
 use crate::data::Design;
 use crate::error::StudyResult;
-use crate::models::registry::{load_study_profile, parse_study_profile};
+use crate::models::registry::load_study_profile;
 
 /// What `study validate` found.
 #[derive(Debug, Clone)]
@@ -38,7 +38,7 @@ pub fn validate_profile(path: &Path, profile: Option<&str>) -> StudyResult<Valid
     let mut summary = summary_line(&file);
     if profile.is_none() && !file.profiles().is_empty() {
         for name in file.profiles() {
-            let applied = parse_study_profile(file.source_text(), path, Some(name))?;
+            let applied = file.with_profile(Some(name))?;
             crate::commands::run::check_memory(&applied, applied.study.n, 1)?;
         }
         summary.push_str(&format!("; profiles: {}", file.profiles().join(", ")));

@@ -19,12 +19,12 @@
 
 use std::collections::BTreeMap;
 use std::ops::Deref;
-use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use toml::de::{DeValue, ValueDeserializer};
 use toml::Spanned;
 
+use super::origin::Origin;
 use super::ConfigError;
 use crate::analysis::design::{common_plan, factor_specs};
 use crate::analysis::factorial::{Adjust, PosthocModel};
@@ -227,8 +227,8 @@ const ONE_FACTOR_ONLY: [(&str, &str); 8] = [
 
 /// Reads `[analysis]` (the value of the top-level key, with the file's
 /// spans) in the form its keys say.
-pub(super) fn parse(value: Spanned<DeValue<'_>>, path: &Path, text: &str) -> Result<AnalysisSection, ConfigError> {
-    let toml_err = |e: toml::de::Error| ConfigError::from_toml(path, text, &e);
+pub(super) fn parse(value: Spanned<DeValue<'_>>, origin: &Origin<'_>) -> Result<AnalysisSection, ConfigError> {
+    let toml_err = |e: toml::de::Error| origin.from_toml(&e);
     let several = match value.get_ref() {
         DeValue::Table(table) => {
             let has = |name: &str| table.iter().any(|(k, _)| k.get_ref() == name);
@@ -238,7 +238,7 @@ pub(super) fn parse(value: Spanned<DeValue<'_>>, path: &Path, text: &str) -> Res
                         let message = format!(
                             "`{name}` belongs to the one-factor form of [analysis], not beside `within`/`between`: {instead}"
                         );
-                        return Err(ConfigError::parse_at(path, text, key.span(), message));
+                        return Err(origin.parse_at(key.span(), message));
                     }
                 }
                 true

@@ -17,7 +17,9 @@
 //! - `[check]` (optional): the tolerance policy of `study check`
 //!   ([`tolerance::Tolerance`]);
 //! - `[profile.NAME]` (optional): named variants of the file whose tables
-//!   override the file's when selected (`--profile NAME`, [`profile`]).
+//!   override the file's when selected (`--profile NAME`, [`profile`]);
+//! - `extends = "PATH"` (optional): the file is the file at PATH (relative
+//!   to its folder) with its own values merged over it ([`extends`]).
 //!
 //! [`schema`] derives the JSON Schema of all of it from the same types
 //! (`study schema`).
@@ -28,15 +30,17 @@
 //! [`MAX_PARTICIPANTS`], the Latin square is a balanced one, the analysis
 //! names existing metrics, …) and names the offending field with its line.
 //!
-//! The raw text is kept ([`StudyFile::source_text`]) so a report can record a
-//! hash of exactly the bytes that produced it.
+//! The raw texts are kept ([`StudyFile::sources`]) so a report can record a
+//! hash of exactly the bytes that produced it ([`StudyFile::sha256`]).
 
 mod analysis;
 mod error;
+pub mod extends;
 mod extras;
 pub mod factors;
 mod locate;
 pub mod model;
+mod origin;
 pub mod profile;
 pub mod schema;
 pub mod shipped;
@@ -53,6 +57,7 @@ pub use analysis::{AnalysisSection, FactorialSection};
 pub use error::{ConfigError, Location};
 pub use factors::StudyFactor;
 pub use locate::line_column;
+pub use origin::StudySource;
 pub use model::{ModelCatalog, ModelSchema, ModelTable, TableBox};
 
 /// The most participants a study file may ask for: a larger cohort is
@@ -94,21 +99,15 @@ pub struct StudyFile {
     /// The models' tables present in the file, by model name
     /// ([`StudyFile::model_table`]).
     tables: BTreeMap<&'static str, TableBox>,
-    /// Where the file came from and its exact text.
-    source: Source,
+    /// The files the study came from and their exact texts: the study file
+    /// first, then the file it extends, and so on ([`extends`]).
+    sources: Vec<StudySource>,
     /// The models the file was parsed against.
     catalog: model::CatalogRef,
     /// The profile applied (`[profile.NAME]`, [`profile`]), if any.
     profile: Option<String>,
     /// The names of the file's profiles, in order.
     profiles: Vec<String>,
-}
-
-/// The file a [`StudyFile`] was read from and its exact text.
-#[derive(Debug, Clone, PartialEq, Default)]
-struct Source {
-    path: PathBuf,
-    text: String,
 }
 
 /// `[study]`: the design common to every model.
@@ -235,6 +234,7 @@ pub struct Category {
 /// `handover.toml`, `studies/handover.toml`), the embedded copy of the
 /// catalog's shipped study of that name is read ([`shipped`]);
 /// [`ConfigError::NotFound`] when there is none, listing the shipped studies.
+/// A file that extends another ([`extends`]) is read with its bases.
 pub fn load_study(path: &Path, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
     load_study_profile(path, None, catalog)
 }
@@ -247,7 +247,8 @@ pub fn load_study_profile(
     catalog: &'static dyn ModelCatalog,
 ) -> Result<StudyFile, ConfigError> {
     if let Some(study) = shipped::embedded_for(path, catalog) {
-        return parse_study_profile(study.text, path, profile, catalog);
+        let own = StudySource { path: path.to_path_buf(), text: study.text.to_string() };
+        return parse_study_sources(extends::chain(own, extends::Reader::Shipped(catalog))?, profile, catalog);
     }
     let text = input_file::read_text(path, input_file::STUDY_FILE).map_err(|e| match e.problem {
         input_file::Problem::Missing => shipped::not_found(path, catalog),
@@ -257,7 +258,8 @@ pub fn load_study_profile(
 }
 
 /// Parses and validates study-file `text` against the models of `catalog`;
-/// `path` is only used in messages.
+/// `path` is used in messages, and to find the file the text extends
+/// ([`extends`], relative to `path`'s folder).
 ///
 /// The top-level keys are read in the order the TOML parser holds them
 /// (sorted by name), so of several errors the same one is reported as by a
@@ -276,18 +278,32 @@ pub fn parse_study_profile(
     profile: Option<&str>,
     catalog: &'static dyn ModelCatalog,
 ) -> Result<StudyFile, ConfigError> {
+    let own = StudySource { path: path.to_path_buf(), text: text.to_string() };
+    parse_study_sources(extends::chain(own, extends::Reader::Disk)?, profile, catalog)
+}
+
+/// Parses and validates the study made of `files` (the study file first,
+/// then the file it extends, and so on, as [`StudyFile::sources`] lists
+/// them), with the profile `profile` applied: nothing is read from disk.
+pub fn parse_study_sources(
+    files: Vec<StudySource>,
+    profile: Option<&str>,
+    catalog: &'static dyn ModelCatalog,
+) -> Result<StudyFile, ConfigError> {
     use toml::de::ValueDeserializer;
-    let toml_err = |e: toml::de::Error| ConfigError::from_toml(path, text, &e);
-    let root = toml::de::DeTable::parse(text).map_err(toml_err)?;
-    let root_span = root.span();
-    let mut root = root.into_inner();
-    let profiles = profile::apply(&mut root, profile, path, text)?;
+    if files.is_empty() {
+        return Err(ConfigError::NotFound { path: PathBuf::new(), message: "no study file was given".into() });
+    }
+    let origin = origin::Origin::new(&files);
+    let toml_err = |e: toml::de::Error| origin.from_toml(&e);
+    let (mut root, root_span) = extends::merged(&origin)?;
+    let profiles = profile::apply(&mut root, profile, &origin)?;
     let (mut study, mut questionnaires, mut analysis, mut check) = (None, None, None, None);
     let mut tables = BTreeMap::new();
     for (key, value) in root {
         let name: &str = key.get_ref();
         if name == "analysis" {
-            analysis = Some(analysis::parse(value, path, text)?);
+            analysis = Some(analysis::parse(value, &origin)?);
             continue;
         }
         let value = ValueDeserializer::from(value);
@@ -302,15 +318,14 @@ pub fn parse_study_profile(
                 None => {
                     let mut expected: Vec<&str> = COMMON_TABLES[..3].to_vec();
                     expected.extend(catalog.names());
-                    expected.extend([COMMON_TABLES[3], profile::KEY]);
+                    expected.extend([COMMON_TABLES[3], profile::KEY, extends::KEY]);
                     let message = format!("unknown field `{name}`, {}", one_of(&expected));
-                    return Err(ConfigError::parse_at(path, text, key.span(), message));
+                    return Err(origin.parse_at(key.span(), message));
                 }
             },
         }
     }
-    let missing =
-        |field: &str| ConfigError::parse_at(path, text, root_span.clone(), format!("missing field `{field}`"));
+    let missing = |field: &str| origin.parse_at(root_span.clone(), format!("missing field `{field}`"));
     let study = study.ok_or_else(|| missing("study"))?;
     let analysis = analysis.ok_or_else(|| missing("analysis"))?;
     let file = StudyFile {
@@ -319,7 +334,7 @@ pub fn parse_study_profile(
         analysis,
         check,
         tables,
-        source: Source { path: path.to_path_buf(), text: text.to_string() },
+        sources: files,
         catalog: model::CatalogRef(Some(catalog)),
         profile: profile.map(str::to_string),
         profiles,
@@ -341,15 +356,63 @@ fn one_of(names: &[&str]) -> String {
 }
 
 impl StudyFile {
-    /// The exact text the file was parsed from (hash these bytes to identify
-    /// the study a report was produced with).
+    /// The exact text of the study file itself (without the files it
+    /// extends: [`StudyFile::sources`]).
     pub fn source_text(&self) -> &str {
-        &self.source.text
+        &self.sources[0].text
     }
 
     /// The path the file was read from (as given to [`load_study`]).
     pub fn source_path(&self) -> &Path {
-        &self.source.path
+        &self.sources[0].path
+    }
+
+    /// The files the study came from: the study file first, then the file
+    /// it extends, that file's base, and so on (one file without `extends`).
+    pub fn sources(&self) -> &[StudySource] {
+        &self.sources
+    }
+
+    /// The files the study extends ([`StudyFile::sources`] after the first).
+    pub fn bases(&self) -> &[StudySource] {
+        &self.sources[1..]
+    }
+
+    /// SHA-256 (hex) identifying the study's bytes: of the study file's
+    /// text alone when it extends nothing; otherwise of the texts of all
+    /// its files, the study file first, each followed by a NUL byte (paths
+    /// left out, so moving the folder keeps it).
+    pub fn sha256(&self) -> String {
+        if self.sources.len() == 1 {
+            return crate::data::digest::sha256_hex(self.sources[0].text.as_bytes());
+        }
+        let mut bytes = Vec::new();
+        for file in &self.sources {
+            bytes.extend_from_slice(file.text.as_bytes());
+            bytes.push(0);
+        }
+        crate::data::digest::sha256_hex(&bytes)
+    }
+
+    /// The same study with profile `profile` applied (`None`: none), parsed
+    /// again from the texts it was read from ([`parse_study_sources`]).
+    pub fn with_profile(&self, profile: Option<&str>) -> Result<StudyFile, ConfigError> {
+        let catalog = self.catalog.0.ok_or_else(|| ConfigError::NotFound {
+            path: self.source_path().to_path_buf(),
+            message: "the study was not parsed against a catalog of models".into(),
+        })?;
+        parse_study_sources(self.sources.clone(), profile, catalog)
+    }
+
+    /// A semantic error about `field` of this study (a value the model
+    /// refuses when it builds its simulation), located where the field is
+    /// written: in the applied profile, the study file or a file it extends.
+    pub fn invalid(&self, field: impl Into<String>, message: impl Into<String>) -> ConfigError {
+        self.checker().err(field, message)
+    }
+
+    fn checker(&self) -> Checker<'_> {
+        Checker { origin: origin::Origin::new(&self.sources), profile: self.profile.as_deref() }
     }
 
     /// The profile applied to the file (`--profile NAME`), if any.
@@ -381,7 +444,7 @@ impl StudyFile {
 
     /// Checks every range and cross-reference; called by [`parse_study`].
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let ck = Checker { path: &self.source.path, text: &self.source.text, profile: self.profile.as_deref() };
+        let ck = self.checker();
         self.validate_study(&ck)?;
         if let Some(check) = &self.check {
             check.validate().map_err(|(field, message)| ck.err(field, message))?;
@@ -799,29 +862,27 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
 
 /// Builds located [`ConfigError::Invalid`] errors and checks common ranges.
 pub struct Checker<'a> {
-    path: &'a Path,
-    text: &'a str,
+    /// The study's files: a field is located in the first that writes it.
+    origin: origin::Origin<'a>,
     /// The profile applied: a field it sets is named and located in it.
     profile: Option<&'a str>,
 }
 
 impl Checker<'_> {
     /// An error about `field`; when the applied profile sets it, about
-    /// `profile.NAME.field` (where its line is).
+    /// `profile.NAME.field` (where its line is). The value is the one of
+    /// the nearest file that writes it (the study file, then the file it
+    /// extends, …; a profile's value before any file's), so that file is
+    /// named, with the line.
     pub(crate) fn err(&self, field: impl Into<String>, message: impl Into<String>) -> ConfigError {
         let field = field.into();
         if let Some(name) = self.profile {
             let overridden = format!("{}.{name}.{field}", profile::KEY);
-            // span_of stops at the deepest key it finds: the profile sets the
-            // field only when the key found is the field (or inside it).
-            let found = locate::span_of(self.text, &overridden)
-                .and_then(|span| locate::path_at(self.text, span.start))
-                .is_some_and(|at| at.starts_with(&overridden));
-            if found {
-                return ConfigError::invalid(self.path, self.text, overridden, message);
+            if let Some(file) = self.origin.writer_of(&overridden) {
+                return ConfigError::invalid(&file.path, &file.text, overridden, message);
             }
         }
-        ConfigError::invalid(self.path, self.text, field, message)
+        self.origin.invalid(field, message)
     }
 
     /// `value` must be finite and in `[lo, hi]`.

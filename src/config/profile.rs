@@ -19,11 +19,10 @@
 //! error elsewhere the file's. Without `--profile` the `[profile]` table is
 //! set aside and the file parses as if it had none.
 
-use std::path::Path;
-
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::origin::Origin;
 use super::ConfigError;
 
 /// The top-level key of the profiles.
@@ -38,21 +37,18 @@ pub const KEY: &str = "profile";
 pub(super) fn apply(
     root: &mut DeTable<'_>,
     selected: Option<&str>,
-    path: &Path,
-    text: &str,
+    origin: &Origin<'_>,
 ) -> Result<Vec<String>, ConfigError> {
     let Some(key) = root.keys().find(|k| k.get_ref().as_ref() == KEY).cloned() else {
         return match selected {
-            Some(name) => Err(unknown(path, text, name, &[])),
+            Some(name) => Err(unknown(origin, name, &[])),
             None => Ok(Vec::new()),
         };
     };
     let Some(profiles) = root.remove(&key) else { return Ok(Vec::new()) };
     let span = profiles.span();
     let DeValue::Table(profiles) = profiles.into_inner() else {
-        return Err(ConfigError::parse_at(
-            path,
-            text,
+        return Err(origin.parse_at(
             span,
             "`profile` holds the profiles as tables, `[profile.NAME]`".into(),
         ));
@@ -63,18 +59,14 @@ pub(super) fn apply(
         let (name_span, profile_span) = (name.span(), profile.span());
         let label = name.get_ref().to_string();
         let DeValue::Table(tables) = profile.into_inner() else {
-            return Err(ConfigError::parse_at(
-                path,
-                text,
+            return Err(origin.parse_at(
                 name_span,
                 format!("profile `{label}` must be a table of the file's tables, `[profile.{label}.study]` and so on"),
             ));
         };
         for (table, value) in tables.iter() {
             if table.get_ref().as_ref() == KEY || !matches!(value.get_ref(), DeValue::Table(_)) {
-                return Err(ConfigError::parse_at(
-                    path,
-                    text,
+                return Err(origin.parse_at(
                     if table.span().is_empty() { profile_span.clone() } else { table.span() },
                     format!(
                         "profile `{label}`: `{}` is not a table of the study file; a profile holds tables \
@@ -90,15 +82,17 @@ pub(super) fn apply(
         names.push(label);
     }
     if let Some(name) = selected {
-        let Some(tables) = chosen else { return Err(unknown(path, text, name, &names)) };
+        let Some(tables) = chosen else { return Err(unknown(origin, name, &names)) };
         merge(root, tables);
     }
     Ok(names)
 }
 
 /// Merges `over` into `base`: tables on both sides merge, anything else
-/// in `over` replaces (with its key and spans).
-fn merge<'i>(base: &mut DeTable<'i>, over: DeTable<'i>) {
+/// in `over` replaces (with its key and spans). A profile is merged over
+/// its file this way, and a study file over the file it extends
+/// ([`super::extends`]).
+pub(super) fn merge<'i>(base: &mut DeTable<'i>, over: DeTable<'i>) {
     for (key, value) in over {
         let existing = base.remove(&key);
         let merged = match (existing, value) {
@@ -125,7 +119,7 @@ fn merge<'i>(base: &mut DeTable<'i>, over: DeTable<'i>) {
 }
 
 /// The error for a profile that is not in the file.
-fn unknown(path: &Path, text: &str, name: &str, names: &[String]) -> ConfigError {
+fn unknown(origin: &Origin<'_>, name: &str, names: &[String]) -> ConfigError {
     let known = if names.is_empty() {
         "the file has no profiles ([profile.NAME] tables)".to_string()
     } else {
@@ -135,7 +129,7 @@ fn unknown(path: &Path, text: &str, name: &str, names: &[String]) -> ConfigError
             super::did_you_mean(name, names.iter().map(String::as_str))
         )
     };
-    ConfigError::invalid(path, text, KEY, format!("no profile \"{name}\"; {known}"))
+    origin.invalid(KEY, format!("no profile \"{name}\"; {known}"))
 }
 
 #[cfg(test)]
@@ -144,7 +138,8 @@ mod tests {
 
     fn applied(text: &str, profile: Option<&str>) -> Result<(String, Vec<String>), ConfigError> {
         let mut root = DeTable::parse(text).expect("parses").into_inner();
-        let names = apply(&mut root, profile, Path::new("s.toml"), text)?;
+        let files = [super::super::origin::StudySource { path: "s.toml".into(), text: text.into() }];
+        let names = apply(&mut root, profile, &Origin::new(&files))?;
         let value: toml::Value = toml::Value::deserialize(toml::de::ValueDeserializer::from(Spanned::new(
             0..text.len(),
             DeValue::Table(root),

@@ -16,7 +16,7 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use super::{parse_study, ConfigError, ModelCatalog, StudyFile};
+use super::{extends, parse_study_sources, ConfigError, ModelCatalog, StudyFile, StudySource};
 
 /// One shipped study: its name (the file stem in `studies/`) and its text.
 /// Each model's folder lists its own ([`ModelCatalog::shipped`]).
@@ -35,9 +35,11 @@ impl Shipped {
     }
 
     /// The study, parsed and validated against `catalog`; messages name
-    /// `studies/NAME.toml`.
+    /// `studies/NAME.toml`. A study that extends another extends a shipped
+    /// one ([`super::extends`]).
     pub fn parse(&self, catalog: &'static dyn ModelCatalog) -> Result<StudyFile, ConfigError> {
-        parse_study(self.text, &self.path(), catalog)
+        let own = StudySource { path: self.path(), text: self.text.to_string() };
+        parse_study_sources(extends::chain(own, extends::Reader::Shipped(catalog))?, None, catalog)
     }
 }
 

@@ -22,6 +22,10 @@ pub struct RunInfo {
     /// SHA-256 of the study file's bytes (`study run`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub study_sha256: Option<String>,
+    /// The files the study file extends, nearest first, as resolved
+    /// (`study run` of a file with `extends`; absent otherwise).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub extends: Vec<String>,
     /// The seed the cohort was simulated with (`study run`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,

@@ -37,12 +37,7 @@ pub(crate) mod world2d;
 /// field, at its line (other errors unchanged).
 pub(crate) fn located(file: &crate::config::StudyFile, e: SimError) -> SimError {
     match e {
-        SimError::Parameter { field, message } => SimError::Config(crate::config::ConfigError::invalid(
-            file.source_path(),
-            file.source_text(),
-            field,
-            message,
-        )),
+        SimError::Parameter { field, message } => SimError::Config(file.invalid(field, message)),
         other => other,
     }
 }

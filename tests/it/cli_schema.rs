@@ -229,7 +229,8 @@ fn every_shipped_study_validates_against_the_schema() {
     let schema = schema();
     let studies = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
     let mut checked = 0;
-    for entry in std::fs::read_dir(&studies).unwrap() {
+    let sub_studies = std::fs::read_dir(studies.join("emotion")).unwrap();
+    for entry in std::fs::read_dir(&studies).unwrap().chain(sub_studies) {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let errors = errors_of(&schema, &std::fs::read_to_string(&path).unwrap());

@@ -28,6 +28,8 @@ pub struct RunView {
     pub model: Option<String>,
     /// SHA-256 of the study file (`study run`).
     pub study_sha256: Option<String>,
+    /// The files the study file extends, nearest first (`study run`).
+    pub extends: Vec<String>,
     /// Seed of the simulation (`study run`).
     pub seed: Option<u64>,
     /// Number of simulated participants (`study run`).
@@ -182,6 +184,11 @@ impl Results {
                     version: s("version"),
                     model: s("model"),
                     study_sha256: s("study_sha256"),
+                    extends: r
+                        .get("extends")
+                        .and_then(Value::as_array)
+                        .map(|a| a.iter().filter_map(Value::as_str).map(str::to_string).collect())
+                        .unwrap_or_default(),
                     seed: r.get("seed").and_then(Value::as_u64),
                     n: r.get("n").and_then(Value::as_u64),
                 }

@@ -100,6 +100,9 @@ fn run_section(b: &mut Builder, results: &Results) {
     if let Some(s) = run.seed {
         row("Seed", s.to_string());
     }
+    if !run.extends.is_empty() {
+        row("Study file extends", run.extends.join(", then "));
+    }
     if let Some(h) = &run.study_sha256 {
         row("Study file SHA-256", h.clone());
     }
