@@ -262,3 +262,18 @@ fn a_misspelt_key_a_wrong_type_and_a_wrong_model_are_flagged() {
     let bad_profile = format!("{text}\n[profile.quick.stdy]\nn = 4\n");
     assert!(errors_of(&schema, &bad_profile).iter().any(|e| e == ".profile.quick.stdy: unknown key"));
 }
+
+#[test]
+fn a_file_that_extends_another_may_hold_part_of_each_table_but_no_misspelt_key() {
+    let schema = schema();
+    let part = "extends = \"../emotion.toml\"\n[study]\nname = \"x\"\n[emotion.protocol]\nsteps = 10\n";
+    assert_eq!(errors_of(&schema, part), Vec::<String>::new());
+    let misspelt = part.replace("steps = 10", "stepz = 10");
+    assert!(errors_of(&schema, &misspelt).iter().any(|e| e == ".emotion.protocol.stepz: unknown key"));
+    let wrong_type = part.replace("steps = 10", "steps = \"ten\"");
+    assert!(errors_of(&schema, &wrong_type).iter().any(|e| e.starts_with(".emotion.protocol.steps: expected")));
+    assert!(errors_of(&schema, "extends = 3\n").iter().any(|e| e.starts_with(".extends: expected")));
+    // Without `extends` the same part is not a study file.
+    let alone = part.replacen("extends = \"../emotion.toml\"\n", "", 1);
+    assert!(errors_of(&schema, &alone).iter().any(|e| e == ": missing `analysis`"), "{:?}", errors_of(&schema, &alone));
+}

@@ -71,6 +71,7 @@ mod stats_studentized_range;
 mod stats_survival;
 mod stats_ttest;
 mod stats_tukey;
+mod study_extends;
 mod transparency_calibration;
 mod transparency_config;
 mod transparency_determinism;
