@@ -8,6 +8,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::config::EmotionModel;
+use super::labels;
 use super::tables::{CurveRow, TABLE1_METRICS};
 use crate::error::{StudyError, StudyResult};
 use crate::report::plots::style::{condition_colour, ensure_fonts, FONT_FAMILY};
@@ -17,27 +18,13 @@ fn plot_err<E: std::fmt::Display>(e: E) -> StudyError {
     StudyError::from(PlotError::Drawing(e.to_string()))
 }
 
-/// The label of a table-1 metric.
-fn label(metric: &str) -> &'static str {
-    match metric {
-        "reinforcement" => "Reinforcement",
-        "event_reinforcement" => "Event reinforcement",
-        "energy" => "Energy",
-        "collisions_pct" => "Collisions (% of steps)",
-        _ => "Events (% of steps)",
-    }
-}
-
-/// The range a statistic can take, where it is bounded: energy is a level
-/// in [0, 1] and collisions and events are shares of steps in per cent. A
-/// t interval over a few trials can reach past it; the ribbons are clipped
-/// to it (tables/learning_curves.csv keeps the interval as computed).
+/// The range a statistic can take, as the model declares it
+/// ([`labels::scale`]): reinforcement in −1 … 1, energy a level in 0 … 1,
+/// collisions and events shares of steps in per cent. A t interval over a
+/// few trials can reach past it; the ribbons are clipped to it
+/// (tables/learning_curves.csv keeps the interval as computed).
 fn bounds(metric: &str) -> Option<(f64, f64)> {
-    match metric {
-        "energy" => Some((0.0, 1.0)),
-        "collisions_pct" | "events_pct" => Some((0.0, 100.0)),
-        _ => None,
-    }
+    labels::scale(metric)
 }
 
 /// Draws the figures into `dir` (created).
@@ -70,15 +57,16 @@ fn learning_curves(levels: &[String], curves: &[CurveRow], path: &Path) -> Study
         let hi = rows.iter().map(|r| clip(r.ci_high)).fold(f64::NEG_INFINITY, f64::max);
         let pad = ((hi - lo) * 0.05).max(1e-3);
         let mut chart = ChartBuilder::on(panel)
-            .caption(label(metric), (FONT_FAMILY, 22))
+            .caption(labels::short(metric), (FONT_FAMILY, 22))
             .margin(12)
             .x_label_area_size(40)
-            .y_label_area_size(60)
+            .y_label_area_size(72)
             .build_cartesian_2d(0.5..x_max + 0.5, lo - pad..hi + pad)
             .map_err(plot_err)?;
         chart
             .configure_mesh()
             .x_desc(if kind == "period" { "period (steps / period length)" } else { "interval of events" })
+            .y_desc(labels::label(metric).map_or_else(String::new, |l| l.unit))
             .label_style((FONT_FAMILY, 14))
             .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
             .draw()

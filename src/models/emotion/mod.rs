@@ -14,7 +14,8 @@
 //!   [`crate::sim::qnet`]);
 //! - [`trial`]: the per-step loop and the period statistics;
 //! - [`rows`]: the output tables; [`tables`]: table 1 beside the paper's
-//!   values and the event-vs-interval contrast;
+//!   values and the event-vs-interval contrast; [`labels`]: the measures'
+//!   labels, units and scales (the report's and the figures');
 //! - [`config`]: the `[emotion]` table; [`model`]: the model as the rest of
 //!   the program sees it.
 //!
@@ -29,6 +30,7 @@ pub mod config;
 pub mod controller;
 pub mod detector;
 pub mod figures;
+pub mod labels;
 pub mod model;
 pub mod robot;
 pub mod rows;

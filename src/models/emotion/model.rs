@@ -47,8 +47,7 @@ static REPORT: ModelReport = ModelReport {
         ("triggers.csv", "the first triggers of each trial: rule, emotions, reward, behaviours, utilities"),
         ("trace.csv", "trial 0 every k-th step: pose, energy, emotions, behaviour"),
     ],
-    // no labels declared yet: the report shows the column names
-    measures: &[],
+    measures: super::labels::MEASURES,
 };
 
 impl ModelSchema for Emotion {
