@@ -26,6 +26,7 @@ mod cli_run;
 mod cli_schema;
 mod cli_survival;
 mod emotion_calibration;
+mod emotion_experiments;
 mod emotion_model;
 mod emotion_shard;
 mod handover_calibration;

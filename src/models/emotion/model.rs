@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
-use polars::prelude::DataFrame;
+use polars::prelude::{Column, DataFrame};
 use serde::Deserialize;
 
-use super::config::{EmotionModel, OutputConfig, TRIAL_METRICS};
-use super::rows::EmotionOutput;
+use super::config::{EmotionModel, OutputConfig, Unit, TRIAL_METRICS};
+use super::rows::{DurationRow, EmotionOutput, PeriodRow};
 use super::{simulate, trial::run_trial, EmotionStudy, NAME};
 use crate::config::{ModelSchema, StudyFile, TableBox};
 use crate::data::LongData;
@@ -43,7 +43,12 @@ static REPORT: ModelReport = ModelReport {
     ],
     data_files: &[
         ("trials.csv", "one row per robot trial: the means over the summary periods (table 1's unit)"),
-        ("periods.csv", "one row per trial × evaluation period (fig. 5) or 500-event interval (fig. 6)"),
+        ("periods.csv", "one row per trial × evaluation period (fig. 5, fig. 8)"),
+        (
+            "event_intervals.csv",
+            "events experiment: one row per trial × 500-event interval (fig. 6), with the steps it took",
+        ),
+        ("durations.csv", "events experiment: one row per trial, the steps it took for its events (table 2)"),
         ("triggers.csv", "the first triggers of each trial: rule, emotions, reward, behaviours, utilities"),
         ("trace.csv", "trial 0 every k-th step: pose, energy, emotions, behaviour"),
     ],
@@ -132,13 +137,40 @@ fn frame_of<T: serde::Serialize + Default>(rows: &[T], asked: bool) -> StudyResu
 /// written.
 fn tables(study: &EmotionStudy, out: EmotionOutput) -> StudyResult<SimulatedTables> {
     let o = &study.model.output;
+    let unit = study.model.protocol.unit;
+    let (curve_table, _) = super::tables::curve_table(unit);
+    let mut periods = rows_to_frame(&out.periods)?;
+    let mut durations = None;
+    if unit == Unit::Events {
+        if let Some(frame) = periods.as_mut() {
+            event_interval_columns(frame, &out.periods)?;
+        }
+        let rows: Vec<DurationRow> = out.trials.iter().map(DurationRow::of).collect();
+        durations = rows_to_frame(&rows)?;
+    }
     let tables = present([
         (ANALYSIS_TABLE, rows_to_frame(&out.trials)?),
-        ("periods", rows_to_frame(&out.periods)?),
+        (curve_table, periods),
+        ("durations", durations),
         ("triggers", frame_of(&out.triggers, o.triggers_per_trial > 0)?),
         ("trace", frame_of(&out.trace, o.trace_every > 0 && o.trace_rows > 0)?),
     ]);
     Ok(SimulatedTables { tables, analysis_table: ANALYSIS_TABLE, events_table: None })
+}
+
+/// The periods frame of the events experiment as the `event_intervals`
+/// table: `period` is the 500-event interval (`interval`), with the steps
+/// it took (`steps_in_interval` = step_to − step_from + 1) and the steps
+/// since the trial's start (`steps_cumulative` = step_to) after `step_to`.
+fn event_interval_columns(frame: &mut DataFrame, rows: &[PeriodRow]) -> StudyResult<()> {
+    let internal = |e: polars::prelude::PolarsError| crate::error::StudyError::Internal(format!("event intervals: {e}"));
+    frame.rename("period", "interval".into()).map_err(internal)?;
+    let at = frame.get_column_index("step_to").map_or(frame.width(), |i| i + 1);
+    let within: Vec<u64> = rows.iter().map(|r| r.step_to + 1 - r.step_from).collect();
+    let cumulative: Vec<u64> = rows.iter().map(|r| r.step_to).collect();
+    frame.insert_column(at, Column::new("steps_in_interval".into(), within)).map_err(internal)?;
+    frame.insert_column(at + 1, Column::new("steps_cumulative".into(), cumulative)).map_err(internal)?;
+    Ok(())
 }
 
 /// Emotion cohorts producing only their trials rows.

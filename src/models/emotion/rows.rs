@@ -45,6 +45,25 @@ pub struct TrialRow {
     pub converged_period: usize,
 }
 
+/// One trial of the events experiment: the steps it took for its events
+/// (`data/durations.csv`, the unit of table 2).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DurationRow {
+    /// The controller.
+    pub controller: String,
+    /// Trial index.
+    pub trial: usize,
+    /// Steps run until the trial's last event.
+    pub total_steps: u64,
+}
+
+impl DurationRow {
+    /// The duration of trial `t`.
+    pub fn of(t: &TrialRow) -> DurationRow {
+        DurationRow { controller: t.controller.clone(), trial: t.trial, total_steps: t.total_steps }
+    }
+}
+
 /// One period (or event interval) of one trial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PeriodRow {

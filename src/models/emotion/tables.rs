@@ -198,6 +198,16 @@ fn by_controller(controllers: &[String], values: &[Option<f64>], controller: &st
     controllers.iter().zip(values).filter(|(c, _)| *c == controller).filter_map(|(_, v)| *v).collect()
 }
 
+/// The table of the learning curves' rows and its index column: `periods`
+/// and `period` in the experiments of steps (fig. 5, fig. 8);
+/// `event_intervals` and `interval` in the events experiment (fig. 6).
+pub fn curve_table(unit: Unit) -> (&'static str, &'static str) {
+    match unit {
+        Unit::Steps => ("periods", "period"),
+        Unit::Events => ("event_intervals", "interval"),
+    }
+}
+
 /// Table 1 from the trials and periods frames.
 pub fn table1(
     model: &EmotionModel,
@@ -209,7 +219,7 @@ pub fn table1(
     let [a, b] = model.protocol.summary_periods;
     let mut rows = Vec::new();
     let period_cols = match periods {
-        Some(p) => Some((text(p, "controller")?, column(p, "period")?)),
+        Some(p) => Some((text(p, "controller")?, column(p, curve_table(model.protocol.unit).1)?)),
         None => None,
     };
     for level in levels {
@@ -295,7 +305,7 @@ pub fn contrast(model: &EmotionModel, trials: &DataFrame) -> StudyResult<Vec<Con
 /// The learning curves of the periods frame.
 pub fn curves(model: &EmotionModel, levels: &[String], periods: &DataFrame) -> StudyResult<Vec<CurveRow>> {
     let controllers = text(periods, "controller")?;
-    let index = column(periods, "period")?;
+    let index = column(periods, curve_table(model.protocol.unit).1)?;
     let x_kind = match model.protocol.unit {
         Unit::Steps => "period",
         Unit::Events => "event_interval",
@@ -372,7 +382,7 @@ pub fn write_extras(file: &StudyFile, simulated: &SimulatedTables, dir: &Path) -
     let levels = &file.study.conditions.levels;
     let frame = |name: &str| simulated.tables.iter().find(|(n, _)| *n == name).map(|(_, f)| f);
     let Some(trials) = frame("trials") else { return Ok(()) };
-    let periods = frame("periods");
+    let periods = frame(curve_table(model.protocol.unit).0);
     let tables = dir.join("tables");
     std::fs::create_dir_all(&tables).map_err(|e| StudyError::io(&tables, e))?;
     write(&table1(model, levels, trials, periods)?, &tables.join("table1.csv"))?;
