@@ -31,7 +31,6 @@ use crate::report::ownership::add_file;
 use crate::report::plots::{power_curve, FigureStyle, Labels, PowerCurve, PowerPoint, PowerSeries};
 use crate::report::StagedDir;
 
-
 /// The cohort sizes swept when none are given.
 pub const DEFAULT_NS: [usize; 6] = [10, 15, 20, 30, 45, 60];
 /// The replications per size when none are given.

@@ -103,7 +103,9 @@ fn read_disk(file: &StudySource, relative: &str) -> Result<StudySource, String> 
     let path = beside(&file.path, relative);
     match input_file::read_text(&path, input_file::STUDY_FILE) {
         Ok(text) => Ok(StudySource { path, text }),
-        Err(e) => Err(format!("cannot read the study file it extends, \"{relative}\" ({}): {}", path.display(), e.reason())),
+        Err(e) => {
+            Err(format!("cannot read the study file it extends, \"{relative}\" ({}): {}", path.display(), e.reason()))
+        }
     }
 }
 
@@ -136,9 +138,7 @@ fn chain_names(files: &[StudySource]) -> String {
 /// The merged document of the study's files, each file's spans shifted as
 /// [`Origin`] maps them, with `extends` removed; and the span of the study
 /// file's own document.
-pub(crate) fn merged<'a>(
-    origin: &Origin<'a>,
-) -> Result<(DeTable<'a>, std::ops::Range<usize>), ConfigError> {
+pub(crate) fn merged<'a>(origin: &Origin<'a>) -> Result<(DeTable<'a>, std::ops::Range<usize>), ConfigError> {
     let mut root: Option<DeTable<'a>> = None;
     let mut own_span = 0..0;
     for (index, file) in origin.files().iter().enumerate().rev() {
@@ -219,9 +219,11 @@ mod tests {
         assert_eq!(paths, [d.join("sub/c.toml"), d.join("sub/b.toml"), d.join("sub/../a.toml")]);
         let origin = Origin::new(&files);
         let (root, _) = merged(&origin).expect("merges");
-        let value: toml::Value =
-            serde::Deserialize::deserialize(toml::de::ValueDeserializer::from(Spanned::new(0..1, DeValue::Table(root))))
-                .expect("a value");
+        let value: toml::Value = serde::Deserialize::deserialize(toml::de::ValueDeserializer::from(Spanned::new(
+            0..1,
+            DeValue::Table(root),
+        )))
+        .expect("a value");
         assert_eq!(value["x"]["y"].as_integer(), Some(1));
         assert_eq!(value["x"]["z"].as_array().map(Vec::len), Some(1));
         assert_eq!(value["x"]["t"]["k"].as_integer(), Some(1));

@@ -57,8 +57,8 @@ pub use analysis::{AnalysisSection, FactorialSection};
 pub use error::{ConfigError, Location};
 pub use factors::StudyFactor;
 pub use locate::line_column;
-pub use origin::StudySource;
 pub use model::{ModelCatalog, ModelSchema, ModelTable, TableBox};
+pub use origin::StudySource;
 
 /// The most participants a study file may ask for: a larger cohort is
 /// almost certainly a typo (and would not fit in memory).

@@ -48,10 +48,7 @@ pub(super) fn apply(
     let Some(profiles) = root.remove(&key) else { return Ok(Vec::new()) };
     let span = profiles.span();
     let DeValue::Table(profiles) = profiles.into_inner() else {
-        return Err(origin.parse_at(
-            span,
-            "`profile` holds the profiles as tables, `[profile.NAME]`".into(),
-        ));
+        return Err(origin.parse_at(span, "`profile` holds the profiles as tables, `[profile.NAME]`".into()));
     };
     let mut names = Vec::new();
     let mut chosen = None;

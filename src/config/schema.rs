@@ -144,7 +144,8 @@ fn partial(schema: &Value) -> Value {
                         out.insert(key.clone(), Value::String(format!("{target}{PARTIAL}")));
                     }
                     "properties" | "$defs" => {
-                        let children = value.as_object().map(|c| c.iter().map(|(k, v)| (k.clone(), partial(v))).collect());
+                        let children =
+                            value.as_object().map(|c| c.iter().map(|(k, v)| (k.clone(), partial(v))).collect());
                         out.insert(key.clone(), children.map(Value::Object).unwrap_or_else(|| value.clone()));
                     }
                     "enum" | "const" | "default" | "examples" => {

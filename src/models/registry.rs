@@ -66,7 +66,10 @@ pub fn parse_study_profile(text: &str, path: &Path, profile: Option<&str>) -> Re
 
 /// [`crate::config::parse_study_sources`] with the registry's models: the
 /// study made of `files` (the study file first, then its bases).
-pub fn parse_study_sources(files: Vec<crate::config::StudySource>, profile: Option<&str>) -> Result<StudyFile, ConfigError> {
+pub fn parse_study_sources(
+    files: Vec<crate::config::StudySource>,
+    profile: Option<&str>,
+) -> Result<StudyFile, ConfigError> {
     crate::config::parse_study_sources(files, profile, &CATALOG)
 }
 

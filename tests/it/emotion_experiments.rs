@@ -57,7 +57,10 @@ fn the_events_experiment_writes_its_intervals_durations_and_table_2() {
     assert_eq!(durations.len(), 4);
     assert_eq!(intervals.len(), 4 * 60, "60 intervals of 10 events per trial");
     for (t, d) in trials.iter().zip(&durations) {
-        assert_eq!((&t["controller"], &t["trial"], &t["total_steps"]), (&d["controller"], &d["trial"], &d["total_steps"]));
+        assert_eq!(
+            (&t["controller"], &t["trial"], &t["total_steps"]),
+            (&d["controller"], &d["trial"], &d["total_steps"])
+        );
         assert_eq!(num(t, "events"), 600.0);
         let mine: Vec<_> = intervals.iter().filter(|r| r["trial"] == t["trial"]).collect();
         let within: f64 = mine.iter().map(|r| num(r, "steps_in_interval")).sum();

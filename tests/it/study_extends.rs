@@ -53,10 +53,11 @@ fn results(dir: &Path) -> Value {
 fn an_extending_file_runs_as_the_same_study_written_out_whole() {
     let d = tempfile::tempdir().unwrap();
     let base = handover_pair(d.path(), EXT);
-    let whole = base
-        .replacen("name = \"handover\"", "name = \"ext\"", 1)
-        .replacen("\nn = 15", "\nn = 4", 1)
-        .replacen("time_limit = 60.0", "time_limit = 45.0", 1);
+    let whole = base.replacen("name = \"handover\"", "name = \"ext\"", 1).replacen("\nn = 15", "\nn = 4", 1).replacen(
+        "time_limit = 60.0",
+        "time_limit = 45.0",
+        1,
+    );
     assert_ne!(whole, base, "the whole copy carries the changes");
     std::fs::write(d.path().join("whole.toml"), &whole).unwrap();
     let v = ok(study_in(d.path(), &["validate", "sub/ext.toml"]));
@@ -129,7 +130,8 @@ fn errors_name_the_file_field_and_line_where_the_value_was_written() {
 fn profiles_of_the_base_and_of_the_extending_file_both_apply() {
     let d = tempfile::tempdir().unwrap();
     let base = handover_pair(d.path(), EXT);
-    let with_profile = format!("{base}\n[profile.quick.study]\nn = 2\nseed = 5\n\n[profile.quick.handover.task]\ntime_limit = -3.0\n");
+    let with_profile =
+        format!("{base}\n[profile.quick.study]\nn = 2\nseed = 5\n\n[profile.quick.handover.task]\ntime_limit = -3.0\n");
     std::fs::write(d.path().join("base.toml"), &with_profile).unwrap();
     // The base's quick profile applies to the extending file; its bad value names the base.
     let e = fails(study_in(d.path(), &["validate", "sub/ext.toml", "--profile", "quick"]));
@@ -160,7 +162,10 @@ fn a_missing_base_a_cycle_a_deep_chain_and_a_bad_value_are_clear_errors() {
     std::fs::write(dir.join("b.toml"), "extends = \"c.toml\"\n").unwrap();
     std::fs::write(dir.join("c.toml"), "extends = \"b.toml\"\n").unwrap();
     let e = fails(study_in(dir, &["run", "b.toml", "--quiet"]));
-    assert!(e.contains("c.toml:1:1: `extends`") && e.contains("cycle") && e.contains("b.toml → c.toml → b.toml"), "{e}");
+    assert!(
+        e.contains("c.toml:1:1: `extends`") && e.contains("cycle") && e.contains("b.toml → c.toml → b.toml"),
+        "{e}"
+    );
     for i in 0..12 {
         std::fs::write(dir.join(format!("d{i}.toml")), format!("extends = \"d{}.toml\"\n", i + 1)).unwrap();
     }
