@@ -7,23 +7,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::common::{study_limited, LimitedOutput, Limits};
-
-fn study_in(dir: &Path, args: &[&str]) -> LimitedOutput {
-    let out = study_limited(args, Some(dir), Limits::seconds(120));
-    assert!(!out.timed_out, "study {args:?} did not finish");
-    out
-}
-
-fn ok(out: LimitedOutput) -> String {
-    assert_eq!(out.code(), Some(0), "failed: {}", out.stderr());
-    out.stdout()
-}
-
-fn fails(out: LimitedOutput) -> String {
-    assert_eq!(out.code(), Some(2), "expected a usage error: {}", out.stdout());
-    out.stderr()
-}
+use crate::common::{fails, ok, study_in};
 
 const PROFILES: &str = "
 [profile.quick.study]

@@ -9,14 +9,7 @@
 
 use std::path::Path;
 
-use crate::common::{study_limited, LimitedOutput, Limits};
-
-fn study_in(dir: &Path, args: &[&str]) -> LimitedOutput {
-    let out = study_limited(args, Some(dir), Limits::seconds(120));
-    assert!(!out.timed_out, "study {args:?} did not finish");
-    assert_eq!(out.code(), Some(0), "study {args:?} failed: {}", out.stderr());
-    out
-}
+use crate::common::{ok, study_in};
 
 /// `NAME.toml` in `dir`, extending the shipped `studies/emotion/BASE.toml`
 /// with `changes`.
@@ -48,7 +41,7 @@ fn the_events_experiment_writes_its_intervals_durations_and_table_2() {
         "emotion_events",
         "n = 4\n[emotion.protocol]\nevents = 600\nperiod_events = 10\n",
     );
-    study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]);
+    ok(study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]));
     let out = d.path().join("out");
     assert!(!out.join("data/periods.csv").exists(), "the events experiment has intervals, not periods");
     let trials = csv(&out.join("data/trials.csv"));
@@ -88,17 +81,23 @@ fn the_events_experiment_writes_its_intervals_durations_and_table_2() {
     assert!(report.contains("| Collisions | collisions_pct | % of steps;"), "the measures are labelled");
 }
 
+/// The `[study]` rest, levels, analysis levels, contrast and protocol of a
+/// short two-level variant.
+fn two_levels(n: usize, a: &str, b: &str, protocol: &str) -> String {
+    let levels = format!("[\"{a}\", \"{b}\"]");
+    format!(
+        "n = {n}\n[study.conditions]\nlevels = {levels}\n[analysis]\nlevels = {levels}\n\
+         [emotion.contrast]\na = \"{a}\"\nb = \"{b}\"\n[emotion.protocol]\n{protocol}"
+    )
+}
+
 #[test]
 fn in_the_demanding_arena_the_robot_moves_between_the_lamps() {
     let d = tempfile::tempdir().unwrap();
-    let levels = "[\"hand_crafted\", \"random\"]";
-    let changes = format!(
-        "n = 6\n[study.conditions]\nlevels = {levels}\n[analysis]\nlevels = {levels}\n\
-         [emotion.contrast]\na = \"hand_crafted\"\nb = \"random\"\n\
-         [emotion.protocol]\nsteps = 40_000\nperiod = 1_000\nsummary_periods = [21, 40]\n"
-    );
+    let changes =
+        two_levels(6, "hand_crafted", "random", "steps = 40_000\nperiod = 1_000\nsummary_periods = [21, 40]\n");
     let file = extending(d.path(), "demanding_short", "emotion_demanding", &changes);
-    study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]);
+    ok(study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]));
     let trials = csv(&d.path().join("out/data/trials.csv"));
     for t in &trials {
         // The first layout trapped every robot beside a ring: no source
@@ -114,14 +113,9 @@ fn in_the_demanding_arena_the_robot_moves_between_the_lamps() {
 #[test]
 fn the_hand_crafted_controller_triggered_at_every_step_cannot_keep_its_energy() {
     let d = tempfile::tempdir().unwrap();
-    let levels = "[\"hand_crafted_every_step\", \"random\"]";
-    let changes = format!(
-        "n = 6\n[study.conditions]\nlevels = {levels}\n[analysis]\nlevels = {levels}\n\
-         [emotion.contrast]\na = \"hand_crafted_every_step\"\nb = \"random\"\n\
-         [emotion.protocol]\nsteps = 30_000\nperiod = 500\n"
-    );
+    let changes = two_levels(6, "hand_crafted_every_step", "random", "steps = 30_000\nperiod = 500\n");
     let file = extending(d.path(), "ablation_short", "emotion_ablations", &changes);
-    study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]);
+    ok(study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]));
     let trials = csv(&d.path().join("out/data/trials.csv"));
     for t in trials.iter().filter(|t| t["controller"] == "hand_crafted_every_step") {
         // "a trapped robot which is incapable of maintaining its energy"

@@ -11,23 +11,7 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use crate::common::{files, study_limited, LimitedOutput, Limits};
-
-fn study_in(dir: &Path, args: &[&str]) -> LimitedOutput {
-    let out = study_limited(args, Some(dir), Limits::seconds(120));
-    assert!(!out.timed_out, "study {args:?} did not finish");
-    out
-}
-
-fn ok(out: LimitedOutput) -> String {
-    assert_eq!(out.code(), Some(0), "failed: {}", out.stderr());
-    out.stdout()
-}
-
-fn fails(out: LimitedOutput) -> String {
-    assert_eq!(out.code(), Some(2), "expected a usage error: {}", out.stdout());
-    out.stderr()
-}
+use crate::common::{fails, files, ok, study_in};
 
 /// The 1-based line of the first line of `text` that starts with `start`.
 fn line_of(text: &str, start: &str) -> usize {

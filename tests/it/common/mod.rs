@@ -246,3 +246,23 @@ pub fn study_limited(args: &[&str], dir: Option<&Path>, limits: Limits) -> Limit
         Output { status, stdout: out_reader.join().unwrap_or_default(), stderr: err_reader.join().unwrap_or_default() };
     LimitedOutput { output, timed_out, elapsed }
 }
+
+/// Runs `study` with `args` in `dir` ([`study_limited`], two minutes),
+/// failing the test if it did not finish.
+pub fn study_in(dir: &Path, args: &[&str]) -> LimitedOutput {
+    let out = study_limited(args, Some(dir), Limits::seconds(120));
+    assert!(!out.timed_out, "study {args:?} did not finish");
+    out
+}
+
+/// The standard output of a run that must succeed.
+pub fn ok(out: LimitedOutput) -> String {
+    assert_eq!(out.code(), Some(0), "failed: {}", out.stderr());
+    out.stdout()
+}
+
+/// The standard error of a run that must fail with a usage error (exit 2).
+pub fn fails(out: LimitedOutput) -> String {
+    assert_eq!(out.code(), Some(2), "expected a usage error: {}", out.stdout());
+    out.stderr()
+}
