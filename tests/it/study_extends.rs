@@ -195,7 +195,7 @@ fn the_emotion_sub_studies_read_the_same_from_disk_and_from_the_binary() {
     use study::models::registry::load_study;
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let main = load_study(&root.join("studies/emotion.toml")).expect("the main study");
-    for name in ["emotion_events", "emotion_demanding"] {
+    for name in ["emotion_events", "emotion_demanding", "emotion_ablations"] {
         let disk = load_study(&root.join(format!("studies/emotion/{name}.toml"))).expect("from disk");
         let shipped = load_study(Path::new(name)).expect("from the binary");
         let texts = |f: &study::config::StudyFile| f.sources().iter().map(|s| s.text.clone()).collect::<Vec<_>>();

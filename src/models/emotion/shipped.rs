@@ -8,4 +8,5 @@ pub static SHIPPED: &[Shipped] = &[
     Shipped { name: super::NAME, text: include_str!("../../../studies/emotion.toml") },
     Shipped { name: "emotion_events", text: include_str!("../../../studies/emotion/emotion_events.toml") },
     Shipped { name: "emotion_demanding", text: include_str!("../../../studies/emotion/emotion_demanding.toml") },
+    Shipped { name: "emotion_ablations", text: include_str!("../../../studies/emotion/emotion_ablations.toml") },
 ];
