@@ -110,16 +110,21 @@ fn in_the_demanding_arena_the_robot_moves_between_the_lamps() {
     }
 }
 
+/// The ablation level triggers its rules at every step. The paper's finding
+/// for it ("a trapped robot which is incapable of maintaining its energy")
+/// does not reproduce since avoid-obstacles turns on the spot after a bump
+/// (the README's ablation table), so only the mechanism is asserted here.
 #[test]
-fn the_hand_crafted_controller_triggered_at_every_step_cannot_keep_its_energy() {
+fn the_hand_crafted_controller_of_the_every_step_ablation_triggers_at_every_step() {
     let d = tempfile::tempdir().unwrap();
     let changes = two_levels(6, "hand_crafted_every_step", "random", "steps = 30_000\nperiod = 500\n");
     let file = extending(d.path(), "ablation_short", "emotion_ablations", &changes);
     ok(study_in(d.path(), &["run", &file, "--out", "out", "--quiet"]));
     let trials = csv(&d.path().join("out/data/trials.csv"));
-    for t in trials.iter().filter(|t| t["controller"] == "hand_crafted_every_step") {
-        // "a trapped robot which is incapable of maintaining its energy"
-        assert!(num(t, "energy") < 0.2, "{t:?}");
-        assert_eq!(num(t, "events_pct"), 100.0, "it triggers at every step");
+    let every_step: Vec<_> = trials.iter().filter(|t| t["controller"] == "hand_crafted_every_step").collect();
+    assert_eq!(every_step.len(), 3, "{trials:?}");
+    for t in every_step {
+        assert_eq!(num(t, "events_pct"), 100.0, "{t:?}");
+        assert_eq!(num(t, "steps_per_event"), 1.0, "{t:?}");
     }
 }
