@@ -511,7 +511,18 @@ fn between_metric(
         return Ok(());
     }
     let context = format!("ANOVA of {metric}");
-    let anova = stats::anova::one_way_anova(&slices).map_err(|e| AnalysisError::stats(&context, e))?;
+    let anova = match stats::anova::one_way_anova(&slices) {
+        Ok(anova) => anova,
+        // Every level constant (a short run with no collision at all): the
+        // F ratio is undefined; the report says so instead of failing as a whole.
+        Err(stats::StatsError::ZeroVariance { .. }) => {
+            out.notes.push(format!(
+                "{metric}: the ANOVAs and pairwise comparisons are undefined because every level has zero variance; not tested"
+            ));
+            return Ok(());
+        }
+        Err(e) => return Err(AnalysisError::stats(&context, e)),
+    };
     representable(&context, metric, &[anova.ss_between, anova.ss_within, anova.ss_total])?;
     let welch = welch_anova(data, metric, &slices, out)?;
     if !pairs {

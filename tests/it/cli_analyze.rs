@@ -247,6 +247,34 @@ fn every_subcommand_has_help() {
     }
 }
 
+/// Three levels, every one constant on `floor` (a short simulated run with no
+/// collision at all): the F ratio is undefined, so the metric is a note and
+/// the other metric is analysed as usual.
+#[test]
+fn a_metric_constant_in_every_one_of_three_groups_is_a_note_not_a_failed_run() {
+    let d = tempfile::tempdir().unwrap();
+    let data = d.path().join("data.csv");
+    std::fs::write(
+        &data,
+        "s,g,floor,score\n1,a,0,1.5\n2,a,0,2.5\n3,a,0,2\n4,b,0,4\n5,b,0,3.5\n6,b,0,5\n7,c,1,3\n8,c,1,2\n9,c,1,4\n",
+    )
+    .unwrap();
+    let out = d.path().join("out");
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "s", "g", "floor,score");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = study(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let res = results(&out);
+    assert!(records(&res, "anova", Some("floor")).is_empty(), "no ANOVA of a metric constant in every level");
+    assert_eq!(records(&res, "anova", Some("score")).len(), 1);
+    let notes = res["notes"].to_string();
+    assert!(
+        notes
+            .contains("floor: the ANOVAs and pairwise comparisons are undefined because every level has zero variance"),
+        "{notes}"
+    );
+}
+
 #[test]
 fn a_metric_constant_in_both_groups_is_a_note_not_a_failed_run() {
     let d = tempfile::tempdir().unwrap();
