@@ -60,6 +60,24 @@ fn best_and_ties(values: impl Iterator<Item = f64>) -> (f64, usize) {
     (best, ties)
 }
 
+/// The largest of `values` (not empty), the index of its first occurrence
+/// and how many are equal to it, in one pass: [`best_and_ties`] and the
+/// first position of the best value, for finite values.
+fn first_best_and_ties(values: &[f64]) -> (f64, usize, usize) {
+    let mut best = values[0];
+    let (mut first, mut ties) = (0usize, 1usize);
+    for (i, &v) in values.iter().enumerate().skip(1) {
+        if v > best {
+            best = v;
+            first = i;
+            ties = 1;
+        } else if v == best {
+            ties += 1;
+        }
+    }
+    (best, first, ties)
+}
+
 impl QTable {
     /// Every legal pair at `q0`.
     pub fn new(world: &World, q0: f64) -> QTable {
@@ -74,8 +92,16 @@ impl QTable {
     /// One Q-learning update of pair `p` with reward `r` and learning rate
     /// `alpha`; `next` is the state entered, `None` for a terminal transition.
     pub fn update(&mut self, world: &World, p: usize, r: f64, next: Option<u32>, alpha: f64, gamma: f64) {
+        self.update_over(p, r, next.map(|s| world.range(s)), alpha, gamma);
+    }
+
+    /// [`QTable::update`] with the next state given by its pairs `next`
+    /// (`None` for a terminal transition): Q(p) ← Q(p) + α (r + γ max_{a′}
+    /// Q(next, a′) − Q(p)).
+    #[inline]
+    pub fn update_over(&mut self, p: usize, r: f64, next: Option<std::ops::Range<usize>>, alpha: f64, gamma: f64) {
         let target = match next {
-            Some(s) => r + gamma * self.max(world, s),
+            Some(pairs) => r + gamma * max_of(&self.q[pairs]),
             None => r,
         };
         self.q[p] += alpha * (target - self.q[p]);
@@ -128,22 +154,14 @@ impl QTable {
             return Some((range.start + k, Choice::Explore));
         }
         let qs = &self.q[range.clone()];
-        let (best, ties) = best_and_ties(qs.iter().copied());
+        let (best, first, ties) = first_best_and_ties(qs);
         if ties <= 1 {
-            // a single best pair (or none): no draw
-            let i = qs.iter().position(|&v| v == best)?;
-            return Some((range.start + i, Choice::Policy));
+            // a single best pair: no draw
+            return Some((range.start + first, Choice::Policy));
         }
-        let mut pick = ((uniform(rng) * ties as f64) as usize).min(ties - 1);
-        for (i, &v) in qs.iter().enumerate() {
-            if v == best {
-                if pick == 0 {
-                    return Some((range.start + i, Choice::Policy));
-                }
-                pick -= 1;
-            }
-        }
-        None
+        let pick = ((uniform(rng) * ties as f64) as usize).min(ties - 1);
+        let tied = qs[first..].iter().enumerate().filter(|&(_, &v)| v == best);
+        tied.map(|(i, _)| (range.start + first + i, Choice::Policy)).nth(pick)
     }
 
     /// The greedy pair of `s` with ties going to the first legal action.

@@ -15,7 +15,7 @@
 //!   teacher judged, or to none (before the first action, after the end).
 
 use super::config::QTables;
-use super::rows::{EpisodeRow, KitchenOutput, ParticipantRow, QRow, RewardRow, SessionRow, StepRow};
+use super::rows::{EpisodeRow, KitchenOutput, Level, ParticipantRow, QRow, RewardRow, SessionRow, StepRow};
 use super::session::{target, SessionResult, StepKind};
 use super::teacher::Traits;
 use super::world::{State, OBJECTS, PLACES};
@@ -174,6 +174,7 @@ pub fn rows(
         }],
         ..KitchenOutput::default()
     };
+    let shared = Level(level.into());
     if o.episodes {
         let mut start = 0usize;
         while start < n {
@@ -183,7 +184,7 @@ pub fn rows(
             let last = world.pairs[slice[slice.len() - 1].pair as usize].outcome;
             out.episodes.push(EpisodeRow {
                 participant: p,
-                condition: level.to_string(),
+                condition: shared.clone(),
                 gaze: g,
                 undo: u,
                 episode: ep,
@@ -205,7 +206,7 @@ pub fn rows(
             .enumerate()
             .map(|(i, e)| RewardRow {
                 participant: p,
-                condition: level.to_string(),
+                condition: shared.clone(),
                 gaze: g,
                 undo: u,
                 reward: i,
@@ -233,7 +234,7 @@ pub fn rows(
                 let entered = super::world::transition(&world.options, &before, pair.action).state;
                 StepRow {
                     participant: p,
-                    condition: level.to_string(),
+                    condition: shared.clone(),
                     gaze: g,
                     undo: u,
                     step: k,

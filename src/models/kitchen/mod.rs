@@ -6,6 +6,7 @@
 //! from the environment's reward alone.
 //!
 //! - [`world`]: the Kitchen MDP, its reachable graph and d(s);
+//! - [`facts`]: what a session looks up per state–action pair, once per world;
 //! - [`learner`]: Q-learning over the legal pairs;
 //! - [`teacher`]: the virtual teacher's traits, appraisal and answers;
 //! - [`session`]: one session on the real-time clock (gaze, latency,
@@ -25,6 +26,7 @@
 
 pub mod config;
 pub mod extras;
+pub mod facts;
 pub mod figures;
 pub mod labels;
 pub mod learner;
@@ -41,6 +43,7 @@ pub mod workspace;
 pub mod world;
 
 use config::{ConditionConfig, GazeMode, KitchenModel};
+use facts::Facts;
 use rows::KitchenOutput;
 use teacher::Population;
 use world::World;
@@ -64,6 +67,8 @@ pub struct KitchenStudy {
     pub conditions: Vec<ConditionConfig>,
     /// The world's reachable graph.
     pub world: World,
+    /// What a session looks up per pair of the world.
+    pub facts: Facts,
     /// The teachers' distributions.
     pub population: Population,
 }
@@ -98,7 +103,8 @@ impl KitchenStudy {
             .collect::<Result<Vec<_>, _>>()?;
         let world = World::new(model.world.options());
         let population = Population::new(&model.population)?;
-        Ok(KitchenStudy { model, levels, conditions, world, population })
+        let facts = Facts::new(&world);
+        Ok(KitchenStudy { model, levels, conditions, world, facts, population })
     }
 
     /// The cell of teacher `p` in a cohort seeded with `seed`.

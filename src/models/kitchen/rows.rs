@@ -4,7 +4,28 @@
 //! `steps` and `qtables` (optional) and `reference_runs` (the
 //! environment-only agent, one row per episode).
 
-use serde::Serialize;
+use std::sync::Arc;
+
+use serde::{Serialize, Serializer};
+
+/// A cell's name as the many rows of one session (episodes, rewards, steps)
+/// hold it: one shared string per session instead of a copy per row,
+/// written as the text it holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Level(pub Arc<str>);
+
+impl Level {
+    /// The name.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl Serialize for Level {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.0)
+    }
+}
 
 /// One teacher's session: the metrics of section 4 of the spec.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -92,7 +113,7 @@ pub struct EpisodeRow {
     /// Teacher index.
     pub participant: usize,
     /// The cell.
-    pub condition: String,
+    pub condition: Level,
     /// `off`/`on`.
     pub gaze: &'static str,
     /// `off`/`on`.
@@ -121,7 +142,7 @@ pub struct RewardRow {
     /// Teacher index.
     pub participant: usize,
     /// The cell.
-    pub condition: String,
+    pub condition: Level,
     /// `off`/`on`.
     pub gaze: &'static str,
     /// `off`/`on`.
@@ -154,7 +175,7 @@ pub struct StepRow {
     /// Teacher index.
     pub participant: usize,
     /// The cell.
-    pub condition: String,
+    pub condition: Level,
     /// `off`/`on`.
     pub gaze: &'static str,
     /// `off`/`on`.

@@ -30,12 +30,15 @@
 //! `goal` at a goal (capped at 1), falls by `repeat_after_negative.motivation`
 //! when a punished (s, a) is repeated in the episode; at M = 0 they quit.
 
+use std::collections::VecDeque;
+
 use rand::Rng;
 
-use super::config::{Credit, Integration, Pace, Silence};
+use super::config::{AgentConfig, Credit, Integration, Pace, RewardConfig, Silence};
+use super::facts::{Fact, NO_PAIR};
 use super::learner::{Choice, QTable};
-use super::workspace::{with_workspace, Marks, QWork, Workspace};
-use super::teacher::{appraise, Appraisal, Style, Traits};
+use super::teacher::{Appraisal, Population, Style, Traits};
+use super::workspace::{with_workspace, FatigueTable, Marks, QWork, Workspace, WorkspaceFor};
 use super::world::{Action, Outcome, World};
 use super::KitchenStudy;
 use crate::sim::random::{bernoulli, normal};
@@ -165,192 +168,164 @@ struct Announcement {
 }
 
 /// The teacher's running state.
-struct Teacher<'a> {
+struct Teacher {
     goals_seen: f64,
     motivation: f64,
     bias: f64,
     /// The last time motivation and bias were brought up to date.
     clock: f64,
-    /// Punished pairs of the current episode.
-    marks: &'a mut Marks,
     /// The competence terms (good, other) of the habituation, for `competence_for` goals seen.
     competence: [f64; 2],
     competence_for: f64,
 }
 
-impl Teacher<'_> {
+impl Teacher {
     fn gain(&mut self, g: f64) {
         self.motivation = (self.motivation + g).min(1.0);
     }
 
-    /// The habituation factor of [`super::teacher::Population::habituation`],
-    /// with the competence terms kept until the goals seen change.
-    fn habituation(&mut self, pop: &super::teacher::Population, class: Appraisal, t: f64) -> f64 {
+    /// The habituation factor of [`super::teacher::Population::habituation`]
+    /// with the attention term `fatigue` at the onset, the competence terms
+    /// kept until the goals seen change.
+    fn habituation(&mut self, pop: &Population, class: Appraisal, fatigue: f64) -> f64 {
         if self.competence_for.to_bits() != self.goals_seen.to_bits() {
             self.competence =
                 [pop.competence(Appraisal::Good, self.goals_seen), pop.competence(Appraisal::Bad, self.goals_seen)];
             self.competence_for = self.goals_seen;
         }
-        self.competence[usize::from(class != Appraisal::Good)] * pop.fatigue(t)
+        self.competence[usize::from(class != Appraisal::Good)] * fatigue
     }
 }
 
-/// Rewards sent and not yet arrived, by arrival time (ties in sending order).
+/// Rewards sent and not yet arrived, by arrival time (ties in sending
+/// order): (arrival time, index in the session's rewards). A reward almost
+/// always arrives after those already in flight, so it is appended; an
+/// earlier one is inserted at its place.
 struct Pending {
-    queue: Vec<usize>,
+    queue: VecDeque<(f64, u32)>,
 }
 
 impl Pending {
-    fn push(&mut self, rewards: &mut Vec<RewardEvent>, event: RewardEvent) {
-        let i = rewards.len();
-        rewards.push(event);
-        let at = self.queue.partition_point(|&j| rewards[j].arrived <= event.arrived);
-        self.queue.insert(at, i);
+    fn push(&mut self, arrived: f64, i: usize) {
+        match self.queue.back() {
+            Some(&(last, _)) if last > arrived => {
+                let at = self.queue.partition_point(|&(a, _)| a <= arrived);
+                self.queue.insert(at, (arrived, i as u32));
+            }
+            _ => self.queue.push_back((arrived, i as u32)),
+        }
     }
 
     /// The first reward arriving before `bound` (or at it, with `inclusive`).
-    fn pop_before(&mut self, rewards: &[RewardEvent], bound: f64, inclusive: bool) -> Option<usize> {
-        let &first = self.queue.first()?;
-        let a = rewards[first].arrived;
+    fn pop_before(&mut self, bound: f64, inclusive: bool) -> Option<usize> {
+        let &(a, i) = self.queue.front()?;
         if a < bound || (inclusive && a <= bound) {
-            Some(self.queue.remove(0))
+            self.queue.pop_front();
+            Some(i as usize)
         } else {
             None
         }
     }
 }
 
-/// Runs one session of a teacher with `traits` in a condition with or
-/// without gaze and undo, drawing from `rng` (the teacher's stream 0), in
-/// this thread's [`Workspace`].
-pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, undo: bool, rng: &mut R) -> SessionResult {
-    with_workspace(study.world.pairs.len(), study.model.agent.q_init, |ws| run_in(study, traits, gaze, undo, rng, ws))
+/// A session in progress: what it reads (the study, the pairs' [`Fact`]s,
+/// the teacher's traits), the stream it draws from, the thread's buffers and
+/// the records it writes.
+struct Run<'a, R> {
+    facts: &'a [Fact],
+    pop: &'a Population,
+    traits: &'a Traits,
+    agent: &'a AgentConfig,
+    reward: &'a RewardConfig,
+    /// The teacher's share of answers on the gaze (0 without gaze).
+    anticipation: f64,
+    rng: &'a mut R,
+    q: &'a mut QWork,
+    /// Punished pairs of the current episode.
+    marks: &'a mut Marks,
+    fatigue: &'a mut FatigueTable,
+    teacher: Teacher,
+    steps: Vec<StepRecord>,
+    rewards: Vec<RewardEvent>,
+    slot_step: Vec<u32>,
+    pending: Pending,
 }
 
-fn run_in<R: Rng>(
-    study: &KitchenStudy,
-    traits: &Traits,
-    gaze: bool,
-    undo: bool,
-    rng: &mut R,
-    ws: &mut Workspace,
-) -> SessionResult {
-    let world = &study.world;
-    let m = &study.model;
-    let (agent, timing, reward) = (&m.agent, &m.timing, &m.reward);
-    let pop = &study.population;
-    let rep = pop.config.repeat_after_negative;
-    let anticipation = if gaze { traits.anticipation } else { 0.0 };
-    let gaze_credit = gaze && agent.credit == Credit::GazeAware;
-    let end_limit = timing.session_s;
-
-    let Workspace { q, marks } = ws;
-    let capacity = (end_limit / timing.step_s) as usize + 1;
-    let mut steps: Vec<StepRecord> = Vec::with_capacity(capacity);
-    // at most one reward per announcement, and about one announcement per
-    // step: sized once instead of grown by copying
-    let mut rewards: Vec<RewardEvent> = Vec::with_capacity(capacity);
-    let mut slot_step: Vec<u32> = Vec::with_capacity(capacity);
-    let mut pending = Pending { queue: Vec::new() };
-    let mut teacher = Teacher {
-        goals_seen: 0.0,
-        motivation: 1.0,
-        bias: pop.config.positivity,
-        clock: 0.0,
-        marks,
-        competence: [0.0; 2],
-        competence_for: f64::NAN,
-    };
-    let mut visits: Vec<u32> = if timing.pace == Pace::Adaptive { vec![0; world.n_states()] } else { Vec::new() };
-    let (mut vetoes, mut asks, mut quit) = (0u32, 0u32, false);
-    let mut last_arrival = 0.0f64;
-    let mut first_goal = false;
-    let mut episode = 0u32;
-    let mut seen = (1u8 << world.states[0].bowl, 1u8 << world.states[0].tray);
-    let mut s = 0u32;
-    let mut t = 0.0f64;
-    let mut end = end_limit;
-
-    // The announcement's answer: drawn at its onset.
-    let announce = |teacher: &mut Teacher,
-                    rng: &mut R,
-                    rewards: &mut Vec<RewardEvent>,
-                    pending: &mut Pending,
-                    slot_step: &mut Vec<u32>,
-                    s: u32,
-                    pair: usize,
-                    kind: StepKind,
-                    onset: f64,
-                    step: u32,
-                    seen: (u8, u8)| {
-        let slot = slot_step.len() as u32;
-        slot_step.push(step);
-        let p = world.pairs[pair];
-        let truth = appraise(world, s, &p);
-        let class = pop.judge(truth, rng);
-        let marked = teacher.marks.get(pair);
-        let advance = match p.outcome {
-            Outcome::Goal => true,
-            Outcome::Disaster => false,
-            Outcome::Step => {
-                let n = world.states[p.next as usize];
-                seen.0 & (1 << n.bowl) == 0 || seen.1 & (1 << n.tray) == 0
-            }
-        };
+impl<R: Rng> Run<'_, R> {
+    /// The announcement of `pair` (step `step`, gaze onset `onset`, the Bowl
+    /// and Tray states `seen` in the episode) and the teacher's answer to it,
+    /// drawn at its onset: the judgement, whether they answer, and whether
+    /// on the gaze (then the reward is sent now) or on the execution.
+    fn announce(&mut self, pair: usize, kind: StepKind, onset: f64, step: u32, seen: (u8, u8)) -> Announcement {
+        let slot = self.slot_step.len() as u32;
+        self.slot_step.push(step);
+        let fact = self.facts[pair];
+        let pop = self.pop;
+        let rep = pop.config.repeat_after_negative;
+        let class = pop.judge(fact.truth, &mut *self.rng);
+        let marked = self.marks.get(pair);
         let prob = if marked {
             rep.answer
         } else {
-            let hab = teacher.habituation(pop, class, onset);
-            match traits.style {
+            let fatigue = self.fatigue.at(onset, |t| pop.fatigue(t));
+            let hab = self.teacher.habituation(pop, class, fatigue);
+            match self.traits.style {
                 Style::Action => {
-                    traits.p0 * hab * if class == Appraisal::Useless { pop.config.useless_rate } else { 1.0 }
+                    self.traits.p0 * hab * if class == Appraisal::Useless { pop.config.useless_rate } else { 1.0 }
                 }
-                Style::GoalCoach => hab * if advance { 0.9 } else { 0.1 },
+                Style::GoalCoach => hab * if advances(&fact, seen) { 0.9 } else { 0.1 },
             }
         };
         let scale = if marked { rep.scale } else { 1.0 };
         let mut planned = None;
-        if bernoulli(rng, prob) {
-            if bernoulli(rng, anticipation) {
-                let value = pop.value(class, scale, teacher.bias, reward.human_range, rng);
-                let latency = pop.latency(traits.latency_median, rng);
-                if value < 0.0 {
-                    teacher.marks.mark(pair);
-                }
-                pending.push(
-                    rewards,
-                    RewardEvent {
-                        decided: onset,
-                        arrived: onset + latency,
-                        value,
-                        anticipatory: true,
-                        appraisal: class,
-                        about: target(world, s, pair),
-                        meant_slot: slot,
-                        credited_slot: None,
-                    },
-                );
+        if bernoulli(&mut *self.rng, prob) {
+            if bernoulli(&mut *self.rng, self.anticipation) {
+                self.send(pair, class, scale, onset, true, slot);
             } else {
                 planned = Some(Planned { class, scale });
             }
         }
         Announcement { slot, pair, kind, onset, planned }
-    };
+    }
 
-    // Credits reward `i` (arrived) to the last executed step.
-    let credit_latest = |steps: &mut Vec<StepRecord>, rewards: &mut [RewardEvent], i: usize| {
-        if let Some(last) = steps.last_mut() {
-            last.human_sum += rewards[i].value;
-            last.human_n += 1;
-            rewards[i].credited_slot = Some(last.slot);
+    /// Sends the reward for `pair` judged `class` (magnitude factor `scale`),
+    /// decided at `decided` about announcement `slot`: its value, then its
+    /// latency; a negative one marks the pair as punished in the episode.
+    fn send(&mut self, pair: usize, class: Appraisal, scale: f64, decided: f64, anticipatory: bool, slot: u32) {
+        let value = self.pop.value(class, scale, self.teacher.bias, self.reward.human_range, &mut *self.rng);
+        let latency = self.pop.latency(self.traits.latency_median, &mut *self.rng);
+        if value < 0.0 {
+            self.marks.mark(pair);
         }
-    };
+        let arrived = decided + latency;
+        self.pending.push(arrived, self.rewards.len());
+        self.rewards.push(RewardEvent {
+            decided,
+            arrived,
+            value,
+            anticipatory,
+            appraisal: class,
+            about: self.facts[pair].about,
+            meant_slot: slot,
+            credited_slot: None,
+        });
+    }
 
-    // The Q-update of the last executed step (its credit window has closed).
-    let close = |q: &mut QWork, steps: &[StepRecord], first_goal_before: bool| {
-        let Some(st) = steps.last() else { return };
-        let p = world.pairs[st.pair as usize];
-        let terminal = p.outcome.terminal();
+    /// Credits reward `i` (arrived) to the last executed step.
+    fn credit_latest(&mut self, i: usize) {
+        if let Some(last) = self.steps.last_mut() {
+            last.human_sum += self.rewards[i].value;
+            last.human_n += 1;
+            self.rewards[i].credited_slot = Some(last.slot);
+        }
+    }
+
+    /// The Q-update of the last executed step (its credit window has closed).
+    fn close(&mut self, first_goal_before: bool) {
+        let (agent, reward) = (self.agent, self.reward);
+        let Some(st) = self.steps.last() else { return };
+        let fact = self.facts[st.pair as usize];
+        let terminal = fact.outcome.terminal();
         let env = if !terminal && st.human_n == 0 && agent.silence == Silence::Good && first_goal_before {
             agent.silence_reward
         } else {
@@ -367,13 +342,107 @@ fn run_in<R: Rng>(
         } else {
             agent.alpha
         };
-        q.update(world, st.pair as usize, r, (!terminal).then_some(p.next), alpha, agent.gamma);
+        let next = (!terminal).then(|| fact.next_pairs());
+        self.q.update_over(st.pair as usize, r, next, alpha, agent.gamma);
+    }
+
+    /// The pair undoing the last executed step (taken in the current
+    /// state), if the undo condition holds: rewards credited to it so far
+    /// sum to < 0, it was not terminal, its inverse is legal.
+    fn undo_pair(&self) -> Option<usize> {
+        let last = self.steps.last()?;
+        let fact = self.facts[last.pair as usize];
+        if last.human_n == 0 || last.human_sum >= 0.0 || fact.outcome.terminal() || fact.undo == NO_PAIR {
+            return None;
+        }
+        Some(fact.undo as usize)
+    }
+}
+
+/// Whether `fact`'s pair advances the recipe in an episode that has seen
+/// the Bowl and Tray states `seen` (a bit per state): a goal, or a step into
+/// a Bowl or Tray state not seen yet.
+fn advances(fact: &Fact, seen: (u8, u8)) -> bool {
+    match fact.outcome {
+        Outcome::Goal => true,
+        Outcome::Disaster => false,
+        Outcome::Step => seen.0 & fact.bowl_bit == 0 || seen.1 & fact.tray_bit == 0,
+    }
+}
+
+/// Runs one session of a teacher with `traits` in a condition with or
+/// without gaze and undo, drawing from `rng` (the teacher's stream 0), in
+/// this thread's [`Workspace`].
+pub fn run_session<R: Rng>(study: &KitchenStudy, traits: &Traits, gaze: bool, undo: bool, rng: &mut R) -> SessionResult {
+    let needs = WorkspaceFor {
+        pairs: study.world.pairs.len(),
+        q0: study.model.agent.q_init,
+        step_s: study.model.timing.step_s,
+        attention_s: study.population.config.habituation.attention_s,
     };
+    with_workspace(needs, |ws| run_in(study, traits, gaze, undo, rng, ws))
+}
+
+fn run_in<R: Rng>(
+    study: &KitchenStudy,
+    traits: &Traits,
+    gaze: bool,
+    undo: bool,
+    rng: &mut R,
+    ws: &mut Workspace,
+) -> SessionResult {
+    let world = &study.world;
+    let m = &study.model;
+    let (agent, timing, reward) = (&m.agent, &m.timing, &m.reward);
+    let pop = &study.population;
+    let rep = pop.config.repeat_after_negative;
+    let gaze_credit = gaze && agent.credit == Credit::GazeAware;
+    let end_limit = timing.session_s;
+
+    let Workspace { q, marks, fatigue } = ws;
+    let capacity = (end_limit / timing.step_s) as usize + 1;
+    let mut run = Run {
+        facts: &study.facts.pairs,
+        pop,
+        traits,
+        agent,
+        reward,
+        anticipation: if gaze { traits.anticipation } else { 0.0 },
+        rng,
+        q,
+        marks,
+        fatigue,
+        teacher: Teacher {
+            goals_seen: 0.0,
+            motivation: 1.0,
+            bias: pop.config.positivity,
+            clock: 0.0,
+            competence: [0.0; 2],
+            competence_for: f64::NAN,
+        },
+        steps: Vec::with_capacity(capacity),
+        // at most one reward per announcement, and about one announcement per
+        // step: sized once instead of grown by copying
+        rewards: Vec::with_capacity(capacity),
+        slot_step: Vec::with_capacity(capacity),
+        pending: Pending { queue: VecDeque::with_capacity(8) },
+    };
+    let mut visits: Vec<u32> = if timing.pace == Pace::Adaptive { vec![0; world.n_states()] } else { Vec::new() };
+    let (mut vetoes, mut asks, mut quit) = (0u32, 0u32, false);
+    let mut last_arrival = 0.0f64;
+    let mut first_goal = false;
+    let mut episode = 0u32;
+    let start_seen = (1u8 << world.states[0].bowl, 1u8 << world.states[0].tray);
+    let mut seen = start_seen;
+    let mut s = 0u32;
+    let mut t = 0.0f64;
+    let mut end = end_limit;
     // first goal as of the last step's execution (for `silence = "good"`)
     let mut first_goal_at_last = false;
 
     'session: loop {
         // The decision at t: motivation, drift, quitting.
+        let teacher = &mut run.teacher;
         let dt = t - teacher.clock;
         if dt > 0.0 {
             let before = teacher.motivation;
@@ -384,38 +453,28 @@ fn run_in<R: Rng>(
                 break 'session;
             }
             if pop.config.drift_per_minute > 0.0 {
-                teacher.bias += normal(rng, 0.0, pop.config.drift_per_minute * (dt / 60.0).sqrt());
+                teacher.bias += normal(&mut *run.rng, 0.0, pop.config.drift_per_minute * (dt / 60.0).sqrt());
             }
             teacher.clock = t;
         }
         if t >= end_limit {
             break;
         }
-        while let Some(i) = pending.pop_before(&rewards, t, true) {
-            last_arrival = rewards[i].arrived;
-            credit_latest(&mut steps, &mut rewards, i);
+        while let Some(i) = run.pending.pop_before(t, true) {
+            last_arrival = run.rewards[i].arrived;
+            run.credit_latest(i);
         }
         if agent.ask_after_s > 0.0 && t - last_arrival >= agent.ask_after_s {
             asks += 1;
-            teacher.goals_seen /= 2.0;
+            run.teacher.goals_seen /= 2.0;
             last_arrival = t;
         }
-        let step_no = steps.len() as u32;
+        let step_no = run.steps.len() as u32;
         // Undo, or an ε-greedy choice.
-        let undo_pair = if undo {
-            steps.last().and_then(|last| {
-                let p = world.pairs[last.pair as usize];
-                if last.human_n == 0 || last.human_sum >= 0.0 || p.outcome.terminal() {
-                    return None;
-                }
-                p.action.inverse().and_then(|inv| world.find(s, inv))
-            })
-        } else {
-            None
-        };
+        let undo_pair = if undo { run.undo_pair() } else { None };
         let (pair, kind) = match undo_pair {
             Some(p) => (p, StepKind::Undo),
-            None => match q.table.choose(world, s, agent.epsilon, &[], rng) {
+            None => match run.q.table.choose(world, s, agent.epsilon, &[], &mut *run.rng) {
                 Some((p, Choice::Policy)) => (p, StepKind::Policy),
                 Some((p, Choice::Explore)) => (p, StepKind::Explore),
                 None => break,
@@ -433,46 +492,35 @@ fn run_in<R: Rng>(
                 }
             }
         };
-        let mut ann =
-            announce(&mut teacher, rng, &mut rewards, &mut pending, &mut slot_step, s, pair, kind, t, step_no, seen);
+        let mut ann = run.announce(pair, kind, t, step_no, seen);
         let mut excluded: Vec<usize> = Vec::new();
         let (mut ann_sum, mut ann_n) = (0.0f64, 0u32);
         // The gaze (or pause).
         loop {
             let exec = ann.onset + timing.gaze_s;
             let bound = exec.min(end_limit);
-            let Some(i) = pending.pop_before(&rewards, bound, false) else { break };
-            let r = rewards[i];
+            let Some(i) = run.pending.pop_before(bound, false) else { break };
+            let r = run.rewards[i];
             last_arrival = r.arrived;
             if !gaze_credit {
-                credit_latest(&mut steps, &mut rewards, i);
+                run.credit_latest(i);
                 continue;
             }
-            rewards[i].credited_slot = Some(ann.slot);
+            run.rewards[i].credited_slot = Some(ann.slot);
             ann_sum += r.value;
             ann_n += 1;
             let remaining = world.range(s).len() - excluded.len();
             if agent.veto && r.value < 0.0 && remaining > 1 {
                 let target_r = ann_sum.clamp(reward.human_range[0], reward.human_range[1]);
-                q.move_toward(ann.pair, target_r, agent.alpha);
+                run.q.move_toward(ann.pair, target_r, agent.alpha);
                 vetoes += 1;
                 excluded.push(ann.pair);
                 ann_sum = 0.0;
                 ann_n = 0;
-                let Some((p, _)) = q.table.choose(world, s, agent.epsilon, &excluded, rng) else { break 'session };
-                ann = announce(
-                    &mut teacher,
-                    rng,
-                    &mut rewards,
-                    &mut pending,
-                    &mut slot_step,
-                    s,
-                    p,
-                    StepKind::VetoRechoice,
-                    r.arrived,
-                    step_no,
-                    seen,
-                );
+                let Some((p, _)) = run.q.table.choose(world, s, agent.epsilon, &excluded, &mut *run.rng) else {
+                    break 'session;
+                };
+                ann = run.announce(p, StepKind::VetoRechoice, r.arrived, step_no, seen);
             }
         }
         let exec = ann.onset + timing.gaze_s;
@@ -480,18 +528,18 @@ fn run_in<R: Rng>(
             break;
         }
         // The execution: the window of the previous step closes.
-        close(q, &steps, first_goal_at_last);
-        let pair = world.pairs[ann.pair];
-        if teacher.marks.get(ann.pair) {
-            teacher.gain(rep.motivation);
+        run.close(first_goal_at_last);
+        let fact = run.facts[ann.pair];
+        if run.marks.get(ann.pair) {
+            run.teacher.gain(rep.motivation);
         }
-        let env_reward = match pair.outcome {
+        let env_reward = match fact.outcome {
             Outcome::Step => reward.step,
             Outcome::Goal => reward.goal,
             Outcome::Disaster => reward.disaster,
         };
         first_goal_at_last = first_goal;
-        steps.push(StepRecord {
+        run.steps.push(StepRecord {
             slot: ann.slot,
             t: ann.onset,
             exec,
@@ -504,54 +552,38 @@ fn run_in<R: Rng>(
             human_n: ann_n,
         });
         if let Some(plan) = ann.planned {
-            let value = pop.value(plan.class, plan.scale, teacher.bias, reward.human_range, rng);
-            let latency = pop.latency(traits.latency_median, rng);
-            if value < 0.0 {
-                teacher.marks.mark(ann.pair);
-            }
-            pending.push(
-                &mut rewards,
-                RewardEvent {
-                    decided: exec,
-                    arrived: exec + latency,
-                    value,
-                    anticipatory: false,
-                    appraisal: plan.class,
-                    about: target(world, s, ann.pair),
-                    meant_slot: ann.slot,
-                    credited_slot: None,
-                },
-            );
+            run.send(ann.pair, plan.class, plan.scale, exec, false, ann.slot);
         }
-        match pair.outcome {
+        match fact.outcome {
             Outcome::Step => {
-                let n = world.states[pair.next as usize];
-                let new = seen.0 & (1 << n.bowl) == 0 || seen.1 & (1 << n.tray) == 0;
-                seen = (seen.0 | 1 << n.bowl, seen.1 | 1 << n.tray);
+                let new = seen.0 & fact.bowl_bit == 0 || seen.1 & fact.tray_bit == 0;
+                seen = (seen.0 | fact.bowl_bit, seen.1 | fact.tray_bit);
                 if new {
-                    teacher.gain(pop.config.motivation.advance);
+                    run.teacher.gain(pop.config.motivation.advance);
                 }
             }
             outcome => {
                 if outcome == Outcome::Goal {
                     first_goal = true;
-                    teacher.goals_seen += 1.0;
-                    teacher.gain(pop.config.motivation.goal);
+                    run.teacher.goals_seen += 1.0;
+                    run.teacher.gain(pop.config.motivation.goal);
                 }
                 episode += 1;
-                teacher.marks.clear();
-                seen = (1u8 << world.states[0].bowl, 1u8 << world.states[0].tray);
+                run.marks.clear();
+                seen = start_seen;
             }
         }
-        s = pair.next;
+        s = fact.next;
         t = ann.onset + duration;
     }
     // The end: rewards arriving by then go to the last step, later ones to none.
-    while let Some(i) = pending.pop_before(&rewards, end, true) {
-        credit_latest(&mut steps, &mut rewards, i);
+    while let Some(i) = run.pending.pop_before(end, true) {
+        run.credit_latest(i);
     }
-    close(q, &steps, first_goal_at_last);
-    let greedy = q.table.greedy_length(world, 2 * world.shortest_from_start() as usize);
-    let q = (m.output.qtables == super::config::QTables::Final).then(|| q.table.clone());
+    run.close(first_goal_at_last);
+    let q = &run.q.table;
+    let greedy = q.greedy_length(world, 2 * world.shortest_from_start() as usize);
+    let q = (m.output.qtables == super::config::QTables::Final).then(|| q.clone());
+    let Run { steps, rewards, slot_step, .. } = run;
     SessionResult { steps, rewards, slot_step, greedy, q, vetoes, asks, quit, seconds: end }
 }

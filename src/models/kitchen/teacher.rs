@@ -143,6 +143,7 @@ impl Population {
 
     /// The judgement the teacher makes of an action whose true class is
     /// `truth` (an appraisal error replaces it by a random class).
+    #[inline]
     pub fn judge<R: Rng + ?Sized>(&self, truth: Appraisal, rng: &mut R) -> Appraisal {
         if bernoulli(rng, self.config.appraisal_error) {
             Appraisal::of((uniform(rng) * 3.0) as usize)

@@ -22,6 +22,7 @@ pub struct QWork {
 
 impl QWork {
     /// Marks pair `p` as written.
+    #[inline]
     fn touch(&mut self, p: usize) {
         if !self.written[p] {
             self.written[p] = true;
@@ -32,6 +33,13 @@ impl QWork {
     /// The Q-learning update of [`QTable::update`], remembered for the reset.
     pub fn update(&mut self, world: &World, p: usize, r: f64, next: Option<u32>, alpha: f64, gamma: f64) {
         self.table.update(world, p, r, next, alpha, gamma);
+        self.touch(p);
+    }
+
+    /// The Q-learning update of [`QTable::update_over`], remembered for the reset.
+    #[inline]
+    pub fn update_over(&mut self, p: usize, r: f64, next: Option<std::ops::Range<usize>>, alpha: f64, gamma: f64) {
+        self.table.update_over(p, r, next, alpha, gamma);
         self.touch(p);
     }
 
@@ -72,6 +80,52 @@ impl Marks {
     }
 }
 
+/// The teacher's attention term e^(−t/attention_s)
+/// ([`super::teacher::Population::fatigue`]) at the step onsets t = k ×
+/// step_s, each computed the first time it is asked for and kept while
+/// step_s and attention_s stay the same: with a fixed pace every onset but
+/// those after a veto is such a multiple, so a session's exponentials are
+/// computed once per thread instead of once per step. Any other t is
+/// computed directly; either way the value is the same bits.
+#[derive(Debug, Clone, Default)]
+pub struct FatigueTable {
+    step_s: f64,
+    attention_s: f64,
+    /// The value at k × step_s (NaN: not computed yet).
+    values: Vec<f64>,
+}
+
+/// The most onsets a [`FatigueTable`] keeps (a 30-minute session at 3 s has 601).
+const FATIGUE_ONSETS: usize = 1 << 16;
+
+impl FatigueTable {
+    /// Keeps the values if `step_s` and `attention_s` are those they were computed for, else forgets them.
+    fn prepare(&mut self, step_s: f64, attention_s: f64) {
+        if self.step_s.to_bits() != step_s.to_bits() || self.attention_s.to_bits() != attention_s.to_bits() {
+            *self = FatigueTable { step_s, attention_s, values: Vec::new() };
+        }
+    }
+
+    /// e^(−t/attention_s) as `fatigue(t)` computes it.
+    #[inline]
+    pub fn at(&mut self, t: f64, fatigue: impl Fn(f64) -> f64) -> f64 {
+        let k = (t / self.step_s) as usize;
+        if k >= FATIGUE_ONSETS || (k as f64 * self.step_s).to_bits() != t.to_bits() {
+            return fatigue(t);
+        }
+        if k >= self.values.len() {
+            self.values.resize(k + 1, f64::NAN);
+        }
+        let v = self.values[k];
+        if !v.is_nan() {
+            return v;
+        }
+        let v = fatigue(t);
+        self.values[k] = v;
+        v
+    }
+}
+
 /// A session's reusable buffers.
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
@@ -79,6 +133,8 @@ pub struct Workspace {
     pub q: QWork,
     /// The punished pairs.
     pub marks: Marks,
+    /// The attention terms at the step onsets.
+    pub fatigue: FatigueTable,
 }
 
 impl Workspace {
@@ -90,6 +146,7 @@ impl Workspace {
             *self = Workspace {
                 q: QWork { table: QTable { q: vec![q0; pairs] }, q0, written: vec![false; pairs], written_list: Vec::new() },
                 marks: Marks { marked: vec![false; pairs], list: Vec::new() },
+                fatigue: std::mem::take(&mut self.fatigue),
             };
             return;
         }
@@ -106,17 +163,35 @@ thread_local! {
     static WORKSPACE: RefCell<Workspace> = RefCell::new(Workspace::default());
 }
 
-/// Runs `f` with this thread's workspace prepared for `pairs` pairs at `q0`
-/// (a fresh one if it is in use, e.g. by a session that called back here).
-pub fn with_workspace<T>(pairs: usize, q0: f64, f: impl FnOnce(&mut Workspace) -> T) -> T {
+/// What a session needs of its [`Workspace`]: the pairs and Q0 of its
+/// table, the step and attention span of its [`FatigueTable`].
+#[derive(Debug, Clone, Copy)]
+pub struct WorkspaceFor {
+    /// The world's pairs.
+    pub pairs: usize,
+    /// Q0.
+    pub q0: f64,
+    /// The pace's step (s).
+    pub step_s: f64,
+    /// The teacher's attention span (s).
+    pub attention_s: f64,
+}
+
+/// Runs `f` with this thread's workspace prepared for `needs` (a fresh one
+/// if it is in use, e.g. by a session that called back here).
+pub fn with_workspace<T>(needs: WorkspaceFor, f: impl FnOnce(&mut Workspace) -> T) -> T {
+    let prepare = |ws: &mut Workspace| {
+        ws.prepare(needs.pairs, needs.q0);
+        ws.fatigue.prepare(needs.step_s, needs.attention_s);
+    };
     WORKSPACE.with(|cell| match cell.try_borrow_mut() {
         Ok(mut ws) => {
-            ws.prepare(pairs, q0);
+            prepare(&mut ws);
             f(&mut ws)
         }
         Err(_) => {
             let mut ws = Workspace::default();
-            ws.prepare(pairs, q0);
+            prepare(&mut ws);
             f(&mut ws)
         }
     })
@@ -142,5 +217,20 @@ mod tests {
         assert!(!ws.marks.get(p));
         ws.prepare(w.pairs.len(), 0.5);
         assert!(ws.q.table.q.iter().all(|&q| q == 0.5));
+    }
+
+    #[test]
+    fn the_fatigue_table_gives_the_bits_of_the_exponential() {
+        let fatigue = |t: f64| (-t / 3600.0f64).exp();
+        let mut table = FatigueTable::default();
+        table.prepare(3.0, 3600.0);
+        for t in [0.0, 3.0, 1797.0, 1800.0, 4.2, 3.0, 1e9, 1797.0] {
+            assert_eq!(table.at(t, fatigue).to_bits(), fatigue(t).to_bits(), "t = {t}");
+        }
+        assert_eq!(table.values.len(), 601, "onsets up to 600 × 3 s kept, 4.2 s and 10⁹ s not");
+        table.prepare(3.0, 60.0);
+        assert!(table.values.is_empty(), "another attention span forgets the values");
+        let short = |t: f64| (-t / 60.0f64).exp();
+        assert_eq!(table.at(30.0, short).to_bits(), short(30.0).to_bits());
     }
 }
