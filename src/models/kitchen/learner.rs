@@ -67,13 +67,11 @@ fn first_best_and_ties(values: &[f64]) -> (f64, usize, usize) {
     let mut best = values[0];
     let (mut first, mut ties) = (0usize, 1usize);
     for (i, &v) in values.iter().enumerate().skip(1) {
-        if v > best {
-            best = v;
-            first = i;
-            ties = 1;
-        } else if v == best {
-            ties += 1;
-        }
+        // selects rather than branches: which value is larger is a coin flip
+        let above = v > best;
+        ties = if above { 1 } else { ties + usize::from(v == best) };
+        first = if above { i } else { first };
+        best = if above { v } else { best };
     }
     (best, first, ties)
 }
@@ -100,8 +98,16 @@ impl QTable {
     /// Q(next, a′) − Q(p)).
     #[inline]
     pub fn update_over(&mut self, p: usize, r: f64, next: Option<std::ops::Range<usize>>, alpha: f64, gamma: f64) {
-        let target = match next {
-            Some(pairs) => r + gamma * max_of(&self.q[pairs]),
+        let max = next.map(|pairs| max_of(&self.q[pairs]));
+        self.update_with_max(p, r, max, alpha, gamma);
+    }
+
+    /// [`QTable::update`] given the next state's maximum max_{a′} Q(s′, a′)
+    /// (`None` for a terminal transition).
+    #[inline]
+    pub fn update_with_max(&mut self, p: usize, r: f64, next_max: Option<f64>, alpha: f64, gamma: f64) {
+        let target = match next_max {
+            Some(max) => r + gamma * max,
             None => r,
         };
         self.q[p] += alpha * (target - self.q[p]);
@@ -121,7 +127,7 @@ impl QTable {
     ) -> Option<(usize, Choice)> {
         let range = world.range(s);
         if excluded.is_empty() {
-            return self.choose_among(range, epsilon, rng);
+            return self.choose_among(range, epsilon, rng).map(|(p, c, _)| (p, c));
         }
         let allowed = range.len() - excluded.len();
         if allowed == 0 {
@@ -137,31 +143,43 @@ impl QTable {
         range.filter(|p| !excluded.contains(p) && self.q[*p] == best).nth(pick).map(|p| (p, Choice::Policy))
     }
 
-    /// [`QTable::choose`] with nothing excluded: the same draws and the
-    /// same pair, over the slice of the state's values.
+    /// [`QTable::choose`] with nothing excluded, and with a greedy choice
+    /// the state's maximum, max_a Q(s, a) (the [`QTable::max`] of `s`, found
+    /// on the way): the same draws and the same pair.
+    pub fn choose_with_max<R: Rng + ?Sized>(
+        &self,
+        world: &World,
+        s: u32,
+        epsilon: f64,
+        rng: &mut R,
+    ) -> Option<(usize, Choice, Option<f64>)> {
+        self.choose_among(world.range(s), epsilon, rng)
+    }
+
+    /// [`QTable::choose_with_max`] over the pairs `range` of a state.
     fn choose_among<R: Rng + ?Sized>(
         &self,
         range: std::ops::Range<usize>,
         epsilon: f64,
         rng: &mut R,
-    ) -> Option<(usize, Choice)> {
+    ) -> Option<(usize, Choice, Option<f64>)> {
         let n = range.len();
         if n == 0 {
             return None;
         }
         if uniform(rng) < epsilon {
             let k = ((uniform(rng) * n as f64) as usize).min(n - 1);
-            return Some((range.start + k, Choice::Explore));
+            return Some((range.start + k, Choice::Explore, None));
         }
         let qs = &self.q[range.clone()];
         let (best, first, ties) = first_best_and_ties(qs);
         if ties <= 1 {
             // a single best pair: no draw
-            return Some((range.start + first, Choice::Policy));
+            return Some((range.start + first, Choice::Policy, Some(best)));
         }
         let pick = ((uniform(rng) * ties as f64) as usize).min(ties - 1);
         let tied = qs[first..].iter().enumerate().filter(|&(_, &v)| v == best);
-        tied.map(|(i, _)| (range.start + first + i, Choice::Policy)).nth(pick)
+        tied.map(|(i, _)| (range.start + first + i, Choice::Policy, Some(best))).nth(pick)
     }
 
     /// The greedy pair of `s` with ties going to the first legal action.
@@ -214,6 +232,28 @@ mod tests {
         assert_ne!(q.choose(&w, 0, 0.0, &[p], &mut rng).map(|c| c.0), Some(p));
         let all: Vec<usize> = w.range(0).collect();
         assert_eq!(q.choose(&w, 0, 0.0, &all, &mut rng), None);
+    }
+
+    #[test]
+    fn a_greedy_choice_reports_the_states_maximum() {
+        let w = World::new(WorldOptions::default());
+        let mut q = QTable::new(&w, 0.0);
+        let mut rng = stream_rng(2, 0, 0);
+        for (k, p) in w.range(0).enumerate() {
+            q.q[p] = [-0.5, 0.25, -0.0, 0.25, 0.1, -1.0, 0.0][k % 7];
+        }
+        let mut other = rng.clone();
+        for _ in 0..100 {
+            let (p, c, max) = q.choose_with_max(&w, 0, 0.1, &mut rng).expect("a legal pair");
+            assert_eq!(q.choose(&w, 0, 0.1, &[], &mut other), Some((p, c)), "the same draws and pair");
+            match c {
+                Choice::Policy => {
+                    assert_eq!(max.map(f64::to_bits), Some(q.max(&w, 0).to_bits()));
+                    assert_eq!(q.q[p], 0.25);
+                }
+                Choice::Explore => assert_eq!(max, None),
+            }
+        }
     }
 
     #[test]

@@ -249,6 +249,10 @@ struct Run<'a, R> {
     rewards: Vec<RewardEvent>,
     slot_step: Vec<u32>,
     pending: Pending,
+    /// max_a Q(s, a) of the state the current action was chosen in, as the
+    /// greedy choice found it, while no Q-value of that state has changed
+    /// since (the maximum of the Q-target of the step that entered it).
+    known_max: Option<(u32, f64)>,
 }
 
 impl<R: Rng> Run<'_, R> {
@@ -342,8 +346,13 @@ impl<R: Rng> Run<'_, R> {
         } else {
             agent.alpha
         };
-        let next = (!terminal).then(|| fact.next_pairs());
-        self.q.update_over(st.pair as usize, r, next, alpha, agent.gamma);
+        let pair = st.pair as usize;
+        match self.known_max.take() {
+            Some((state, max)) if !terminal && state == fact.next => {
+                self.q.update_with_max(pair, r, Some(max), alpha, agent.gamma)
+            }
+            _ => self.q.update_over(pair, r, (!terminal).then(|| fact.next_pairs()), alpha, agent.gamma),
+        }
     }
 
     /// The pair undoing the last executed step (taken in the current
@@ -426,6 +435,7 @@ fn run_in<R: Rng>(
         rewards: Vec::with_capacity(capacity),
         slot_step: Vec::with_capacity(capacity),
         pending: Pending { queue: VecDeque::with_capacity(8) },
+        known_max: None,
     };
     let mut visits: Vec<u32> = if timing.pace == Pace::Adaptive { vec![0; world.n_states()] } else { Vec::new() };
     let (mut vetoes, mut asks, mut quit) = (0u32, 0u32, false);
@@ -474,9 +484,11 @@ fn run_in<R: Rng>(
         let undo_pair = if undo { run.undo_pair() } else { None };
         let (pair, kind) = match undo_pair {
             Some(p) => (p, StepKind::Undo),
-            None => match run.q.table.choose(world, s, agent.epsilon, &[], &mut *run.rng) {
-                Some((p, Choice::Policy)) => (p, StepKind::Policy),
-                Some((p, Choice::Explore)) => (p, StepKind::Explore),
+            None => match run.q.table.choose_with_max(world, s, agent.epsilon, &mut *run.rng) {
+                Some((p, choice, max)) => {
+                    run.known_max = max.map(|m| (s, m));
+                    (p, if choice == Choice::Policy { StepKind::Policy } else { StepKind::Explore })
+                }
                 None => break,
             },
         };
@@ -513,6 +525,7 @@ fn run_in<R: Rng>(
             if agent.veto && r.value < 0.0 && remaining > 1 {
                 let target_r = ann_sum.clamp(reward.human_range[0], reward.human_range[1]);
                 run.q.move_toward(ann.pair, target_r, agent.alpha);
+                run.known_max = None;
                 vetoes += 1;
                 excluded.push(ann.pair);
                 ann_sum = 0.0;

@@ -182,6 +182,7 @@ impl Population {
 
     /// The value of a reward for `class` with magnitude factor `scale`,
     /// bias `bias`, clamped to `range`.
+    #[inline]
     pub fn value<R: Rng + ?Sized>(&self, class: Appraisal, scale: f64, bias: f64, range: [f64; 2], rng: &mut R) -> f64 {
         let c = &self.config;
         let [lo, hi] = c.magnitude;

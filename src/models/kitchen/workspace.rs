@@ -43,6 +43,13 @@ impl QWork {
         self.touch(p);
     }
 
+    /// The Q-learning update of [`QTable::update_with_max`], remembered for the reset.
+    #[inline]
+    pub fn update_with_max(&mut self, p: usize, r: f64, next_max: Option<f64>, alpha: f64, gamma: f64) {
+        self.table.update_with_max(p, r, next_max, alpha, gamma);
+        self.touch(p);
+    }
+
     /// Q(p) ← Q(p) + α (target − Q(p)) (a veto's update), remembered for the reset.
     pub fn move_toward(&mut self, p: usize, target: f64, alpha: f64) {
         self.table.q[p] += alpha * (target - self.table.q[p]);
