@@ -157,6 +157,7 @@ impl QTable {
     }
 
     /// [`QTable::choose_with_max`] over the pairs `range` of a state.
+    #[inline(always)]
     fn choose_among<R: Rng + ?Sized>(
         &self,
         range: std::ops::Range<usize>,

@@ -260,6 +260,7 @@ impl<R: Rng> Run<'_, R> {
     /// and Tray states `seen` in the episode) and the teacher's answer to it,
     /// drawn at its onset: the judgement, whether they answer, and whether
     /// on the gaze (then the reward is sent now) or on the execution.
+    #[inline(always)]
     fn announce(&mut self, pair: usize, kind: StepKind, onset: f64, step: u32, seen: (u8, u8)) -> Announcement {
         let slot = self.slot_step.len() as u32;
         self.slot_step.push(step);
@@ -325,6 +326,7 @@ impl<R: Rng> Run<'_, R> {
     }
 
     /// The Q-update of the last executed step (its credit window has closed).
+    #[inline(always)]
     fn close(&mut self, first_goal_before: bool) {
         let (agent, reward) = (self.agent, self.reward);
         let Some(st) = self.steps.last() else { return };
