@@ -146,6 +146,7 @@ impl QTable {
     /// [`QTable::choose`] with nothing excluded, and with a greedy choice
     /// the state's maximum, max_a Q(s, a) (the [`QTable::max`] of `s`, found
     /// on the way): the same draws and the same pair.
+    #[inline(always)]
     pub fn choose_with_max<R: Rng + ?Sized>(
         &self,
         world: &World,

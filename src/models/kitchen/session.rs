@@ -296,6 +296,7 @@ impl<R: Rng> Run<'_, R> {
     /// Sends the reward for `pair` judged `class` (magnitude factor `scale`),
     /// decided at `decided` about announcement `slot`: its value, then its
     /// latency; a negative one marks the pair as punished in the episode.
+    #[inline(always)]
     fn send(&mut self, pair: usize, class: Appraisal, scale: f64, decided: f64, anticipatory: bool, slot: u32) {
         let value = self.pop.value(class, scale, self.teacher.bias, self.reward.human_range, &mut *self.rng);
         let latency = self.pop.latency(self.traits.latency_median, &mut *self.rng);
