@@ -100,6 +100,9 @@ pub struct FatigueTable {
     attention_s: f64,
     /// The value at k × step_s (NaN: not computed yet).
     values: Vec<f64>,
+    /// The onset index after the last one asked for: the next step's onset
+    /// when the pace is fixed, tried before dividing.
+    next: usize,
 }
 
 /// The most onsets a [`FatigueTable`] keeps (a 30-minute session at 3 s has 601).
@@ -109,26 +112,46 @@ impl FatigueTable {
     /// Keeps the values if `step_s` and `attention_s` are those they were computed for, else forgets them.
     fn prepare(&mut self, step_s: f64, attention_s: f64) {
         if self.step_s.to_bits() != step_s.to_bits() || self.attention_s.to_bits() != attention_s.to_bits() {
-            *self = FatigueTable { step_s, attention_s, values: Vec::new() };
+            *self = FatigueTable { step_s, attention_s, values: Vec::new(), next: 0 };
         }
+        self.next = 0;
     }
 
-    /// e^(−t/attention_s) as `fatigue(t)` computes it.
+    /// The k with t = k × step_s exactly, if there is one below [`FATIGUE_ONSETS`].
     #[inline]
-    pub fn at(&mut self, t: f64, fatigue: impl Fn(f64) -> f64) -> f64 {
+    fn onset_index(&self, t: f64) -> Option<usize> {
+        let on_grid = |k: usize| (k as f64 * self.step_s).to_bits() == t.to_bits();
+        if on_grid(self.next) {
+            return Some(self.next);
+        }
         let k = (t / self.step_s) as usize;
-        if k >= FATIGUE_ONSETS || (k as f64 * self.step_s).to_bits() != t.to_bits() {
-            return fatigue(t);
+        (k < FATIGUE_ONSETS && on_grid(k)).then_some(k)
+    }
+
+    /// e^(−t/attention_s) as `fatigue(t)` computes it: the kept value at
+    /// the next onset or at t's, else [`FatigueTable::compute`].
+    #[inline(always)]
+    pub fn at(&mut self, t: f64, fatigue: impl Fn(f64) -> f64) -> f64 {
+        if let Some(k) = self.onset_index(t) {
+            if let Some(&v) = self.values.get(k).filter(|v| !v.is_nan()) {
+                self.next = (k + 1).min(FATIGUE_ONSETS - 1);
+                return v;
+            }
         }
-        if k >= self.values.len() {
-            self.values.resize(k + 1, f64::NAN);
-        }
-        let v = self.values[k];
-        if !v.is_nan() {
-            return v;
-        }
+        self.compute(t, fatigue)
+    }
+
+    /// `fatigue(t)`, kept if t is an onset k × step_s.
+    #[inline(never)]
+    fn compute(&mut self, t: f64, fatigue: impl Fn(f64) -> f64) -> f64 {
         let v = fatigue(t);
-        self.values[k] = v;
+        if let Some(k) = self.onset_index(t) {
+            if k >= self.values.len() {
+                self.values.resize(k + 1, f64::NAN);
+            }
+            self.values[k] = v;
+            self.next = (k + 1).min(FATIGUE_ONSETS - 1);
+        }
         v
     }
 }
@@ -231,7 +254,7 @@ mod tests {
         let fatigue = |t: f64| (-t / 3600.0f64).exp();
         let mut table = FatigueTable::default();
         table.prepare(3.0, 3600.0);
-        for t in [0.0, 3.0, 1797.0, 1800.0, 4.2, 3.0, 1e9, 1797.0] {
+        for t in [0.0, 3.0, 6.0, 9.0, 1797.0, 1800.0, 4.2, 3.0, 1e9, 1797.0, 12.0, f64::NAN, 0.0] {
             assert_eq!(table.at(t, fatigue).to_bits(), fatigue(t).to_bits(), "t = {t}");
         }
         assert_eq!(table.values.len(), 601, "onsets up to 600 × 3 s kept, 4.2 s and 10⁹ s not");
