@@ -143,6 +143,7 @@ impl Population {
 
     /// The judgement the teacher makes of an action whose true class is
     /// `truth` (an appraisal error replaces it by a random class).
+    #[inline]
     pub fn judge<R: Rng + ?Sized>(&self, truth: Appraisal, rng: &mut R) -> Appraisal {
         if bernoulli(rng, self.config.appraisal_error) {
             Appraisal::of((uniform(rng) * 3.0) as usize)
@@ -181,6 +182,7 @@ impl Population {
 
     /// The value of a reward for `class` with magnitude factor `scale`,
     /// bias `bias`, clamped to `range`.
+    #[inline]
     pub fn value<R: Rng + ?Sized>(&self, class: Appraisal, scale: f64, bias: f64, range: [f64; 2], rng: &mut R) -> f64 {
         let c = &self.config;
         let [lo, hi] = c.magnitude;
