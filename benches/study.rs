@@ -93,6 +93,7 @@ fn handover(c: &mut Criterion) {
         seed: Some(seed),
         n: Some(N),
         profile: None,
+        extends: Vec::new(),
     };
     c.bench_function("study_run_no_figures_handover_n15", |b| {
         b.iter(|| {

@@ -228,7 +228,7 @@ const ONE_FACTOR_ONLY: [(&str, &str); 8] = [
 /// Reads `[analysis]` (the value of the top-level key, with the file's
 /// spans) in the form its keys say.
 pub(super) fn parse(value: Spanned<DeValue<'_>>, origin: &Origin<'_>) -> Result<AnalysisSection, ConfigError> {
-    let toml_err = |e: toml::de::Error| origin.from_toml(&e);
+    let toml_err = |e: toml::de::Error| origin.toml_error(&e);
     let several = match value.get_ref() {
         DeValue::Table(table) => {
             let has = |name: &str| table.iter().any(|(k, _)| k.get_ref() == name);

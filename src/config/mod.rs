@@ -295,7 +295,7 @@ pub fn parse_study_sources(
         return Err(ConfigError::NotFound { path: PathBuf::new(), message: "no study file was given".into() });
     }
     let origin = origin::Origin::new(&files);
-    let toml_err = |e: toml::de::Error| origin.from_toml(&e);
+    let toml_err = |e: toml::de::Error| origin.toml_error(&e);
     let (mut root, root_span) = extends::merged(&origin)?;
     let profiles = profile::apply(&mut root, profile, &origin)?;
     let (mut study, mut questionnaires, mut analysis, mut check) = (None, None, None, None);

@@ -83,7 +83,7 @@ impl<'a> Origin<'a> {
 
     /// A deserialisation error of a value of the merged document, in the
     /// file the value was written in.
-    pub(crate) fn from_toml(&self, e: &toml::de::Error) -> ConfigError {
+    pub(crate) fn toml_error(&self, e: &toml::de::Error) -> ConfigError {
         match e.span() {
             Some(span) => self.parse_at(span, e.message().trim().to_string()),
             None => ConfigError::from_toml(&self.own().path, &self.own().text, e),
