@@ -247,45 +247,40 @@ fn every_subcommand_has_help() {
     }
 }
 
+/// Analyses `csv` (columns s, g, floor, score) between the levels of `g`,
+/// asserts that the run succeeds, and returns its results and report.md.
+fn analyze_floor_and_score(csv: &str) -> (serde_json::Value, String) {
+    let d = tempfile::tempdir().unwrap();
+    let data = d.path().join("data.csv");
+    std::fs::write(&data, csv).unwrap();
+    let out = d.path().join("out");
+    let mut args = analyze_args(data.to_str().unwrap(), "between", "s", "g", "floor,score");
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = study(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    (results(&out), std::fs::read_to_string(out.join("report.md")).unwrap())
+}
+
 /// Three levels, every one constant on `floor` (a short simulated run with no
 /// collision at all): the F ratio is undefined, so the metric is a note and
 /// the other metric is analysed as usual.
 #[test]
 fn a_metric_constant_in_every_one_of_three_groups_is_a_note_not_a_failed_run() {
-    let d = tempfile::tempdir().unwrap();
-    let data = d.path().join("data.csv");
-    std::fs::write(
-        &data,
+    let (res, md) = analyze_floor_and_score(
         "s,g,floor,score\n1,a,0,1.5\n2,a,0,2.5\n3,a,0,2\n4,b,0,4\n5,b,0,3.5\n6,b,0,5\n7,c,1,3\n8,c,1,2\n9,c,1,4\n",
-    )
-    .unwrap();
-    let out = d.path().join("out");
-    let mut args = analyze_args(data.to_str().unwrap(), "between", "s", "g", "floor,score");
-    args.extend(["--out", out.to_str().unwrap()]);
-    let o = study(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let res = results(&out);
+    );
     assert!(records(&res, "anova", Some("floor")).is_empty(), "no ANOVA of a metric constant in every level");
     assert_eq!(records(&res, "anova", Some("score")).len(), 1);
     let notes = res["notes"].to_string();
-    assert!(
-        notes
-            .contains("floor: the ANOVAs and pairwise comparisons are undefined because every level has zero variance"),
-        "{notes}"
-    );
+    let note = "floor: the ANOVAs and pairwise comparisons are undefined because every level has zero variance";
+    assert!(notes.contains(note), "{notes}");
+    assert!(md.contains(note), "the report says so");
 }
 
 #[test]
 fn a_metric_constant_in_both_groups_is_a_note_not_a_failed_run() {
-    let d = tempfile::tempdir().unwrap();
-    let data = d.path().join("data.csv");
-    std::fs::write(&data, "s,g,floor,score\n1,a,0,1.5\n2,a,0,2.5\n3,a,0,2\n4,b,0,4\n5,b,0,3.5\n6,b,0,5\n").unwrap();
-    let out = d.path().join("out");
-    let mut args = analyze_args(data.to_str().unwrap(), "between", "s", "g", "floor,score");
-    args.extend(["--out", out.to_str().unwrap()]);
-    let o = study(&args);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let res = results(&out);
+    let (res, md) =
+        analyze_floor_and_score("s,g,floor,score\n1,a,0,1.5\n2,a,0,2.5\n3,a,0,2\n4,b,0,4\n5,b,0,3.5\n6,b,0,5\n");
     assert!(records(&res, "welch_t", Some("floor")).is_empty(), "no t-test of a constant metric");
     assert_eq!(records(&res, "welch_t", Some("score")).len(), 1);
     let notes = res["notes"].to_string();
@@ -293,6 +288,5 @@ fn a_metric_constant_in_both_groups_is_a_note_not_a_failed_run() {
         notes.contains("floor: the t-tests are undefined because both levels ('a' and 'b') have zero variance"),
         "{notes}"
     );
-    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("the t-tests are undefined"), "the report says so");
 }
