@@ -112,6 +112,8 @@ pub(super) fn validate(ck: &Checker<'_>, study: &StudySection, conditions_given:
         }
     }
     let within = study.factors.iter().any(|f| f.design == Design::Within);
+    let cells: usize = study.factors.iter().filter(|f| f.design == Design::Between).map(|f| f.levels.len()).product();
+    super::per_group(ck, study.n, cells, "cells of the between factors")?;
     let expected = if within { Design::Within } else { Design::Between };
     if study.design != expected {
         return Err(ck.err(

@@ -558,7 +558,7 @@ impl StudyFile {
                 "study.conditions.latin_square",
                 "a between design allocates one level per participant; remove the Latin square",
             )),
-            (Design::Between, None) => Ok(()),
+            (Design::Between, None) => per_group(ck, s.n, c.levels.len(), "levels"),
         }
     }
 
@@ -858,6 +858,24 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
         }
     }
     Ok(())
+}
+
+/// A between design compares groups of participants: each of the `groups`
+/// (levels, or cells of the between factors) needs at least two, or no
+/// variance, t-test or ANOVA is defined. Allocation in permuted blocks gives
+/// every group ⌊n / groups⌋ or one more, so `n ≥ 2 · groups` is the bound.
+pub(crate) fn per_group(ck: &Checker<'_>, n: usize, groups: usize, what: &str) -> Result<(), ConfigError> {
+    if groups < 2 || n >= 2 * groups {
+        return Ok(());
+    }
+    Err(ck.err(
+        "study.n",
+        format!(
+            "{n} participants over {groups} {what} leave a group with fewer than 2, and a between comparison needs \
+             at least 2 in each: set n to at least {}",
+            2 * groups
+        ),
+    ))
 }
 
 /// Builds located [`ConfigError::Invalid`] errors and checks common ranges.

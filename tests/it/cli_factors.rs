@@ -342,6 +342,13 @@ fn study_factors_are_read_through_one_accessor() {
         assert_eq!(e.field(), Some(field), "{e}");
         assert!(e.to_string().contains(wanted) && e.line().is_some(), "{e}");
     }
+    // 2 × 2 between cells need at least 8 participants, 2 in each cell
+    let small = with_factors(two).replacen("\nn = 28\n", "\nn = 6\n", 1);
+    assert_ne!(small, with_factors(two), "the fixture's n is 28");
+    let e = parse_study(&small, path).expect_err("n = 6 over 4 cells");
+    assert_eq!(e.field(), Some("study.n"), "{e}");
+    assert!(e.to_string().contains("over 4 cells of the between factors") && e.line().is_some(), "{e}");
+    assert!(e.to_string().contains("set n to at least 8"), "{e}");
 }
 
 #[test]

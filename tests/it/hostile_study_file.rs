@@ -131,6 +131,13 @@ fn out_of_range_and_inconsistent_values_name_the_field_and_line() {
         ),
         (HANDOVER, "\nn = 15\n", "\nn = 0\n", "study.n", "at least 1"),
         (HANDOVER, "\nn = 15\n", "\nn = 5000000\n", "study.n", "at most 1000000"),
+        (
+            TRANSPARENCY,
+            "\nn = 28\n",
+            "\nn = 3\n",
+            "study.n",
+            "3 participants over 2 levels leave a group with fewer than 2",
+        ),
         (HANDOVER, "\nepisodes = 11\n", "\nepisodes = 1000000\n", "study.episodes", "at most 100000"),
         (
             TRANSPARENCY,
