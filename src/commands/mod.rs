@@ -15,3 +15,18 @@ pub(crate) mod run_shard;
 pub(crate) mod seeds_shard;
 pub mod shard;
 pub mod validate;
+
+/// Refuses a `--n` that would leave a between group of `file` with fewer
+/// than two participants ([`crate::config::StudySection::min_participants`]):
+/// no comparison is defined then, and the run would fail only after
+/// simulating.
+pub(crate) fn too_few_for_groups(file: &crate::config::StudyFile, ns: &[usize]) -> crate::error::StudyResult<()> {
+    let least = file.study.min_participants();
+    match ns.iter().copied().filter(|&n| n < least).min() {
+        None => Ok(()),
+        Some(n) => Err(crate::error::StudyError::Usage(format!(
+            "--n {n}: {}: give --n {least} or more",
+            file.study.min_participants_reason()
+        ))),
+    }
+}

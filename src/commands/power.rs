@@ -140,6 +140,7 @@ pub fn power_with_progress(
         threads: options.threads,
     };
     config.check()?;
+    super::too_few_for_groups(&file, &config.ns)?;
     let plan = &file.analysis;
     let factorial = file.analysis.factorial();
     let levels = match factorial {

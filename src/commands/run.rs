@@ -100,6 +100,7 @@ pub fn run_with_progress(options: &RunOptions, progress: &dyn Fn(&str)) -> Study
     if n > crate::config::MAX_PARTICIPANTS {
         return Err(StudyError::Usage(format!("--n must be at most {}", crate::config::MAX_PARTICIPANTS)));
     }
+    super::too_few_for_groups(&file, &[n])?;
     // A shard holds only its own units.
     let units = options.shard.map_or(n, |shard| super::run_shard::units(shard, n).len().max(1));
     check_memory(&file, units, 1)?;

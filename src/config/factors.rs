@@ -69,6 +69,31 @@ impl StudySection {
     pub fn has_factor_list(&self) -> bool {
         !self.factors.is_empty()
     }
+
+    /// The groups of participants a between comparison sets side by side:
+    /// the cells of the between factors (1 when no factor varies between
+    /// participants).
+    pub fn between_groups(&self) -> usize {
+        self.factors().iter().filter(|f| f.design == Design::Between).map(|f| f.levels.len()).product()
+    }
+
+    /// The fewest participants that give every between group at least two
+    /// (allocation in permuted blocks gives each ⌊n / groups⌋ or one more),
+    /// without which no variance, t-test or ANOVA is defined; a within
+    /// comparison needs two participants too.
+    pub fn min_participants(&self) -> usize {
+        2 * self.between_groups().max(1)
+    }
+
+    /// Why [`Self::min_participants`] is what it is, for a message.
+    pub fn min_participants_reason(&self) -> String {
+        match self.between_groups() {
+            0 | 1 => "a within comparison needs at least 2 participants".into(),
+            groups => {
+                format!("a between comparison needs at least 2 participants in each of the study's {groups} groups")
+            }
+        }
+    }
 }
 
 /// Checks `[[study.factors]]`: not beside `[study.conditions]`; names
@@ -112,8 +137,7 @@ pub(super) fn validate(ck: &Checker<'_>, study: &StudySection, conditions_given:
         }
     }
     let within = study.factors.iter().any(|f| f.design == Design::Within);
-    let cells: usize = study.factors.iter().filter(|f| f.design == Design::Between).map(|f| f.levels.len()).product();
-    super::per_group(ck, study.n, cells, "cells of the between factors")?;
+    super::per_group(ck, study, "cells of the between factors")?;
     let expected = if within { Design::Within } else { Design::Between };
     if study.design != expected {
         return Err(ck.err(

@@ -553,12 +553,15 @@ impl StudyFile {
                 "study.conditions.latin_square",
                 "a within design needs the rows of a balanced Latin square over the levels",
             )),
-            (Design::Within, Some(rows)) => check_latin_square(ck, "study.conditions.latin_square", &c.levels, rows),
+            (Design::Within, Some(rows)) => {
+                check_latin_square(ck, "study.conditions.latin_square", &c.levels, rows)?;
+                per_group(ck, s, "levels")
+            }
             (Design::Between, Some(_)) => Err(ck.err(
                 "study.conditions.latin_square",
                 "a between design allocates one level per participant; remove the Latin square",
             )),
-            (Design::Between, None) => per_group(ck, s.n, c.levels.len(), "levels"),
+            (Design::Between, None) => per_group(ck, s, "levels"),
         }
     }
 
@@ -860,22 +863,22 @@ fn validate_questionnaire(ck: &Checker<'_>, name: &str, q: &Questionnaire) -> Re
     Ok(())
 }
 
-/// A between design compares groups of participants: each of the `groups`
-/// (levels, or cells of the between factors) needs at least two, or no
-/// variance, t-test or ANOVA is defined. Allocation in permuted blocks gives
-/// every group ⌊n / groups⌋ or one more, so `n ≥ 2 · groups` is the bound.
-pub(crate) fn per_group(ck: &Checker<'_>, n: usize, groups: usize, what: &str) -> Result<(), ConfigError> {
-    if groups < 2 || n >= 2 * groups {
+/// `study.n` is at least [`StudySection::min_participants`]: two in every
+/// between group (`what`: its levels, or the cells of its between factors),
+/// two for a within comparison.
+fn per_group(ck: &Checker<'_>, study: &StudySection, what: &str) -> Result<(), ConfigError> {
+    let (n, least) = (study.n, study.min_participants());
+    if n >= least {
         return Ok(());
     }
-    Err(ck.err(
-        "study.n",
-        format!(
+    let message = match study.between_groups() {
+        0 | 1 => format!("{n} participant: {}: set n to at least {least}", study.min_participants_reason()),
+        groups => format!(
             "{n} participants over {groups} {what} leave a group with fewer than 2, and a between comparison needs \
-             at least 2 in each: set n to at least {}",
-            2 * groups
+             at least 2 in each: set n to at least {least}"
         ),
-    ))
+    };
+    Err(ck.err("study.n", message))
 }
 
 /// Builds located [`ConfigError::Invalid`] errors and checks common ranges.

@@ -138,6 +138,13 @@ fn out_of_range_and_inconsistent_values_name_the_field_and_line() {
             "study.n",
             "3 participants over 2 levels leave a group with fewer than 2",
         ),
+        (
+            HANDOVER,
+            "\nn = 15\n",
+            "\nn = 1 # one participant\n",
+            "study.n",
+            "a within comparison needs at least 2 participants",
+        ),
         (HANDOVER, "\nepisodes = 11\n", "\nepisodes = 1000000\n", "study.episodes", "at most 100000"),
         (
             TRANSPARENCY,

@@ -359,3 +359,25 @@ fn the_sweep_tallies_what_the_exact_p_values_decide() {
 fn table_subjects(output: &study::analysis::AnalysisOutput) -> Vec<String> {
     (0..output.n_subjects).map(|i| i.to_string()).collect()
 }
+
+/// A size that leaves a between group with fewer than two participants is
+/// refused before any cohort is simulated, with the smallest size that fits.
+#[test]
+fn a_size_too_small_for_the_groups_is_refused_with_the_smallest_that_fits() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("out");
+    let transparency = shipped("transparency.toml");
+    let o = study(&["power", path(&transparency), "--n", "3,10", "--reps", "5", "--quiet", "--out", path(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--n 3: a between comparison needs at least 2 participants in each of the study's 2 groups"),
+        "{err}"
+    );
+    assert!(err.contains("give --n 4 or more"), "{err}");
+    assert!(!out.exists(), "nothing written");
+    let o = study(&["run", path(&transparency), "--n", "3", "--quiet", "--out", path(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("give --n 4 or more"));
+    assert!(!out.exists(), "nothing written");
+}
