@@ -16,10 +16,9 @@ pub(crate) mod seeds_shard;
 pub mod shard;
 pub mod validate;
 
-/// Refuses a `--n` that would leave a between group of `file` with fewer
-/// than two participants ([`crate::config::StudySection::min_participants`]):
-/// no comparison is defined then, and the run would fail only after
-/// simulating.
+/// Refuses a `--n` below [`crate::config::StudySection::min_participants`]
+/// of `file` (two in every between group, two for a within design): no
+/// comparison is defined then, and the run would fail only after simulating.
 pub(crate) fn too_few_for_groups(file: &crate::config::StudyFile, ns: &[usize]) -> crate::error::StudyResult<()> {
     let least = file.study.min_participants();
     match ns.iter().copied().filter(|&n| n < least).min() {
