@@ -23,13 +23,11 @@ pub fn init(name: &str, file: Option<&Path>) -> StudyResult<PathBuf> {
     let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
     // The study and its bases, each with the text to write and where.
     let mut writes = vec![(path.clone(), study.text.to_string())];
-    let mut current = study;
-    while let Some(base) = base_of(current)? {
+    for base in bases_of(study)? {
         let base_path = folder.join(format!("{}.toml", base.name));
         let last = writes.last_mut().expect("the study is first");
         last.1 = point_at(&last.1, &format!("{}.toml", base.name));
         writes.push((base_path, base.text.to_string()));
-        current = base;
     }
     let mut written = Vec::new();
     // Bases first, so a failure leaves no study naming a missing base.
@@ -71,11 +69,14 @@ fn find(name: &str) -> StudyResult<Shipped> {
     })
 }
 
-/// The shipped study `study` extends, if any.
-fn base_of(study: Shipped) -> StudyResult<Option<Shipped>> {
+/// The shipped studies `study` extends, nearest first (its chain, read once).
+fn bases_of(study: Shipped) -> StudyResult<Vec<Shipped>> {
     let own = StudySource { path: study.path(), text: study.text.to_string() };
     let chain = extends::chain(own, extends::Reader::Shipped(&CATALOG))?;
-    Ok(chain.get(1).and_then(|base| base.path.file_stem()?.to_str().and_then(|n| shipped::by_name(n, &CATALOG))))
+    Ok(chain[1..]
+        .iter()
+        .map_while(|base| base.path.file_stem()?.to_str().and_then(|n| shipped::by_name(n, &CATALOG)))
+        .collect())
 }
 
 /// `text` with its `extends = …` line naming `file`.
